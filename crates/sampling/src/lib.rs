@@ -1,0 +1,1 @@
+//! radiant-sampling: pure sampling math.

@@ -1,0 +1,1 @@
+//! Shared helpers for Radiant's cross-crate tests and fuzz-corpus replay.
