@@ -1,1 +1,24 @@
-//! radiant-sampling: pure sampling math.
+//! radiant-sampling: the pure sampling math under Radiant's estimators.
+//!
+//! - [`warp`]: square-to-domain warps with their densities and inverses;
+//! - [`frame`]: an orthonormal basis about a normal;
+//! - [`measure`]: area ↔ solid-angle pdf conversion;
+//! - [`mis`]: balance and power heuristics for multiple importance sampling;
+//! - [`discrete`]: a Walker–Vose alias table over non-negative weights;
+//! - [`roulette`]: Russian-roulette survival policies;
+//! - [`sampler`]: the sampler trait and the independent xoshiro256++ sampler;
+//! - `testing` (feature `testing`): the χ² goodness-of-fit harness for other crates' tests.
+//!
+//! Every pdf in this crate documents its measure: per steradian (solid angle), per unit area,
+//! or discrete (a probability mass).
+
+pub mod discrete;
+pub mod frame;
+pub mod measure;
+pub mod mis;
+pub mod roulette;
+pub mod sampler;
+pub mod warp;
+
+#[cfg(any(test, feature = "testing"))]
+pub mod testing;

@@ -1,0 +1,190 @@
+//! Multiple importance sampling weights (Veach 1997, ch. 9).
+//!
+//! Each technique i draws `count` samples with density `pdf` (all pdfs in the same measure).
+//! The weights are computed in f64 after scaling by the largest n·p, so zeros, subnormals,
+//! values up to f32::MAX and +inf give finite weights in [0, 1]:
+//! - if some n·p is +inf, those techniques share the weight equally and the others get 0;
+//! - if every n·p is 0 (or NaN, or negative), every weight is 0: no technique could have
+//!   produced the sample, so it carries no estimate;
+//! - otherwise the weights sum to 1 (to rounding).
+
+/// One sampling technique in a MIS combination.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Technique {
+    /// Number of samples the technique takes (Veach's n_i).
+    pub count: u32,
+    /// Its density at the sample being weighted (Veach's p_i(x)), in the shared measure.
+    pub pdf: f32,
+}
+
+impl Technique {
+    /// A technique taking one sample with density `pdf`.
+    #[inline]
+    pub fn one(pdf: f32) -> Self {
+        Self { count: 1, pdf }
+    }
+}
+
+/// Which heuristic combines the techniques.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Heuristic {
+    /// w_i = n_i p_i / Σ_j n_j p_j (Veach 1997, eq. 9.4).
+    Balance,
+    /// w_i = (n_i p_i)² / Σ_j (n_j p_j)², the power heuristic with β = 2 (Veach 1997, eq. 9.8).
+    Power,
+}
+
+/// The MIS weight of technique `i` among `techniques` under `heuristic`.
+///
+/// Panics if `i` is out of range.
+pub fn mis_weight(heuristic: Heuristic, i: usize, techniques: &[Technique]) -> f32 {
+    let scale = scale_of(techniques);
+    let own = term(heuristic, techniques[i], &scale);
+    let total: f64 = techniques.iter().map(|t| term(heuristic, *t, &scale)).sum();
+    if total > 0.0 {
+        (own / total) as f32
+    } else {
+        0.0
+    }
+}
+
+/// Balance-heuristic weight of technique `i` (Veach 1997, eq. 9.4).
+#[inline]
+pub fn balance_heuristic(i: usize, techniques: &[Technique]) -> f32 {
+    mis_weight(Heuristic::Balance, i, techniques)
+}
+
+/// Power-heuristic (β = 2) weight of technique `i` (Veach 1997, eq. 9.8).
+#[inline]
+pub fn power_heuristic(i: usize, techniques: &[Technique]) -> f32 {
+    mis_weight(Heuristic::Power, i, techniques)
+}
+
+/// The weight of a one-sample technique with density `pdf_a` against one other with `pdf_b`:
+/// the common two-strategy case of BSDF sampling against light sampling.
+#[inline]
+pub fn weight2(heuristic: Heuristic, pdf_a: f32, pdf_b: f32) -> f32 {
+    mis_weight(
+        heuristic,
+        0,
+        &[Technique::one(pdf_a), Technique::one(pdf_b)],
+    )
+}
+
+/// The scale that brings the largest n·p to 1, or a marker that some n·p is infinite.
+enum Scale {
+    /// Divide every finite n·p by this positive value.
+    Finite(f64),
+    /// Some n·p is +inf: only infinite terms count, each as 1.
+    Infinite,
+    /// No technique has positive density.
+    Empty,
+}
+
+/// n·p in f64, with non-positive and NaN densities as 0.
+fn raw(t: Technique) -> f64 {
+    let p = t.pdf as f64;
+    if p > 0.0 { p * t.count as f64 } else { 0.0 }
+}
+
+fn scale_of(techniques: &[Technique]) -> Scale {
+    let max = techniques.iter().map(|t| raw(*t)).fold(0.0, f64::max);
+    if max == f64::INFINITY {
+        Scale::Infinite
+    } else if max > 0.0 {
+        Scale::Finite(max)
+    } else {
+        Scale::Empty
+    }
+}
+
+fn term(heuristic: Heuristic, t: Technique, scale: &Scale) -> f64 {
+    let r = match *scale {
+        Scale::Finite(max) => raw(t) / max,
+        Scale::Infinite => f64::from(raw(t) == f64::INFINITY),
+        Scale::Empty => 0.0,
+    };
+    match heuristic {
+        Heuristic::Balance => r,
+        Heuristic::Power => r * r,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    fn pdf() -> impl Strategy<Value = f32> {
+        prop_oneof![
+            Just(0.0f32),
+            Just(f32::MIN_POSITIVE / 4.0),
+            Just(f32::from_bits(1)),
+            (-30.0f32..30.0).prop_map(|e| 10f32.powf(e)),
+            Just(f32::INFINITY),
+        ]
+    }
+
+    fn techniques() -> impl Strategy<Value = Vec<Technique>> {
+        proptest::collection::vec((1u32..8, pdf()), 2..=4).prop_map(|v| {
+            v.into_iter()
+                .map(|(count, pdf)| Technique { count, pdf })
+                .collect()
+        })
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(4096))]
+        #[test]
+        fn weights_are_finite_bounded_and_partition_unity(ts in techniques()) {
+            for heuristic in [Heuristic::Balance, Heuristic::Power] {
+                let w: Vec<f32> = (0..ts.len()).map(|i| mis_weight(heuristic, i, &ts)).collect();
+                for &wi in &w {
+                    prop_assert!(wi.is_finite() && (0.0..=1.0).contains(&wi), "{ts:?} {w:?}");
+                }
+                let sum: f64 = w.iter().map(|&x| x as f64).sum();
+                if ts.iter().any(|t| t.pdf > 0.0) {
+                    prop_assert!((sum - 1.0).abs() < 1e-6, "{ts:?} {w:?}");
+                } else {
+                    prop_assert_eq!(sum, 0.0);
+                }
+            }
+        }
+
+        #[test]
+        fn balance_matches_the_textbook_formula_where_finite(ts in techniques()) {
+            let terms: Vec<f64> = ts.iter().map(|t| t.count as f64 * t.pdf as f64).collect();
+            let total: f64 = terms.iter().sum();
+            for (i, term) in terms.iter().enumerate() {
+                let naive = term / total;
+                if naive.is_finite() {
+                    let got = balance_heuristic(i, &ts) as f64;
+                    prop_assert!((got - naive).abs() <= 1e-6 * naive.max(1e-30), "{ts:?}: {got} vs {naive}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn power_heuristic_matches_veach() {
+        let ts = [
+            Technique { count: 1, pdf: 1.0 },
+            Technique { count: 2, pdf: 0.5 },
+        ];
+        assert_eq!(power_heuristic(0, &ts), 0.5);
+        let ts = [Technique::one(3.0), Technique::one(1.0)];
+        assert!((power_heuristic(0, &ts) - 0.9).abs() < 1e-7);
+        assert!((weight2(Heuristic::Balance, 3.0, 1.0) - 0.75).abs() < 1e-7);
+    }
+
+    #[test]
+    fn infinite_pdfs_share_the_weight() {
+        let ts = [
+            Technique::one(f32::INFINITY),
+            Technique::one(1.0),
+            Technique::one(f32::INFINITY),
+        ];
+        assert_eq!(balance_heuristic(0, &ts), 0.5);
+        assert_eq!(balance_heuristic(1, &ts), 0.0);
+    }
+}
