@@ -1,3 +1,48 @@
-//! radiant-geometry: the ray engine (SoA triangles, a CWBVH built with obvhs, SIMD traversal).
+//! radiant-geometry: Radiant's ray engine.
 //!
-//! This crate is under construction; see issue 3.
+//! - [`Bvh::build`] takes positions and triangle indices, validates them ([`BuildError`]),
+//!   builds a compressed wide BVH with obvhs (PLOC and reinsertion, then CWBVH; the
+//!   [`BuildPreset`] is the speed/quality knob) and gathers the triangles into leaf order as
+//!   f32 columns ([`TriangleSoA`]).
+//! - Traversal is Radiant's own: a portable kernel and an AVX2 kernel that tests all eight
+//!   children of a node in one step, chosen at run time ([`Kernel`]) and bit-identical.
+//! - The triangle test is watertight (Woop, Benthin and Wald 2013, [`triangle`]).
+//! - Queries: [`Bvh::intersect`], [`Bvh::occluded`], and SoA streams ([`RayBatch`],
+//!   [`HitBatch`]) with sequential and rayon variants.
+//! - [`offset_ray_origin`] and [`shadow_ray`] (Wächter and Binder 2019) start secondary rays
+//!   without self-intersection.
+//!
+//! ```
+//! use glam::vec3;
+//! use radiant_geometry::{Bvh, BuildPreset, Ray};
+//!
+//! let positions = [vec3(0.0, 0.0, 0.0), vec3(1.0, 0.0, 0.0), vec3(0.0, 1.0, 0.0)];
+//! let bvh = Bvh::build(&positions, &[[0, 1, 2]], BuildPreset::Medium)?;
+//! let hit = bvh.intersect(&Ray::new(vec3(0.2, 0.2, 1.0), vec3(0.0, 0.0, -1.0))).unwrap();
+//! assert_eq!(hit.triangle, 0);
+//! assert!((hit.t - 1.0).abs() < 1e-6);
+//! # Ok::<(), radiant_geometry::BuildError>(())
+//! ```
+
+mod batch;
+mod build;
+mod bvh;
+mod error;
+mod offset;
+mod preset;
+mod ray;
+mod soa;
+mod traverse;
+pub mod triangle;
+
+#[cfg(test)]
+mod testing;
+
+pub use batch::{HitBatch, RayBatch};
+pub use bvh::Bvh;
+pub use error::BuildError;
+pub use offset::{SHADOW_EPSILON, offset_ray_origin, shadow_ray};
+pub use preset::BuildPreset;
+pub use ray::{Hit, Ray};
+pub use soa::TriangleSoA;
+pub use traverse::{Kernel, MAX_DEPTH};

@@ -1,0 +1,271 @@
+//! Ray streams in SoA form, and the batch queries, sequential and over rayon.
+
+use glam::Vec3;
+use rayon::prelude::*;
+
+use crate::{Bvh, Hit, Ray};
+
+/// Rays as separate f32 columns.
+///
+/// Invariant: all eight columns have the same length.
+#[derive(Clone, Debug, Default)]
+pub struct RayBatch {
+    /// Origin x of each ray.
+    pub ox: Vec<f32>,
+    /// Origin y.
+    pub oy: Vec<f32>,
+    /// Origin z.
+    pub oz: Vec<f32>,
+    /// Direction x.
+    pub dx: Vec<f32>,
+    /// Direction y.
+    pub dy: Vec<f32>,
+    /// Direction z.
+    pub dz: Vec<f32>,
+    /// Smallest accepted distance.
+    pub tmin: Vec<f32>,
+    /// Largest accepted distance.
+    pub tmax: Vec<f32>,
+}
+
+impl RayBatch {
+    /// An empty batch with room for `n` rays.
+    pub fn with_capacity(n: usize) -> Self {
+        let v = || Vec::with_capacity(n);
+        Self {
+            ox: v(),
+            oy: v(),
+            oz: v(),
+            dx: v(),
+            dy: v(),
+            dz: v(),
+            tmin: v(),
+            tmax: v(),
+        }
+    }
+
+    /// Number of rays.
+    pub fn len(&self) -> usize {
+        self.ox.len()
+    }
+
+    /// Whether there are no rays.
+    pub fn is_empty(&self) -> bool {
+        self.ox.is_empty()
+    }
+
+    /// Appends a ray.
+    pub fn push(&mut self, ray: &Ray) {
+        self.ox.push(ray.origin.x);
+        self.oy.push(ray.origin.y);
+        self.oz.push(ray.origin.z);
+        self.dx.push(ray.direction.x);
+        self.dy.push(ray.direction.y);
+        self.dz.push(ray.direction.z);
+        self.tmin.push(ray.tmin);
+        self.tmax.push(ray.tmax);
+    }
+
+    /// Ray `i`.
+    #[inline]
+    pub fn get(&self, i: usize) -> Ray {
+        Ray {
+            origin: Vec3::new(self.ox[i], self.oy[i], self.oz[i]),
+            direction: Vec3::new(self.dx[i], self.dy[i], self.dz[i]),
+            tmin: self.tmin[i],
+            tmax: self.tmax[i],
+        }
+    }
+}
+
+impl FromIterator<Ray> for RayBatch {
+    fn from_iter<I: IntoIterator<Item = Ray>>(iter: I) -> Self {
+        let mut batch = Self::default();
+        for ray in iter {
+            batch.push(&ray);
+        }
+        batch
+    }
+}
+
+/// Closest hits as separate columns; a miss has `triangle == HitBatch::MISS`, `t == inf` and
+/// zero barycentrics.
+///
+/// Invariant: all four columns have the same length.
+#[derive(Clone, Debug, Default)]
+pub struct HitBatch {
+    /// Hit distance.
+    pub t: Vec<f32>,
+    /// Caller triangle id, or [`HitBatch::MISS`].
+    pub triangle: Vec<u32>,
+    /// Barycentric weight of the second vertex.
+    pub u: Vec<f32>,
+    /// Barycentric weight of the third vertex.
+    pub v: Vec<f32>,
+}
+
+impl HitBatch {
+    /// The triangle id that marks a miss.
+    pub const MISS: u32 = u32::MAX;
+
+    /// Number of entries.
+    pub fn len(&self) -> usize {
+        self.t.len()
+    }
+
+    /// Whether there are no entries.
+    pub fn is_empty(&self) -> bool {
+        self.t.is_empty()
+    }
+
+    /// Entry `i` as an `Option<Hit>`.
+    pub fn get(&self, i: usize) -> Option<Hit> {
+        (self.triangle[i] != Self::MISS).then(|| Hit {
+            t: self.t[i],
+            triangle: self.triangle[i],
+            u: self.u[i],
+            v: self.v[i],
+        })
+    }
+
+    fn resize(&mut self, n: usize) {
+        self.t.resize(n, f32::INFINITY);
+        self.triangle.resize(n, Self::MISS);
+        self.u.resize(n, 0.0);
+        self.v.resize(n, 0.0);
+    }
+}
+
+/// Writes one result into the four columns of a hit slice.
+fn store(hit: Option<Hit>, t: &mut f32, id: &mut u32, u: &mut f32, v: &mut f32) {
+    let h = hit.unwrap_or(Hit {
+        t: f32::INFINITY,
+        triangle: HitBatch::MISS,
+        u: 0.0,
+        v: 0.0,
+    });
+    (*t, *id, *u, *v) = (h.t, h.triangle, h.u, h.v);
+}
+
+/// Rays per rayon task: large enough to amortise scheduling, a multiple of 64 so occlusion
+/// bitmask words are never shared between tasks.
+const CHUNK: usize = 4096;
+
+impl Bvh {
+    /// Closest hit of every ray; `hits` is resized to the batch length.
+    pub fn intersect_batch(&self, rays: &RayBatch, hits: &mut HitBatch) {
+        hits.resize(rays.len());
+        let cols = hits
+            .t
+            .iter_mut()
+            .zip(&mut hits.triangle)
+            .zip(&mut hits.u)
+            .zip(&mut hits.v);
+        for (i, (((t, id), u), v)) in cols.enumerate() {
+            store(self.intersect(&rays.get(i)), t, id, u, v);
+        }
+    }
+
+    /// Occlusion of every ray as a bitmask: bit `i % 64` of `mask[i / 64]` is set when ray `i`
+    /// hits anything. `mask` must hold at least `rays.len().div_ceil(64)` words; bits past the
+    /// last ray are cleared.
+    pub fn occluded_batch(&self, rays: &RayBatch, mask: &mut [u64]) {
+        assert!(
+            mask.len() >= rays.len().div_ceil(64),
+            "occlusion mask too short"
+        );
+        self.occluded_range(rays, 0, mask);
+    }
+
+    /// [`Bvh::intersect_batch`] spread over the rayon thread pool.
+    pub fn par_intersect_batch(&self, rays: &RayBatch, hits: &mut HitBatch) {
+        hits.resize(rays.len());
+        hits.t
+            .par_chunks_mut(CHUNK)
+            .zip(hits.triangle.par_chunks_mut(CHUNK))
+            .zip(hits.u.par_chunks_mut(CHUNK))
+            .zip(hits.v.par_chunks_mut(CHUNK))
+            .enumerate()
+            .for_each(|(c, (((t, id), u), v))| {
+                for j in 0..t.len() {
+                    let hit = self.intersect(&rays.get(c * CHUNK + j));
+                    store(hit, &mut t[j], &mut id[j], &mut u[j], &mut v[j]);
+                }
+            });
+    }
+
+    /// [`Bvh::occluded_batch`] spread over the rayon thread pool.
+    pub fn par_occluded_batch(&self, rays: &RayBatch, mask: &mut [u64]) {
+        assert!(
+            mask.len() >= rays.len().div_ceil(64),
+            "occlusion mask too short"
+        );
+        mask.par_chunks_mut(CHUNK / 64)
+            .enumerate()
+            .for_each(|(c, words)| self.occluded_range(rays, c * CHUNK, words));
+    }
+
+    /// Occlusion of rays `first..` into `words` (bit 0 of `words[0]` is ray `first`); words past
+    /// the last ray are cleared.
+    fn occluded_range(&self, rays: &RayBatch, first: usize, words: &mut [u64]) {
+        for (w, word) in words.iter_mut().enumerate() {
+            let start = first + 64 * w;
+            let mut bits = 0u64;
+            for i in start..rays.len().min(start + 64) {
+                bits |= (self.occluded(&rays.get(i)) as u64) << (i - start);
+            }
+            *word = bits;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use glam::Vec3;
+
+    use super::*;
+    use crate::BuildPreset;
+    use crate::testing::{Rng, random_mesh};
+
+    #[test]
+    fn batches_match_single_rays_sequential_and_parallel() {
+        let mut rng = Rng::new(9);
+        let mesh = random_mesh(&mut rng, 3000, 1.0, Vec3::ZERO);
+        let bvh = Bvh::build(&mesh.positions, &mesh.indices, BuildPreset::Medium).unwrap();
+        // Not a multiple of 64 or of the chunk size, so the tail words are exercised.
+        let rays: RayBatch = (0..10_001)
+            .map(|_| {
+                let o = 2.0 * rng.vec3(-1.0, 1.0);
+                Ray::with_interval(o, rng.direction(), 0.0, rng.range(0.0, 3.0))
+            })
+            .collect();
+        let (mut seq, mut par) = (HitBatch::default(), HitBatch::default());
+        bvh.intersect_batch(&rays, &mut seq);
+        bvh.par_intersect_batch(&rays, &mut par);
+        let words = rays.len().div_ceil(64) + 2;
+        let (mut mask_seq, mut mask_par) = (vec![u64::MAX; words], vec![u64::MAX; words]);
+        bvh.occluded_batch(&rays, &mut mask_seq);
+        bvh.par_occluded_batch(&rays, &mut mask_par);
+        let mut hits = 0;
+        for i in 0..rays.len() {
+            let single = bvh.intersect(&rays.get(i));
+            assert_eq!(seq.get(i), single, "ray {i}");
+            assert_eq!(par.get(i), single, "ray {i}");
+            let bit = mask_seq[i / 64] >> (i % 64) & 1 == 1;
+            assert_eq!(bit, bvh.occluded(&rays.get(i)), "ray {i}");
+            hits += single.is_some() as usize;
+        }
+        assert_eq!(mask_seq, mask_par);
+        assert!(
+            hits > 1000 && hits < rays.len() - 1000,
+            "{hits} hits: a poor test set"
+        );
+        let tail = rays.len() % 64;
+        assert_eq!(
+            mask_seq[rays.len() / 64] >> tail,
+            0,
+            "bits past the last ray are cleared"
+        );
+        assert_eq!(mask_seq[words - 1], 0);
+    }
+}

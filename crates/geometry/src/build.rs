@@ -1,0 +1,173 @@
+//! Building a [`Bvh`]: validation, the obvhs build, leaf-order gathering and a structural check.
+
+use std::time::Duration;
+
+use glam::Vec3;
+use obvhs::cwbvh::{builder::build_cwbvh_from_tris, node::CwBvhNode};
+
+use crate::soa::TriangleSoA;
+use crate::traverse::{Dispatch, Kernel, MAX_DEPTH};
+use crate::triangle::is_degenerate;
+use crate::{BuildError, BuildPreset, Bvh};
+
+impl Bvh {
+    /// Builds the tree over an indexed triangle mesh.
+    ///
+    /// Every vertex must be finite (else [`BuildError::NonFiniteVertex`]) and every index in range
+    /// (else [`BuildError::IndexOutOfRange`]). Degenerate (zero-area) triangles are accepted and
+    /// left out of the tree, so they are never hit. The fastest available traversal kernel is
+    /// chosen ([`Kernel::best`]).
+    pub fn build(
+        positions: &[Vec3],
+        indices: &[[u32; 3]],
+        preset: BuildPreset,
+    ) -> Result<Self, BuildError> {
+        validate(positions, indices)?;
+        let kept: Vec<u32> = (0..indices.len() as u32)
+            .filter(|&i| {
+                let [a, b, c] = indices[i as usize].map(|v| positions[v as usize]);
+                !is_degenerate(a, b, c)
+            })
+            .collect();
+        let dispatch = Dispatch::new(Kernel::best()).expect("the best kernel is supported");
+        if kept.is_empty() {
+            return Ok(Self {
+                nodes: Vec::new(),
+                triangles: TriangleSoA::default(),
+                depth: 0,
+                dispatch,
+            });
+        }
+        let obvhs_tris: Vec<obvhs::triangle::Triangle> = kept
+            .iter()
+            .map(|&i| {
+                let [v0, v1, v2] = indices[i as usize].map(|v| positions[v as usize].into());
+                obvhs::triangle::Triangle { v0, v1, v2 }
+            })
+            .collect();
+        let cwbvh = build_cwbvh_from_tris(&obvhs_tris, preset.params(), &mut Duration::default());
+        let order: Vec<u32> = cwbvh
+            .primitive_indices
+            .iter()
+            .map(|&p| kept[p as usize])
+            .collect();
+        let triangles = TriangleSoA::gather(positions, indices, &order);
+        let depth = check_structure(&cwbvh.nodes, triangles.len());
+        if depth > MAX_DEPTH {
+            return Err(BuildError::TooDeep {
+                depth,
+                max: MAX_DEPTH,
+            });
+        }
+        Ok(Self {
+            nodes: cwbvh.nodes,
+            triangles,
+            depth,
+            dispatch,
+        })
+    }
+}
+
+fn validate(positions: &[Vec3], indices: &[[u32; 3]]) -> Result<(), BuildError> {
+    if let Some(vertex) = positions.iter().position(|p| !p.is_finite()) {
+        return Err(BuildError::NonFiniteVertex { vertex });
+    }
+    if u32::try_from(indices.len()).is_err() {
+        return Err(BuildError::TooManyTriangles {
+            count: indices.len(),
+        });
+    }
+    for (triangle, tri) in indices.iter().enumerate() {
+        if let Some(&index) = tri.iter().find(|&&v| v as usize >= positions.len()) {
+            return Err(BuildError::IndexOutOfRange {
+                triangle,
+                index,
+                vertex_count: positions.len(),
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Checks that every child and leaf range of every node is in bounds and returns the tree depth.
+///
+/// Traversal relies on this: child nodes are `child_base_idx + k` for `k < popcount(imask)` and
+/// leaf triangles are `primitive_base_idx + offset + j` for the offsets and counts in
+/// `child_meta`. A violation is a bug in obvhs, hence the panic rather than an error.
+fn check_structure(nodes: &[CwBvhNode], triangle_count: usize) -> usize {
+    let mut depth = vec![0usize; nodes.len()];
+    depth[0] = 1;
+    // obvhs stores every node after its parent, so one forward pass assigns all depths.
+    for (i, node) in nodes.iter().enumerate() {
+        let internal = node.imask.count_ones() as usize;
+        assert!(node.child_base_idx as usize + internal <= nodes.len());
+        for k in 0..internal {
+            let child = node.child_base_idx as usize + k;
+            assert!(child > i, "child stored before its parent");
+            depth[child] = depth[i] + 1;
+        }
+        for slot in 0..8 {
+            if node.is_leaf(slot) && !node.is_child_empty(slot) {
+                let (start, count) = node.child_primitives(slot);
+                assert!((start + count) as usize <= triangle_count);
+            }
+        }
+    }
+    depth.into_iter().max().unwrap_or(0)
+}
+
+#[cfg(test)]
+mod tests {
+    use glam::{Vec3, vec3};
+
+    use crate::{BuildError, BuildPreset, Bvh};
+
+    const TRI: [Vec3; 3] = [
+        vec3(0.0, 0.0, 0.0),
+        vec3(1.0, 0.0, 0.0),
+        vec3(0.0, 1.0, 0.0),
+    ];
+
+    #[test]
+    fn non_finite_vertices_are_rejected_by_index() {
+        for bad in [f32::NAN, f32::INFINITY, f32::NEG_INFINITY] {
+            let mut positions = TRI.to_vec();
+            positions.push(vec3(1.0, 1.0, 1.0));
+            positions[2].y = bad;
+            let err = Bvh::build(&positions, &[[0, 1, 3]], BuildPreset::Medium).unwrap_err();
+            assert_eq!(err, BuildError::NonFiniteVertex { vertex: 2 });
+            assert!(err.to_string().contains("vertex 2"), "{err}");
+        }
+    }
+
+    #[test]
+    fn out_of_range_indices_are_rejected() {
+        let err = Bvh::build(&TRI, &[[0, 1, 2], [0, 3, 1]], BuildPreset::Fast).unwrap_err();
+        assert_eq!(
+            err,
+            BuildError::IndexOutOfRange {
+                triangle: 1,
+                index: 3,
+                vertex_count: 3
+            }
+        );
+        let source: &dyn std::error::Error = &err;
+        assert!(source.to_string().contains("triangle 1"), "{source}");
+    }
+
+    #[test]
+    fn every_preset_builds_a_valid_tree() {
+        let mesh = crate::testing::icosphere(3);
+        for preset in BuildPreset::ALL {
+            let bvh = Bvh::build(&mesh.positions, &mesh.indices, preset).unwrap();
+            assert!(bvh.node_count() > 0 && bvh.depth() >= 2, "{preset:?}");
+            // Pre-splitting presets may reference a triangle from several leaves.
+            assert!(bvh.triangles().len() >= mesh.indices.len(), "{preset:?}");
+            let mut seen = vec![false; mesh.indices.len()];
+            for &id in bvh.triangles().original_ids() {
+                seen[id as usize] = true;
+            }
+            assert!(seen.iter().all(|&s| s), "{preset:?}: a triangle is missing");
+        }
+    }
+}

@@ -1,0 +1,74 @@
+//! [`Bvh`]: the built tree with its triangles, and the single-ray queries.
+
+use obvhs::cwbvh::node::CwBvhNode;
+
+use crate::soa::TriangleSoA;
+use crate::traverse::{Dispatch, Kernel};
+use crate::{Hit, Ray};
+
+/// A compressed wide BVH (Ylitie et al. 2017, built by obvhs) over triangles in leaf order.
+///
+/// Invariants (established by [`Bvh::build`]): every child index and leaf range in `nodes` is in
+/// bounds of `nodes` and `triangles`; the tree is at most [`MAX_DEPTH`](crate::MAX_DEPTH) deep.
+#[derive(Clone, Debug)]
+pub struct Bvh {
+    pub(crate) nodes: Vec<CwBvhNode>,
+    pub(crate) triangles: TriangleSoA,
+    pub(crate) depth: usize,
+    pub(crate) dispatch: Dispatch,
+}
+
+impl Bvh {
+    /// The closest hit in `[ray.tmin, ray.tmax]`, or `None` (also for invalid rays, see [`Ray`]).
+    /// When several triangles are hit at exactly the same distance, the smallest id wins.
+    #[inline]
+    pub fn intersect(&self, ray: &Ray) -> Option<Hit> {
+        self.dispatch.closest(&self.nodes, &self.triangles, ray)
+    }
+
+    /// Whether any triangle is hit in `[ray.tmin, ray.tmax]` (false for invalid rays).
+    #[inline]
+    pub fn occluded(&self, ray: &Ray) -> bool {
+        self.dispatch.occluded(&self.nodes, &self.triangles, ray)
+    }
+
+    /// The traversal kernel in use.
+    pub fn kernel(&self) -> Kernel {
+        self.dispatch.kernel()
+    }
+
+    /// Selects a traversal kernel; returns `false` (and changes nothing) if the CPU lacks it.
+    /// All kernels give identical results; this is for testing and benchmarking.
+    pub fn set_kernel(&mut self, kernel: Kernel) -> bool {
+        match Dispatch::new(kernel) {
+            Some(d) => {
+                self.dispatch = d;
+                true
+            }
+            None => false,
+        }
+    }
+
+    /// The triangles in leaf order.
+    pub fn triangles(&self) -> &TriangleSoA {
+        &self.triangles
+    }
+
+    /// Number of wide nodes.
+    pub fn node_count(&self) -> usize {
+        self.nodes.len()
+    }
+
+    /// Depth of the tree in wide nodes (0 when empty).
+    pub fn depth(&self) -> usize {
+        self.depth
+    }
+
+    /// Heap bytes held by nodes (80 bytes each) and triangle columns.
+    pub fn memory_bytes(&self) -> usize {
+        self.nodes.capacity() * size_of::<CwBvhNode>() + self.triangles.memory_bytes()
+    }
+}
+
+#[cfg(test)]
+mod tests;

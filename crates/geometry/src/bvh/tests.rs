@@ -1,0 +1,264 @@
+//! The BVH against the brute-force reference, and the kernels against each other.
+
+use glam::{Vec3, vec3};
+use proptest::prelude::*;
+
+use crate::testing::{Mesh, Rng, brute_force, brute_force_one, random_mesh};
+use crate::{BuildPreset, Bvh, Hit, Kernel, Ray};
+
+/// Rays of every kind the acceptance criteria name: random, starting on triangles, aimed at
+/// vertices (where triangles share edges and corners), and bounded segments.
+fn test_rays(rng: &mut Rng, mesh: &Mesh, scale: f32, center: Vec3, n: usize) -> Vec<Ray> {
+    (0..n)
+        .map(|k| {
+            let tri = mesh.triangle(rng.below(mesh.indices.len()));
+            let origin = match k % 3 {
+                0 => center + 2.0 * scale * rng.vec3(-1.0, 1.0),
+                1 => rng.on_triangle(tri),
+                _ => center + 0.5 * scale * rng.vec3(-1.0, 1.0),
+            };
+            let direction = match k % 4 {
+                0 | 1 => rng.direction(),
+                2 => mesh.positions[rng.below(mesh.positions.len())] - origin,
+                _ => rng.on_triangle(tri) - origin,
+            };
+            let tmax = if k % 5 == 0 {
+                rng.range(0.0, 1.5)
+            } else {
+                f32::INFINITY
+            };
+            Ray::with_interval(origin, direction, 0.0, tmax)
+        })
+        .collect()
+}
+
+/// Checks one ray: closest t within 1e-5 relative, the same triangle unless the reference hits
+/// the reported triangle within that tolerance too (a tie), and occlusion agreeing.
+fn check_ray(bvh: &Bvh, mesh: &Mesh, ray: &Ray) -> Result<(), TestCaseError> {
+    let want = brute_force(mesh, ray);
+    let got = bvh.intersect(ray);
+    match (want, got) {
+        (None, None) => {}
+        (Some(w), Some(g)) => {
+            let tol = 1e-5 * w.t.abs().max(f32::MIN_POSITIVE);
+            prop_assert!(
+                (g.t - w.t).abs() <= tol,
+                "t {} vs reference {} for {ray:?}",
+                g.t,
+                w.t
+            );
+            if g.triangle != w.triangle {
+                let own = brute_force_one(mesh, ray, g.triangle);
+                prop_assert!(
+                    own.is_some_and(|t| (t - w.t).abs() <= tol),
+                    "triangle {} vs reference {} (t {}) for {ray:?}",
+                    g.triangle,
+                    w.triangle,
+                    w.t
+                );
+            }
+        }
+        (w, g) => prop_assert!(false, "reference {w:?} but BVH {g:?} for {ray:?}"),
+    }
+    prop_assert_eq!(bvh.occluded(ray), want.is_some(), "occlusion of {:?}", ray);
+    Ok(())
+}
+
+fn same_hit(a: Option<Hit>, b: Option<Hit>) -> bool {
+    let bits =
+        |h: Option<Hit>| h.map(|h| (h.t.to_bits(), h.triangle, h.u.to_bits(), h.v.to_bits()));
+    bits(a) == bits(b)
+}
+
+fn preset() -> impl Strategy<Value = BuildPreset> {
+    prop::sample::select(BuildPreset::ALL.to_vec())
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(96))]
+
+    #[test]
+    fn matches_brute_force(
+        seed in any::<u64>(),
+        n in 1usize..2000,
+        scale_exp in -6i32..7,
+        far in any::<bool>(),
+        preset in preset(),
+    ) {
+        let mut rng = Rng::new(seed);
+        let scale = 10f32.powi(scale_exp);
+        let center = if far { rng.vec3(-1.0, 1.0) * 1e3 * scale.max(1.0) } else { Vec3::ZERO };
+        let mesh = random_mesh(&mut rng, n, scale, center);
+        let bvh = Bvh::build(&mesh.positions, &mesh.indices, preset).unwrap();
+        for ray in test_rays(&mut rng, &mesh, scale, center, 150) {
+            check_ray(&bvh, &mesh, &ray)?;
+        }
+    }
+
+    #[test]
+    fn kernels_agree_exactly(seed in any::<u64>(), n in 1usize..2000, scale_exp in -6i32..7) {
+        let mut rng = Rng::new(seed);
+        let scale = 10f32.powi(scale_exp);
+        let mesh = random_mesh(&mut rng, n, scale, Vec3::ZERO);
+        let mut scalar = Bvh::build(&mesh.positions, &mesh.indices, BuildPreset::Medium).unwrap();
+        let mut avx2 = scalar.clone();
+        prop_assert!(scalar.set_kernel(Kernel::Scalar));
+        if !avx2.set_kernel(Kernel::Avx2) {
+            return Ok(()); // Nothing to compare on this CPU.
+        }
+        for ray in test_rays(&mut rng, &mesh, scale, Vec3::ZERO, 300) {
+            prop_assert!(same_hit(scalar.intersect(&ray), avx2.intersect(&ray)), "{:?}", ray);
+            prop_assert_eq!(scalar.occluded(&ray), avx2.occluded(&ray), "{:?}", ray);
+        }
+    }
+}
+
+fn unit_quad() -> Mesh {
+    Mesh {
+        positions: vec![
+            vec3(0.0, 0.0, 0.0),
+            vec3(1.0, 0.0, 0.0),
+            vec3(1.0, 1.0, 0.0),
+            vec3(0.0, 1.0, 0.0),
+        ],
+        indices: vec![[0, 1, 2], [0, 2, 3]],
+    }
+}
+
+#[test]
+fn invalid_rays_never_hit_and_never_panic() {
+    let mesh = unit_quad();
+    let mut bvh = Bvh::build(&mesh.positions, &mesh.indices, BuildPreset::Medium).unwrap();
+    let good = Ray::new(vec3(0.5, 0.25, 1.0), vec3(0.0, 0.0, -1.0));
+    for kernel in [Kernel::Scalar, Kernel::Avx2] {
+        if !bvh.set_kernel(kernel) {
+            continue;
+        }
+        assert!(
+            bvh.intersect(&good).is_some(),
+            "{kernel:?}: the control ray must hit"
+        );
+        for bad in [f32::NAN, f32::INFINITY, f32::NEG_INFINITY] {
+            for k in 0..3 {
+                let mut o = good;
+                o.origin[k] = bad;
+                let mut d = good;
+                d.direction[k] = bad;
+                for ray in [o, d] {
+                    assert!(bvh.intersect(&ray).is_none(), "{kernel:?}: {ray:?}");
+                    assert!(!bvh.occluded(&ray), "{kernel:?}: {ray:?}");
+                }
+            }
+        }
+        let zero_dir = Ray::new(good.origin, Vec3::ZERO);
+        let nan_tmax = Ray::with_interval(good.origin, good.direction, 0.0, f32::NAN);
+        let nan_tmin = Ray::with_interval(good.origin, good.direction, f32::NAN, 1.0);
+        let empty = Ray::with_interval(good.origin, good.direction, 2.0, 1.0);
+        for ray in [zero_dir, nan_tmax, nan_tmin, empty] {
+            assert!(bvh.intersect(&ray).is_none(), "{kernel:?}: {ray:?}");
+            assert!(!bvh.occluded(&ray), "{kernel:?}: {ray:?}");
+        }
+    }
+}
+
+#[test]
+fn axis_aligned_and_tiny_direction_components_still_hit() {
+    let mesh = unit_quad();
+    let bvh = Bvh::build(&mesh.positions, &mesh.indices, BuildPreset::Medium).unwrap();
+    for d in [
+        vec3(0.0, 0.0, -1.0),
+        vec3(1e-30, 0.0, -1.0),
+        vec3(-1e-20, 1e-38, -3.0),
+        vec3(0.0, -0.0, -1e-30),
+    ] {
+        let ray = Ray::new(vec3(0.3, 0.6, 2.0), d);
+        let hit = bvh.intersect(&ray).unwrap_or_else(|| panic!("{d} missed"));
+        assert_eq!(hit.triangle, 1, "{d}");
+        assert!(
+            (ray.at(hit.t).z).abs() < 1e-6,
+            "{d}: hit at {}",
+            ray.at(hit.t)
+        );
+    }
+}
+
+#[test]
+fn degenerate_triangles_are_never_hit() {
+    let a = vec3(0.0, 0.0, 0.0);
+    let b = vec3(1.0, 1.0, 0.0);
+    let positions = vec![a, b, 2.0 * b, vec3(0.0, 1.0, 0.0)];
+    // Collinear, repeated-vertex and single-point triangles, then one real triangle (id 3).
+    let indices = vec![[0, 1, 2], [0, 0, 3], [3, 3, 3], [0, 1, 3]];
+    let bvh = Bvh::build(&positions, &indices, BuildPreset::Medium).unwrap();
+    let mut rng = Rng::new(7);
+    let mut hits = 0;
+    for _ in 0..20_000 {
+        let target = vec3(rng.range(-0.5, 2.5), rng.range(-0.5, 2.5), 0.0);
+        let origin = target + rng.direction();
+        let ray = Ray::new(origin, target - origin);
+        if let Some(h) = bvh.intersect(&ray) {
+            assert_eq!(h.triangle, 3, "{ray:?} hit a degenerate triangle");
+            hits += 1;
+        }
+    }
+    assert!(
+        hits > 1000,
+        "the real triangle must be hit sometimes, got {hits}"
+    );
+}
+
+#[test]
+fn single_triangle_and_empty_meshes() {
+    let positions = [
+        vec3(0.0, 0.0, 0.0),
+        vec3(1.0, 0.0, 0.0),
+        vec3(0.0, 1.0, 0.0),
+    ];
+    let one = Bvh::build(&positions, &[[0, 1, 2]], BuildPreset::Fastest).unwrap();
+    let ray = Ray::new(vec3(0.25, 0.25, -1.0), vec3(0.0, 0.0, 1.0));
+    let hit = one.intersect(&ray).expect("single triangle hit");
+    assert_eq!(hit.triangle, 0);
+    assert!(
+        (hit.u - 0.25).abs() < 1e-6 && (hit.v - 0.25).abs() < 1e-6,
+        "{hit:?}"
+    );
+    let empty = Bvh::build(&positions, &[], BuildPreset::Medium).unwrap();
+    assert!(empty.intersect(&ray).is_none() && !empty.occluded(&ray));
+    assert_eq!(empty.node_count(), 0);
+}
+
+#[test]
+fn exact_ties_go_to_the_smallest_id() {
+    // The same triangle three times: every hit is a tie, and id 0 must win for every preset.
+    let positions = [
+        vec3(0.0, 0.0, 0.0),
+        vec3(1.0, 0.0, 0.0),
+        vec3(0.0, 1.0, 0.0),
+    ];
+    let indices = [[0, 1, 2], [2, 0, 1], [0, 1, 2]];
+    for preset in BuildPreset::ALL {
+        let bvh = Bvh::build(&positions, &indices, preset).unwrap();
+        let ray = Ray::new(vec3(0.2, 0.2, 1.0), vec3(0.0, 0.0, -1.0));
+        assert_eq!(
+            bvh.intersect(&ray).map(|h| h.triangle),
+            Some(0),
+            "{preset:?}"
+        );
+    }
+}
+
+#[test]
+fn memory_grows_with_the_mesh() {
+    let mut rng = Rng::new(3);
+    let small = random_mesh(&mut rng, 100, 1.0, Vec3::ZERO);
+    let large = random_mesh(&mut rng, 10_000, 1.0, Vec3::ZERO);
+    let bytes = |m: &Mesh| {
+        Bvh::build(&m.positions, &m.indices, BuildPreset::Medium)
+            .unwrap()
+            .memory_bytes()
+    };
+    let (s, l) = (bytes(&small), bytes(&large));
+    // At least the 40 bytes of columns per stored triangle; nodes come on top.
+    assert!(s >= 40 * 80 && l >= 40 * 8000, "{s} {l}");
+    assert!(l > 50 * s, "{s} {l}");
+}

@@ -1,0 +1,71 @@
+//! Rays and hits, the single-ray query types.
+
+use glam::Vec3;
+
+/// A ray `origin + t * direction` for `t` in `[tmin, tmax]`.
+///
+/// The direction need not be normalised; `t` is measured in units of its length. A ray whose
+/// origin or direction has a NaN or infinite component, whose direction is zero, whose `tmin` or
+/// `tmax` is NaN, or whose `tmin > tmax` is *invalid*: every query answers "no hit" for it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Ray {
+    /// Where the ray starts.
+    pub origin: Vec3,
+    /// Where it goes (any non-zero length).
+    pub direction: Vec3,
+    /// Smallest accepted hit distance (inclusive).
+    pub tmin: f32,
+    /// Largest accepted hit distance (inclusive); `f32::INFINITY` for an unbounded ray.
+    pub tmax: f32,
+}
+
+impl Ray {
+    /// A ray from `origin` along `direction` with `t` in `[0, ∞]`.
+    pub fn new(origin: Vec3, direction: Vec3) -> Self {
+        Self {
+            origin,
+            direction,
+            tmin: 0.0,
+            tmax: f32::INFINITY,
+        }
+    }
+
+    /// A ray with an explicit `[tmin, tmax]` interval.
+    pub fn with_interval(origin: Vec3, direction: Vec3, tmin: f32, tmax: f32) -> Self {
+        Self {
+            origin,
+            direction,
+            tmin,
+            tmax,
+        }
+    }
+
+    /// Whether queries will consider this ray at all (see the type's documentation).
+    pub fn is_valid(&self) -> bool {
+        self.origin.is_finite()
+            && self.direction.is_finite()
+            && self.direction != Vec3::ZERO
+            && self.tmin <= self.tmax
+    }
+
+    /// The point at distance `t`.
+    pub fn at(&self, t: f32) -> Vec3 {
+        self.origin + t * self.direction
+    }
+}
+
+/// The closest intersection of a ray with the mesh.
+///
+/// The hit point is `(1 - u - v) * p0 + u * p1 + v * p2` for the triangle's vertices `p0, p1, p2`
+/// in the caller's index order.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Hit {
+    /// Distance along the ray, in units of the direction's length.
+    pub t: f32,
+    /// The triangle's index in the caller's `indices` slice.
+    pub triangle: u32,
+    /// Barycentric weight of the triangle's second vertex.
+    pub u: f32,
+    /// Barycentric weight of the triangle's third vertex.
+    pub v: f32,
+}

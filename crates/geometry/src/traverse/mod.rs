@@ -1,0 +1,308 @@
+//! Radiant's traversal of the compressed wide BVH (Ylitie, Karras and Laine 2017).
+//!
+//! Each wide node stores up to eight child boxes quantised to 8 bits in a local grid
+//! `p + q * 2^e`. A node test turns the ray into that grid once per node ([`NodeFrame`]), then
+//! tests all eight children ([`NodeTest::hit8`]); the portable kernel ([`scalar`]) does it one
+//! child at a time, the AVX2 kernel ([`avx2`]) in one step. Both evaluate exactly the same f32
+//! operations in the same order, so they report bit-identical hits.
+//!
+//! The traversal loop follows the paper's algorithm 1: the stack holds *node groups* (a base
+//! index plus a bit per hit child, ordered near to far by the ray octant), and the triangles of a
+//! node's hit leaves are tested as one *triangle group* right after the node test.
+
+mod frame;
+mod scalar;
+
+#[cfg(target_arch = "x86_64")]
+pub(crate) mod avx2;
+
+pub(crate) use frame::{NodeFrame, NodeRay};
+pub(crate) use scalar::Scalar;
+
+use obvhs::cwbvh::node::CwBvhNode;
+
+use crate::soa::TriangleSoA;
+use crate::triangle::{WatertightRay, intersect_permuted};
+use crate::{Hit, Ray};
+
+/// The deepest tree traversal supports; the build rejects deeper trees. Each level pushes at
+/// most one node group, so the fixed stack never overflows.
+pub const MAX_DEPTH: usize = 64;
+
+/// Which node-test implementation traversal uses.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Kernel {
+    /// Portable code, one child box at a time.
+    Scalar,
+    /// All eight child boxes in one step with 256-bit AVX2 (x86-64 only).
+    Avx2,
+}
+
+impl Kernel {
+    /// Whether this CPU can run the kernel.
+    pub fn is_supported(self) -> bool {
+        match self {
+            Self::Scalar => true,
+            Self::Avx2 => avx2_supported(),
+        }
+    }
+
+    /// The fastest kernel this CPU supports.
+    pub fn best() -> Self {
+        if avx2_supported() {
+            Self::Avx2
+        } else {
+            Self::Scalar
+        }
+    }
+}
+
+/// A supported kernel, holding the proof of CPU support where one is needed.
+#[derive(Clone, Copy, Debug)]
+pub(crate) enum Dispatch {
+    /// [`Kernel::Scalar`].
+    Scalar,
+    /// [`Kernel::Avx2`], with its detection token.
+    #[cfg(target_arch = "x86_64")]
+    Avx2(avx2::Avx2),
+}
+
+impl Dispatch {
+    /// The kernel, if this CPU supports it.
+    pub fn new(kernel: Kernel) -> Option<Self> {
+        match kernel {
+            Kernel::Scalar => Some(Self::Scalar),
+            #[cfg(target_arch = "x86_64")]
+            Kernel::Avx2 => avx2::Avx2::detect().map(Self::Avx2),
+            #[cfg(not(target_arch = "x86_64"))]
+            Kernel::Avx2 => None,
+        }
+    }
+
+    /// Which kernel this is.
+    pub fn kernel(self) -> Kernel {
+        match self {
+            Self::Scalar => Kernel::Scalar,
+            #[cfg(target_arch = "x86_64")]
+            Self::Avx2(_) => Kernel::Avx2,
+        }
+    }
+
+    /// Closest hit.
+    #[inline]
+    pub fn closest(self, nodes: &[CwBvhNode], tris: &TriangleSoA, ray: &Ray) -> Option<Hit> {
+        match self {
+            Self::Scalar => closest_hit(Scalar, nodes, tris, ray),
+            #[cfg(target_arch = "x86_64")]
+            Self::Avx2(k) => k.closest(nodes, tris, ray),
+        }
+    }
+
+    /// Any hit.
+    #[inline]
+    pub fn occluded(self, nodes: &[CwBvhNode], tris: &TriangleSoA, ray: &Ray) -> bool {
+        match self {
+            Self::Scalar => any_hit(Scalar, nodes, tris, ray),
+            #[cfg(target_arch = "x86_64")]
+            Self::Avx2(k) => k.occluded(nodes, tris, ray),
+        }
+    }
+}
+
+fn avx2_supported() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        avx2::Avx2::detect().is_some()
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
+}
+
+/// A way to test the eight children of a node.
+pub(crate) trait NodeTest: Copy {
+    /// Bit `i` is set when child slot `i`'s box overlaps the ray's `[tmin, tmax]`.
+    /// Empty slots may report a hit; [`expand_hits`] discards them.
+    fn hit8(self, node: &CwBvhNode, frame: &NodeFrame, ray: &NodeRay, tmax: f32) -> u32;
+}
+
+/// Turns the eight-bit child hit mask into the paper's 32-bit hit mask: bits 24..32 flag hit
+/// internal children at `24 + (slot ^ octant)`, so the highest set bit is the nearest child;
+/// bits 0..24 flag the triangles of hit leaves, relative to `primitive_base_idx`.
+#[inline(always)]
+pub(crate) fn expand_hits(node: &CwBvhNode, hit8: u32, oct_inv: u32) -> u32 {
+    let mut hits = 0u32;
+    let mut remaining = hit8;
+    while remaining != 0 {
+        let slot = remaining.trailing_zeros() as usize;
+        remaining &= remaining - 1;
+        let meta = node.child_meta[slot] as u32;
+        // Leaves: the top three bits are the primitive count in unary, the low five the offset.
+        // Internal nodes: the top bits are 001 and the low five are 24 + slot.
+        let bits = meta >> 5;
+        let index = if node.imask & (1 << slot) != 0 {
+            (meta & 0x1f) ^ oct_inv
+        } else {
+            meta & 0x1f
+        };
+        hits |= bits << index;
+    }
+    hits
+}
+
+/// A node group or a triangle group: `bits` flags members relative to `base`.
+#[derive(Clone, Copy, Default)]
+struct Group {
+    base: u32,
+    bits: u32,
+}
+
+const NODE_BITS: u32 = 0xff00_0000;
+
+/// Walks the tree in near-to-far order, calling `on_triangle(slot, tmax)` for every triangle slot
+/// of every hit leaf. `on_triangle` returns the new `tmax`, or `None` to stop traversal.
+#[inline(always)]
+fn walk<N: NodeTest>(
+    test: N,
+    nodes: &[CwBvhNode],
+    ray: &NodeRay,
+    mut tmax: f32,
+    mut on_triangle: impl FnMut(usize, f32) -> Option<f32>,
+) {
+    if nodes.is_empty() {
+        return;
+    }
+    let mut stack = [Group::default(); MAX_DEPTH];
+    let mut depth = 0;
+    // The root is reached as child "slot 7 ^ octant" of a virtual parent with no internal bits.
+    let mut group = Group {
+        base: 0,
+        bits: 0x8000_0000,
+    };
+    loop {
+        let mut triangles = Group::default();
+        if group.bits & NODE_BITS != 0 {
+            let bit = 31 - group.bits.leading_zeros();
+            group.bits &= !(1 << bit);
+            // The low byte of a node group is its parent's imask: count the internal children
+            // stored before this slot to find the child's index.
+            let slot = (bit - 24) ^ ray.oct_inv;
+            let rank = (group.bits & !(u32::MAX << slot)).count_ones();
+            let node = &nodes[(group.base + rank) as usize];
+            if group.bits & NODE_BITS != 0 {
+                stack[depth] = group;
+                depth += 1;
+            }
+            let frame = NodeFrame::new(node, ray);
+            let hits = expand_hits(
+                node,
+                test.hit8(node, &frame, ray, tmax * ray.t_scale),
+                ray.oct_inv,
+            );
+            group = Group {
+                base: node.child_base_idx,
+                bits: (hits & NODE_BITS) | node.imask as u32,
+            };
+            triangles = Group {
+                base: node.primitive_base_idx,
+                bits: hits & !NODE_BITS,
+            };
+        }
+        while triangles.bits != 0 {
+            let offset = triangles.bits.trailing_zeros();
+            triangles.bits &= triangles.bits - 1;
+            match on_triangle((triangles.base + offset) as usize, tmax) {
+                Some(t) => tmax = t,
+                None => return,
+            }
+        }
+        if group.bits & NODE_BITS == 0 {
+            if depth == 0 {
+                return;
+            }
+            depth -= 1;
+            group = stack[depth];
+        }
+    }
+}
+
+/// Loads slot `i` of the permuted columns and runs the watertight test.
+#[inline(always)]
+fn test_slot(
+    cols: &[&[f32]; 9],
+    i: usize,
+    wray: &WatertightRay,
+    tmin: f32,
+    tmax: f32,
+) -> Option<crate::triangle::TriangleHit> {
+    let a = [cols[0][i], cols[1][i], cols[2][i]];
+    let b = [cols[3][i], cols[4][i], cols[5][i]];
+    let c = [cols[6][i], cols[7][i], cols[8][i]];
+    intersect_permuted(wray, a, b, c, tmin, tmax)
+}
+
+/// Closest hit. Among hits at exactly the same `t` the smallest caller triangle id wins, so the
+/// answer does not depend on the tree.
+#[inline(always)]
+pub(crate) fn closest_hit<N: NodeTest>(
+    test: N,
+    nodes: &[CwBvhNode],
+    tris: &TriangleSoA,
+    ray: &Ray,
+) -> Option<Hit> {
+    if !ray.is_valid() {
+        return None;
+    }
+    let nray = NodeRay::new(ray);
+    let wray = WatertightRay::new(ray.origin, ray.direction);
+    let cols = tris.permuted(wray.axes);
+    let ids = tris.original_ids();
+    let mut best: Option<Hit> = None;
+    walk(test, nodes, &nray, ray.tmax, |slot, tmax| {
+        if let Some(h) = test_slot(&cols, slot, &wray, ray.tmin, tmax) {
+            let id = ids[slot];
+            // The test accepts t <= tmax, so only exact ties need the id comparison.
+            if best.is_none_or(|b| h.t < b.t || id < b.triangle) {
+                best = Some(Hit {
+                    t: h.t,
+                    triangle: id,
+                    u: h.u,
+                    v: h.v,
+                });
+                return Some(h.t);
+            }
+        }
+        Some(tmax)
+    });
+    best
+}
+
+/// Whether anything is hit in `[tmin, tmax]`; stops at the first hit found.
+#[inline(always)]
+pub(crate) fn any_hit<N: NodeTest>(
+    test: N,
+    nodes: &[CwBvhNode],
+    tris: &TriangleSoA,
+    ray: &Ray,
+) -> bool {
+    if !ray.is_valid() {
+        return false;
+    }
+    let nray = NodeRay::new(ray);
+    let wray = WatertightRay::new(ray.origin, ray.direction);
+    let cols = tris.permuted(wray.axes);
+    let mut hit = false;
+    walk(test, nodes, &nray, ray.tmax, |slot, tmax| {
+        if test_slot(&cols, slot, &wray, ray.tmin, tmax).is_some() {
+            hit = true;
+            None
+        } else {
+            Some(tmax)
+        }
+    });
+    hit
+}
+
+#[cfg(test)]
+mod tests;
