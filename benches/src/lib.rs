@@ -1,1 +1,2 @@
 //! Helpers shared by Radiant's criterion benches.
+pub mod geometry_scenes;

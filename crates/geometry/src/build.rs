@@ -33,7 +33,7 @@ impl Bvh {
         if kept.is_empty() {
             return Ok(Self {
                 nodes: Vec::new(),
-                triangles: TriangleSoA::default(),
+                triangles: TriangleSoA::gather(positions, indices, &[]),
                 depth: 0,
                 dispatch,
             });

@@ -10,23 +10,28 @@ use glam::Vec3;
 /// - slot `i` holds the triangle that the wide BVH's primitive index `i` refers to, so traversal
 ///   reads triangles directly, without an index indirection;
 /// - no slot holds a degenerate triangle ([`is_degenerate`](crate::triangle::is_degenerate));
-/// - a triangle may occupy several slots when the build preset splits large triangles.
+/// - a triangle may occupy several slots when the build preset splits large triangles;
+/// - every column has [`TriangleSoA::PADDING`] extra zero entries after the last slot, so a
+///   kernel may load 8 consecutive slots starting at any valid slot.
 ///
 /// The columns hold the raw vertex positions: the watertight test needs each vertex relative
 /// to the ray origin, so precomputing edges would break watertightness (Woop et al. 2013).
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug)]
 pub struct TriangleSoA {
     columns: [Vec<f32>; 9],
     ids: Vec<u32>,
 }
 
 impl TriangleSoA {
+    /// Zero entries after the last slot of every column.
+    pub const PADDING: usize = 7;
+
     /// Gathers `order` (caller triangle ids, in leaf order) from an indexed mesh.
     /// The caller guarantees every index is in range.
     pub(crate) fn gather(positions: &[Vec3], indices: &[[u32; 3]], order: &[u32]) -> Self {
         let mut columns: [Vec<f32>; 9] = Default::default();
         for column in &mut columns {
-            column.reserve_exact(order.len());
+            column.reserve_exact(order.len() + Self::PADDING);
         }
         for &id in order {
             for (corner, &vertex) in indices[id as usize].iter().enumerate() {
@@ -35,6 +40,9 @@ impl TriangleSoA {
                     columns[3 * corner + axis].push(p[axis]);
                 }
             }
+        }
+        for column in &mut columns {
+            column.resize(order.len() + Self::PADDING, 0.0);
         }
         Self {
             columns,
@@ -52,9 +60,9 @@ impl TriangleSoA {
         self.ids.is_empty()
     }
 
-    /// The column of coordinate `axis` (0..3) of vertex `corner` (0..3).
+    /// The column of coordinate `axis` (0..3) of vertex `corner` (0..3), without the padding.
     pub fn column(&self, corner: usize, axis: usize) -> &[f32] {
-        &self.columns[3 * corner + axis]
+        &self.columns[3 * corner + axis][..self.len()]
     }
 
     /// The caller's triangle id of every slot.
@@ -71,7 +79,7 @@ impl TriangleSoA {
         )
     }
 
-    /// The nine columns with the axes of each vertex permuted to `axes` (the watertight test's
+    /// The nine padded columns with the axes of each vertex permuted to `axes` (the watertight test's
     /// `[kx, ky, kz]`), so a ray reads its sheared coordinates without shuffling.
     #[inline(always)]
     pub(crate) fn permuted(&self, axes: [usize; 3]) -> [&[f32]; 9] {

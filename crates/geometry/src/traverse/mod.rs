@@ -11,18 +11,19 @@
 //! node's hit leaves are tested as one *triangle group* right after the node test.
 
 mod frame;
+mod leaf;
 mod scalar;
 
 #[cfg(target_arch = "x86_64")]
 pub(crate) mod avx2;
 
 pub(crate) use frame::{NodeFrame, NodeRay};
+pub(crate) use leaf::{Best, TriQuery};
 pub(crate) use scalar::Scalar;
 
 use obvhs::cwbvh::node::CwBvhNode;
 
 use crate::soa::TriangleSoA;
-use crate::triangle::{WatertightRay, intersect_permuted};
 use crate::{Hit, Ray};
 
 /// The deepest tree traversal supports; the build rejects deeper trees. Each level pushes at
@@ -120,33 +121,45 @@ fn avx2_supported() -> bool {
     }
 }
 
-/// A way to test the eight children of a node.
+/// A kernel: how to test the eight children of a node, and a node's triangle group.
 pub(crate) trait NodeTest: Copy {
     /// Bit `i` is set when child slot `i`'s box overlaps the ray's `[tmin, tmax]`.
     /// Empty slots may report a hit; [`expand_hits`] discards them.
     fn hit8(self, node: &CwBvhNode, frame: &NodeFrame, ray: &NodeRay, tmax: f32) -> u32;
+
+    /// Folds the hits of slots `base + i` (set bits `i` of `bits`) into `best`.
+    #[inline(always)]
+    fn closest_in(self, q: &TriQuery, base: usize, bits: u32, best: &mut Best) {
+        leaf::closest_in(q, base, bits, best);
+    }
+
+    /// Whether any slot `base + i` (set bits `i` of `bits`) is hit in `[tmin, tmax]`.
+    #[inline(always)]
+    fn any_in(self, q: &TriQuery, base: usize, bits: u32, tmax: f32) -> bool {
+        leaf::any_in(q, base, bits, tmax)
+    }
 }
 
 /// Turns the eight-bit child hit mask into the paper's 32-bit hit mask: bits 24..32 flag hit
 /// internal children at `24 + (slot ^ octant)`, so the highest set bit is the nearest child;
 /// bits 0..24 flag the triangles of hit leaves, relative to `primitive_base_idx`.
+///
+/// Branch-free over the eight slots, with the byte-parallel decoding of obvhs
+/// (`CwBvhNode::get_child_and_index_bits`): internal children have meta `001 11sss`, leaves
+/// `ccc ooooo` with the primitive count `ccc` in unary and offset `ooooo < 24`.
 #[inline(always)]
 pub(crate) fn expand_hits(node: &CwBvhNode, hit8: u32, oct_inv: u32) -> u32 {
+    const LOW5: u64 = 0x1f1f_1f1f_1f1f_1f1f;
+    const LOW3: u64 = 0x0707_0707_0707_0707;
+    let meta = u64::from_le_bytes(node.child_meta);
+    // Bits 3 and 4 are both set only for internal children (24..32).
+    let inner = ((meta & (meta << 1)) & 0x1010_1010_1010_1010) >> 4;
+    let index8 = (meta ^ ((oct_inv as u64 * 0x0101_0101_0101_0101) & (inner * 0xff))) & LOW5;
+    let bits8 = (meta >> 5) & LOW3;
     let mut hits = 0u32;
-    let mut remaining = hit8;
-    while remaining != 0 {
-        let slot = remaining.trailing_zeros() as usize;
-        remaining &= remaining - 1;
-        let meta = node.child_meta[slot] as u32;
-        // Leaves: the top three bits are the primitive count in unary, the low five the offset.
-        // Internal nodes: the top bits are 001 and the low five are 24 + slot.
-        let bits = meta >> 5;
-        let index = if node.imask & (1 << slot) != 0 {
-            (meta & 0x1f) ^ oct_inv
-        } else {
-            meta & 0x1f
-        };
-        hits |= bits << index;
+    for slot in 0..8 {
+        let bits = ((bits8 >> (8 * slot)) as u32 & 0xff) * ((hit8 >> slot) & 1);
+        hits |= bits << ((index8 >> (8 * slot)) as u32 & 0xff);
     }
     hits
 }
@@ -160,15 +173,16 @@ struct Group {
 
 const NODE_BITS: u32 = 0xff00_0000;
 
-/// Walks the tree in near-to-far order, calling `on_triangle(slot, tmax)` for every triangle slot
-/// of every hit leaf. `on_triangle` returns the new `tmax`, or `None` to stop traversal.
+/// Walks the tree in near-to-far order, calling `on_triangles(base, bits, tmax)` for the
+/// triangle group of every visited node (slots `base + i` for the set bits `i` of `bits`).
+/// `on_triangles` returns the new `tmax`, or `None` to stop traversal.
 #[inline(always)]
 fn walk<N: NodeTest>(
     test: N,
     nodes: &[CwBvhNode],
     ray: &NodeRay,
     mut tmax: f32,
-    mut on_triangle: impl FnMut(usize, f32) -> Option<f32>,
+    mut on_triangles: impl FnMut(usize, u32, f32) -> Option<f32>,
 ) {
     if nodes.is_empty() {
         return;
@@ -181,7 +195,6 @@ fn walk<N: NodeTest>(
         bits: 0x8000_0000,
     };
     loop {
-        let mut triangles = Group::default();
         if group.bits & NODE_BITS != 0 {
             let bit = 31 - group.bits.leading_zeros();
             group.bits &= !(1 << bit);
@@ -195,26 +208,18 @@ fn walk<N: NodeTest>(
                 depth += 1;
             }
             let frame = NodeFrame::new(node, ray);
-            let hits = expand_hits(
-                node,
-                test.hit8(node, &frame, ray, tmax * ray.t_scale),
-                ray.oct_inv,
-            );
+            let hit8 = test.hit8(node, &frame, ray, tmax * ray.t_scale);
+            let hits = expand_hits(node, hit8, ray.oct_inv);
             group = Group {
                 base: node.child_base_idx,
                 bits: (hits & NODE_BITS) | node.imask as u32,
             };
-            triangles = Group {
-                base: node.primitive_base_idx,
-                bits: hits & !NODE_BITS,
-            };
-        }
-        while triangles.bits != 0 {
-            let offset = triangles.bits.trailing_zeros();
-            triangles.bits &= triangles.bits - 1;
-            match on_triangle((triangles.base + offset) as usize, tmax) {
-                Some(t) => tmax = t,
-                None => return,
+            let triangles = hits & !NODE_BITS;
+            if triangles != 0 {
+                match on_triangles(node.primitive_base_idx as usize, triangles, tmax) {
+                    Some(t) => tmax = t,
+                    None => return,
+                }
             }
         }
         if group.bits & NODE_BITS == 0 {
@@ -227,23 +232,8 @@ fn walk<N: NodeTest>(
     }
 }
 
-/// Loads slot `i` of the permuted columns and runs the watertight test.
-#[inline(always)]
-fn test_slot(
-    cols: &[&[f32]; 9],
-    i: usize,
-    wray: &WatertightRay,
-    tmin: f32,
-    tmax: f32,
-) -> Option<crate::triangle::TriangleHit> {
-    let a = [cols[0][i], cols[1][i], cols[2][i]];
-    let b = [cols[3][i], cols[4][i], cols[5][i]];
-    let c = [cols[6][i], cols[7][i], cols[8][i]];
-    intersect_permuted(wray, a, b, c, tmin, tmax)
-}
-
 /// Closest hit. Among hits at exactly the same `t` the smallest caller triangle id wins, so the
-/// answer does not depend on the tree.
+/// answer does not depend on the tree or on the order triangles are tested in.
 #[inline(always)]
 pub(crate) fn closest_hit<N: NodeTest>(
     test: N,
@@ -255,27 +245,13 @@ pub(crate) fn closest_hit<N: NodeTest>(
         return None;
     }
     let nray = NodeRay::new(ray);
-    let wray = WatertightRay::new(ray.origin, ray.direction);
-    let cols = tris.permuted(wray.axes);
-    let ids = tris.original_ids();
-    let mut best: Option<Hit> = None;
-    walk(test, nodes, &nray, ray.tmax, |slot, tmax| {
-        if let Some(h) = test_slot(&cols, slot, &wray, ray.tmin, tmax) {
-            let id = ids[slot];
-            // The test accepts t <= tmax, so only exact ties need the id comparison.
-            if best.is_none_or(|b| h.t < b.t || id < b.triangle) {
-                best = Some(Hit {
-                    t: h.t,
-                    triangle: id,
-                    u: h.u,
-                    v: h.v,
-                });
-                return Some(h.t);
-            }
-        }
-        Some(tmax)
+    let query = TriQuery::new(tris, ray);
+    let mut best = Best::new(ray.tmax);
+    walk(test, nodes, &nray, ray.tmax, |base, bits, _| {
+        test.closest_in(&query, base, bits, &mut best);
+        Some(best.t)
     });
-    best
+    best.hit()
 }
 
 /// Whether anything is hit in `[tmin, tmax]`; stops at the first hit found.
@@ -290,16 +266,11 @@ pub(crate) fn any_hit<N: NodeTest>(
         return false;
     }
     let nray = NodeRay::new(ray);
-    let wray = WatertightRay::new(ray.origin, ray.direction);
-    let cols = tris.permuted(wray.axes);
+    let query = TriQuery::new(tris, ray);
     let mut hit = false;
-    walk(test, nodes, &nray, ray.tmax, |slot, tmax| {
-        if test_slot(&cols, slot, &wray, ray.tmin, tmax).is_some() {
-            hit = true;
-            None
-        } else {
-            Some(tmax)
-        }
+    walk(test, nodes, &nray, ray.tmax, |base, bits, tmax| {
+        hit = test.any_in(&query, base, bits, tmax);
+        (!hit).then_some(tmax)
     });
     hit
 }
