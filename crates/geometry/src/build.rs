@@ -164,7 +164,7 @@ mod tests {
             // Pre-splitting presets may reference a triangle from several leaves.
             assert!(bvh.triangles().len() >= mesh.indices.len(), "{preset:?}");
             let mut seen = vec![false; mesh.indices.len()];
-            for &id in bvh.triangles().original_ids() {
+            for id in bvh.triangles().original_ids() {
                 seen[id as usize] = true;
             }
             assert!(seen.iter().all(|&s| s), "{preset:?}: a triangle is missing");

@@ -1,109 +1,116 @@
-//! [`TriangleSoA`]: the triangles in BVH leaf order, one f32 column per vertex coordinate.
+//! [`TriangleSoA`]: the triangles in BVH leaf order, as f32 columns in blocks of eight.
 
 use glam::Vec3;
 
-/// Triangles reordered into BVH leaf order, stored as nine f32 columns
-/// (`p0.x, p0.y, p0.z, p1.x, …, p2.z`) plus the caller's triangle id for each slot.
+/// Slots per block: one AVX2 register of f32 lanes.
+pub const BLOCK: usize = 8;
+
+/// Eight consecutive slots: nine 8-wide f32 columns (`p0.x, p0.y, p0.z, p1.x, …, p2.z`) and the
+/// caller ids. 320 bytes, aligned to a cache line: exactly five lines.
+///
+/// Invariant: lanes past the last slot of the last block hold zeros and id `u32::MAX`.
+#[derive(Clone, Copy, Debug)]
+#[repr(C, align(64))]
+pub(crate) struct Block {
+    /// `coords[3 * corner + axis][lane]`.
+    pub coords: [[f32; BLOCK]; 9],
+    /// Caller triangle id per lane.
+    pub ids: [u32; BLOCK],
+}
+
+const EMPTY: Block = Block {
+    coords: [[0.0; BLOCK]; 9],
+    ids: [u32::MAX; BLOCK],
+};
+
+/// Triangles reordered into BVH leaf order, in structure-of-arrays form: nine f32 columns (the
+/// vertex coordinates) plus the caller's triangle id per slot. The columns are cut into blocks
+/// of eight slots stored together (an "AoSoA" layout), so the triangles of one leaf, which are
+/// consecutive slots, share a few adjacent cache lines instead of touching nine distant ones,
+/// and eight slots load as one 8-wide register per coordinate.
 ///
 /// Invariants:
-/// - all nine columns and `ids` have the same length;
-/// - slot `i` holds the triangle that the wide BVH's primitive index `i` refers to, so traversal
-///   reads triangles directly, without an index indirection;
+/// - slot `i` (block `i / 8`, lane `i % 8`) holds the triangle that the wide BVH's primitive
+///   index `i` refers to, so traversal reads triangles directly, without an index indirection;
 /// - no slot holds a degenerate triangle ([`is_degenerate`](crate::triangle::is_degenerate));
 /// - a triangle may occupy several slots when the build preset splits large triangles;
-/// - every column has [`TriangleSoA::PADDING`] extra zero entries after the last slot, so a
-///   kernel may load 8 consecutive slots starting at any valid slot.
+/// - `blocks.len() == len.div_ceil(8)`.
 ///
 /// The columns hold the raw vertex positions: the watertight test needs each vertex relative
 /// to the ray origin, so precomputing edges would break watertightness (Woop et al. 2013).
 #[derive(Clone, Debug)]
 pub struct TriangleSoA {
-    columns: [Vec<f32>; 9],
-    ids: Vec<u32>,
+    blocks: Vec<Block>,
+    len: usize,
 }
 
 impl TriangleSoA {
-    /// Zero entries after the last slot of every column.
-    pub const PADDING: usize = 7;
-
     /// Gathers `order` (caller triangle ids, in leaf order) from an indexed mesh.
     /// The caller guarantees every index is in range.
     pub(crate) fn gather(positions: &[Vec3], indices: &[[u32; 3]], order: &[u32]) -> Self {
-        let mut columns: [Vec<f32>; 9] = Default::default();
-        for column in &mut columns {
-            column.reserve_exact(order.len() + Self::PADDING);
-        }
-        for &id in order {
+        let mut blocks = vec![EMPTY; order.len().div_ceil(BLOCK)];
+        for (slot, &id) in order.iter().enumerate() {
+            let block = &mut blocks[slot / BLOCK];
+            let lane = slot % BLOCK;
+            block.ids[lane] = id;
             for (corner, &vertex) in indices[id as usize].iter().enumerate() {
                 let p = positions[vertex as usize];
                 for axis in 0..3 {
-                    columns[3 * corner + axis].push(p[axis]);
+                    block.coords[3 * corner + axis][lane] = p[axis];
                 }
             }
         }
-        for column in &mut columns {
-            column.resize(order.len() + Self::PADDING, 0.0);
-        }
         Self {
-            columns,
-            ids: order.to_vec(),
+            blocks,
+            len: order.len(),
         }
     }
 
     /// Number of slots.
     pub fn len(&self) -> usize {
-        self.ids.len()
+        self.len
     }
 
     /// Whether there are no slots.
     pub fn is_empty(&self) -> bool {
-        self.ids.is_empty()
+        self.len == 0
     }
 
-    /// The column of coordinate `axis` (0..3) of vertex `corner` (0..3), without the padding.
-    pub fn column(&self, corner: usize, axis: usize) -> &[f32] {
-        &self.columns[3 * corner + axis][..self.len()]
-    }
-
-    /// The caller's triangle id of every slot.
-    pub fn original_ids(&self) -> &[u32] {
-        &self.ids
-    }
-
-    /// Vertex `corner` of the triangle in slot `slot`.
+    /// Vertex `corner` (0..3) of the triangle in slot `slot`.
     pub fn vertex(&self, slot: usize, corner: usize) -> Vec3 {
-        Vec3::new(
-            self.columns[3 * corner][slot],
-            self.columns[3 * corner + 1][slot],
-            self.columns[3 * corner + 2][slot],
-        )
+        assert!(slot < self.len, "slot {slot} out of range");
+        let b = &self.blocks[slot / BLOCK];
+        let c = |axis: usize| b.coords[3 * corner + axis][slot % BLOCK];
+        Vec3::new(c(0), c(1), c(2))
     }
 
-    /// The nine padded columns with the axes of each vertex permuted to `axes` (the watertight test's
-    /// `[kx, ky, kz]`), so a ray reads its sheared coordinates without shuffling.
+    /// The caller's triangle id in slot `slot`.
+    pub fn original_id(&self, slot: usize) -> u32 {
+        assert!(slot < self.len, "slot {slot} out of range");
+        self.blocks[slot / BLOCK].ids[slot % BLOCK]
+    }
+
+    /// The caller's triangle id of every slot, in slot order.
+    pub fn original_ids(&self) -> impl Iterator<Item = u32> + '_ {
+        (0..self.len).map(|slot| self.original_id(slot))
+    }
+
+    /// The blocks (the last one padded).
     #[inline(always)]
-    pub(crate) fn permuted(&self, axes: [usize; 3]) -> [&[f32]; 9] {
-        let c = &self.columns;
-        let [x, y, z] = axes;
-        [
-            &c[x],
-            &c[y],
-            &c[z],
-            &c[3 + x],
-            &c[3 + y],
-            &c[3 + z],
-            &c[6 + x],
-            &c[6 + y],
-            &c[6 + z],
-        ]
+    pub(crate) fn blocks(&self) -> &[Block] {
+        &self.blocks
     }
 
     /// Heap bytes held.
     pub fn memory_bytes(&self) -> usize {
-        self.columns
-            .iter()
-            .map(|c| c.capacity() * size_of::<f32>())
-            .sum::<usize>()
-            + self.ids.capacity() * size_of::<u32>()
+        self.blocks.capacity() * size_of::<Block>()
     }
+}
+
+/// For a ray's axis permutation `[kx, ky, kz]` (the watertight test's), the row of
+/// [`Block::coords`] that holds each of the nine permuted coordinates.
+#[inline(always)]
+pub(crate) fn permuted_rows(axes: [usize; 3]) -> [usize; 9] {
+    let [x, y, z] = axes;
+    [x, y, z, 3 + x, 3 + y, 3 + z, 6 + x, 6 + y, 6 + z]
 }

@@ -5,21 +5,28 @@ use core::arch::x86_64::*;
 use obvhs::cwbvh::node::CwBvhNode;
 
 use super::frame::planes;
-use super::{Best, NodeFrame, NodeRay, NodeTest, TriQuery, any_hit, closest_hit};
-use crate::soa::TriangleSoA;
+use super::{Best, NodeRay, NodeTest, TriQuery, any_hit, closest_hit};
+use crate::soa::{BLOCK, Block, TriangleSoA};
 use crate::triangle::TriangleHit;
 use crate::{Hit, Ray};
 
-/// Proof that the CPU supports AVX2 and FMA: the only constructor, [`Avx2::detect`], checks
+/// Proof that the CPU supports AVX2 and FMA (and POPCNT, LZCNT, BMI1/2, which every AVX2 CPU
+/// has and the traversal's bit manipulation uses): the only constructor, [`Avx2::detect`], checks
 /// with `is_x86_feature_detected!`. Every `unsafe` call of a `#[target_feature]` function below
 /// relies on holding this token.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Avx2(());
 
 impl Avx2 {
-    /// The token, if this CPU has AVX2 and FMA.
+    /// The token, if this CPU has AVX2, FMA, POPCNT, LZCNT, BMI1 and BMI2.
     pub fn detect() -> Option<Self> {
-        (is_x86_feature_detected!("avx2") && is_x86_feature_detected!("fma")).then_some(Self(()))
+        let all = is_x86_feature_detected!("avx2")
+            && is_x86_feature_detected!("fma")
+            && is_x86_feature_detected!("popcnt")
+            && is_x86_feature_detected!("lzcnt")
+            && is_x86_feature_detected!("bmi1")
+            && is_x86_feature_detected!("bmi2");
+        all.then_some(Self(()))
     }
 
     /// Closest hit with the AVX2 kernel.
@@ -35,23 +42,23 @@ impl Avx2 {
     }
 }
 
-/// The whole traversal compiled with AVX2 enabled, so [`hit8_avx2`] inlines into it.
-#[target_feature(enable = "avx2,fma")]
+/// The whole traversal compiled with AVX2 enabled, so [`hits_avx2`] inlines into it.
+#[target_feature(enable = "avx2,fma,popcnt,lzcnt,bmi1,bmi2")]
 fn closest_avx2(k: Avx2, nodes: &[CwBvhNode], tris: &TriangleSoA, ray: &Ray) -> Option<Hit> {
     closest_hit(k, nodes, tris, ray)
 }
 
 /// The whole any-hit traversal compiled with AVX2 enabled.
-#[target_feature(enable = "avx2,fma")]
+#[target_feature(enable = "avx2,fma,popcnt,lzcnt,bmi1,bmi2")]
 fn any_hit_avx2(k: Avx2, nodes: &[CwBvhNode], tris: &TriangleSoA, ray: &Ray) -> bool {
     any_hit(k, nodes, tris, ray)
 }
 
 impl NodeTest for Avx2 {
     #[inline(always)]
-    fn hit8(self, node: &CwBvhNode, frame: &NodeFrame, ray: &NodeRay, tmax: f32) -> u32 {
+    fn hits(self, node: &CwBvhNode, ray: &NodeRay, tmax: f32) -> u32 {
         // SAFETY: `self` exists only if the CPU supports AVX2 and FMA (see `Avx2::detect`).
-        unsafe { hit8_avx2(node, frame, ray, tmax) }
+        unsafe { hits_avx2(node, ray, tmax) }
     }
 
     #[inline(always)]
@@ -68,7 +75,7 @@ impl NodeTest for Avx2 {
 }
 
 /// Widens the eight plane bytes of one axis to eight f32 lanes (lane i = child slot i).
-#[target_feature(enable = "avx2,fma")]
+#[target_feature(enable = "avx2,fma,popcnt,lzcnt,bmi1,bmi2")]
 #[inline]
 fn widen(bytes: &[u8; 8]) -> __m256 {
     // SAFETY: `_mm_loadl_epi64` reads exactly 8 bytes, unaligned, and `bytes` is 8 bytes long.
@@ -76,53 +83,112 @@ fn widen(bytes: &[u8; 8]) -> __m256 {
     _mm256_cvtepi32_ps(_mm256_cvtepu8_epi32(b))
 }
 
-/// `q * scale + offset` for eight children at once: a multiply then an add, exactly the scalar
-/// kernel's two roundings (no FMA, which would round once and differ in the last bit).
-#[target_feature(enable = "avx2,fma")]
+/// Lane `k` of a 4-wide vector in all eight lanes.
+#[target_feature(enable = "avx2,fma,popcnt,lzcnt,bmi1,bmi2")]
 #[inline]
-fn plane_t(q: &[u8; 8], scale: f32, offset: f32) -> __m256 {
-    _mm256_add_ps(
-        _mm256_mul_ps(widen(q), _mm256_set1_ps(scale)),
-        _mm256_set1_ps(offset),
-    )
+fn lane(v: __m128, k: i32) -> __m256 {
+    _mm256_permutevar8x32_ps(_mm256_castps128_ps256(v), _mm256_set1_epi32(k))
 }
 
-/// The slab test of all eight children. Lane for lane it evaluates the scalar kernel's
-/// expressions: `maxps`/`minps` pick their second operand when unordered, which is what the
-/// scalar `max_ps`/`min_ps` do, and `_CMP_LE_OQ` is false on NaN like scalar `<=`.
-#[target_feature(enable = "avx2,fma")]
+/// The node frame ([`super::NodeFrame::new`]) for x, y, z at once: lanes 0..3 of `scale`,
+/// `near` and `far`. Lane for lane the same f32 operations as the scalar code, so the same bits.
+#[target_feature(enable = "avx2,fma,popcnt,lzcnt,bmi1,bmi2")]
 #[inline]
-fn hit8_avx2(node: &CwBvhNode, f: &NodeFrame, ray: &NodeRay, tmax: f32) -> u32 {
-    let (near, far) = planes(node, ray);
+fn frame4(node: &CwBvhNode, ray: &NodeRay) -> [__m128; 3] {
+    let p = _mm_setr_ps(node.p.x, node.p.y, node.p.z, 0.0);
+    let e = u32::from_le_bytes([node.e[0], node.e[1], node.e[2], 0]);
+    let extent = _mm_castsi128_ps(_mm_slli_epi32::<23>(_mm_cvtepu8_epi32(_mm_cvtsi32_si128(
+        e as i32,
+    ))));
+    // SAFETY: `origin` and `inv` are [f32; 4]: `_mm_loadu_ps` reads exactly their 16 bytes.
+    let (origin, inv) = unsafe {
+        (
+            _mm_loadu_ps(ray.origin.as_ptr()),
+            _mm_loadu_ps(ray.inv.as_ptr()),
+        )
+    };
+    let scale = _mm_mul_ps(extent, inv);
+    let offset = _mm_mul_ps(_mm_sub_ps(p, origin), inv);
+    let abs = _mm_castsi128_ps(_mm_set1_epi32(0x7fff_ffff));
+    let slack = _mm_mul_ps(
+        _mm_add_ps(
+            _mm_and_ps(offset, abs),
+            _mm_mul_ps(_mm_set1_ps(255.0), _mm_and_ps(scale, abs)),
+        ),
+        _mm_set1_ps(super::frame::SLACK),
+    );
+    [scale, _mm_sub_ps(offset, slack), _mm_add_ps(offset, slack)]
+}
+
+/// `q * scale + offset` for eight children at once: a multiply then an add, exactly the scalar
+/// kernel's two roundings (no FMA, which would round once and differ in the last bit).
+#[target_feature(enable = "avx2,fma,popcnt,lzcnt,bmi1,bmi2")]
+#[inline]
+fn plane_t(q: &[u8; 8], scale: __m256, offset: __m256) -> __m256 {
+    _mm256_add_ps(_mm256_mul_ps(widen(q), scale), offset)
+}
+
+/// The slab test of all eight children and the hit-mask expansion in one step.
+///
+/// The slab test evaluates the scalar kernel's expressions lane for lane: `maxps`/`minps` pick
+/// their second operand when unordered, as the scalar `max_ps`/`min_ps` do, and `_CMP_LE_OQ` is
+/// false on NaN like scalar `<=`. The expansion is [`super::expand_hits`] with one child per
+/// 32-bit lane: the same integer operations, then an OR across lanes.
+#[target_feature(enable = "avx2,fma,popcnt,lzcnt,bmi1,bmi2")]
+#[inline]
+fn hits_avx2(node: &CwBvhNode, ray: &NodeRay, tmax: f32) -> u32 {
+    let [scale, near, far] = frame4(node, ray);
+    let (sx, sy, sz) = (lane(scale, 0), lane(scale, 1), lane(scale, 2));
+    let (nq, fq) = planes(node, ray);
     let entry = _mm256_max_ps(
         _mm256_max_ps(
             _mm256_max_ps(
-                plane_t(near[0], f.scale[0], f.near[0]),
-                plane_t(near[1], f.scale[1], f.near[1]),
+                plane_t(nq[0], sx, lane(near, 0)),
+                plane_t(nq[1], sy, lane(near, 1)),
             ),
-            plane_t(near[2], f.scale[2], f.near[2]),
+            plane_t(nq[2], sz, lane(near, 2)),
         ),
         _mm256_set1_ps(ray.tmin),
     );
     let exit = _mm256_min_ps(
         _mm256_min_ps(
             _mm256_min_ps(
-                plane_t(far[0], f.scale[0], f.far[0]),
-                plane_t(far[1], f.scale[1], f.far[1]),
+                plane_t(fq[0], sx, lane(far, 0)),
+                plane_t(fq[1], sy, lane(far, 1)),
             ),
-            plane_t(far[2], f.scale[2], f.far[2]),
+            plane_t(fq[2], sz, lane(far, 2)),
         ),
         _mm256_set1_ps(tmax),
     );
-    _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_LE_OQ>(entry, exit)) as u32
+    let hit = _mm256_castps_si256(_mm256_cmp_ps::<_CMP_LE_OQ>(entry, exit));
+    // SAFETY: `child_meta` is [u8; 8]; `_mm_loadl_epi64` reads exactly those 8 bytes.
+    let meta = _mm256_cvtepu8_epi32(unsafe { _mm_loadl_epi64(node.child_meta.as_ptr().cast()) });
+    let inner = _mm256_and_si256(
+        _mm256_and_si256(meta, _mm256_slli_epi32::<1>(meta)),
+        _mm256_set1_epi32(0x10),
+    );
+    let inner = _mm256_cmpeq_epi32(inner, _mm256_set1_epi32(0x10));
+    let octant = _mm256_and_si256(_mm256_set1_epi32(ray.oct_inv as i32), inner);
+    let index = _mm256_and_si256(_mm256_xor_si256(meta, octant), _mm256_set1_epi32(0x1f));
+    let bits = _mm256_and_si256(_mm256_srli_epi32::<5>(meta), _mm256_set1_epi32(7));
+    let lanes = _mm256_and_si256(_mm256_sllv_epi32(bits, index), hit);
+    let half = _mm_or_si128(
+        _mm256_castsi256_si128(lanes),
+        _mm256_extracti128_si256::<1>(lanes),
+    );
+    let quarter = _mm_or_si128(half, _mm_shuffle_epi32::<0b00_00_11_10>(half));
+    _mm_cvtsi128_si32(_mm_or_si128(
+        quarter,
+        _mm_shuffle_epi32::<0b00_00_00_01>(quarter),
+    )) as u32
 }
 
-/// Eight consecutive entries of a padded column.
-#[target_feature(enable = "avx2,fma")]
+/// Row `row` of a block as eight lanes.
+#[target_feature(enable = "avx2,fma,popcnt,lzcnt,bmi1,bmi2")]
 #[inline]
-fn load8(column: &[f32], slot: usize) -> __m256 {
-    let lanes = &column[slot..slot + 8];
-    // SAFETY: `lanes` holds exactly 8 f32s; `_mm256_loadu_ps` reads 32 bytes, unaligned.
+fn load8(block: &Block, row: usize) -> __m256 {
+    let lanes: &[f32; 8] = &block.coords[row];
+    // SAFETY: `lanes` is 8 f32s (32 bytes) and `_mm256_loadu_ps` reads exactly 32 bytes.
     unsafe { _mm256_loadu_ps(lanes.as_ptr()) }
 }
 
@@ -136,28 +202,27 @@ struct Lanes {
     v: [f32; 8],
 }
 
-/// The watertight test ([`crate::triangle::intersect_permuted`]) of slots `slot..slot + 8`, lane
-/// for lane the same f32 operations in the same order (multiply, then add or subtract; no FMA;
-/// IEEE division), so every lane equals the scalar result bit for bit. Lanes where an edge
-/// function is exactly zero are reported in `fallback` instead: the scalar test recomputes those
-/// in f64. `slot + 8` may run past the last slot into the columns' padding
-/// ([`TriangleSoA::PADDING`]); the caller ignores those lanes.
-#[target_feature(enable = "avx2,fma")]
+/// The watertight test ([`crate::triangle::intersect_permuted`]) of the eight slots of one
+/// block, lane for lane the same f32 operations in the same order (multiply, then add or
+/// subtract; no FMA; IEEE division), so every lane equals the scalar result bit for bit. Lanes
+/// where an edge function is exactly zero are reported in `fallback` instead: the scalar test
+/// recomputes those in f64. The caller masks out lanes it did not ask for.
+#[target_feature(enable = "avx2,fma,popcnt,lzcnt,bmi1,bmi2")]
 #[inline]
-fn test8(q: &TriQuery, slot: usize, tmax: f32) -> Lanes {
-    let c = &q.cols;
+fn test8(q: &TriQuery, block: &Block, tmax: f32) -> Lanes {
+    let r = &q.rows;
     let [sx, sy, sz] = q.wray.shear.map(|s| _mm256_set1_ps(s));
     let [ox, oy, oz] = q.wray.origin.map(|o| _mm256_set1_ps(o));
-    let az = _mm256_sub_ps(load8(c[2], slot), oz);
-    let bz = _mm256_sub_ps(load8(c[5], slot), oz);
-    let cz = _mm256_sub_ps(load8(c[8], slot), oz);
+    let az = _mm256_sub_ps(load8(block, r[2]), oz);
+    let bz = _mm256_sub_ps(load8(block, r[5]), oz);
+    let cz = _mm256_sub_ps(load8(block, r[8]), oz);
     // Closures inherit the enclosing function's target features.
-    let shear = |p: &[f32], o: __m256, s: __m256, z: __m256| {
-        _mm256_sub_ps(_mm256_sub_ps(load8(p, slot), o), _mm256_mul_ps(s, z))
+    let shear = |row: usize, o: __m256, s: __m256, z: __m256| {
+        _mm256_sub_ps(_mm256_sub_ps(load8(block, row), o), _mm256_mul_ps(s, z))
     };
-    let (ax, ay) = (shear(c[0], ox, sx, az), shear(c[1], oy, sy, az));
-    let (bx, by) = (shear(c[3], ox, sx, bz), shear(c[4], oy, sy, bz));
-    let (cx, cy) = (shear(c[6], ox, sx, cz), shear(c[7], oy, sy, cz));
+    let (ax, ay) = (shear(r[0], ox, sx, az), shear(r[1], oy, sy, az));
+    let (bx, by) = (shear(r[3], ox, sx, bz), shear(r[4], oy, sy, bz));
+    let (cx, cy) = (shear(r[6], ox, sx, cz), shear(r[7], oy, sy, cz));
     let u = _mm256_sub_ps(_mm256_mul_ps(cx, by), _mm256_mul_ps(cy, bx));
     let v = _mm256_sub_ps(_mm256_mul_ps(ax, cy), _mm256_mul_ps(ay, cx));
     let w = _mm256_sub_ps(_mm256_mul_ps(bx, ay), _mm256_mul_ps(by, ax));
@@ -211,17 +276,24 @@ fn test8(q: &TriQuery, slot: usize, tmax: f32) -> Lanes {
     lanes
 }
 
-/// [`super::leaf::closest_in`], eight slots per step.
-#[target_feature(enable = "avx2,fma")]
+/// The blocks covering slots `base + i` for the set bits `i` of `bits` (bits below 24), with the
+/// lanes wanted in each: `(block index, lane mask)` for up to four blocks.
+#[inline(always)]
+fn blocks_of(base: usize, bits: u32) -> impl Iterator<Item = (usize, u32)> {
+    let wide = (bits as u64) << (base % BLOCK);
+    let first = base / BLOCK;
+    (0..4)
+        .map(move |k| (first + k, ((wide >> (8 * k)) & 0xff) as u32))
+        .filter(|&(_, mask)| mask != 0)
+}
+
+/// [`super::leaf::closest_in`], one block (eight slots) per step.
+#[target_feature(enable = "avx2,fma,popcnt,lzcnt,bmi1,bmi2")]
 #[inline]
 fn closest_in_avx2(q: &TriQuery, base: usize, bits: u32, best: &mut Best) {
-    for chunk in 0..3 {
-        let active = (bits >> (8 * chunk)) & 0xff;
-        if active == 0 {
-            continue;
-        }
-        let slot = base + 8 * chunk;
-        let lanes = test8(q, slot, best.t);
+    for (b, active) in blocks_of(base, bits) {
+        let block = &q.blocks[b];
+        let lanes = test8(q, block, best.t);
         let mut hit = lanes.hit & active;
         while hit != 0 {
             let i = hit.trailing_zeros() as usize;
@@ -231,24 +303,21 @@ fn closest_in_avx2(q: &TriQuery, base: usize, bits: u32, best: &mut Best) {
                 u: lanes.u[i],
                 v: lanes.v[i],
             };
-            best.offer(h, q.ids[slot + i]);
+            best.offer(h, block.ids[i]);
         }
-        super::leaf::closest_in(q, slot, lanes.fallback & active, best);
+        super::leaf::closest_in(q, b * BLOCK, lanes.fallback & active, best);
     }
 }
 
-/// [`super::leaf::any_in`], eight slots per step.
-#[target_feature(enable = "avx2,fma")]
+/// [`super::leaf::any_in`], one block (eight slots) per step.
+#[target_feature(enable = "avx2,fma,popcnt,lzcnt,bmi1,bmi2")]
 #[inline]
 fn any_in_avx2(q: &TriQuery, base: usize, bits: u32, tmax: f32) -> bool {
-    for chunk in 0..3 {
-        let active = (bits >> (8 * chunk)) & 0xff;
-        if active == 0 {
-            continue;
-        }
-        let slot = base + 8 * chunk;
-        let lanes = test8(q, slot, tmax);
-        if lanes.hit & active != 0 || super::leaf::any_in(q, slot, lanes.fallback & active, tmax) {
+    for (b, active) in blocks_of(base, bits) {
+        let lanes = test8(q, &q.blocks[b], tmax);
+        if lanes.hit & active != 0
+            || super::leaf::any_in(q, b * BLOCK, lanes.fallback & active, tmax)
+        {
             return true;
         }
     }

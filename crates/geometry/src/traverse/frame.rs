@@ -16,7 +16,7 @@ const MIN_DIRECTION: f32 = 1e-18;
 /// vertex positions in the watertight triangle test (a few ulp), so a box is never missed by a
 /// ray that hits a triangle inside it. This is the conservative traversal that watertightness
 /// needs (Woop et al. 2013, section 5; Ize 2013, "Robust BVH Ray Traversal").
-const SLACK: f32 = 16.0 * f32::EPSILON;
+pub(crate) const SLACK: f32 = 16.0 * f32::EPSILON;
 
 /// The ray as the box test needs it.
 ///
@@ -30,8 +30,10 @@ const SLACK: f32 = 16.0 * f32::EPSILON;
 /// (bit 2 for +x, bit 1 for +y, bit 0 for +z).
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct NodeRay {
-    pub origin: [f32; 3],
-    pub inv: [f32; 3],
+    /// The origin; lane 3 is zero (for 4-wide loads).
+    pub origin: [f32; 4],
+    /// Reciprocal scaled direction; lane 3 is zero.
+    pub inv: [f32; 4],
     pub negative: [bool; 3],
     pub oct_inv: u32,
     pub tmin: f32,
@@ -42,9 +44,11 @@ impl NodeRay {
     /// Precomputes the box-test constants of a valid ray.
     #[inline(always)]
     pub fn new(ray: &Ray) -> Self {
+        // s = 2^(127 - biased exponent of the largest component), kept within 2^±126 so that it
+        // and its reciprocal are normal floats (exact powers of two, no rounding).
         let largest = ray.direction.abs().max_element();
-        // 2^-floor(log2 largest), limited to 2^±126 so it and its reciprocal stay finite and normal.
-        let s = (-largest.log2().floor()).clamp(-126.0, 126.0).exp2();
+        let exponent = ((largest.to_bits() >> 23) as i32).clamp(1, 253);
+        let s = f32::from_bits(((254 - exponent) as u32) << 23);
         let d = (ray.direction * s).to_array();
         let inv = d.map(|c| {
             1.0 / if c.abs() < MIN_DIRECTION {
@@ -58,8 +62,8 @@ impl NodeRay {
         let negative = d.map(f32::is_sign_negative);
         let oct_inv = (!negative[0] as u32) << 2 | (!negative[1] as u32) << 1 | !negative[2] as u32;
         Self {
-            origin: ray.origin.to_array(),
-            inv,
+            origin: ray.origin.extend(0.0).to_array(),
+            inv: [inv[0], inv[1], inv[2], 0.0],
             negative,
             oct_inv,
             tmin: ray.tmin / s,

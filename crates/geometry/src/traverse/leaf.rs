@@ -1,16 +1,15 @@
 //! Triangle groups: the triangles of a node's hit leaves, tested one slot at a time (the
 //! portable path, also the AVX2 kernel's fallback for single lanes).
 
-use crate::Hit;
-use crate::soa::TriangleSoA;
+use crate::soa::{BLOCK, Block, TriangleSoA, permuted_rows};
 use crate::triangle::{TriangleHit, WatertightRay, intersect_permuted};
-use crate::{HitBatch, Ray};
+use crate::{Hit, HitBatch, Ray};
 
-/// What a triangle test needs of a ray: the watertight constants, the columns permuted to the
-/// ray's axes, and the caller ids.
+/// What a triangle test needs of a ray: the watertight constants, the rows of each block that
+/// hold the ray's permuted coordinates, and the blocks.
 pub(crate) struct TriQuery<'a> {
-    pub cols: [&'a [f32]; 9],
-    pub ids: &'a [u32],
+    pub blocks: &'a [Block],
+    pub rows: [usize; 9],
     pub wray: WatertightRay,
     pub tmin: f32,
 }
@@ -21,21 +20,28 @@ impl<'a> TriQuery<'a> {
     pub fn new(tris: &'a TriangleSoA, ray: &Ray) -> Self {
         let wray = WatertightRay::new(ray.origin, ray.direction);
         Self {
-            cols: tris.permuted(wray.axes),
-            ids: tris.original_ids(),
+            blocks: tris.blocks(),
+            rows: permuted_rows(wray.axes),
             wray,
             tmin: ray.tmin,
         }
     }
 
-    /// The watertight test of slot `i` against `[tmin, tmax]`.
+    /// The watertight test of slot `slot` against `[tmin, tmax]`, and the slot's caller id.
     #[inline(always)]
-    pub fn test(&self, i: usize, tmax: f32) -> Option<TriangleHit> {
-        let c = &self.cols;
-        let a = [c[0][i], c[1][i], c[2][i]];
-        let b = [c[3][i], c[4][i], c[5][i]];
-        let v = [c[6][i], c[7][i], c[8][i]];
-        intersect_permuted(&self.wray, a, b, v, self.tmin, tmax)
+    pub fn test(&self, slot: usize, tmax: f32) -> (Option<TriangleHit>, u32) {
+        let b = &self.blocks[slot / BLOCK];
+        let lane = slot % BLOCK;
+        let c = |k: usize| b.coords[self.rows[k]][lane];
+        let hit = intersect_permuted(
+            &self.wray,
+            [c(0), c(1), c(2)],
+            [c(3), c(4), c(5)],
+            [c(6), c(7), c(8)],
+            self.tmin,
+            tmax,
+        );
+        (hit, b.ids[lane])
     }
 }
 
@@ -93,8 +99,8 @@ pub(crate) fn closest_in(q: &TriQuery, base: usize, mut bits: u32, best: &mut Be
     while bits != 0 {
         let slot = base + bits.trailing_zeros() as usize;
         bits &= bits - 1;
-        if let Some(h) = q.test(slot, best.t) {
-            best.offer(h, q.ids[slot]);
+        if let (Some(h), id) = q.test(slot, best.t) {
+            best.offer(h, id);
         }
     }
 }
@@ -105,7 +111,7 @@ pub(crate) fn any_in(q: &TriQuery, base: usize, mut bits: u32, tmax: f32) -> boo
     while bits != 0 {
         let slot = base + bits.trailing_zeros() as usize;
         bits &= bits - 1;
-        if q.test(slot, tmax).is_some() {
+        if q.test(slot, tmax).0.is_some() {
             return true;
         }
     }

@@ -2,7 +2,7 @@
 //!
 //! Each wide node stores up to eight child boxes quantised to 8 bits in a local grid
 //! `p + q * 2^e`. A node test turns the ray into that grid once per node ([`NodeFrame`]), then
-//! tests all eight children ([`NodeTest::hit8`]); the portable kernel ([`scalar`]) does it one
+//! tests all eight children ([`NodeTest::hits`]); the portable kernel ([`scalar`]) does it one
 //! child at a time, the AVX2 kernel ([`avx2`]) in one step. Both evaluate exactly the same f32
 //! operations in the same order, so they report bit-identical hits.
 //!
@@ -123,9 +123,9 @@ fn avx2_supported() -> bool {
 
 /// A kernel: how to test the eight children of a node, and a node's triangle group.
 pub(crate) trait NodeTest: Copy {
-    /// Bit `i` is set when child slot `i`'s box overlaps the ray's `[tmin, tmax]`.
-    /// Empty slots may report a hit; [`expand_hits`] discards them.
-    fn hit8(self, node: &CwBvhNode, frame: &NodeFrame, ray: &NodeRay, tmax: f32) -> u32;
+    /// The node's 32-bit hit mask ([`expand_hits`]) for the children whose boxes overlap the
+    /// ray's `[tmin, tmax]` (`tmax` already in the box test's scaled units, see [`NodeRay`]).
+    fn hits(self, node: &CwBvhNode, ray: &NodeRay, tmax: f32) -> u32;
 
     /// Folds the hits of slots `base + i` (set bits `i` of `bits`) into `best`.
     #[inline(always)]
@@ -207,9 +207,7 @@ fn walk<N: NodeTest>(
                 stack[depth] = group;
                 depth += 1;
             }
-            let frame = NodeFrame::new(node, ray);
-            let hit8 = test.hit8(node, &frame, ray, tmax * ray.t_scale);
-            let hits = expand_hits(node, hit8, ray.oct_inv);
+            let hits = test.hits(node, ray, tmax * ray.t_scale);
             group = Group {
                 base: node.child_base_idx,
                 bits: (hits & NODE_BITS) | node.imask as u32,
