@@ -1,7 +1,8 @@
 //! The `geometry` bench: Radiant's traversal against obvhs's stock CWBVH traversal on the same
 //! rays in the same run, at 1 thread and on all rayon threads, plus build time per preset.
 //!
-//! Throughput is in rays (criterion's "elem/s" is rays/s). See docs/benchmarks.md.
+//! With `--features embree`, Intel Embree 3 (`rtcIntersect1` / `rtcOccluded1`) runs on the same
+//! rays too. Throughput is in rays (criterion's "elem/s" is rays/s). See docs/benchmarks.md.
 
 use std::hint::black_box;
 use std::time::Duration;
@@ -17,6 +18,9 @@ use radiant_benches::geometry_scenes::{
 };
 use radiant_geometry::{BuildPreset, Bvh, HitBatch, Kernel, RayBatch};
 use rayon::prelude::*;
+
+#[cfg(feature = "embree")]
+use radiant_benches::embree::EmbreeScene;
 
 /// obvhs's CWBVH with its triangles reordered into leaf order, as its cornell example does, so
 /// its closure has no index indirection either.
@@ -81,6 +85,8 @@ fn obvhs_rays(rays: &RayBatch) -> Vec<ObRay> {
 fn trace(c: &mut Criterion, scene: &Scene) {
     let bvh = Bvh::build(&scene.positions, &scene.indices, BuildPreset::Medium).unwrap();
     let ob = Obvhs::build(scene);
+    #[cfg(feature = "embree")]
+    let embree = EmbreeScene::new(&scene.positions, &scene.indices);
     let sets = [
         ("primary", primary_rays(scene), false),
         ("incoherent", incoherent_rays(scene), false),
@@ -118,6 +124,15 @@ fn trace(c: &mut Criterion, scene: &Scene) {
                 black_box(n)
             })
         });
+        #[cfg(feature = "embree")]
+        group.bench_function(BenchmarkId::new("embree", "1t"), |b| {
+            b.iter(|| {
+                let n: u32 = (0..rays.len())
+                    .map(|i| embree_hits(&embree, &rays.get(i), *shadow) as u32)
+                    .sum();
+                black_box(n)
+            })
+        });
         let threads = format!("{}t", rayon::current_num_threads());
         group.bench_function(BenchmarkId::new("radiant", &threads), |b| {
             b.iter(|| {
@@ -143,7 +158,28 @@ fn trace(c: &mut Criterion, scene: &Scene) {
                 black_box(n)
             })
         });
+        #[cfg(feature = "embree")]
+        group.bench_function(BenchmarkId::new("embree", &threads), |b| {
+            b.iter(|| {
+                let n: u32 = (0..rays.len())
+                    .into_par_iter()
+                    .with_min_len(4096)
+                    .map(|i| embree_hits(&embree, &rays.get(i), *shadow) as u32)
+                    .sum();
+                black_box(n)
+            })
+        });
         group.finish();
+    }
+}
+
+/// Occlusion for shadow rays, else whether `rtcIntersect1` found anything.
+#[cfg(feature = "embree")]
+fn embree_hits(e: &EmbreeScene, ray: &radiant_geometry::Ray, shadow: bool) -> bool {
+    if shadow {
+        e.occluded(ray)
+    } else {
+        e.intersect(ray).is_some()
     }
 }
 
@@ -158,6 +194,11 @@ fn build(c: &mut Criterion, scene: &Scene, presets: &[BuildPreset]) {
             b.iter(|| Bvh::build(&scene.positions, &scene.indices, preset).unwrap())
         });
     }
+    #[cfg(feature = "embree")]
+    group.bench_function("embree_medium", |b| {
+        b.iter(|| EmbreeScene::new(&scene.positions, &scene.indices))
+    });
+    group.bench_function("obvhs_medium", |b| b.iter(|| Obvhs::build(scene)));
     group.finish();
     let bvh = Bvh::build(&scene.positions, &scene.indices, BuildPreset::Medium).unwrap();
     println!(

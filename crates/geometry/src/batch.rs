@@ -155,14 +155,29 @@ impl Bvh {
     /// Closest hit of every ray; `hits` is resized to the batch length.
     pub fn intersect_batch(&self, rays: &RayBatch, hits: &mut HitBatch) {
         hits.resize(rays.len());
-        let cols = hits
-            .t
-            .iter_mut()
-            .zip(&mut hits.triangle)
-            .zip(&mut hits.u)
-            .zip(&mut hits.v);
-        for (i, (((t, id), u), v)) in cols.enumerate() {
-            store(self.intersect(&rays.get(i)), t, id, u, v);
+        self.intersect_range(
+            rays,
+            0,
+            &mut hits.t,
+            &mut hits.triangle,
+            &mut hits.u,
+            &mut hits.v,
+        );
+    }
+
+    /// Closest hits of rays `first..first + t.len()` into the four column slices.
+    fn intersect_range(
+        &self,
+        rays: &RayBatch,
+        first: usize,
+        t: &mut [f32],
+        id: &mut [u32],
+        u: &mut [f32],
+        v: &mut [f32],
+    ) {
+        for j in 0..t.len() {
+            let hit = self.intersect(&rays.get(first + j));
+            store(hit, &mut t[j], &mut id[j], &mut u[j], &mut v[j]);
         }
     }
 
@@ -186,12 +201,7 @@ impl Bvh {
             .zip(hits.u.par_chunks_mut(CHUNK))
             .zip(hits.v.par_chunks_mut(CHUNK))
             .enumerate()
-            .for_each(|(c, (((t, id), u), v))| {
-                for j in 0..t.len() {
-                    let hit = self.intersect(&rays.get(c * CHUNK + j));
-                    store(hit, &mut t[j], &mut id[j], &mut u[j], &mut v[j]);
-                }
-            });
+            .for_each(|(c, (((t, id), u), v))| self.intersect_range(rays, c * CHUNK, t, id, u, v));
     }
 
     /// [`Bvh::occluded_batch`] spread over the rayon thread pool.

@@ -5,6 +5,7 @@ use core::arch::x86_64::*;
 use obvhs::cwbvh::node::CwBvhNode;
 
 use super::frame::planes;
+
 use super::{Best, NodeRay, NodeTest, TriQuery, any_hit, closest_hit};
 use crate::soa::{BLOCK, Block, TriangleSoA};
 use crate::triangle::TriangleHit;
@@ -276,22 +277,29 @@ fn test8(q: &TriQuery, block: &Block, tmax: f32) -> Lanes {
     lanes
 }
 
-/// The blocks covering slots `base + i` for the set bits `i` of `bits` (bits below 24), with the
-/// lanes wanted in each: `(block index, lane mask)` for up to four blocks.
+/// Calls `f(block index, lane mask)` for the blocks covering slots `base + i` for the set bits
+/// `i` of `bits` (bits below 24, so at most four blocks), skipping blocks with no lane wanted.
+/// Returns early with `true` when `f` does.
 #[inline(always)]
-fn blocks_of(base: usize, bits: u32) -> impl Iterator<Item = (usize, u32)> {
-    let wide = (bits as u64) << (base % BLOCK);
-    let first = base / BLOCK;
-    (0..4)
-        .map(move |k| (first + k, ((wide >> (8 * k)) & 0xff) as u32))
-        .filter(|&(_, mask)| mask != 0)
+fn for_blocks(base: usize, bits: u32, mut f: impl FnMut(usize, u32) -> bool) -> bool {
+    let mut wide = (bits as u64) << (base % BLOCK);
+    let mut block = base / BLOCK;
+    while wide != 0 {
+        let active = (wide & 0xff) as u32;
+        if active != 0 && f(block, active) {
+            return true;
+        }
+        wide >>= 8;
+        block += 1;
+    }
+    false
 }
 
 /// [`super::leaf::closest_in`], one block (eight slots) per step.
 #[target_feature(enable = "avx2,fma,popcnt,lzcnt,bmi1,bmi2")]
 #[inline]
 fn closest_in_avx2(q: &TriQuery, base: usize, bits: u32, best: &mut Best) {
-    for (b, active) in blocks_of(base, bits) {
+    for_blocks(base, bits, |b, active| {
         let block = &q.blocks[b];
         let lanes = test8(q, block, best.t);
         let mut hit = lanes.hit & active;
@@ -306,20 +314,16 @@ fn closest_in_avx2(q: &TriQuery, base: usize, bits: u32, best: &mut Best) {
             best.offer(h, block.ids[i]);
         }
         super::leaf::closest_in(q, b * BLOCK, lanes.fallback & active, best);
-    }
+        false
+    });
 }
 
 /// [`super::leaf::any_in`], one block (eight slots) per step.
 #[target_feature(enable = "avx2,fma,popcnt,lzcnt,bmi1,bmi2")]
 #[inline]
 fn any_in_avx2(q: &TriQuery, base: usize, bits: u32, tmax: f32) -> bool {
-    for (b, active) in blocks_of(base, bits) {
+    for_blocks(base, bits, |b, active| {
         let lanes = test8(q, &q.blocks[b], tmax);
-        if lanes.hit & active != 0
-            || super::leaf::any_in(q, b * BLOCK, lanes.fallback & active, tmax)
-        {
-            return true;
-        }
-    }
-    false
+        lanes.hit & active != 0 || super::leaf::any_in(q, b * BLOCK, lanes.fallback & active, tmax)
+    })
 }

@@ -13,6 +13,7 @@
 mod frame;
 mod leaf;
 mod scalar;
+mod walker;
 
 #[cfg(target_arch = "x86_64")]
 pub(crate) mod avx2;
@@ -20,6 +21,7 @@ pub(crate) mod avx2;
 pub(crate) use frame::{NodeFrame, NodeRay};
 pub(crate) use leaf::{Best, TriQuery};
 pub(crate) use scalar::Scalar;
+pub(crate) use walker::{AnyState, ClosestState};
 
 use obvhs::cwbvh::node::CwBvhNode;
 
@@ -164,72 +166,6 @@ pub(crate) fn expand_hits(node: &CwBvhNode, hit8: u32, oct_inv: u32) -> u32 {
     hits
 }
 
-/// A node group or a triangle group: `bits` flags members relative to `base`.
-#[derive(Clone, Copy, Default)]
-struct Group {
-    base: u32,
-    bits: u32,
-}
-
-const NODE_BITS: u32 = 0xff00_0000;
-
-/// Walks the tree in near-to-far order, calling `on_triangles(base, bits, tmax)` for the
-/// triangle group of every visited node (slots `base + i` for the set bits `i` of `bits`).
-/// `on_triangles` returns the new `tmax`, or `None` to stop traversal.
-#[inline(always)]
-fn walk<N: NodeTest>(
-    test: N,
-    nodes: &[CwBvhNode],
-    ray: &NodeRay,
-    mut tmax: f32,
-    mut on_triangles: impl FnMut(usize, u32, f32) -> Option<f32>,
-) {
-    if nodes.is_empty() {
-        return;
-    }
-    let mut stack = [Group::default(); MAX_DEPTH];
-    let mut depth = 0;
-    // The root is reached as child "slot 7 ^ octant" of a virtual parent with no internal bits.
-    let mut group = Group {
-        base: 0,
-        bits: 0x8000_0000,
-    };
-    loop {
-        if group.bits & NODE_BITS != 0 {
-            let bit = 31 - group.bits.leading_zeros();
-            group.bits &= !(1 << bit);
-            // The low byte of a node group is its parent's imask: count the internal children
-            // stored before this slot to find the child's index.
-            let slot = (bit - 24) ^ ray.oct_inv;
-            let rank = (group.bits & !(u32::MAX << slot)).count_ones();
-            let node = &nodes[(group.base + rank) as usize];
-            if group.bits & NODE_BITS != 0 {
-                stack[depth] = group;
-                depth += 1;
-            }
-            let hits = test.hits(node, ray, tmax * ray.t_scale);
-            group = Group {
-                base: node.child_base_idx,
-                bits: (hits & NODE_BITS) | node.imask as u32,
-            };
-            let triangles = hits & !NODE_BITS;
-            if triangles != 0 {
-                match on_triangles(node.primitive_base_idx as usize, triangles, tmax) {
-                    Some(t) => tmax = t,
-                    None => return,
-                }
-            }
-        }
-        if group.bits & NODE_BITS == 0 {
-            if depth == 0 {
-                return;
-            }
-            depth -= 1;
-            group = stack[depth];
-        }
-    }
-}
-
 /// Closest hit. Among hits at exactly the same `t` the smallest caller triangle id wins, so the
 /// answer does not depend on the tree or on the order triangles are tested in.
 #[inline(always)]
@@ -239,17 +175,12 @@ pub(crate) fn closest_hit<N: NodeTest>(
     tris: &TriangleSoA,
     ray: &Ray,
 ) -> Option<Hit> {
-    if !ray.is_valid() {
-        return None;
+    let mut state = ClosestState::new(nodes, tris, ray)?;
+    loop {
+        if let Some(hit) = state.step(test) {
+            return hit;
+        }
     }
-    let nray = NodeRay::new(ray);
-    let query = TriQuery::new(tris, ray);
-    let mut best = Best::new(ray.tmax);
-    walk(test, nodes, &nray, ray.tmax, |base, bits, _| {
-        test.closest_in(&query, base, bits, &mut best);
-        Some(best.t)
-    });
-    best.hit()
 }
 
 /// Whether anything is hit in `[tmin, tmax]`; stops at the first hit found.
@@ -260,17 +191,14 @@ pub(crate) fn any_hit<N: NodeTest>(
     tris: &TriangleSoA,
     ray: &Ray,
 ) -> bool {
-    if !ray.is_valid() {
+    let Some(mut state) = AnyState::new(nodes, tris, ray) else {
         return false;
+    };
+    loop {
+        if let Some(hit) = state.step(test) {
+            return hit;
+        }
     }
-    let nray = NodeRay::new(ray);
-    let query = TriQuery::new(tris, ray);
-    let mut hit = false;
-    walk(test, nodes, &nray, ray.tmax, |base, bits, tmax| {
-        hit = test.any_in(&query, base, bits, tmax);
-        (!hit).then_some(tmax)
-    });
-    hit
 }
 
 #[cfg(test)]
