@@ -45,7 +45,10 @@ impl Bvh {
                 obvhs::triangle::Triangle { v0, v1, v2 }
             })
             .collect();
-        let cwbvh = build_cwbvh_from_tris(&obvhs_tris, preset.params(), &mut Duration::default());
+        let mut cwbvh =
+            build_cwbvh_from_tris(&obvhs_tris, preset.params(), &mut Duration::default());
+        // obvhs over-allocates while converting; keep only what traversal reads.
+        cwbvh.nodes.shrink_to_fit();
         let order: Vec<u32> = cwbvh
             .primitive_indices
             .iter()

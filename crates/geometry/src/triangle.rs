@@ -27,6 +27,7 @@ pub struct WatertightRay {
 
 impl WatertightRay {
     /// Precomputes the permutation and shear for a ray with a finite, non-zero direction.
+    #[inline(always)]
     pub fn new(origin: Vec3, direction: Vec3) -> Self {
         let a = direction.abs();
         let kz = if a.x > a.y {

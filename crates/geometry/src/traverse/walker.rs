@@ -6,6 +6,8 @@
 //! index plus a bit per hit child, ordered near to far by the ray octant), and the triangles of
 //! a node's hit leaves form a *triangle group* handed back right after the node test.
 
+use std::mem::MaybeUninit;
+
 use obvhs::cwbvh::node::CwBvhNode;
 
 use super::{Best, MAX_DEPTH, NodeRay, NodeTest, TriQuery};
@@ -34,12 +36,14 @@ pub(crate) enum Step {
 
 /// Traversal state of one ray.
 ///
-/// Invariants: `stack[..depth]` holds node groups with at least one node bit; `depth` never
-/// exceeds the tree depth, which the build keeps at most [`MAX_DEPTH`].
+/// Invariants: `stack[..depth]` is initialised and holds node groups with at least one node
+/// bit (entries above `depth` may be uninitialised: a ray usually needs only a few, and
+/// zeroing all of them cost measurable time per ray on small scenes); `depth` never exceeds
+/// the tree depth, which the build keeps at most [`MAX_DEPTH`].
 pub(crate) struct Walker<'a> {
     nodes: &'a [CwBvhNode],
     ray: NodeRay,
-    stack: [Group; MAX_DEPTH],
+    stack: [MaybeUninit<Group>; MAX_DEPTH],
     depth: usize,
     group: Group,
     /// The current `tmax` in ray units (shrinks with closest hits).
@@ -55,7 +59,7 @@ impl<'a> Walker<'a> {
         Self {
             nodes,
             ray: NodeRay::new(ray),
-            stack: [Group::default(); MAX_DEPTH],
+            stack: [MaybeUninit::uninit(); MAX_DEPTH],
             depth: 0,
             group: Group { base: 0, bits },
             tmax: ray.tmax,
@@ -70,7 +74,8 @@ impl<'a> Walker<'a> {
                 return Step::Done;
             }
             self.depth -= 1;
-            self.group = self.stack[self.depth];
+            // SAFETY: entries below the old depth were written by the push below (invariant).
+            self.group = unsafe { self.stack[self.depth].assume_init() };
         }
         let bit = 31 - self.group.bits.leading_zeros();
         self.group.bits &= !(1 << bit);
@@ -80,7 +85,7 @@ impl<'a> Walker<'a> {
         let rank = (self.group.bits & !(u32::MAX << slot)).count_ones();
         let node = &self.nodes[(self.group.base + rank) as usize];
         if self.group.bits & NODE_BITS != 0 {
-            self.stack[self.depth] = self.group;
+            self.stack[self.depth] = MaybeUninit::new(self.group);
             self.depth += 1;
         }
         let hits = test.hits(node, &self.ray, self.tmax * self.ray.t_scale);
