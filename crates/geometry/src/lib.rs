@@ -3,14 +3,18 @@
 //! - [`Bvh::build`] takes positions and triangle indices, validates them ([`BuildError`]),
 //!   builds a compressed wide BVH with obvhs (PLOC and reinsertion, then CWBVH; the
 //!   [`BuildPreset`] is the speed/quality knob) and gathers the triangles into leaf order as
-//!   f32 columns ([`TriangleSoA`]).
+//!   f32 columns, cut into blocks of eight slots ([`TriangleSoA`]).
 //! - Traversal is Radiant's own: a portable kernel and an AVX2 kernel that tests all eight
-//!   children of a node in one step, chosen at run time ([`Kernel`]) and bit-identical.
+//!   children of a node, and eight triangles of a block, in one step; chosen at run time
+//!   ([`Kernel`]) and bit-identical.
 //! - The triangle test is watertight (Woop, Benthin and Wald 2013, [`triangle`]).
 //! - Queries: [`Bvh::intersect`], [`Bvh::occluded`], and SoA streams ([`RayBatch`],
 //!   [`HitBatch`]) with sequential and rayon variants.
 //! - [`offset_ray_origin`] and [`shadow_ray`] (Wächter and Binder 2019) start secondary rays
 //!   without self-intersection.
+//!
+//! Speed against obvhs's stock traversal and Embree is measured by the `geometry` bench of
+//! `radiant-benches`; see `docs/benchmarks.md`.
 //!
 //! ```
 //! use glam::vec3;

@@ -8,7 +8,8 @@
 //!
 //! The traversal loop follows the paper's algorithm 1: the stack holds *node groups* (a base
 //! index plus a bit per hit child, ordered near to far by the ray octant), and the triangles of a
-//! node's hit leaves are tested as one *triangle group* right after the node test.
+//! node's hit leaves are tested as one *triangle group* right after the node test ([`walker`]);
+//! the AVX2 kernel tests a group eight triangles (one [`TriangleSoA`] block) at a time.
 
 mod frame;
 mod leaf;
