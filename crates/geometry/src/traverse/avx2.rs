@@ -4,8 +4,6 @@ use core::arch::x86_64::*;
 
 use obvhs::cwbvh::node::CwBvhNode;
 
-use super::frame::planes;
-
 use super::{Best, NodeRay, NodeTest, TriQuery, any_hit, closest_hit};
 use crate::soa::{BLOCK, Block, TriangleSoA};
 use crate::triangle::TriangleHit;
@@ -75,12 +73,16 @@ impl NodeTest for Avx2 {
     }
 }
 
-/// Widens the eight plane bytes of one axis to eight f32 lanes (lane i = child slot i).
+/// The eight plane bytes at byte `offset` of `node`, widened to eight f32 lanes (lane i =
+/// child slot i).
 #[target_feature(enable = "avx2,fma,popcnt,lzcnt,bmi1,bmi2")]
 #[inline]
-fn widen(bytes: &[u8; 8]) -> __m256 {
-    // SAFETY: `_mm_loadl_epi64` reads exactly 8 bytes, unaligned, and `bytes` is 8 bytes long.
-    let b = unsafe { _mm_loadl_epi64(bytes.as_ptr().cast::<__m128i>()) };
+fn widen(node: &CwBvhNode, offset: usize) -> __m256 {
+    let base = (node as *const CwBvhNode).cast::<u8>();
+    // SAFETY: `offset` is one of `NodeRay::plane_offsets`, the offset of one of the node's six
+    // [u8; 8] plane arrays, so the 8 bytes `_mm_loadl_epi64` reads (unaligned) lie inside
+    // `*node`.
+    let b = unsafe { _mm_loadl_epi64(base.add(offset).cast::<__m128i>()) };
     _mm256_cvtepi32_ps(_mm256_cvtepu8_epi32(b))
 }
 
@@ -96,11 +98,19 @@ fn lane(v: __m128, k: i32) -> __m256 {
 #[target_feature(enable = "avx2,fma,popcnt,lzcnt,bmi1,bmi2")]
 #[inline]
 fn frame4(node: &CwBvhNode, ray: &NodeRay) -> [__m128; 3] {
-    let p = _mm_setr_ps(node.p.x, node.p.y, node.p.z, 0.0);
-    let e = u32::from_le_bytes([node.e[0], node.e[1], node.e[2], 0]);
-    let extent = _mm_castsi128_ps(_mm_slli_epi32::<23>(_mm_cvtepu8_epi32(_mm_cvtsi32_si128(
-        e as i32,
-    ))));
+    // The node's first 16 bytes are `p` (3 × f32), `e` (3 bytes) and `imask`: one load gives
+    // p in lanes 0..3 and another the exponents. Lane 3 then holds unrelated bits, which are
+    // computed on and never read.
+    let head = (node as *const CwBvhNode).cast::<u8>();
+    // SAFETY: `CwBvhNode` is `repr(C)` with `p: Vec3` at offset 0 and `e: [u8; 3]`, `imask: u8`
+    // at offsets 12..16 (obvhs asserts the 80-byte layout), so both loads read inside `*node`.
+    let (p, e) = unsafe {
+        (
+            _mm_loadu_ps(head.cast::<f32>()),
+            _mm_cvtsi32_si128(head.add(12).cast::<i32>().read_unaligned()),
+        )
+    };
+    let extent = _mm_castsi128_ps(_mm_slli_epi32::<23>(_mm_cvtepu8_epi32(e)));
     // SAFETY: `origin` and `inv` are [f32; 4]: `_mm_loadu_ps` reads exactly their 16 bytes.
     let (origin, inv) = unsafe {
         (
@@ -125,8 +135,8 @@ fn frame4(node: &CwBvhNode, ray: &NodeRay) -> [__m128; 3] {
 /// kernel's two roundings (no FMA, which would round once and differ in the last bit).
 #[target_feature(enable = "avx2,fma,popcnt,lzcnt,bmi1,bmi2")]
 #[inline]
-fn plane_t(q: &[u8; 8], scale: __m256, offset: __m256) -> __m256 {
-    _mm256_add_ps(_mm256_mul_ps(widen(q), scale), offset)
+fn plane_t(node: &CwBvhNode, plane: usize, scale: __m256, offset: __m256) -> __m256 {
+    _mm256_add_ps(_mm256_mul_ps(widen(node, plane), scale), offset)
 }
 
 /// The slab test of all eight children and the hit-mask expansion in one step.
@@ -140,24 +150,24 @@ fn plane_t(q: &[u8; 8], scale: __m256, offset: __m256) -> __m256 {
 fn hits_avx2(node: &CwBvhNode, ray: &NodeRay, tmax: f32) -> u32 {
     let [scale, near, far] = frame4(node, ray);
     let (sx, sy, sz) = (lane(scale, 0), lane(scale, 1), lane(scale, 2));
-    let (nq, fq) = planes(node, ray);
+    let q = &ray.plane_offsets;
     let entry = _mm256_max_ps(
         _mm256_max_ps(
             _mm256_max_ps(
-                plane_t(nq[0], sx, lane(near, 0)),
-                plane_t(nq[1], sy, lane(near, 1)),
+                plane_t(node, q[0], sx, lane(near, 0)),
+                plane_t(node, q[1], sy, lane(near, 1)),
             ),
-            plane_t(nq[2], sz, lane(near, 2)),
+            plane_t(node, q[2], sz, lane(near, 2)),
         ),
         _mm256_set1_ps(ray.tmin),
     );
     let exit = _mm256_min_ps(
         _mm256_min_ps(
             _mm256_min_ps(
-                plane_t(fq[0], sx, lane(far, 0)),
-                plane_t(fq[1], sy, lane(far, 1)),
+                plane_t(node, q[3], sx, lane(far, 0)),
+                plane_t(node, q[4], sy, lane(far, 1)),
             ),
-            plane_t(fq[2], sz, lane(far, 2)),
+            plane_t(node, q[5], sz, lane(far, 2)),
         ),
         _mm256_set1_ps(tmax),
     );

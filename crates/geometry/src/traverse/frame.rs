@@ -1,6 +1,8 @@
 //! Per-ray and per-node constants of the child box test, shared by every kernel so that all
 //! kernels compute bit-identical plane distances.
 
+use std::mem::offset_of;
+
 use obvhs::cwbvh::node::CwBvhNode;
 
 use crate::Ray;
@@ -35,6 +37,10 @@ pub(crate) struct NodeRay {
     /// Reciprocal scaled direction; lane 3 is zero.
     pub inv: [f32; 4],
     pub negative: [bool; 3],
+    /// Byte offsets in a [`CwBvhNode`] of the entry-plane arrays (x, y, z) then the exit-plane
+    /// arrays, picked by ray sign: each is the offset of one of the six `child_min_*` /
+    /// `child_max_*` fields.
+    pub plane_offsets: [usize; 6],
     pub oct_inv: u32,
     pub tmin: f32,
     pub t_scale: f32,
@@ -61,7 +67,27 @@ impl NodeRay {
         // order must agree with that sign.
         let negative = d.map(f32::is_sign_negative);
         let oct_inv = (!negative[0] as u32) << 2 | (!negative[1] as u32) << 1 | !negative[2] as u32;
+        let lo = [
+            offset_of!(CwBvhNode, child_min_x),
+            offset_of!(CwBvhNode, child_min_y),
+            offset_of!(CwBvhNode, child_min_z),
+        ];
+        let hi = [
+            offset_of!(CwBvhNode, child_max_x),
+            offset_of!(CwBvhNode, child_max_y),
+            offset_of!(CwBvhNode, child_max_z),
+        ];
+        let pick = |k: usize, entry: bool| if negative[k] == entry { hi[k] } else { lo[k] };
+        let plane_offsets = [
+            pick(0, true),
+            pick(1, true),
+            pick(2, true),
+            pick(0, false),
+            pick(1, false),
+            pick(2, false),
+        ];
         Self {
+            plane_offsets,
             origin: ray.origin.extend(0.0).to_array(),
             inv: [inv[0], inv[1], inv[2], 0.0],
             negative,
