@@ -1,6 +1,9 @@
 //! The checks each fuzz target runs on one input. They panic only when Radiant misbehaves.
 
 use radiant_sampling::discrete::DiscreteDistribution;
+use radiant_scene::load::MemoryFiles;
+use radiant_scene::{Scene, load_scene_from};
+use std::path::Path;
 
 /// Build an alias table from the input read as little-endian f64 weights (any bit pattern:
 /// NaN, ±inf, negatives, subnormals), then sample it at u values drawn from the same bytes.
@@ -24,6 +27,57 @@ pub fn discrete_distribution(data: &[u8]) {
                 "sampled zero-weight entry {index}"
             );
             assert_eq!(pmf, table.pmf(index));
+        }
+    }
+}
+
+/// A small valid OBJ + MTL pair, for the TOML target's meshes.
+pub const QUAD_OBJ: &str = "mtllib m.mtl\no floor\nv -1 0 -1\nv 1 0 -1\nv 1 0 1\nv -1 0 1\nusemtl white\nf 1 4 3 2\no light\nv -0.2 1 -0.2\nv 0.2 1 -0.2\nv 0.2 1 0.2\nv -0.2 1 0.2\nusemtl light\nf 5 6 7 8\n";
+/// The MTL of [`QUAD_OBJ`].
+pub const QUAD_MTL: &str = "newmtl white\nKd 0.8 0.8 0.8\nnewmtl light\nKd 0 0 0\nKe 10 10 10\n";
+/// A scene file that loads `m.obj`, for the OBJ target.
+pub const SCENE_TOML: &str = "[camera]\nposition = [0, 1, 3]\nlook_at = [0, 0, 0]\nfov = 40\nresolution = [8, 8]\n\n[[mesh]]\nfile = \"m.obj\"\n";
+
+/// Load the input as a scene file (with [`QUAD_OBJ`] beside it as `m.obj`). It must load or give
+/// an error naming the file; a scene that loads must satisfy the scene invariants.
+pub fn scene_toml(data: &[u8]) {
+    let mut files = MemoryFiles::default();
+    files
+        .insert("f/scene.toml", data)
+        .insert("f/m.obj", QUAD_OBJ)
+        .insert("f/m.mtl", QUAD_MTL);
+    check(load_scene_from(Path::new("f/scene.toml"), &files));
+}
+
+/// Load the input as an OBJ (bytes before the first NUL) and its MTL `m.mtl` (bytes after it),
+/// through [`SCENE_TOML`].
+pub fn obj_mtl(data: &[u8]) {
+    let (obj, mtl) = match data.iter().position(|&b| b == 0) {
+        Some(i) => (&data[..i], &data[i + 1..]),
+        None => (data, &[][..]),
+    };
+    let mut files = MemoryFiles::default();
+    files
+        .insert("f/scene.toml", SCENE_TOML)
+        .insert("f/m.obj", obj)
+        .insert("f/m.mtl", mtl);
+    check(load_scene_from(Path::new("f/scene.toml"), &files));
+}
+
+fn check(result: Result<Scene, radiant_scene::SceneError>) {
+    match result {
+        Err(e) => assert!(e.file.starts_with("f"), "error names no input file: {e}"),
+        Ok(scene) => {
+            let mesh = &scene.mesh;
+            assert!(mesh.positions.iter().all(|p| p.is_finite()));
+            assert_eq!(mesh.shape.len(), mesh.triangle_count());
+            for (l, &power) in scene.lights.power.iter().enumerate() {
+                assert!(
+                    power.is_finite() && power > 0.0,
+                    "light {l} has power {power}"
+                );
+                assert!(scene.lights.area[l] > 0.0);
+            }
         }
     }
 }

@@ -3,11 +3,24 @@
 use radiant_tests::corpus::corpus_inputs;
 use radiant_tests::fuzz_bodies;
 
+fn replay(target: &str, body: fn(&[u8])) {
+    for (name, bytes) in corpus_inputs(target) {
+        let result = std::panic::catch_unwind(|| body(&bytes));
+        assert!(result.is_ok(), "{target}: corpus input {name} panicked");
+    }
+}
+
 #[test]
 fn discrete_distribution_corpus() {
-    let inputs = corpus_inputs("discrete_distribution");
-    for (name, bytes) in &inputs {
-        let result = std::panic::catch_unwind(|| fuzz_bodies::discrete_distribution(bytes));
-        assert!(result.is_ok(), "corpus input {name} panicked");
-    }
+    replay("discrete_distribution", fuzz_bodies::discrete_distribution);
+}
+
+#[test]
+fn scene_toml_corpus() {
+    replay("scene_toml", fuzz_bodies::scene_toml);
+}
+
+#[test]
+fn obj_mtl_corpus() {
+    replay("obj_mtl", fuzz_bodies::obj_mtl);
 }

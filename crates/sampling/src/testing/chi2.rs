@@ -28,6 +28,12 @@ pub struct ChiSquareTest<D: Domain> {
     pub seed: u64,
     /// Initial sub-rectangles per cell side for the quadrature (raise for sharply peaked pdfs).
     pub quadrature_splits: u32,
+    /// Absolute tolerance of the quadrature over the whole domain, in probability (∫ pdf = 1),
+    /// shared equally by the cells. The default 1e-7 suits smooth pdfs; a pdf with rounding
+    /// noise (e.g. evaluated at f32 points of a very narrow lobe) never meets it, and the
+    /// adaptive quadrature then refines every cell to its depth limit: a looser tolerance
+    /// (1e-5 moves an expected count by ~1e-5·samples/cells) keeps such tests fast.
+    pub quadrature_tolerance: f64,
 }
 
 /// The result of a [`ChiSquareTest`].
@@ -85,6 +91,7 @@ impl<D: Domain> ChiSquareTest<D> {
             sample_count: 1_000_000,
             seed: 0x9E37_79B9_7F4A_7C15,
             quadrature_splits: 1,
+            quadrature_tolerance: 1e-7,
         }
     }
 
@@ -103,6 +110,12 @@ impl<D: Domain> ChiSquareTest<D> {
     /// The same test with `splits` × `splits` initial quadrature sub-cells per cell.
     pub fn with_quadrature_splits(mut self, splits: u32) -> Self {
         self.quadrature_splits = splits;
+        self
+    }
+
+    /// The same test with another quadrature tolerance (see [`Self::quadrature_tolerance`]).
+    pub fn with_quadrature_tolerance(mut self, tolerance: f64) -> Self {
+        self.quadrature_tolerance = tolerance;
         self
     }
 
@@ -155,7 +168,7 @@ impl<D: Domain> ChiSquareTest<D> {
         let [nx, ny] = self.resolution;
         let (dx, dy) = (1.0 / nx as f64, 1.0 / ny as f64);
         let n = self.sample_count as f64;
-        let eps = 1e-7 / (nx * ny) as f64;
+        let eps = self.quadrature_tolerance / (nx * ny) as f64;
         let mut density = |x: f64, y: f64| {
             let s = DVec2::new(x, y);
             let value = pdf(self.domain.point_at(s)) * self.domain.jacobian(s);

@@ -1,0 +1,90 @@
+//! The loop form of the path tracer: one path per camera sample, with a throughput β, next-event
+//! estimation, MIS, and Russian roulette (pbrt-v4 §13.4 `PathIntegrator`; the lecture's loop).
+//!
+//! One continuation ray serves both the indirect light and the BSDF technique of direct light:
+//! emission it finds is weighted by MIS (the direct term only), and the light technique's sample
+//! at each vertex carries the complementary weight.
+
+use crate::shading::bsdf_dispatch;
+use crate::shading::direction::sample_direction;
+use crate::shading::light_sampling::{emission_weight, estimate_direct};
+use crate::shading::surface::{emitted, surface_hit};
+use crate::strategy::Strategy;
+use glam::Vec3;
+use radiant_geometry::{Ray, offset_ray_origin};
+use radiant_sampling::roulette::{RouletteInput, survives};
+use radiant_sampling::sampler::Sampler;
+use radiant_scene::Scene;
+
+/// Counts of the work one path did.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct PathCounts {
+    /// Closest-hit rays traced.
+    pub rays: u64,
+    /// Shadow rays traced.
+    pub shadow_rays: u64,
+}
+
+/// The radiance arriving along the unit-direction camera ray `ray`.
+pub fn radiance(
+    scene: &Scene,
+    strategy: &Strategy,
+    mut ray: Ray,
+    sampler: &mut impl Sampler,
+) -> Vec3 {
+    let policy = strategy.roulette();
+    let (mut l, mut beta) = (Vec3::ZERO, Vec3::ONE);
+    let (mut prev_pdf, mut prev_delta) = (1.0f32, true);
+    for depth in 1..=strategy.max_depth {
+        let Some(hit) = scene.bvh.intersect(&ray) else {
+            if let Some(background) = scene.background {
+                l += beta * background;
+            }
+            break;
+        };
+        let s = surface_hit(scene, ray.direction, &hit);
+        if let Some(light) = s.light {
+            let le = emitted(scene, &s);
+            if le != Vec3::ZERO {
+                let cos_light = s.ng.dot(s.wo);
+                let w = emission_weight(
+                    scene, strategy, light, prev_pdf, prev_delta, hit.t, cos_light,
+                );
+                l += beta * le * w;
+            }
+        }
+        if depth == strategy.max_depth || !s.reflects {
+            break;
+        }
+        l += beta * estimate_direct(scene, strategy, &s, sampler);
+        let u = sampler.next_2d();
+        let Some(bs) = sample_direction(
+            strategy.direction,
+            &scene.materials,
+            s.material,
+            s.wo_local,
+            u,
+        ) else {
+            break;
+        };
+        let wi = s.frame.to_world(bs.wi);
+        if !(wi.dot(s.ng) > 0.0) || bs.weight == Vec3::ZERO {
+            break;
+        }
+        beta *= bs.weight;
+        let input = RouletteInput {
+            albedo: bsdf_dispatch::albedo(&scene.materials, s.material, s.wo_local).max_element(),
+            sampled_weight: bs.weight.max_element(),
+            throughput: beta.max_element(),
+            depth,
+        };
+        let q = policy.survival(&input);
+        if !survives(q, sampler.next_1d()) {
+            break;
+        }
+        beta /= q;
+        (prev_pdf, prev_delta) = (bs.pdf, bs.is_delta);
+        ray = Ray::new(offset_ray_origin(s.p, s.ng), wi);
+    }
+    l
+}

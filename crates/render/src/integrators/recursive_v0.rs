@@ -1,0 +1,75 @@
+//! The lecture's recursive estimator "v0": L(x, ωo) = Le + 2π · f · cos θi · L(x', −ωi), with ωi
+//! uniform on the hemisphere (pdf 1/(2π)) and a maximum depth; no light sampling, no MIS.
+//!
+//! It honours the strategy's Russian roulette (q = 1 with `off`), so it stays unbiased with the
+//! same termination choices as the loop; delta materials are followed by their BSDF sample (the
+//! only direction they reflect into).
+
+use crate::shading::bsdf_dispatch;
+use crate::shading::direction::sample_direction;
+use crate::shading::surface::{emitted, surface_hit};
+use crate::strategy::{DirectionSampling, Strategy};
+use glam::Vec3;
+use radiant_geometry::{Ray, offset_ray_origin};
+use radiant_sampling::roulette::{RouletteInput, survives};
+use radiant_sampling::sampler::Sampler;
+use radiant_scene::Scene;
+
+/// The radiance arriving along `ray`, by the recursive form (`depth` segments traced so far,
+/// throughput `beta` for the roulette policy).
+pub fn radiance(scene: &Scene, strategy: &Strategy, ray: Ray, sampler: &mut impl Sampler) -> Vec3 {
+    li(scene, strategy, ray, 1, Vec3::ONE, sampler)
+}
+
+fn li(
+    scene: &Scene,
+    strategy: &Strategy,
+    ray: Ray,
+    depth: u32,
+    beta: Vec3,
+    sampler: &mut impl Sampler,
+) -> Vec3 {
+    let Some(hit) = scene.bvh.intersect(&ray) else {
+        return scene.background.unwrap_or(Vec3::ZERO);
+    };
+    let s = surface_hit(scene, ray.direction, &hit);
+    let le = emitted(scene, &s);
+    if depth >= strategy.max_depth || !s.reflects {
+        return le;
+    }
+    let u = sampler.next_2d();
+    let Some(bs) = sample_direction(
+        DirectionSampling::Uniform,
+        &scene.materials,
+        s.material,
+        s.wo_local,
+        u,
+    ) else {
+        return le;
+    };
+    let wi = s.frame.to_world(bs.wi);
+    if !(wi.dot(s.ng) > 0.0) || bs.weight == Vec3::ZERO {
+        return le;
+    }
+    let input = RouletteInput {
+        albedo: bsdf_dispatch::albedo(&scene.materials, s.material, s.wo_local).max_element(),
+        sampled_weight: bs.weight.max_element(),
+        throughput: (beta * bs.weight).max_element(),
+        depth,
+    };
+    let q = strategy.roulette().survival(&input);
+    if !survives(q, sampler.next_1d()) {
+        return le;
+    }
+    let next = Ray::new(offset_ray_origin(s.p, s.ng), wi);
+    // bs.weight = f · cos / (1/(2π)) = 2π · f · cos: the lecture's estimator, divided by q.
+    le + bs.weight / q
+        * li(
+            scene,
+            strategy,
+            next,
+            depth + 1,
+            beta * bs.weight / q,
+            sampler,
+        )
+}

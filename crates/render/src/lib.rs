@@ -1,0 +1,28 @@
+//! radiant-render: path tracing estimators over a scene, the film, and image output.
+//!
+//! - [`film`]: per-pixel sample statistics (sum, sum of squares, count, rejected non-finite
+//!   samples) and fixed tiles that merge deterministically;
+//! - [`pixel_filter`]: where camera samples land in a pixel (box, or tent by filter importance
+//!   sampling);
+//! - [`output`]: atomic writes, linear f32 EXR with render metadata (for resume and merge),
+//!   8-bit sRGB PNG;
+//! - [`compare`]: RMSE, relMSE, mean absolute error, and a Šidák-corrected per-pixel z-test.
+//!
+//! - [`strategy`]: the sampling choices of a run; [`integrators`]: recursive v0 and the loop;
+//!   [`shading`]: surface hits, BSDF dispatch by kind, direction and light sampling with MIS;
+//! - [`render`]: the tiled, deterministic driver.
+//!
+//! Radiance values are linear RGB throughout; only [`output::png`] encodes to sRGB.
+
+pub mod compare;
+pub mod film;
+pub mod integrators;
+pub mod output;
+pub mod pixel_filter;
+pub mod render;
+pub mod shading;
+pub mod strategy;
+
+pub use integrators::IntegratorKind;
+pub use render::{RenderSettings, render};
+pub use strategy::Strategy;

@@ -1,0 +1,57 @@
+//! BSDF calls dispatched on the material kind: each kind's table is a plain column, and only the
+//! kinds a scene has are ever reached.
+
+use glam::{Vec2, Vec3};
+use radiant_scene::bsdf::BsdfSample;
+use radiant_scene::{MaterialKind, MaterialRef, MaterialTable};
+
+/// f(wo, wi) of material `m` (per sr, local frame).
+#[inline]
+pub fn eval(table: &MaterialTable, m: MaterialRef, wo: Vec3, wi: Vec3) -> Vec3 {
+    let i = m.index as usize;
+    match m.kind {
+        MaterialKind::Diffuse => table.diffuse[i].eval(wo, wi),
+        MaterialKind::RoughConductor => table.rough_conductor[i].eval(wo, wi),
+        MaterialKind::Conductor => table.conductor[i].eval(wo, wi),
+    }
+}
+
+/// The BSDF's own importance sample.
+#[inline]
+pub fn sample(table: &MaterialTable, m: MaterialRef, wo: Vec3, u: Vec2) -> Option<BsdfSample> {
+    let i = m.index as usize;
+    match m.kind {
+        MaterialKind::Diffuse => table.diffuse[i].sample(wo, u),
+        MaterialKind::RoughConductor => table.rough_conductor[i].sample(wo, u),
+        MaterialKind::Conductor => table.conductor[i].sample(wo, u),
+    }
+}
+
+/// The solid-angle density of [`sample`] at wi.
+#[inline]
+pub fn pdf(table: &MaterialTable, m: MaterialRef, wo: Vec3, wi: Vec3) -> f32 {
+    let i = m.index as usize;
+    match m.kind {
+        MaterialKind::Diffuse => table.diffuse[i].pdf(wo, wi),
+        MaterialKind::RoughConductor => table.rough_conductor[i].pdf(wo, wi),
+        MaterialKind::Conductor => table.conductor[i].pdf(wo, wi),
+    }
+}
+
+/// The albedo estimate for reflectance roulette.
+#[inline]
+pub fn albedo(table: &MaterialTable, m: MaterialRef, wo: Vec3) -> Vec3 {
+    let i = m.index as usize;
+    match m.kind {
+        MaterialKind::Diffuse => table.diffuse[i].albedo(wo),
+        MaterialKind::RoughConductor => table.rough_conductor[i].albedo(wo),
+        MaterialKind::Conductor => table.conductor[i].albedo(wo),
+    }
+}
+
+/// Whether the material is a Dirac delta (no direction but the sampled one carries value, so
+/// light sampling and MIS do not apply to it).
+#[inline]
+pub fn is_delta(m: MaterialRef) -> bool {
+    m.kind == MaterialKind::Conductor
+}

@@ -1,0 +1,59 @@
+//! The direction sampling strategies: uniform, cosine, or the BSDF's own.
+
+use super::bsdf_dispatch;
+use crate::strategy::DirectionSampling;
+use glam::{Vec2, Vec3};
+use radiant_sampling::warp::{
+    cosine_hemisphere_pdf, sample_cosine_hemisphere, sample_uniform_hemisphere,
+    uniform_hemisphere_pdf,
+};
+use radiant_scene::bsdf::BsdfSample;
+use radiant_scene::{MaterialRef, MaterialTable};
+
+/// A continuation direction under `strategy`, with weight f·cos/pdf. Delta materials are always
+/// sampled by their BSDF: no other technique can find their one direction.
+#[inline]
+pub fn sample_direction(
+    strategy: DirectionSampling,
+    table: &MaterialTable,
+    m: MaterialRef,
+    wo: Vec3,
+    u: Vec2,
+) -> Option<BsdfSample> {
+    let wi = match strategy {
+        _ if bsdf_dispatch::is_delta(m) => return bsdf_dispatch::sample(table, m, wo, u),
+        DirectionSampling::Bsdf => return bsdf_dispatch::sample(table, m, wo, u),
+        DirectionSampling::Uniform => sample_uniform_hemisphere(u),
+        DirectionSampling::Cosine => sample_cosine_hemisphere(u),
+    };
+    let pdf = direction_pdf(strategy, table, m, wo, wi);
+    if !(pdf > 0.0) || wi.z <= 0.0 {
+        return None;
+    }
+    let weight = bsdf_dispatch::eval(table, m, wo, wi) * (wi.z / pdf);
+    Some(BsdfSample {
+        wi,
+        weight,
+        pdf,
+        is_delta: false,
+    })
+}
+
+/// The solid-angle density with which `strategy` picks wi (0 for delta materials).
+#[inline]
+pub fn direction_pdf(
+    strategy: DirectionSampling,
+    table: &MaterialTable,
+    m: MaterialRef,
+    wo: Vec3,
+    wi: Vec3,
+) -> f32 {
+    if bsdf_dispatch::is_delta(m) {
+        return 0.0;
+    }
+    match strategy {
+        DirectionSampling::Bsdf => bsdf_dispatch::pdf(table, m, wo, wi),
+        DirectionSampling::Uniform => uniform_hemisphere_pdf(wi),
+        DirectionSampling::Cosine => cosine_hemisphere_pdf(wi),
+    }
+}

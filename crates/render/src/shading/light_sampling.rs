@@ -1,0 +1,218 @@
+//! Next-event estimation: sampling points on lights, and the MIS weights that combine it with
+//! direction sampling (Veach 1997, ch. 9; pbrt-v4 §13.4).
+//!
+//! The light technique's density in solid angle at the shading point is
+//! `p_light(ωi) = P(pick light) · (1/A) · dist² / |cos θ_light|`: the pick probability is part
+//! of the light pdf, in the NEE weight and in the weight of direction-sampled emitter hits
+//! alike. With `LightSelection::All` every light is sampled once, so its pick probability is 1.
+
+use super::bsdf_dispatch;
+use super::direction::direction_pdf;
+use super::surface::SurfaceHit;
+use crate::strategy::{DirectLighting, Fault, LightSelection, Strategy};
+use glam::{Vec2, Vec3};
+use radiant_geometry::shadow_ray;
+use radiant_sampling::measure::area_to_solid_angle;
+use radiant_sampling::mis::{Heuristic, weight2};
+use radiant_sampling::sampler::Sampler;
+use radiant_scene::Scene;
+
+/// The uniform numbers one light sample uses.
+#[derive(Clone, Copy, Debug)]
+pub struct LightSampleUniforms {
+    /// Picks the light.
+    pub select: f64,
+    /// Picks the triangle inside it.
+    pub triangle: f64,
+    /// Picks the point on the triangle.
+    pub point: Vec2,
+}
+
+impl LightSampleUniforms {
+    /// Draw them from `sampler`.
+    #[inline]
+    pub fn draw(sampler: &mut impl Sampler) -> Self {
+        Self {
+            select: sampler.next_f64(),
+            triangle: sampler.next_f64(),
+            point: sampler.next_2d(),
+        }
+    }
+}
+
+/// A light sample towards the shading point, before its visibility is tested.
+#[derive(Clone, Copy, Debug)]
+pub struct LightSample {
+    /// The point on the light.
+    pub p: Vec3,
+    /// Its geometric normal.
+    pub n: Vec3,
+    /// f · cos θi · Le · w / p_light: the contribution if the segment is unoccluded.
+    pub contribution: Vec3,
+}
+
+/// Whether next-event estimation runs at `s` under `strategy`.
+#[inline]
+pub fn uses_light_sampling(scene: &Scene, strategy: &Strategy, s: &SurfaceHit) -> bool {
+    strategy.direct != DirectLighting::None
+        && !scene.lights.is_empty()
+        && s.reflects
+        && !bsdf_dispatch::is_delta(s.material)
+}
+
+/// The MIS heuristic of `direct`, if it combines techniques.
+#[inline]
+fn heuristic(direct: DirectLighting) -> Option<Heuristic> {
+    match direct {
+        DirectLighting::MisBalance => Some(Heuristic::Balance),
+        DirectLighting::MisPower => Some(Heuristic::Power),
+        DirectLighting::None | DirectLighting::Light => None,
+    }
+}
+
+/// One light sample for `light`, picked with probability `pick_pmf`; `None` when it carries no
+/// estimate (back of the light, below the surface, zero or infinite density, black BSDF).
+pub fn sample_light(
+    scene: &Scene,
+    strategy: &Strategy,
+    s: &SurfaceHit,
+    light: u32,
+    pick_pmf: f64,
+    u: &LightSampleUniforms,
+) -> Option<LightSample> {
+    let lp = scene
+        .lights
+        .sample_point(&scene.mesh, light, u.triangle, u.point);
+    let d = lp.p - s.p;
+    let dist_sq = d.length_squared();
+    let wi = d / dist_sq.sqrt();
+    if !(wi.dot(s.ng) > 0.0) {
+        return None;
+    }
+    let le = scene.lights.emitted(light, lp.n, -wi);
+    let pick = if strategy.fault == Fault::OmitPickProbability {
+        1.0
+    } else {
+        pick_pmf as f32
+    };
+    let pdf_light = area_to_solid_angle(pick * lp.pdf_area, dist_sq, lp.n.dot(wi));
+    if le == Vec3::ZERO || !(pdf_light > 0.0 && pdf_light.is_finite()) {
+        return None;
+    }
+    let wi_local = s.frame.to_local(wi);
+    let cos = wi_local.z;
+    let f = bsdf_dispatch::eval(&scene.materials, s.material, s.wo_local, wi_local);
+    if !(cos > 0.0) || f == Vec3::ZERO {
+        return None;
+    }
+    let w = match heuristic(strategy.direct) {
+        Some(h) => {
+            let pdf_dir = direction_pdf(
+                strategy.direction,
+                &scene.materials,
+                s.material,
+                s.wo_local,
+                wi_local,
+            );
+            weight2(h, pdf_light, pdf_dir)
+        }
+        None => 1.0,
+    };
+    let contribution = f * le * (cos * w / pdf_light);
+    contribution.is_finite().then_some(LightSample {
+        p: lp.p,
+        n: lp.n,
+        contribution,
+    })
+}
+
+/// The light(s) NEE samples at a vertex: one picked light with its pmf, or every light.
+#[inline]
+pub fn lights_to_sample(scene: &Scene, strategy: &Strategy, u_select: f64) -> LightPicks {
+    match strategy.light_select {
+        LightSelection::All => LightPicks::All(scene.lights.len() as u32),
+        mode => match scene.lights.select(mode, u_select) {
+            Some((l, pmf)) => LightPicks::One(l, pmf),
+            None => LightPicks::All(0),
+        },
+    }
+}
+
+/// Which lights a vertex samples.
+#[derive(Clone, Copy, Debug)]
+pub enum LightPicks {
+    /// One light with its pick probability.
+    One(u32, f64),
+    /// Lights 0..n, each with probability 1.
+    All(u32),
+}
+
+/// Full next-event estimation at `s`: the sum over sampled lights of their unoccluded
+/// contributions (one shadow ray each). Draws its uniforms from `sampler`.
+pub fn estimate_direct(
+    scene: &Scene,
+    strategy: &Strategy,
+    s: &SurfaceHit,
+    sampler: &mut impl Sampler,
+) -> Vec3 {
+    if !uses_light_sampling(scene, strategy, s) {
+        return Vec3::ZERO;
+    }
+    let mut total = Vec3::ZERO;
+    let mut one = |light: u32, pmf: f64, u: &LightSampleUniforms| {
+        if let Some(ls) = sample_light(scene, strategy, s, light, pmf, u)
+            && !scene.bvh.occluded(&shadow_ray(s.p, s.ng, ls.p, ls.n))
+        {
+            total += ls.contribution;
+        }
+    };
+    let first = LightSampleUniforms::draw(sampler);
+    match lights_to_sample(scene, strategy, first.select) {
+        LightPicks::One(l, pmf) => one(l, pmf, &first),
+        LightPicks::All(n) => {
+            for l in 0..n {
+                let u = if l == 0 {
+                    first
+                } else {
+                    LightSampleUniforms::draw(sampler)
+                };
+                one(l, 1.0, &u);
+            }
+        }
+    }
+    total
+}
+
+/// The MIS weight of emission found by a direction-sampled ray: the previous vertex chose the
+/// direction with solid-angle density `prev_pdf` (`prev_delta` if by a delta BSDF or from the
+/// camera), and the ray travelled `distance` to hit `light` where its unit normal `n` makes
+/// `cos_light` with the ray.
+#[inline]
+pub fn emission_weight(
+    scene: &Scene,
+    strategy: &Strategy,
+    light: u32,
+    prev_pdf: f32,
+    prev_delta: bool,
+    distance: f32,
+    cos_light: f32,
+) -> f32 {
+    if prev_delta {
+        return 1.0;
+    }
+    match strategy.direct {
+        DirectLighting::None => 1.0,
+        DirectLighting::Light => 0.0,
+        direct => {
+            let l = light as usize;
+            let pick = match strategy.fault {
+                Fault::OmitPickProbability => 1.0,
+                Fault::None => scene.lights.selection_pmf(strategy.light_select, light),
+            };
+            let pdf_area = pick as f32 / scene.lights.area[l];
+            let pdf_light = area_to_solid_angle(pdf_area, distance * distance, cos_light);
+            let h = heuristic(direct).unwrap_or(Heuristic::Balance);
+            weight2(h, prev_pdf, pdf_light)
+        }
+    }
+}

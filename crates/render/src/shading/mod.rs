@@ -1,0 +1,7 @@
+//! Shading: the local frame at a hit, BSDF dispatch by material kind, direction sampling
+//! strategies, and light sampling (next-event estimation) with MIS.
+
+pub mod bsdf_dispatch;
+pub mod direction;
+pub mod light_sampling;
+pub mod surface;

@@ -1,0 +1,81 @@
+//! What a path knows at a surface hit.
+
+use glam::Vec3;
+use radiant_geometry::Hit;
+use radiant_sampling::frame::Frame;
+use radiant_scene::{MaterialRef, Scene};
+
+/// A surface point seen from a ray.
+///
+/// Invariants: `ng` and `frame.n` lie on the side of the incoming viewer (`wo`), and
+/// `wo_local = frame.to_local(wo)` has z ≥ 0; `front` says whether that side is the triangle's
+/// counter-clockwise front.
+#[derive(Clone, Copy, Debug)]
+pub struct SurfaceHit {
+    /// Position (world), interpolated from the triangle's corners.
+    pub p: Vec3,
+    /// Unit geometric normal, flipped to the viewer's side (for offsets and visibility).
+    pub ng: Vec3,
+    /// Shading frame about the (interpolated, viewer-side) shading normal.
+    pub frame: Frame,
+    /// Direction to the viewer, in the shading frame.
+    pub wo_local: Vec3,
+    /// Direction to the viewer (world, unit).
+    pub wo: Vec3,
+    /// The material's kind and row.
+    pub material: MaterialRef,
+    /// Whether the BSDF reflects on this side: false for the back of a one-sided material.
+    pub reflects: bool,
+    /// The shape's light, if the shape emits.
+    pub light: Option<u32>,
+    /// Whether the viewer is on the triangle's front (counter-clockwise) side.
+    pub front: bool,
+    /// The triangle hit.
+    pub triangle: u32,
+}
+
+/// The surface hit of a ray along unit direction `d` that hit `hit`.
+#[inline]
+pub fn surface_hit(scene: &Scene, d: Vec3, hit: &Hit) -> SurfaceHit {
+    let t = hit.triangle as usize;
+    let [p0, p1, p2] = scene.mesh.corners(t);
+    let p = (1.0 - hit.u - hit.v) * p0 + hit.u * p1 + hit.v * p2;
+    let wo = -d;
+    let ng_front = scene.mesh.geometric_normal(t);
+    let front = ng_front.dot(wo) >= 0.0;
+    let ng = if front { ng_front } else { -ng_front };
+    let mut ns = scene.mesh.shading_normal(t, hit.u, hit.v);
+    if ns.dot(ng) < 0.0 {
+        ns = -ns;
+    }
+    // A shading normal that leaves the viewer below the horizon shades with the geometric one.
+    if ns.dot(wo) <= 0.0 {
+        ns = ng;
+    }
+    let frame = Frame::from_normal(ns);
+    let shape = scene.mesh.shape[t] as usize;
+    let material_id = scene.shapes.material[shape] as usize;
+    SurfaceHit {
+        p,
+        ng,
+        frame,
+        wo_local: frame.to_local(wo),
+        wo,
+        material: scene.shapes.material_ref[shape],
+        reflects: front || !scene.materials.one_sided[material_id],
+        light: scene.shapes.light[shape],
+        front,
+        triangle: hit.triangle,
+    }
+}
+
+/// Radiance the hit surface emits towards its viewer: Le on an emitting side, else 0.
+#[inline]
+pub fn emitted(scene: &Scene, s: &SurfaceHit) -> Vec3 {
+    match s.light {
+        Some(l) if s.front || scene.lights.two_sided[l as usize] => {
+            scene.lights.radiance[l as usize]
+        }
+        _ => Vec3::ZERO,
+    }
+}

@@ -1,0 +1,118 @@
+//! One value that describes how a render estimates light transport.
+
+pub use crate::pixel_filter::PixelFilter;
+use radiant_sampling::roulette::RoulettePolicy;
+use radiant_scene::RenderDefaults;
+use radiant_scene::render_defaults as scene_file;
+pub use radiant_scene::render_defaults::{
+    DirectLighting, DirectionSampling, LightSelection, RouletteChoice,
+};
+
+/// How paths are sampled. Every combination is an unbiased estimator of the same image.
+///
+/// `max_depth` counts path segments as Mitsuba 3 does: 1 shows only emitters seen directly,
+/// 2 adds direct light, and so on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct Strategy {
+    /// How continuation directions are chosen.
+    pub direction: DirectionSampling,
+    /// How direct light is estimated.
+    pub direct: DirectLighting,
+    /// How a light is chosen for next-event estimation.
+    pub light_select: LightSelection,
+    /// Which Russian-roulette policy ends paths.
+    pub rr: RouletteChoice,
+    /// First depth (segments traced) at which `Throughput` roulette applies.
+    pub rr_start_depth: u32,
+    /// Maximum path segments.
+    pub max_depth: u32,
+    /// Camera sample placement in the pixel.
+    pub pixel_filter: PixelFilter,
+    /// A deliberate fault, for negative-control tests only; `Fault::None` otherwise.
+    pub fault: Fault,
+}
+
+/// Deliberate estimator bugs that negative-control tests inject to show that the statistical
+/// tests catch them. Renders never set these.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum Fault {
+    /// The correct estimator.
+    #[default]
+    None,
+    /// The light pdf leaves out the light's pick probability (in NEE and in MIS weights).
+    OmitPickProbability,
+}
+
+impl Default for Strategy {
+    /// BSDF sampling, MIS with the balance heuristic, lights by power, reflectance roulette;
+    /// Mitsuba's rr_depth 5 and a max depth of 64 segments.
+    fn default() -> Self {
+        Self {
+            direction: DirectionSampling::Bsdf,
+            direct: DirectLighting::MisBalance,
+            light_select: LightSelection::Power,
+            rr: RouletteChoice::Reflectance,
+            rr_start_depth: 5,
+            max_depth: 64,
+            pixel_filter: PixelFilter::Box,
+            fault: Fault::None,
+        }
+    }
+}
+
+impl Strategy {
+    /// The default strategy with a scene's `[render]` suggestions applied.
+    pub fn from_scene(defaults: &RenderDefaults) -> Self {
+        let d = Self::default();
+        Self {
+            direction: defaults.direction.unwrap_or(d.direction),
+            direct: defaults.direct.unwrap_or(d.direct),
+            light_select: defaults.light_select.unwrap_or(d.light_select),
+            rr: defaults.rr.unwrap_or(d.rr),
+            rr_start_depth: defaults.rr_start_depth.unwrap_or(d.rr_start_depth),
+            max_depth: defaults.max_depth.unwrap_or(d.max_depth),
+            pixel_filter: match defaults.pixel_filter {
+                None => d.pixel_filter,
+                Some(scene_file::PixelFilter::Box) => PixelFilter::Box,
+                Some(scene_file::PixelFilter::Tent) => PixelFilter::Tent,
+            },
+            fault: Fault::None,
+        }
+    }
+
+    /// The roulette policy of `rr`.
+    pub fn roulette(&self) -> RoulettePolicy {
+        match self.rr {
+            RouletteChoice::Off => RoulettePolicy::Off,
+            RouletteChoice::Reflectance => RoulettePolicy::Reflectance,
+            RouletteChoice::SampledDirection => RoulettePolicy::SampledDirection,
+            RouletteChoice::Throughput => RoulettePolicy::Throughput {
+                start_depth: self.rr_start_depth,
+            },
+        }
+    }
+
+    /// A short label such as `bsdf+mis_balance+power+reflectance`, for reports.
+    pub fn label(&self) -> String {
+        format!(
+            "{}+{}+{}+{}",
+            word(&self.direction),
+            word(&self.direct),
+            word(&self.light_select),
+            word(&self.rr)
+        )
+    }
+}
+
+/// The snake-case word of a strategy enum, from its Debug name.
+fn word(value: &impl std::fmt::Debug) -> String {
+    let name = format!("{value:?}");
+    let mut out = String::new();
+    for (i, c) in name.chars().enumerate() {
+        if c.is_uppercase() && i > 0 {
+            out.push('_');
+        }
+        out.push(c.to_ascii_lowercase());
+    }
+    out
+}

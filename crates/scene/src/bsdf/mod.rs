@@ -1,0 +1,33 @@
+//! BSDFs, in the local shading frame (normal = +z).
+//!
+//! Conventions shared by every BSDF here:
+//! - wo and wi are unit vectors in the local frame, both pointing away from the surface;
+//! - the caller flips the frame to the side of wo for two-sided materials, so wo.z > 0 is the
+//!   outgoing side, and a reflection-only BSDF is 0 (value, pdf) or `None` (sample) whenever
+//!   wo.z ≤ 0 or wi.z ≤ 0;
+//! - `eval` is f in sr⁻¹, not multiplied by cosθi; `pdf` is per steradian of wi; colours are
+//!   linear RGB in a `Vec3`;
+//! - no method returns NaN or ±inf for unit inputs, α ∈ [1e-4, 1], and directions down to
+//!   grazing.
+//!
+//! The materials: [`Diffuse`] (Lambert), [`RoughConductor`] (microfacet GGX or Beckmann with
+//! Smith G1·G1, as Mitsuba 3's `roughconductor`) and [`Conductor`] (a smooth mirror, a delta).
+
+mod conductor;
+mod diffuse;
+mod fresnel;
+mod local;
+mod microfacet;
+mod rough_conductor;
+mod sample;
+
+#[cfg(test)]
+mod tests;
+
+pub use conductor::Conductor;
+pub use diffuse::Diffuse;
+pub use fresnel::{Fresnel, fresnel_conductor};
+pub use local::{half_vector, reflect};
+pub use microfacet::{MAX_ALPHA, MIN_ALPHA, MicrofacetDistribution};
+pub use rough_conductor::{RoughConductor, validate_alpha};
+pub use sample::BsdfSample;

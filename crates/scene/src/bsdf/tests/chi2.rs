@@ -1,0 +1,202 @@
+//! χ² goodness of fit of every sampler against its own pdf, and negative controls.
+
+use super::half_vector_domain::HalfVectorDomain;
+use super::{DISTRIBUTIONS, GOLD, direction, direction_z, log_alpha, rough};
+use crate::bsdf::{Diffuse, Fresnel, MicrofacetDistribution, RoughConductor};
+use glam::Vec3;
+use proptest::prelude::*;
+use radiant_sampling::testing::{ChiSquareOutcome, ChiSquareTest, SphereDomain, sidak_cases};
+
+/// Family-wise significance level of every χ² family (design.md §3).
+const ALPHA_FW: f64 = 0.01;
+/// Samples per χ² case.
+const SAMPLES: usize = 500_000;
+/// Cells: azimuth × polar parameter of the half vector.
+const RESOLUTION: [usize; 2] = [32, 40];
+/// Random (wo, α) cases per distribution, on top of the fixed ones.
+const RANDOM_CASES: u32 = 8;
+
+/// Fixed (wo, α) cases: normal to grazing (89.9° and cosθo = 1e-6), α from 1e-3 to 1.
+/// A negative polar angle means "cosθo = 1e-6". Each distribution runs those that are
+/// [`resolvable`] for it (all 13 for GGX, 12 for Beckmann).
+const FIXED_CASES: [(f64, f32); 13] = [
+    (0.0, 1e-3),
+    (30.0, 1e-3),
+    (85.0, 1e-3),
+    (45.0, 1e-2),
+    (89.9, 1e-2),
+    (80.0, 0.05),
+    (89.9, 0.1),
+    (0.0, 0.2),
+    (60.0, 0.3),
+    (89.0, 0.5),
+    (30.0, 1.0),
+    (89.9, 1.0),
+    (-1.0, 0.1),
+];
+
+/// Whether f32 directions resolve the lobe finely enough for the χ² cells.
+///
+/// The cells are laid out on the half vector m = (wo + wi)/|wo + wi|, recomputed from the f32
+/// wi; it carries an error of ~ulp(1)/|wo + wi| = 6e-8/(2 wo·m), against cells ~0.08α wide.
+/// - Lattice: for accepted samples wo·m ≳ max(cosθo, α)/2, so the error is below 1/200 of a
+///   cell when α·max(cosθo, α) ≥ 8e-5. Past that (grazing wo with α ~ 1e-3, e.g. 89.9° and
+///   α = 1e-3: a step of 1/4 cell) counts alias against the f32 lattice of wi.
+/// - Edge-on facets: Beckmann's sampled density D(m)cosθm does not vanish as wo·m → 0 (the
+///   visible-normal GGX density does), and at grazing those samples are accepted down to
+///   wo·m = cosθo/2; their m is resolved only if α·cosθo ≥ 2e-6 (cosθo = 1e-6 fails).
+///
+/// Outside these bounds the χ² test would detect f32 rounding rather than the sampler.
+fn resolvable(dist: MicrofacetDistribution, wo: Vec3, alpha: f32) -> bool {
+    let lattice = alpha * wo.z.max(alpha) >= 8e-5;
+    let edge_on = dist == MicrofacetDistribution::Ggx || alpha * wo.z >= 2e-6;
+    lattice && edge_on
+}
+
+fn fixed_wo(theta: f64) -> Vec3 {
+    if theta < 0.0 {
+        direction_z(1e-6, 33.0)
+    } else {
+        direction(theta, 33.0)
+    }
+}
+
+/// The χ² test of `sampler`'s directions against `pdf`, on cells laid out in half-vector
+/// space with the lobe's width α.
+fn chi2_rough(
+    sampler: &RoughConductor,
+    wo: Vec3,
+    alpha: f32,
+    pdf: impl Fn(Vec3) -> f64,
+) -> ChiSquareOutcome {
+    ChiSquareTest::new(HalfVectorDomain::new(wo, alpha))
+        .with_samples(SAMPLES)
+        .with_resolution(RESOLUTION)
+        .with_quadrature_splits(2)
+        .with_quadrature_tolerance(1e-5)
+        .run(|u| sampler.sample(wo, u).map(|s| s.wi), pdf)
+}
+
+fn check_rough(
+    dist: MicrofacetDistribution,
+    fresnel: Fresnel,
+    wo: Vec3,
+    alpha: f32,
+    cases: usize,
+) -> ChiSquareOutcome {
+    let bsdf = rough(dist, alpha, fresnel);
+    let start = std::time::Instant::now();
+    let outcome = chi2_rough(&bsdf, wo, alpha, |wi| bsdf.pdf(wo, wi) as f64);
+    eprintln!(
+        "χ² {dist:?} α={alpha:.3e} wo.z={:.3e}: {outcome} ({:.2?})",
+        wo.z,
+        start.elapsed()
+    );
+    let accepted = (SAMPLES - outcome.declined_samples) as f64 / SAMPLES as f64;
+    // Declined samples are those below the horizon: ∫ pdf over the upper hemisphere must
+    // equal the accepted fraction (binomial noise plus quadrature error).
+    let sigma = (accepted * (1.0 - accepted) / SAMPLES as f64).sqrt();
+    assert!(
+        (outcome.pdf_integral - accepted).abs() < 6.0 * sigma + 1e-3,
+        "{dist:?} α={alpha} wo={wo}: ∫pdf = {} but {accepted} of samples accepted",
+        outcome.pdf_integral
+    );
+    assert!(
+        outcome.passes(ALPHA_FW, cases),
+        "{dist:?} α={alpha} wo={wo}: {outcome}"
+    );
+    outcome
+}
+
+fn fixed_cases(dist: MicrofacetDistribution) {
+    let cases: Vec<(Vec3, f32)> = FIXED_CASES
+        .iter()
+        .map(|&(theta, alpha)| (fixed_wo(theta), alpha))
+        .filter(|&(wo, alpha)| resolvable(dist, wo, alpha))
+        .collect();
+    assert!(cases.len() >= 12, "{dist:?}: only {} cases", cases.len());
+    for (i, &(wo, alpha)) in cases.iter().enumerate() {
+        let fresnel = if i % 2 == 0 { Fresnel::None } else { GOLD };
+        check_rough(dist, fresnel, wo, alpha, cases.len());
+    }
+}
+
+#[test]
+fn ggx_sampling_matches_pdf_fixed_cases() {
+    fixed_cases(MicrofacetDistribution::Ggx);
+}
+
+#[test]
+fn beckmann_sampling_matches_pdf_fixed_cases() {
+    fixed_cases(MicrofacetDistribution::Beckmann);
+}
+
+proptest! {
+    #![proptest_config(sidak_cases(RANDOM_CASES))]
+
+    #[test]
+    fn ggx_sampling_matches_pdf_random_cases(
+        theta in 0.0f64..=89.9, phi in 0.0f64..360.0, alpha in log_alpha(-3.0, 0.0)
+    ) {
+        prop_assume!(resolvable(MicrofacetDistribution::Ggx, direction(theta, phi), alpha));
+        let cases = RANDOM_CASES as usize;
+        check_rough(MicrofacetDistribution::Ggx, GOLD, direction(theta, phi), alpha, cases);
+    }
+
+    #[test]
+    fn beckmann_sampling_matches_pdf_random_cases(
+        theta in 0.0f64..=89.9, phi in 0.0f64..360.0, alpha in log_alpha(-3.0, 0.0)
+    ) {
+        prop_assume!(resolvable(MicrofacetDistribution::Beckmann, direction(theta, phi), alpha));
+        let cases = RANDOM_CASES as usize;
+        check_rough(MicrofacetDistribution::Beckmann, GOLD, direction(theta, phi), alpha, cases);
+    }
+}
+
+#[test]
+fn diffuse_sampling_matches_pdf() {
+    let bsdf = Diffuse {
+        albedo: Vec3::new(0.8, 0.5, 0.2),
+    };
+    let wos = [Vec3::Z, direction(60.0, 10.0), direction(89.9, 200.0)];
+    for wo in wos {
+        let outcome = ChiSquareTest::new(SphereDomain).with_samples(SAMPLES).run(
+            |u| bsdf.sample(wo, u).map(|s| s.wi),
+            |wi| bsdf.pdf(wo, wi) as f64,
+        );
+        eprintln!("χ² diffuse wo.z={:.3e}: {outcome}", wo.z);
+        assert!(outcome.passes(ALPHA_FW, wos.len()), "{outcome}");
+        assert!((outcome.pdf_integral - 1.0).abs() < 1e-3, "{outcome}");
+    }
+}
+
+/// Negative control: Beckmann's sampler against GGX's pdf (the same α and wo) is rejected.
+#[test]
+fn beckmann_sampler_with_ggx_pdf_is_rejected() {
+    let cases = [(0.0, 1e-3), (30.0, 0.05), (60.0, 0.3), (45.0, 1.0)];
+    for (theta, alpha) in cases {
+        let wo = direction(theta, 33.0);
+        let sampler = rough(MicrofacetDistribution::Beckmann, alpha, Fresnel::None);
+        let ggx = rough(MicrofacetDistribution::Ggx, alpha, Fresnel::None);
+        let outcome = chi2_rough(&sampler, wo, alpha, |wi| ggx.pdf(wo, wi) as f64);
+        eprintln!("χ² negative control (Beckmann vs GGX pdf) α={alpha}: {outcome}");
+        assert!(
+            !outcome.passes(ALPHA_FW, 1),
+            "not rejected: θo={theta} α={alpha}: {outcome}"
+        );
+    }
+}
+
+/// Negative control: each distribution's pdf scaled by 1.05 is rejected.
+#[test]
+fn scaled_pdf_is_rejected() {
+    for dist in DISTRIBUTIONS {
+        let (wo, alpha) = (direction(40.0, 0.0), 0.02);
+        let bsdf = rough(dist, alpha, Fresnel::None);
+        let outcome = chi2_rough(&bsdf, wo, alpha, |wi| 1.05 * bsdf.pdf(wo, wi) as f64);
+        assert!(
+            !outcome.passes(ALPHA_FW, 1),
+            "not rejected: {dist:?}: {outcome}"
+        );
+    }
+}

@@ -1,0 +1,28 @@
+//! radiant-scene: an ECS-style scene of shapes with component columns, per-kind material
+//! tables, BSDFs, area lights, a pinhole camera, and the TOML + OBJ/MTL loader.
+//!
+//! - [`Scene`]: camera, [`TriangleMesh`], [`Shapes`], [`MaterialTable`], [`LightTable`],
+//!   background and the [`Bvh`](radiant_geometry::Bvh);
+//! - [`bsdf`]: the BSDFs, in the local shading frame;
+//! - [`load`]: the TOML + OBJ/MTL loader, documented key by key in `docs/scene-format.md`.
+
+pub mod bsdf;
+pub mod camera;
+pub mod error;
+pub mod light;
+pub mod load;
+pub mod material;
+pub mod mesh;
+pub mod render_defaults;
+pub mod scene;
+pub mod shape;
+
+pub use camera::{Camera, FovAxis};
+pub use error::{Location, SceneError};
+pub use light::{LightPoint, LightTable};
+pub use load::{load_scene, load_scene_from};
+pub use material::{MaterialDesc, MaterialKind, MaterialRef, MaterialTable};
+pub use mesh::TriangleMesh;
+pub use render_defaults::RenderDefaults;
+pub use scene::{Scene, SceneBuilder};
+pub use shape::Shapes;

@@ -1,0 +1,185 @@
+//! `[materials.NAME]` entries to material descriptions.
+
+use super::scene_file::MaterialEntry;
+use super::validate::check_reflectance;
+use crate::bsdf::{Conductor, Diffuse, Fresnel, MicrofacetDistribution, RoughConductor};
+use crate::material::MaterialDesc;
+use glam::Vec3;
+
+/// Smallest accepted roughness: smaller α is clamped to it (the BSDFs are tested down to it).
+pub const MIN_ALPHA: f32 = 1e-4;
+
+/// An error at a sub-key of the entry: (key relative to `materials.NAME`, reason).
+pub type EntryError = (String, String);
+
+fn err<T>(key: &str, message: impl Into<String>) -> Result<T, EntryError> {
+    Err((key.to_owned(), message.into()))
+}
+
+/// The material `entry` describes. With a `type`, it stands alone; without one, it patches
+/// `base` (the MTL material of the same name).
+pub fn desc_from_entry(
+    entry: &MaterialEntry,
+    base: Option<MaterialDesc>,
+) -> Result<MaterialDesc, EntryError> {
+    let kind = match (&entry.kind, base) {
+        (Some(kind), _) => kind.as_str(),
+        (None, Some(base)) => base.kind().name(),
+        (None, None) => {
+            return err(
+                "type",
+                "missing: no MTL material has this name, so give a `type`",
+            );
+        }
+    };
+    let base = base.filter(|b| b.kind().name() == kind && entry.kind.is_none());
+    match kind {
+        "diffuse" => diffuse(entry, base),
+        "rough_conductor" => rough_conductor(entry, base),
+        "conductor" => conductor(entry, base),
+        other => err(
+            "type",
+            format!(
+                "unknown material type `{other}`; expected one of diffuse, rough_conductor, conductor"
+            ),
+        ),
+    }
+}
+
+fn reject(kind: &str, keys: &[(&str, bool)]) -> Result<(), EntryError> {
+    match keys.iter().find(|(_, present)| *present) {
+        Some((key, _)) => err(key, format!("does not apply to a `{kind}` material")),
+        None => Ok(()),
+    }
+}
+
+fn diffuse(e: &MaterialEntry, base: Option<MaterialDesc>) -> Result<MaterialDesc, EntryError> {
+    reject(
+        "diffuse",
+        &[
+            ("distribution", e.distribution.is_some()),
+            ("alpha", e.alpha.is_some()),
+            ("eta", e.eta.is_some()),
+            ("k", e.k.is_some()),
+            ("fresnel", e.fresnel.is_some()),
+            ("specular_reflectance", e.specular_reflectance.is_some()),
+        ],
+    )?;
+    let base_albedo = match base {
+        Some(MaterialDesc::Diffuse(d)) => d.albedo,
+        _ => Vec3::splat(0.5),
+    };
+    let albedo = e.albedo.map(Vec3::from).unwrap_or(base_albedo);
+    check_reflectance(albedo).or_else(|m| err("albedo", m))?;
+    Ok(MaterialDesc::Diffuse(Diffuse { albedo }))
+}
+
+fn rough_conductor(
+    e: &MaterialEntry,
+    base: Option<MaterialDesc>,
+) -> Result<MaterialDesc, EntryError> {
+    reject("rough_conductor", &[("albedo", e.albedo.is_some())])?;
+    let base = match base {
+        Some(MaterialDesc::RoughConductor(r)) => Some(r),
+        _ => None,
+    };
+    let distribution = match e.distribution.as_deref() {
+        None => base.map_or(MicrofacetDistribution::Ggx, |b| b.distribution),
+        Some("ggx") => MicrofacetDistribution::Ggx,
+        Some("beckmann") => MicrofacetDistribution::Beckmann,
+        Some(other) => {
+            return err(
+                "distribution",
+                format!("unknown distribution `{other}`; expected ggx or beckmann"),
+            );
+        }
+    };
+    let alpha = match (e.alpha, base) {
+        (Some(a), _) => a,
+        (None, Some(b)) => b.alpha,
+        (None, None) => {
+            return err(
+                "alpha",
+                "missing: a rough_conductor needs its roughness alpha in (0, 1]",
+            );
+        }
+    };
+    if !(alpha > 0.0 && alpha <= 1.0) {
+        return err("alpha", format!("must lie in (0, 1], got {alpha}"));
+    }
+    let (fresnel, specular_reflectance) =
+        fresnel_and_reflectance(e, base.map(|b| (b.fresnel, b.specular_reflectance)))?;
+    Ok(MaterialDesc::RoughConductor(RoughConductor {
+        distribution,
+        alpha: alpha.max(MIN_ALPHA),
+        fresnel,
+        specular_reflectance,
+    }))
+}
+
+fn conductor(e: &MaterialEntry, base: Option<MaterialDesc>) -> Result<MaterialDesc, EntryError> {
+    reject(
+        "conductor",
+        &[
+            ("albedo", e.albedo.is_some()),
+            ("distribution", e.distribution.is_some()),
+            ("alpha", e.alpha.is_some()),
+        ],
+    )?;
+    let base = match base {
+        Some(MaterialDesc::Conductor(c)) => Some((c.fresnel, c.specular_reflectance)),
+        _ => None,
+    };
+    let (fresnel, specular_reflectance) = fresnel_and_reflectance(e, base)?;
+    Ok(MaterialDesc::Conductor(Conductor {
+        fresnel,
+        specular_reflectance,
+    }))
+}
+
+fn fresnel_and_reflectance(
+    e: &MaterialEntry,
+    base: Option<(Fresnel, Vec3)>,
+) -> Result<(Fresnel, Vec3), EntryError> {
+    let (base_fresnel, base_reflectance) = base.unwrap_or((Fresnel::None, Vec3::ONE));
+    let fresnel = match (e.fresnel.as_deref(), e.eta, e.k) {
+        (Some("none"), None, None) => Fresnel::None,
+        (Some("none"), _, _) => return err("fresnel", "is `none`, so eta and k must not be given"),
+        (Some("conductor") | None, Some(eta), Some(k)) => {
+            let (eta, k) = (Vec3::from(eta), Vec3::from(k));
+            if !(eta.is_finite() && eta.min_element() > 0.0) {
+                return err(
+                    "eta",
+                    format!("must be finite and > 0 in every channel, got {eta}"),
+                );
+            }
+            if !(k.is_finite() && k.min_element() >= 0.0) {
+                return err(
+                    "k",
+                    format!("must be finite and ≥ 0 in every channel, got {k}"),
+                );
+            }
+            Fresnel::Conductor { eta, k }
+        }
+        (Some("conductor"), _, _) => return err("fresnel", "`conductor` needs both eta and k"),
+        (None, None, None) => base_fresnel,
+        (None, _, _) => {
+            return err(
+                if e.eta.is_some() { "k" } else { "eta" },
+                "eta and k come together",
+            );
+        }
+        (Some(other), _, _) => {
+            return err(
+                "fresnel",
+                format!("unknown Fresnel `{other}`; expected conductor or none"),
+            );
+        }
+    };
+    let specular_reflectance = e
+        .specular_reflectance
+        .map(Vec3::from)
+        .unwrap_or(base_reflectance);
+    check_reflectance(specular_reflectance).or_else(|m| err("specular_reflectance", m))?;
+    Ok((fresnel, specular_reflectance))
+}

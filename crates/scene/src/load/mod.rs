@@ -1,0 +1,311 @@
+//! The TOML + OBJ/MTL scene loader. The format is documented key by key in
+//! `docs/scene-format.md`; every error names the file, the line or key, and the problem.
+
+mod files;
+mod line_counter;
+mod material_entry;
+mod mtl;
+mod obj;
+mod scene_file;
+mod transform;
+mod validate;
+
+pub use files::{DiskFiles, FileSource, MAX_FILE_BYTES, MemoryFiles};
+pub use material_entry::MIN_ALPHA;
+pub use mtl::MIRROR_SHININESS;
+
+use crate::camera::{Camera, CameraError, FovAxis};
+use crate::error::SceneError;
+use crate::material::MaterialDesc;
+use crate::scene::{BuildSceneError, Scene, SceneBuilder};
+use glam::{Mat3, Mat4, Vec3};
+use obj::{ObjFile, ObjShape, read_obj};
+use radiant_geometry::BuildPreset;
+use scene_file::{CameraSection, FovAxisName, MeshEntry, SceneFile};
+use std::collections::HashMap;
+use std::path::Path;
+use validate::check_radiance;
+
+/// Load the TOML scene at `path`, its OBJ and MTL files (relative to it), and build its BVH.
+pub fn load_scene(path: impl AsRef<Path>) -> Result<Scene, SceneError> {
+    load_scene_from(path.as_ref(), &DiskFiles)
+}
+
+/// [`load_scene`], reading every file through `files`.
+pub fn load_scene_from(path: &Path, files: &dyn FileSource) -> Result<Scene, SceneError> {
+    let bytes = files
+        .read(path)
+        .map_err(|e| SceneError::file(path, format!("cannot read scene file: {e}")))?;
+    let text = std::str::from_utf8(&bytes)
+        .map_err(|e| SceneError::file(path, format!("is not UTF-8 text: {e}")))?;
+    let parsed: SceneFile = toml::from_str(text).map_err(|e| toml_error(path, text, &e))?;
+    let camera = camera_of(path, &parsed.camera)?;
+    let background = match parsed.background {
+        Some(b) => {
+            let b = Vec3::from(b);
+            check_radiance(b).map_err(|m| SceneError::key(path, "background", m))?;
+            Some(b)
+        }
+        None => None,
+    };
+    let dir = path.parent().unwrap_or(Path::new(""));
+    let objs = parsed
+        .mesh
+        .iter()
+        .map(|m| read_obj(&dir.join(&m.file), files))
+        .collect::<Result<Vec<_>, _>>()?;
+    let catalogue = Catalogue::new(path, &parsed, &objs)?;
+    let mut builder = SceneBuilder::default();
+    let mut ids: HashMap<String, u32> = HashMap::new();
+    for (i, (entry, obj)) in parsed.mesh.iter().zip(&objs).enumerate() {
+        let obj_path = dir.join(&entry.file);
+        let placement = placement_of(path, i, entry)?;
+        for shape in &obj.shapes {
+            let name = material_name(path, i, entry, obj, shape, &catalogue)?;
+            let material = catalogue.id(&name, &mut builder, &mut ids);
+            let emission = catalogue.emission[&name];
+            add_shape(
+                &mut builder,
+                &obj_path,
+                shape,
+                &placement,
+                material,
+                emission,
+                &name,
+            )?;
+        }
+    }
+    builder
+        .build(
+            path.to_path_buf(),
+            camera,
+            background,
+            parsed.render,
+            BuildPreset::Medium,
+        )
+        .map_err(|e| match e {
+            BuildSceneError::Empty => SceneError::key(path, "mesh", "the scene has no triangles"),
+            BuildSceneError::Geometry(g) => {
+                SceneError::file(path, format!("cannot build the BVH: {g}"))
+            }
+        })
+}
+
+/// A toml/serde error, at the line its span starts on.
+fn toml_error(path: &Path, text: &str, e: &toml::de::Error) -> SceneError {
+    let message = e.message().trim().to_owned();
+    match e.span() {
+        Some(span) => {
+            let line = text[..span.start.min(text.len())].matches('\n').count() + 1;
+            SceneError::line(path, line, message)
+        }
+        None => SceneError::file(path, message),
+    }
+}
+
+fn camera_of(path: &Path, c: &CameraSection) -> Result<Camera, SceneError> {
+    let axis = match c.fov_axis {
+        FovAxisName::X => FovAxis::X,
+        FovAxisName::Y => FovAxis::Y,
+    };
+    let [position, look_at, up] = [c.position, c.look_at, c.up].map(Vec3::from);
+    Camera::new(position, look_at, up, c.fov, axis, c.resolution).map_err(|e| {
+        let key = match e {
+            CameraError::Resolution(_) => "camera.resolution",
+            CameraError::FieldOfView(_) => "camera.fov",
+            CameraError::DegenerateBasis => "camera",
+        };
+        SceneError::key(path, key, e.to_string())
+    })
+}
+
+/// Every material a scene can refer to, by name, with its emission; filed into the builder's
+/// table only when a shape first uses it, so unused materials cost nothing.
+struct Catalogue {
+    desc: HashMap<String, (MaterialDesc, bool)>,
+    emission: HashMap<String, Option<(Vec3, bool)>>,
+}
+
+/// Name of the material given to shapes that have none.
+const DEFAULT_MATERIAL: &str = "default";
+
+impl Catalogue {
+    fn new(path: &Path, parsed: &SceneFile, objs: &[ObjFile]) -> Result<Self, SceneError> {
+        let mut base: HashMap<String, mtl::MtlMaterial> = HashMap::new();
+        for obj in objs {
+            for (m, file) in &obj.materials {
+                if !base.contains_key(&m.name) {
+                    base.insert(m.name.clone(), mtl::map_mtl(file, m)?);
+                }
+            }
+        }
+        let mut desc = HashMap::new();
+        let mut emission = HashMap::new();
+        for (name, m) in &base {
+            desc.insert(name.clone(), (m.desc, false));
+            emission.insert(name.clone(), m.emission.map(|le| (le, false)));
+        }
+        for (name, entry) in &parsed.materials {
+            let key = |k: &str| {
+                if k.is_empty() {
+                    format!("materials.{name}")
+                } else {
+                    format!("materials.{name}.{k}")
+                }
+            };
+            let mtl = base.get(name);
+            let d = material_entry::desc_from_entry(entry, mtl.map(|m| m.desc))
+                .map_err(|(k, m)| SceneError::key(path, key(&k), m))?;
+            let le = match entry.emission {
+                Some(le) => {
+                    let le = Vec3::from(le);
+                    check_radiance(le).map_err(|m| SceneError::key(path, key("emission"), m))?;
+                    (le.max_element() > 0.0).then_some(le)
+                }
+                None => mtl.and_then(|m| m.emission),
+            };
+            desc.insert(name.clone(), (d, entry.one_sided.unwrap_or(false)));
+            emission.insert(
+                name.clone(),
+                le.map(|le| (le, entry.two_sided.unwrap_or(false))),
+            );
+        }
+        if !desc.contains_key(DEFAULT_MATERIAL) {
+            let grey = MaterialDesc::Diffuse(crate::bsdf::Diffuse {
+                albedo: Vec3::splat(0.5),
+            });
+            desc.insert(DEFAULT_MATERIAL.to_owned(), (grey, false));
+            emission.insert(DEFAULT_MATERIAL.to_owned(), None);
+        }
+        Ok(Self { desc, emission })
+    }
+
+    /// The global id of `name`, filing it into the table on first use.
+    fn id(&self, name: &str, builder: &mut SceneBuilder, ids: &mut HashMap<String, u32>) -> u32 {
+        if let Some(&id) = ids.get(name) {
+            return id;
+        }
+        let (desc, one_sided) = self.desc[name];
+        let id = builder.materials.push(name, desc, one_sided);
+        ids.insert(name.to_owned(), id);
+        id
+    }
+}
+
+fn material_name(
+    path: &Path,
+    i: usize,
+    entry: &MeshEntry,
+    obj: &ObjFile,
+    shape: &ObjShape,
+    catalogue: &Catalogue,
+) -> Result<String, SceneError> {
+    let name = match (&entry.material, shape.material) {
+        (Some(name), _) => name.clone(),
+        (None, Some(m)) => obj
+            .materials
+            .get(m)
+            .map_or(DEFAULT_MATERIAL.to_owned(), |(m, _)| m.name.clone()),
+        (None, None) => DEFAULT_MATERIAL.to_owned(),
+    };
+    if catalogue.desc.contains_key(&name) {
+        Ok(name)
+    } else {
+        Err(SceneError::key(
+            path,
+            format!("mesh[{i}].material"),
+            format!("no material is called `{name}`"),
+        ))
+    }
+}
+
+/// How a mesh entry places its OBJ in the world.
+struct Placement {
+    matrix: Mat4,
+    normal_matrix: Mat3,
+    mirrored: bool,
+}
+
+fn placement_of(path: &Path, i: usize, entry: &MeshEntry) -> Result<Placement, SceneError> {
+    let matrix = match &entry.transform {
+        Some(t) => transform::matrix_of(t).map_err(|(k, m)| {
+            let key = if k.is_empty() {
+                format!("mesh[{i}].transform")
+            } else {
+                format!("mesh[{i}].transform.{k}")
+            };
+            SceneError::key(path, key, m)
+        })?,
+        None => Mat4::IDENTITY,
+    };
+    let linear = Mat3::from_mat4(matrix);
+    Ok(Placement {
+        matrix,
+        normal_matrix: linear.inverse().transpose(),
+        mirrored: linear.determinant() < 0.0,
+    })
+}
+
+fn add_shape(
+    builder: &mut SceneBuilder,
+    obj_path: &Path,
+    shape: &ObjShape,
+    placement: &Placement,
+    material: u32,
+    emission: Option<(Vec3, bool)>,
+    material_name: &str,
+) -> Result<(), SceneError> {
+    let positions: Vec<Vec3> = shape
+        .positions
+        .iter()
+        .map(|&p| placement.matrix.transform_point3(p))
+        .collect();
+    if let Some(v) = positions.iter().position(|p| !p.is_finite()) {
+        return Err(SceneError::key(
+            obj_path,
+            format!("o {}", shape.name),
+            format!(
+                "vertex {} is not finite after the transform: {}",
+                v + 1,
+                shape.positions[v]
+            ),
+        ));
+    }
+    let normals: Vec<Vec3> = shape
+        .normals
+        .iter()
+        .map(|&n| {
+            let n = (placement.normal_matrix * n).normalize_or_zero();
+            if n.is_finite() { n } else { Vec3::ZERO }
+        })
+        .collect();
+    let indices: Vec<[u32; 3]> = if placement.mirrored {
+        shape.indices.iter().map(|&[a, b, c]| [a, c, b]).collect()
+    } else {
+        shape.indices.clone()
+    };
+    builder
+        .add_shape(
+            &shape.name,
+            &positions,
+            &normals,
+            &indices,
+            material,
+            emission,
+        )
+        .map(|_| ())
+        .map_err(|e| {
+            let reason = match e {
+                crate::light::LightError::ZeroArea => "has zero area",
+                crate::light::LightError::NonFinite => "has an area or power that is not finite",
+            };
+            SceneError::key(
+                obj_path,
+                format!("o {}", shape.name),
+                format!("is an emitter (material `{material_name}`) but {reason}"),
+            )
+        })
+}
+
+#[cfg(test)]
+mod tests;

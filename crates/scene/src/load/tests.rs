@@ -1,0 +1,333 @@
+//! The loader on valid scenes and on every kind of malformed input: each malformed input must
+//! give `Err` naming the file, the line or key, and the reason.
+
+use super::*;
+use crate::error::Location;
+use crate::material::MaterialKind;
+
+const QUAD_OBJ: &str = "\
+mtllib quad.mtl
+o floor
+v -1 0 -1
+v 1 0 -1
+v 1 0 1
+v -1 0 1
+usemtl white
+f 1 4 3 2
+o light
+v -0.2 1 -0.2
+v 0.2 1 -0.2
+v 0.2 1 0.2
+v -0.2 1 0.2
+usemtl light
+f 5 6 7 8
+";
+
+const QUAD_MTL: &str = "\
+newmtl white
+Kd 0.8 0.8 0.8
+newmtl light
+Kd 0 0 0
+Ke 10 10 10
+";
+
+const CAMERA: &str = "\
+[camera]
+position = [0, 1, 3]
+look_at = [0, 0.5, 0]
+fov = 40
+resolution = [32, 24]
+";
+
+fn files(scene: &str) -> MemoryFiles {
+    let mut f = MemoryFiles::default();
+    f.insert("s/scene.toml", scene)
+        .insert("s/quad.obj", QUAD_OBJ)
+        .insert("s/quad.mtl", QUAD_MTL);
+    f
+}
+
+fn scene_with(extra: &str) -> String {
+    format!("{CAMERA}\n[[mesh]]\nfile = \"quad.obj\"\n{extra}")
+}
+
+fn load(files: &MemoryFiles) -> Result<Scene, SceneError> {
+    load_scene_from(Path::new("s/scene.toml"), files)
+}
+
+fn load_err(files: &MemoryFiles) -> SceneError {
+    match load(files) {
+        Ok(_) => panic!("expected an error"),
+        Err(e) => e,
+    }
+}
+
+fn assert_key(e: &SceneError, file: &str, key: &str, reason: &str) {
+    assert_eq!(e.file, Path::new(file), "{e}");
+    assert_eq!(e.location, Location::Key(key.to_owned()), "{e}");
+    assert!(e.message.contains(reason), "{e}");
+}
+
+fn assert_line(e: &SceneError, file: &str, line: usize, reason: &str) {
+    assert_eq!(e.file, Path::new(file), "{e}");
+    assert_eq!(e.location, Location::Line(line), "{e}");
+    assert!(e.message.contains(reason), "{e}");
+}
+
+#[test]
+fn a_valid_scene_loads_with_its_counts() {
+    let scene = load(&files(&scene_with(""))).unwrap();
+    assert_eq!(scene.mesh.triangle_count(), 4);
+    assert_eq!(scene.shapes.len(), 2);
+    assert_eq!(scene.lights.len(), 1);
+    assert_eq!(scene.lights.radiance[0], Vec3::splat(10.0));
+    assert!((scene.lights.area[0] - 0.16).abs() < 1e-6);
+    assert_eq!(scene.materials.kinds_present(), vec![MaterialKind::Diffuse]);
+    assert_eq!(scene.materials.count(MaterialKind::Diffuse), 2);
+    assert_eq!(
+        scene.shapes.name,
+        vec!["floor".to_owned(), "light".to_owned()]
+    );
+}
+
+#[test]
+fn the_light_faces_where_its_winding_says() {
+    let scene = load(&files(&scene_with(""))).unwrap();
+    let t = scene.shapes.first_triangle[1] as usize;
+    // f 5 6 7 8 runs counter-clockwise seen from below (-y), so the light emits downwards.
+    assert!(scene.mesh.geometric_normal(t).y < -0.99);
+}
+
+#[test]
+fn a_mirroring_transform_keeps_the_emitting_side() {
+    let extra = "transform = { scale = [1, 1, -1] }\n";
+    let scene = load(&files(&scene_with(extra))).unwrap();
+    let t = scene.shapes.first_triangle[1] as usize;
+    assert!(scene.mesh.geometric_normal(t).y < -0.99);
+}
+
+#[test]
+fn toml_overrides_the_mtl_material_of_the_same_name() {
+    let extra = "\n[materials.white]\ntype = \"rough_conductor\"\nalpha = 0.2\n\n[materials.light]\nemission = [1, 2, 3]\ntwo_sided = true\n";
+    let scene = load(&files(&scene_with(extra))).unwrap();
+    assert_eq!(scene.materials.count(MaterialKind::RoughConductor), 1);
+    assert_eq!(scene.lights.radiance[0], Vec3::new(1.0, 2.0, 3.0));
+    assert!(scene.lights.two_sided[0]);
+    let expected = 2.0 * core::f32::consts::PI * 0.16 * 2.0;
+    assert!(
+        (scene.lights.power[0] - expected).abs() < 1e-4,
+        "{}",
+        scene.lights.power[0]
+    );
+}
+
+#[test]
+fn unused_materials_are_not_filed() {
+    let extra = "\n[materials.gold]\ntype = \"conductor\"\neta = [0.14, 0.37, 1.44]\nk = [3.98, 2.38, 1.60]\n";
+    let scene = load(&files(&scene_with(extra))).unwrap();
+    assert_eq!(scene.materials.count(MaterialKind::Conductor), 0);
+    assert!(scene.materials.id_of("gold").is_none());
+}
+
+#[test]
+fn mesh_material_override_applies_to_every_object() {
+    let extra = "material = \"gold\"\n\n[materials.gold]\ntype = \"conductor\"\n";
+    let scene = load(&files(&scene_with(extra))).unwrap();
+    assert_eq!(
+        scene.materials.kinds_present(),
+        vec![MaterialKind::Conductor]
+    );
+    assert!(scene.lights.is_empty());
+}
+
+#[test]
+fn missing_scene_file() {
+    let e = load_err(&MemoryFiles::default());
+    assert_eq!(
+        (e.file.as_path(), &e.location),
+        (Path::new("s/scene.toml"), &Location::File)
+    );
+    assert!(e.message.contains("cannot read scene file"), "{e}");
+}
+
+#[test]
+fn missing_obj_file() {
+    let mut f = files(&scene_with(""));
+    f.files.remove(Path::new("s/quad.obj"));
+    let e = load_err(&f);
+    assert_eq!(
+        (e.file.as_path(), &e.location),
+        (Path::new("s/quad.obj"), &Location::File)
+    );
+    assert!(e.message.contains("cannot read OBJ file"), "{e}");
+}
+
+#[test]
+fn missing_mtl_file() {
+    let mut f = files(&scene_with(""));
+    f.files.remove(Path::new("s/quad.mtl"));
+    let e = load_err(&f);
+    assert_eq!(
+        (e.file.as_path(), &e.location),
+        (Path::new("s/quad.mtl"), &Location::File)
+    );
+}
+
+#[test]
+fn bad_toml_type() {
+    let scene = scene_with("").replace("fov = 40", "fov = \"wide\"");
+    let e = load_err(&files(&scene));
+    assert_line(&e, "s/scene.toml", 4, "invalid type");
+}
+
+#[test]
+fn unknown_key() {
+    let e = load_err(&files(&scene_with("colour = 3\n")));
+    assert_line(&e, "s/scene.toml", 9, "unknown field `colour`");
+}
+
+#[test]
+fn unknown_material_type() {
+    let e = load_err(&files(&scene_with(
+        "\n[materials.white]\ntype = \"glass\"\n",
+    )));
+    assert_key(
+        &e,
+        "s/scene.toml",
+        "materials.white.type",
+        "unknown material type `glass`",
+    );
+}
+
+#[test]
+fn negative_radiance() {
+    let e = load_err(&files(&scene_with(
+        "\n[materials.light]\nemission = [1, -2, 1]\n",
+    )));
+    assert_key(
+        &e,
+        "s/scene.toml",
+        "materials.light.emission",
+        "finite and ≥ 0",
+    );
+}
+
+#[test]
+fn nan_radiance() {
+    let e = load_err(&files(&scene_with(
+        "\n[materials.light]\nemission = [1, nan, 1]\n",
+    )));
+    assert_key(
+        &e,
+        "s/scene.toml",
+        "materials.light.emission",
+        "finite and ≥ 0",
+    );
+}
+
+#[test]
+fn negative_radiance_in_the_mtl() {
+    let mut f = files(&scene_with(""));
+    f.insert("s/quad.mtl", QUAD_MTL.replace("Ke 10 10 10", "Ke 10 -1 10"));
+    let e = load_err(&f);
+    assert_key(&e, "s/quad.mtl", "newmtl light / Ke", "finite and ≥ 0");
+}
+
+#[test]
+fn zero_area_light() {
+    let mut f = files(&scene_with(""));
+    f.insert(
+        "s/quad.obj",
+        QUAD_OBJ.replace("v 0.2 1 0.2\nv -0.2 1 0.2", "v 0.2 1 -0.2\nv -0.2 1 -0.2"),
+    );
+    let e = load_err(&f);
+    assert_key(&e, "s/quad.obj", "o light", "zero area");
+}
+
+#[test]
+fn resolution_zero() {
+    let e = load_err(&files(&scene_with("").replace("[32, 24]", "[0, 24]")));
+    assert_key(&e, "s/scene.toml", "camera.resolution", "got 0 x 24");
+}
+
+#[test]
+fn resolution_over_the_limit() {
+    let e = load_err(&files(&scene_with("").replace("[32, 24]", "[32, 32769]")));
+    assert_key(&e, "s/scene.toml", "camera.resolution", "1..=32768");
+}
+
+#[test]
+fn negative_resolution_is_a_type_error() {
+    let e = load_err(&files(&scene_with("").replace("[32, 24]", "[-32, 24]")));
+    assert_line(&e, "s/scene.toml", 5, "invalid value");
+}
+
+#[test]
+fn obj_with_out_of_range_indices() {
+    let mut f = files(&scene_with(""));
+    f.insert("s/quad.obj", QUAD_OBJ.replace("f 5 6 7 8", "f 5 6 7 9"));
+    let e = load_err(&f);
+    assert_line(
+        &e,
+        "s/quad.obj",
+        15,
+        "vertex index 9 is out of range: 8 defined",
+    );
+}
+
+#[test]
+fn obj_with_a_bad_number() {
+    let mut f = files(&scene_with(""));
+    f.insert("s/quad.obj", QUAD_OBJ.replace("v 1 0 1", "v 1 zero 1"));
+    let e = load_err(&f);
+    assert_line(&e, "s/quad.obj", 5, "position parse error");
+}
+
+#[test]
+fn obj_with_a_nan_vertex() {
+    let mut f = files(&scene_with(""));
+    f.insert("s/quad.obj", QUAD_OBJ.replace("v 1 0 1", "v 1 nan 1"));
+    let e = load_err(&f);
+    assert_key(&e, "s/quad.obj", "o floor", "not finite");
+}
+
+#[test]
+fn empty_scene() {
+    let e = load_err(&files(CAMERA));
+    assert_key(&e, "s/scene.toml", "mesh", "no triangles");
+}
+
+#[test]
+fn unknown_mesh_material() {
+    let e = load_err(&files(&scene_with("material = \"nothing\"\n")));
+    assert_key(
+        &e,
+        "s/scene.toml",
+        "mesh[0].material",
+        "no material is called `nothing`",
+    );
+}
+
+#[test]
+fn alpha_out_of_range() {
+    let e = load_err(&files(&scene_with(
+        "\n[materials.white]\ntype = \"rough_conductor\"\nalpha = 1.5\n",
+    )));
+    assert_key(&e, "s/scene.toml", "materials.white.alpha", "(0, 1]");
+}
+
+#[test]
+fn albedo_over_one() {
+    let e = load_err(&files(&scene_with(
+        "\n[materials.white]\nalbedo = [1.2, 0.5, 0.5]\n",
+    )));
+    assert_key(&e, "s/scene.toml", "materials.white.albedo", "[0, 1]");
+}
+
+#[test]
+fn degenerate_camera() {
+    let e = load_err(&files(
+        &scene_with("").replace("look_at = [0, 0.5, 0]", "look_at = [0, 1, 3]"),
+    ));
+    assert_key(&e, "s/scene.toml", "camera", "look_at must differ");
+}

@@ -1,0 +1,127 @@
+//! Materials stored per kind, so that only kinds present in a scene get work.
+
+use crate::bsdf::{Conductor, Diffuse, RoughConductor};
+
+/// The kinds of material Radiant shades. Each kind has its own table and shading kernel.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+#[repr(u8)]
+pub enum MaterialKind {
+    /// Lambertian reflection ([`Diffuse`]).
+    Diffuse = 0,
+    /// Microfacet conductor, GGX or Beckmann ([`RoughConductor`]).
+    RoughConductor = 1,
+    /// Smooth mirror, a Dirac delta ([`Conductor`]).
+    Conductor = 2,
+}
+
+impl MaterialKind {
+    /// Every kind, in table order.
+    pub const ALL: [MaterialKind; 3] = [Self::Diffuse, Self::RoughConductor, Self::Conductor];
+
+    /// The kind's name as scene files spell it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Diffuse => "diffuse",
+            Self::RoughConductor => "rough_conductor",
+            Self::Conductor => "conductor",
+        }
+    }
+}
+
+/// A material's kind and its row in that kind's table.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct MaterialRef {
+    /// Which table.
+    pub kind: MaterialKind,
+    /// Row in that table.
+    pub index: u32,
+}
+
+/// One material as a loader describes it, before it is filed into its kind's table.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum MaterialDesc {
+    /// A Lambertian surface.
+    Diffuse(Diffuse),
+    /// A rough conductor.
+    RoughConductor(RoughConductor),
+    /// A smooth mirror.
+    Conductor(Conductor),
+}
+
+impl MaterialDesc {
+    /// The kind of this material.
+    pub fn kind(&self) -> MaterialKind {
+        match self {
+            Self::Diffuse(_) => MaterialKind::Diffuse,
+            Self::RoughConductor(_) => MaterialKind::RoughConductor,
+            Self::Conductor(_) => MaterialKind::Conductor,
+        }
+    }
+}
+
+/// Every material of a scene: a name and reference per global material id, and one table per
+/// kind.
+///
+/// Invariants: `names`, `refs` and `one_sided` have one entry per global id; `refs[i]` indexes
+/// the table of its kind. A material that is `one_sided` is black seen from its back face;
+/// otherwise shading flips to the side of wo (the default).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct MaterialTable {
+    /// Material names, by global id.
+    pub names: Vec<String>,
+    /// Kind and row, by global id.
+    pub refs: Vec<MaterialRef>,
+    /// Whether the BSDF is one-sided, by global id.
+    pub one_sided: Vec<bool>,
+    /// The diffuse table.
+    pub diffuse: Vec<Diffuse>,
+    /// The rough-conductor table.
+    pub rough_conductor: Vec<RoughConductor>,
+    /// The mirror table.
+    pub conductor: Vec<Conductor>,
+}
+
+impl MaterialTable {
+    /// Files `desc` under `name` and returns its global id.
+    pub fn push(&mut self, name: &str, desc: MaterialDesc, one_sided: bool) -> u32 {
+        let index = match desc {
+            MaterialDesc::Diffuse(m) => push_row(&mut self.diffuse, m),
+            MaterialDesc::RoughConductor(m) => push_row(&mut self.rough_conductor, m),
+            MaterialDesc::Conductor(m) => push_row(&mut self.conductor, m),
+        };
+        self.names.push(name.to_owned());
+        self.refs.push(MaterialRef {
+            kind: desc.kind(),
+            index,
+        });
+        self.one_sided.push(one_sided);
+        (self.names.len() - 1) as u32
+    }
+
+    /// Number of materials of `kind`.
+    pub fn count(&self, kind: MaterialKind) -> usize {
+        match kind {
+            MaterialKind::Diffuse => self.diffuse.len(),
+            MaterialKind::RoughConductor => self.rough_conductor.len(),
+            MaterialKind::Conductor => self.conductor.len(),
+        }
+    }
+
+    /// The kinds that have at least one material: the only kinds whose code a render runs.
+    pub fn kinds_present(&self) -> Vec<MaterialKind> {
+        MaterialKind::ALL
+            .into_iter()
+            .filter(|&k| self.count(k) > 0)
+            .collect()
+    }
+
+    /// The global id of the material called `name`.
+    pub fn id_of(&self, name: &str) -> Option<u32> {
+        self.names.iter().position(|n| n == name).map(|i| i as u32)
+    }
+}
+
+fn push_row<T>(table: &mut Vec<T>, row: T) -> u32 {
+    table.push(row);
+    (table.len() - 1) as u32
+}

@@ -1,0 +1,6 @@
+//! Hostile scene files: loading must give a scene or an error naming the file, never a panic.
+#![no_main]
+
+libfuzzer_sys::fuzz_target!(|data: &[u8]| {
+    radiant_tests::fuzz_bodies::scene_toml(data);
+});
