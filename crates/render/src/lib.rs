@@ -10,7 +10,7 @@
 //!
 //! - [`strategy`]: the sampling choices of a run; [`integrators`]: recursive v0 and the loop;
 //!   [`shading`]: surface hits, BSDF dispatch by kind, direction and light sampling with MIS;
-//! - [`render`]: the tiled, deterministic driver.
+//! - [`render`](mod@render): the tiled, deterministic driver.
 //!
 //! Radiance values are linear RGB throughout; only [`output::png`] encodes to sRGB.
 

@@ -1,0 +1,34 @@
+//! `radiant`: the command line. It only parses arguments and calls radiant-render.
+
+mod render_command;
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+/// Radiant, a physically based CPU path tracer.
+#[derive(Parser)]
+#[command(name = "radiant", version, about)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Render a scene to EXR and/or PNG.
+    Render(render_command::RenderArgs),
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Render(args) => render_command::run(&args),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(message) => {
+            eprintln!("radiant: {message}");
+            ExitCode::FAILURE
+        }
+    }
+}
