@@ -8,6 +8,17 @@ use obvhs::cwbvh::{builder::build_cwbvh_from_tris, node::CwBvhNode};
 use crate::soa::TriangleSoA;
 use crate::traverse::{Dispatch, Kernel, MAX_DEPTH};
 use crate::triangle::is_degenerate;
+
+/// The power of two `s` that brings the largest coordinate magnitude into `[1, 2)`, limited to
+/// `2^±126` so that `s` and `1 / s` are normal floats. Multiplying by it is exact (except for
+/// coordinates that become subnormal, far below the mesh's own scale).
+fn normalising_scale(positions: &[Vec3]) -> f32 {
+    let largest = positions
+        .iter()
+        .fold(0f32, |m, p| m.max(p.abs().max_element()));
+    let exponent = ((largest.to_bits() >> 23) as i32).clamp(1, 253);
+    f32::from_bits(((254 - exponent) as u32) << 23)
+}
 use crate::{BuildError, BuildPreset, Bvh};
 
 impl Bvh {
@@ -23,6 +34,13 @@ impl Bvh {
         preset: BuildPreset,
     ) -> Result<Self, BuildError> {
         validate(positions, indices)?;
+        // Work in coordinates normalised by a power of two: obvhs's builder overflows beyond
+        // about 1e19 and builds degenerate trees for tiny meshes, and the watertight test's
+        // products of three coordinates underflow below about 1e-12. Queries scale rays the
+        // same way, which is exact, so results do not depend on the mesh's scale.
+        let scale = normalising_scale(positions);
+        let scaled: Vec<Vec3> = positions.iter().map(|&p| p * scale).collect();
+        let positions = &scaled[..];
         let kept: Vec<u32> = (0..indices.len() as u32)
             .filter(|&i| {
                 let [a, b, c] = indices[i as usize].map(|v| positions[v as usize]);
@@ -33,8 +51,9 @@ impl Bvh {
         if kept.is_empty() {
             return Ok(Self {
                 nodes: Vec::new(),
-                triangles: TriangleSoA::gather(positions, indices, &[]),
+                triangles: TriangleSoA::gather(positions, indices, &[], scale),
                 depth: 0,
+                scale,
                 dispatch,
             });
         }
@@ -54,7 +73,7 @@ impl Bvh {
             .iter()
             .map(|&p| kept[p as usize])
             .collect();
-        let triangles = TriangleSoA::gather(positions, indices, &order);
+        let triangles = TriangleSoA::gather(positions, indices, &order, scale);
         let depth = check_structure(&cwbvh.nodes, triangles.len());
         if depth > MAX_DEPTH {
             return Err(BuildError::TooDeep {
@@ -66,6 +85,7 @@ impl Bvh {
             nodes: cwbvh.nodes,
             triangles,
             depth,
+            scale,
             dispatch,
         })
     }
@@ -75,6 +95,7 @@ fn validate(positions: &[Vec3], indices: &[[u32; 3]]) -> Result<(), BuildError> 
     if let Some(vertex) = positions.iter().position(|p| !p.is_finite()) {
         return Err(BuildError::NonFiniteVertex { vertex });
     }
+
     if u32::try_from(indices.len()).is_err() {
         return Err(BuildError::TooManyTriangles {
             count: indices.len(),

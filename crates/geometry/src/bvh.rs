@@ -15,6 +15,9 @@ pub struct Bvh {
     pub(crate) nodes: Vec<CwBvhNode>,
     pub(crate) triangles: TriangleSoA,
     pub(crate) depth: usize,
+    /// The power of two the build multiplied every vertex by (see `Bvh::build`); queries
+    /// multiply ray origins and distances by it and divide hit distances by it, exactly.
+    pub(crate) scale: f32,
     pub(crate) dispatch: Dispatch,
 }
 
@@ -23,13 +26,33 @@ impl Bvh {
     /// When several triangles are hit at exactly the same distance, the smallest id wins.
     #[inline]
     pub fn intersect(&self, ray: &Ray) -> Option<Hit> {
-        self.dispatch.closest(&self.nodes, &self.triangles, ray)
+        let hit = self
+            .dispatch
+            .closest(&self.nodes, &self.triangles, &self.to_internal(ray))?;
+        Some(Hit {
+            t: hit.t / self.scale,
+            ..hit
+        })
     }
 
     /// Whether any triangle is hit in `[ray.tmin, ray.tmax]` (false for invalid rays).
     #[inline]
     pub fn occluded(&self, ray: &Ray) -> bool {
-        self.dispatch.occluded(&self.nodes, &self.triangles, ray)
+        self.dispatch
+            .occluded(&self.nodes, &self.triangles, &self.to_internal(ray))
+    }
+
+    /// The ray in the build's normalised coordinates: origin and interval times `scale`, the
+    /// same direction, so `t_internal = t * scale`. Exact for powers of two unless the origin
+    /// overflows (then the ray is invalid and hits nothing) or becomes subnormal.
+    #[inline(always)]
+    fn to_internal(&self, ray: &Ray) -> Ray {
+        Ray {
+            origin: ray.origin * self.scale,
+            direction: ray.direction,
+            tmin: ray.tmin * self.scale,
+            tmax: ray.tmax * self.scale,
+        }
     }
 
     /// The traversal kernel in use.

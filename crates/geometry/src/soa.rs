@@ -36,18 +36,27 @@ const EMPTY: Block = Block {
 /// - a triangle may occupy several slots when the build preset splits large triangles;
 /// - `blocks.len() == len.div_ceil(8)`.
 ///
-/// The columns hold the raw vertex positions: the watertight test needs each vertex relative
-/// to the ray origin, so precomputing edges would break watertightness (Woop et al. 2013).
+/// The columns hold the vertex positions multiplied by a power of two that normalises the mesh's
+/// scale (exact; [`TriangleSoA::vertex`] undoes it). Edges are not precomputed: the watertight
+/// test needs each vertex relative to the ray origin (Woop et al. 2013).
 #[derive(Clone, Debug)]
 pub struct TriangleSoA {
     blocks: Vec<Block>,
     len: usize,
+    /// The power of two the stored coordinates were multiplied by (see `Bvh::build`).
+    scale: f32,
 }
 
 impl TriangleSoA {
-    /// Gathers `order` (caller triangle ids, in leaf order) from an indexed mesh.
-    /// The caller guarantees every index is in range.
-    pub(crate) fn gather(positions: &[Vec3], indices: &[[u32; 3]], order: &[u32]) -> Self {
+    /// Gathers `order` (caller triangle ids, in leaf order) from an indexed mesh whose
+    /// `positions` were multiplied by the power of two `scale`. The caller guarantees every
+    /// index is in range.
+    pub(crate) fn gather(
+        positions: &[Vec3],
+        indices: &[[u32; 3]],
+        order: &[u32],
+        scale: f32,
+    ) -> Self {
         let mut blocks = vec![EMPTY; order.len().div_ceil(BLOCK)];
         for (slot, &id) in order.iter().enumerate() {
             let block = &mut blocks[slot / BLOCK];
@@ -63,6 +72,7 @@ impl TriangleSoA {
         Self {
             blocks,
             len: order.len(),
+            scale,
         }
     }
 
@@ -76,11 +86,11 @@ impl TriangleSoA {
         self.len == 0
     }
 
-    /// Vertex `corner` (0..3) of the triangle in slot `slot`.
+    /// Vertex `corner` (0..3) of the triangle in slot `slot`, in the caller's coordinates.
     pub fn vertex(&self, slot: usize, corner: usize) -> Vec3 {
         assert!(slot < self.len, "slot {slot} out of range");
         let b = &self.blocks[slot / BLOCK];
-        let c = |axis: usize| b.coords[3 * corner + axis][slot % BLOCK];
+        let c = |axis: usize| b.coords[3 * corner + axis][slot % BLOCK] / self.scale;
         Vec3::new(c(0), c(1), c(2))
     }
 

@@ -106,15 +106,16 @@ pub fn intersect_permuted(
         return None;
     }
     let t_scaled = u * (sz * az) + v * (sz * bz) + w * (sz * cz);
-    let rcp = 1.0 / det;
-    let t = t_scaled * rcp;
-    if !(t >= tmin && t <= tmax) {
+    // Divisions rather than one reciprocal: for tiny triangles det is subnormal and 1/det
+    // overflows, while the quotients stay finite. A quotient that does overflow is no hit.
+    let t = t_scaled / det;
+    if !(t >= tmin && t <= tmax && t < f32::INFINITY) {
         return None;
     }
     Some(TriangleHit {
         t,
-        u: v * rcp,
-        v: w * rcp,
+        u: v / det,
+        v: w / det,
     })
 }
 

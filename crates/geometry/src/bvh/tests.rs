@@ -262,3 +262,71 @@ fn memory_grows_with_the_mesh() {
     assert!(s >= 40 * 80 && l >= 40 * 8000, "{s} {l}");
     assert!(l > 50 * s, "{s} {l}");
 }
+
+/// `mesh` with every vertex multiplied by `2^k` (exact for these k).
+fn scaled(mesh: &Mesh, k: i32) -> Mesh {
+    mesh.transformed(2f32.powi(k), Vec3::ZERO)
+}
+
+#[test]
+fn results_scale_exactly_with_the_mesh() {
+    // The build normalises coordinates by a power of two, so a mesh and its copy scaled by
+    // 2^k must give the same triangles and t scaled by exactly 2^k, even where f32 arithmetic
+    // at the raw scale would underflow (2^-70 puts products of three coordinates far below
+    // f32's range) or overflow the builder (2^64). The k are chosen so that no coordinate of
+    // the test mesh becomes subnormal, where scaling would stop being exact.
+    let mut rng = Rng::new(21);
+    let unit = random_mesh(&mut rng, 500, 1.0, Vec3::ZERO);
+    let bvh = Bvh::build(&unit.positions, &unit.indices, BuildPreset::Medium).unwrap();
+    let rays = test_rays(&mut rng, &unit, 1.0, Vec3::ZERO, 400);
+    let mut hits = 0;
+    for k in [-100, -70, -20, 30, 64, 100, 120] {
+        let big = scaled(&unit, k);
+        let other = Bvh::build(&big.positions, &big.indices, BuildPreset::Medium).unwrap();
+        let s = 2f32.powi(k);
+        for ray in &rays {
+            let r = Ray::with_interval(ray.origin * s, ray.direction, ray.tmin * s, ray.tmax * s);
+            let (a, b) = (bvh.intersect(ray), other.intersect(&r));
+            assert_eq!(
+                a.map(|h| h.triangle),
+                b.map(|h| h.triangle),
+                "k = {k}: {ray:?}"
+            );
+            if let (Some(a), Some(b)) = (a, b) {
+                assert_eq!((a.t * s).to_bits(), b.t.to_bits(), "k = {k}: {ray:?}");
+                assert_eq!((a.u, a.v), (b.u, b.v), "k = {k}: {ray:?}");
+                hits += 1;
+            }
+            assert_eq!(bvh.occluded(ray), other.occluded(&r), "k = {k}: {ray:?}");
+        }
+    }
+    assert!(hits > 200, "only {hits} hits: a poor test set");
+}
+
+#[test]
+fn coordinates_up_to_f32_max_build_and_trace() {
+    // Raw f32 arithmetic overflows here (so the brute-force reference is meaningless); the
+    // normalised build must still work: rays aimed at triangle centroids from a distance hit.
+    let mut rng = Rng::new(22);
+    for scale in [1e20f32, 1e30, 1.5e38] {
+        let mesh = random_mesh(&mut rng, 200, scale, Vec3::ZERO);
+        let bvh = Bvh::build(&mesh.positions, &mesh.indices, BuildPreset::Medium)
+            .unwrap_or_else(|e| panic!("scale {scale:e}: {e}"));
+        let mut hits = 0;
+        for i in 0..mesh.indices.len() {
+            let [a, b, c] = mesh.triangle(i);
+            if crate::triangle::is_degenerate(a, b, c) {
+                continue;
+            }
+            let target = a / 3.0 + b / 3.0 + c / 3.0;
+            let origin = target * 0.5;
+            let hit = bvh.intersect(&Ray::new(origin, target - origin));
+            assert!(
+                hit.is_some_and(|h| h.t.is_finite() && h.t <= 1.0 + 1e-5),
+                "scale {scale:e}: {i}"
+            );
+            hits += 1;
+        }
+        assert!(hits > 100, "scale {scale:e}: {hits}");
+    }
+}

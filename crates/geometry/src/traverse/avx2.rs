@@ -257,15 +257,17 @@ fn test8(q: &TriQuery, block: &Block, tmax: f32) -> Lanes {
         ),
         _mm256_mul_ps(w, _mm256_mul_ps(sz, cz)),
     );
-    let rcp = _mm256_div_ps(_mm256_set1_ps(1.0), det);
-    let t = _mm256_mul_ps(t_scaled, rcp);
+    let t = _mm256_div_ps(t_scaled, det);
     let inside = _mm256_andnot_ps(
         _mm256_and_ps(negative, positive),
         _mm256_cmp_ps::<_CMP_NEQ_UQ>(det, zero),
     );
     let in_range = _mm256_and_ps(
-        _mm256_cmp_ps::<_CMP_GE_OQ>(t, _mm256_set1_ps(q.tmin)),
-        _mm256_cmp_ps::<_CMP_LE_OQ>(t, _mm256_set1_ps(tmax)),
+        _mm256_and_ps(
+            _mm256_cmp_ps::<_CMP_GE_OQ>(t, _mm256_set1_ps(q.tmin)),
+            _mm256_cmp_ps::<_CMP_LE_OQ>(t, _mm256_set1_ps(tmax)),
+        ),
+        _mm256_cmp_ps::<_CMP_LT_OQ>(t, _mm256_set1_ps(f32::INFINITY)),
     );
     let fallback = _mm256_movemask_ps(fallback) as u32;
     let hit = _mm256_movemask_ps(_mm256_and_ps(inside, in_range)) as u32 & !fallback;
@@ -280,8 +282,8 @@ fn test8(q: &TriQuery, block: &Block, tmax: f32) -> Lanes {
         // SAFETY: each destination is an [f32; 8], 32 bytes; `storeu` has no alignment need.
         unsafe {
             _mm256_storeu_ps(lanes.t.as_mut_ptr(), t);
-            _mm256_storeu_ps(lanes.u.as_mut_ptr(), _mm256_mul_ps(v, rcp));
-            _mm256_storeu_ps(lanes.v.as_mut_ptr(), _mm256_mul_ps(w, rcp));
+            _mm256_storeu_ps(lanes.u.as_mut_ptr(), _mm256_div_ps(v, det));
+            _mm256_storeu_ps(lanes.v.as_mut_ptr(), _mm256_div_ps(w, det));
         }
     }
     lanes

@@ -30,8 +30,11 @@ use crate::soa::TriangleSoA;
 use crate::{Hit, Ray};
 
 /// The deepest tree traversal supports; the build rejects deeper trees. Each level pushes at
-/// most one node group, so the fixed stack never overflows.
-pub const MAX_DEPTH: usize = 64;
+/// most one node group, so the fixed stack never overflows. Well-built trees are 5–15 deep;
+/// obvhs builds far deeper chains for meshes at extreme scales (depth 181 was seen for 200
+/// triangles spread over 1e-30), which still trace correctly. The stack is not initialised per
+/// ray, so its size costs nothing.
+pub const MAX_DEPTH: usize = 256;
 
 /// Which node-test implementation traversal uses.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
