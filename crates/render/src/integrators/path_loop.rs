@@ -16,21 +16,20 @@ use radiant_sampling::roulette::{RouletteInput, survives};
 use radiant_sampling::sampler::Sampler;
 use radiant_scene::Scene;
 
-/// Counts of the work one path did.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub struct PathCounts {
-    /// Closest-hit rays traced.
-    pub rays: u64,
-    /// Shadow rays traced.
-    pub shadow_rays: u64,
+/// The radiance arriving along the unit-direction camera ray `ray`.
+#[inline]
+pub fn radiance(scene: &Scene, strategy: &Strategy, ray: Ray, sampler: &mut impl Sampler) -> Vec3 {
+    radiance_observed(scene, strategy, ray, sampler, &mut |_, _| {})
 }
 
-/// The radiance arriving along the unit-direction camera ray `ray`.
-pub fn radiance(
+/// [`radiance`], calling `observe(depth, β)` with the throughput of every path that survives a
+/// bounce (after roulette's division by q), for tests of the estimator's internals.
+pub fn radiance_observed(
     scene: &Scene,
     strategy: &Strategy,
     mut ray: Ray,
     sampler: &mut impl Sampler,
+    observe: &mut impl FnMut(u32, Vec3),
 ) -> Vec3 {
     let policy = strategy.roulette();
     let (mut l, mut beta) = (Vec3::ZERO, Vec3::ONE);
@@ -83,6 +82,7 @@ pub fn radiance(
             break;
         }
         beta /= q;
+        observe(depth, beta);
         (prev_pdf, prev_delta) = (bs.pdf, bs.is_delta);
         ray = Ray::new(offset_ray_origin(s.p, s.ng), wi);
     }

@@ -84,6 +84,13 @@ mod names {
     pub const INTEGRATOR: &str = "radiant.integrator";
     pub const REJECTED: &str = "radiant.rejected";
     pub const EXTRA: &str = "radiant.extra";
+    /// The one header attribute that carries all of the above: a string vector of alternating
+    /// names and values (the extra pairs as `radiant.extra:KEY`). The exr crate keeps custom
+    /// attributes in a randomly ordered hash map, so separate attributes would make the header
+    /// bytes (and so two renders of the same image) differ from run to run.
+    pub const METADATA: &str = "radiant.metadata";
+    /// Prefix of an extra pair's name inside [`METADATA`].
+    pub const EXTRA_PREFIX: &str = "radiant.extra:";
 }
 
 /// What a render was: enough to resume it (same scene, strategy and integrator; continue from
@@ -383,11 +390,9 @@ fn layer_attributes(metadata: Option<&RenderMetadata>, rejected: Option<u64>) ->
         software_name: Some(text(&format!("Radiant {}", env!("CARGO_PKG_VERSION")))),
         ..LayerAttributes::default()
     };
-    let other = &mut attributes.other;
     if let Some(m) = metadata {
-        let mut put = |name: &str, value: &str| {
-            other.insert(text(name), AttributeValue::Text(text(value)));
-        };
+        let mut pairs: Vec<Text> = Vec::new();
+        let mut put = |name: &str, value: &str| pairs.extend([text(name), text(value)]);
         put(names::FORMAT, &METADATA_FORMAT_VERSION.to_string());
         put(names::SPP, &m.spp.to_string());
         put(names::SEED, &m.seed.to_string());
@@ -397,15 +402,12 @@ fn layer_attributes(metadata: Option<&RenderMetadata>, rejected: Option<u64>) ->
         if let Some(rejected) = rejected {
             put(names::REJECTED, &rejected.to_string());
         }
-        // OpenEXR forbids an empty string vector: no extras, no attribute.
-        if !m.extra.is_empty() {
-            let extra = m
-                .extra
-                .iter()
-                .flat_map(|(k, v)| [text(k), text(v)])
-                .collect();
-            other.insert(text(names::EXTRA), AttributeValue::TextVector(extra));
+        for (k, v) in &m.extra {
+            put(&format!("{}{k}", names::EXTRA_PREFIX), v);
         }
+        attributes
+            .other
+            .insert(text(names::METADATA), AttributeValue::TextVector(pairs));
     }
     attributes
 }
@@ -654,6 +656,10 @@ fn decode(mut reader: impl Read + Seek, path: &Path) -> Result<ExrContents, Outp
     for (name, value) in image.attributes.other.iter().chain(&layer.attributes.other) {
         attributes.insert(name.to_string(), value);
     }
+    let unpacked = unpack_metadata(attributes.get(names::METADATA).copied());
+    for (name, value) in &unpacked {
+        attributes.insert(name.clone(), value);
+    }
     let metadata = parse_metadata(&attributes, path)?;
     let rejected = attributes
         .get(names::REJECTED)
@@ -671,6 +677,28 @@ fn decode(mut reader: impl Read + Seek, path: &Path) -> Result<ExrContents, Outp
         rejected,
         metadata,
     })
+}
+
+/// The entries of the packed [`names::METADATA`] attribute as separate attributes: each name
+/// with its string value, and the extra pairs gathered into one [`names::EXTRA`] string vector.
+/// A missing or malformed attribute unpacks to nothing (then no metadata is found).
+fn unpack_metadata(packed: Option<&AttributeValue>) -> Vec<(String, AttributeValue)> {
+    let Some(AttributeValue::TextVector(items)) = packed else {
+        return Vec::new();
+    };
+    let mut out = Vec::new();
+    let mut extra = Vec::new();
+    for pair in items.chunks_exact(2) {
+        let name = String::from_utf8_lossy(pair[0].as_slice()).into_owned();
+        match name.strip_prefix(names::EXTRA_PREFIX) {
+            Some(key) => extra.extend([text(key), pair[1].clone()]),
+            None => out.push((name, AttributeValue::Text(pair[1].clone()))),
+        }
+    }
+    if !extra.is_empty() {
+        out.push((names::EXTRA.to_owned(), AttributeValue::TextVector(extra)));
+    }
+    out
 }
 
 /// The UTF-8 text of a `string` attribute.
@@ -1091,19 +1119,52 @@ mod tests {
     fn malformed_metadata_is_an_error() {
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("m.exr");
-        let mut attributes = layer_attributes(Some(&metadata()), None);
-        attributes
-            .other
-            .insert(text(names::SPP), AttributeValue::Text(text("many")));
-        write_layer(&path, 1, 1, rgb_channels(&[Vec3::ONE]), attributes).unwrap();
+        // The packed attribute, with one entry changed or left out.
+        let packed = |change: &dyn Fn(&str) -> Option<String>| {
+            let mut attributes = layer_attributes(Some(&metadata()), None);
+            let Some(AttributeValue::TextVector(items)) =
+                attributes.other.remove(&text(names::METADATA))
+            else {
+                panic!("metadata is packed into one attribute");
+            };
+            let mut out = Vec::new();
+            for pair in items.chunks_exact(2) {
+                let name = String::from_utf8_lossy(pair[0].as_slice()).into_owned();
+                match change(&name) {
+                    Some(value) if value == "<drop>" => {}
+                    Some(value) => out.extend([pair[0].clone(), text(&value)]),
+                    None => out.extend([pair[0].clone(), pair[1].clone()]),
+                }
+            }
+            attributes
+                .other
+                .insert(text(names::METADATA), AttributeValue::TextVector(out));
+            attributes
+        };
+        let bad_spp = packed(&|n| (n == names::SPP).then(|| "many".to_owned()));
+        write_layer(&path, 1, 1, rgb_channels(&[Vec3::ONE]), bad_spp).unwrap();
         let err = read_exr(&path).unwrap_err();
         assert!(err.to_string().contains("radiant.spp"), "{err}");
 
-        let mut attributes = layer_attributes(Some(&metadata()), None);
-        attributes.other.remove(&text(names::SEED));
-        write_layer(&path, 1, 1, rgb_channels(&[Vec3::ONE]), attributes).unwrap();
+        let no_seed = packed(&|n| (n == names::SEED).then(|| "<drop>".to_owned()));
+        write_layer(&path, 1, 1, rgb_channels(&[Vec3::ONE]), no_seed).unwrap();
         let err = read_exr(&path).unwrap_err();
         assert!(err.to_string().contains("radiant.seed"), "{err}");
+    }
+
+    /// Two writes of the same film give the same bytes (the header's attribute order is fixed).
+    #[test]
+    fn writing_is_deterministic() {
+        let dir = tempfile::tempdir().unwrap();
+        let (a, b) = (dir.path().join("a.exr"), dir.path().join("b.exr"));
+        let image = RgbImage {
+            width: 1,
+            height: 1,
+            pixels: vec![Vec3::ONE],
+        };
+        write_rgb_exr(&a, &image, Some(&metadata())).unwrap();
+        write_rgb_exr(&b, &image, Some(&metadata())).unwrap();
+        assert!(std::fs::read(&a).unwrap() == std::fs::read(&b).unwrap());
     }
 
     #[test]

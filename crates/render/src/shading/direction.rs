@@ -8,10 +8,12 @@ use radiant_sampling::warp::{
     uniform_hemisphere_pdf,
 };
 use radiant_scene::bsdf::BsdfSample;
-use radiant_scene::{MaterialRef, MaterialTable};
+use radiant_scene::{MaterialKind, MaterialRef, MaterialTable};
 
 /// A continuation direction under `strategy`, with weight f·cos/pdf. Delta materials are always
-/// sampled by their BSDF: no other technique can find their one direction.
+/// sampled by their BSDF: no other technique can find their one direction. Cosine sampling of a
+/// diffuse material is the BSDF's own sampling (the same density), so it is delegated to it and
+/// the weight is exactly ρ, with no f·cos/pdf rounding (the lecture's analog case).
 #[inline]
 pub fn sample_direction(
     strategy: DirectionSampling,
@@ -23,6 +25,9 @@ pub fn sample_direction(
     let wi = match strategy {
         _ if bsdf_dispatch::is_delta(m) => return bsdf_dispatch::sample(table, m, wo, u),
         DirectionSampling::Bsdf => return bsdf_dispatch::sample(table, m, wo, u),
+        DirectionSampling::Cosine if m.kind == MaterialKind::Diffuse => {
+            return bsdf_dispatch::sample(table, m, wo, u);
+        }
         DirectionSampling::Uniform => sample_uniform_hemisphere(u),
         DirectionSampling::Cosine => sample_cosine_hemisphere(u),
     };
