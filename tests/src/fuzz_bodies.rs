@@ -66,7 +66,12 @@ pub fn obj_mtl(data: &[u8]) {
 
 fn check(result: Result<Scene, radiant_scene::SceneError>) {
     match result {
-        Err(e) => assert!(e.file.starts_with("f"), "error names no input file: {e}"),
+        // The file named may be one the input itself names (an `mtllib` path), so it need not
+        // lie under `f/`; it must name some file, and say what is wrong.
+        Err(e) => assert!(
+            !e.file.as_os_str().is_empty() && !e.message.is_empty(),
+            "unhelpful error: {e}"
+        ),
         Ok(scene) => {
             let mesh = &scene.mesh;
             assert!(mesh.positions.iter().all(|p| p.is_finite()));
