@@ -3,3 +3,4 @@
 
 pub mod corpus;
 pub mod fuzz_bodies;
+pub mod strategies;

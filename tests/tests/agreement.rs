@@ -34,10 +34,9 @@
 use radiant_render::compare::z_test_films;
 use radiant_render::film::Film;
 use radiant_render::render::{RenderSettings, render};
-use radiant_render::strategy::{
-    DirectLighting, DirectionSampling, Fault, LightSelection, RouletteChoice, Strategy,
-};
+use radiant_render::strategy::{DirectLighting, DirectionSampling, Fault, Strategy};
 use radiant_scene::{Scene, load_scene};
+use radiant_tests::strategies::{ALL_DIRECT, LIGHT_SAMPLING_DIRECT, combinations};
 use std::path::Path;
 
 const MIN_PASS_FRACTION: f64 = 0.99;
@@ -59,39 +58,6 @@ fn film(scene: &Scene, strategy: Strategy, spp: u32, seed: u64) -> Film {
     let film = render(scene, &settings).unwrap();
     assert_eq!(film.total_rejected(), 0, "{}", strategy.label());
     film
-}
-
-fn all_strategies(base: Strategy, directs: &[DirectLighting]) -> Vec<Strategy> {
-    let mut out = Vec::new();
-    for direction in [
-        DirectionSampling::Uniform,
-        DirectionSampling::Cosine,
-        DirectionSampling::Bsdf,
-    ] {
-        for &direct in directs {
-            for light_select in [
-                LightSelection::Uniform,
-                LightSelection::Power,
-                LightSelection::All,
-            ] {
-                for rr in [
-                    RouletteChoice::Off,
-                    RouletteChoice::Reflectance,
-                    RouletteChoice::SampledDirection,
-                    RouletteChoice::Throughput,
-                ] {
-                    out.push(Strategy {
-                        direction,
-                        direct,
-                        light_select,
-                        rr,
-                        ..base
-                    });
-                }
-            }
-        }
-    }
-    out
 }
 
 /// Tests each strategy against `reference`; returns the failures as messages.
@@ -132,13 +98,8 @@ fn every_strategy_agrees_on_the_cornell_box() {
     let scene = scene("cornell-box", [16, 16]);
     let base = base(&scene);
     let reference = film(&scene, base, 8192, 1);
-    let directs = [
-        DirectLighting::None,
-        DirectLighting::Light,
-        DirectLighting::MisBalance,
-        DirectLighting::MisPower,
-    ];
-    let strategies = all_strategies(base, &directs);
+    let directs = ALL_DIRECT;
+    let strategies = combinations(base, &directs);
     let failures = disagreements(&scene, &reference, &strategies, |s| {
         if s.direct == DirectLighting::None {
             4096
@@ -164,12 +125,8 @@ fn every_strategy_with_light_sampling_agrees_on_veach_mis_direct_light() {
         ..base(&scene)
     };
     let reference = film(&scene, base, 8192, 1);
-    let directs = [
-        DirectLighting::Light,
-        DirectLighting::MisBalance,
-        DirectLighting::MisPower,
-    ];
-    let strategies = all_strategies(base, &directs);
+    let directs = LIGHT_SAMPLING_DIRECT;
+    let strategies = combinations(base, &directs);
     let failures = disagreements(&scene, &reference, &strategies, |_| 256);
     assert!(
         failures.is_empty(),
@@ -186,12 +143,8 @@ fn every_bsdf_sampled_strategy_with_light_sampling_agrees_on_veach_mis() {
     let scene = scene("veach-mis", [32, 18]);
     let base = base(&scene);
     let reference = film(&scene, base, 8192, 1);
-    let directs = [
-        DirectLighting::Light,
-        DirectLighting::MisBalance,
-        DirectLighting::MisPower,
-    ];
-    let strategies: Vec<Strategy> = all_strategies(base, &directs)
+    let directs = LIGHT_SAMPLING_DIRECT;
+    let strategies: Vec<Strategy> = combinations(base, &directs)
         .into_iter()
         .filter(|s| s.direction == DirectionSampling::Bsdf)
         .collect();

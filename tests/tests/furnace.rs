@@ -22,10 +22,9 @@
 
 use radiant_render::IntegratorKind;
 use radiant_render::render::{RenderSettings, render};
-use radiant_render::strategy::{
-    DirectLighting, DirectionSampling, LightSelection, RouletteChoice, Strategy,
-};
+use radiant_render::strategy::{DirectionSampling, RouletteChoice, Strategy};
 use radiant_scene::{Scene, load_scene};
+use radiant_tests::strategies::{ALL_DIRECT, combinations};
 use std::path::Path;
 
 const RHO: f64 = 0.8;
@@ -103,42 +102,14 @@ fn every_strategy_gives_five() {
     let scene = furnace();
     let base = Strategy::from_scene(&scene.render);
     let mut failures = Vec::new();
-    for direction in [
-        DirectionSampling::Uniform,
-        DirectionSampling::Cosine,
-        DirectionSampling::Bsdf,
-    ] {
-        for direct in [
-            DirectLighting::None,
-            DirectLighting::Light,
-            DirectLighting::MisBalance,
-            DirectLighting::MisPower,
-        ] {
-            for light_select in [
-                LightSelection::Uniform,
-                LightSelection::Power,
-                LightSelection::All,
-            ] {
-                for rr in [
-                    RouletteChoice::Off,
-                    RouletteChoice::Reflectance,
-                    RouletteChoice::SampledDirection,
-                    RouletteChoice::Throughput,
-                ] {
-                    let max_depth = max_depth(&base, direction, rr);
-                    let strategy = Strategy {
-                        direction,
-                        direct,
-                        light_select,
-                        rr,
-                        max_depth,
-                        ..base
-                    };
-                    if let Err(e) = check(&scene, &settings(strategy, IntegratorKind::Loop)) {
-                        failures.push(e);
-                    }
-                }
-            }
+    for combination in combinations(base, &ALL_DIRECT) {
+        let max_depth = max_depth(&base, combination.direction, combination.rr);
+        let strategy = Strategy {
+            max_depth,
+            ..combination
+        };
+        if let Err(e) = check(&scene, &settings(strategy, IntegratorKind::Loop)) {
+            failures.push(e);
         }
     }
     assert!(
