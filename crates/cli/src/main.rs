@@ -1,5 +1,6 @@
 //! `radiant`: the command line. It only parses arguments and calls radiant-render.
 
+mod compare_command;
 mod render_command;
 
 use clap::{Parser, Subcommand};
@@ -17,12 +18,15 @@ struct Cli {
 enum Command {
     /// Render a scene to EXR and/or PNG.
     Render(render_command::RenderArgs),
+    /// Compare an image with a reference: RMSE, relMSE, mean absolute error, image means.
+    Compare(compare_command::CompareArgs),
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Render(args) => render_command::run(&args),
+        Command::Compare(args) => compare_command::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
