@@ -121,3 +121,17 @@ fn render_writes_a_png_and_an_exr() {
         std::fs::metadata(&png).unwrap().len() > 0 && std::fs::metadata(&exr).unwrap().len() > 0
     );
 }
+
+#[test]
+fn a_bad_flag_value_is_one_line() {
+    let out = radiant(&["render", "scene.toml", "--spp", "many", "--png", "x.png"]);
+    assert_one_line_error(&out, "--spp");
+    assert_eq!(out.status.code(), Some(2));
+}
+
+#[test]
+fn help_still_prints_in_full() {
+    let out = radiant(&["render", "--help"]);
+    assert!(out.status.success());
+    assert!(String::from_utf8_lossy(&out.stdout).lines().count() > 5);
+}
