@@ -83,6 +83,16 @@ fn disagreements(
     failures
 }
 
+/// Fails with every disagreement listed, if there is any.
+fn assert_all_agree(failures: &[String], total: usize) {
+    assert!(
+        failures.is_empty(),
+        "{} of {total} disagree:\n{}",
+        failures.len(),
+        failures.join("\n")
+    );
+}
+
 fn base(scene: &Scene) -> Strategy {
     // Roulette-free paths need a finite depth; 16 segments keep the truncated tail the same for
     // every strategy (they all estimate the same depth-16 image).
@@ -107,13 +117,7 @@ fn every_strategy_agrees_on_the_cornell_box() {
             256
         }
     });
-    assert!(
-        failures.is_empty(),
-        "{} of {} disagree:\n{}",
-        failures.len(),
-        strategies.len(),
-        failures.join("\n")
-    );
+    assert_all_agree(&failures, strategies.len());
 }
 
 #[test]
@@ -128,13 +132,7 @@ fn every_strategy_with_light_sampling_agrees_on_veach_mis_direct_light() {
     let directs = LIGHT_SAMPLING_DIRECT;
     let strategies = combinations(base, &directs);
     let failures = disagreements(&scene, &reference, &strategies, |_| 256);
-    assert!(
-        failures.is_empty(),
-        "{} of {} disagree:\n{}",
-        failures.len(),
-        strategies.len(),
-        failures.join("\n")
-    );
+    assert_all_agree(&failures, strategies.len());
 }
 
 #[test]
@@ -149,13 +147,7 @@ fn every_bsdf_sampled_strategy_with_light_sampling_agrees_on_veach_mis() {
         .filter(|s| s.direction == DirectionSampling::Bsdf)
         .collect();
     let failures = disagreements(&scene, &reference, &strategies, |_| 256);
-    assert!(
-        failures.is_empty(),
-        "{} of {} disagree:\n{}",
-        failures.len(),
-        strategies.len(),
-        failures.join("\n")
-    );
+    assert_all_agree(&failures, strategies.len());
 }
 
 /// Negative control: leaving the pick probability out of the light pdf is caught.

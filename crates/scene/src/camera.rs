@@ -80,10 +80,7 @@ impl Camera {
         fov_axis: FovAxis,
         resolution: [u32; 2],
     ) -> Result<Self, CameraError> {
-        let [w, h] = resolution;
-        if !(1..=MAX_RESOLUTION).contains(&w) || !(1..=MAX_RESOLUTION).contains(&h) {
-            return Err(CameraError::Resolution(resolution));
-        }
+        let [w, h] = check_resolution(resolution)?;
         if !(fov_degrees > 0.0 && fov_degrees < 180.0) {
             return Err(CameraError::FieldOfView(fov_degrees));
         }
@@ -122,10 +119,7 @@ impl Camera {
     /// The same camera with another resolution, keeping the horizontal field of view (the
     /// vertical one follows the new aspect ratio).
     pub fn with_resolution(mut self, resolution: [u32; 2]) -> Result<Self, CameraError> {
-        let [w, h] = resolution;
-        if !(1..=MAX_RESOLUTION).contains(&w) || !(1..=MAX_RESOLUTION).contains(&h) {
-            return Err(CameraError::Resolution(resolution));
-        }
+        let [w, h] = check_resolution(resolution)?;
         self.tan_half.y = self.tan_half.x * h as f32 / w as f32;
         self.resolution = resolution;
         Ok(self)
@@ -135,6 +129,16 @@ impl Camera {
     #[inline]
     pub fn pixel_count(&self) -> usize {
         self.resolution[0] as usize * self.resolution[1] as usize
+    }
+}
+
+/// `resolution` if both sides lie in 1..=[`MAX_RESOLUTION`].
+fn check_resolution(resolution: [u32; 2]) -> Result<[u32; 2], CameraError> {
+    let side = 1..=MAX_RESOLUTION;
+    if side.contains(&resolution[0]) && side.contains(&resolution[1]) {
+        Ok(resolution)
+    } else {
+        Err(CameraError::Resolution(resolution))
     }
 }
 

@@ -1,7 +1,7 @@
 //! Sampling domains parameterised by the unit square, for binning and quadrature.
 
 use core::f64::consts::{PI, TAU};
-use glam::{DVec2, Vec2, Vec3};
+use glam::{DVec2, DVec3, Vec2, Vec3};
 
 /// A sampling domain with a parameterisation s ∈ [0,1)² → point.
 ///
@@ -19,6 +19,16 @@ pub trait Domain {
     fn jacobian(&self, s: DVec2) -> f64;
 }
 
+/// `w` in f64, renormalised, if it is a unit vector to within 1e-3 (else not a direction).
+pub(crate) fn unit_direction(w: Vec3) -> Option<DVec3> {
+    let w = w.as_dvec3();
+    let len = w.length();
+    if !(len > 0.0) || (len - 1.0).abs() > 1e-3 {
+        return None;
+    }
+    Some(w / len)
+}
+
 /// The unit sphere of directions: s.x ↦ φ = 2π·s.x, s.y ↦ cosθ = 2·s.y − 1. Cells of equal
 /// parameter area have equal solid angle (Archimedes); the jacobian is 4π sr.
 #[derive(Clone, Copy, Debug, Default)]
@@ -28,12 +38,7 @@ impl Domain for SphereDomain {
     type Point = Vec3;
 
     fn param_of(&self, w: Vec3) -> Option<DVec2> {
-        let w = w.as_dvec3();
-        let len = w.length();
-        if !(len > 0.0) || (len - 1.0).abs() > 1e-3 {
-            return None;
-        }
-        let w = w / len;
+        let w = unit_direction(w)?;
         let phi = w.y.atan2(w.x);
         let phi = if phi < 0.0 { phi + TAU } else { phi };
         Some(DVec2::new(phi / TAU, 0.5 * (w.z + 1.0)).clamp(DVec2::ZERO, DVec2::ONE))

@@ -96,12 +96,7 @@ impl Domain for LobeDomain {
     type Point = Vec3;
 
     fn param_of(&self, w: Vec3) -> Option<DVec2> {
-        let w = w.as_dvec3();
-        let len = w.length();
-        if !(len > 0.0) || (len - 1.0).abs() > 1e-3 {
-            return None;
-        }
-        Some(self.param_of_direction(w / len))
+        Some(self.param_of_direction(super::domain::unit_direction(w)?))
     }
 
     fn point_at(&self, s: DVec2) -> Vec3 {
