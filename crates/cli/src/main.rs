@@ -1,7 +1,13 @@
 //! `radiant`: the command line. It only parses arguments and calls radiant-render.
 
 mod compare_command;
+mod identity;
+mod info_command;
+mod merge_command;
+mod outputs;
+mod passes;
 mod render_command;
+mod strategy_args;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -20,7 +26,14 @@ enum Command {
     Render(render_command::RenderArgs),
     /// Compare an image with a reference: RMSE, relMSE, mean absolute error, image means.
     Compare(compare_command::CompareArgs),
+    /// Merge renders of one scene made with different seeds, weighted by sample counts.
+    Merge(merge_command::MergeArgs),
+    /// Scene statistics: triangles, shapes, lights, materials, BVH build time and memory.
+    Info(info_command::InfoArgs),
 }
+
+/// Exit code of an interrupted render (128 + SIGINT, the shell's convention).
+const EXIT_INTERRUPTED: u8 = 130;
 
 fn main() -> ExitCode {
     let cli = match Cli::try_parse() {
@@ -35,14 +48,53 @@ fn main() -> ExitCode {
         }
     };
     let result = match cli.command {
-        Command::Render(args) => render_command::run(&args),
-        Command::Compare(args) => compare_command::run(&args),
+        Command::Render(args) => render_command::run(&args).map(|finished| match finished {
+            render_command::Finished::Complete => ExitCode::SUCCESS,
+            render_command::Finished::Interrupted => ExitCode::from(EXIT_INTERRUPTED),
+        }),
+        Command::Compare(args) => compare_command::run(&args).map(|()| ExitCode::SUCCESS),
+        Command::Merge(args) => merge_command::run(&args).map(|()| ExitCode::SUCCESS),
+        Command::Info(args) => info_command::run(&args).map(|()| ExitCode::SUCCESS),
     };
     match result {
-        Ok(()) => ExitCode::SUCCESS,
+        Ok(code) => code,
         Err(message) => {
             eprintln!("radiant: {message}");
             ExitCode::FAILURE
+        }
+    }
+}
+
+/// Parses a duration in seconds: a finite number > 0.
+fn positive_seconds(text: &str) -> Result<f64, String> {
+    match text.parse::<f64>() {
+        Ok(s) if s.is_finite() && s > 0.0 => Ok(s),
+        _ => Err(format!("{text:?} is not a positive number of seconds")),
+    }
+}
+
+/// Parses `WIDTHxHEIGHT`, e.g. `64x48`.
+fn parse_resolution(text: &str) -> Result<[u32; 2], String> {
+    let bad = || format!("{text:?} is not WIDTHxHEIGHT, e.g. 64x48");
+    let (w, h) = text.split_once(['x', 'X']).ok_or_else(bad)?;
+    let w: u32 = w.trim().parse().map_err(|_| bad())?;
+    let h: u32 = h.trim().parse().map_err(|_| bad())?;
+    Ok([w, h])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn seconds_and_resolutions_parse_or_say_why_not() {
+        assert_eq!(positive_seconds("2.5"), Ok(2.5));
+        for bad in ["0", "-1", "inf", "NaN", "soon"] {
+            assert!(positive_seconds(bad).is_err(), "{bad}");
+        }
+        assert_eq!(parse_resolution("64x48"), Ok([64, 48]));
+        for bad in ["64", "64x", "x48", "64x-1", "axb"] {
+            assert!(parse_resolution(bad).is_err(), "{bad}");
         }
     }
 }

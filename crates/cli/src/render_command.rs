@@ -1,172 +1,193 @@
-//! `radiant render`: flags to a [`RenderSettings`], then the render and its outputs.
+//! `radiant render`: flags to a [`RenderSettings`], then the render in passes and its outputs.
 
-use clap::{Args, ValueEnum};
-use radiant_render::output::RgbImage;
-use radiant_render::output::exr::{FilmChannels, RenderMetadata, write_film_exr};
-use radiant_render::output::png::write_srgb_png;
-use radiant_render::strategy::{DirectLighting, DirectionSampling, LightSelection, RouletteChoice};
-use radiant_render::{IntegratorKind, RenderSettings, Strategy, render};
-use std::path::PathBuf;
-use std::time::Instant;
+use crate::identity::{check_resumable, render_metadata, scene_digest};
+use crate::outputs::{check_output_dir, write_outputs};
+use crate::passes::{self, Budget, Checkpoint};
+use crate::strategy_args::StrategyArgs;
+use clap::Args;
+use radiant_render::RenderSettings;
+use radiant_render::control::RenderControl;
+use radiant_render::output::exr::{RenderMetadata, read_film_exr};
+use radiant_render::progressive::ProgressiveRender;
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::time::Duration;
 
 /// Arguments of `radiant render`.
 #[derive(Args)]
 pub struct RenderArgs {
     /// The scene file (TOML).
     scene: PathBuf,
-    /// Samples per pixel (default: the scene's `[render] spp`, else 16).
-    #[arg(long)]
+    /// Samples per pixel in total (default: the scene's `[render] spp`, else 16).
+    #[arg(long, conflicts_with = "time")]
     spp: Option<u32>,
-    /// The integrator.
-    #[arg(long, value_enum, default_value_t = Integrator::Loop)]
-    integrator: Integrator,
-    /// Direction sampling.
-    #[arg(long, value_enum)]
-    direction: Option<Direction>,
-    /// Direct lighting.
-    #[arg(long, value_enum)]
-    direct: Option<Direct>,
-    /// Light selection for next-event estimation.
-    #[arg(long, value_enum)]
-    light_select: Option<Select>,
-    /// Russian roulette.
-    #[arg(long, value_enum)]
-    rr: Option<Roulette>,
-    /// Maximum path segments (1 = emitters only, 2 = plus direct light).
-    #[arg(long)]
-    max_depth: Option<u32>,
+    /// Render for this many seconds instead of to a spp count.
+    #[arg(long, value_parser = crate::positive_seconds)]
+    time: Option<f64>,
+    #[command(flatten)]
+    strategy: StrategyArgs,
     /// Worker threads (default: all cores).
     #[arg(long, default_value_t = 0)]
     threads: usize,
-    /// Seed of the random streams.
-    #[arg(long, default_value_t = 0)]
-    seed: u64,
-    /// Linear EXR output (with variance channels and the render's metadata).
+    /// Seed of the random streams (default 0; a resume continues the file's seed).
+    #[arg(long)]
+    seed: Option<u64>,
+    /// Override the camera's resolution, as WIDTHxHEIGHT (e.g. 64x48).
+    #[arg(long, value_parser = crate::parse_resolution)]
+    resolution: Option<[u32; 2]>,
+    /// Linear EXR output (with statistics and exact moments for resume and merge, and the
+    /// render's metadata). With --resume, defaults to the resumed file.
     #[arg(long)]
     out: Option<PathBuf>,
     /// sRGB PNG output.
     #[arg(long)]
     png: Option<PathBuf>,
+    /// No progress bar (it is also off when stderr is not a terminal).
+    #[arg(long)]
+    quiet: bool,
+    /// Rewrite the outputs (atomically) every SECONDS while rendering.
+    #[arg(long, value_parser = crate::positive_seconds)]
+    checkpoint: Option<f64>,
+    /// Continue the render in this Radiant EXR (same scene and strategy) up to --spp in total,
+    /// or for --time more seconds.
+    #[arg(long)]
+    resume: Option<PathBuf>,
 }
 
-#[derive(Clone, Copy, ValueEnum)]
-enum Integrator {
-    Loop,
-    RecursiveV0,
-}
-
-#[derive(Clone, Copy, ValueEnum)]
-enum Direction {
-    Uniform,
-    Cosine,
-    Bsdf,
-}
-
-#[derive(Clone, Copy, ValueEnum)]
-enum Direct {
-    None,
-    Light,
-    MisBalance,
-    MisPower,
-}
-
-#[derive(Clone, Copy, ValueEnum)]
-enum Select {
-    Uniform,
-    Power,
-    All,
-}
-
-#[derive(Clone, Copy, ValueEnum)]
-enum Roulette {
-    Off,
-    Reflectance,
-    SampledDirection,
-    Throughput,
-}
-
-/// The strategy: the scene's `[render]` defaults, overridden by the flags given.
-fn strategy(args: &RenderArgs, scene_defaults: &radiant_scene::RenderDefaults) -> Strategy {
-    let mut s = Strategy::from_scene(scene_defaults);
-    if let Some(d) = args.direction {
-        s.direction = match d {
-            Direction::Uniform => DirectionSampling::Uniform,
-            Direction::Cosine => DirectionSampling::Cosine,
-            Direction::Bsdf => DirectionSampling::Bsdf,
-        };
-    }
-    if let Some(d) = args.direct {
-        s.direct = match d {
-            Direct::None => DirectLighting::None,
-            Direct::Light => DirectLighting::Light,
-            Direct::MisBalance => DirectLighting::MisBalance,
-            Direct::MisPower => DirectLighting::MisPower,
-        };
-    }
-    if let Some(l) = args.light_select {
-        s.light_select = match l {
-            Select::Uniform => LightSelection::Uniform,
-            Select::Power => LightSelection::Power,
-            Select::All => LightSelection::All,
-        };
-    }
-    if let Some(r) = args.rr {
-        s.rr = match r {
-            Roulette::Off => RouletteChoice::Off,
-            Roulette::Reflectance => RouletteChoice::Reflectance,
-            Roulette::SampledDirection => RouletteChoice::SampledDirection,
-            Roulette::Throughput => RouletteChoice::Throughput,
-        };
-    }
-    if let Some(d) = args.max_depth {
-        s.max_depth = d;
-    }
-    s
+/// How a render command ended.
+pub enum Finished {
+    /// The budget was met.
+    Complete,
+    /// Interrupted (SIGINT or SIGTERM); the outputs hold the whole passes done.
+    Interrupted,
 }
 
 /// Run `radiant render`; the error is one line for stderr.
-pub fn run(args: &RenderArgs) -> Result<(), String> {
-    if args.out.is_none() && args.png.is_none() {
+pub fn run(args: &RenderArgs) -> Result<Finished, String> {
+    let out = args.out.clone().or_else(|| args.resume.clone());
+    if out.is_none() && args.png.is_none() {
         return Err("give --out FILE.exr and/or --png FILE.png".into());
     }
-    let scene = radiant_scene::load_scene(&args.scene).map_err(|e| e.to_string())?;
-    let integrator = match args.integrator {
-        Integrator::Loop => IntegratorKind::Loop,
-        Integrator::RecursiveV0 => IntegratorKind::RecursiveV0,
+    for path in out.iter().chain(&args.png) {
+        check_output_dir(path)?;
+    }
+    let mut scene = radiant_scene::load_scene(&args.scene).map_err(|e| e.to_string())?;
+    if let Some(resolution) = args.resolution {
+        scene.camera = scene
+            .camera
+            .with_resolution(resolution)
+            .map_err(|e| format!("--resolution: {e}"))?;
+    }
+    let digest = scene_digest(&args.scene)?;
+    let strategy = args.strategy.strategy(&scene.render);
+    let integrator = args.strategy.integrator;
+    let mut metadata = render_metadata(
+        &args.scene,
+        &digest,
+        &strategy,
+        integrator,
+        args.seed.unwrap_or(0),
+        0,
+    );
+    let resumed = match &args.resume {
+        Some(file) => Some(read_resumed(file, args.seed, &mut metadata)?),
+        None => None,
     };
     let settings = RenderSettings {
-        strategy: strategy(args, &scene.render),
+        strategy,
         integrator,
-        spp: args.spp.or(scene.render.spp).unwrap_or(16),
+        spp: 0,
         first_sample: 0,
-        seed: args.seed,
+        seed: metadata.seed,
         threads: args.threads,
     };
-    let start = Instant::now();
-    let film = render(&scene, &settings).map_err(|e| e.to_string())?;
-    let seconds = start.elapsed().as_secs_f64();
-    if let Some(path) = &args.out {
-        let metadata = RenderMetadata {
-            spp: settings.spp as u64,
-            seed: settings.seed,
-            scene: args.scene.display().to_string(),
-            strategy: settings.strategy.label(),
-            integrator: integrator.name().to_owned(),
-            extra: Vec::new(),
+    let mut render = ProgressiveRender::new(&scene, &settings).map_err(|e| e.to_string())?;
+    if let (Some((film, spp)), Some(file)) = (&resumed, &args.resume) {
+        render
+            .resume_from(film, *spp)
+            .map_err(|e| format!("{}: cannot resume at this resolution: {e}", file.display()))?;
+    }
+    let budget = match args.time {
+        Some(seconds) => Budget::Seconds(seconds),
+        None => Budget::Spp(args.spp.or(scene.render.spp).unwrap_or(16)),
+    };
+
+    let control = RenderControl::new();
+    catch_interrupts(&control)?;
+    let show_progress = !args.quiet && std::io::stderr().is_terminal();
+    let write = |render: &ProgressiveRender| {
+        let meta = RenderMetadata {
+            spp: u64::from(render.spp_done()),
+            ..metadata.clone()
         };
-        write_film_exr(path, &film, &metadata, FilmChannels::MeanAndStatistics)
-            .map_err(|e| e.to_string())?;
-    }
-    if let Some(path) = &args.png {
-        let image: RgbImage = film.mean_image();
-        write_srgb_png(path, &image, 0.0).map_err(|e| e.to_string())?;
-    }
-    let paths = film.total_samples() as f64;
+        write_outputs(&render.film(), &meta, out.as_deref(), args.png.as_deref())
+    };
+    let mut write_checkpoint = write;
+    let checkpoint = args.checkpoint.map(|s| Checkpoint {
+        interval: Duration::from_secs_f64(s),
+        write: &mut write_checkpoint,
+    });
+    let start_spp = render.spp_done();
+    let outcome = passes::run(&mut render, &control, budget, show_progress, checkpoint)?;
+    write(&render)?;
+    let seconds = outcome.seconds.max(1e-9);
+    let resumed_note = if args.resume.is_some() {
+        format!(" (resumed from {start_spp})")
+    } else {
+        String::new()
+    };
     println!(
-        "{} spp, {seconds:.2} s, {:.3} Mpaths/s, {} rejected samples",
-        settings.spp,
-        paths / seconds.max(1e-9) / 1e6,
-        film.total_rejected()
+        "{} spp{resumed_note}, {:.2} s, {:.3} Mpaths/s, {:.3} Mrays/s, {} rejected samples{}",
+        render.spp_done(),
+        outcome.seconds,
+        control.samples_done() as f64 / seconds / 1e6,
+        control.rays_traced() as f64 / seconds / 1e6,
+        render.film().total_rejected(),
+        if outcome.cancelled {
+            ", interrupted"
+        } else {
+            ""
+        }
     );
+    Ok(if outcome.cancelled {
+        Finished::Interrupted
+    } else {
+        Finished::Complete
+    })
+}
+
+/// Reads the film to resume, checks it against this run's `metadata`, and sets the seed.
+fn read_resumed(
+    file: &Path,
+    seed: Option<u64>,
+    metadata: &mut RenderMetadata,
+) -> Result<(radiant_render::film::Film, u32), String> {
+    let (film, stored) = read_film_exr(file).map_err(|e| e.to_string())?;
+    check_resumable(file, &stored, metadata)?;
+    if let Some(seed) = seed
+        && seed != stored.seed
+    {
+        return Err(format!(
+            "{} was rendered with seed {}, not {seed}; a resume continues the file's seed",
+            file.display(),
+            stored.seed
+        ));
+    }
+    let spp = u32::try_from(stored.spp)
+        .map_err(|_| format!("{}: spp {} is out of range", file.display(), stored.spp))?;
+    metadata.seed = stored.seed;
+    Ok((film, spp))
+}
+
+/// SIGINT and SIGTERM set the control's cancel flag (the render stops after the tiles in
+/// flight); a second one exits at once with 130.
+fn catch_interrupts(control: &RenderControl) -> Result<(), String> {
+    use signal_hook::consts::{SIGINT, SIGTERM};
+    let flag = control.cancel_flag();
+    for signal in [SIGINT, SIGTERM] {
+        signal_hook::flag::register_conditional_shutdown(signal, 130, flag.clone())
+            .and_then(|_| signal_hook::flag::register(signal, flag.clone()))
+            .map_err(|e| format!("cannot catch signal {signal}: {e}"))?;
+    }
     Ok(())
 }

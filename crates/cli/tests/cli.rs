@@ -2,7 +2,7 @@
 
 use glam::Vec3;
 use radiant_render::output::RgbImage;
-use radiant_render::output::exr::write_rgb_exr;
+use radiant_render::output::exr::{read_exr, read_film_exr, write_rgb_exr};
 use std::path::Path;
 use std::process::{Command, Output};
 
@@ -134,4 +134,335 @@ fn help_still_prints_in_full() {
     let out = radiant(&["render", "--help"]);
     assert!(out.status.success());
     assert!(String::from_utf8_lossy(&out.stdout).lines().count() > 5);
+}
+
+fn cornell() -> String {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../scenes/cornell-box/scene.toml")
+        .to_str()
+        .unwrap()
+        .to_owned()
+}
+
+fn furnace() -> String {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../scenes/furnace/scene.toml")
+        .to_str()
+        .unwrap()
+        .to_owned()
+}
+
+/// `radiant render` of the Cornell box at `resolution` to `out` with extra arguments; asserts
+/// success.
+fn render_ok(resolution: &str, out: &Path, extra: &[&str]) {
+    render_scene_ok(&cornell(), resolution, out, extra);
+}
+
+/// [`render_ok`] of another scene.
+fn render_scene_ok(scene: &str, resolution: &str, out: &Path, extra: &[&str]) {
+    let mut args = vec![
+        "render",
+        scene,
+        "--resolution",
+        resolution,
+        "--quiet",
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    args.extend_from_slice(extra);
+    let result = radiant(&args);
+    assert!(
+        result.status.success(),
+        "{}",
+        String::from_utf8_lossy(&result.stderr)
+    );
+}
+
+#[test]
+fn a_resume_in_two_halves_is_bit_identical_to_a_straight_render() {
+    let dir = tempfile::tempdir().unwrap();
+    let (straight, half, resumed) = (
+        dir.path().join("straight.exr"),
+        dir.path().join("half.exr"),
+        dir.path().join("resumed.exr"),
+    );
+    render_ok("24x20", &straight, &["--spp", "8", "--seed", "7"]);
+    render_ok("24x20", &half, &["--spp", "4", "--seed", "7"]);
+    render_ok(
+        "24x20",
+        &resumed,
+        &["--spp", "8", "--resume", half.to_str().unwrap()],
+    );
+    let (a, meta_a) = read_film_exr(&straight).unwrap();
+    let (b, meta_b) = read_film_exr(&resumed).unwrap();
+    assert_eq!(meta_a, meta_b);
+    assert_eq!(meta_b.spp, 8);
+    assert_eq!(a, b);
+    assert_eq!(
+        std::fs::read(&straight).unwrap(),
+        std::fs::read(&resumed).unwrap()
+    );
+    // The half render is not the whole one, so the comparison can fail.
+    assert_ne!(read_film_exr(&half).unwrap().0, a);
+}
+
+/// Per-pixel relative squared errors (a − r)² / (r² + 0.01), averaged over channels.
+fn relative_errors(test: &Path, reference: &Path) -> Vec<f64> {
+    let (a, _) = read_exr(test).unwrap();
+    let (r, _) = read_exr(reference).unwrap();
+    a.pixels
+        .iter()
+        .zip(&r.pixels)
+        .map(|(a, r)| {
+            (0..3)
+                .map(|c| {
+                    let (a, r) = (f64::from(a[c]), f64::from(r[c]));
+                    (a - r).powi(2) / (r * r + 1e-2)
+                })
+                .sum::<f64>()
+                / 3.0
+        })
+        .collect()
+}
+
+/// Paired z statistic of mean(e_test − e_base) over pixels.
+fn paired_z(test: &[f64], base: &[f64]) -> f64 {
+    let d: Vec<f64> = test.iter().zip(base).map(|(t, b)| t - b).collect();
+    let n = d.len() as f64;
+    let mean = d.iter().sum::<f64>() / n;
+    let var = d.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0);
+    mean / (var / n).sqrt()
+}
+
+#[test]
+fn resumed_and_merged_renders_are_as_accurate_as_straight_ones() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = |name: &str| dir.path().join(name);
+    // The furnace: every pixel's error is of the same kind (no light-edge outliers), so a
+    // per-pixel paired test is well-behaved.
+    let scene = furnace();
+    let res = "64x64";
+    render_scene_ok(
+        &scene,
+        res,
+        &path("ref.exr"),
+        &["--spp", "16", "--seed", "100"],
+    );
+    render_scene_ok(
+        &scene,
+        res,
+        &path("straight.exr"),
+        &["--spp", "16", "--seed", "1"],
+    );
+    render_scene_ok(
+        &scene,
+        res,
+        &path("resumed.exr"),
+        &["--spp", "8", "--seed", "2"],
+    );
+    let resumed = path("resumed.exr");
+    render_scene_ok(
+        &scene,
+        res,
+        &resumed,
+        &["--spp", "16", "--resume", resumed.to_str().unwrap()],
+    );
+    render_scene_ok(&scene, res, &path("p3.exr"), &["--spp", "8", "--seed", "3"]);
+    render_scene_ok(&scene, res, &path("p4.exr"), &["--spp", "8", "--seed", "4"]);
+    let merged = radiant(&[
+        "merge",
+        path("p3.exr").to_str().unwrap(),
+        path("p4.exr").to_str().unwrap(),
+        "--out",
+        path("merged.exr").to_str().unwrap(),
+    ]);
+    assert!(
+        merged.status.success(),
+        "{}",
+        String::from_utf8_lossy(&merged.stderr)
+    );
+    assert_eq!(read_film_exr(&path("merged.exr")).unwrap().1.spp, 16);
+
+    let reference = path("ref.exr");
+    let base = relative_errors(&path("straight.exr"), &reference);
+    for name in ["resumed.exr", "merged.exr"] {
+        let z = paired_z(&relative_errors(&path(name), &reference), &base);
+        eprintln!("{name}: z = {z}");
+        assert!(z.abs() < 4.0, "{name}: z = {z}");
+    }
+    // Negative control: one part alone (8 spp) has ~1.5× the error, and the test sees it.
+    let z = paired_z(&relative_errors(&path("p3.exr"), &reference), &base);
+    eprintln!("control: z = {z}");
+    assert!(z > 4.0, "8 spp against 16 spp: z = {z}");
+}
+
+#[test]
+fn merging_renders_of_different_scenes_is_one_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let (a, b) = (dir.path().join("a.exr"), dir.path().join("b.exr"));
+    render_ok("8x8", &a, &["--spp", "2", "--seed", "1"]);
+    let scene = furnace();
+    let out = radiant(&[
+        "render",
+        &scene,
+        "--resolution",
+        "8x8",
+        "--spp",
+        "2",
+        "--seed",
+        "2",
+        "--quiet",
+        "--out",
+        b.to_str().unwrap(),
+    ]);
+    assert!(out.status.success());
+    let merged = dir.path().join("m.exr");
+    assert_one_line_error(
+        &radiant(&[
+            "merge",
+            a.to_str().unwrap(),
+            b.to_str().unwrap(),
+            "--out",
+            merged.to_str().unwrap(),
+        ]),
+        "different scene",
+    );
+    assert!(!merged.exists());
+}
+
+#[test]
+fn merging_a_seed_twice_is_one_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let a = dir.path().join("a.exr");
+    render_ok("8x8", &a, &["--spp", "2", "--seed", "1"]);
+    let out = dir.path().join("m.exr");
+    assert_one_line_error(
+        &radiant(&[
+            "merge",
+            a.to_str().unwrap(),
+            a.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ]),
+        "seed 1",
+    );
+}
+
+#[test]
+fn resuming_with_another_strategy_is_one_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let a = dir.path().join("a.exr");
+    render_ok("8x8", &a, &["--spp", "2"]);
+    let scene = cornell();
+    assert_one_line_error(
+        &radiant(&[
+            "render",
+            &scene,
+            "--resolution",
+            "8x8",
+            "--spp",
+            "4",
+            "--direct",
+            "light",
+            "--resume",
+            a.to_str().unwrap(),
+        ]),
+        "strategy",
+    );
+}
+
+#[cfg(unix)]
+fn signal(child: &std::process::Child, name: &str) {
+    let status = Command::new("kill")
+        .args([name, &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(status.success());
+}
+
+#[cfg(unix)]
+#[test]
+fn sigint_writes_the_whole_passes_done_and_exits_130() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("x.exr");
+    let scene = cornell();
+    let child = Command::new(env!("CARGO_BIN_EXE_radiant"))
+        .args([
+            "render",
+            &scene,
+            "--resolution",
+            "32x32",
+            "--spp",
+            "1000000",
+            "--checkpoint",
+            "0.1",
+            "--quiet",
+            "--out",
+        ])
+        .arg(&out)
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Wait for the first checkpoint, so some passes are done.
+    let start = std::time::Instant::now();
+    while !out.exists() {
+        assert!(start.elapsed().as_secs() < 60, "no checkpoint written");
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    std::thread::sleep(std::time::Duration::from_millis(200));
+    signal(&child, "-INT");
+    let output = child.wait_with_output().unwrap();
+    assert_eq!(
+        output.status.code(),
+        Some(130),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let (film, meta) = read_film_exr(&out).unwrap();
+    assert!(meta.spp > 0 && meta.spp < 1_000_000, "spp {}", meta.spp);
+    // Whole passes only: every pixel has exactly the recorded spp (no sample is rejected here).
+    assert!(
+        film.sample_counts()
+            .iter()
+            .all(|&n| u64::from(n) == meta.spp)
+    );
+    assert!(String::from_utf8_lossy(&output.stdout).contains("interrupted"));
+}
+
+#[cfg(unix)]
+#[test]
+fn sigkill_during_checkpoints_never_leaves_a_corrupt_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = cornell();
+    for round in 0..6u64 {
+        let out = dir.path().join(format!("x{round}.exr"));
+        let mut child = Command::new(env!("CARGO_BIN_EXE_radiant"))
+            .args([
+                "render",
+                &scene,
+                "--resolution",
+                "40x40",
+                "--spp",
+                "1000000",
+                "--checkpoint",
+                "0.02",
+                "--quiet",
+                "--out",
+            ])
+            .arg(&out)
+            .stdout(std::process::Stdio::null())
+            .stderr(std::process::Stdio::null())
+            .spawn()
+            .unwrap();
+        std::thread::sleep(std::time::Duration::from_millis(30 + 97 * round));
+        child.kill().unwrap(); // SIGKILL
+        child.wait().unwrap();
+        if out.exists() {
+            let (film, meta) = read_film_exr(&out)
+                .unwrap_or_else(|e| panic!("round {round}: corrupt output: {e}"));
+            assert!(meta.spp > 0);
+            assert_eq!(film.min_samples_per_pixel() as u64, meta.spp);
+        }
+    }
 }

@@ -195,6 +195,66 @@ impl Film {
         Ok(film)
     }
 
+    /// A film from its exact per-pixel moments (Σx, Σx², n, as [`Film::sums`],
+    /// [`Film::sums_of_squares`] and [`Film::sample_counts`] give them) and its rejected total:
+    /// the lossless inverse of those accessors, for a resume that continues bit for bit.
+    pub fn from_moments(
+        width: u32,
+        height: u32,
+        sum: Vec<DVec3>,
+        sum_of_squares: Vec<DVec3>,
+        sample_count: Vec<u32>,
+        rejected: u64,
+    ) -> Result<Self, FilmError> {
+        let expected = width as usize * height as usize;
+        for got in [sum.len(), sum_of_squares.len(), sample_count.len()] {
+            if got != expected {
+                return Err(FilmError::ColumnLength { expected, got });
+            }
+        }
+        Ok(Self {
+            width,
+            height,
+            sum,
+            sum_of_squares,
+            sample_count,
+            rejected,
+        })
+    }
+
+    /// Σx per pixel (row-major, accepted samples only).
+    pub fn sums(&self) -> &[DVec3] {
+        &self.sum
+    }
+
+    /// Σx² per pixel (row-major, accepted samples only).
+    pub fn sums_of_squares(&self) -> &[DVec3] {
+        &self.sum_of_squares
+    }
+
+    /// A tile covering `bounds` that starts from this film's statistics there (its rejected
+    /// count starts at 0: rejections are counted per film, not per pixel). Adding samples to it
+    /// and merging it into an empty film continues this film's sums exactly.
+    pub fn tile_of(&self, bounds: TileBounds) -> Result<FilmTile, FilmError> {
+        let mut tile = self.new_tile(bounds)?;
+        for row in 0..bounds.height {
+            let src = self.index(bounds.x, bounds.y + row);
+            let dst = row as usize * bounds.width as usize;
+            let n = bounds.width as usize;
+            tile.film.sum[dst..dst + n].copy_from_slice(&self.sum[src..src + n]);
+            tile.film.sum_of_squares[dst..dst + n]
+                .copy_from_slice(&self.sum_of_squares[src..src + n]);
+            tile.film.sample_count[dst..dst + n].copy_from_slice(&self.sample_count[src..src + n]);
+        }
+        Ok(tile)
+    }
+
+    /// Adds `count` to the rejected total (for a film rebuilt from tiles that started from a
+    /// film with rejections, see [`Film::tile_of`]).
+    pub fn add_rejected(&mut self, count: u64) {
+        self.rejected += count;
+    }
+
     /// Width in pixels.
     pub fn width(&self) -> u32 {
         self.width
@@ -752,6 +812,65 @@ mod tests {
                 expected: 4,
                 got: 3
             })
+        ));
+    }
+
+    #[test]
+    fn tiles_of_a_film_continue_its_sums_exactly() {
+        let (width, height) = (9, 7);
+        let stream = samples(width, height, 3000);
+        let (first, second) = stream.split_at(1200);
+        let mut straight = Film::new(width, height);
+        for &(x, y, rgb) in &stream {
+            straight.add_sample(x, y, rgb);
+        }
+        let mut half = Film::new(width, height);
+        for &(x, y, rgb) in first {
+            half.add_sample(x, y, rgb);
+        }
+        half.add_sample(0, 0, Vec3::NAN);
+        let half = Film::from_moments(
+            width,
+            height,
+            half.sums().to_vec(),
+            half.sums_of_squares().to_vec(),
+            half.sample_counts().to_vec(),
+            half.total_rejected(),
+        )
+        .unwrap();
+        let mut tiles: Vec<FilmTile> = tile_grid(width, height, 4)
+            .into_iter()
+            .map(|b| half.tile_of(b).unwrap())
+            .collect();
+        for &(x, y, rgb) in second {
+            let tile = tiles
+                .iter_mut()
+                .find(|t| t.bounds().contains(x, y))
+                .unwrap();
+            tile.add_sample(x, y, rgb);
+        }
+        let mut resumed = Film::new(width, height);
+        for tile in &tiles {
+            resumed.merge_tile(tile).unwrap();
+        }
+        assert_eq!(resumed.total_rejected(), 0);
+        resumed.add_rejected(half.total_rejected());
+        straight.add_sample(0, 0, Vec3::NAN);
+        assert_eq!(resumed, straight);
+        // The lossy route through means and variances is not bit-exact: the control.
+        let lossy = Film::from_pixel_statistics(
+            width,
+            height,
+            &half.mean_image().pixels,
+            &half.variance_of_mean_image(),
+            half.sample_counts(),
+            0,
+        )
+        .unwrap();
+        assert_ne!(lossy.sums(), half.sums());
+        assert!(matches!(
+            Film::from_moments(2, 2, vec![DVec3::ZERO; 3], vec![], vec![], 0),
+            Err(FilmError::ColumnLength { .. })
         ));
     }
 

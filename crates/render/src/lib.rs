@@ -10,15 +10,20 @@
 //!
 //! - [`strategy`]: the sampling choices of a run; [`integrators`]: recursive v0 and the loop;
 //!   [`shading`]: surface hits, BSDF dispatch by kind, direction and light sampling with MIS;
-//! - [`render`](mod@render): the tiled, deterministic driver.
+//! - [`render`](mod@render): the tiled, deterministic driver; [`progressive`]: the same render in
+//!   passes of whole spp (cancel, checkpoint, resume), with [`control`]'s cancel flag and
+//!   counters; [`merge`]: renders of other seeds summed by sample count.
 //!
 //! Radiance values are linear RGB throughout; only [`output::png`] encodes to sRGB.
 
 pub mod compare;
+pub mod control;
 pub mod film;
 pub mod integrators;
+pub mod merge;
 pub mod output;
 pub mod pixel_filter;
+pub mod progressive;
 pub mod render;
 pub mod shading;
 pub mod strategy;

@@ -94,6 +94,15 @@ pub fn render_tile(
     let mut tile = film
         .new_tile(bounds)
         .expect("bounds come from the film's grid");
+    add_tile_samples(scene, settings, &mut tile);
+    tile
+}
+
+/// Add samples `first_sample .. first_sample + spp` of every pixel of `tile` to its statistics.
+/// Each pixel's samples are added in sample order onto what the tile holds, so a tile rendered in
+/// passes (0..a, then a..b) holds the same bits as one rendered 0..b at once.
+pub fn add_tile_samples(scene: &Scene, settings: &RenderSettings, tile: &mut FilmTile) {
+    let bounds = tile.bounds();
     let width = scene.camera.resolution[0];
     for y in bounds.y..bounds.y + bounds.height {
         for x in bounds.x..bounds.x + bounds.width {
@@ -105,7 +114,6 @@ pub fn render_tile(
             }
         }
     }
-    tile
 }
 
 /// One camera sample of pixel (x, y).

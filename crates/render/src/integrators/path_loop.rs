@@ -35,6 +35,7 @@ pub fn radiance_observed(
     let (mut l, mut beta) = (Vec3::ZERO, Vec3::ONE);
     let (mut prev_pdf, mut prev_delta) = (1.0f32, true);
     for depth in 1..=strategy.max_depth {
+        crate::control::count_rays(1);
         let Some(hit) = scene.bvh.intersect(&ray) else {
             if let Some(background) = scene.background {
                 l += beta * background;

@@ -29,6 +29,7 @@ fn li(
     beta: Vec3,
     sampler: &mut impl Sampler,
 ) -> Vec3 {
+    crate::control::count_rays(1);
     let Some(hit) = scene.bvh.intersect(&ray) else {
         return scene.background.unwrap_or(Vec3::ZERO);
     };

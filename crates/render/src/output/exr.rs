@@ -11,7 +11,12 @@
 //!   - `sample_count`: u32, n, the accepted samples of the pixel.
 //!
 //!   With these three a [`Film`] is rebuilt exactly enough to resume or merge
-//!   ([`read_film_exr`]).
+//!   ([`read_film_exr`]);
+//! - optional exact moments, written with [`FilmChannels::Exact`] on top of the statistics:
+//!   `moments.sum.R.hi`, `moments.sum.R.lo`, … and `moments.sum2.R.hi`, … (u32): the f64 bits of
+//!   Σx and Σx² per channel, high and low 32 bits. With them [`read_film_exr`] rebuilds the film
+//!   losslessly, so a resumed render equals a straight one bit for bit. They are bit patterns,
+//!   not images.
 //!
 //! # Metadata (custom header attributes, all of EXR type `string` unless noted)
 //! | attribute | content |
@@ -235,6 +240,32 @@ pub enum FilmChannels {
     Mean,
     /// `R`, `G`, `B`, `variance.R/G/B` and `sample_count`: what resume and merge need.
     MeanAndStatistics,
+    /// [`FilmChannels::MeanAndStatistics`] plus the exact f64 moments (`moments.*`), for a
+    /// lossless resume or merge.
+    Exact,
+}
+
+/// The names of the exact-moment channels of `moment` (`"sum"` or `"sum2"`): per colour
+/// channel, the high and low halves of the f64 bits.
+fn moment_channel_names(moment: &str) -> [[String; 2]; 3] {
+    ["R", "G", "B"].map(|c| ["hi", "lo"].map(|half| format!("moments.{moment}.{c}.{half}")))
+}
+
+/// The two u32 channels (high, low bits) of one colour channel of f64 moments.
+fn moment_channels(
+    values: &[glam::DVec3],
+    moment: &str,
+) -> impl Iterator<Item = AnyChannel<FlatSamples>> {
+    let names = moment_channel_names(moment);
+    (0..3).flat_map(move |channel| {
+        let bits: Vec<u64> = values.iter().map(|v| v[channel].to_bits()).collect();
+        let high = bits.iter().map(|b| (b >> 32) as u32).collect();
+        let low = bits.iter().map(|&b| b as u32).collect();
+        [
+            AnyChannel::new(names[channel][0].as_str(), FlatSamples::U32(high)),
+            AnyChannel::new(names[channel][1].as_str(), FlatSamples::U32(low)),
+        ]
+    })
 }
 
 /// Everything [`read_exr_contents`] finds in a file.
@@ -250,6 +281,8 @@ pub struct ExrContents {
     pub rejected: Option<u64>,
     /// Radiant's metadata, if the file has `radiant.format`.
     pub metadata: Option<RenderMetadata>,
+    /// The exact moments (Σx, Σx²) per pixel if all `moments.*` channels are present.
+    pub moments: Option<(Vec<glam::DVec3>, Vec<glam::DVec3>)>,
 }
 
 /// Writes `image` as a linear RGB f32 EXR, atomically, with `metadata` in the header if given.
@@ -275,7 +308,7 @@ pub fn write_film_exr(
     let image = film.mean_image();
     check_write_size(path, image.width, image.height, image.pixels.len())?;
     let mut list = rgb_channels(&image.pixels);
-    if channels == FilmChannels::MeanAndStatistics {
+    if channels != FilmChannels::Mean {
         let variance = film.variance_of_mean_image();
         for (channel, name) in names::VARIANCE.iter().enumerate() {
             let values = variance.iter().map(|v| v[channel]).collect();
@@ -285,6 +318,10 @@ pub fn write_film_exr(
             names::SAMPLE_COUNT,
             FlatSamples::U32(film.sample_counts().to_vec()),
         ));
+    }
+    if channels == FilmChannels::Exact {
+        list.extend(moment_channels(film.sums(), "sum"));
+        list.extend(moment_channels(film.sums_of_squares(), "sum2"));
     }
     let attributes = layer_attributes(Some(metadata), Some(film.total_rejected()));
     write_layer(path, image.width, image.height, list, attributes)
@@ -313,6 +350,18 @@ pub fn read_film_exr(path: &Path) -> Result<(Film, RenderMetadata), OutputError>
         ));
     };
     let image = contents.image;
+    if let Some((sum, sum_of_squares)) = contents.moments {
+        let film = Film::from_moments(
+            image.width,
+            image.height,
+            sum,
+            sum_of_squares,
+            count,
+            contents.rejected.unwrap_or(0),
+        )
+        .map_err(|e| invalid(&e.to_string()))?;
+        return Ok((film, metadata));
+    }
     let film = Film::from_pixel_statistics(
         image.width,
         image.height,
@@ -652,6 +701,22 @@ fn decode(mut reader: impl Read + Seek, path: &Path) -> Result<ExrContents, Outp
         }
     };
 
+    let u32_channel = |name: &str| match channel(name) {
+        Some(FlatSamples::U32(v)) if v.len() == pixel_count => Some(v),
+        _ => None,
+    };
+    let moment = |moment: &str| -> Option<Vec<glam::DVec3>> {
+        let mut out = vec![glam::DVec3::ZERO; pixel_count];
+        for (c, [high, low]) in moment_channel_names(moment).iter().enumerate() {
+            let (high, low) = (u32_channel(high)?, u32_channel(low)?);
+            for (value, (&h, &l)) in out.iter_mut().zip(high.iter().zip(low)) {
+                value[c] = f64::from_bits(u64::from(h) << 32 | u64::from(l));
+            }
+        }
+        Some(out)
+    };
+    let moments = moment("sum").zip(moment("sum2"));
+
     let mut attributes: HashMap<String, &AttributeValue> = HashMap::new();
     for (name, value) in image.attributes.other.iter().chain(&layer.attributes.other) {
         attributes.insert(name.to_string(), value);
@@ -676,6 +741,7 @@ fn decode(mut reader: impl Read + Seek, path: &Path) -> Result<ExrContents, Outp
         sample_count,
         rejected,
         metadata,
+        moments,
     })
 }
 
@@ -858,6 +924,27 @@ mod tests {
         let meta = RenderMetadata::default();
         write_rgb_exr(&path, &RgbImage::new(1, 1), Some(&meta)).unwrap();
         assert_eq!(read_exr(&path).unwrap().1, Some(meta));
+    }
+
+    #[test]
+    fn exact_channels_round_trip_the_moments_bit_for_bit() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("exact.exr");
+        let mut film = Film::new(5, 3);
+        for i in 0..40u32 {
+            let v = Vec3::new(i as f32 * 0.37, 1.0 / (i + 1) as f32, (i % 7) as f32 * 1e3);
+            film.add_sample(i % 5, (i / 5) % 3, v);
+        }
+        film.add_sample(1, 1, Vec3::NAN);
+        write_film_exr(&path, &film, &metadata(), FilmChannels::Exact).unwrap();
+        let (back, meta) = read_film_exr(&path).unwrap();
+        assert_eq!(back, film);
+        assert_eq!(meta, metadata());
+        // Without the moments the film comes back only approximately: the control.
+        write_film_exr(&path, &film, &metadata(), FilmChannels::MeanAndStatistics).unwrap();
+        let (lossy, _) = read_film_exr(&path).unwrap();
+        assert_ne!(lossy, film);
+        assert_eq!(lossy.sample_counts(), film.sample_counts());
     }
 
     #[test]

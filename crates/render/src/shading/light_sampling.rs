@@ -160,9 +160,11 @@ pub fn estimate_direct(
     }
     let mut total = Vec3::ZERO;
     let mut one = |light: u32, pmf: f64, u: &LightSampleUniforms| {
-        if let Some(ls) = sample_light(scene, strategy, s, light, pmf, u)
-            && !scene.bvh.occluded(&shadow_ray(s.p, s.ng, ls.p, ls.n))
-        {
+        let Some(ls) = sample_light(scene, strategy, s, light, pmf, u) else {
+            return;
+        };
+        crate::control::count_rays(1);
+        if !scene.bvh.occluded(&shadow_ray(s.p, s.ng, ls.p, ls.n)) {
             total += ls.contribution;
         }
     };

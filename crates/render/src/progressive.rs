@@ -1,0 +1,213 @@
+//! A render in passes: each pass adds a whole number of samples per pixel to every tile, so a
+//! render can be watched, cancelled, checkpointed and resumed, and still equal, bit for bit,
+//! one straight [`render`](crate::render()) of the same total.
+//!
+//! Why the bits are equal: the tiles persist between passes, and each pixel's samples are added
+//! in sample order onto the same f64 accumulators ([`add_tile_samples`]); sample `s` of pixel
+//! `p` always uses the stream keyed by (p, s, seed). The full film is assembled from the tiles
+//! by adding each once onto zeros, as [`render`](crate::render()) does. A resumed render starts
+//! its tiles from the stored film's exact moments ([`Film::tile_of`]), so it continues the same
+//! sums.
+//!
+//! Cancellation: a pass checks the [`RenderControl`] flag before each tile. If any tile of a pass
+//! was skipped, the whole pass is discarded, so the film always holds exactly
+//! [`ProgressiveRender::spp_done`] samples per pixel (less rejected non-finite samples).
+
+use crate::control::{RenderControl, thread_ray_count};
+use crate::film::{Film, FilmError, FilmTile, tile_grid};
+use crate::render::{RenderError, RenderSettings, TILE_SIZE, add_tile_samples};
+use radiant_scene::Scene;
+use rayon::prelude::*;
+
+/// A render of one scene and settings that grows pass by pass (see the module docs).
+pub struct ProgressiveRender<'s> {
+    scene: &'s Scene,
+    /// The strategy, integrator, seed and threads; `spp` and `first_sample` are set per pass.
+    settings: RenderSettings,
+    pool: rayon::ThreadPool,
+    /// The tiles in [`tile_grid`] order, holding every sample taken so far.
+    tiles: Vec<FilmTile>,
+    /// Samples per pixel taken: sample indices `0 .. spp_done`.
+    spp_done: u32,
+    /// Rejected samples of the film resumed from (tiles start from its moments only).
+    resumed_rejected: u64,
+}
+
+impl<'s> ProgressiveRender<'s> {
+    /// An empty render of `scene` with `settings` (its `spp` and `first_sample` are ignored).
+    pub fn new(scene: &'s Scene, settings: &RenderSettings) -> Result<Self, RenderError> {
+        let [width, height] = scene.camera.resolution;
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(settings.threads)
+            .build()
+            .map_err(RenderError::ThreadPool)?;
+        let film = Film::new(width, height);
+        let tiles = tile_grid(width, height, TILE_SIZE)
+            .into_iter()
+            .map(|b| film.new_tile(b).expect("the grid lies in the film"))
+            .collect();
+        Ok(Self {
+            scene,
+            settings: *settings,
+            pool,
+            tiles,
+            spp_done: 0,
+            resumed_rejected: 0,
+        })
+    }
+
+    /// Continue from `film`, a render of the same scene and settings that took sample indices
+    /// `0 .. spp_done` with the same seed. Refuses a film of another size than the camera's.
+    pub fn resume_from(&mut self, film: &Film, spp_done: u32) -> Result<(), FilmError> {
+        let [width, height] = self.scene.camera.resolution;
+        if (film.width(), film.height()) != (width, height) {
+            return Err(FilmError::SizeMismatch {
+                left_width: width,
+                left_height: height,
+                right_width: film.width(),
+                right_height: film.height(),
+            });
+        }
+        self.tiles = tile_grid(width, height, TILE_SIZE)
+            .into_iter()
+            .map(|b| film.tile_of(b))
+            .collect::<Result<_, _>>()?;
+        self.spp_done = spp_done;
+        self.resumed_rejected = film.total_rejected();
+        Ok(())
+    }
+
+    /// Pixels of the image (width · height).
+    pub fn film_pixel_count(&self) -> usize {
+        self.scene.camera.pixel_count()
+    }
+
+    /// Samples per pixel taken so far.
+    pub fn spp_done(&self) -> u32 {
+        self.spp_done
+    }
+
+    /// The settings of the render (with `spp` = [`Self::spp_done`] and `first_sample` 0).
+    pub fn settings(&self) -> RenderSettings {
+        RenderSettings {
+            spp: self.spp_done,
+            first_sample: 0,
+            ..self.settings
+        }
+    }
+
+    /// Add `spp` samples per pixel (indices `spp_done .. spp_done + spp`) to every tile.
+    /// Returns `false`, leaving the render as it was, if `control` was cancelled before every
+    /// tile had started; tiles in flight finish first. Progress goes to `control`.
+    pub fn run_pass(&mut self, spp: u32, control: &RenderControl) -> bool {
+        let spp = spp.min(u32::MAX - self.spp_done);
+        let settings = RenderSettings {
+            spp,
+            first_sample: self.spp_done,
+            ..self.settings
+        };
+        let scene = self.scene;
+        let tiles = &self.tiles;
+        let done: Vec<Option<FilmTile>> = self.pool.install(|| {
+            tiles
+                .par_iter()
+                .map(|tile| {
+                    if control.is_cancelled() {
+                        return None;
+                    }
+                    let mut tile = tile.clone();
+                    let before = thread_ray_count();
+                    add_tile_samples(scene, &settings, &mut tile);
+                    let rays = thread_ray_count().wrapping_sub(before);
+                    control.add_tile(tile.bounds().pixel_count() as u64 * u64::from(spp), rays);
+                    Some(tile)
+                })
+                .collect()
+        });
+        let Some(done) = done.into_iter().collect::<Option<Vec<FilmTile>>>() else {
+            return false;
+        };
+        self.tiles = done;
+        self.spp_done += spp;
+        true
+    }
+
+    /// The film of every sample taken so far.
+    pub fn film(&self) -> Film {
+        let [width, height] = self.scene.camera.resolution;
+        let mut film = Film::new(width, height);
+        for tile in &self.tiles {
+            film.merge_tile(tile)
+                .expect("tiles come from this film's grid");
+        }
+        film.add_rejected(self.resumed_rejected);
+        film
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::render::render;
+    use crate::strategy::Strategy;
+
+    fn cornell() -> Scene {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../../scenes/cornell-box/scene.toml");
+        let mut scene = radiant_scene::load_scene(path).unwrap();
+        scene.camera = scene.camera.with_resolution([20, 18]).unwrap();
+        scene
+    }
+
+    fn settings(scene: &Scene, spp: u32, seed: u64) -> RenderSettings {
+        RenderSettings {
+            strategy: Strategy::from_scene(&scene.render),
+            spp,
+            seed,
+            threads: 2,
+            ..RenderSettings::default()
+        }
+    }
+
+    #[test]
+    fn passes_and_a_resume_equal_a_straight_render_bit_for_bit() {
+        let scene = cornell();
+        let straight = render(&scene, &settings(&scene, 7, 3)).unwrap();
+        let control = RenderControl::new();
+        let mut passes = ProgressiveRender::new(&scene, &settings(&scene, 0, 3)).unwrap();
+        for spp in [1, 2, 4] {
+            assert!(passes.run_pass(spp, &control));
+        }
+        assert_eq!(passes.spp_done(), 7);
+        assert_eq!(passes.film(), straight);
+        assert!(control.rays_traced() >= 7 * 20 * 18);
+        assert_eq!(control.samples_done(), 7 * 20 * 18);
+
+        let mut first = ProgressiveRender::new(&scene, &settings(&scene, 0, 3)).unwrap();
+        assert!(first.run_pass(3, &control));
+        let mut resumed = ProgressiveRender::new(&scene, &settings(&scene, 0, 3)).unwrap();
+        resumed.resume_from(&first.film(), 3).unwrap();
+        assert!(resumed.run_pass(4, &control));
+        assert_eq!(resumed.film(), straight);
+
+        // Another seed gives another image, so the comparisons above can fail.
+        let mut other = ProgressiveRender::new(&scene, &settings(&scene, 0, 4)).unwrap();
+        assert!(other.run_pass(7, &control));
+        assert_ne!(other.film(), straight);
+        assert!(resumed.resume_from(&Film::new(3, 3), 1).is_err());
+    }
+
+    #[test]
+    fn a_cancelled_pass_is_discarded_whole() {
+        let scene = cornell();
+        let control = RenderControl::new();
+        let mut run = ProgressiveRender::new(&scene, &settings(&scene, 0, 1)).unwrap();
+        assert!(run.run_pass(2, &control));
+        let before = run.film();
+        control.cancel();
+        assert!(!run.run_pass(5, &control));
+        assert_eq!(run.spp_done(), 2);
+        assert_eq!(run.film(), before);
+        assert_eq!(run.film().min_samples_per_pixel(), 2);
+    }
+}
