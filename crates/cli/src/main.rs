@@ -8,6 +8,7 @@ mod outputs;
 mod passes;
 mod render_command;
 mod strategy_args;
+mod study;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -30,6 +31,8 @@ enum Command {
     Merge(merge_command::MergeArgs),
     /// Scene statistics: triangles, shapes, lights, materials, BVH build time and memory.
     Info(info_command::InfoArgs),
+    /// Compare sampling strategies at equal time and along a spp ladder against a reference.
+    Study(study::StudyArgs),
 }
 
 /// Exit code of an interrupted render (128 + SIGINT, the shell's convention).
@@ -55,6 +58,7 @@ fn main() -> ExitCode {
         Command::Compare(args) => compare_command::run(&args).map(|()| ExitCode::SUCCESS),
         Command::Merge(args) => merge_command::run(&args).map(|()| ExitCode::SUCCESS),
         Command::Info(args) => info_command::run(&args).map(|()| ExitCode::SUCCESS),
+        Command::Study(args) => study::run(&args).map(|()| ExitCode::SUCCESS),
     };
     match result {
         Ok(code) => code,

@@ -41,13 +41,16 @@ pub struct Checkpoint<'a> {
     pub write: &'a mut dyn FnMut(&ProgressiveRender) -> Result<(), String>,
 }
 
-/// Render passes until `budget` is met or `control` is cancelled.
+/// Render passes until `budget` is met or `control` is cancelled. `seconds_per_spp` is a known
+/// speed (from earlier passes of the same render) that sizes the first pass; without it the
+/// first pass takes 1 spp.
 pub fn run(
     render: &mut ProgressiveRender,
     control: &RenderControl,
     budget: Budget,
     show_progress: bool,
     mut checkpoint: Option<Checkpoint>,
+    seconds_per_spp: Option<f64>,
 ) -> Result<Outcome, String> {
     let start = Instant::now();
     let pixels = render.film_pixel_count() as u64;
@@ -68,7 +71,7 @@ pub fn run(
             }
         });
         let mut last_checkpoint = Instant::now();
-        let mut seconds_per_spp: Option<f64> = None;
+        let mut seconds_per_spp = seconds_per_spp;
         let outcome = loop {
             let elapsed = start.elapsed().as_secs_f64();
             let Some(spp) = next_pass(

@@ -128,7 +128,14 @@ pub fn run(args: &RenderArgs) -> Result<Finished, String> {
         write: &mut write_checkpoint,
     });
     let start_spp = render.spp_done();
-    let outcome = passes::run(&mut render, &control, budget, show_progress, checkpoint)?;
+    let outcome = passes::run(
+        &mut render,
+        &control,
+        budget,
+        show_progress,
+        checkpoint,
+        None,
+    )?;
     write(&render)?;
     let seconds = outcome.seconds.max(1e-9);
     let resumed_note = if args.resume.is_some() {

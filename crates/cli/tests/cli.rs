@@ -466,3 +466,105 @@ fn sigkill_during_checkpoints_never_leaves_a_corrupt_file() {
         }
     }
 }
+
+#[test]
+fn study_reports_errors_that_compare_reproduces_from_the_saved_images() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("study");
+    let scene = cornell();
+    let result = radiant(&[
+        "study",
+        &scene,
+        "--resolution",
+        "16x16",
+        "--time",
+        "0.2",
+        "--strategies",
+        "mis-balance,bsdf-only",
+        "--quiet",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(
+        result.status.success(),
+        "{}",
+        String::from_utf8_lossy(&result.stderr)
+    );
+    let report = std::fs::read_to_string(out.join("study.md")).unwrap();
+    assert!(report.contains("rendered by this study"), "{report}");
+    for png in ["convergence.png", "equal-time.png"] {
+        let bytes = std::fs::read(out.join(png)).unwrap();
+        assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n", "{png}");
+    }
+    let csv = std::fs::read_to_string(out.join("study.csv")).unwrap();
+    let reference = out.join("reference.exr");
+    let mut checked = 0;
+    for line in csv.lines().skip(1) {
+        let fields: Vec<&str> = line.split(',').collect();
+        assert_eq!(fields.len(), 8, "{line}");
+        if fields[1] != "equal-time" {
+            continue;
+        }
+        let rmse: f64 = fields[4].parse().unwrap();
+        let image = out.join(fields[7]);
+        let compared = radiant(&[
+            "compare",
+            image.to_str().unwrap(),
+            reference.to_str().unwrap(),
+            "--json",
+        ]);
+        assert!(compared.status.success());
+        let text = String::from_utf8_lossy(&compared.stdout);
+        let reproduced: f64 = text
+            .split("\"rmse\": ")
+            .nth(1)
+            .unwrap()
+            .split(',')
+            .next()
+            .unwrap()
+            .parse()
+            .unwrap();
+        assert!(
+            (reproduced - rmse).abs() <= 1e-6,
+            "{line}: compare says {reproduced}"
+        );
+        assert!(rmse > 0.0);
+        checked += 1;
+    }
+    assert_eq!(checked, 2, "{csv}");
+}
+
+#[test]
+fn study_refuses_an_unknown_strategy_in_one_line() {
+    let scene = cornell();
+    assert_one_line_error(
+        &radiant(&[
+            "study",
+            &scene,
+            "--strategies",
+            "mis-balance,magic",
+            "--quiet",
+        ]),
+        "magic",
+    );
+}
+
+#[test]
+fn info_describes_the_scene() {
+    let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes/many-lights/scene.toml");
+    let out = radiant(&["info", scene.to_str().unwrap()]);
+    assert!(out.status.success());
+    let text = String::from_utf8_lossy(&out.stdout);
+    for needle in [
+        "triangles",
+        "shapes",
+        "lights      64",
+        "largest",
+        "smallest",
+        "diffuse",
+        "bvh",
+        "memory",
+    ] {
+        assert!(text.contains(needle), "{needle}: {text}");
+    }
+}
