@@ -39,6 +39,7 @@ enum Command {
 const EXIT_INTERRUPTED: u8 = 130;
 
 fn main() -> ExitCode {
+    restore_default_sigpipe();
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
         // --help and --version print in full; a bad argument is one line (clap's first), exit 2.
@@ -66,6 +67,18 @@ fn main() -> ExitCode {
             eprintln!("radiant: {message}");
             ExitCode::FAILURE
         }
+    }
+}
+
+/// Output piped into a reader that quits (`radiant compare … | head -1`) ends the process
+/// quietly, as it does `cat`, instead of making `println!` panic on the broken pipe.
+fn restore_default_sigpipe() {
+    #[cfg(unix)]
+    // SAFETY: signal(2) with SIG_DFL installs no handler code; it only restores the default
+    // disposition (terminate) that Rust's runtime replaced with SIG_IGN at start-up. It runs
+    // first thing in main, before any other thread exists.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
     }
 }
 

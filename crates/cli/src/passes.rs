@@ -60,16 +60,20 @@ pub fn run(
     let pass_target = checkpoint.as_ref().map_or(PASS_SECONDS, |c| {
         (c.interval.as_secs_f64() / 4.0).min(PASS_SECONDS)
     });
-    let result = std::thread::scope(|scope| {
-        scope.spawn(|| {
-            while !finished.load(Ordering::Relaxed) {
-                match budget {
-                    Budget::Spp(_) => bar.set_position(control.samples_done() - samples_at_start),
-                    Budget::Seconds(_) => bar.set_position(start.elapsed().as_millis() as u64),
+    let (result, seconds) = std::thread::scope(|scope| {
+        if show_progress {
+            scope.spawn(|| {
+                while !finished.load(Ordering::Relaxed) {
+                    match budget {
+                        Budget::Spp(_) => {
+                            bar.set_position(control.samples_done() - samples_at_start)
+                        }
+                        Budget::Seconds(_) => bar.set_position(start.elapsed().as_millis() as u64),
+                    }
+                    std::thread::sleep(Duration::from_millis(100));
                 }
-                std::thread::sleep(Duration::from_millis(100));
-            }
-        });
+            });
+        }
         let mut last_checkpoint = Instant::now();
         let mut seconds_per_spp = seconds_per_spp;
         let outcome = loop {
@@ -97,13 +101,16 @@ pub fn run(
                 last_checkpoint = Instant::now();
             }
         };
+        // The time is taken before the progress thread is told to stop and joined, so its
+        // sleep is not counted.
+        let seconds = start.elapsed().as_secs_f64();
         finished.store(true, Ordering::Relaxed);
-        outcome
+        (outcome, seconds)
     });
     bar.finish_and_clear();
     Ok(Outcome {
         cancelled: result?,
-        seconds: start.elapsed().as_secs_f64(),
+        seconds,
     })
 }
 
@@ -115,25 +122,26 @@ fn next_pass(
     seconds_per_spp: Option<f64>,
     pass_target: f64,
 ) -> Option<u32> {
-    let fit = |seconds: f64| match seconds_per_spp {
-        None => 1.0,
-        Some(per_spp) => (seconds / per_spp.max(1e-9)).floor(),
-    };
     match budget {
         Budget::Spp(total) => {
             let left = total.checked_sub(done).filter(|&l| l > 0)?;
-            Some((fit(pass_target).clamp(1.0, f64::from(left))) as u32)
+            let fit = seconds_per_spp.map_or(1.0, |s| (pass_target / s.max(1e-9)).floor());
+            Some(fit.clamp(1.0, f64::from(left)) as u32)
         }
         Budget::Seconds(seconds) => {
             let left = seconds - elapsed;
             if done > 0 && left <= 0.0 {
                 return None;
             }
-            let n = fit(left.min(pass_target));
-            if done > 0 && n < 1.0 {
+            let Some(per_spp) = seconds_per_spp.map(|s| s.max(1e-9)) else {
+                return Some(1);
+            };
+            // Stop if one more spp would overshoot the budget by more than it fills.
+            if done > 0 && left / per_spp < 0.5 {
                 return None;
             }
-            Some(n.clamp(1.0, f64::from(u32::MAX - done)) as u32)
+            let n = (left.min(pass_target) / per_spp).floor().max(1.0);
+            Some(n.min(f64::from(u32::MAX - done)) as u32)
         }
     }
 }

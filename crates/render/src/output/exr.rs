@@ -38,8 +38,10 @@
 //! - Resume: [`read_film_exr`] gives the [`Film`] and its [`RenderMetadata`]; check
 //!   [`RenderMetadata::is_same_render_as`] against the new run, render sample indices
 //!   `spp ..` with the *same* seed into a new film, [`Film::merge`] it into the old one, and
-//!   write with `spp` = the new total. The result equals a straight render up to the f32
-//!   rounding of the stored means and variances.
+//!   write with `spp` = the new total. From a file written with [`FilmChannels::Exact`] the
+//!   film is rebuilt losslessly and a resume that continues each tile's sums
+//!   ([`crate::progressive`]) equals a straight render bit for bit; from statistics alone it
+//!   equals one up to the f32 rounding of the stored means and variances.
 //! - Merge (different seeds): read each part's film, merge them in argument order (a fixed
 //!   order keeps the f64 sums reproducible), and write [`RenderMetadata::merged`], which sums
 //!   `spp`, refuses mismatched or repeated-seed parts, and lists the parts in
