@@ -57,10 +57,10 @@ pub fn run(args: &InfoArgs) -> Result<(), String> {
         kinds.join(", ")
     );
     println!(
-        "bvh         {} nodes, depth {}, built in {:.3} s",
+        "bvh         {} nodes, depth {}, built in {:.2} ms",
         bvh.node_count(),
         bvh.depth(),
-        build_seconds
+        build_seconds * 1e3
     );
     let mesh_bytes = scene.mesh.positions.len() * 12
         + scene.mesh.normals.len() * 12
@@ -71,6 +71,6 @@ pub fn run(args: &InfoArgs) -> Result<(), String> {
         bvh.memory_bytes() as f64 / (1 << 20) as f64,
         mesh_bytes as f64 / (1 << 20) as f64
     );
-    println!("loaded in   {load_seconds:.3} s");
+    println!("loaded in   {:.2} ms", load_seconds * 1e3);
     Ok(())
 }

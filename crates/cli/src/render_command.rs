@@ -19,7 +19,7 @@ pub struct RenderArgs {
     /// The scene file (TOML).
     scene: PathBuf,
     /// Samples per pixel in total (default: the scene's `[render] spp`, else 16).
-    #[arg(long, conflicts_with = "time")]
+    #[arg(long, conflicts_with = "time", value_parser = clap::value_parser!(u32).range(1..))]
     spp: Option<u32>,
     /// Render for this many seconds instead of to a spp count.
     #[arg(long, value_parser = crate::positive_seconds)]

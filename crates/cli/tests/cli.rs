@@ -130,6 +130,12 @@ fn a_bad_flag_value_is_one_line() {
 }
 
 #[test]
+fn zero_spp_is_refused_in_one_line() {
+    let out = radiant(&["render", "scene.toml", "--spp", "0", "--png", "x.png"]);
+    assert_one_line_error(&out, "--spp");
+}
+
+#[test]
 fn help_still_prints_in_full() {
     let out = radiant(&["render", "--help"]);
     assert!(out.status.success());
