@@ -1,8 +1,10 @@
 //! Numerical extremes: a light 1e-6 from a surface, roughness α = 1e-4, grazing cameras, and
 //! scenes translated by 1e5. Each render must reject no sample (no NaN or inf reached the film)
-//! and gain no energy: inside a furnace that emits 1 and reflects at most 0.8, no pixel mean may
-//! exceed 5 by more than 3 standard errors.
+//! and gain no energy: inside a furnace that emits 1 and reflects at most 0.8, the image mean may
+//! not exceed 5 by more than 3 standard errors (nor any pixel by more than its Šidák-corrected
+//! threshold).
 
+use radiant_render::compare::sidak_two_sided_z_threshold;
 use radiant_render::{RenderSettings, Strategy, render};
 use radiant_scene::load::MemoryFiles;
 use radiant_scene::{Scene, load_scene_from};
@@ -69,15 +71,28 @@ fn render_clean(scene: &Scene, spp: u32) -> radiant_render::film::Film {
     film
 }
 
-/// No pixel of a furnace may exceed Le / (1 − ρ) = 5 by more than 3σ.
+/// No energy gain in a furnace whose exact radiance is Le / (1 − ρ) = 5: the image mean may not
+/// exceed 5 by more than 3 standard errors, and no pixel-channel by more than the Šidák-corrected
+/// threshold at α = 0.01 over all pixel-channels (a plain 3σ per pixel would fail ~0.13% of
+/// them by chance: 4 of the 3072 of a 32 × 32 image).
 fn assert_no_energy_gain(film: &radiant_render::film::Film) {
+    let (mean, se) = (film.image_mean(), film.image_mean_standard_error().unwrap());
+    for c in 0..3 {
+        assert!(
+            mean[c] <= 5.0 + 3.0 * se[c] + 1e-9,
+            "image mean {} ± {}",
+            mean[c],
+            se[c]
+        );
+    }
+    let z = sidak_two_sided_z_threshold(0.01, 3 * film.pixel_count());
     for y in 0..film.height() {
         for x in 0..film.width() {
             let (m, v) = (film.mean(x, y), film.variance_of_mean(x, y).unwrap());
             for c in 0..3 {
                 assert!(
-                    m[c] <= 5.0 + 3.0 * v[c].sqrt() + 1e-9,
-                    "pixel ({x}, {y}): {} ± {}",
+                    m[c] <= 5.0 + z * v[c].sqrt() + 1e-9,
+                    "pixel ({x}, {y}): {} ± {} (threshold {z:.2}σ)",
                     m[c],
                     v[c].sqrt()
                 );
@@ -125,19 +140,33 @@ fn alpha_1e_minus_4_furnace_gains_no_energy() {
     assert_no_energy_gain(&film);
 }
 
-/// Known issue (issue 5, open): the image mean here is 1.36, not 5. At 1e5 one ulp is 0.0078,
-/// and `offset_ray_origin`'s 256 ulps per unit normal (Wächter & Binder's constant) push a new
-/// ray's origin up to 2 units off a sphere of radius 1, so most continuation and shadow rays
-/// start outside the furnace. An offset scaled to the hit point's actual error bound (pbrt-v4's
-/// pError) would fix it; until then this test checks what the issue asks: no NaN or inf, and no
-/// energy gain.
+/// The furnace moved 1e5 from the origin, where one ulp is 0.0078 (0.8% of the sphere's radius):
+/// spawned rays are offset by the hit point's error bound (γ(7) · Σ|bi·pi| ≈ 0.04 per
+/// coordinate, pbrt-v4 §6.8.6), not by a fixed 256 ulps (2 units, which put most continuation
+/// and shadow rays outside the radius-1 sphere and gave an image mean of 1.36). The image must
+/// gain no energy (mean ≤ 5 + 3σ) and its mean must be within 1% of 5.
+///
+/// Measured at 32 × 32 pixels and 128 spp (standard error 0.011): 4.968 at 1e5 against 5.005
+/// for the same samples at the origin. The remaining −0.7% is the O(offset / distance) mismatch
+/// between the two MIS techniques' densities for nearby light points, which start from the hit
+/// point (light sampling) and from the offset origin (BSDF sampling) respectively: it vanishes
+/// with the offset (at 1e3 the same render gives 5.004), and BSDF sampling alone gives the
+/// identical 4.998 at both places.
 #[test]
-fn furnace_translated_by_1e5_gains_no_energy() {
-    let toml = camera("[100000, 100000, 100000]", "[100000, 100000, 99999]", 12)
+fn furnace_translated_by_1e5_gives_five() {
+    let toml = camera("[100000, 100000, 100000]", "[100000, 100000, 99999]", 32)
         + "\n[[mesh]]\nfile = \"m.obj\"\ntransform = { translate = [100000, 100000, 100000] }\n";
     let scene = load(&toml, &furnace_obj(), &furnace_mtl(), "furnace.mtl");
-    let film = render_clean(&scene, 64);
+    let film = render_clean(&scene, 128);
     assert_no_energy_gain(&film);
+    let (mean, se) = (
+        film.image_mean().element_sum() / 3.0,
+        film.image_mean_standard_error().unwrap().element_sum() / 3.0,
+    );
+    assert!(
+        mean <= 5.0 + 3.0 * se && (mean - 5.0).abs() <= 0.05,
+        "image mean {mean} ± {se}, exact 5"
+    );
 }
 
 #[test]

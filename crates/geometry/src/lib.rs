@@ -10,8 +10,9 @@
 //! - The triangle test is watertight (Woop, Benthin and Wald 2013, [`triangle`]).
 //! - Queries: [`Bvh::intersect`], [`Bvh::occluded`], and SoA streams ([`RayBatch`],
 //!   [`HitBatch`]) with sequential and rayon variants.
-//! - [`offset_ray_origin`] and [`shadow_ray`] (Wächter and Binder 2019) start secondary rays
-//!   without self-intersection.
+//! - [`offset_ray_origin_with_error`] and [`shadow_ray_with_error`] start secondary rays
+//!   without self-intersection, offset by the hit point's error bound ([`barycentric_point`],
+//!   pbrt-v4 §6.8.5–6.8.6).
 //!
 //! Speed against obvhs's stock traversal and Embree is measured by the `geometry` bench of
 //! `radiant-benches`; see `docs/benchmarks.md`.
@@ -45,7 +46,10 @@ mod testing;
 pub use batch::{HitBatch, RayBatch};
 pub use bvh::Bvh;
 pub use error::BuildError;
-pub use offset::{SHADOW_EPSILON, offset_ray_origin, shadow_ray};
+pub use offset::{
+    SHADOW_EPSILON, assumed_error, barycentric_point, gamma, offset_ray_origin,
+    offset_ray_origin_with_error, shadow_ray, shadow_ray_with_error, triangle_test_error,
+};
 pub use preset::BuildPreset;
 pub use ray::{Hit, Ray};
 pub use soa::TriangleSoA;

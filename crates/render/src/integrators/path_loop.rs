@@ -11,7 +11,7 @@ use crate::shading::light_sampling::{emission_weight, estimate_direct};
 use crate::shading::surface::{emitted, surface_hit};
 use crate::strategy::Strategy;
 use glam::Vec3;
-use radiant_geometry::{Ray, offset_ray_origin};
+use radiant_geometry::{Ray, offset_ray_origin_with_error};
 use radiant_sampling::roulette::{RouletteInput, survives};
 use radiant_sampling::sampler::Sampler;
 use radiant_scene::Scene;
@@ -34,6 +34,10 @@ pub fn radiance_observed(
     let policy = strategy.roulette();
     let (mut l, mut beta) = (Vec3::ZERO, Vec3::ONE);
     let (mut prev_pdf, mut prev_delta) = (1.0f32, true);
+    // The previous vertex: the light pdf of an emitter hit is measured from it, not from the
+    // offset ray origin (pbrt-v4 §13.4.3 uses the previous interaction's point too); at 1e5 from
+    // the origin the offset is ~0.05 and would skew the MIS weights.
+    let mut prev_p = ray.origin;
     for depth in 1..=strategy.max_depth {
         let Some(hit) = scene.bvh.intersect(&ray) else {
             if let Some(background) = scene.background {
@@ -46,8 +50,9 @@ pub fn radiance_observed(
             let le = emitted(scene, &s);
             if le != Vec3::ZERO {
                 let cos_light = s.ng.dot(s.wo);
+                let distance = (s.p - prev_p).length();
                 let w = emission_weight(
-                    scene, strategy, light, prev_pdf, prev_delta, hit.t, cos_light,
+                    scene, strategy, light, prev_pdf, prev_delta, distance, cos_light,
                 );
                 l += beta * le * w;
             }
@@ -83,8 +88,8 @@ pub fn radiance_observed(
         }
         beta /= q;
         observe(depth, beta);
-        (prev_pdf, prev_delta) = (bs.pdf, bs.is_delta);
-        ray = Ray::new(offset_ray_origin(s.p, s.ng), wi);
+        (prev_pdf, prev_delta, prev_p) = (bs.pdf, bs.is_delta, s.p);
+        ray = Ray::new(offset_ray_origin_with_error(s.p, s.p_error, s.ng), wi);
     }
     l
 }

@@ -10,7 +10,7 @@ use crate::shading::direction::sample_direction;
 use crate::shading::surface::{emitted, surface_hit};
 use crate::strategy::{DirectionSampling, Strategy};
 use glam::Vec3;
-use radiant_geometry::{Ray, offset_ray_origin};
+use radiant_geometry::{Ray, offset_ray_origin_with_error};
 use radiant_sampling::roulette::{RouletteInput, survives};
 use radiant_sampling::sampler::Sampler;
 use radiant_scene::Scene;
@@ -61,7 +61,7 @@ fn li(
     if !survives(q, sampler.next_1d()) {
         return le;
     }
-    let next = Ray::new(offset_ray_origin(s.p, s.ng), wi);
+    let next = Ray::new(offset_ray_origin_with_error(s.p, s.p_error, s.ng), wi);
     // bs.weight = f · cos / (1/(2π)) = 2π · f · cos: the lecture's estimator, divided by q.
     le + bs.weight / q
         * li(

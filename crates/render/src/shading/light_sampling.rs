@@ -11,7 +11,7 @@ use super::direction::direction_pdf;
 use super::surface::SurfaceHit;
 use crate::strategy::{DirectLighting, Fault, LightSelection, Strategy};
 use glam::{Vec2, Vec3};
-use radiant_geometry::shadow_ray;
+use radiant_geometry::{assumed_error, shadow_ray_with_error};
 use radiant_sampling::measure::area_to_solid_angle;
 use radiant_sampling::mis::{Heuristic, weight2};
 use radiant_sampling::sampler::Sampler;
@@ -161,7 +161,14 @@ pub fn estimate_direct(
     let mut total = Vec3::ZERO;
     let mut one = |light: u32, pmf: f64, u: &LightSampleUniforms| {
         if let Some(ls) = sample_light(scene, strategy, s, light, pmf, u)
-            && !scene.bvh.occluded(&shadow_ray(s.p, s.ng, ls.p, ls.n))
+            && !scene.bvh.occluded(&shadow_ray_with_error(
+                s.p,
+                s.p_error,
+                s.ng,
+                ls.p,
+                assumed_error(ls.p),
+                ls.n,
+            ))
         {
             total += ls.contribution;
         }

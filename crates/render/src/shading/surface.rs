@@ -1,7 +1,7 @@
 //! What a path knows at a surface hit.
 
 use glam::Vec3;
-use radiant_geometry::Hit;
+use radiant_geometry::{Hit, barycentric_point};
 use radiant_sampling::frame::Frame;
 use radiant_scene::{MaterialRef, Scene};
 
@@ -14,6 +14,9 @@ use radiant_scene::{MaterialRef, Scene};
 pub struct SurfaceHit {
     /// Position (world), interpolated from the triangle's corners.
     pub p: Vec3,
+    /// Absolute error bound of `p` per coordinate, which spawned rays must clear
+    /// ([`radiant_geometry::barycentric_point`], pbrt-v4 §6.8.5).
+    pub p_error: Vec3,
     /// Unit geometric normal, flipped to the viewer's side (for offsets and visibility).
     pub ng: Vec3,
     /// Shading frame about the (interpolated, viewer-side) shading normal.
@@ -38,8 +41,7 @@ pub struct SurfaceHit {
 #[inline]
 pub fn surface_hit(scene: &Scene, d: Vec3, hit: &Hit) -> SurfaceHit {
     let t = hit.triangle as usize;
-    let [p0, p1, p2] = scene.mesh.corners(t);
-    let p = (1.0 - hit.u - hit.v) * p0 + hit.u * p1 + hit.v * p2;
+    let (p, p_error) = barycentric_point(scene.mesh.corners(t), hit.u, hit.v);
     let wo = -d;
     let ng_front = scene.mesh.geometric_normal(t);
     let front = ng_front.dot(wo) >= 0.0;
@@ -57,6 +59,7 @@ pub fn surface_hit(scene: &Scene, d: Vec3, hit: &Hit) -> SurfaceHit {
     let material_id = scene.shapes.material[shape] as usize;
     SurfaceHit {
         p,
+        p_error,
         ng,
         frame,
         wo_local: frame.to_local(wo),
