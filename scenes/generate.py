@@ -90,6 +90,10 @@ def scale(a, s):
     return tuple(x * s for x in a)
 
 
+def dot(a, b):
+    return sum(x * y for x, y in zip(a, b))
+
+
 def cross(a, b):
     return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
 
@@ -149,38 +153,47 @@ def furnace():
     ])
 
 
-VEACH_CAMERA = (0.0, 2.0, 8.0)
-VEACH_LIGHT_Y, VEACH_LIGHT_Z = 3.0, -2.0
+# Veach's MIS scene (thesis fig. 9.2; the layout of Bitterli's "veach-mis"): the camera looks
+# down at four plates stacked towards it, and a row of four spheres behind and above them.
+VEACH_CAMERA = (0.0, 2.0, 15.0)
+VEACH_LOOK_AT = (0.0, -0.8, 2.5)
+VEACH_LIGHT_Y, VEACH_LIGHT_Z = 0.5, -1.5
+VEACH_LIGHT_X = (-3.75, -1.25, 1.25, 3.75)
+VEACH_LIGHT_RADII = (0.0333, 0.1, 0.3, 0.9)
+# Plate centres, farthest (roughest) first; each plate is 9 wide and 1.1 deep.
+VEACH_PLATES = ((0.0, -1.4, 0.0), (0.0, -1.75, 1.3), (0.0, -2.1, 2.6), (0.0, -2.45, 3.9))
+VEACH_PLATE_HALF_WIDTH, VEACH_PLATE_HALF_DEPTH = 4.5, 0.55
 
 
 def veach_mis():
-    """Veach's thesis fig. 9.4 set-up: four plates, each tilted to mirror the row of lights
-    towards the camera, and four spherical lights of radii 0.9..0.033 and equal power."""
+    """Veach's thesis fig. 9.2 set-up: four plates, each tilted so its mirror direction from the
+    camera meets the centre of the row of lights, and four spherical lights of radii
+    0.0333 .. 0.9 with equal power (Le ∝ 1/r²), in front of a dim diffuse floor and back wall."""
     obj = Obj("veach-mis.mtl")
     light_centre = (0.0, VEACH_LIGHT_Y, VEACH_LIGHT_Z)
-    for i, z in enumerate((2.4, 1.2, 0.0, -1.2)):
-        centre = (0.0, 0.2 + 0.25 * i, z)
+    for i, centre in enumerate(VEACH_PLATES):
         to_camera = normalise(sub(VEACH_CAMERA, centre))
         to_light = normalise(sub(light_centre, centre))
         n = normalise(add(to_camera, to_light))
-        along = normalise(cross((1, 0, 0), n))  # in-plate direction, across x
-        half_x, half_w = 4.0, 0.45
-        corners = [add(centre, add(scale((1, 0, 0), sx * half_x), scale(along, sw * half_w)))
-                   for sx, sw in ((-1, -1), (1, -1), (1, 1), (-1, 1))]
+        along = normalise(cross((1, 0, 0), n))  # in the plate, towards the camera
+        hx, hd = VEACH_PLATE_HALF_WIDTH, VEACH_PLATE_HALF_DEPTH
+        corners = [add(centre, add(scale((1, 0, 0), sx * hx), scale(along, sd * hd)))
+                   for sx, sd in ((-1, -1), (1, -1), (1, 1), (-1, 1))]
         # Order the corners so the front (counter-clockwise) side faces n.
-        if sum(a * b for a, b in zip(cross(sub(corners[1], corners[0]), sub(corners[2], corners[0])), n)) < 0:
+        if dot(cross(sub(corners[1], corners[0]), sub(corners[2], corners[0])), n) < 0:
             corners.reverse()
         obj.quad(f"plate{i}", f"plate{i}", corners)
-    for i, (x, r) in enumerate(zip((-3.75, -1.25, 1.25, 3.75), (0.033, 0.1, 0.3, 0.9))):
+    for i, (x, r) in enumerate(zip(VEACH_LIGHT_X, VEACH_LIGHT_RADII)):
         verts, faces = icosphere(3, (x, VEACH_LIGHT_Y, VEACH_LIGHT_Z), r)
         obj.add(f"light{i}", f"light{i}", verts, faces)
-    obj.quad("backdrop", "backdrop", [(-10, -1, -6), (10, -1, -6), (10, 10, -6), (-10, 10, -6)])
-    obj.quad("floor", "backdrop", [(-10, -1, 6), (10, -1, 6), (10, -1, -6), (-10, -1, -6)])
+    obj.quad("floor", "backdrop", [(-12, -4, 8), (12, -4, 8), (12, -4, -6), (-12, -4, -6)])
+    obj.quad("back_wall", "backdrop", [(-12, -4, -6), (12, -4, -6), (12, 8, -6), (-12, 8, -6)])
     obj.write(os.path.join(HERE, "veach-mis", "veach-mis.obj"))
+    # The plates' BSDFs are set in scene.toml (rough conductors); Kd here is a placeholder.
     mats = [(f"plate{i}", {"Kd": (0.5, 0.5, 0.5)}) for i in range(4)]
-    # Equal power: Le ∝ 1/r², Le = 10 at r = 0.3 (the TOML scene can override any of these).
-    for i, r in enumerate((0.033, 0.1, 0.3, 0.9)):
-        le = 10.0 * (0.3 / r) ** 2
+    # Equal power Φ = π · 4πr² · Le: Le = 0.5/r² (451 for the smallest, 0.62 for the largest).
+    for i, r in enumerate(VEACH_LIGHT_RADII):
+        le = 0.5 / r ** 2
         mats.append((f"light{i}", {"Kd": (0, 0, 0), "Ke": (le, le, le)}))
     mats.append(("backdrop", {"Kd": (0.2, 0.2, 0.2)}))
     write_mtl(os.path.join(HERE, "veach-mis", "veach-mis.mtl"), mats)
