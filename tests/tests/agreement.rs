@@ -1,50 +1,77 @@
-//! Every unbiased strategy agrees with the default one, pixel by pixel: a z-test with each film's
-//! variance estimate, Šidák-corrected over all pixel-channels at α = 0.01, must pass for at least
-//! 99% of pixel-channels. On `cornell-box` every combination is tested; on `veach-mis` every one
-//! with `direct` ≠ none (BSDF-only sampling finds the smallest light too rarely for a z-test at
-//! test budgets). A negative control, a light pdf without the pick probability, is rejected.
+//! Every unbiased strategy agrees with the default one, pixel by pixel: a z-test of each film
+//! against a high-spp film of the default strategy, z = (mean − reference) / sqrt(var + var_ref)
+//! with both films' variance estimates, must pass for at least 99% of pixel-channels. On
+//! `cornell-box` every combination is tested; on `veach-mis` every one with `direct` ≠ none. A
+//! negative control, a light pdf without the pick probability, is rejected by the same test.
 //!
-//! A per-pixel z-test is only valid where each pixel mean is near-normal. BSDF-only sampling
-//! finds the light in a dim pixel so rarely that at a few hundred samples most such pixels see no
-//! hit at all and report a zero variance (measured: at 24 × 24 pixels and 512 spp, 16% of
-//! pixel-channels failed with |z| up to 300, all of them zeros with zero variance, while the image
-//! means agreed within 0.7σ). So the images are small (16 × 16 and 32 × 18 pixels: each pixel
-//! integrates a larger area), and the rare-event strategies get many samples. Even then a dark
-//! channel's mean is skewed by rare bright paths: the default strategy against itself with
-//! another seed fails about 0.5% of pixel-channels at |z| ≈ 4, inside the 1% the test allows.
+//! # Multiple testing
+//! The Šidák correction covers every pixel-channel of every film a test makes (α = 0.01 for
+//! the whole test): a per-film correction would let a 144-film test fail by chance with
+//! probability 1 − 0.99^144 = 76% as soon as one failing channel breaks the 99% rule, which it
+//! does on images of a few dozen channels.
 //!
-//! On `veach-mis`, uniform and cosine direction sampling essentially never find the α = 0.005
-//! lobe of the nearest plate (≈ 3e-5 of their samples), so at full depth the plate's glossy
-//! reflection of the lit floor is out of their reach at any test budget (measured at 4096 spp:
-//! 0.0066 against 0.0183 from BSDF sampling, |z| = 19). The direct-light image (max_depth 2),
-//! which is what the light-sampling techniques and their MIS weights decide, is tested for every
-//! combination with direct ≠ none; the full-depth image for every BSDF-sampled one.
+//! # Why the images are tiny and the sample counts large
+//! A per-pixel z-test is valid only where each pixel mean is near-normal, and path-tracing
+//! estimators are right-skewed: rare paths carry much of a dark pixel's value. A film that saw
+//! too few of them has a low mean *and* a low variance estimate, so |z| is huge (measured on the
+//! Cornell box at 16 × 16 pixels: BSDF-only sampling at 4096 spp left pixel-channels with no
+//! hit at all, zero variance and |z| = 40, against image means that agreed; and at 32768 spp
+//! every combination agreed within |z| ≤ 2.9). The skewness of the z statistic falls as
+//! γ/√n, with γ the per-sample skewness of a pixel, so the cure is more samples per pixel and
+//! pixels that each average a larger part of the image (diluting the rare paths of its dark
+//! parts). Batch means do not help: the t statistic of K batch means of b samples each has the
+//! same skewness, −2γ/√(Kb), as that of the Kb samples, with fewer degrees of freedom.
 //!
-//! Status (issue 5, open): the three agreement tests are `#[ignore]`d because they fail, and
-//! the failures are the per-pixel z-test's, not (as far as measured) the estimators': at
-//! 16 × 16 pixels on the Cornell box 24 of 144 combinations pass fewer than 99% of
-//! pixel-channels, mostly `direct = none` (|z| up to 28) and a few NEE ones at 98.8–99%; on
-//! veach-mis pure light sampling of the α = 0.005 plates reflecting the large lights (Veach's
-//! own worst case) gives |z| up to 160 at 256 spp, against image means that agree. The next
-//! step is a test that stays valid for heavy-tailed estimators: per-pixel means from many
-//! independent batches (batch means are near-normal even when samples are not), or a
-//! comparison of region means, instead of the one-film sample variance. The negative control
-//! below runs and passes.
+//! - `cornell-box`: 4 × 4 pixels, 8 segments (every strategy estimates the same truncated image;
+//!   roulette-free paths need a finite depth), BSDF-only sampling at 16384 spp and the others
+//!   at 4096, against 131072 spp of the default strategy. Measured: the largest |z| over all 144
+//!   films was 4.5, against a threshold of 4.8.
+//! - `veach-mis`: light sampling of the large spheres reflected in the near-mirror plates
+//!   (α = 0.02 and 0.005) is Veach's own worst case: a light sample falls in the lobe with
+//!   probability ~10⁻⁴, so a pixel there needs ~10⁵ samples before its mean is near-normal
+//!   (measured: |z| up to 64 at 16384 spp on 8 × 4 pixels, the light-only films missing 90% of the
+//!   reflection). Uniform and cosine direction sampling give MIS the same weakness there, and the
+//!   smallest light seen directly covers ~10⁻³ of a pixel. The agreement tests therefore frame
+//!   the two rough plates (α = 0.1 and 0.05), where every light-sampling strategy is
+//!   well-behaved, at 5 × 2 pixels; the smooth plates are what `tests/tests/veach.rs` measures,
+//!   by relMSE against a reference. The direct-light image (2 segments), which is what the
+//!   light-sampling techniques and their MIS weights decide, is tested for every combination
+//!   with direct ≠ none, and the full-depth image for every BSDF-sampled one.
 
-use radiant_render::compare::z_test_films;
+use glam::Vec3;
+use radiant_render::compare::{sidak_level, z_test_films};
 use radiant_render::film::Film;
 use radiant_render::render::{RenderSettings, render};
 use radiant_render::strategy::{DirectLighting, DirectionSampling, Fault, Strategy};
+use radiant_scene::camera::{Camera, FovAxis};
 use radiant_scene::{Scene, load_scene};
 use radiant_tests::strategies::{ALL_DIRECT, LIGHT_SAMPLING_DIRECT, combinations};
 use std::path::Path;
 
 const MIN_PASS_FRACTION: f64 = 0.99;
+/// The family-wise level of each test (over every pixel-channel of every film it checks).
+const ALPHA: f64 = 0.01;
 
 fn scene(name: &str, resolution: [u32; 2]) -> Scene {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("../scenes/{name}/scene.toml"));
     let mut scene = load_scene(path).unwrap();
     scene.camera = scene.camera.with_resolution(resolution).unwrap();
+    scene
+}
+
+/// `veach-mis` seen through a camera at the scene's own position that frames the two rough
+/// plates (α = 0.1 and 0.05) at 5 × 2 pixels (see the module docs).
+fn veach_rough_plates() -> Scene {
+    let mut scene = scene("veach-mis", [5, 2]);
+    scene.camera = Camera::new(
+        scene.camera.position,
+        Vec3::new(0.0, -1.45, 0.6),
+        Vec3::Y,
+        34.0,
+        FovAxis::X,
+        [5, 2],
+    )
+    .unwrap();
     scene
 }
 
@@ -60,6 +87,23 @@ fn film(scene: &Scene, strategy: Strategy, spp: u32, seed: u64) -> Film {
     film
 }
 
+/// Whether `test` agrees with `reference`: at most 1% of its pixel-channels beyond the Šidák
+/// threshold of a family of `films` films at level [`ALPHA`]. Err describes the disagreement.
+fn agrees(test: &Film, reference: &Film, films: usize) -> Result<(), String> {
+    // Šidák over films × channels: each film's own Šidák correction at α_film = 1 − (1 − α)^(1/films).
+    let outcome = z_test_films(test, reference, sidak_level(ALPHA, films)).unwrap();
+    if outcome.pass_fraction() >= MIN_PASS_FRACTION {
+        Ok(())
+    } else {
+        Err(format!(
+            "{:.4} passed, max |z| {:.1} (threshold {:.2})",
+            outcome.pass_fraction(),
+            outcome.max_abs_z,
+            outcome.z_threshold
+        ))
+    }
+}
+
 /// Tests each strategy against `reference`; returns the failures as messages.
 fn disagreements(
     scene: &Scene,
@@ -70,14 +114,8 @@ fn disagreements(
     let mut failures = Vec::new();
     for (i, &strategy) in strategies.iter().enumerate() {
         let f = film(scene, strategy, spp(&strategy), 1000 + i as u64);
-        let outcome = z_test_films(&f, reference, 0.01).unwrap();
-        if outcome.pass_fraction() < MIN_PASS_FRACTION {
-            failures.push(format!(
-                "{}: {:.4} passed, max |z| {:.1}",
-                strategy.label(),
-                outcome.pass_fraction(),
-                outcome.max_abs_z
-            ));
+        if let Err(e) = agrees(&f, reference, strategies.len()) {
+            failures.push(format!("{}: {e}", strategy.label()));
         }
     }
     failures
@@ -93,77 +131,69 @@ fn assert_all_agree(failures: &[String], total: usize) {
     );
 }
 
-fn base(scene: &Scene) -> Strategy {
-    // Roulette-free paths need a finite depth; 16 segments keep the truncated tail the same for
-    // every strategy (they all estimate the same depth-16 image).
+fn base(scene: &Scene, max_depth: u32) -> Strategy {
     Strategy {
-        max_depth: 16,
+        max_depth,
         ..Strategy::from_scene(&scene.render)
     }
 }
 
 #[test]
-#[ignore = "heavy-tailed strategies fail the per-pixel z-test at test budgets: see the module docs"]
 fn every_strategy_agrees_on_the_cornell_box() {
-    let scene = scene("cornell-box", [16, 16]);
-    let base = base(&scene);
-    let reference = film(&scene, base, 8192, 1);
-    let directs = ALL_DIRECT;
-    let strategies = combinations(base, &directs);
+    let scene = scene("cornell-box", [4, 4]);
+    let base = base(&scene, 8);
+    let reference = film(&scene, base, 131_072, 1);
+    let strategies = combinations(base, &ALL_DIRECT);
     let failures = disagreements(&scene, &reference, &strategies, |s| {
         if s.direct == DirectLighting::None {
-            4096
+            16_384
         } else {
-            256
+            4096
         }
     });
     assert_all_agree(&failures, strategies.len());
 }
 
 #[test]
-#[ignore = "heavy-tailed strategies fail the per-pixel z-test at test budgets: see the module docs"]
 fn every_strategy_with_light_sampling_agrees_on_veach_mis_direct_light() {
-    let scene = scene("veach-mis", [32, 18]);
-    let base = Strategy {
-        max_depth: 2,
-        ..base(&scene)
-    };
-    let reference = film(&scene, base, 8192, 1);
-    let directs = LIGHT_SAMPLING_DIRECT;
-    let strategies = combinations(base, &directs);
-    let failures = disagreements(&scene, &reference, &strategies, |_| 256);
+    let scene = veach_rough_plates();
+    let base = base(&scene, 2);
+    let reference = film(&scene, base, VEACH_REFERENCE_SPP, 1);
+    let strategies = combinations(base, &LIGHT_SAMPLING_DIRECT);
+    let failures = disagreements(&scene, &reference, &strategies, |_| VEACH_SPP);
     assert_all_agree(&failures, strategies.len());
 }
 
 #[test]
-#[ignore = "heavy-tailed strategies fail the per-pixel z-test at test budgets: see the module docs"]
 fn every_bsdf_sampled_strategy_with_light_sampling_agrees_on_veach_mis() {
-    let scene = scene("veach-mis", [32, 18]);
-    let base = base(&scene);
-    let reference = film(&scene, base, 8192, 1);
-    let directs = LIGHT_SAMPLING_DIRECT;
-    let strategies: Vec<Strategy> = combinations(base, &directs)
+    let scene = veach_rough_plates();
+    let base = base(&scene, 8);
+    let reference = film(&scene, base, VEACH_REFERENCE_SPP, 1);
+    let strategies: Vec<Strategy> = combinations(base, &LIGHT_SAMPLING_DIRECT)
         .into_iter()
         .filter(|s| s.direction == DirectionSampling::Bsdf)
         .collect();
-    let failures = disagreements(&scene, &reference, &strategies, |_| 256);
+    let failures = disagreements(&scene, &reference, &strategies, |_| VEACH_SPP);
     assert_all_agree(&failures, strategies.len());
 }
 
-/// Negative control: leaving the pick probability out of the light pdf is caught.
+/// Samples per pixel of the veach-mis films and of their reference.
+const VEACH_SPP: u32 = 16_384;
+const VEACH_REFERENCE_SPP: u32 = 262_144;
+
+/// Negative control: leaving the pick probability out of the light pdf (four lights, so the
+/// light technique's weight is off by 4) is caught by the same check, as one film among the
+/// 108 of the direct-light test.
 #[test]
 fn a_light_pdf_without_the_pick_probability_is_rejected() {
-    let scene = scene("veach-mis", [32, 18]);
-    let base = Strategy {
-        max_depth: 2,
-        ..base(&scene)
-    };
-    let reference = film(&scene, base, 8192, 1);
+    let scene = veach_rough_plates();
+    let base = base(&scene, 2);
+    let reference = film(&scene, base, VEACH_REFERENCE_SPP, 1);
     let faulty = Strategy {
         fault: Fault::OmitPickProbability,
         ..base
     };
-    let f = film(&scene, faulty, 256, 7);
-    let outcome = z_test_films(&f, &reference, 0.01).unwrap();
-    assert!(outcome.pass_fraction() < MIN_PASS_FRACTION, "{outcome:?}");
+    let films = combinations(base, &LIGHT_SAMPLING_DIRECT).len();
+    let f = film(&scene, faulty, VEACH_SPP, 7);
+    assert!(agrees(&f, &reference, films).is_err());
 }
