@@ -25,7 +25,7 @@
 //! - `cornell-box`: 4 × 4 pixels, 8 segments (every strategy estimates the same truncated image;
 //!   roulette-free paths need a finite depth), BSDF-only sampling at 16384 spp and the others
 //!   at 4096, against 131072 spp of the default strategy. Measured: the largest |z| over all 144
-//!   films was 4.5, against a threshold of 4.8.
+//!   films was 4.50 (threshold 4.8).
 //! - `veach-mis`: light sampling of the large spheres reflected in the near-mirror plates
 //!   (α = 0.02 and 0.005) is Veach's own worst case: a light sample falls in the lobe with
 //!   probability ~10⁻⁴, so a pixel there needs ~10⁵ samples before its mean is near-normal
@@ -36,7 +36,12 @@
 //!   well-behaved, at 5 × 2 pixels; the smooth plates are what `tests/tests/veach.rs` measures,
 //!   by relMSE against a reference. The direct-light image (2 segments), which is what the
 //!   light-sampling techniques and their MIS weights decide, is tested for every combination
-//!   with direct ≠ none, and the full-depth image for every BSDF-sampled one.
+//!   with direct ≠ none, and the full-depth image for every BSDF-sampled one, at 16384 spp
+//!   against 262144. Measured: largest |z| 4.23 over the 108 direct-light films (threshold
+//!   4.66) and 3.81 over the 36 full-depth ones; the negative control passes 10% of its
+//!   pixel-channels, |z| up to 24.
+//!
+//! The four tests take about 75 s of CPU time (about 40 s on two otherwise idle cores).
 
 use glam::Vec3;
 use radiant_render::compare::{sidak_level, z_test_films};
@@ -112,12 +117,23 @@ fn disagreements(
     spp: impl Fn(&Strategy) -> u32,
 ) -> Vec<String> {
     let mut failures = Vec::new();
+    let mut largest = (0.0f64, String::new());
     for (i, &strategy) in strategies.iter().enumerate() {
         let f = film(scene, strategy, spp(&strategy), 1000 + i as u64);
         if let Err(e) = agrees(&f, reference, strategies.len()) {
             failures.push(format!("{}: {e}", strategy.label()));
         }
+        let z = z_test_films(&f, reference, ALPHA).unwrap().max_abs_z;
+        if z > largest.0 {
+            largest = (z, strategy.label());
+        }
     }
+    eprintln!(
+        "{} films: largest |z| {:.2} ({})",
+        strategies.len(),
+        largest.0,
+        largest.1
+    );
     failures
 }
 
@@ -195,5 +211,7 @@ fn a_light_pdf_without_the_pick_probability_is_rejected() {
     };
     let films = combinations(base, &LIGHT_SAMPLING_DIRECT).len();
     let f = film(&scene, faulty, VEACH_SPP, 7);
-    assert!(agrees(&f, &reference, films).is_err());
+    let outcome = agrees(&f, &reference, films);
+    eprintln!("negative control: {outcome:?}");
+    assert!(outcome.is_err());
 }
