@@ -11,7 +11,7 @@ use super::direction::direction_pdf;
 use super::surface::SurfaceHit;
 use crate::strategy::{DirectLighting, Fault, LightSelection, Strategy};
 use glam::{Vec2, Vec3};
-use radiant_geometry::shadow_ray;
+use radiant_geometry::{assumed_error, shadow_ray_with_error};
 use radiant_sampling::measure::area_to_solid_angle;
 use radiant_sampling::mis::{Heuristic, weight2};
 use radiant_sampling::sampler::Sampler;
@@ -164,7 +164,8 @@ pub fn estimate_direct(
             return;
         };
         crate::control::count_rays(1);
-        if !scene.bvh.occluded(&shadow_ray(s.p, s.ng, ls.p, ls.n)) {
+        let ray = shadow_ray_with_error(s.p, s.p_error, s.ng, ls.p, assumed_error(ls.p), ls.n);
+        if !scene.bvh.occluded(&ray) {
             total += ls.contribution;
         }
     };
