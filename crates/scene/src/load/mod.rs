@@ -1,9 +1,12 @@
-//! The TOML + OBJ/MTL scene loader. The format is documented key by key in
-//! `docs/scene-format.md`; every error names the file, the line or key, and the problem.
+//! The scene loaders, chosen by extension: `.xml` is a Mitsuba 3 scene ([`mitsuba`],
+//! documented in `docs/mitsuba-import.md`); anything else is Radiant's TOML + OBJ/MTL format,
+//! documented key by key in `docs/scene-format.md`. Every error names the file, the line or
+//! key, and the problem.
 
 mod files;
 mod line_counter;
 mod material_entry;
+pub mod mitsuba;
 mod mtl;
 mod obj;
 mod scene_file;
@@ -26,13 +29,71 @@ use std::collections::HashMap;
 use std::path::Path;
 use validate::check_radiance;
 
-/// Load the TOML scene at `path`, its OBJ and MTL files (relative to it), and build its BVH.
+/// How to load a scene beyond its path.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct LoadOptions {
+    /// Mitsuba scene parameters (`-D name=value`): each replaces the `<default>` of that name
+    /// and is substituted for `$name`. TOML scenes take none.
+    pub defines: Vec<(String, String)>,
+    /// Substitute the nearest supported plugin for an unsupported one (grey diffuse for a
+    /// BSDF), with a warning, instead of refusing the scene. Mitsuba scenes only.
+    pub lenient: bool,
+}
+
+/// A loaded scene with the loader's warnings.
+pub struct LoadedScene {
+    /// The scene.
+    pub scene: Scene,
+    /// Every approximation or (lenient) substitution made, at the file and line it concerns,
+    /// in the same form as an error.
+    pub warnings: Vec<SceneError>,
+}
+
+/// Load the scene at `path` (Mitsuba XML for `.xml`, else TOML) with its mesh files, and
+/// build its BVH.
 pub fn load_scene(path: impl AsRef<Path>) -> Result<Scene, SceneError> {
     load_scene_from(path.as_ref(), &DiskFiles)
 }
 
 /// [`load_scene`], reading every file through `files`.
 pub fn load_scene_from(path: &Path, files: &dyn FileSource) -> Result<Scene, SceneError> {
+    load_scene_with_from(path, &LoadOptions::default(), files).map(|l| l.scene)
+}
+
+/// [`load_scene`] with `options`, returning the warnings too.
+pub fn load_scene_with(
+    path: impl AsRef<Path>,
+    options: &LoadOptions,
+) -> Result<LoadedScene, SceneError> {
+    load_scene_with_from(path.as_ref(), options, &DiskFiles)
+}
+
+/// [`load_scene_with`], reading every file through `files`.
+pub fn load_scene_with_from(
+    path: &Path,
+    options: &LoadOptions,
+    files: &dyn FileSource,
+) -> Result<LoadedScene, SceneError> {
+    let is_xml = path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("xml"));
+    if is_xml {
+        return mitsuba::load_mitsuba(path, options, files);
+    }
+    if let Some((name, _)) = options.defines.first() {
+        return Err(SceneError::file(
+            path,
+            format!("`-D {name}=...`: parameters apply only to Mitsuba (.xml) scenes"),
+        ));
+    }
+    load_toml(path, files).map(|scene| LoadedScene {
+        scene,
+        warnings: Vec::new(),
+    })
+}
+
+/// The TOML loader.
+fn load_toml(path: &Path, files: &dyn FileSource) -> Result<Scene, SceneError> {
     let bytes = files
         .read(path)
         .map_err(|e| SceneError::file(path, format!("cannot read scene file: {e}")))?;

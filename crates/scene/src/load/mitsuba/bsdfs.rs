@@ -1,0 +1,269 @@
+//! BSDF plugins mapped onto Radiant's materials: `twosided`, `diffuse`, `conductor` and
+//! `roughconductor`; every other BSDF is refused, or replaced by grey diffuse when lenient.
+
+use super::errors::{Diagnostics, nearest, supported};
+use super::props::Plugin;
+use super::refs::Objects;
+use super::xml::Element;
+use crate::bsdf::validate_alpha;
+use crate::bsdf::{Conductor, Diffuse, Fresnel, MicrofacetDistribution, RoughConductor};
+use crate::error::SceneError;
+use crate::load::validate::check_reflectance;
+use crate::material::MaterialDesc;
+use glam::Vec3;
+
+/// A BSDF as Radiant files it: the material and whether its back is black.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Material {
+    /// The material.
+    pub desc: MaterialDesc,
+    /// Black from the back face: true for every Mitsuba BSDF not wrapped in `twosided`.
+    pub one_sided: bool,
+}
+
+/// What a shape without a BSDF gets, as in Mitsuba: one-sided diffuse of reflectance 0.5.
+pub const DEFAULT_MATERIAL: Material = Material {
+    desc: MaterialDesc::Diffuse(Diffuse {
+        albedo: Vec3::splat(0.5),
+    }),
+    one_sided: true,
+};
+
+/// What a lenient load substitutes for an unsupported BSDF: two-sided grey diffuse (0.5).
+const GREY: Material = Material {
+    desc: MaterialDesc::Diffuse(Diffuse {
+        albedo: Vec3::splat(0.5),
+    }),
+    one_sided: false,
+};
+
+/// The material of the `<bsdf>` element `el` (already resolved from any `<ref>`).
+pub fn material_of(
+    el: &Element,
+    objects: &Objects,
+    notes: &mut Diagnostics,
+) -> Result<Material, SceneError> {
+    let plugin = Plugin::new(el)?;
+    match plugin.kind {
+        "twosided" => twosided(plugin, objects, notes),
+        "diffuse" => diffuse(plugin, notes),
+        "conductor" => conductor(plugin, notes),
+        "roughconductor" => rough_conductor(plugin, notes),
+        kind => {
+            notes.unsupported(
+                el,
+                &format!(
+                    "bsdf `{kind}` is not supported yet (supported: {}; nearest: {})",
+                    supported("bsdf"),
+                    nearest("bsdf", kind)
+                ),
+                "grey diffuse (reflectance 0.5)",
+            )?;
+            Ok(GREY)
+        }
+    }
+}
+
+fn twosided(
+    plugin: Plugin,
+    objects: &Objects,
+    notes: &mut Diagnostics,
+) -> Result<Material, SceneError> {
+    plugin.check_names(&[], notes)?;
+    let nested: Vec<&Element> = plugin
+        .el
+        .children
+        .iter()
+        .filter(|c| objects.class_of(c) == Some("bsdf") || c.tag == "bsdf")
+        .collect();
+    let inner = match nested.as_slice() {
+        [one] => *one,
+        [front, _back] => {
+            notes.unsupported(
+                plugin.el,
+                "bsdf `twosided` with different front and back BSDFs is not supported \
+                 (nearest: one nested BSDF for both sides)",
+                "the front BSDF on both sides",
+            )?;
+            *front
+        }
+        _ => {
+            return Err(plugin.error(
+                plugin.el,
+                format!("needs one nested <bsdf>, found {}", nested.len()),
+            ));
+        }
+    };
+    let inner = objects.resolve(inner, "bsdf")?;
+    let m = material_of(inner, objects, notes)?;
+    Ok(Material {
+        desc: m.desc,
+        one_sided: false,
+    })
+}
+
+fn diffuse(plugin: Plugin, notes: &mut Diagnostics) -> Result<Material, SceneError> {
+    plugin.check_names(&["reflectance"], notes)?;
+    let albedo = if plugin.texture("reflectance", notes, "grey reflectance 0.5")? {
+        Vec3::splat(0.5)
+    } else {
+        reflectance(plugin, "reflectance", Vec3::splat(0.5))?
+    };
+    Ok(Material {
+        desc: MaterialDesc::Diffuse(Diffuse { albedo }),
+        one_sided: true,
+    })
+}
+
+/// A colour parameter in [0, 1] per channel, `default` when absent.
+fn reflectance(plugin: Plugin, name: &str, default: Vec3) -> Result<Vec3, SceneError> {
+    let v = plugin.color(name)?.unwrap_or(default);
+    check_reflectance(v).map_err(|m| {
+        let el = plugin.property(name).unwrap_or(plugin.el);
+        plugin.error(el, format!("`{name}`: {m}"))
+    })?;
+    Ok(v)
+}
+
+/// The conductor parameters shared by `conductor` and `roughconductor`.
+const CONDUCTOR_PARAMETERS: [&str; 4] = ["material", "eta", "k", "specular_reflectance"];
+
+fn conductor(plugin: Plugin, notes: &mut Diagnostics) -> Result<Material, SceneError> {
+    plugin.check_names(&CONDUCTOR_PARAMETERS, notes)?;
+    let (fresnel, specular_reflectance) = fresnel_of(plugin, notes)?;
+    Ok(Material {
+        desc: MaterialDesc::Conductor(Conductor {
+            fresnel,
+            specular_reflectance,
+        }),
+        one_sided: true,
+    })
+}
+
+fn rough_conductor(plugin: Plugin, notes: &mut Diagnostics) -> Result<Material, SceneError> {
+    let mut known = CONDUCTOR_PARAMETERS.to_vec();
+    known.extend([
+        "distribution",
+        "alpha",
+        "alpha_u",
+        "alpha_v",
+        "sample_visible",
+    ]);
+    plugin.check_names(&known, notes)?;
+    let distribution = match plugin.string("distribution")?.unwrap_or("beckmann") {
+        "beckmann" => MicrofacetDistribution::Beckmann,
+        "ggx" => MicrofacetDistribution::Ggx,
+        other => {
+            let el = plugin.property("distribution").unwrap_or(plugin.el);
+            return Err(plugin.error(
+                el,
+                format!("`distribution` is `{other}`; expected beckmann or ggx"),
+            ));
+        }
+    };
+    let alpha = roughness(plugin, notes)?;
+    plugin.boolean("sample_visible")?;
+    let (fresnel, specular_reflectance) = fresnel_of(plugin, notes)?;
+    Ok(Material {
+        desc: MaterialDesc::RoughConductor(RoughConductor {
+            distribution,
+            alpha,
+            fresnel,
+            specular_reflectance,
+        }),
+        one_sided: true,
+    })
+}
+
+/// `alpha` (default 0.1), or `alpha_u` = `alpha_v` (anisotropy is not supported).
+fn roughness(plugin: Plugin, notes: &mut Diagnostics) -> Result<f32, SceneError> {
+    for name in ["alpha", "alpha_u", "alpha_v"] {
+        plugin.texture(name, notes, "alpha 0.1")?;
+    }
+    let alpha = match (
+        plugin.float("alpha")?,
+        plugin.float("alpha_u")?,
+        plugin.float("alpha_v")?,
+    ) {
+        (Some(a), None, None) => a,
+        (None, None, None) => 0.1,
+        (None, Some(u), Some(v)) if u == v => u,
+        (None, Some(u), Some(v)) => {
+            notes.unsupported(
+                plugin.el,
+                &format!(
+                    "{}: anisotropic roughness (alpha_u {u} ≠ alpha_v {v}) is not supported \
+                     (nearest: one `alpha`)",
+                    plugin.label()
+                ),
+                "alpha = sqrt(alpha_u · alpha_v)",
+            )?;
+            (u * v).sqrt()
+        }
+        _ => {
+            return Err(plugin.error(
+                plugin.el,
+                "give either `alpha`, or both `alpha_u` and `alpha_v`",
+            ));
+        }
+    };
+    validate_alpha(alpha).map_err(|m| {
+        let el = plugin.property("alpha").unwrap_or(plugin.el);
+        plugin.error(el, m)
+    })
+}
+
+/// The Fresnel term and `specular_reflectance` of a conductor: `eta` and `k` together, or
+/// `material="none"` (the default: F = 1). Named metals are not supported yet.
+fn fresnel_of(plugin: Plugin, notes: &mut Diagnostics) -> Result<(Fresnel, Vec3), SceneError> {
+    for name in ["eta", "k", "specular_reflectance"] {
+        if plugin.texture(name, notes, "its default")? {
+            return Ok((Fresnel::None, Vec3::ONE));
+        }
+    }
+    let material = plugin.string("material")?;
+    let fresnel = match (plugin.color("eta")?, plugin.color("k")?) {
+        (Some(eta), Some(k)) => {
+            if material.is_some() {
+                return Err(plugin.error(
+                    plugin.property("material").unwrap_or(plugin.el),
+                    "give either `material` or `eta` and `k`, not both",
+                ));
+            }
+            if eta.min_element() <= 0.0 {
+                return Err(plugin.error(
+                    plugin.property("eta").unwrap_or(plugin.el),
+                    format!("`eta` must be > 0 in every channel, got {eta}"),
+                ));
+            }
+            if k.min_element() < 0.0 {
+                return Err(plugin.error(
+                    plugin.property("k").unwrap_or(plugin.el),
+                    format!("`k` must be ≥ 0 in every channel, got {k}"),
+                ));
+            }
+            Fresnel::Conductor { eta, k }
+        }
+        (None, None) => match material.unwrap_or("none") {
+            "none" => Fresnel::None,
+            name => {
+                let el = plugin.property("material").unwrap_or(plugin.el);
+                notes.unsupported(
+                    el,
+                    &format!(
+                        "{}: the named metal `{name}` is not supported yet (nearest: its \
+                         complex index of refraction as <rgb name=\"eta\"> and <rgb name=\"k\">)",
+                        plugin.label()
+                    ),
+                    "material `none` (a perfect reflector)",
+                )?;
+                Fresnel::None
+            }
+        },
+        _ => {
+            return Err(plugin.error(plugin.el, "`eta` and `k` must be given together"));
+        }
+    };
+    let specular_reflectance = reflectance(plugin, "specular_reflectance", Vec3::ONE)?;
+    Ok((fresnel, specular_reflectance))
+}

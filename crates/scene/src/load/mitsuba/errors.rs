@@ -1,0 +1,87 @@
+//! What a Mitsuba import reports besides the scene: errors for what it cannot map, and, when
+//! the caller asked for a lenient load, warnings for what it substituted instead.
+
+use super::xml::Element;
+use crate::error::SceneError;
+
+/// The warnings of one load, and whether unsupported plugins are substituted (lenient) or
+/// refused.
+#[derive(Debug, Default)]
+pub struct Diagnostics {
+    /// Substitute the nearest supported plugin instead of refusing.
+    pub lenient: bool,
+    /// Each substitution or approximation made, at the element it concerns.
+    pub warnings: Vec<SceneError>,
+}
+
+impl Diagnostics {
+    /// Something at `el` that is refused unless the load is lenient: an error when strict; when
+    /// lenient a warning saying that `substitute` is used instead.
+    pub fn unsupported(
+        &mut self,
+        el: &Element,
+        problem: &str,
+        substitute: &str,
+    ) -> Result<(), SceneError> {
+        if self.lenient {
+            self.warnings
+                .push(el.error(format!("{problem}; substituted {substitute} (lenient)")));
+            Ok(())
+        } else {
+            Err(el.error(format!(
+                "{problem} (or load with --lenient to substitute {substitute})"
+            )))
+        }
+    }
+
+    /// An approximation made whatever the mode, at `el`.
+    pub fn approximated(&mut self, el: &Element, message: impl Into<String>) {
+        self.warnings.push(el.error(message));
+    }
+}
+
+/// The supported plugins of each class, for messages.
+pub fn supported(class: &str) -> &'static str {
+    match class {
+        "shape" => "obj, ply, rectangle, cube, sphere",
+        "bsdf" => "twosided, diffuse, conductor, roughconductor",
+        "emitter" => "area (inside a shape), constant",
+        "sensor" => "perspective",
+        "film" => "hdrfilm",
+        "rfilter" => "box, tent",
+        "sampler" => "independent",
+        "integrator" => "path",
+        _ => "none",
+    }
+}
+
+/// The nearest supported plugin to the unsupported `kind` of `class`, as advice.
+pub fn nearest(class: &str, kind: &str) -> &'static str {
+    match (class, kind) {
+        ("bsdf", "plastic" | "roughplastic" | "principled" | "pplastic") => {
+            "`diffuse` with the plastic's diffuse_reflectance (or `roughconductor` for its gloss)"
+        }
+        ("bsdf", "dielectric" | "thindielectric" | "roughdielectric" | "principledthin") => {
+            "none transmits light yet; `conductor` for a mirror-like look or `diffuse`"
+        }
+        ("bsdf", "blendbsdf" | "mask" | "bumpmap" | "normalmap" | "coating" | "roughcoating") => {
+            "the nested BSDF on its own"
+        }
+        ("bsdf", _) => "`diffuse`",
+        ("shape", "serialized") => "`obj` or `ply` (export the mesh)",
+        ("shape", "disk" | "cylinder") => "`obj` or `ply` with the shape tessellated",
+        ("shape", _) => "`obj` or `ply`",
+        ("emitter", "envmap" | "skybox" | "sunsky") => "`constant` with the map's mean radiance",
+        ("emitter", "point" | "spot" | "projector") => {
+            "an `area` emitter on a small `sphere` or `rectangle`"
+        }
+        ("emitter", "directional" | "directionalarea") => "`constant` or a distant `area` emitter",
+        ("emitter", _) => "`area`",
+        ("sensor", _) => "`perspective`",
+        ("film", _) => "`hdrfilm`",
+        ("rfilter", _) => "`tent` (radius 1) or `box`",
+        ("sampler", _) => "`independent`",
+        ("integrator", _) => "`path`",
+        _ => "nothing",
+    }
+}

@@ -1,0 +1,232 @@
+//! The Mitsuba 3 XML scene importer (scene version 2.x or 3.x). Every plugin and parameter is
+//! listed in `docs/mitsuba-import.md` as supported, approximated or refused; every error names
+//! the file, the line, the plugin and what is wrong.
+//!
+//! - `xml`: the element tree, with `<include>` expanded; `defaults`: `$name` parameters;
+//! - `refs`: ids and `<ref>`; `props`: typed parameters; `transform`: `<transform>`;
+//! - `shapes` (with `primitives` and `ply`), `bsdfs`, `emitters`, `sensor`,
+//!   `integrator`: the plugins; `errors`: refusals, substitutions and warnings.
+
+mod bsdfs;
+mod defaults;
+mod emitters;
+mod errors;
+mod integrator;
+mod ply;
+mod primitives;
+mod props;
+mod refs;
+mod sensor;
+mod shapes;
+mod transform;
+mod xml;
+
+pub use primitives::{SPHERE_RINGS, SPHERE_SEGMENTS};
+
+use super::{LoadOptions, LoadedScene};
+use crate::error::SceneError;
+use crate::load::files::FileSource;
+use crate::render_defaults::{RenderDefaults, RouletteChoice};
+use crate::scene::{BuildSceneError, SceneBuilder};
+use bsdfs::{DEFAULT_MATERIAL, Material, material_of};
+use defaults::Parameters;
+use errors::Diagnostics;
+use glam::Vec3;
+use integrator::{PathSettings, integrator_of};
+use radiant_geometry::BuildPreset;
+use refs::Objects;
+use sensor::{SensorSetup, sensor_of};
+use shapes::{WorldShape, shape_of};
+use std::collections::HashMap;
+use std::path::Path;
+use xml::{Element, Reader};
+
+/// Load the Mitsuba scene at `path` through `files`.
+pub fn load_mitsuba(
+    path: &Path,
+    options: &LoadOptions,
+    files: &dyn FileSource,
+) -> Result<LoadedScene, SceneError> {
+    let mut params = Parameters::new(&options.defines);
+    let root = Reader::new(files).read_scene(path, &mut params, 0)?;
+    check_version(&root)?;
+    let objects = Objects::collect(&root)?;
+    let mut notes = Diagnostics {
+        lenient: options.lenient,
+        warnings: Vec::new(),
+    };
+    let parts = top_level(&root, &objects, files, &mut notes)?;
+    let sensor = parts.sensor.ok_or_else(|| {
+        SceneError::file(
+            path,
+            "the scene has no <sensor>; add a <sensor type=\"perspective\">",
+        )
+    })?;
+    let mut builder = SceneBuilder::default();
+    let mut filed: HashMap<usize, u32> = HashMap::new();
+    for shape in &parts.shapes {
+        add_shape(&mut builder, shape, &objects, &mut filed, &mut notes)?;
+    }
+    let render = RenderDefaults {
+        spp: Some(sensor.spp),
+        max_depth: Some(parts.path.max_depth),
+        rr: Some(RouletteChoice::Throughput),
+        rr_start_depth: Some(parts.path.rr_depth),
+        pixel_filter: Some(sensor.pixel_filter),
+        ..RenderDefaults::default()
+    };
+    let scene = builder
+        .build(
+            path.to_path_buf(),
+            sensor.camera,
+            parts.background,
+            render,
+            BuildPreset::Medium,
+        )
+        .map_err(|e| match e {
+            BuildSceneError::Empty => SceneError::file(path, "the scene has no shapes"),
+            BuildSceneError::Geometry(g) => {
+                SceneError::file(path, format!("cannot build the BVH: {g}"))
+            }
+        })?;
+    Ok(LoadedScene {
+        scene,
+        warnings: notes.warnings,
+    })
+}
+
+/// Mitsuba 3 reads scene versions 2.x and 3.x; 0.x files use other parameter names.
+fn check_version(root: &Element) -> Result<(), SceneError> {
+    let version = root.required("version", "the scene")?;
+    let major = version.split('.').next().unwrap_or("");
+    match major.trim().parse::<u32>() {
+        Ok(2 | 3) => Ok(()),
+        Ok(m) if m < 2 => Err(root.error(format!(
+            "scene version {version} is the Mitsuba 0.x format; convert it to version 3 \
+             (Mitsuba 3 upgrades it on load and can write it back with its XML writer)"
+        ))),
+        _ => Err(root.error(format!(
+            "scene version `{version}` is not supported; expected 2.x or 3.x"
+        ))),
+    }
+}
+
+/// What the top-level elements define.
+struct Parts<'a> {
+    shapes: Vec<WorldShape<'a>>,
+    sensor: Option<SensorSetup>,
+    background: Option<Vec3>,
+    path: PathSettings,
+}
+
+fn top_level<'a>(
+    root: &'a Element,
+    objects: &Objects<'a>,
+    files: &dyn FileSource,
+    notes: &mut Diagnostics,
+) -> Result<Parts<'a>, SceneError> {
+    let mut parts = Parts {
+        shapes: Vec::new(),
+        sensor: None,
+        background: None,
+        path: PathSettings::default(),
+    };
+    let mut integrator_seen = false;
+    for el in &root.children {
+        match el.tag.as_str() {
+            "shape" => parts.shapes.push(shape_of(el, objects, files, notes)?),
+            // Named objects, checked where they are used.
+            "bsdf" | "texture" => {}
+            "emitter" => {
+                let le = emitters::background_radiance(el, notes)?;
+                parts.background = Some(parts.background.unwrap_or(Vec3::ZERO) + le);
+            }
+            "sensor" if parts.sensor.is_some() => notes.approximated(
+                el,
+                "only the first <sensor> is used (Mitsuba renders sensor 0 by default)",
+            ),
+            "sensor" => parts.sensor = Some(sensor_of(el, notes)?),
+            "integrator" if integrator_seen => {
+                return Err(el.error("the scene has more than one <integrator>"));
+            }
+            "integrator" => {
+                parts.path = integrator_of(el, notes)?;
+                integrator_seen = true;
+            }
+            "medium" | "phase" | "volume" => {
+                return Err(el.error(format!(
+                    "<{}>: participating media are not supported",
+                    el.tag
+                )));
+            }
+            other => {
+                return Err(el.error(format!(
+                    "<{other}> is not supported at the top level of a scene (expected shape, \
+                     bsdf, texture, emitter, sensor, integrator, default or include)"
+                )));
+            }
+        }
+    }
+    Ok(parts)
+}
+
+fn add_shape(
+    builder: &mut SceneBuilder,
+    shape: &WorldShape,
+    objects: &Objects,
+    filed: &mut HashMap<usize, u32>,
+    notes: &mut Diagnostics,
+) -> Result<(), SceneError> {
+    let material = match shape.bsdf {
+        Some(el) => match filed.get(&el.uid) {
+            Some(&id) => id,
+            None => {
+                let Material { desc, one_sided } = material_of(el, objects, notes)?;
+                let name = el
+                    .attr("id")
+                    .map_or_else(|| format!("{} bsdf", shape.name), str::to_owned);
+                let id = builder.materials.push(&name, desc, one_sided);
+                filed.insert(el.uid, id);
+                id
+            }
+        },
+        None => match filed.get(&usize::MAX) {
+            Some(&id) => id,
+            None => {
+                let id = builder.materials.push(
+                    "default",
+                    DEFAULT_MATERIAL.desc,
+                    DEFAULT_MATERIAL.one_sided,
+                );
+                filed.insert(usize::MAX, id);
+                id
+            }
+        },
+    };
+    let emission = shape
+        .emission
+        .filter(|le| le.max_element() > 0.0)
+        .map(|le| (le, false));
+    builder
+        .add_shape(
+            &shape.name,
+            &shape.positions,
+            &shape.normals,
+            &shape.indices,
+            material,
+            emission,
+        )
+        .map(|_| ())
+        .map_err(|e| {
+            let reason = match e {
+                crate::light::LightError::ZeroArea => "has zero area",
+                crate::light::LightError::NonFinite => "has an area or power that is not finite",
+            };
+            shape
+                .el
+                .error(format!("shape `{}` is an emitter but {reason}", shape.name))
+        })
+}
+
+#[cfg(test)]
+mod tests;

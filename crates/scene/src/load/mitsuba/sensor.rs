@@ -1,0 +1,297 @@
+//! The `perspective` sensor with its `hdrfilm` film, the film's `rfilter` and the `sampler`:
+//! the camera, the resolution, the pixel filter and the samples per pixel.
+
+use super::errors::{Diagnostics, nearest, supported};
+use super::props::{PROPERTY_TAGS, Plugin};
+use super::xml::Element;
+use crate::camera::{Camera, FovAxis};
+use crate::error::SceneError;
+use crate::render_defaults::PixelFilter;
+use glam::{Mat4, Vec3};
+
+/// Mitsuba's `hdrfilm` default size.
+pub const DEFAULT_RESOLUTION: [u32; 2] = [768, 576];
+
+/// Mitsuba's `independent` default sample count.
+pub const DEFAULT_SAMPLE_COUNT: u32 = 4;
+
+/// What a sensor sets.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SensorSetup {
+    /// The camera, at the film's resolution.
+    pub camera: Camera,
+    /// The sampler's samples per pixel.
+    pub spp: u32,
+    /// The film's reconstruction filter, as a pixel filter.
+    pub pixel_filter: PixelFilter,
+}
+
+/// The setup of the `<sensor>` element `el`.
+pub fn sensor_of(el: &Element, notes: &mut Diagnostics) -> Result<SensorSetup, SceneError> {
+    let plugin = Plugin::new(el)?;
+    if plugin.kind != "perspective" {
+        return Err(el.error(format!(
+            "sensor `{}` is not supported (supported: {}; nearest: {})",
+            plugin.kind,
+            supported("sensor"),
+            nearest("sensor", plugin.kind)
+        )));
+    }
+    plugin.check_names(
+        &[
+            "fov",
+            "fov_axis",
+            "to_world",
+            "near_clip",
+            "far_clip",
+            "principal_point_offset_x",
+            "principal_point_offset_y",
+        ],
+        notes,
+    )?;
+    let (mut film, mut spp) = (None, DEFAULT_SAMPLE_COUNT);
+    for child in el
+        .children
+        .iter()
+        .filter(|c| !PROPERTY_TAGS.contains(&c.tag.as_str()))
+    {
+        match child.tag.as_str() {
+            "film" if film.is_some() => return Err(plugin.error(child, "has more than one <film>")),
+            "film" => film = Some(film_of(child, notes)?),
+            "sampler" => spp = sampler_of(child, notes)?,
+            other => notes.unsupported(
+                child,
+                &format!("{}: a nested <{other}> is not supported", plugin.label()),
+                "nothing: it is ignored",
+            )?,
+        }
+    }
+    let (resolution, pixel_filter) = match film {
+        Some(f) => f,
+        None => (DEFAULT_RESOLUTION, approximate_gaussian(el, notes)),
+    };
+    for name in ["near_clip", "far_clip"] {
+        if let Some(v) = plugin.float(name)? {
+            notes.approximated(
+                plugin.property(name).unwrap_or(el),
+                format!(
+                    "{}: `{name}` {v} is ignored (Radiant does not clip)",
+                    plugin.label()
+                ),
+            );
+        }
+    }
+    for name in ["principal_point_offset_x", "principal_point_offset_y"] {
+        if plugin.float(name)?.is_some_and(|v| v != 0.0) {
+            notes.unsupported(
+                plugin.property(name).unwrap_or(el),
+                &format!("{}: `{name}` is not supported (nearest: 0)", plugin.label()),
+                "0",
+            )?;
+        }
+    }
+    let camera = camera_of(plugin, resolution)?;
+    Ok(SensorSetup {
+        camera,
+        spp,
+        pixel_filter,
+    })
+}
+
+/// Mitsuba's default filter, gaussian (σ = 0.5 pixel), approximated by the tent of radius 1
+/// pixel (both fall to near zero one pixel out), with a warning at `el`.
+fn approximate_gaussian(el: &Element, notes: &mut Diagnostics) -> PixelFilter {
+    notes.approximated(
+        el,
+        "the default rfilter `gaussian` is approximated by `tent` (radius 1 pixel)",
+    );
+    PixelFilter::Tent
+}
+
+/// The camera of a `perspective` sensor: `to_world` maps +z to the view direction, +y to up and
+/// +x to the image's left (Mitsuba's convention).
+fn camera_of(plugin: Plugin, resolution: [u32; 2]) -> Result<Camera, SceneError> {
+    let el = plugin.el;
+    let to_world = plugin.transform("to_world")?.unwrap_or(Mat4::IDENTITY);
+    let fov = plugin.float("fov")?.ok_or_else(|| {
+        plugin.error(
+            el,
+            "needs a <float name=\"fov\"> in degrees (focal_length is not supported)",
+        )
+    })?;
+    let axis_name = plugin.string("fov_axis")?.unwrap_or("x");
+    let [w, h] = resolution.map(|v| v as f32);
+    let (fov, axis) = match axis_name {
+        "x" => (fov, FovAxis::X),
+        "y" => (fov, FovAxis::Y),
+        "smaller" if w <= h => (fov, FovAxis::X),
+        "smaller" => (fov, FovAxis::Y),
+        "larger" if w >= h => (fov, FovAxis::X),
+        "larger" => (fov, FovAxis::Y),
+        // tan(fov_x/2) = tan(fov_d/2) · w / √(w² + h²).
+        "diagonal" => {
+            let t = (0.5 * fov.to_radians()).tan() * w / (w * w + h * h).sqrt();
+            (2.0 * t.atan().to_degrees(), FovAxis::X)
+        }
+        other => {
+            return Err(plugin.error(
+                plugin.property("fov_axis").unwrap_or(el),
+                format!("`fov_axis` is `{other}`; expected x, y, diagonal, smaller or larger"),
+            ));
+        }
+    };
+    let position = to_world.transform_point3(Vec3::ZERO);
+    let forward = to_world.transform_vector3(Vec3::Z);
+    let up = to_world.transform_vector3(Vec3::Y);
+    let left = to_world.transform_vector3(Vec3::X);
+    let camera = Camera::new(position, position + forward, up, fov, axis, resolution)
+        .map_err(|e| plugin.error(el, e.to_string()))?;
+    if left.dot(camera.right) > 0.0 {
+        return Err(plugin.error(
+            plugin.property("to_world").unwrap_or(el),
+            "`to_world` mirrors the image (its +x is the image's right); mirrored cameras are \
+             not supported",
+        ));
+    }
+    Ok(camera)
+}
+
+fn film_of(el: &Element, notes: &mut Diagnostics) -> Result<([u32; 2], PixelFilter), SceneError> {
+    let plugin = Plugin::new(el)?;
+    if plugin.kind != "hdrfilm" {
+        notes.unsupported(
+            el,
+            &format!(
+                "film `{}` is not supported (nearest: {})",
+                plugin.kind,
+                nearest("film", plugin.kind)
+            ),
+            "`hdrfilm` with its width and height",
+        )?;
+    }
+    plugin.check_names(
+        &[
+            "width",
+            "height",
+            "file_format",
+            "pixel_format",
+            "component_format",
+            "sample_border",
+            "crop_offset_x",
+            "crop_offset_y",
+            "crop_width",
+            "crop_height",
+        ],
+        notes,
+    )?;
+    let side = |name: &str, default: u32| -> Result<u32, SceneError> {
+        match plugin.integer(name)? {
+            None => Ok(default),
+            Some(v) => u32::try_from(v).ok().filter(|&v| v > 0).ok_or_else(|| {
+                plugin.error(
+                    plugin.property(name).unwrap_or(el),
+                    format!("`{name}` must be a positive number of pixels, got {v}"),
+                )
+            }),
+        }
+    };
+    let resolution = [
+        side("width", DEFAULT_RESOLUTION[0])?,
+        side("height", DEFAULT_RESOLUTION[1])?,
+    ];
+    for name in [
+        "crop_offset_x",
+        "crop_offset_y",
+        "crop_width",
+        "crop_height",
+    ] {
+        if plugin.property(name).is_some() {
+            notes.unsupported(
+                plugin.property(name).unwrap_or(el),
+                &format!(
+                    "{}: `{name}` (crop windows) is not supported",
+                    plugin.label()
+                ),
+                "the full film",
+            )?;
+        }
+    }
+    let filters: Vec<&Element> = plugin.children("rfilter").collect();
+    let filter = match filters.as_slice() {
+        [] => approximate_gaussian(el, notes),
+        [f] => filter_of(f, notes)?,
+        [_, second, ..] => return Err(plugin.error(second, "has more than one <rfilter>")),
+    };
+    Ok((resolution, filter))
+}
+
+fn filter_of(el: &Element, notes: &mut Diagnostics) -> Result<PixelFilter, SceneError> {
+    let plugin = Plugin::new(el)?;
+    plugin.check_names(&["radius", "stddev"], notes)?;
+    let radius = plugin.float("radius")?;
+    let (filter, default_radius) = match plugin.kind {
+        "box" => (PixelFilter::Box, 0.5),
+        "tent" => (PixelFilter::Tent, 1.0),
+        "gaussian" => {
+            notes.approximated(
+                el,
+                "rfilter `gaussian` is approximated by `tent` (radius 1 pixel); the mean image \
+                 is the same, edges differ slightly",
+            );
+            return Ok(PixelFilter::Tent);
+        }
+        kind => {
+            notes.unsupported(
+                el,
+                &format!(
+                    "rfilter `{kind}` is not supported (supported: {}; nearest: {})",
+                    supported("rfilter"),
+                    nearest("rfilter", kind)
+                ),
+                "`tent` (radius 1 pixel)",
+            )?;
+            return Ok(PixelFilter::Tent);
+        }
+    };
+    if let Some(r) = radius.filter(|&r| r != default_radius) {
+        notes.unsupported(
+            plugin.property("radius").unwrap_or(el),
+            &format!(
+                "{}: radius {r} is not supported (only Mitsuba's default {default_radius})",
+                plugin.label()
+            ),
+            &format!("radius {default_radius}"),
+        )?;
+    }
+    Ok(filter)
+}
+
+fn sampler_of(el: &Element, notes: &mut Diagnostics) -> Result<u32, SceneError> {
+    let plugin = Plugin::new(el)?;
+    plugin.check_names(&["sample_count", "seed", "jitter", "strata"], notes)?;
+    if plugin.kind != "independent" {
+        notes.approximated(
+            el,
+            format!(
+                "sampler `{}` is approximated by `independent` with the same sample_count \
+                 (same expected image, different noise)",
+                plugin.kind
+            ),
+        );
+    }
+    if plugin.property("seed").is_some() {
+        notes.approximated(
+            el,
+            "sampler `seed` is ignored: Radiant's seed is a render setting",
+        );
+    }
+    match plugin.integer("sample_count")? {
+        None => Ok(DEFAULT_SAMPLE_COUNT),
+        Some(n) => u32::try_from(n).ok().filter(|&n| n > 0).ok_or_else(|| {
+            plugin.error(
+                plugin.property("sample_count").unwrap_or(el),
+                format!("`sample_count` must be a positive whole number, got {n}"),
+            )
+        }),
+    }
+}

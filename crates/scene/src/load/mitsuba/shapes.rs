@@ -1,0 +1,297 @@
+//! Shape plugins: `obj`, `ply`, `rectangle`, `cube` and `sphere`, placed by `to_world`, with
+//! `flip_normals`, a nested or referenced `bsdf`, and a nested `area` emitter.
+
+use super::emitters::area_radiance;
+use super::errors::{Diagnostics, nearest, supported};
+use super::ply::read_ply;
+use super::primitives::{LocalMesh, cube, rectangle, sphere};
+use super::props::{PROPERTY_TAGS, Plugin};
+use super::refs::Objects;
+use super::xml::Element;
+use crate::error::SceneError;
+use crate::load::files::FileSource;
+use crate::load::obj::read_obj;
+use glam::{Mat3, Mat4, Vec3};
+use std::io;
+use std::path::{Path, PathBuf};
+
+/// One shape, in world space, ready for the scene builder.
+pub struct WorldShape<'a> {
+    /// The shape element.
+    pub el: &'a Element,
+    /// Its id, or a name made from its type and line.
+    pub name: String,
+    /// World-space positions.
+    pub positions: Vec<Vec3>,
+    /// World-space unit shading normals (or empty).
+    pub normals: Vec<Vec3>,
+    /// Triangles, counter-clockwise seen from the front.
+    pub indices: Vec<[u32; 3]>,
+    /// The BSDF element (resolved), if the shape has one.
+    pub bsdf: Option<&'a Element>,
+    /// Area-light radiance Le, if the shape emits.
+    pub emission: Option<Vec3>,
+}
+
+/// The shape `el`.
+pub fn shape_of<'a>(
+    el: &'a Element,
+    objects: &Objects<'a>,
+    files: &dyn FileSource,
+    notes: &mut Diagnostics,
+) -> Result<WorldShape<'a>, SceneError> {
+    let plugin = Plugin::new(el)?;
+    let (mut local, known): (LocalMesh, &[&str]) = match plugin.kind {
+        "obj" => (
+            mesh_file(plugin, files)?,
+            &[
+                "filename",
+                "face_normals",
+                "flip_normals",
+                "flip_tex_coords",
+                "to_world",
+            ],
+        ),
+        "ply" => (
+            mesh_file(plugin, files)?,
+            &["filename", "face_normals", "flip_normals", "to_world"],
+        ),
+        "rectangle" => (rectangle(), &["flip_normals", "to_world"]),
+        "cube" => (cube(), &["flip_normals", "to_world"]),
+        "sphere" => (sphere(), &["center", "radius", "flip_normals", "to_world"]),
+        kind => {
+            return Err(el.error(format!(
+                "shape `{kind}` is not supported (supported: {}; nearest: {})",
+                supported("shape"),
+                nearest("shape", kind)
+            )));
+        }
+    };
+    plugin.check_names(known, notes)?;
+    let mut to_world = plugin.transform("to_world")?.unwrap_or(Mat4::IDENTITY);
+    if plugin.kind == "sphere" {
+        let centre = plugin.vector3("center")?.unwrap_or(Vec3::ZERO);
+        let radius = plugin.float("radius")?.unwrap_or(1.0);
+        if !(radius > 0.0) {
+            let at = plugin.property("radius").unwrap_or(el);
+            return Err(plugin.error(at, format!("`radius` must be > 0, got {radius}")));
+        }
+        to_world =
+            to_world * Mat4::from_translation(centre) * Mat4::from_scale(Vec3::splat(radius));
+    }
+    if plugin.boolean("flip_normals")?.unwrap_or(false) {
+        local.indices.iter_mut().for_each(|t| t.swap(1, 2));
+        local.normals.iter_mut().for_each(|n| *n = -*n);
+    }
+    let (bsdf, emission) = nested_objects(plugin, objects, notes)?;
+    let name = el.attr("id").map_or_else(
+        || format!("{} (line {})", plugin.kind, el.line),
+        str::to_owned,
+    );
+    place(el, &name, local, to_world, bsdf, emission)
+}
+
+fn place<'a>(
+    el: &'a Element,
+    name: &str,
+    local: LocalMesh,
+    to_world: Mat4,
+    bsdf: Option<&'a Element>,
+    emission: Option<Vec3>,
+) -> Result<WorldShape<'a>, SceneError> {
+    let linear = Mat3::from_mat4(to_world);
+    let normal_matrix = linear.inverse().transpose();
+    let positions: Vec<Vec3> = local
+        .positions
+        .iter()
+        .map(|&p| to_world.transform_point3(p))
+        .collect();
+    if let Some(v) = positions.iter().position(|p| !p.is_finite()) {
+        return Err(el.error(format!(
+            "shape `{name}`: vertex {v} is not finite after `to_world`"
+        )));
+    }
+    let normals = local
+        .normals
+        .iter()
+        .map(|&n| {
+            let n = (normal_matrix * n).normalize_or_zero();
+            if n.is_finite() { n } else { Vec3::ZERO }
+        })
+        .collect();
+    // A mirroring transform turns counter-clockwise into clockwise: swap to keep the front on
+    // the side of the transformed normal (the inverse transpose), as Mitsuba's frames do.
+    let mut indices = local.indices;
+    if linear.determinant() < 0.0 {
+        indices.iter_mut().for_each(|t| t.swap(1, 2));
+    }
+    Ok(WorldShape {
+        el,
+        name: name.to_owned(),
+        positions,
+        normals,
+        indices,
+        bsdf,
+        emission,
+    })
+}
+
+/// The shape's BSDF (at most one) and area emitter (at most one).
+fn nested_objects<'a>(
+    plugin: Plugin<'a>,
+    objects: &Objects<'a>,
+    notes: &mut Diagnostics,
+) -> Result<(Option<&'a Element>, Option<Vec3>), SceneError> {
+    let (mut bsdf, mut emission) = (None, None);
+    for child in &plugin.el.children {
+        if PROPERTY_TAGS.contains(&child.tag.as_str()) {
+            continue;
+        }
+        match objects.class_of(child) {
+            Some("bsdf") => {
+                if bsdf.is_some() {
+                    return Err(plugin.error(child, "has more than one <bsdf>"));
+                }
+                bsdf = Some(objects.resolve(child, "bsdf")?);
+            }
+            Some("emitter") => {
+                if emission.is_some() {
+                    return Err(plugin.error(child, "has more than one <emitter>"));
+                }
+                let e = objects.resolve(child, "emitter")?;
+                emission = Some(area_radiance(e, notes)?);
+            }
+            None => {
+                // An unknown reference: resolve it for its error.
+                objects.resolve(child, "bsdf")?;
+            }
+            Some(other) => {
+                notes.unsupported(
+                    child,
+                    &format!(
+                        "{}: a nested <{other}> is not supported (a shape takes a <bsdf> and \
+                         an area <emitter>)",
+                        plugin.label()
+                    ),
+                    "nothing: it is ignored",
+                )?;
+            }
+        }
+    }
+    Ok((bsdf, emission))
+}
+
+/// The mesh of an `obj` or `ply` plugin: its `filename`, relative to the scene file, with
+/// vertex normals as Mitsuba makes them (the file's, else angle-weighted averages; none with
+/// `face_normals`).
+fn mesh_file(plugin: Plugin, files: &dyn FileSource) -> Result<LocalMesh, SceneError> {
+    let el = plugin.el;
+    let filename = plugin
+        .string("filename")?
+        .ok_or_else(|| plugin.error(el, "needs a <string name=\"filename\">"))?;
+    let dir = el.file.parent().unwrap_or(Path::new(""));
+    let path = dir.join(filename);
+    let missing = |e: io::Error| {
+        plugin.error(
+            plugin.property("filename").unwrap_or(el),
+            format!("cannot read `{}`: {e}", path.display()),
+        )
+    };
+    let mut mesh = if plugin.kind == "obj" {
+        // Mitsuba ignores an OBJ's `mtllib`: read the OBJ alone, with every MTL empty.
+        files.read(&path).map_err(missing)?;
+        let only = ObjAlone {
+            files,
+            obj: path.clone(),
+        };
+        let obj = read_obj(&path, &only)?;
+        let mut mesh = LocalMesh::default();
+        for s in obj.shapes {
+            let base = mesh.positions.len() as u32;
+            let with_normals = s.normals.len() == s.positions.len();
+            mesh.normals.extend(if with_normals {
+                s.normals
+            } else {
+                vec![Vec3::ZERO; s.positions.len()]
+            });
+            mesh.positions.extend(s.positions);
+            mesh.indices
+                .extend(s.indices.iter().map(|t| t.map(|v| v + base)));
+        }
+        if mesh.normals.contains(&Vec3::ZERO) {
+            mesh.normals.clear();
+        }
+        mesh
+    } else {
+        let bytes = files.read(&path).map_err(missing)?;
+        let ply = read_ply(&path, &bytes)?;
+        LocalMesh {
+            positions: ply.positions,
+            normals: ply.normals,
+            indices: ply.indices,
+        }
+    };
+    if mesh.indices.is_empty() {
+        return Err(plugin.error(el, format!("`{}` has no triangles", path.display())));
+    }
+    if plugin.boolean("face_normals")?.unwrap_or(false) {
+        mesh.normals.clear();
+    } else if mesh.normals.is_empty() {
+        mesh.normals = vertex_normals(&mesh.positions, &mesh.indices);
+    }
+    Ok(mesh)
+}
+
+/// Vertex normals as the average of the adjacent faces' normals weighted by the angle each
+/// face makes at the vertex (Thürmer and Wüthrich 1998), zero where no face has area.
+pub fn vertex_normals(positions: &[Vec3], indices: &[[u32; 3]]) -> Vec<Vec3> {
+    let mut normals = vec![Vec3::ZERO; positions.len()];
+    for &[a, b, c] in indices {
+        let [p0, p1, p2] = [a, b, c].map(|i| positions[i as usize]);
+        let n = (p1 - p0).cross(p2 - p0).normalize_or_zero();
+        for (i, (p, q, r)) in [(a, (p0, p1, p2)), (b, (p1, p2, p0)), (c, (p2, p0, p1))] {
+            let angle = (q - p).angle_between(r - p);
+            if angle.is_finite() {
+                normals[i as usize] += angle * n;
+            }
+        }
+    }
+    normals.iter_mut().for_each(|n| *n = n.normalize_or_zero());
+    normals
+}
+
+/// A file source that serves one OBJ and an empty file for anything else (its MTLs).
+struct ObjAlone<'a> {
+    files: &'a dyn FileSource,
+    obj: PathBuf,
+}
+
+impl FileSource for ObjAlone<'_> {
+    fn read(&self, path: &Path) -> io::Result<Vec<u8>> {
+        if path == self.obj {
+            self.files.read(path)
+        } else {
+            Ok(Vec::new())
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn vertex_normals_of_a_tent_lean_between_its_faces() {
+        // Two faces meeting at a ridge along x: the ridge vertices' normals point straight up.
+        let positions = [
+            Vec3::new(0.0, 0.0, 0.0),
+            Vec3::new(1.0, 0.0, 0.0),
+            Vec3::new(0.0, -1.0, -1.0),
+            Vec3::new(0.0, 1.0, -1.0),
+        ];
+        let n = vertex_normals(&positions, &[[0, 2, 1], [0, 1, 3]]);
+        assert!((n[0] - Vec3::Z).length() < 1e-6, "{}", n[0]);
+        assert!((n[1] - Vec3::Z).length() < 1e-6, "{}", n[1]);
+        assert!((n[2] - Vec3::new(0.0, -1.0, 1.0).normalize()).length() < 1e-6);
+    }
+}

@@ -1,0 +1,245 @@
+//! The importer on small in-memory scenes: each plugin's mapping, and each kind of malformed
+//! input giving an error at its line.
+
+use super::*;
+use crate::error::Location;
+use crate::load::MemoryFiles;
+use crate::material::{MaterialDesc, MaterialKind};
+
+const SENSOR: &str = r#"<sensor type="perspective">
+        <float name="fov" value="45"/>
+        <transform name="to_world"><lookat origin="0, 0, 5" target="0, 0, 0" up="0, 1, 0"/></transform>
+        <sampler type="independent"><integer name="sample_count" value="8"/></sampler>
+        <film type="hdrfilm"><integer name="width" value="16"/><integer name="height" value="12"/><rfilter type="box"/></film>
+    </sensor>"#;
+
+fn scene(body: &str) -> String {
+    format!("<scene version=\"3.0.0\">\n    {SENSOR}\n{body}\n</scene>\n")
+}
+
+fn load_text(text: &str, options: &LoadOptions) -> Result<LoadedScene, SceneError> {
+    let mut files = MemoryFiles::default();
+    files.insert("s/scene.xml", text);
+    load_mitsuba(Path::new("s/scene.xml"), options, &files)
+}
+
+fn load(text: &str) -> LoadedScene {
+    load_text(text, &LoadOptions::default()).unwrap_or_else(|e| panic!("{e}"))
+}
+
+fn load_err(text: &str) -> SceneError {
+    match load_text(text, &LoadOptions::default()) {
+        Ok(_) => panic!("expected an error"),
+        Err(e) => e,
+    }
+}
+
+/// The line of the first line of `text` containing `needle`.
+fn line_of(text: &str, needle: &str) -> usize {
+    text.lines()
+        .position(|l| l.contains(needle))
+        .expect("needle in text")
+        + 1
+}
+
+#[test]
+fn sensor_film_sampler_and_filter_map_to_camera_and_render_defaults() {
+    let s = load(&scene(r#"<shape type="rectangle"/>"#)).scene;
+    assert_eq!(s.camera.resolution, [16, 12]);
+    assert!((s.camera.position - Vec3::new(0.0, 0.0, 5.0)).length() < 1e-6);
+    assert!((s.camera.forward + Vec3::Z).length() < 1e-6);
+    // Mitsuba's +x is the image's left: looking down −z with +y up, the image right is +x.
+    assert!((s.camera.right - Vec3::X).length() < 1e-6);
+    assert!((s.camera.tan_half.x - (22.5f32).to_radians().tan()).abs() < 1e-6);
+    assert_eq!(s.render.spp, Some(8));
+    assert_eq!(
+        s.render.pixel_filter,
+        Some(crate::render_defaults::PixelFilter::Box)
+    );
+    assert_eq!(s.render.max_depth, Some(integrator::UNLIMITED_DEPTH));
+    assert_eq!(s.render.rr_start_depth, Some(5));
+}
+
+#[test]
+fn defaults_are_substituted_and_the_caller_overrides_them() {
+    let text = scene(
+        r#"<default name="d" value="3"/>
+    <integrator type="path"><integer name="max_depth" value="$d"/></integrator>
+    <shape type="cube"/>"#,
+    );
+    assert_eq!(load(&text).scene.render.max_depth, Some(3));
+    let options = LoadOptions {
+        defines: vec![("d".into(), "7".into())],
+        lenient: false,
+    };
+    let s = load_text(&text, &options).unwrap().scene;
+    assert_eq!(s.render.max_depth, Some(7));
+    let e = load_err(&scene(
+        r#"<shape type="sphere"><float name="radius" value="$r"/></shape>"#,
+    ));
+    assert!(e.message.contains("`$r` is not defined"), "{e}");
+}
+
+#[test]
+fn bsdfs_map_onto_radiant_materials() {
+    let text = scene(
+        r#"<bsdf type="twosided" id="white"><bsdf type="diffuse"><rgb name="reflectance" value="0.8, 0.7, 0.6"/></bsdf></bsdf>
+    <bsdf type="roughconductor" id="rough">
+        <string name="distribution" value="ggx"/><float name="alpha" value="0.2"/>
+        <rgb name="eta" value="0.2, 0.9, 1.1"/><rgb name="k" value="3.9, 2.4, 2.2"/>
+    </bsdf>
+    <shape type="rectangle"><ref id="white"/></shape>
+    <shape type="cube"><ref id="rough"/></shape>
+    <shape type="sphere"><bsdf type="conductor"/></shape>
+    <shape type="rectangle"/>"#,
+    );
+    let s = load(&text).scene;
+    let m = &s.materials;
+    assert_eq!(m.count(MaterialKind::Diffuse), 2);
+    assert_eq!(m.count(MaterialKind::RoughConductor), 1);
+    assert_eq!(m.count(MaterialKind::Conductor), 1);
+    assert_eq!(m.diffuse[0].albedo, Vec3::new(0.8, 0.7, 0.6));
+    assert_eq!(m.one_sided, vec![false, true, true, true]);
+    let r = m.rough_conductor[0];
+    assert_eq!(r.distribution, crate::bsdf::MicrofacetDistribution::Ggx);
+    assert_eq!(r.alpha, 0.2);
+    assert!(matches!(r.fresnel, crate::bsdf::Fresnel::Conductor { .. }));
+    assert_eq!(m.conductor[0].fresnel, crate::bsdf::Fresnel::None);
+    // The last rectangle has Mitsuba's default BSDF: one-sided diffuse 0.5.
+    assert_eq!(MaterialDesc::Diffuse(m.diffuse[1]), DEFAULT_MATERIAL.desc);
+}
+
+#[test]
+fn area_emitters_are_one_sided_lights_and_constant_is_the_background() {
+    let text = scene(
+        r#"<emitter type="constant"><rgb name="radiance" value="0.1"/></emitter>
+    <shape type="rectangle"><emitter type="area"><rgb name="radiance" value="4, 5, 6"/></emitter></shape>"#,
+    );
+    let s = load(&text).scene;
+    assert_eq!(s.background, Some(Vec3::splat(0.1)));
+    assert_eq!(s.lights.len(), 1);
+    assert_eq!(s.lights.radiance[0], Vec3::new(4.0, 5.0, 6.0));
+    assert!(!s.lights.two_sided[0]);
+    assert!((s.lights.area[0] - 4.0).abs() < 1e-6);
+}
+
+#[test]
+fn flip_normals_and_mirroring_transforms_set_the_front_side() {
+    let front = |body: &str| {
+        let s = load(&scene(body)).scene;
+        s.mesh.geometric_normal(0)
+    };
+    assert!((front(r#"<shape type="rectangle"/>"#) - Vec3::Z).length() < 1e-6);
+    let flipped = r#"<shape type="rectangle"><boolean name="flip_normals" value="true"/></shape>"#;
+    assert!((front(flipped) + Vec3::Z).length() < 1e-6);
+    let mirrored =
+        r#"<shape type="rectangle"><transform name="to_world"><scale x="-1"/></transform></shape>"#;
+    assert!((front(mirrored) - Vec3::Z).length() < 1e-6);
+}
+
+#[test]
+fn malformed_scenes_give_errors_at_their_lines() {
+    let cases: [(&str, &str, &str); 6] = [
+        (r#"<shape type="cube">"#, "", "malformed XML"),
+        (
+            r#"<shape type="cube"><ref id="nope"/></shape>"#,
+            "nope",
+            "no object has the id",
+        ),
+        (
+            r#"<shape type="sphere"><float name="radius" value="1.x"/></shape>"#,
+            "1.x",
+            "not a number",
+        ),
+        (
+            r#"<shape type="obj"><string name="filename" value="missing.obj"/></shape>"#,
+            "missing.obj",
+            "cannot read",
+        ),
+        (
+            r#"<shape type="cube"><bsdf type="plastic"/></shape>"#,
+            "plastic",
+            "not supported",
+        ),
+        (r#"<shape type="teapot"/>"#, "teapot", "nearest"),
+    ];
+    for (body, needle, message) in cases {
+        let text = scene(body);
+        let e = load_err(&text);
+        assert!(e.message.contains(message), "{body}: {e}");
+        assert_eq!(e.file, Path::new("s/scene.xml"), "{e}");
+        if !needle.is_empty() {
+            assert_eq!(
+                e.location,
+                Location::Line(line_of(&text, needle)),
+                "{body}: {e}"
+            );
+        }
+    }
+}
+
+#[test]
+fn lenient_loads_substitute_grey_diffuse_and_warn() {
+    let text = scene(r#"<shape type="cube"><bsdf type="dielectric"/></shape>"#);
+    let options = LoadOptions {
+        defines: Vec::new(),
+        lenient: true,
+    };
+    let loaded = load_text(&text, &options).unwrap();
+    assert_eq!(loaded.scene.materials.diffuse[0].albedo, Vec3::splat(0.5));
+    assert_eq!(loaded.warnings.len(), 1, "{:?}", loaded.warnings);
+    let w = &loaded.warnings[0];
+    assert!(
+        w.message.contains("dielectric") && w.message.contains("substituted"),
+        "{w}"
+    );
+    assert_eq!(w.location, Location::Line(line_of(&text, "dielectric")));
+}
+
+#[test]
+fn includes_are_read_relative_to_the_including_file_and_cycles_stop() {
+    let mut files = MemoryFiles::default();
+    files
+        .insert(
+            "s/scene.xml",
+            scene(r#"<include filename="parts/box.xml"/>"#),
+        )
+        .insert(
+            "s/parts/box.xml",
+            r#"<scene version="3.0.0"><shape type="cube"/></scene>"#,
+        )
+        .insert(
+            "s/loop.xml",
+            r#"<scene version="3.0.0"><include filename="loop.xml"/></scene>"#,
+        );
+    let s = load_mitsuba(Path::new("s/scene.xml"), &LoadOptions::default(), &files).unwrap();
+    assert_eq!(s.scene.mesh.triangle_count(), 12);
+    let e = load_mitsuba(Path::new("s/loop.xml"), &LoadOptions::default(), &files)
+        .err()
+        .unwrap();
+    assert!(e.message.contains("nests more than"), "{e}");
+}
+
+#[test]
+fn obj_meshes_ignore_their_mtl_and_get_vertex_normals() {
+    let mut files = MemoryFiles::default();
+    files
+        .insert(
+            "s/scene.xml",
+            scene(r#"<shape type="obj"><string name="filename" value="m.obj"/></shape>"#),
+        )
+        .insert(
+            "s/m.obj",
+            "mtllib absent.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n",
+        );
+    let s = load_mitsuba(Path::new("s/scene.xml"), &LoadOptions::default(), &files)
+        .unwrap()
+        .scene;
+    assert_eq!(s.mesh.triangle_count(), 2);
+    assert!(
+        s.mesh
+            .normals
+            .iter()
+            .all(|n| (*n - Vec3::Z).length() < 1e-6)
+    );
+}

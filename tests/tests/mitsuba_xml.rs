@@ -1,0 +1,384 @@
+//! The Mitsuba 3 XML importer across crates: Bitterli's Cornell box loads unchanged from
+//! ../shared/references/cornell-box/scene_v3.xml, matches the hand-written TOML scene, and
+//! renders to Mitsuba 3.9.1's reference; every plugin scene in tests/scenes/mitsuba-xml renders;
+//! every kind of malformed file gives an error at its line.
+//!
+//! The convergence test renders 1024 spp once, as batches of 16, 48, 192 and 768 samples
+//! (fresh sample indices each), of a quarter of the pixels (every second pixel of every second
+//! row, at the reference's 256 × 256 with its tent filter), and measures relMSE against the
+//! same reference pixels after 16, 64, 256 and 1024 spp: it must fall as 1/spp (log–log slope
+//! in [−1.15, −0.85]) and the mean must end within 1%, per channel too. A 3% bias applied to
+//! the same images must leave the slope band (negative control).
+
+use radiant_render::compare::compare_images;
+use radiant_render::output::RgbImage;
+use radiant_render::output::exr::read_exr;
+use radiant_render::render::sample_pixel;
+use radiant_render::{RenderSettings, Strategy, render};
+use radiant_sampling::sampler::IndependentSampler;
+use radiant_scene::load::{LoadOptions, LoadedScene, load_scene_with};
+use radiant_scene::material::MaterialDesc;
+use radiant_scene::{Location, Scene, SceneError, load_scene};
+use std::path::{Path, PathBuf};
+
+fn shared(file: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../shared/references/cornell-box")
+        .join(file)
+}
+
+fn scenes(file: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("scenes/mitsuba-xml")
+        .join(file)
+}
+
+fn defines(pairs: &[(&str, &str)]) -> LoadOptions {
+    LoadOptions {
+        defines: pairs
+            .iter()
+            .map(|(a, b)| (a.to_string(), b.to_string()))
+            .collect(),
+        lenient: false,
+    }
+}
+
+fn cornell_xml() -> LoadedScene {
+    load_scene_with(
+        shared("scene_v3.xml"),
+        &defines(&[("resx", "256"), ("resy", "256")]),
+    )
+    .unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// Per triangle, its material (with one-sidedness) and whether it emits, sorted: the same
+/// multiset means the same surfaces whatever the order the files list them in.
+fn surfaces(scene: &Scene) -> Vec<String> {
+    let mut out: Vec<String> = (0..scene.mesh.triangle_count())
+        .map(|t| {
+            let s = scene.mesh.shape[t] as usize;
+            let m = scene.shapes.material[s] as usize;
+            let desc = match scene.materials.refs[m].kind {
+                radiant_scene::MaterialKind::Diffuse => MaterialDesc::Diffuse(
+                    scene.materials.diffuse[scene.materials.refs[m].index as usize],
+                ),
+                other => panic!("the Cornell box has only diffuse materials, got {other:?}"),
+            };
+            let light = scene.shapes.light[s].map(|l| scene.lights.radiance[l as usize]);
+            format!(
+                "{desc:?} one_sided={} light={light:?}",
+                scene.materials.one_sided[m]
+            )
+        })
+        .collect();
+    out.sort();
+    out
+}
+
+#[test]
+fn cornell_xml_matches_the_hand_written_toml_scene() {
+    let loaded = cornell_xml();
+    let xml = loaded.scene;
+    let toml =
+        load_scene(Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/mitsuba-cornell/scene.toml"))
+            .unwrap_or_else(|e| panic!("{e}"));
+    assert!(loaded.warnings.is_empty(), "{:?}", loaded.warnings);
+    assert_eq!(xml.mesh.triangle_count(), toml.mesh.triangle_count());
+    assert_eq!(surfaces(&xml), surfaces(&toml));
+    assert_eq!(xml.lights.len(), 1);
+    assert_eq!(toml.lights.len(), 1);
+    assert_eq!(xml.lights.radiance, toml.lights.radiance);
+    assert_eq!(xml.lights.two_sided, toml.lights.two_sided);
+    assert!((xml.lights.area[0] / toml.lights.area[0] - 1.0).abs() < 1e-4);
+    let (a, b) = (xml.camera, toml.camera);
+    assert_eq!(a.resolution, b.resolution);
+    for (u, v) in [
+        (a.position, b.position),
+        (a.forward, b.forward),
+        (a.right, b.right),
+        (a.up, b.up),
+    ] {
+        assert!((u - v).length() < 1e-5, "{u} vs {v}");
+    }
+    assert!((a.tan_half - b.tan_half).length() < 1e-6);
+    assert_eq!(xml.render.max_depth, toml.render.max_depth);
+    assert_eq!(xml.render.rr, toml.render.rr);
+    assert_eq!(xml.render.rr_start_depth, toml.render.rr_start_depth);
+    assert_eq!(xml.render.pixel_filter, toml.render.pixel_filter);
+    assert_eq!(xml.render.spp, Some(64));
+    // Same world: every vertex of the XML scene lies on the TOML scene's bounding box.
+    let bounds = |s: &Scene| {
+        s.mesh.positions.iter().fold(
+            (glam::Vec3::splat(f32::MAX), glam::Vec3::splat(f32::MIN)),
+            |(lo, hi), &p| (lo.min(p), hi.max(p)),
+        )
+    };
+    let ((lo_a, hi_a), (lo_b, hi_b)) = (bounds(&xml), bounds(&toml));
+    assert!((lo_a - lo_b).length() < 1e-4 && (hi_a - hi_b).length() < 1e-4);
+}
+
+/// Least-squares slope of log(relMSE) against log(spp).
+fn log_log_slope(points: &[(f64, f64)]) -> f64 {
+    let n = points.len() as f64;
+    let (lx, ly): (Vec<f64>, Vec<f64>) = points.iter().map(|&(x, y)| (x.ln(), y.ln())).unzip();
+    let (mx, my) = (lx.iter().sum::<f64>() / n, ly.iter().sum::<f64>() / n);
+    let sxy: f64 = lx.iter().zip(&ly).map(|(x, y)| (x - mx) * (y - my)).sum();
+    let sxx: f64 = lx.iter().map(|x| (x - mx) * (x - mx)).sum();
+    sxy / sxx
+}
+
+/// The pixels the convergence test renders: every second pixel of every second row (a quarter
+/// of the image, at the reference's own resolution and filter, so no resampling is involved).
+const LATTICE: u32 = 2;
+
+/// Sums of `first .. first + spp` samples of each lattice pixel, row by row, on all cores. The
+/// streams are those a full render would use for these pixels.
+fn render_lattice(scene: &Scene, settings: &RenderSettings, sums: &mut [glam::DVec3]) {
+    let [width, height] = scene.camera.resolution;
+    let (w, h) = (width / LATTICE, height / LATTICE);
+    let threads = std::thread::available_parallelism().map_or(2, |n| n.get());
+    let rows_per_thread = (h as usize).div_ceil(threads);
+    std::thread::scope(|scope| {
+        for (chunk, rows) in sums.chunks_mut(rows_per_thread * w as usize).enumerate() {
+            scope.spawn(move || {
+                for (i, sum) in rows.iter_mut().enumerate() {
+                    let j = chunk * rows_per_thread * w as usize + i;
+                    let (x, y) = (LATTICE * (j as u32 % w), LATTICE * (j as u32 / w));
+                    let pixel = y as u64 * width as u64 + x as u64;
+                    for s in settings.first_sample..settings.first_sample + settings.spp {
+                        let mut sampler = IndependentSampler::new(pixel, s as u64, settings.seed);
+                        let l = sample_pixel(scene, settings, x, y, &mut sampler);
+                        assert!(
+                            l.is_finite() && l.min_element() >= 0.0,
+                            "sample {l} at {x},{y}"
+                        );
+                        *sum += l.as_dvec3();
+                    }
+                }
+            });
+        }
+    });
+}
+
+/// The lattice pixels of `image`.
+fn lattice_of(image: &RgbImage) -> RgbImage {
+    let (w, h) = (image.width / LATTICE, image.height / LATTICE);
+    let mut out = RgbImage::new(w, h);
+    for y in 0..h {
+        for x in 0..w {
+            out.pixels[(y * w + x) as usize] =
+                image.pixels[(LATTICE * y * image.width + LATTICE * x) as usize];
+        }
+    }
+    out
+}
+
+#[test]
+fn cornell_xml_converges_to_mitsuba_at_the_rate_of_an_unbiased_estimator() {
+    let scene = cornell_xml().scene;
+    let full = read_exr(&shared("mitsuba-256.exr"))
+        .unwrap_or_else(|e| panic!("{e}"))
+        .0;
+    assert_eq!([full.width, full.height], scene.camera.resolution);
+    let reference = lattice_of(&full);
+    let strategy = Strategy::from_scene(&scene.render);
+    let (mut points, mut biased_points) = (Vec::new(), Vec::new());
+    let mut sums = vec![glam::DVec3::ZERO; reference.pixels.len()];
+    let mut last = (0.0, [0.0; 3]);
+    for (first, total) in [(0u32, 16u32), (16, 64), (64, 256), (256, 1024)] {
+        let settings = RenderSettings {
+            strategy,
+            spp: total - first,
+            first_sample: first,
+            seed: 11,
+            ..RenderSettings::default()
+        };
+        render_lattice(&scene, &settings, &mut sums);
+        let mut image = RgbImage::new(reference.width, reference.height);
+        for (p, s) in image.pixels.iter_mut().zip(&sums) {
+            *p = (*s / total as f64).as_vec3();
+        }
+        let c = compare_images(&image, &reference).unwrap();
+        let mut biased = image.clone();
+        biased.pixels.iter_mut().for_each(|p| *p *= 1.03);
+        let b = compare_images(&biased, &reference).unwrap();
+        println!(
+            "{total:5} spp: relMSE {:.3e} (biased control {:.3e}), mean ratio {:.4}",
+            c.rel_mse,
+            b.rel_mse,
+            c.test_mean.element_sum() / c.reference_mean.element_sum()
+        );
+        points.push((total as f64, c.rel_mse));
+        biased_points.push((total as f64, b.rel_mse));
+        last = (
+            c.test_mean.element_sum() / c.reference_mean.element_sum(),
+            [0, 1, 2].map(|ch| c.test_mean[ch] / c.reference_mean[ch]),
+        );
+    }
+    let slope = log_log_slope(&points);
+    println!("slope {slope:.3}");
+    assert!(
+        (-1.15..=-0.85).contains(&slope),
+        "slope {slope:.3}: {points:?}"
+    );
+    let (ratio, channels) = last;
+    assert!((ratio - 1.0).abs() < 0.01, "image mean ratio {ratio:.4}");
+    for (ch, r) in channels.iter().enumerate() {
+        assert!((r - 1.0).abs() < 0.01, "channel {ch}: ratio {r:.4}");
+    }
+    let biased_slope = log_log_slope(&biased_points);
+    assert!(
+        !(-1.15..=-0.85).contains(&biased_slope),
+        "the 3% biased control kept slope {biased_slope:.3}: {biased_points:?}"
+    );
+}
+
+/// One scene per supported plugin (tests/scenes/mitsuba-xml), each with the options given.
+const PLUGIN_SCENES: [(&str, &[(&str, &str)]); 16] = [
+    ("obj.xml", &[]),
+    ("ply.xml", &[]),
+    ("rectangle.xml", &[]),
+    ("cube.xml", &[]),
+    ("sphere.xml", &[]),
+    ("twosided.xml", &[]),
+    ("diffuse.xml", &[]),
+    ("conductor.xml", &[]),
+    ("roughconductor.xml", &[]),
+    ("area.xml", &[]),
+    ("constant.xml", &[]),
+    ("cube.xml", &[("rfilter", "box")]),
+    ("cube.xml", &[("fov_axis", "y")]),
+    ("cube.xml", &[("fov_axis", "diagonal")]),
+    ("cube.xml", &[("fov_axis", "smaller")]),
+    ("cube.xml", &[("fov_axis", "larger")]),
+];
+
+#[test]
+fn every_plugin_scene_loads_and_renders() {
+    for (file, pairs) in PLUGIN_SCENES {
+        let loaded = load_scene_with(scenes(file), &defines(pairs))
+            .unwrap_or_else(|e| panic!("{file} {pairs:?}: {e}"));
+        assert!(loaded.warnings.is_empty(), "{file}: {:?}", loaded.warnings);
+        let scene = loaded.scene;
+        let settings = RenderSettings {
+            strategy: Strategy::from_scene(&scene.render),
+            spp: scene.render.spp.unwrap_or(4),
+            seed: 3,
+            ..RenderSettings::default()
+        };
+        let film = render(&scene, &settings).unwrap();
+        assert_eq!(film.total_rejected(), 0, "{file}");
+        let image = film.mean_image();
+        assert!(
+            image
+                .pixels
+                .iter()
+                .all(|p| p.is_finite() && p.min_element() >= 0.0),
+            "{file}: a pixel is not finite and non-negative"
+        );
+        let mean = film.image_mean();
+        assert!(mean.min_element() > 0.0, "{file}: black image {mean}");
+    }
+}
+
+#[test]
+fn the_fov_axis_sets_which_side_the_fov_spans() {
+    let tan_half = |axis: &str| {
+        load_scene_with(scenes("cube.xml"), &defines(&[("fov_axis", axis)]))
+            .unwrap()
+            .scene
+            .camera
+            .tan_half
+    };
+    // The film is 32 × 24 and fov 40°: x and larger span the width, y and smaller the height.
+    let t = (20f32).to_radians().tan();
+    assert!((tan_half("x").x - t).abs() < 1e-6);
+    assert!((tan_half("larger").x - t).abs() < 1e-6);
+    assert!((tan_half("y").y - t).abs() < 1e-6);
+    assert!((tan_half("smaller").y - t).abs() < 1e-6);
+    let d = tan_half("diagonal");
+    assert!((d.length() - t).abs() < 1e-6, "diagonal {d}");
+}
+
+fn malformed(file: &str) -> SceneError {
+    let path = scenes("malformed").join(file);
+    match load_scene(&path) {
+        Ok(_) => panic!("{file} loaded"),
+        Err(e) => {
+            println!("{e}");
+            e
+        }
+    }
+}
+
+fn assert_at(e: &SceneError, file: &str, line: usize, words: &[&str]) {
+    assert!(e.file.ends_with(file), "{e}");
+    assert_eq!(e.location, Location::Line(line), "{e}");
+    for w in words {
+        assert!(e.to_string().contains(w), "`{w}` not in: {e}");
+    }
+}
+
+#[test]
+fn an_unclosed_tag_is_an_error_at_its_line() {
+    let e = malformed("unclosed_tag.xml");
+    assert_at(&e, "unclosed_tag.xml", 4, &["malformed XML", "bsdf"]);
+}
+
+#[test]
+fn an_unknown_reference_is_an_error_at_its_line() {
+    let e = malformed("unknown_ref.xml");
+    assert_at(
+        &e,
+        "unknown_ref.xml",
+        4,
+        &["NoSuchBSDF", "no object has the id"],
+    );
+}
+
+#[test]
+fn a_bad_number_is_an_error_at_its_line() {
+    let e = malformed("bad_number.xml");
+    assert_at(
+        &e,
+        "bad_number.xml",
+        4,
+        &["shape `sphere`", "radius", "`0.5.1` is not a number"],
+    );
+}
+
+#[test]
+fn a_missing_obj_is_an_error_at_its_line() {
+    let e = malformed("missing_obj.xml");
+    assert_at(
+        &e,
+        "missing_obj.xml",
+        4,
+        &["shape `obj`", "no_such_mesh.obj"],
+    );
+}
+
+#[test]
+fn an_unsupported_plugin_names_the_nearest_alternative() {
+    let e = malformed("unsupported_plugin.xml");
+    assert_at(
+        &e,
+        "unsupported_plugin.xml",
+        4,
+        &["bsdf `roughplastic`", "nearest", "diffuse", "--lenient"],
+    );
+    let lenient = LoadOptions {
+        defines: Vec::new(),
+        lenient: true,
+    };
+    let loaded = load_scene_with(scenes("malformed/unsupported_plugin.xml"), &lenient).unwrap();
+    // Lenient: grey diffuse instead, with one warning for the BSDF and one for its parameter
+    // being unread is not needed: the substitute takes none.
+    assert_eq!(loaded.warnings.len(), 1, "{:?}", loaded.warnings);
+    assert_at(
+        &loaded.warnings[0],
+        "unsupported_plugin.xml",
+        4,
+        &["roughplastic", "substituted grey diffuse"],
+    );
+}
