@@ -1,7 +1,7 @@
 //! The checks each fuzz target runs on one input. They panic only when Radiant misbehaves.
 
 use radiant_sampling::discrete::DiscreteDistribution;
-use radiant_scene::load::MemoryFiles;
+use radiant_scene::load::{LoadOptions, MemoryFiles, load_scene_with_from};
 use radiant_scene::{Scene, load_scene_from};
 use std::path::Path;
 
@@ -62,6 +62,38 @@ pub fn obj_mtl(data: &[u8]) {
         .insert("f/m.obj", obj)
         .insert("f/m.mtl", mtl);
     check(load_scene_from(Path::new("f/scene.toml"), &files));
+}
+
+/// A small ascii PLY (a triangle), for the Mitsuba target's `ply` shapes.
+pub const TRIANGLE_PLY: &str = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
+/// A Mitsuba scene for `<include filename="inc.xml"/>`: a sensor and a light.
+pub const INCLUDE_XML: &str = r#"<scene version="3.0.0"><default name="spp" value="2"/><sensor type="perspective"><float name="fov" value="40"/><transform name="to_world"><lookat origin="0, 1, 3" target="0, 0, 0"/></transform><sampler type="independent"><integer name="sample_count" value="$spp"/></sampler><film type="hdrfilm"><integer name="width" value="8"/><integer name="height" value="8"/><rfilter type="box"/></film></sensor><shape type="rectangle"><transform name="to_world"><rotate x="1" angle="90"/><translate y="2"/></transform><emitter type="area"><rgb name="radiance" value="5"/></emitter></shape></scene>"#;
+
+/// Load the input as a Mitsuba XML scene, strictly and leniently, with `m.obj` ([`QUAD_OBJ`]),
+/// `m.ply` ([`TRIANGLE_PLY`]) and `inc.xml` ([`INCLUDE_XML`]) beside it and `-D res=8`. Each
+/// load must give a scene or an error naming the file; warnings must say something.
+pub fn mitsuba_xml(data: &[u8]) {
+    let mut files = MemoryFiles::default();
+    files
+        .insert("f/scene.xml", data)
+        .insert("f/m.obj", QUAD_OBJ)
+        .insert("f/m.mtl", QUAD_MTL)
+        .insert("f/m.ply", TRIANGLE_PLY)
+        .insert("f/inc.xml", INCLUDE_XML);
+    for lenient in [false, true] {
+        let options = LoadOptions {
+            defines: vec![("res".into(), "8".into())],
+            lenient,
+        };
+        let loaded = load_scene_with_from(Path::new("f/scene.xml"), &options, &files);
+        let result = loaded.map(|l| {
+            for w in &l.warnings {
+                assert!(!w.message.is_empty(), "empty warning at {w}");
+            }
+            l.scene
+        });
+        check(result);
+    }
 }
 
 fn check(result: Result<Scene, radiant_scene::SceneError>) {

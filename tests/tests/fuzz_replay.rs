@@ -24,3 +24,8 @@ fn scene_toml_corpus() {
 fn obj_mtl_corpus() {
     replay("obj_mtl", fuzz_bodies::obj_mtl);
 }
+
+#[test]
+fn mitsuba_xml_corpus() {
+    replay("mitsuba_xml", fuzz_bodies::mitsuba_xml);
+}

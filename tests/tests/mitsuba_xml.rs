@@ -372,13 +372,12 @@ fn an_unsupported_plugin_names_the_nearest_alternative() {
         lenient: true,
     };
     let loaded = load_scene_with(scenes("malformed/unsupported_plugin.xml"), &lenient).unwrap();
-    // Lenient: grey diffuse instead, with one warning for the BSDF and one for its parameter
-    // being unread is not needed: the substitute takes none.
+    // Lenient: grey diffuse instead, with one warning, at the BSDF.
     assert_eq!(loaded.warnings.len(), 1, "{:?}", loaded.warnings);
     assert_at(
         &loaded.warnings[0],
         "unsupported_plugin.xml",
         4,
-        &["roughplastic", "substituted grey diffuse"],
+        &["roughplastic", "lenient: grey diffuse"],
     );
 }

@@ -57,7 +57,7 @@ pub fn material_of(
                     supported("bsdf"),
                     nearest("bsdf", kind)
                 ),
-                "grey diffuse (reflectance 0.5)",
+                "grey diffuse (reflectance 0.5) instead",
             )?;
             Ok(GREY)
         }
@@ -104,7 +104,7 @@ fn twosided(
 
 fn diffuse(plugin: Plugin, notes: &mut Diagnostics) -> Result<Material, SceneError> {
     plugin.check_names(&["reflectance"], notes)?;
-    let albedo = if plugin.texture("reflectance", notes, "grey reflectance 0.5")? {
+    let albedo = if plugin.texture("reflectance", notes, "reflectance 0.5 instead")? {
         Vec3::splat(0.5)
     } else {
         reflectance(plugin, "reflectance", Vec3::splat(0.5))?
@@ -178,7 +178,7 @@ fn rough_conductor(plugin: Plugin, notes: &mut Diagnostics) -> Result<Material, 
 /// `alpha` (default 0.1), or `alpha_u` = `alpha_v` (anisotropy is not supported).
 fn roughness(plugin: Plugin, notes: &mut Diagnostics) -> Result<f32, SceneError> {
     for name in ["alpha", "alpha_u", "alpha_v"] {
-        plugin.texture(name, notes, "alpha 0.1")?;
+        plugin.texture(name, notes, "alpha 0.1 instead")?;
     }
     let alpha = match (
         plugin.float("alpha")?,
@@ -217,7 +217,7 @@ fn roughness(plugin: Plugin, notes: &mut Diagnostics) -> Result<f32, SceneError>
 /// `material="none"` (the default: F = 1). Named metals are not supported yet.
 fn fresnel_of(plugin: Plugin, notes: &mut Diagnostics) -> Result<(Fresnel, Vec3), SceneError> {
     for name in ["eta", "k", "specular_reflectance"] {
-        if plugin.texture(name, notes, "its default")? {
+        if plugin.texture(name, notes, "no Fresnel term (material `none`) instead")? {
             return Ok((Fresnel::None, Vec3::ONE));
         }
     }
@@ -255,7 +255,7 @@ fn fresnel_of(plugin: Plugin, notes: &mut Diagnostics) -> Result<(Fresnel, Vec3)
                          complex index of refraction as <rgb name=\"eta\"> and <rgb name=\"k\">)",
                         plugin.label()
                     ),
-                    "material `none` (a perfect reflector)",
+                    "material `none` (a perfect reflector) instead",
                 )?;
                 Fresnel::None
             }

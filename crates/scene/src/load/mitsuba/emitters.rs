@@ -44,7 +44,7 @@ pub fn background_radiance(el: &Element, notes: &mut Diagnostics) -> Result<Vec3
 
 /// The `radiance` parameter: a colour ≥ 0 per channel (required, as in Mitsuba).
 fn radiance(plugin: Plugin, notes: &mut Diagnostics) -> Result<Vec3, SceneError> {
-    if plugin.texture("radiance", notes, "radiance 1")? {
+    if plugin.texture("radiance", notes, "radiance 1 instead")? {
         return Ok(Vec3::ONE);
     }
     let le = plugin

@@ -16,7 +16,7 @@ pub struct Diagnostics {
 
 impl Diagnostics {
     /// Something at `el` that is refused unless the load is lenient: an error when strict; when
-    /// lenient a warning saying that `substitute` is used instead.
+    /// lenient a warning. Both end with what a lenient load does instead (`substitute`).
     pub fn unsupported(
         &mut self,
         el: &Element,
@@ -25,12 +25,10 @@ impl Diagnostics {
     ) -> Result<(), SceneError> {
         if self.lenient {
             self.warnings
-                .push(el.error(format!("{problem}; substituted {substitute} (lenient)")));
+                .push(el.error(format!("{problem}; lenient: {substitute}")));
             Ok(())
         } else {
-            Err(el.error(format!(
-                "{problem} (or load with --lenient to substitute {substitute})"
-            )))
+            Err(el.error(format!("{problem}; with --lenient: {substitute}")))
         }
     }
 

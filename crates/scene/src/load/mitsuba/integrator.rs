@@ -46,14 +46,14 @@ pub fn integrator_of(el: &Element, notes: &mut Diagnostics) -> Result<PathSettin
                 supported("integrator"),
                 nearest("integrator", plugin.kind)
             ),
-            "`path` with its max_depth and rr_depth",
+            "`path` with its max_depth and rr_depth instead",
         )?;
     }
     if plugin.boolean("hide_emitters")?.unwrap_or(false) {
         notes.unsupported(
             plugin.property("hide_emitters").unwrap_or(el),
             "integrator `path`: `hide_emitters` is not supported (nearest: false)",
-            "hide_emitters = false",
+            "hide_emitters = false instead",
         )?;
     }
     let depth = |name: &str| -> Result<Option<i64>, SceneError> { plugin.integer(name) };

@@ -476,16 +476,18 @@ fn faces(body: &mut Body, e: &ElementDecl, mesh: &mut PlyMesh) -> Result<(), Sce
             };
             SceneError::line(body.path, line, format!("`face` row {row}: {m}"))
         };
-        let n = *values
+        let count = *values
             .get(start)
             .ok_or_else(|| bad("has no vertex list".into()))?;
-        let n = n as usize;
-        let items = values
-            .get(start + 1..start + 1 + n)
-            .ok_or_else(|| bad(format!("declares {n} vertices but has fewer")))?;
-        if n < 3 {
-            return Err(bad(format!("a face needs at least 3 vertices, has {n}")));
+        let left = values.len() - start - 1;
+        if !(count >= 3.0 && count.fract() == 0.0) {
+            return Err(bad(format!("a face needs 3 or more vertices, has {count}")));
         }
+        if count > left as f64 {
+            return Err(bad(format!("declares {count} vertices but has {left}")));
+        }
+        let n = count as usize;
+        let items = &values[start + 1..start + 1 + n];
         let idx = items
             .iter()
             .map(|&v| {

@@ -242,7 +242,7 @@ impl<'a> Plugin<'a> {
                         known.join(", ")
                     }
                 );
-                notes.unsupported(el, &problem, "nothing: it is ignored")?;
+                notes.unsupported(el, &problem, "ignored")?;
             }
         }
         Ok(())

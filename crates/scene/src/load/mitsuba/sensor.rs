@@ -62,7 +62,7 @@ pub fn sensor_of(el: &Element, notes: &mut Diagnostics) -> Result<SensorSetup, S
             other => notes.unsupported(
                 child,
                 &format!("{}: a nested <{other}> is not supported", plugin.label()),
-                "nothing: it is ignored",
+                "ignored",
             )?,
         }
     }
@@ -86,7 +86,7 @@ pub fn sensor_of(el: &Element, notes: &mut Diagnostics) -> Result<SensorSetup, S
             notes.unsupported(
                 plugin.property(name).unwrap_or(el),
                 &format!("{}: `{name}` is not supported (nearest: 0)", plugin.label()),
-                "0",
+                "0 instead",
             )?;
         }
     }
@@ -166,7 +166,7 @@ fn film_of(el: &Element, notes: &mut Diagnostics) -> Result<([u32; 2], PixelFilt
                 plugin.kind,
                 nearest("film", plugin.kind)
             ),
-            "`hdrfilm` with its width and height",
+            "`hdrfilm` with its width and height instead",
         )?;
     }
     plugin.check_names(
@@ -212,7 +212,7 @@ fn film_of(el: &Element, notes: &mut Diagnostics) -> Result<([u32; 2], PixelFilt
                     "{}: `{name}` (crop windows) is not supported",
                     plugin.label()
                 ),
-                "the full film",
+                "the full film instead",
             )?;
         }
     }
@@ -248,7 +248,7 @@ fn filter_of(el: &Element, notes: &mut Diagnostics) -> Result<PixelFilter, Scene
                     supported("rfilter"),
                     nearest("rfilter", kind)
                 ),
-                "`tent` (radius 1 pixel)",
+                "`tent` (radius 1 pixel) instead",
             )?;
             return Ok(PixelFilter::Tent);
         }
@@ -260,7 +260,7 @@ fn filter_of(el: &Element, notes: &mut Diagnostics) -> Result<PixelFilter, Scene
                 "{}: radius {r} is not supported (only Mitsuba's default {default_radius})",
                 plugin.label()
             ),
-            &format!("radius {default_radius}"),
+            &format!("radius {default_radius} instead"),
         )?;
     }
     Ok(filter)

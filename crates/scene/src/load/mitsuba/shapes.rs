@@ -173,7 +173,7 @@ fn nested_objects<'a>(
                          an area <emitter>)",
                         plugin.label()
                     ),
-                    "nothing: it is ignored",
+                    "ignored",
                 )?;
             }
         }

@@ -190,7 +190,7 @@ fn lenient_loads_substitute_grey_diffuse_and_warn() {
     assert_eq!(loaded.warnings.len(), 1, "{:?}", loaded.warnings);
     let w = &loaded.warnings[0];
     assert!(
-        w.message.contains("dielectric") && w.message.contains("substituted"),
+        w.message.contains("dielectric") && w.message.contains("lenient: grey diffuse"),
         "{w}"
     );
     assert_eq!(w.location, Location::Line(line_of(&text, "dielectric")));
@@ -242,4 +242,70 @@ fn obj_meshes_ignore_their_mtl_and_get_vertex_normals() {
             .iter()
             .all(|n| (*n - Vec3::Z).length() < 1e-6)
     );
+}
+
+#[test]
+fn approximations_are_reported_as_warnings_whatever_the_mode() {
+    let text = r#"<scene version="3.0.0">
+    <sensor type="perspective">
+        <float name="fov" value="30"/>
+        <film type="hdrfilm"><integer name="width" value="8"/><integer name="height" value="8"/></film>
+    </sensor>
+    <shape type="cube"/>
+</scene>"#;
+    let loaded = load(text);
+    assert_eq!(loaded.warnings.len(), 1, "{:?}", loaded.warnings);
+    assert!(
+        loaded.warnings[0].message.contains("gaussian"),
+        "{}",
+        loaded.warnings[0]
+    );
+    assert_eq!(
+        loaded.scene.render.pixel_filter,
+        Some(crate::render_defaults::PixelFilter::Tent)
+    );
+}
+
+#[test]
+fn unknown_parameters_list_the_supported_ones() {
+    let text = scene(r#"<shape type="sphere"><float name="radus" value="2"/></shape>"#);
+    let e = load_err(&text);
+    assert!(
+        e.message.contains("`radus`") && e.message.contains("radius"),
+        "{e}"
+    );
+    assert_eq!(e.location, Location::Line(line_of(&text, "radus")));
+    let lenient = LoadOptions {
+        defines: Vec::new(),
+        lenient: true,
+    };
+    let loaded = load_text(&text, &lenient).unwrap();
+    assert_eq!(loaded.warnings.len(), 1);
+}
+
+#[test]
+fn structural_mistakes_are_errors() {
+    let e = load_err(r#"<scene version="0.6.0"><shape type="cube"/></scene>"#);
+    assert!(e.message.contains("0.x"), "{e}");
+    let text = scene(
+        r#"<bsdf type="diffuse" id="a"/>
+    <bsdf type="diffuse" id="a"/>"#,
+    );
+    let e = load_err(&text);
+    assert!(e.message.contains("already used"), "{e}");
+    let text = scene(
+        r#"<shape type="cube" id="box"/>
+    <shape type="cube"><ref id="box"/></shape>"#,
+    );
+    let e = load_err(&text);
+    assert!(e.message.contains("nested <shape>"), "{e}");
+    let e = load_err(r#"<scene version="3.0.0"><shape type="cube"/></scene>"#);
+    assert!(e.message.contains("no <sensor>"), "{e}");
+    let deep = format!(
+        "<scene version=\"3.0.0\">{}{}</scene>",
+        "<shape type=\"cube\">".repeat(100),
+        "</shape>".repeat(100)
+    );
+    let e = load_err(&deep);
+    assert!(e.message.contains("nest more than"), "{e}");
 }

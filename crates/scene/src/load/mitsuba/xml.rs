@@ -13,6 +13,10 @@ pub const MAX_INCLUDE_DEPTH: usize = 16;
 /// Most XML nodes one file may hold (a guard against pathological input).
 const NODES_LIMIT: u32 = 10_000_000;
 
+/// Deepest element nesting accepted (a scene needs a handful; the guard keeps the recursive
+/// conversion's stack bounded).
+pub const MAX_NESTING: usize = 64;
+
 /// One XML element, after substitution.
 ///
 /// Invariants: `line` is the 1-based line of the element's start tag in `file`; `uid` is unique
@@ -118,6 +122,13 @@ impl<'a> Reader<'a> {
         depth: usize,
     ) -> Result<Element, SceneError> {
         let line = doc.text_pos_at(node.range().start).row as usize;
+        if node.ancestors().count() > MAX_NESTING {
+            return Err(SceneError::line(
+                file.as_path(),
+                line,
+                format!("elements nest more than {MAX_NESTING} deep"),
+            ));
+        }
         let attrs = node
             .attributes()
             .map(|a| {

@@ -1,0 +1,6 @@
+<scene version="3.0.0">
+    <include filename="inc.xml"/>
+    <shape type="cube">
+        <ref id="NoSuchBSDF"/>
+    </shape>
+</scene>
