@@ -1,5 +1,5 @@
 <!-- bsdf roughconductor: GGX with a complex IOR, Beckmann (the default distribution) with
-     material none, and equal alpha_u/alpha_v. -->
+     material none, and equal alpha_u/alpha_v on Mitsuba's named gold. -->
 <scene version="3.0.0">
     <include filename="common.xml"/>
     <shape type="sphere" id="Ggx">
@@ -28,6 +28,7 @@
         <bsdf type="roughconductor">
             <float name="alpha_u" value="0.3"/>
             <float name="alpha_v" value="0.3"/>
+            <string name="material" value="Au"/>
         </bsdf>
     </shape>
 </scene>

@@ -2,6 +2,7 @@
 //! `roughconductor`; every other BSDF is refused, or replaced by grey diffuse when lenient.
 
 use super::errors::{Diagnostics, nearest, supported};
+use super::metals::{metal, metal_names};
 use super::props::Plugin;
 use super::refs::Objects;
 use super::xml::Element;
@@ -214,7 +215,7 @@ fn roughness(plugin: Plugin, notes: &mut Diagnostics) -> Result<f32, SceneError>
 }
 
 /// The Fresnel term and `specular_reflectance` of a conductor: `eta` and `k` together, or
-/// `material="none"` (the default: F = 1). Named metals are not supported yet.
+/// `material`: `none` (the default: F = 1) or one of Mitsuba's named conductors.
 fn fresnel_of(plugin: Plugin, notes: &mut Diagnostics) -> Result<(Fresnel, Vec3), SceneError> {
     for name in ["eta", "k", "specular_reflectance"] {
         if plugin.texture(name, notes, "no Fresnel term (material `none`) instead")? {
@@ -246,19 +247,26 @@ fn fresnel_of(plugin: Plugin, notes: &mut Diagnostics) -> Result<(Fresnel, Vec3)
         }
         (None, None) => match material.unwrap_or("none") {
             "none" => Fresnel::None,
-            name => {
-                let el = plugin.property("material").unwrap_or(plugin.el);
-                notes.unsupported(
-                    el,
-                    &format!(
-                        "{}: the named metal `{name}` is not supported yet (nearest: its \
-                         complex index of refraction as <rgb name=\"eta\"> and <rgb name=\"k\">)",
-                        plugin.label()
-                    ),
-                    "material `none` (a perfect reflector) instead",
-                )?;
-                Fresnel::None
-            }
+            name => match metal(name) {
+                Some((eta, k)) => Fresnel::Conductor {
+                    eta: Vec3::from(eta),
+                    k: Vec3::from(k),
+                },
+                None => {
+                    let el = plugin.property("material").unwrap_or(plugin.el);
+                    notes.unsupported(
+                        el,
+                        &format!(
+                            "{}: no conductor is called `{name}` (known: none, {}; or give \
+                             eta and k as <rgb>)",
+                            plugin.label(),
+                            metal_names()
+                        ),
+                        "material `none` (a perfect reflector) instead",
+                    )?;
+                    Fresnel::None
+                }
+            },
         },
         _ => {
             return Err(plugin.error(plugin.el, "`eta` and `k` must be given together"));

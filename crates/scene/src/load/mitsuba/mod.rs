@@ -4,7 +4,7 @@
 //!
 //! - `xml`: the element tree, with `<include>` expanded; `defaults`: `$name` parameters;
 //! - `refs`: ids and `<ref>`; `props`: typed parameters; `transform`: `<transform>`;
-//! - `shapes` (with `primitives` and `ply`), `bsdfs`, `emitters`, `sensor`,
+//! - `shapes` (with `primitives` and `ply`), `bsdfs` (with `metals`), `emitters`, `sensor`,
 //!   `integrator`: the plugins; `errors`: refusals, substitutions and warnings.
 
 mod bsdfs;
@@ -12,6 +12,7 @@ mod defaults;
 mod emitters;
 mod errors;
 mod integrator;
+mod metals;
 mod ply;
 mod primitives;
 mod props;

@@ -91,15 +91,31 @@ fn bsdfs_map_onto_radiant_materials() {
     <shape type="rectangle"><ref id="white"/></shape>
     <shape type="cube"><ref id="rough"/></shape>
     <shape type="sphere"><bsdf type="conductor"/></shape>
-    <shape type="rectangle"/>"#,
+    <shape type="rectangle"/>
+    <shape type="cube"><bsdf type="roughconductor"><string name="material" value="Cu"/></bsdf></shape>"#,
     );
     let s = load(&text).scene;
     let m = &s.materials;
     assert_eq!(m.count(MaterialKind::Diffuse), 2);
-    assert_eq!(m.count(MaterialKind::RoughConductor), 1);
+    assert_eq!(m.count(MaterialKind::RoughConductor), 2);
+    // A named metal takes Mitsuba's RGB index; the default distribution is Beckmann, α 0.1.
+    let cu = m.rough_conductor[1];
+    assert_eq!(
+        cu.distribution,
+        crate::bsdf::MicrofacetDistribution::Beckmann
+    );
+    assert_eq!(cu.alpha, 0.1);
+    let (eta, k) = metals::metal("Cu").unwrap();
+    assert_eq!(
+        cu.fresnel,
+        crate::bsdf::Fresnel::Conductor {
+            eta: Vec3::from(eta),
+            k: Vec3::from(k)
+        }
+    );
     assert_eq!(m.count(MaterialKind::Conductor), 1);
     assert_eq!(m.diffuse[0].albedo, Vec3::new(0.8, 0.7, 0.6));
-    assert_eq!(m.one_sided, vec![false, true, true, true]);
+    assert_eq!(m.one_sided, vec![false, true, true, true, true]);
     let r = m.rough_conductor[0];
     assert_eq!(r.distribution, crate::bsdf::MicrofacetDistribution::Ggx);
     assert_eq!(r.alpha, 0.2);
