@@ -228,12 +228,25 @@ fn includes_are_read_relative_to_the_including_file_and_cycles_stop() {
             "s/loop.xml",
             r#"<scene version="3.0.0"><include filename="loop.xml"/></scene>"#,
         );
+    // A chain of files that each include the next twice: 2¹¹ reads unless the count stops it.
+    for i in 0..11 {
+        let next = format!("<include filename=\"f{}.xml\"/>", i + 1);
+        files.insert(
+            format!("s/f{i}.xml"),
+            format!("<scene version=\"3.0.0\">{next}{next}</scene>"),
+        );
+    }
+    files.insert("s/f11.xml", r#"<scene version="3.0.0"/>"#);
     let s = load_mitsuba(Path::new("s/scene.xml"), &LoadOptions::default(), &files).unwrap();
     assert_eq!(s.scene.mesh.triangle_count(), 12);
     let e = load_mitsuba(Path::new("s/loop.xml"), &LoadOptions::default(), &files)
         .err()
         .unwrap();
     assert!(e.message.contains("nests more than"), "{e}");
+    let e = load_mitsuba(Path::new("s/f0.xml"), &LoadOptions::default(), &files)
+        .err()
+        .unwrap();
+    assert!(e.message.contains("includes in one scene"), "{e}");
 }
 
 #[test]

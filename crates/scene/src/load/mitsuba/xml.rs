@@ -10,6 +10,10 @@ use std::rc::Rc;
 /// How deeply `<include>` may nest before the loader assumes a cycle.
 pub const MAX_INCLUDE_DEPTH: usize = 16;
 
+/// Most `<include>`s one load follows (a file that includes itself twice per level would
+/// otherwise be read 2¹⁶ times before the depth guard stops it).
+pub const MAX_INCLUDES: usize = 1024;
+
 /// Most XML nodes one file may hold (a guard against pathological input).
 const NODES_LIMIT: u32 = 10_000_000;
 
@@ -66,12 +70,17 @@ impl Element {
 pub struct Reader<'a> {
     files: &'a dyn FileSource,
     next_uid: usize,
+    includes: usize,
 }
 
 impl<'a> Reader<'a> {
     /// A reader over `files`.
     pub fn new(files: &'a dyn FileSource) -> Self {
-        Self { files, next_uid: 0 }
+        Self {
+            files,
+            next_uid: 0,
+            includes: 0,
+        }
     }
 
     /// Parse the scene file at `path` into its `<scene>` element, expanding includes and
@@ -175,6 +184,12 @@ impl<'a> Reader<'a> {
             .attribute("filename")
             .ok_or_else(|| at("<include> needs a `filename` attribute".into()))?;
         let name = params.substitute(name).map_err(at)?;
+        self.includes += 1;
+        if self.includes > MAX_INCLUDES {
+            return Err(at(format!(
+                "<include filename=\"{name}\">: more than {MAX_INCLUDES} includes in one scene"
+            )));
+        }
         if depth + 1 > MAX_INCLUDE_DEPTH {
             return Err(at(format!(
                 "<include filename=\"{name}\"> nests more than {MAX_INCLUDE_DEPTH} deep \
