@@ -322,7 +322,12 @@ fn assert_at(e: &SceneError, file: &str, line: usize, words: &[&str]) {
 #[test]
 fn an_unclosed_tag_is_an_error_at_its_line() {
     let e = malformed("unclosed_tag.xml");
-    assert_at(&e, "unclosed_tag.xml", 4, &["malformed XML", "bsdf"]);
+    assert_at(
+        &e,
+        "unclosed_tag.xml",
+        4,
+        &["malformed XML", "<bsdf>", "still open"],
+    );
 }
 
 #[test]

@@ -330,6 +330,9 @@ fn structural_mistakes_are_errors() {
     assert!(e.message.contains("nested <shape>"), "{e}");
     let e = load_err(r#"<scene version="3.0.0"><shape type="cube"/></scene>"#);
     assert!(e.message.contains("no <sensor>"), "{e}");
+    let e = load_err("<scene version=\"3.0.0\">\n<shape type=\"cube\">\n");
+    assert_eq!(e.location, Location::Line(2), "{e}");
+    assert!(e.message.contains("ends before"), "{e}");
     let deep = format!(
         "<scene version=\"3.0.0\">{}{}</scene>",
         "<shape type=\"cube\">".repeat(100),

@@ -66,6 +66,28 @@ impl Element {
     }
 }
 
+/// A parse error at its line, said plainly for the common cases.
+fn xml_error(path: &Path, text: &str, e: &roxmltree::Error) -> SceneError {
+    use roxmltree::Error as E;
+    match e {
+        E::UnexpectedCloseTag(expected, actual, pos) => SceneError::line(
+            path,
+            pos.row as usize,
+            format!(
+                "malformed XML: </{actual}> closes <{expected}>, which is still open \
+                 (is a tag left unclosed?)"
+            ),
+        ),
+        // roxmltree places these at 1:1; the problem is at the end of the file.
+        E::UnclosedRootNode | E::UnexpectedEndOfStream => SceneError::line(
+            path,
+            text.lines().count().max(1),
+            "malformed XML: the file ends before every tag is closed",
+        ),
+        _ => SceneError::line(path, e.pos().row as usize, format!("malformed XML: {e}")),
+    }
+}
+
 /// Reads scene files and numbers their elements.
 pub struct Reader<'a> {
     files: &'a dyn FileSource,
@@ -102,9 +124,8 @@ impl<'a> Reader<'a> {
             nodes_limit: NODES_LIMIT,
             ..Default::default()
         };
-        let doc = roxmltree::Document::parse_with_options(text, options).map_err(|e| {
-            SceneError::line(path, e.pos().row as usize, format!("malformed XML: {e}"))
-        })?;
+        let doc = roxmltree::Document::parse_with_options(text, options)
+            .map_err(|e| xml_error(path, text, &e))?;
         let root = doc.root_element();
         let file = Rc::new(path.to_path_buf());
         let line = |node: roxmltree::Node| doc.text_pos_at(node.range().start).row as usize;
