@@ -2,7 +2,7 @@
 //! the camera, the resolution, the pixel filter and the samples per pixel.
 
 use super::errors::{Diagnostics, nearest, supported};
-use super::props::{PROPERTY_TAGS, Plugin};
+use super::props::{PROPERTY_TAGS, Plugin, parse_f32};
 use super::xml::Element;
 use crate::camera::{Camera, FovAxis};
 use crate::error::SceneError;
@@ -41,6 +41,7 @@ pub fn sensor_of(el: &Element, notes: &mut Diagnostics) -> Result<SensorSetup, S
         &[
             "fov",
             "fov_axis",
+            "focal_length",
             "to_world",
             "near_clip",
             "far_clip",
@@ -108,18 +109,43 @@ fn approximate_gaussian(el: &Element, notes: &mut Diagnostics) -> PixelFilter {
     PixelFilter::Tent
 }
 
+/// The film's 35 mm-equivalent diagonal, √(36² + 24²) mm, against which Mitsuba reads
+/// `focal_length`.
+const FILM_DIAGONAL_MM: f32 = 43.266_617;
+
+/// `fov` with its `fov_axis` (default x), or `focal_length` (35 mm equivalent, default 50mm
+/// when neither is given), which Mitsuba turns into the diagonal fov 2·atan(d / 2f).
+fn field_of_view<'a>(plugin: Plugin<'a>) -> Result<(f32, &'a str), SceneError> {
+    let el = plugin.el;
+    let fov = plugin.float("fov")?;
+    let focal = plugin.string("focal_length")?;
+    match (fov, focal) {
+        (Some(_), Some(_)) => Err(plugin.error(
+            plugin.property("focal_length").unwrap_or(el),
+            "give either `fov` or `focal_length`, not both",
+        )),
+        (Some(fov), None) => Ok((fov, plugin.string("fov_axis")?.unwrap_or("x"))),
+        (None, focal) => {
+            let text = focal.unwrap_or("50mm");
+            let number = text.trim().trim_end_matches("mm");
+            let f = parse_f32(number).ok().filter(|&f| f > 0.0).ok_or_else(|| {
+                plugin.error(
+                    plugin.property("focal_length").unwrap_or(el),
+                    format!("`focal_length` must be a length such as `50mm`, got `{text}`"),
+                )
+            })?;
+            let fov = 2.0 * (FILM_DIAGONAL_MM / (2.0 * f)).atan().to_degrees();
+            Ok((fov, "diagonal"))
+        }
+    }
+}
+
 /// The camera of a `perspective` sensor: `to_world` maps +z to the view direction, +y to up and
 /// +x to the image's left (Mitsuba's convention).
 fn camera_of(plugin: Plugin, resolution: [u32; 2]) -> Result<Camera, SceneError> {
     let el = plugin.el;
     let to_world = plugin.transform("to_world")?.unwrap_or(Mat4::IDENTITY);
-    let fov = plugin.float("fov")?.ok_or_else(|| {
-        plugin.error(
-            el,
-            "needs a <float name=\"fov\"> in degrees (focal_length is not supported)",
-        )
-    })?;
-    let axis_name = plugin.string("fov_axis")?.unwrap_or("x");
+    let (fov, axis_name) = field_of_view(plugin)?;
     let [w, h] = resolution.map(|v| v as f32);
     let (fov, axis) = match axis_name {
         "x" => (fov, FovAxis::X),

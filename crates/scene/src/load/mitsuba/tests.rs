@@ -341,3 +341,31 @@ fn structural_mistakes_are_errors() {
     let e = load_err(&deep);
     assert!(e.message.contains("nest more than"), "{e}");
 }
+
+#[test]
+fn focal_length_gives_mitsubas_field_of_view() {
+    // Mitsuba 3.9.1 (scalar_rgb) reports these `x_fov`s for a perspective sensor with
+    // `focal_length` and an hdrfilm of the given size.
+    let cases = [
+        (Some("50mm"), [768, 576], 38.184_84),
+        (Some("35mm"), [100, 200], 30.903_75),
+        (None, [256, 256], 34.022_06),
+    ];
+    for (focal, [w, h], x_fov) in cases {
+        let focal = focal.map_or(String::new(), |f| {
+            format!(r#"<string name="focal_length" value="{f}"/>"#)
+        });
+        let text = format!(
+            r#"<scene version="3.0.0"><sensor type="perspective">{focal}
+            <film type="hdrfilm"><integer name="width" value="{w}"/><integer name="height" value="{h}"/><rfilter type="box"/></film>
+            </sensor><shape type="cube"/></scene>"#
+        );
+        let camera = load(&text).scene.camera;
+        let expected = (0.5f32 * x_fov).to_radians().tan();
+        assert!(
+            (camera.tan_half.x / expected - 1.0).abs() < 1e-5,
+            "{focal} {w}x{h}: tan {} vs {expected}",
+            camera.tan_half.x
+        );
+    }
+}
