@@ -5,7 +5,7 @@
         <rgb name="radiance" value="0.3, 0.4, 0.6"/>
     </emitter>
     <shape type="sphere" id="Ball">
-        <point name="center" y="0.5"/>
+        <point name="center" x="0" y="0.5" z="0"/>
         <float name="radius" value="0.5"/>
     </shape>
 </scene>

@@ -30,6 +30,12 @@ pub const DEFAULT_MATERIAL: Material = Material {
     one_sided: true,
 };
 
+/// What an emitting shape without a BSDF gets, as in Mitsuba: black diffuse (it only emits).
+pub const DEFAULT_EMITTER_MATERIAL: Material = Material {
+    desc: MaterialDesc::Diffuse(Diffuse { albedo: Vec3::ZERO }),
+    one_sided: true,
+};
+
 /// What a lenient load substitutes for an unsupported BSDF: two-sided grey diffuse (0.5).
 const GREY: Material = Material {
     desc: MaterialDesc::Diffuse(Diffuse {

@@ -29,7 +29,7 @@ use crate::error::SceneError;
 use crate::load::files::FileSource;
 use crate::render_defaults::{RenderDefaults, RouletteChoice};
 use crate::scene::{BuildSceneError, SceneBuilder};
-use bsdfs::{DEFAULT_MATERIAL, Material, material_of};
+use bsdfs::{DEFAULT_EMITTER_MATERIAL, DEFAULT_MATERIAL, Material, material_of};
 use defaults::Parameters;
 use errors::Diagnostics;
 use glam::Vec3;
@@ -191,18 +191,17 @@ fn add_shape(
                 id
             }
         },
-        None => match filed.get(&usize::MAX) {
-            Some(&id) => id,
-            None => {
-                let id = builder.materials.push(
-                    "default",
-                    DEFAULT_MATERIAL.desc,
-                    DEFAULT_MATERIAL.one_sided,
-                );
-                filed.insert(usize::MAX, id);
-                id
-            }
-        },
+        None => {
+            // Keys no element has: one default material each for plain and emitting shapes.
+            let (key, name, m) = if shape.emission.is_some() {
+                (usize::MAX - 1, "default emitter", DEFAULT_EMITTER_MATERIAL)
+            } else {
+                (usize::MAX, "default", DEFAULT_MATERIAL)
+            };
+            *filed
+                .entry(key)
+                .or_insert_with(|| builder.materials.push(name, m.desc, m.one_sided))
+        }
     };
     let emission = shape
         .emission

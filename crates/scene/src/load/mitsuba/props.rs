@@ -175,7 +175,7 @@ impl<'a> Plugin<'a> {
             return Ok(None);
         };
         self.expect_tag(el, &["point", "vector"], "a <point>")?;
-        xyz(el)
+        xyz(el, None)
             .map(Some)
             .map_err(|m| self.error(el, format!("`{name}`: {m}")))
     }
@@ -278,8 +278,10 @@ pub fn parse_list(text: &str) -> Result<Vec<f32>, String> {
         .collect()
 }
 
-/// The point of an element with `x`/`y`/`z` attributes (absent ones 0) or `value="x y z"`.
-pub fn xyz(el: &Element) -> Result<Vec3, String> {
+/// The point of an element with `x`, `y`, `z` attributes or `value="x y z"`. Attributes that
+/// are absent take `default`, or are an error when it is `None` (as Mitsuba's `<point>`, which
+/// needs all three; its `<translate>` defaults them to 0).
+pub fn xyz(el: &Element, default: Option<f32>) -> Result<Vec3, String> {
     if let Some(v) = el.attr("value") {
         let n = parse_list(v)?;
         return match n.as_slice() {
@@ -288,6 +290,12 @@ pub fn xyz(el: &Element) -> Result<Vec3, String> {
             _ => Err(format!("`value` needs 3 numbers, got {}", n.len())),
         };
     }
-    let axis = |a: &str| el.attr(a).map_or(Ok(0.0), parse_f32);
+    let axis = |a: &str| match (el.attr(a), default) {
+        (Some(v), _) => parse_f32(v),
+        (None, Some(d)) => Ok(d),
+        (None, None) => Err(format!(
+            "needs `x`, `y` and `z` (or a `value`); `{a}` is missing"
+        )),
+    };
     Ok(Vec3::new(axis("x")?, axis("y")?, axis("z")?))
 }

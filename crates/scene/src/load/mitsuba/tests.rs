@@ -137,6 +137,24 @@ fn area_emitters_are_one_sided_lights_and_constant_is_the_background() {
     assert_eq!(s.lights.radiance[0], Vec3::new(4.0, 5.0, 6.0));
     assert!(!s.lights.two_sided[0]);
     assert!((s.lights.area[0] - 4.0).abs() < 1e-6);
+    // As in Mitsuba, an emitter without a BSDF is black: it does not also reflect.
+    let m = s.shapes.material[0] as usize;
+    assert_eq!(s.materials.names[m], "default emitter");
+    assert_eq!(
+        s.materials.diffuse[s.materials.refs[m].index as usize].albedo,
+        Vec3::ZERO
+    );
+}
+
+#[test]
+fn a_constant_emission_spectrum_takes_mitsubas_tint() {
+    let text = scene(
+        r#"<shape type="rectangle"><emitter type="area"><spectrum name="radiance" value="3"/></emitter></shape>"#,
+    );
+    let le = load(&text).scene.lights.radiance[0];
+    // Mitsuba 3.9.1 scalar_rgb: (3.61438, 2.84487, 2.72675).
+    let mitsuba = Vec3::new(3.61438, 2.84487, 2.72675);
+    assert!((le - mitsuba).abs().max_element() < 1e-4, "{le}");
 }
 
 #[test]

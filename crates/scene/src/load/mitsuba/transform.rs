@@ -12,7 +12,7 @@ pub fn matrix_of(el: &Element) -> Result<Mat4, SceneError> {
     for op in &el.children {
         let at = |message: String| op.error(format!("<transform> <{}>: {message}", op.tag));
         let step = match op.tag.as_str() {
-            "translate" => Mat4::from_translation(xyz(op).map_err(at)?),
+            "translate" => Mat4::from_translation(xyz(op, Some(0.0)).map_err(at)?),
             "scale" => Mat4::from_scale(scale_of(op).map_err(at)?),
             "rotate" => rotation_of(op).map_err(at)?,
             "matrix" => matrix_value(op).map_err(at)?,
@@ -38,17 +38,13 @@ pub fn matrix_of(el: &Element) -> Result<Mat4, SceneError> {
 
 /// `<scale value="s"/>`, `value="x y z"`, or `x`/`y`/`z` attributes (absent ones 1).
 fn scale_of(op: &Element) -> Result<Vec3, String> {
-    if op.attr("value").is_some() {
-        return xyz(op);
-    }
-    let axis = |a: &str| op.attr(a).map_or(Ok(1.0), parse_f32);
-    Ok(Vec3::new(axis("x")?, axis("y")?, axis("z")?))
+    xyz(op, Some(1.0))
 }
 
 /// `<rotate x=".." y=".." z=".." angle="degrees"/>` (or `value="x y z"`): counter-clockwise
 /// about the axis, as Mitsuba's `Transform4f::rotate`.
 fn rotation_of(op: &Element) -> Result<Mat4, String> {
-    let axis = xyz(op)?.normalize_or_zero();
+    let axis = xyz(op, Some(0.0))?.normalize_or_zero();
     let angle = parse_f32(op.attr("angle").ok_or("needs an `angle` in degrees")?)?;
     if axis == Vec3::ZERO {
         return Err("needs a non-zero axis (x, y, z)".into());
