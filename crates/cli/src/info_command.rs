@@ -3,20 +3,19 @@
 use clap::Args;
 use radiant_geometry::{BuildPreset, Bvh};
 use radiant_scene::material::MaterialKind;
-use std::path::PathBuf;
 use std::time::Instant;
 
 /// Arguments of `radiant info`.
 #[derive(Args)]
 pub struct InfoArgs {
-    /// The scene file (TOML).
-    scene: PathBuf,
+    #[command(flatten)]
+    scene: crate::scene_args::SceneArgs,
 }
 
 /// Run `radiant info`; the error is one line for stderr.
 pub fn run(args: &InfoArgs) -> Result<(), String> {
     let start = Instant::now();
-    let scene = radiant_scene::load_scene(&args.scene).map_err(|e| e.to_string())?;
+    let scene = args.scene.load()?;
     let load_seconds = start.elapsed().as_secs_f64();
     // The loader builds the BVH inside; build it again alone to time it.
     let start = Instant::now();
@@ -28,7 +27,7 @@ pub fn run(args: &InfoArgs) -> Result<(), String> {
     .map_err(|e| e.to_string())?;
     let build_seconds = start.elapsed().as_secs_f64();
     let [w, h] = scene.camera.resolution;
-    println!("scene       {}", args.scene.display());
+    println!("scene       {}", args.scene.path.display());
     println!("camera      {w}×{h}");
     println!("triangles   {}", scene.mesh.triangle_count());
     println!("shapes      {}", scene.shapes.len());

@@ -7,6 +7,7 @@ mod merge_command;
 mod outputs;
 mod passes;
 mod render_command;
+mod scene_args;
 mod strategy_args;
 mod study;
 

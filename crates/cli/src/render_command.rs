@@ -1,6 +1,6 @@
 //! `radiant render`: flags to a [`RenderSettings`], then the render in passes and its outputs.
 
-use crate::identity::{check_resumable, render_metadata, scene_digest};
+use crate::identity::{check_resumable, render_metadata};
 use crate::outputs::{check_output_dir, write_outputs};
 use crate::passes::{self, Budget, Checkpoint};
 use crate::strategy_args::StrategyArgs;
@@ -16,8 +16,8 @@ use std::time::Duration;
 /// Arguments of `radiant render`.
 #[derive(Args)]
 pub struct RenderArgs {
-    /// The scene file (TOML).
-    scene: PathBuf,
+    #[command(flatten)]
+    scene: crate::scene_args::SceneArgs,
     /// Samples per pixel in total (default: the scene's `[render] spp`, else 16).
     #[arg(long, conflicts_with = "time", value_parser = clap::value_parser!(u32).range(1..))]
     spp: Option<u32>,
@@ -71,18 +71,18 @@ pub fn run(args: &RenderArgs) -> Result<Finished, String> {
     for path in out.iter().chain(&args.png) {
         check_output_dir(path)?;
     }
-    let mut scene = radiant_scene::load_scene(&args.scene).map_err(|e| e.to_string())?;
+    let mut scene = args.scene.load()?;
     if let Some(resolution) = args.resolution {
         scene.camera = scene
             .camera
             .with_resolution(resolution)
             .map_err(|e| format!("--resolution: {e}"))?;
     }
-    let digest = scene_digest(&args.scene)?;
+    let digest = args.scene.digest()?;
     let strategy = args.strategy.strategy(&scene.render);
     let integrator = args.strategy.integrator;
     let mut metadata = render_metadata(
-        &args.scene,
+        &args.scene.path,
         &digest,
         &strategy,
         integrator,

@@ -592,3 +592,74 @@ fn a_closed_stdout_is_no_panic() {
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(!stderr.contains("panicked"), "{stderr}");
 }
+
+/// The Mitsuba plugin scenes the scene loader's tests use.
+fn mitsuba_scene(name: &str) -> String {
+    format!(
+        "{}/../../tests/scenes/mitsuba-xml/{name}",
+        env!("CARGO_MANIFEST_DIR")
+    )
+}
+
+#[test]
+fn a_mitsuba_parameter_given_with_d_reaches_the_render() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("diffuse.exr");
+    let scene = mitsuba_scene("diffuse.xml");
+    let run = radiant(&[
+        "render",
+        &scene,
+        "-D",
+        "spp=3",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    // The scene's sampler has sample_count = $spp, default 4; -D makes it 3.
+    assert_eq!(read_film_exr(&out).unwrap().1.spp, 3);
+}
+
+#[test]
+fn a_bad_mitsuba_parameter_is_one_line() {
+    let scene = mitsuba_scene("diffuse.xml");
+    assert_one_line_error(
+        &radiant(&["render", &scene, "-D", "spp", "--png", "x.png"]),
+        "NAME=VALUE",
+    );
+    let toml = format!(
+        "{}/../../scenes/furnace/scene.toml",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    assert_one_line_error(
+        &radiant(&["render", &toml, "-D", "spp=4", "--png", "x.png"]),
+        "only to Mitsuba",
+    );
+}
+
+#[test]
+fn lenient_swaps_an_unsupported_bsdf_with_a_warning() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("lenient.exr");
+    let scene = mitsuba_scene("malformed/unsupported_plugin.xml");
+    let strict = radiant(&["render", &scene, "--out", out.to_str().unwrap()]);
+    assert_one_line_error(&strict, "roughplastic");
+    assert!(!out.exists());
+    let lenient = radiant(&[
+        "render",
+        &scene,
+        "--lenient",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let stderr = String::from_utf8_lossy(&lenient.stderr);
+    assert!(lenient.status.success(), "{stderr}");
+    assert!(
+        stderr.contains("warning") && stderr.contains("roughplastic"),
+        "{stderr}"
+    );
+    assert!(out.exists());
+}

@@ -8,7 +8,7 @@ mod plot;
 mod report;
 mod strategies;
 
-use crate::identity::{render_metadata, scene_digest};
+use crate::identity::render_metadata;
 use crate::outputs::write_outputs;
 use crate::passes::{self, Budget};
 use crate::strategy_args::StrategyArgs;
@@ -29,8 +29,8 @@ pub const REFERENCE_FACTOR: f64 = 16.0;
 /// Arguments of `radiant study`.
 #[derive(Args)]
 pub struct StudyArgs {
-    /// The scene file (TOML).
-    scene: PathBuf,
+    #[command(flatten)]
+    scene: crate::scene_args::SceneArgs,
     /// The reference image (EXR); without it the study renders one with the default strategy
     /// for 16× the time budget.
     #[arg(long)]
@@ -94,7 +94,7 @@ pub enum ReferenceSource {
 /// Run `radiant study`; the error is one line for stderr.
 pub fn run(args: &StudyArgs) -> Result<(), String> {
     let named = strategies::parse_strategy_list(&args.strategies)?;
-    let mut scene = radiant_scene::load_scene(&args.scene).map_err(|e| e.to_string())?;
+    let mut scene = args.scene.load()?;
     if let Some(resolution) = args.resolution {
         scene.camera = scene
             .camera
@@ -103,7 +103,7 @@ pub fn run(args: &StudyArgs) -> Result<(), String> {
     }
     std::fs::create_dir_all(&args.out)
         .map_err(|e| format!("cannot create {}: {e}", args.out.display()))?;
-    let digest = scene_digest(&args.scene)?;
+    let digest = args.scene.digest()?;
     let base = args.base.strategy(&scene.render);
     let settings = RenderSettings {
         strategy: base,
@@ -150,7 +150,7 @@ pub fn run(args: &StudyArgs) -> Result<(), String> {
             )?;
             let film = render.film();
             let metadata = render_metadata(
-                &args.scene,
+                &args.scene.path,
                 &digest,
                 &base,
                 settings.integrator,
@@ -188,7 +188,7 @@ pub fn run(args: &StudyArgs) -> Result<(), String> {
         )?;
         let file = format!("equal-time-{}.exr", strategy.name);
         let metadata = render_metadata(
-            &args.scene,
+            &args.scene.path,
             &digest,
             &strategy_settings.strategy,
             settings.integrator,
@@ -207,7 +207,7 @@ pub fn run(args: &StudyArgs) -> Result<(), String> {
     report::write_csv(&args.out.join("study.csv"), &rows)?;
     report::write_markdown(
         &args.out.join("study.md"),
-        &args.scene,
+        &args.scene.path,
         scene.camera.resolution,
         args.time,
         &source,
