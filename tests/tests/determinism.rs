@@ -40,7 +40,11 @@ fn exr_bytes(scene: &Scene, integrator: IntegratorKind, threads: usize, seed: u6
 #[test]
 fn one_and_two_threads_write_the_same_exr() {
     let scene = cornell();
-    for integrator in [IntegratorKind::Loop, IntegratorKind::RecursiveV0] {
+    for integrator in [
+        IntegratorKind::Loop,
+        IntegratorKind::RecursiveV0,
+        IntegratorKind::Wavefront,
+    ] {
         let one = exr_bytes(&scene, integrator, 1, 9);
         let two = exr_bytes(&scene, integrator, 2, 9);
         assert!(

@@ -1,7 +1,8 @@
 //! The furnace test: inside `scenes/furnace` (a closed diffuse sphere of albedo ρ = 0.8 that
 //! emits Le = 1) the radiance is Le / (1 − ρ) = 5 everywhere. Every combination of direction ×
-//! direct × light_select × rr with the loop integrator, and the recursive v0 estimator, must give
-//! an image mean within 3 standard errors of the exact value, and within 1% of it.
+//! direct × light_select × rr with the loop and the wavefront integrators, and the recursive v0
+//! estimator, must give an image mean within 3 standard errors of the exact value, and within 1%
+//! of it.
 //!
 //! With roulette off, paths end only at the maximum depth d, whose exact value is the truncated
 //! sum 5 · (1 − ρ^d); the test uses d = 60, where that differs from 5 by 8e-6. Each mean is
@@ -101,23 +102,59 @@ fn max_depth(base: &Strategy, direction: DirectionSampling, rr: RouletteChoice) 
 fn every_strategy_gives_five() {
     let scene = furnace();
     let base = Strategy::from_scene(&scene.render);
-    let mut failures = Vec::new();
-    for combination in combinations(base, &ALL_DIRECT) {
-        let max_depth = max_depth(&base, combination.direction, combination.rr);
-        let strategy = Strategy {
-            max_depth,
-            ..combination
-        };
-        if let Err(e) = check(&scene, &settings(strategy, IntegratorKind::Loop)) {
-            failures.push(e);
-        }
-    }
+    let strategies = combinations(base, &ALL_DIRECT);
+    let failures = sweep(&scene, &base, &strategies, IntegratorKind::Loop);
     assert!(
         failures.is_empty(),
         "{} of 144 failed:\n{}",
         failures.len(),
         failures.join("\n")
     );
+}
+
+/// The wavefront integrator over twelve combinations that take every value of every field
+/// (direction `i % 3`, direct `i % 4`, light selection `i / 4`, roulette `i / 3`). It is tested
+/// bit-identical to the loop for all 144 in `tests/wavefront.rs`; here it meets the exact
+/// answer on its own.
+#[test]
+fn covering_strategies_give_five_with_the_wavefront() {
+    let scene = furnace();
+    let base = Strategy::from_scene(&scene.render);
+    let all = combinations(base, &ALL_DIRECT);
+    let subset: Vec<Strategy> = (0..12)
+        .map(|i| {
+            let index = (i % 3) * 48 + (i % 4) * 12 + (i / 4) * 4 + i / 3;
+            all[index]
+        })
+        .collect();
+    let failures = sweep(&scene, &base, &subset, IntegratorKind::Wavefront);
+    assert!(
+        failures.is_empty(),
+        "{} of 12 failed:\n{}",
+        failures.len(),
+        failures.join("\n")
+    );
+}
+
+/// Checks each combination at its own maximum depth; returns the failures.
+fn sweep(
+    scene: &Scene,
+    base: &Strategy,
+    strategies: &[Strategy],
+    integrator: IntegratorKind,
+) -> Vec<String> {
+    let mut failures = Vec::new();
+    for &combination in strategies {
+        let max_depth = max_depth(base, combination.direction, combination.rr);
+        let strategy = Strategy {
+            max_depth,
+            ..combination
+        };
+        if let Err(e) = check(scene, &settings(strategy, integrator)) {
+            failures.push(e);
+        }
+    }
+    failures
 }
 
 #[test]
@@ -137,7 +174,7 @@ fn recursive_v0_gives_five() {
 
 /// Negative control: paths cut at 8 segments with no roulette compensation (the biased
 /// truncation the lecture warns of, exact value 5 · (1 − 0.8^8) = 4.16) fail the same check
-/// against 5.
+/// against 5, with either integrator.
 #[test]
 fn a_biased_estimator_is_rejected() {
     let scene = furnace();
@@ -146,11 +183,14 @@ fn a_biased_estimator_is_rejected() {
         max_depth: 8,
         ..Strategy::from_scene(&scene.render)
     };
-    let settings = settings(strategy, IntegratorKind::Loop);
-    let (mean, se) = mean_and_error(&scene, &settings);
-    let truth = exact(DEPTH_WITHOUT_ROULETTE);
-    assert!(
-        (mean - truth).abs() > 3.0 * se,
-        "{mean} ± {se} should differ from {truth}"
-    );
+    for integrator in [IntegratorKind::Loop, IntegratorKind::Wavefront] {
+        let settings = settings(strategy, integrator);
+        let (mean, se) = mean_and_error(&scene, &settings);
+        let truth = exact(DEPTH_WITHOUT_ROULETTE);
+        assert!(
+            (mean - truth).abs() > 3.0 * se,
+            "{}: {mean} ± {se} should differ from {truth}",
+            integrator.name()
+        );
+    }
 }

@@ -2,7 +2,7 @@
 //! stream, merged in tile order, so the image is identical for any thread count.
 
 use crate::film::{Film, FilmTile, TileBounds, tile_grid};
-use crate::integrators::{IntegratorKind, path_loop, recursive_v0};
+use crate::integrators::{IntegratorKind, path_loop, recursive_v0, wavefront};
 use crate::pixel_filter::sample_film_position;
 use crate::strategy::Strategy;
 use radiant_geometry::Ray;
@@ -91,6 +91,9 @@ pub fn render_tile(
     film: &Film,
     bounds: TileBounds,
 ) -> FilmTile {
+    if settings.integrator == IntegratorKind::Wavefront {
+        return wavefront::render_tile(scene, settings, film, bounds);
+    }
     let mut tile = film
         .new_tile(bounds)
         .expect("bounds come from the film's grid");
@@ -108,7 +111,8 @@ pub fn render_tile(
     tile
 }
 
-/// One camera sample of pixel (x, y).
+/// One camera sample of pixel (x, y). The wavefront integrator renders whole tiles; one sample
+/// of it is the loop's (the same estimator, bit for bit).
 #[inline]
 pub fn sample_pixel(
     scene: &Scene,
@@ -121,7 +125,9 @@ pub fn sample_pixel(
         sample_film_position(settings.strategy.pixel_filter, x, y, sampler.next_2d());
     let ray = Ray::new(scene.camera.position, scene.camera.direction(film_position));
     match settings.integrator {
-        IntegratorKind::Loop => path_loop::radiance(scene, &settings.strategy, ray, sampler),
+        IntegratorKind::Loop | IntegratorKind::Wavefront => {
+            path_loop::radiance(scene, &settings.strategy, ray, sampler)
+        }
         IntegratorKind::RecursiveV0 => {
             recursive_v0::radiance(scene, &settings.strategy, ray, sampler)
         }

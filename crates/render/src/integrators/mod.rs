@@ -3,6 +3,7 @@
 
 pub mod path_loop;
 pub mod recursive_v0;
+pub mod wavefront;
 
 /// Which integrator renders.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
@@ -12,6 +13,9 @@ pub enum IntegratorKind {
     /// The lecture's loop form with throughput, NEE and MIS: the reference implementation.
     #[default]
     Loop,
+    /// The same estimator as `Loop`, run a bounce at a time over a wave of paths in SoA
+    /// columns ([`wavefront`]); bit-identical images.
+    Wavefront,
 }
 
 impl IntegratorKind {
@@ -20,6 +24,7 @@ impl IntegratorKind {
         match self {
             Self::RecursiveV0 => "recursive-v0",
             Self::Loop => "loop",
+            Self::Wavefront => "wavefront",
         }
     }
 }

@@ -147,23 +147,24 @@ pub enum LightPicks {
     All(u32),
 }
 
-/// Full next-event estimation at `s`: the sum over sampled lights of their unoccluded
-/// contributions (one shadow ray each). Draws its uniforms from `sampler`.
-pub fn estimate_direct(
+/// The light samples of next-event estimation at `s`, before visibility: `emit` receives each
+/// sample that carries an estimate, lights in increasing order for `LightSelection::All`. Draws
+/// its uniforms from `sampler` (one [`LightSampleUniforms`] per sampled light), nothing when NEE
+/// does not run at `s` ([`uses_light_sampling`]).
+#[inline]
+pub fn sample_lights(
     scene: &Scene,
     strategy: &Strategy,
     s: &SurfaceHit,
     sampler: &mut impl Sampler,
-) -> Vec3 {
+    mut emit: impl FnMut(LightSample),
+) {
     if !uses_light_sampling(scene, strategy, s) {
-        return Vec3::ZERO;
+        return;
     }
-    let mut total = Vec3::ZERO;
     let mut one = |light: u32, pmf: f64, u: &LightSampleUniforms| {
-        if let Some(ls) = sample_light(scene, strategy, s, light, pmf, u)
-            && !scene.bvh.occluded(&shadow_ray(s.p, s.ng, ls.p, ls.n))
-        {
-            total += ls.contribution;
+        if let Some(ls) = sample_light(scene, strategy, s, light, pmf, u) {
+            emit(ls);
         }
     };
     let first = LightSampleUniforms::draw(sampler);
@@ -180,6 +181,22 @@ pub fn estimate_direct(
             }
         }
     }
+}
+
+/// Full next-event estimation at `s`: the sum over sampled lights ([`sample_lights`]) of their
+/// unoccluded contributions (one shadow ray each), in light order.
+pub fn estimate_direct(
+    scene: &Scene,
+    strategy: &Strategy,
+    s: &SurfaceHit,
+    sampler: &mut impl Sampler,
+) -> Vec3 {
+    let mut total = Vec3::ZERO;
+    sample_lights(scene, strategy, s, sampler, |ls| {
+        if !scene.bvh.occluded(&shadow_ray(s.p, s.ng, ls.p, ls.n)) {
+            total += ls.contribution;
+        }
+    });
     total
 }
 

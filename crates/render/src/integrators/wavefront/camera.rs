@@ -1,0 +1,38 @@
+//! Stage 5b: refill the wave with camera paths, in slot order, until the budget is spent.
+
+use super::budget::Budget;
+use super::paths::PathColumns;
+use crate::pixel_filter::sample_film_position;
+use crate::strategy::Strategy;
+use radiant_sampling::sampler::{IndependentSampler, Sampler};
+use radiant_scene::Scene;
+
+/// Appends camera paths for slots `*next..` until `paths` holds `capacity` paths or the budget
+/// is spent, advancing `*next`. Each path's stream is `IndependentSampler::new(pixel, sample,
+/// seed)` and its first two numbers place the sample in the pixel, as in the loop integrator.
+/// With `max_depth == 0` no segment is traced: the slots are skipped (their radiance is 0).
+pub fn refill(
+    scene: &Scene,
+    strategy: &Strategy,
+    seed: u64,
+    budget: &Budget,
+    next: &mut u32,
+    capacity: usize,
+    paths: &mut PathColumns,
+) {
+    let end = budget.len() as u32;
+    if strategy.max_depth == 0 {
+        *next = end;
+        return;
+    }
+    let camera = &scene.camera;
+    while paths.len() < capacity && *next < end {
+        let slot = *next;
+        *next += 1;
+        let (x, y) = budget.pixel(slot);
+        let mut sampler =
+            IndependentSampler::new(budget.pixel_index(x, y), budget.sample(slot) as u64, seed);
+        let film = sample_film_position(strategy.pixel_filter, x, y, sampler.next_2d());
+        paths.push_camera(slot, camera.position, camera.direction(film), sampler);
+    }
+}

@@ -1,0 +1,71 @@
+//! The wavefront path tracer (pbrt-v4 ch. 15; Laine, Karras and Aila 2013, "Megakernels
+//! Considered Harmful"): instead of following one path to its end, each worker keeps a *wave*
+//! of paths in SoA columns and advances all of them one bounce at a time, stage by stage:
+//!
+//! 1. [`trace`]: closest hits of every live path's ray, as one stream;
+//! 2. [`emission`]: misses and emitter hits add their MIS-weighted emission (the light pdf
+//!    includes the pick probability);
+//! 3. [`sort`]: a counting sort buckets the hits by material kind, and [`shade`] runs each
+//!    kind's kernel over its bucket: light samples into the [`shadow`] queue, the continuation
+//!    direction, the throughput update and Russian roulette;
+//! 4. [`shadow`]: the shadow queue is traced as an occlusion stream, and the unoccluded
+//!    contributions are added;
+//! 5. [`paths`]: finished paths leave (compaction) and [`camera`] refills the wave from the
+//!    tile's [`budget`] of camera samples.
+//!
+//! It is the same estimator as the [loop integrator](super::path_loop), path for path: every
+//! sample keeps its own `IndependentSampler::new(pixel, sample, seed)` stream and draws the same
+//! numbers for the same decisions, the stages perform the loop's floating-point operations in
+//! the loop's order, and results are added to the film in the loop's (pixel, sample) order. So
+//! the two integrators give bit-identical images under every strategy, whatever the thread
+//! count (the `wavefront` integration tests check this).
+
+pub mod budget;
+pub mod camera;
+pub mod emission;
+pub mod paths;
+pub mod shade;
+pub mod shadow;
+pub mod sort;
+pub mod trace;
+pub mod wave;
+
+use crate::film::{Film, FilmTile, TileBounds};
+use crate::render::RenderSettings;
+use budget::Budget;
+use radiant_scene::Scene;
+use std::cell::RefCell;
+use wave::Wave;
+
+thread_local! {
+    /// Each worker thread's wave, reused across the tiles it renders.
+    static WAVE: RefCell<Wave> = RefCell::new(Wave::default());
+}
+
+/// Renders every sample of one tile with this thread's wave, adding the results to the tile in
+/// the loop integrator's order.
+pub fn render_tile(
+    scene: &Scene,
+    settings: &RenderSettings,
+    film: &Film,
+    bounds: TileBounds,
+) -> FilmTile {
+    let mut tile = film
+        .new_tile(bounds)
+        .expect("bounds come from the film's grid");
+    let budget = Budget {
+        bounds,
+        spp: settings.spp,
+        first_sample: settings.first_sample,
+        image_width: scene.camera.resolution[0],
+    };
+    WAVE.with(|wave| {
+        let mut wave = wave.borrow_mut();
+        let results = wave.run(scene, &settings.strategy, settings.seed, &budget);
+        for (slot, &radiance) in results.iter().enumerate() {
+            let (x, y) = budget.pixel(slot as u32);
+            tile.add_sample(x, y, radiance);
+        }
+    });
+    tile
+}

@@ -1,0 +1,149 @@
+//! The wave's paths as SoA columns: one row per path in flight.
+
+use glam::Vec3;
+use radiant_sampling::sampler::IndependentSampler;
+
+/// The state a path carries from bounce to bounce (pbrt-v4 §15.1's `RayQueue` and
+/// `PixelSampleState`, merged): the ray to trace next, the throughput β, the radiance gathered
+/// so far, where the sample goes, and what MIS needs of the previous bounce.
+///
+/// Invariants: every column has `len()` rows; `direction` is unit length; `depth` is the index
+/// (from 1) of the segment `origin + t·direction` about to be traced, at most the strategy's
+/// `max_depth`; `prev_pdf` is the solid-angle density (sr⁻¹) with which the previous vertex
+/// chose `direction`, meaningful only when `prev_delta` is false (camera rays and delta BSDF
+/// samples set it true); `sampler` is the sample's own stream, positioned exactly where the loop
+/// integrator's stream would be at this point of the same path.
+#[derive(Clone, Debug, Default)]
+pub struct PathColumns {
+    /// Ray origins (world).
+    pub origin: Vec<Vec3>,
+    /// Unit ray directions (world).
+    pub direction: Vec<Vec3>,
+    /// Throughput β: the path's f·cos/pdf product so far, divided by roulette survival
+    /// probabilities.
+    pub beta: Vec<Vec3>,
+    /// Radiance gathered so far (W·sr⁻¹·m⁻², RGB).
+    pub radiance: Vec<Vec3>,
+    /// The sample's slot in the tile's budget (see [`super::budget`]).
+    pub slot: Vec<u32>,
+    /// The segment about to be traced (1 for camera rays).
+    pub depth: Vec<u32>,
+    /// Solid-angle density of the previous direction sample.
+    pub prev_pdf: Vec<f32>,
+    /// Whether the previous direction had no density (camera or delta BSDF).
+    pub prev_delta: Vec<bool>,
+    /// The sample's random stream.
+    pub sampler: Vec<IndependentSampler>,
+}
+
+impl PathColumns {
+    /// Number of paths.
+    #[inline]
+    pub fn len(&self) -> usize {
+        self.slot.len()
+    }
+
+    /// Whether there are no paths.
+    #[inline]
+    pub fn is_empty(&self) -> bool {
+        self.slot.is_empty()
+    }
+
+    /// Removes every path, keeping the allocations.
+    pub fn clear(&mut self) {
+        self.origin.clear();
+        self.direction.clear();
+        self.beta.clear();
+        self.radiance.clear();
+        self.slot.clear();
+        self.depth.clear();
+        self.prev_pdf.clear();
+        self.prev_delta.clear();
+        self.sampler.clear();
+    }
+
+    /// Appends a camera path: β = 1, no radiance yet, depth 1, and a "delta" previous bounce
+    /// (emission seen directly takes MIS weight 1).
+    #[inline]
+    pub fn push_camera(
+        &mut self,
+        slot: u32,
+        origin: Vec3,
+        direction: Vec3,
+        sampler: IndependentSampler,
+    ) {
+        self.origin.push(origin);
+        self.direction.push(direction);
+        self.beta.push(Vec3::ONE);
+        self.radiance.push(Vec3::ZERO);
+        self.slot.push(slot);
+        self.depth.push(1);
+        self.prev_pdf.push(1.0);
+        self.prev_delta.push(true);
+        self.sampler.push(sampler);
+    }
+
+    /// Keeps the rows whose `alive` flag is set, in order, and drops the rest; `retire(slot,
+    /// radiance)` receives each dropped path's result first.
+    pub fn compact(&mut self, alive: &[bool], mut retire: impl FnMut(u32, Vec3)) {
+        debug_assert_eq!(alive.len(), self.len());
+        let mut w = 0;
+        for (r, &keep) in alive.iter().enumerate() {
+            if !keep {
+                retire(self.slot[r], self.radiance[r]);
+                continue;
+            }
+            if w != r {
+                self.origin[w] = self.origin[r];
+                self.direction[w] = self.direction[r];
+                self.beta[w] = self.beta[r];
+                self.radiance[w] = self.radiance[r];
+                self.slot[w] = self.slot[r];
+                self.depth[w] = self.depth[r];
+                self.prev_pdf[w] = self.prev_pdf[r];
+                self.prev_delta[w] = self.prev_delta[r];
+                self.sampler[w] = self.sampler[r].clone();
+            }
+            w += 1;
+        }
+        self.truncate(w);
+    }
+
+    fn truncate(&mut self, n: usize) {
+        self.origin.truncate(n);
+        self.direction.truncate(n);
+        self.beta.truncate(n);
+        self.radiance.truncate(n);
+        self.slot.truncate(n);
+        self.depth.truncate(n);
+        self.prev_pdf.truncate(n);
+        self.prev_delta.truncate(n);
+        self.sampler.truncate(n);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn compact_keeps_live_rows_in_order_and_retires_the_rest() {
+        let mut paths = PathColumns::default();
+        for slot in 0..5 {
+            let o = Vec3::splat(slot as f32);
+            paths.push_camera(slot, o, Vec3::Z, IndependentSampler::new(0, slot as u64, 0));
+            paths.radiance[slot as usize] = o;
+        }
+        let mut retired = Vec::new();
+        paths.compact(&[false, true, false, true, true], |s, l| {
+            retired.push((s, l))
+        });
+        assert_eq!(paths.slot, [1, 3, 4]);
+        assert_eq!(
+            paths.origin,
+            [Vec3::ONE, Vec3::splat(3.0), Vec3::splat(4.0)]
+        );
+        assert_eq!(retired, [(0, Vec3::ZERO), (2, Vec3::splat(2.0))]);
+        assert_eq!(paths.sampler.len(), 3);
+    }
+}

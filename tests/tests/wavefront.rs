@@ -1,0 +1,153 @@
+//! The wavefront integrator is the loop integrator's estimator run a bounce at a time over a
+//! wave of paths, with the same random numbers drawn for the same decisions, the same
+//! floating-point operations in the same order, and the film filled in the same (pixel, sample)
+//! order. So it must give a **bit-identical** film (sums, sums of squares, counts, rejections)
+//! for every strategy: every direction × direct × light_select × rr combination, both pixel
+//! filters, depths from 0 (nothing traced) through 1 (emitters only) and 2 (direct light) to
+//! full, roulette from the first bounce, a continued render (`first_sample` > 0), and image
+//! sizes that are not multiples of the 16-pixel tile, on `cornell-box` (diffuse, one light)
+//! and `veach-mis` (rough conductors at α = 0.005…0.1, four lights of very different sizes,
+//! so `light_select = all` queues four shadow rays per vertex).
+//!
+//! Equality of whole films is a far stronger check of agreement than any statistical test: a
+//! wrong MIS weight, a lost or doubled shadow ray, a path retired twice or a sample added to the
+//! wrong pixel changes bits. The negative controls show the comparison can fail: a deliberate
+//! estimator fault (the light pdf without the pick probability) in the wavefront alone, or
+//! another seed, gives a different film.
+
+use radiant_render::IntegratorKind;
+use radiant_render::film::Film;
+use radiant_render::render::{RenderSettings, render};
+use radiant_render::strategy::{Fault, PixelFilter, RouletteChoice, Strategy};
+use radiant_scene::{Scene, load_scene};
+use radiant_tests::strategies::{ALL_DIRECT, combinations};
+use std::path::Path;
+
+fn scene(name: &str, resolution: [u32; 2]) -> Scene {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("../scenes/{name}/scene.toml"));
+    let mut scene = load_scene(path).unwrap();
+    scene.camera = scene.camera.with_resolution(resolution).unwrap();
+    scene
+}
+
+fn film(scene: &Scene, integrator: IntegratorKind, settings: &RenderSettings) -> Film {
+    let settings = RenderSettings {
+        integrator,
+        ..*settings
+    };
+    render(scene, &settings).unwrap()
+}
+
+/// The strategies compared on each scene: every combination at a moderate depth, then depth
+/// and filter variants of the default.
+fn strategies(scene: &Scene) -> Vec<Strategy> {
+    let base = Strategy {
+        max_depth: 12,
+        ..Strategy::from_scene(&scene.render)
+    };
+    let mut out = combinations(base, &ALL_DIRECT);
+    for max_depth in [0, 1, 2, 3, 64] {
+        out.push(Strategy { max_depth, ..base });
+    }
+    out.push(Strategy {
+        pixel_filter: PixelFilter::Tent,
+        ..base
+    });
+    out.push(Strategy {
+        rr: RouletteChoice::Throughput,
+        rr_start_depth: 1,
+        ..base
+    });
+    out
+}
+
+/// Every strategy's films from the two integrators; returns the labels of those that differ.
+fn mismatches(scene: &Scene, spp: u32) -> Vec<String> {
+    let mut out = Vec::new();
+    for (i, strategy) in strategies(scene).into_iter().enumerate() {
+        let settings = RenderSettings {
+            strategy,
+            spp,
+            first_sample: (i % 3) as u32,
+            seed: 40 + i as u64,
+            threads: 2,
+            ..RenderSettings::default()
+        };
+        let reference = film(scene, IntegratorKind::Loop, &settings);
+        if film(scene, IntegratorKind::Wavefront, &settings) != reference {
+            out.push(format!(
+                "{} depth {} {:?}",
+                strategy.label(),
+                strategy.max_depth,
+                strategy.pixel_filter
+            ));
+        }
+    }
+    out
+}
+
+#[test]
+fn wavefront_equals_loop_on_the_cornell_box() {
+    let scene = scene("cornell-box", [20, 18]);
+    let failures = mismatches(&scene, 6);
+    assert!(failures.is_empty(), "differ:\n{}", failures.join("\n"));
+}
+
+#[test]
+fn wavefront_equals_loop_on_veach_mis() {
+    let scene = scene("veach-mis", [36, 20]);
+    let failures = mismatches(&scene, 4);
+    assert!(failures.is_empty(), "differ:\n{}", failures.join("\n"));
+}
+
+/// A tile budget larger than one wave (so paths are refilled while others are in flight) on
+/// one thread and on two.
+#[test]
+fn wavefront_equals_loop_when_a_tile_needs_several_waves() {
+    let scene = scene("cornell-box", [16, 16]);
+    for threads in [1, 2] {
+        let settings = RenderSettings {
+            strategy: Strategy::from_scene(&scene.render),
+            spp: 40,
+            seed: 5,
+            threads,
+            ..RenderSettings::default()
+        };
+        assert!(
+            film(&scene, IntegratorKind::Wavefront, &settings)
+                == film(&scene, IntegratorKind::Loop, &settings),
+            "{threads} threads"
+        );
+    }
+}
+
+/// Negative controls: the comparison sees a biased wavefront and a different seed.
+#[test]
+fn the_comparison_can_fail() {
+    let scene = scene("veach-mis", [36, 20]);
+    let strategy = Strategy {
+        max_depth: 4,
+        ..Strategy::from_scene(&scene.render)
+    };
+    let settings = RenderSettings {
+        strategy,
+        spp: 4,
+        seed: 2,
+        ..RenderSettings::default()
+    };
+    let reference = film(&scene, IntegratorKind::Loop, &settings);
+    let faulty = RenderSettings {
+        strategy: Strategy {
+            fault: Fault::OmitPickProbability,
+            ..strategy
+        },
+        ..settings
+    };
+    assert!(film(&scene, IntegratorKind::Wavefront, &faulty) != reference);
+    let reseeded = RenderSettings {
+        seed: 3,
+        ..settings
+    };
+    assert!(film(&scene, IntegratorKind::Wavefront, &reseeded) != reference);
+    assert!(film(&scene, IntegratorKind::Wavefront, &settings) == reference);
+}
