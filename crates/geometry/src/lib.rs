@@ -36,6 +36,7 @@ mod offset;
 mod preset;
 mod ray;
 mod soa;
+mod stream;
 mod traverse;
 pub mod triangle;
 
@@ -49,4 +50,5 @@ pub use offset::{SHADOW_EPSILON, offset_ray_origin, shadow_ray};
 pub use preset::BuildPreset;
 pub use ray::{Hit, Ray};
 pub use soa::TriangleSoA;
+pub use stream::PACKET;
 pub use traverse::{Kernel, MAX_DEPTH};

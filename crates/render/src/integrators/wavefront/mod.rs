@@ -23,6 +23,7 @@
 pub mod budget;
 pub mod camera;
 pub mod emission;
+pub mod order;
 pub mod paths;
 pub mod shade;
 pub mod shadow;

@@ -4,11 +4,12 @@
 use super::budget::Budget;
 use super::camera::refill;
 use super::emission::gather_emission;
+use super::order::Bounds;
 use super::paths::PathColumns;
 use super::shade::{VertexColumns, shade_bucket};
 use super::shadow::ShadowQueue;
 use super::sort::KindBuckets;
-use super::trace::trace_closest;
+use super::trace::{TraceScratch, trace_closest};
 use crate::shading::surface::SurfaceHit;
 use crate::strategy::Strategy;
 use glam::Vec3;
@@ -27,6 +28,7 @@ pub struct Wave {
     surface: Vec<SurfaceHit>,
     alive: Vec<bool>,
     buckets: KindBuckets,
+    trace: TraceScratch,
     vertex: VertexColumns,
     shadow: ShadowQueue,
     /// Per-slot radiance of the tile's budget.
@@ -47,6 +49,7 @@ impl Wave {
         self.paths.clear();
         let policy = strategy.roulette();
         let mut next = 0u32;
+        let bounds = Bounds::of(&scene.mesh.positions);
         loop {
             refill(
                 scene,
@@ -60,7 +63,7 @@ impl Wave {
             if self.paths.is_empty() {
                 break;
             }
-            trace_closest(scene, &self.paths, &mut self.hits);
+            trace_closest(scene, &bounds, &self.paths, &mut self.hits, &mut self.trace);
             gather_emission(
                 scene,
                 strategy,
@@ -85,7 +88,8 @@ impl Wave {
                     &mut self.shadow,
                 );
             }
-            self.shadow.resolve(scene, &mut self.vertex.direct);
+            self.shadow
+                .resolve(scene, &bounds, &mut self.trace, &mut self.vertex.direct);
             for &row in &self.buckets.rows {
                 let i = row as usize;
                 self.paths.radiance[i] += self.vertex.beta[i] * self.vertex.direct[i];
