@@ -263,15 +263,11 @@ impl<'a> Packet<'a> {
     /// The watertight test of triangle slot `slot` against the eight lanes, each within
     /// `[tmin, tmax]` of its lane: the single-ray test's f32 operations lane for lane (each
     /// lane's vertices permuted by its own axes). Returns (hit lanes, lanes whose edge function
-    /// is exactly zero and need the scalar f64 test, t, u, v).
+    /// is exactly zero and need the scalar f64 test, t, and the scaled barycentrics v, w with
+    /// their denominator det: the caller divides, as the single-ray test does, only for hits).
     #[target_feature(enable = "avx2,fma,popcnt,lzcnt,bmi1,bmi2")]
     #[inline]
-    fn triangle(
-        &self,
-        block: &Block,
-        lane: usize,
-        tmax: __m256,
-    ) -> (u8, u8, __m256, __m256, __m256) {
+    fn triangle(&self, block: &Block, lane: usize, tmax: __m256) -> (u8, u8, __m256, [__m256; 3]) {
         let c = &block.coords;
         let vertex = |first: usize| {
             let v = _mm_setr_ps(c[first][lane], c[first + 1][lane], c[first + 2][lane], 0.0);
@@ -341,13 +337,7 @@ impl<'a> Packet<'a> {
         );
         let fallback = _mm256_movemask_ps(fallback) as u8;
         let hit = _mm256_movemask_ps(_mm256_and_ps(inside, in_range)) as u8 & !fallback;
-        (
-            hit,
-            fallback,
-            t,
-            _mm256_div_ps(v, det),
-            _mm256_div_ps(w, det),
-        )
+        (hit, fallback, t, [v, w, det])
     }
 
     /// The scalar single-ray test of slot `slot` for lane `l` (the f64 fallback included).
@@ -467,10 +457,18 @@ fn closest_avx2(_: Avx2, bvh: &Bvh, rays: &[Ray], hits: &mut [Option<Hit>]) {
             leaves(node, &reach, |slot, m| {
                 let block = &blocks[slot / BLOCK];
                 let lane = slot % BLOCK;
-                let (hit, fallback, t, u, v) = p.triangle(block, lane, load(best_t));
-                let (t, u, v) = (store(t), store(u), store(v));
+                let (hit, fallback, t, [v, w, det]) = p.triangle(block, lane, load(best_t));
                 let id = block.ids[lane];
                 let mut h = hit & m;
+                let (t, u, v) = if h != 0 {
+                    (
+                        store(t),
+                        store(_mm256_div_ps(v, det)),
+                        store(_mm256_div_ps(w, det)),
+                    )
+                } else {
+                    ([0.0; PACKET], [0.0; PACKET], [0.0; PACKET])
+                };
                 while h != 0 {
                     let l = h.trailing_zeros() as usize;
                     h &= h - 1;
@@ -531,7 +529,7 @@ fn occluded_avx2(_: Avx2, bvh: &Bvh, rays: &[Ray]) -> u8 {
                 }
                 let block = &blocks[slot / BLOCK];
                 let lane = slot % BLOCK;
-                let (hit, fallback, _, _, _) = p.triangle(block, lane, tmax);
+                let (hit, fallback, _, _) = p.triangle(block, lane, tmax);
                 let mut d = done.get() | (hit & m);
                 let mut f = fallback & m & !d;
                 while f != 0 {

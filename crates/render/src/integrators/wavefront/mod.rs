@@ -2,14 +2,17 @@
 //! Considered Harmful"): instead of following one path to its end, each worker keeps a *wave*
 //! of paths in SoA columns and advances all of them one bounce at a time, stage by stage:
 //!
-//! 1. [`trace`]: closest hits of every live path's ray, as one stream;
+//! 1. [`trace`]: closest hits of every live path's ray, as one stream, sorted for coherence
+//!    ([`order`]: direction octant, then the Morton code of the origin) and traced in packets of
+//!    eight rays (`radiant_geometry::Bvh::intersect_packet`);
 //! 2. [`emission`]: misses and emitter hits add their MIS-weighted emission (the light pdf
 //!    includes the pick probability);
 //! 3. [`sort`]: a counting sort buckets the hits by material kind, and [`shade`] runs each
 //!    kind's kernel over its bucket: light samples into the [`shadow`] queue, the continuation
 //!    direction, the throughput update and Russian roulette;
-//! 4. [`shadow`]: the shadow queue is traced as an occlusion stream, and the unoccluded
-//!    contributions are added;
+//! 4. [`shadow`]: the shadow queue is traced as an occlusion stream (sorted by the segments'
+//!    target cell, so segments to one light go together; packets of eight where they end in the
+//!    same cell), and the unoccluded contributions are added;
 //! 5. [`paths`]: finished paths leave (compaction) and [`camera`] refills the wave from the
 //!    tile's [`budget`] of camera samples.
 //!
@@ -18,7 +21,10 @@
 //! numbers for the same decisions, the stages perform the loop's floating-point operations in
 //! the loop's order, and results are added to the film in the loop's (pixel, sample) order. So
 //! the two integrators give bit-identical images under every strategy, whatever the thread
-//! count (the `wavefront` integration tests check this).
+//! count (the `wavefront` integration tests check this). Tracing order and packets change only
+//! when a ray is traced, never its answer: the packet queries are bit-identical to single rays.
+//!
+//! Speed against the loop is measured by the `render` bench (`docs/benchmarks.md`).
 
 pub mod budget;
 pub mod camera;
