@@ -100,15 +100,17 @@ fn wavefront_equals_loop_on_veach_mis() {
     assert!(failures.is_empty(), "differ:\n{}", failures.join("\n"));
 }
 
-/// A tile budget larger than one wave (so paths are refilled while others are in flight) on
-/// one thread and on two.
+/// A tile budget larger than one wave (so paths are refilled while others are in flight), on
+/// one thread and on two, and one larger than a run's result buffer (8 × 8 pixels at 1100 spp
+/// are 70 400 slots, more than `SLOTS_PER_RUN`).
 #[test]
 fn wavefront_equals_loop_when_a_tile_needs_several_waves() {
-    let scene = scene("cornell-box", [16, 16]);
-    for threads in [1, 2] {
+    assert!(8 * 8 * 1100 > radiant_render::integrators::wavefront::SLOTS_PER_RUN);
+    for (resolution, spp, threads) in [([16, 16], 40, 1), ([16, 16], 40, 2), ([8, 8], 1100, 1)] {
+        let scene = scene("cornell-box", resolution);
         let settings = RenderSettings {
             strategy: Strategy::from_scene(&scene.render),
-            spp: 40,
+            spp,
             seed: 5,
             threads,
             ..RenderSettings::default()
@@ -116,7 +118,7 @@ fn wavefront_equals_loop_when_a_tile_needs_several_waves() {
         assert!(
             film(&scene, IntegratorKind::Wavefront, &settings)
                 == film(&scene, IntegratorKind::Loop, &settings),
-            "{threads} threads"
+            "{spp} spp, {threads} threads"
         );
     }
 }

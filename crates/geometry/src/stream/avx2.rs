@@ -1,4 +1,8 @@
 //! The AVX2 packet kernels: eight rays, one per f32 lane, through the wide BVH.
+//!
+//! Soundness: every function with `#[target_feature]` is reached only through [`closest`] and
+//! [`occluded`], which take the [`Avx2`] token that exists only on CPUs with those features; the
+//! only memory the intrinsics touch are 8-element arrays read or written whole.
 
 use core::arch::x86_64::*;
 use std::mem::MaybeUninit;
@@ -438,6 +442,10 @@ pub(super) fn occluded(k: Avx2, bvh: &Bvh, rays: &[Ray]) -> u8 {
     unsafe { occluded_avx2(k, bvh, rays) }
 }
 
+/// The closest-hit packet traversal, compiled with AVX2 so the lane kernels inline. Each lane
+/// keeps its own best hit ([`Best`], the lexicographic minimum of (t, id)) and its own `tmax`
+/// (the best t so far), so it visits every box that the single-ray traversal could not cull and
+/// ends with the single-ray answer, whatever the visiting order.
 #[target_feature(enable = "avx2,fma,popcnt,lzcnt,bmi1,bmi2")]
 fn closest_avx2(_: Avx2, bvh: &Bvh, rays: &[Ray], hits: &mut [Option<Hit>]) {
     let p = Packet::new(bvh, rays);
@@ -508,6 +516,8 @@ fn closest_avx2(_: Avx2, bvh: &Bvh, rays: &[Ray], hits: &mut [Option<Hit>]) {
     }
 }
 
+/// The any-hit packet traversal: a lane stops at its first hit (its bit leaves the live mask),
+/// the packet when every lane has stopped or the stack is empty.
 #[target_feature(enable = "avx2,fma,popcnt,lzcnt,bmi1,bmi2")]
 fn occluded_avx2(_: Avx2, bvh: &Bvh, rays: &[Ray]) -> u8 {
     let p = Packet::new(bvh, rays);

@@ -7,8 +7,8 @@ use crate::strategy::Strategy;
 use radiant_sampling::sampler::{IndependentSampler, Sampler};
 use radiant_scene::Scene;
 
-/// Appends camera paths for slots `*next..` until `paths` holds `capacity` paths or the budget
-/// is spent, advancing `*next`. Each path's stream is `IndependentSampler::new(pixel, sample,
+/// Appends camera paths for slots `*next..end` until `paths` holds `capacity` paths or those
+/// slots are spent, advancing `*next`. Each path's stream is `IndependentSampler::new(pixel, sample,
 /// seed)` and its first two numbers place the sample in the pixel, as in the loop integrator.
 /// With `max_depth == 0` no segment is traced: the slots are skipped (their radiance is 0).
 pub fn refill(
@@ -16,11 +16,11 @@ pub fn refill(
     strategy: &Strategy,
     seed: u64,
     budget: &Budget,
+    end: u32,
     next: &mut u32,
     capacity: usize,
     paths: &mut PathColumns,
 ) {
-    let end = budget.len() as u32;
     if strategy.max_depth == 0 {
         *next = end;
         return;

@@ -44,6 +44,11 @@ use radiant_scene::Scene;
 use std::cell::RefCell;
 use wave::Wave;
 
+/// Slots one [`Wave::run`] takes at most: the results of a tile with many samples per pixel are
+/// buffered (and added to the film) this many at a time, so the buffer stays small (12 bytes
+/// per slot) whatever the spp.
+pub const SLOTS_PER_RUN: u32 = 1 << 16;
+
 thread_local! {
     /// Each worker thread's wave, reused across the tiles it renders.
     static WAVE: RefCell<Wave> = RefCell::new(Wave::default());
@@ -66,12 +71,24 @@ pub fn render_tile(
         first_sample: settings.first_sample,
         image_width: scene.camera.resolution[0],
     };
+    let total = budget.len() as u32;
     WAVE.with(|wave| {
         let mut wave = wave.borrow_mut();
-        let results = wave.run(scene, &settings.strategy, settings.seed, &budget);
-        for (slot, &radiance) in results.iter().enumerate() {
-            let (x, y) = budget.pixel(slot as u32);
-            tile.add_sample(x, y, radiance);
+        let mut start = 0;
+        while start < total {
+            let end = total.min(start.saturating_add(SLOTS_PER_RUN));
+            let results = wave.run(
+                scene,
+                &settings.strategy,
+                settings.seed,
+                &budget,
+                start..end,
+            );
+            for (slot, &radiance) in (start..end).zip(results) {
+                let (x, y) = budget.pixel(slot);
+                tile.add_sample(x, y, radiance);
+            }
+            start = end;
         }
     });
     tile

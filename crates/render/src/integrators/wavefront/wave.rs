@@ -15,6 +15,7 @@ use crate::strategy::Strategy;
 use glam::Vec3;
 use radiant_geometry::HitBatch;
 use radiant_scene::{MaterialKind, Scene};
+use std::ops::Range;
 
 /// Paths in flight per wave. Large enough that the stages run long loops over columns, small
 /// enough that a wave's columns stay in the core's L2 cache.
@@ -36,19 +37,22 @@ pub struct Wave {
 }
 
 impl Wave {
-    /// Runs every sample of `budget` and returns their radiance by slot.
+    /// Runs the samples in slots `slots` of `budget` and returns their radiance, slot
+    /// `slots.start` first.
     pub fn run(
         &mut self,
         scene: &Scene,
         strategy: &Strategy,
         seed: u64,
         budget: &Budget,
+        slots: Range<u32>,
     ) -> &[Vec3] {
         self.results.clear();
-        self.results.resize(budget.len(), Vec3::ZERO);
+        self.results.resize(slots.len(), Vec3::ZERO);
         self.paths.clear();
         let policy = strategy.roulette();
-        let mut next = 0u32;
+        let first = slots.start;
+        let mut next = slots.start;
         let bounds = Bounds::of(&scene.mesh.positions);
         loop {
             refill(
@@ -56,6 +60,7 @@ impl Wave {
                 strategy,
                 seed,
                 budget,
+                slots.end,
                 &mut next,
                 WAVE_SIZE,
                 &mut self.paths,
@@ -96,7 +101,7 @@ impl Wave {
             }
             let results = &mut self.results;
             self.paths
-                .compact(&self.alive, |slot, l| results[slot as usize] = l);
+                .compact(&self.alive, |slot, l| results[(slot - first) as usize] = l);
         }
         &self.results
     }
