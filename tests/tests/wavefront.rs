@@ -105,7 +105,7 @@ fn wavefront_equals_loop_on_veach_mis() {
 /// are 70 400 slots, more than `SLOTS_PER_RUN`).
 #[test]
 fn wavefront_equals_loop_when_a_tile_needs_several_waves() {
-    assert!(8 * 8 * 1100 > radiant_render::integrators::wavefront::SLOTS_PER_RUN);
+    const { assert!(8 * 8 * 1100 > radiant_render::integrators::wavefront::SLOTS_PER_RUN) };
     for (resolution, spp, threads) in [([16, 16], 40, 1), ([16, 16], 40, 2), ([8, 8], 1100, 1)] {
         let scene = scene("cornell-box", resolution);
         let settings = RenderSettings {

@@ -6,9 +6,10 @@ use crate::pixel_filter::sample_film_position;
 use crate::strategy::Strategy;
 use radiant_sampling::sampler::{IndependentSampler, Sampler};
 use radiant_scene::Scene;
+use std::ops::Range;
 
-/// Appends camera paths for slots `*next..end` until `paths` holds `capacity` paths or those
-/// slots are spent, advancing `*next`. Each path's stream is `IndependentSampler::new(pixel, sample,
+/// Appends camera paths for the slots of `pending`, first to last, until `paths` holds
+/// `capacity` paths or `pending` is empty, advancing `pending.start`. Each path's stream is `IndependentSampler::new(pixel, sample,
 /// seed)` and its first two numbers place the sample in the pixel, as in the loop integrator.
 /// With `max_depth == 0` no segment is traced: the slots are skipped (their radiance is 0).
 pub fn refill(
@@ -16,19 +17,18 @@ pub fn refill(
     strategy: &Strategy,
     seed: u64,
     budget: &Budget,
-    end: u32,
-    next: &mut u32,
+    pending: &mut Range<u32>,
     capacity: usize,
     paths: &mut PathColumns,
 ) {
     if strategy.max_depth == 0 {
-        *next = end;
+        pending.start = pending.end;
         return;
     }
     let camera = &scene.camera;
-    while paths.len() < capacity && *next < end {
-        let slot = *next;
-        *next += 1;
+    while paths.len() < capacity && pending.start < pending.end {
+        let slot = pending.start;
+        pending.start += 1;
         let (x, y) = budget.pixel(slot);
         let mut sampler =
             IndependentSampler::new(budget.pixel_index(x, y), budget.sample(slot) as u64, seed);

@@ -52,7 +52,7 @@ impl Wave {
         self.paths.clear();
         let policy = strategy.roulette();
         let first = slots.start;
-        let mut next = slots.start;
+        let mut pending = slots;
         let bounds = Bounds::of(&scene.mesh.positions);
         loop {
             refill(
@@ -60,8 +60,7 @@ impl Wave {
                 strategy,
                 seed,
                 budget,
-                slots.end,
-                &mut next,
+                &mut pending,
                 WAVE_SIZE,
                 &mut self.paths,
             );
