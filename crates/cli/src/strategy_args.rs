@@ -8,7 +8,11 @@ use radiant_render::{IntegratorKind, Strategy};
 
 /// The integrators `--integrator` accepts, by [`IntegratorKind::name`]; the first is the
 /// default. Adding an integrator to the command line is one entry here.
-pub const INTEGRATORS: &[IntegratorKind] = &[IntegratorKind::Loop, IntegratorKind::RecursiveV0];
+pub const INTEGRATORS: &[IntegratorKind] = &[
+    IntegratorKind::Loop,
+    IntegratorKind::Wavefront,
+    IntegratorKind::RecursiveV0,
+];
 
 /// The `--integrator` value parser: one of the [`INTEGRATORS`] names.
 fn integrator_parser() -> impl TypedValueParser<Value = IntegratorKind> {

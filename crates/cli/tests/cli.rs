@@ -663,3 +663,21 @@ fn lenient_swaps_an_unsupported_bsdf_with_a_warning() {
     );
     assert!(out.exists());
 }
+
+#[test]
+fn the_wavefront_integrator_renders_the_loops_image() {
+    let dir = tempfile::tempdir().unwrap();
+    let (looped, wave) = (dir.path().join("loop.exr"), dir.path().join("wave.exr"));
+    render_ok("24x20", &looped, &["--spp", "4", "--integrator", "loop"]);
+    render_ok("24x20", &wave, &["--spp", "4", "--integrator", "wavefront"]);
+    let ((a, meta_a), (b, meta_b)) = (
+        read_film_exr(&looped).unwrap(),
+        read_film_exr(&wave).unwrap(),
+    );
+    // The two integrators draw the same numbers in the same order: the same pixels, bit for bit.
+    assert_eq!(a, b);
+    assert_eq!(
+        (meta_a.integrator.as_str(), meta_b.integrator.as_str()),
+        ("loop", "wavefront")
+    );
+}

@@ -37,6 +37,7 @@ mod offset;
 mod preset;
 mod ray;
 mod soa;
+mod stream;
 mod traverse;
 pub mod triangle;
 
@@ -53,4 +54,5 @@ pub use offset::{
 pub use preset::BuildPreset;
 pub use ray::{Hit, Ray};
 pub use soa::TriangleSoA;
+pub use stream::PACKET;
 pub use traverse::{Kernel, MAX_DEPTH};

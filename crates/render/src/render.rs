@@ -2,7 +2,7 @@
 //! stream, merged in tile order, so the image is identical for any thread count.
 
 use crate::film::{Film, FilmTile, TileBounds, tile_grid};
-use crate::integrators::{IntegratorKind, path_loop, recursive_v0};
+use crate::integrators::{IntegratorKind, path_loop, recursive_v0, wavefront};
 use crate::pixel_filter::sample_film_position;
 use crate::strategy::Strategy;
 use radiant_geometry::Ray;
@@ -102,6 +102,9 @@ pub fn render_tile(
 /// Each pixel's samples are added in sample order onto what the tile holds, so a tile rendered in
 /// passes (0..a, then a..b) holds the same bits as one rendered 0..b at once.
 pub fn add_tile_samples(scene: &Scene, settings: &RenderSettings, tile: &mut FilmTile) {
+    if settings.integrator == IntegratorKind::Wavefront {
+        return wavefront::add_tile_samples(scene, settings, tile);
+    }
     let bounds = tile.bounds();
     let width = scene.camera.resolution[0];
     for y in bounds.y..bounds.y + bounds.height {
@@ -116,7 +119,8 @@ pub fn add_tile_samples(scene: &Scene, settings: &RenderSettings, tile: &mut Fil
     }
 }
 
-/// One camera sample of pixel (x, y).
+/// One camera sample of pixel (x, y). The wavefront integrator renders whole tiles; one sample
+/// of it is the loop's (the same estimator, bit for bit).
 #[inline]
 pub fn sample_pixel(
     scene: &Scene,
@@ -129,7 +133,9 @@ pub fn sample_pixel(
         sample_film_position(settings.strategy.pixel_filter, x, y, sampler.next_2d());
     let ray = Ray::new(scene.camera.position, scene.camera.direction(film_position));
     match settings.integrator {
-        IntegratorKind::Loop => path_loop::radiance(scene, &settings.strategy, ray, sampler),
+        IntegratorKind::Loop | IntegratorKind::Wavefront => {
+            path_loop::radiance(scene, &settings.strategy, ray, sampler)
+        }
         IntegratorKind::RecursiveV0 => {
             recursive_v0::radiance(scene, &settings.strategy, ray, sampler)
         }

@@ -11,7 +11,7 @@ use super::direction::direction_pdf;
 use super::surface::SurfaceHit;
 use crate::strategy::{DirectLighting, Fault, LightSelection, Strategy};
 use glam::{Vec2, Vec3};
-use radiant_geometry::{assumed_error, shadow_ray_with_error};
+use radiant_geometry::{Ray, assumed_error, shadow_ray_with_error};
 use radiant_sampling::measure::area_to_solid_angle;
 use radiant_sampling::mis::{Heuristic, weight2};
 use radiant_sampling::sampler::Sampler;
@@ -147,26 +147,24 @@ pub enum LightPicks {
     All(u32),
 }
 
-/// Full next-event estimation at `s`: the sum over sampled lights of their unoccluded
-/// contributions (one shadow ray each). Draws its uniforms from `sampler`.
-pub fn estimate_direct(
+/// The light samples of next-event estimation at `s`, before visibility: `emit` receives each
+/// sample that carries an estimate, lights in increasing order for `LightSelection::All`. Draws
+/// its uniforms from `sampler` (one [`LightSampleUniforms`] per sampled light), nothing when NEE
+/// does not run at `s` ([`uses_light_sampling`]).
+#[inline]
+pub fn sample_lights(
     scene: &Scene,
     strategy: &Strategy,
     s: &SurfaceHit,
     sampler: &mut impl Sampler,
-) -> Vec3 {
+    mut emit: impl FnMut(LightSample),
+) {
     if !uses_light_sampling(scene, strategy, s) {
-        return Vec3::ZERO;
+        return;
     }
-    let mut total = Vec3::ZERO;
     let mut one = |light: u32, pmf: f64, u: &LightSampleUniforms| {
-        let Some(ls) = sample_light(scene, strategy, s, light, pmf, u) else {
-            return;
-        };
-        crate::control::count_rays(1);
-        let ray = shadow_ray_with_error(s.p, s.p_error, s.ng, ls.p, assumed_error(ls.p), ls.n);
-        if !scene.bvh.occluded(&ray) {
-            total += ls.contribution;
+        if let Some(ls) = sample_light(scene, strategy, s, light, pmf, u) {
+            emit(ls);
         }
     };
     let first = LightSampleUniforms::draw(sampler);
@@ -183,6 +181,23 @@ pub fn estimate_direct(
             }
         }
     }
+}
+
+/// Full next-event estimation at `s`: the sum over sampled lights ([`sample_lights`]) of their
+/// unoccluded contributions (one shadow ray each), in light order.
+pub fn estimate_direct(
+    scene: &Scene,
+    strategy: &Strategy,
+    s: &SurfaceHit,
+    sampler: &mut impl Sampler,
+) -> Vec3 {
+    let mut total = Vec3::ZERO;
+    sample_lights(scene, strategy, s, sampler, |ls| {
+        crate::control::count_rays(1);
+        if !scene.bvh.occluded(&light_shadow_ray(s, &ls)) {
+            total += ls.contribution;
+        }
+    });
     total
 }
 
@@ -218,4 +233,11 @@ pub fn emission_weight(
             weight2(h, prev_pdf, pdf_light)
         }
     }
+}
+
+/// The shadow ray of light sample `ls` at `s`: from `s` offset by its hit point's error bound to
+/// the light point (whose bound is assumed from its magnitude).
+#[inline]
+pub fn light_shadow_ray(s: &SurfaceHit, ls: &LightSample) -> Ray {
+    shadow_ray_with_error(s.p, s.p_error, s.ng, ls.p, assumed_error(ls.p), ls.n)
 }
