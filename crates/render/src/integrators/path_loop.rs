@@ -5,14 +5,12 @@
 //! emission it finds is weighted by MIS (the direct term only), and the light technique's sample
 //! at each vertex carries the complementary weight.
 
-use crate::shading::bsdf_dispatch;
-use crate::shading::direction::sample_direction;
+use crate::shading::continuation::continue_path;
 use crate::shading::light_sampling::{emission_weight, estimate_direct};
 use crate::shading::surface::{emitted, surface_hit};
 use crate::strategy::Strategy;
 use glam::Vec3;
-use radiant_geometry::{Ray, offset_ray_origin_with_error};
-use radiant_sampling::roulette::{RouletteInput, survives};
+use radiant_geometry::Ray;
 use radiant_sampling::sampler::Sampler;
 use radiant_scene::Scene;
 
@@ -62,35 +60,13 @@ pub fn radiance_observed(
             break;
         }
         l += beta * estimate_direct(scene, strategy, &s, sampler);
-        let u = sampler.next_2d();
-        let Some(bs) = sample_direction(
-            strategy.direction,
-            &scene.materials,
-            s.material,
-            s.wo_local,
-            u,
-        ) else {
+        let Some(next) = continue_path(scene, strategy, policy, &s, beta, depth, sampler) else {
             break;
         };
-        let wi = s.frame.to_world(bs.wi);
-        if !(wi.dot(s.ng) > 0.0) || bs.weight == Vec3::ZERO {
-            break;
-        }
-        beta *= bs.weight;
-        let input = RouletteInput {
-            albedo: bsdf_dispatch::albedo(&scene.materials, s.material, s.wo_local).max_element(),
-            sampled_weight: bs.weight.max_element(),
-            throughput: beta.max_element(),
-            depth,
-        };
-        let q = policy.survival(&input);
-        if !survives(q, sampler.next_1d()) {
-            break;
-        }
-        beta /= q;
+        beta = next.beta;
         observe(depth, beta);
-        (prev_pdf, prev_delta, prev_p) = (bs.pdf, bs.is_delta, s.p);
-        ray = Ray::new(offset_ray_origin_with_error(s.p, s.p_error, s.ng), wi);
+        (prev_pdf, prev_delta, prev_p) = (next.pdf, next.is_delta, s.p);
+        ray = next.ray;
     }
     l
 }

@@ -2,6 +2,7 @@
 //! strategies, and light sampling (next-event estimation) with MIS.
 
 pub mod bsdf_dispatch;
+pub mod continuation;
 pub mod direction;
 pub mod light_sampling;
 pub mod surface;

@@ -4,15 +4,12 @@
 
 use super::paths::PathColumns;
 use super::shadow::ShadowQueue;
-use crate::shading::bsdf_dispatch;
-use crate::shading::direction::sample_direction;
+use crate::shading::continuation::continue_path;
 use crate::shading::light_sampling::{light_shadow_ray, sample_lights};
 use crate::shading::surface::SurfaceHit;
 use crate::strategy::Strategy;
 use glam::Vec3;
-use radiant_geometry::offset_ray_origin_with_error;
-use radiant_sampling::roulette::{RouletteInput, RoulettePolicy, survives};
-use radiant_sampling::sampler::Sampler;
+use radiant_sampling::roulette::RoulettePolicy;
 use radiant_scene::Scene;
 
 /// What shading leaves for the direct-light step of one vertex.
@@ -61,14 +58,14 @@ pub fn shade_bucket(
         sample_lights(scene, strategy, s, sampler, |ls| {
             queue.push(row, &light_shadow_ray(s, &ls), ls.contribution);
         });
-        alive[i] = continue_path(scene, policy, strategy, s, paths, i);
+        alive[i] = continue_row(scene, policy, strategy, s, paths, i);
     }
 }
 
-/// The continuation of path `i` at `s`: direction sample, β update, roulette. Returns whether
-/// the path goes on.
+/// The continuation of path `i` at `s` ([`continue_path`]) written back into its row. Returns
+/// whether the path goes on.
 #[inline]
-fn continue_path(
+fn continue_row(
     scene: &Scene,
     policy: RoulettePolicy,
     strategy: &Strategy,
@@ -77,38 +74,17 @@ fn continue_path(
     i: usize,
 ) -> bool {
     let sampler = &mut paths.sampler[i];
-    let u = sampler.next_2d();
-    let Some(bs) = sample_direction(
-        strategy.direction,
-        &scene.materials,
-        s.material,
-        s.wo_local,
-        u,
-    ) else {
+    let depth = paths.depth[i];
+    let Some(next) = continue_path(scene, strategy, policy, s, paths.beta[i], depth, sampler)
+    else {
         return false;
     };
-    let wi = s.frame.to_world(bs.wi);
-    if !(wi.dot(s.ng) > 0.0) || bs.weight == Vec3::ZERO {
-        return false;
-    }
-    let beta = paths.beta[i] * bs.weight;
-    paths.beta[i] = beta;
-    let input = RouletteInput {
-        albedo: bsdf_dispatch::albedo(&scene.materials, s.material, s.wo_local).max_element(),
-        sampled_weight: bs.weight.max_element(),
-        throughput: beta.max_element(),
-        depth: paths.depth[i],
-    };
-    let q = policy.survival(&input);
-    if !survives(q, sampler.next_1d()) {
-        return false;
-    }
-    paths.beta[i] = beta / q;
-    paths.prev_pdf[i] = bs.pdf;
-    paths.prev_delta[i] = bs.is_delta;
+    paths.beta[i] = next.beta;
+    paths.prev_pdf[i] = next.pdf;
+    paths.prev_delta[i] = next.is_delta;
     paths.prev_p[i] = s.p;
-    paths.origin[i] = offset_ray_origin_with_error(s.p, s.p_error, s.ng);
-    paths.direction[i] = wi;
+    paths.origin[i] = next.ray.origin;
+    paths.direction[i] = next.ray.direction;
     paths.depth[i] += 1;
     true
 }
