@@ -1,10 +1,12 @@
-//! Building a [`Bvh`]: validation, the obvhs build, leaf-order gathering and a structural check.
+//! Building a [`Bvh`]: validation, the obvhs build, conversion to the traversal layout and
+//! leaf-order gathering.
 
 use std::time::Duration;
 
 use glam::Vec3;
-use obvhs::cwbvh::{builder::build_cwbvh_from_tris, node::CwBvhNode};
+use obvhs::cwbvh::builder::build_cwbvh_from_tris;
 
+use crate::flatten::flatten;
 use crate::soa::TriangleSoA;
 use crate::traverse::{Dispatch, Kernel, MAX_DEPTH};
 use crate::triangle::is_degenerate;
@@ -64,27 +66,19 @@ impl Bvh {
                 obvhs::triangle::Triangle { v0, v1, v2 }
             })
             .collect();
-        let mut cwbvh =
-            build_cwbvh_from_tris(&obvhs_tris, preset.params(), &mut Duration::default());
-        // obvhs over-allocates while converting; keep only what traversal reads.
-        cwbvh.nodes.shrink_to_fit();
-        let order: Vec<u32> = cwbvh
-            .primitive_indices
-            .iter()
-            .map(|&p| kept[p as usize])
-            .collect();
-        let triangles = TriangleSoA::gather(positions, indices, &order, scale);
-        let depth = check_structure(&cwbvh.nodes, triangles.len());
-        if depth > MAX_DEPTH {
+        let cwbvh = build_cwbvh_from_tris(&obvhs_tris, preset.params(), &mut Duration::default());
+        let flat = flatten(&cwbvh, &kept, positions, indices)?;
+        drop(cwbvh);
+        if flat.depth > MAX_DEPTH {
             return Err(BuildError::TooDeep {
-                depth,
+                depth: flat.depth,
                 max: MAX_DEPTH,
             });
         }
         Ok(Self {
-            nodes: cwbvh.nodes,
-            triangles,
-            depth,
+            triangles: TriangleSoA::gather(positions, indices, &flat.order, scale),
+            nodes: flat.nodes,
+            depth: flat.depth,
             scale,
             dispatch,
         })
@@ -111,33 +105,6 @@ fn validate(positions: &[Vec3], indices: &[[u32; 3]]) -> Result<(), BuildError> 
         }
     }
     Ok(())
-}
-
-/// Checks that every child and leaf range of every node is in bounds and returns the tree depth.
-///
-/// Traversal relies on this: child nodes are `child_base_idx + k` for `k < popcount(imask)` and
-/// leaf triangles are `primitive_base_idx + offset + j` for the offsets and counts in
-/// `child_meta`. A violation is a bug in obvhs, hence the panic rather than an error.
-fn check_structure(nodes: &[CwBvhNode], triangle_count: usize) -> usize {
-    let mut depth = vec![0usize; nodes.len()];
-    depth[0] = 1;
-    // obvhs stores every node after its parent, so one forward pass assigns all depths.
-    for (i, node) in nodes.iter().enumerate() {
-        let internal = node.imask.count_ones() as usize;
-        assert!(node.child_base_idx as usize + internal <= nodes.len());
-        for k in 0..internal {
-            let child = node.child_base_idx as usize + k;
-            assert!(child > i, "child stored before its parent");
-            depth[child] = depth[i] + 1;
-        }
-        for slot in 0..8 {
-            if node.is_leaf(slot) && !node.is_child_empty(slot) {
-                let (start, count) = node.child_primitives(slot);
-                assert!((start + count) as usize <= triangle_count);
-            }
-        }
-    }
-    depth.into_iter().max().unwrap_or(0)
 }
 
 #[cfg(test)]

@@ -1,18 +1,20 @@
 //! [`Bvh`]: the built tree with its triangles, and the single-ray queries.
 
-use obvhs::cwbvh::node::CwBvhNode;
-
+use crate::node::Node8;
 use crate::soa::TriangleSoA;
 use crate::traverse::{Dispatch, Kernel};
 use crate::{Hit, Ray};
 
-/// A compressed wide BVH (Ylitie et al. 2017, built by obvhs) over triangles in leaf order.
+/// An 8-wide BVH over triangles in leaf order: obvhs builds a compressed wide BVH (Ylitie et al.
+/// 2017), which the build converts into nodes of eight uncompressed f32 child boxes for
+/// traversal.
 ///
-/// Invariants (established by [`Bvh::build`]): every child index and leaf range in `nodes` is in
-/// bounds of `nodes` and `triangles`; the tree is at most [`MAX_DEPTH`](crate::MAX_DEPTH) deep.
+/// Invariants (established by [`Bvh::build`]): every child index and leaf in `nodes` is in
+/// bounds of `nodes` and `triangles` (see `Node8`); the tree is at most
+/// [`MAX_DEPTH`](crate::MAX_DEPTH) deep.
 #[derive(Clone, Debug)]
 pub struct Bvh {
-    pub(crate) nodes: Vec<CwBvhNode>,
+    pub(crate) nodes: Vec<Node8>,
     pub(crate) triangles: TriangleSoA,
     pub(crate) depth: usize,
     /// The power of two the build multiplied every vertex by (see `Bvh::build`); queries
@@ -87,9 +89,9 @@ impl Bvh {
         self.depth
     }
 
-    /// Heap bytes held by nodes (80 bytes each) and triangle columns.
+    /// Heap bytes held by nodes (256 bytes each) and triangle columns.
     pub fn memory_bytes(&self) -> usize {
-        self.nodes.capacity() * size_of::<CwBvhNode>() + self.triangles.memory_bytes()
+        self.nodes.capacity() * size_of::<Node8>() + self.triangles.memory_bytes()
     }
 }
 

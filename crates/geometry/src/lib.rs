@@ -2,10 +2,11 @@
 //!
 //! - [`Bvh::build`] takes positions and triangle indices, validates them ([`BuildError`]),
 //!   builds a compressed wide BVH with obvhs (PLOC and reinsertion, then CWBVH; the
-//!   [`BuildPreset`] is the speed/quality knob) and gathers the triangles into leaf order as
-//!   f32 columns, cut into blocks of eight slots ([`TriangleSoA`]).
+//!   [`BuildPreset`] is the speed/quality knob), converts it into 8-wide nodes with exact f32
+//!   child boxes, and gathers the triangles into leaf order as f32 columns, cut into blocks of
+//!   eight slots ([`TriangleSoA`]) with every leaf inside one block.
 //! - Traversal is Radiant's own: a portable kernel and an AVX2 kernel that tests all eight
-//!   children of a node, and eight triangles of a block, in one step; chosen at run time
+//!   children of a node, and the triangles of a leaf, in one step; chosen at run time
 //!   ([`Kernel`]) and bit-identical.
 //! - The triangle test is watertight (Woop, Benthin and Wald 2013, [`triangle`]).
 //! - Queries: [`Bvh::intersect`], [`Bvh::occluded`], and SoA streams ([`RayBatch`],
@@ -32,6 +33,8 @@ mod batch;
 mod build;
 mod bvh;
 mod error;
+mod flatten;
+mod node;
 mod offset;
 mod preset;
 mod ray;

@@ -2,13 +2,15 @@
 
 use glam::Vec3;
 
+use crate::flatten::HOLE;
+
 /// Slots per block: one AVX2 register of f32 lanes.
 pub const BLOCK: usize = 8;
 
 /// Eight consecutive slots: nine 8-wide f32 columns (`p0.x, p0.y, p0.z, p1.x, …, p2.z`) and the
 /// caller ids. 320 bytes, aligned to a cache line: exactly five lines.
 ///
-/// Invariant: lanes past the last slot of the last block hold zeros and id `u32::MAX`.
+/// Invariant: padding lanes hold zeros and id `u32::MAX`.
 #[derive(Clone, Copy, Debug)]
 #[repr(C, align(64))]
 pub(crate) struct Block {
@@ -30,11 +32,12 @@ const EMPTY: Block = Block {
 /// and eight slots load as one 8-wide register per coordinate.
 ///
 /// Invariants:
-/// - slot `i` (block `i / 8`, lane `i % 8`) holds the triangle that the wide BVH's primitive
-///   index `i` refers to, so traversal reads triangles directly, without an index indirection;
-/// - no slot holds a degenerate triangle ([`is_degenerate`](crate::triangle::is_degenerate));
+/// - the slots of each BVH leaf are consecutive and lie in one block, so traversal reads a
+///   leaf's triangles directly (no index indirection) with one 8-wide test; slots no leaf uses
+///   are padding (id `u32::MAX`, zero coordinates);
+/// - no occupied slot holds a degenerate triangle ([`is_degenerate`](crate::triangle::is_degenerate));
 /// - a triangle may occupy several slots when the build preset splits large triangles;
-/// - `blocks.len() == len.div_ceil(8)`.
+/// - `blocks.len() == len / 8` (`len` is a multiple of 8).
 ///
 /// The columns hold the vertex positions multiplied by a power of two that normalises the mesh's
 /// scale (exact; [`TriangleSoA::vertex`] undoes it). Edges are not precomputed: the watertight
@@ -48,9 +51,9 @@ pub struct TriangleSoA {
 }
 
 impl TriangleSoA {
-    /// Gathers `order` (caller triangle ids, in leaf order) from an indexed mesh whose
-    /// `positions` were multiplied by the power of two `scale`. The caller guarantees every
-    /// index is in range.
+    /// Gathers `order` (caller triangle ids in leaf order, [`HOLE`] for a padding slot) from an
+    /// indexed mesh whose `positions` were multiplied by the power of two `scale`. The caller
+    /// guarantees every index is in range.
     pub(crate) fn gather(
         positions: &[Vec3],
         indices: &[[u32; 3]],
@@ -59,6 +62,9 @@ impl TriangleSoA {
     ) -> Self {
         let mut blocks = vec![EMPTY; order.len().div_ceil(BLOCK)];
         for (slot, &id) in order.iter().enumerate() {
+            if id == HOLE {
+                continue;
+            }
             let block = &mut blocks[slot / BLOCK];
             let lane = slot % BLOCK;
             block.ids[lane] = id;
@@ -76,7 +82,7 @@ impl TriangleSoA {
         }
     }
 
-    /// Number of slots.
+    /// Number of slots, padding slots included.
     pub fn len(&self) -> usize {
         self.len
     }
@@ -86,7 +92,8 @@ impl TriangleSoA {
         self.len == 0
     }
 
-    /// Vertex `corner` (0..3) of the triangle in slot `slot`, in the caller's coordinates.
+    /// Vertex `corner` (0..3) of the triangle in slot `slot`, in the caller's coordinates (the
+    /// origin for a padding slot).
     pub fn vertex(&self, slot: usize, corner: usize) -> Vec3 {
         assert!(slot < self.len, "slot {slot} out of range");
         let b = &self.blocks[slot / BLOCK];
@@ -94,15 +101,17 @@ impl TriangleSoA {
         Vec3::new(c(0), c(1), c(2))
     }
 
-    /// The caller's triangle id in slot `slot`.
+    /// The caller's triangle id in slot `slot`, `u32::MAX` for a padding slot.
     pub fn original_id(&self, slot: usize) -> u32 {
         assert!(slot < self.len, "slot {slot} out of range");
         self.blocks[slot / BLOCK].ids[slot % BLOCK]
     }
 
-    /// The caller's triangle id of every slot, in slot order.
+    /// The caller's triangle id of every occupied slot, in slot order.
     pub fn original_ids(&self) -> impl Iterator<Item = u32> + '_ {
-        (0..self.len).map(|slot| self.original_id(slot))
+        (0..self.len)
+            .map(|slot| self.original_id(slot))
+            .filter(|&id| id != HOLE)
     }
 
     /// The blocks (the last one padded).

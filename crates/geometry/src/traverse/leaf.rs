@@ -7,6 +7,8 @@ use crate::{Hit, HitBatch, Ray};
 
 /// What a triangle test needs of a ray: the watertight constants, the rows of each block that
 /// hold the ray's permuted coordinates, and the blocks.
+///
+/// Invariant: every entry of `rows` is below 9 (a row of `Block::coords`).
 pub(crate) struct TriQuery<'a> {
     pub blocks: &'a [Block],
     pub rows: [usize; 9],

@@ -1,0 +1,110 @@
+//! [`BoxRay`]: the per-ray constants of the child box test, shared by every kernel so that all
+//! kernels compute bit-identical plane distances.
+
+use crate::Ray;
+
+/// After the direction is scaled so its largest component is in `[1, 2)`, components smaller
+/// than this are replaced by it (keeping the sign) before taking the reciprocal, as Embree does:
+/// the box test then never sees an infinity, and `0 * inf = NaN` cannot occur. The ray so tilted
+/// differs from the true one by less than `1e-18` per unit of distance travelled.
+const MIN_DIRECTION: f32 = 1e-18;
+
+/// Relative widening of every box interval: the entry distance `e` becomes `e - |e| * SLACK`
+/// and the exit distance `x` becomes `x + |x| * SLACK`. It bounds, with margin, the relative
+/// rounding of each plane distance (the reciprocal direction and the fused multiply-add: about
+/// 1 ulp; the origin term's rounding is absorbed by the per-ray shifts, see [`BoxRay`]) and of
+/// the distances the watertight triangle test reports (a few ulp), so a box is never missed by
+/// a ray that hits a triangle inside it. This is the conservative traversal that watertightness
+/// needs (Woop et al. 2013, section 5; Ize 2013, "Robust BVH Ray Traversal").
+pub(crate) const SLACK: f32 = 16.0 * f32::EPSILON;
+
+/// The ray as the box test needs it.
+///
+/// The box test works on the ray `origin + t' * direction * s` with `s` a power of two that
+/// brings the largest direction component into `[1, 2)`, so `t' = t / s = t * t_scale`: tiny and
+/// huge directions are exact multiples of a well-scaled one.
+///
+/// A plane at coordinate `b` on axis `k` is crossed at `t = (b - o) * inv`; the kernels compute
+/// it with one fused multiply-add, `b * inv + shift`, where the per-ray `shift` stands for
+/// `-o * inv`. Rounding `o * inv` makes an absolute error of up to half an ulp of `o * inv`,
+/// which can be large next to `t` when the origin is far from the planes, so the near-plane
+/// shift is moved down and the far-plane shift up by `2 * EPSILON * |o * inv|` (four times that
+/// rounding bound): every computed near distance is then at most, and every far distance at
+/// least, the distance for the exact `o * inv`, up to the relative error [`SLACK`] covers.
+///
+/// Invariants: `inv` is finite with no zero component; `inv[k]` is the reciprocal of the
+/// scaled direction component, clamped to `|d| >= MIN_DIRECTION`; `near_shift` and `far_shift`
+/// are finite (when `o * inv` overflows they are `-f32::MAX` and `f32::MAX`: that axis then never
+/// culls); `negative[k]` is the sign bit of the scaled direction, which picks the near plane
+/// (`Node8::bounds` row `2k + negative[k]`) and the far plane (`2k + !negative[k]`); `tmin` is
+/// already multiplied by `t_scale`.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct BoxRay {
+    pub inv: [f32; 3],
+    pub near_shift: [f32; 3],
+    pub far_shift: [f32; 3],
+    pub negative: [bool; 3],
+    pub tmin: f32,
+    pub t_scale: f32,
+}
+
+impl BoxRay {
+    /// Precomputes the box-test constants of a valid ray.
+    #[inline(always)]
+    pub fn new(ray: &Ray) -> Self {
+        // s = 2^(127 - biased exponent of the largest component), kept within 2^±126 so that it
+        // and its reciprocal are normal floats (exact powers of two, no rounding).
+        let largest = ray.direction.abs().max_element();
+        let exponent = ((largest.to_bits() >> 23) as i32).clamp(1, 253);
+        let s = f32::from_bits(((254 - exponent) as u32) << 23);
+        let d = (ray.direction * s).to_array();
+        let inv = d.map(|c| {
+            1.0 / if c.abs() < MIN_DIRECTION {
+                MIN_DIRECTION.copysign(c)
+            } else {
+                c
+            }
+        });
+        let o = ray.origin.to_array();
+        let mut near_shift = [0.0; 3];
+        let mut far_shift = [0.0; 3];
+        for k in 0..3 {
+            let oinv = o[k] * inv[k];
+            let margin = 2.0 * f32::EPSILON * oinv.abs();
+            let (near, far) = (-(oinv + margin), -(oinv - margin));
+            (near_shift[k], far_shift[k]) = if near.is_finite() && far.is_finite() {
+                (near, far)
+            } else {
+                (-f32::MAX, f32::MAX)
+            };
+        }
+        Self {
+            inv,
+            near_shift,
+            far_shift,
+            // The sign bit, not `< 0`: a -0 component is clamped to -MIN_DIRECTION above, and
+            // the plane order must agree with that sign.
+            negative: d.map(f32::is_sign_negative),
+            tmin: ray.tmin / s,
+            t_scale: 1.0 / s,
+        }
+    }
+    /// The `Node8::bounds` rows of the near planes (x, y, z) then the far planes.
+    #[inline(always)]
+    pub fn rows(&self) -> [usize; 6] {
+        let n = self.negative.map(usize::from);
+        [n[0], 2 + n[1], 4 + n[2], 1 - n[0], 3 - n[1], 5 - n[2]]
+    }
+}
+
+/// `max` with the semantics of x86 `maxps`: `a` if `a > b`, else `b` (also when either is NaN).
+#[inline(always)]
+pub(crate) fn max_ps(a: f32, b: f32) -> f32 {
+    if a > b { a } else { b }
+}
+
+/// `min` with the semantics of x86 `minps`: `a` if `a < b`, else `b`.
+#[inline(always)]
+pub(crate) fn min_ps(a: f32, b: f32) -> f32 {
+    if a < b { a } else { b }
+}
