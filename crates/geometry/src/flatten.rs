@@ -4,6 +4,7 @@
 
 use glam::Vec3;
 use obvhs::cwbvh::CwBvh;
+use obvhs::cwbvh::node::CwBvhNode;
 
 use crate::BuildError;
 use crate::node::{Child, Node8, WIDTH};
@@ -22,16 +23,24 @@ pub(crate) struct Flat {
 /// Padding slot marker in [`Flat::order`].
 pub(crate) const HOLE: u32 = u32::MAX;
 
+/// Subtrees with at most this many triangles become one leaf: one 8-wide triangle test costs
+/// about as much as one node test, and less than a node test plus the tests of its leaves.
+pub(crate) const MAX_LEAF: usize = 8;
+
 /// Converts `cw`, built over the triangles `kept` (caller ids) of the mesh `positions` /
 /// `indices`, whose vertices are all finite.
 ///
-/// Leaves keep obvhs's node order, so the triangles of one node's leaves stay together: in one
-/// block when they fit in eight slots (starting a new block if the current one has too little
-/// room), and otherwise with each leaf inside one block (a leaf that would cross a block
-/// boundary starts a new block). The slots skipped are holes. Child boxes are recomputed bottom-up from the vertices: exact, and never larger
-/// than obvhs's quantised ones except for pre-split presets, whose leaf boxes cover only part
-/// of a triangle (there the whole triangle's box is used, which is conservative). Every box is
-/// then widened by one ulp per side (see below).
+/// Every inner child whose subtree holds at most [`MAX_LEAF`] triangles becomes one leaf with
+/// all of them (obvhs's CWBVH leaves hold at most three). The kept nodes are numbered in
+/// breadth-first order, so children come after parents. A node's leaves take increasing slots:
+/// in one block when they fit in eight slots (starting a new block if the current one has too
+/// little room), and otherwise with each leaf inside one block (a leaf that would cross a block
+/// boundary starts a new block); the slots skipped are holes.
+///
+/// Child boxes are recomputed bottom-up from the vertices: exact, and never larger than obvhs's
+/// quantised ones except for pre-split presets, whose leaf boxes cover only part of a triangle
+/// (there the whole triangle's box is used, which is conservative). Every box is then widened
+/// by one ulp per side (see below).
 ///
 /// Panics if obvhs's tree refers out of bounds or stores a child before its parent: a bug in
 /// obvhs, not bad input.
@@ -41,19 +50,33 @@ pub(crate) fn flatten(
     positions: &[Vec3],
     indices: &[[u32; 3]],
 ) -> Result<Flat, BuildError> {
-    let n = cw.nodes.len();
-    let mut nodes = vec![Node8::EMPTY; n];
-    let mut order: Vec<u32> = Vec::with_capacity(cw.primitive_indices.len() * 5 / 4);
-    let mut depth = vec![0usize; n];
-    if n > 0 {
-        depth[0] = 1;
+    if cw.nodes.is_empty() {
+        return Ok(Flat {
+            nodes: Vec::new(),
+            order: Vec::new(),
+            depth: 0,
+        });
     }
-    for (i, node) in cw.nodes.iter().enumerate() {
-        // All of a node's leaves in one block when they fit: they are then tested together.
+    let counts = subtree_counts(cw);
+    let mut nodes: Vec<Node8> = vec![Node8::EMPTY];
+    let mut source: Vec<usize> = vec![0];
+    let mut depth = vec![1usize];
+    let mut order: Vec<u32> = Vec::with_capacity(cw.primitive_indices.len() * 5 / 4);
+    let mut leaf = Vec::with_capacity(MAX_LEAF);
+    let mut i = 0;
+    while i < nodes.len() {
+        let node = &cw.nodes[source[i]];
+        // The triangles of every slot that becomes a leaf: the node's own leaves and its
+        // collapsed inner children.
+        let leaf_slots = |slot: usize| {
+            !node.is_child_empty(slot)
+                && (node.is_leaf(slot) || counts[node.child_node_index(slot) as usize] <= MAX_LEAF)
+        };
         let total: usize = (0..WIDTH)
-            .filter(|&s| node.is_leaf(s) && !node.is_child_empty(s))
-            .map(|s| node.child_primitives(s).1 as usize)
+            .filter(|&s| leaf_slots(s))
+            .map(|s| slot_count(cw, &counts, s, node))
             .sum();
+        // All of a node's leaves in one block when they fit: they are then tested together.
         if total <= BLOCK && order.len() % BLOCK + total > BLOCK {
             order.resize(order.len().next_multiple_of(BLOCK), HOLE);
         }
@@ -61,40 +84,44 @@ pub(crate) fn flatten(
             if node.is_child_empty(slot) {
                 continue;
             }
-            let child = if node.is_leaf(slot) {
-                let (start, count) = node.child_primitives(slot);
-                let (start, count) = (start as usize, count as usize);
-                assert!(start + count <= cw.primitive_indices.len() && count >= 1);
-                if order.len() % BLOCK + count > BLOCK {
+            let child = if leaf_slots(slot) {
+                leaf.clear();
+                gather(cw, node, slot, kept, &mut leaf);
+                leaf.sort_unstable();
+                leaf.dedup();
+                if order.len() % BLOCK + leaf.len() > BLOCK {
                     order.resize(order.len().next_multiple_of(BLOCK), HOLE);
                 }
                 let first = order.len();
-                if first + count > Child::MAX_SLOTS {
+                if first + leaf.len() > Child::MAX_SLOTS {
                     return Err(BuildError::TooManyTriangles {
                         count: indices.len(),
                     });
                 }
-                order.extend(
-                    cw.primitive_indices[start..start + count]
-                        .iter()
-                        .map(|&p| kept[p as usize]),
-                );
+                order.extend_from_slice(&leaf);
                 nodes[i].leaf_lanes |= 1 << slot;
-                Child::leaf(first, count)
+                Child::leaf(first, leaf.len())
             } else {
                 let c = node.child_node_index(slot) as usize;
-                assert!(c > i && c < n, "child {c} of node {i} out of order");
-                depth[c] = depth[i] + 1;
-                c as u32
+                assert!(
+                    c > source[i] && c < cw.nodes.len(),
+                    "child {c} out of order"
+                );
+                let index = nodes.len() as u32;
+                nodes.push(Node8::EMPTY);
+                source.push(c);
+                depth.push(depth[i] + 1);
+                index
             };
             nodes[i].children[slot] = child;
         }
+        i += 1;
     }
     order.resize(order.len().next_multiple_of(BLOCK), HOLE);
     // Children come after parents, so a reverse pass sees every child's box before its parent.
-    for i in (0..n).rev() {
+    for i in (0..nodes.len()).rev() {
         for slot in 0..WIDTH {
-            if cw.nodes[i].is_child_empty(slot) {
+            if cw.nodes[source[i]].is_child_empty(slot) {
                 continue;
             }
             let c = nodes[i].children[slot];
@@ -118,6 +145,59 @@ pub(crate) fn flatten(
         order,
         depth: depth.into_iter().max().unwrap_or(0),
     })
+}
+
+/// Number of triangle references below every node (children come after parents in obvhs's
+/// order, which the assertion checks).
+fn subtree_counts(cw: &CwBvh) -> Vec<usize> {
+    let mut counts = vec![0usize; cw.nodes.len()];
+    for i in (0..cw.nodes.len()).rev() {
+        let node = &cw.nodes[i];
+        counts[i] = (0..WIDTH)
+            .filter(|&s| !node.is_child_empty(s))
+            .map(|s| {
+                if node.is_leaf(s) {
+                    let (start, count) = node.child_primitives(s);
+                    assert!((start + count) as usize <= cw.primitive_indices.len());
+                    count as usize
+                } else {
+                    let c = node.child_node_index(s) as usize;
+                    assert!(
+                        c > i && c < cw.nodes.len(),
+                        "child {c} of node {i} out of order"
+                    );
+                    counts[c]
+                }
+            })
+            .sum();
+    }
+    counts
+}
+
+/// Triangle references in child `slot` of `node`.
+fn slot_count(cw: &CwBvh, counts: &[usize], slot: usize, node: &CwBvhNode) -> usize {
+    if node.is_leaf(slot) {
+        node.child_primitives(slot).1 as usize
+    } else {
+        let _ = cw;
+        counts[node.child_node_index(slot) as usize]
+    }
+}
+
+/// Appends the caller ids of every triangle below child `slot` of `node`.
+fn gather(cw: &CwBvh, node: &CwBvhNode, slot: usize, kept: &[u32], out: &mut Vec<u32>) {
+    if node.is_leaf(slot) {
+        let (start, count) = node.child_primitives(slot);
+        let refs = &cw.primitive_indices[start as usize..(start + count) as usize];
+        out.extend(refs.iter().map(|&p| kept[p as usize]));
+    } else {
+        let child = &cw.nodes[node.child_node_index(slot) as usize];
+        for s in 0..WIDTH {
+            if !child.is_child_empty(s) {
+                gather(cw, child, s, kept, out);
+            }
+        }
+    }
 }
 
 /// The box of a leaf's triangles.

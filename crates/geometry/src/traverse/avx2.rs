@@ -42,7 +42,14 @@ impl Avx2 {
     }
 }
 
-/// The whole traversal compiled with AVX2 enabled, so [`hits_avx2`] inlines into it.
+/// The whole traversal compiled with AVX2 enabled.
+///
+/// The kernels below are `#[inline(always)] unsafe fn`s without `#[target_feature]` (the two
+/// cannot be combined), free of closures, called only from `Avx2`'s `NodeTest` methods (which
+/// hold the detection token) and so always inlined into this function or [`any_hit_avx2`]:
+/// their intrinsics are compiled with AVX2 enabled. With `#[target_feature] #[inline]` kernels
+/// LLVM's inlining was seen to change between builds, costing up to 30 % more instructions per
+/// ray. Safety contract of every kernel: the CPU has the features [`Avx2::detect`] checks.
 #[target_feature(enable = "avx2,fma,popcnt,lzcnt,bmi1,bmi2")]
 fn closest_avx2(k: Avx2, nodes: &[Node8], tris: &TriangleSoA, ray: &Ray) -> Option<Hit> {
     closest_hit(k, nodes, tris, ray)
@@ -75,13 +82,31 @@ impl NodeTest for Avx2 {
 }
 
 /// Row `row` of a node's bounds as eight lanes.
-#[target_feature(enable = "avx2,fma,popcnt,lzcnt,bmi1,bmi2")]
-#[inline]
-fn bounds8(node: &Node8, row: usize) -> __m256 {
+///
+/// # Safety
+/// The CPU supports AVX2 (see [`closest_avx2`]).
+#[inline(always)]
+unsafe fn bounds8(node: &Node8, row: usize) -> __m256 {
     let lanes: &[f32; 8] = &node.bounds[row];
-    // SAFETY: `lanes` is 8 f32s (32 bytes) at a multiple of 32 bytes into a 64-byte aligned
-    // `Node8`, so the aligned 32-byte load reads exactly them.
+    // SAFETY: AVX2 is available (the caller's contract). `lanes` is 8 f32s (32 bytes) at a
+    // multiple of 32 bytes into a 64-byte aligned `Node8`, so the aligned load reads exactly them.
     unsafe { _mm256_load_ps(lanes.as_ptr()) }
+}
+
+/// `row * inv + shift` for the eight lanes of a bounds row: one plane distance per child.
+///
+/// # Safety
+/// The CPU supports AVX2 and FMA.
+#[inline(always)]
+unsafe fn plane(node: &Node8, row: usize, inv: f32, shift: f32) -> __m256 {
+    // SAFETY: AVX2 and FMA are available (the caller's contract).
+    unsafe {
+        _mm256_fmadd_ps(
+            bounds8(node, row),
+            _mm256_set1_ps(inv),
+            _mm256_set1_ps(shift),
+        )
+    }
 }
 
 /// The slab test of all eight children ([`super::Scalar`]'s `hits`, lane for lane the same
@@ -89,44 +114,54 @@ fn bounds8(node: &Node8, row: usize) -> __m256 {
 /// [`SLACK`] as one FMA each). FMA rounds once like scalar `mul_add`; `maxps`/`minps` pick
 /// their second operand when unordered, as the scalar `max_ps`/`min_ps` do, and `_CMP_LE_OQ`
 /// is false on NaN like scalar `<=`, so the mask and the distances are the scalar kernel's bits.
-#[target_feature(enable = "avx2,fma,popcnt,lzcnt,bmi1,bmi2")]
-#[inline]
-fn hits_avx2(node: &Node8, ray: &BoxRay, tmax: f32, dist: &mut [f32; 8]) -> u32 {
-    let rows = ray.rows();
-    let plane = |r: usize, k: usize, shift: &[f32; 3]| {
-        _mm256_fmadd_ps(
-            bounds8(node, rows[r]),
-            _mm256_set1_ps(ray.inv[k]),
-            _mm256_set1_ps(shift[k]),
-        )
-    };
-    let (n, f) = (&ray.near_shift, &ray.far_shift);
-    let entry = _mm256_max_ps(
-        _mm256_max_ps(plane(0, 0, n), plane(1, 1, n)),
-        _mm256_max_ps(plane(2, 2, n), _mm256_set1_ps(ray.tmin)),
-    );
-    let exit = _mm256_min_ps(
-        _mm256_min_ps(plane(3, 0, f), plane(4, 1, f)),
-        _mm256_min_ps(plane(5, 2, f), _mm256_set1_ps(tmax)),
-    );
-    let abs = _mm256_castsi256_ps(_mm256_set1_epi32(0x7fff_ffff));
-    let slack = _mm256_set1_ps(SLACK);
-    let entry = _mm256_fnmadd_ps(_mm256_and_ps(entry, abs), slack, entry);
-    let exit = _mm256_fmadd_ps(_mm256_and_ps(exit, abs), slack, exit);
-    // SAFETY: `dist` is [f32; 8], 32 bytes; `storeu` has no alignment need.
-    unsafe { _mm256_storeu_ps(dist.as_mut_ptr(), entry) };
-    _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_LE_OQ>(entry, exit)) as u32
+///
+/// # Safety
+/// The CPU supports AVX2 and FMA.
+#[inline(always)]
+unsafe fn hits_avx2(node: &Node8, ray: &BoxRay, tmax: f32, dist: &mut [f32; 8]) -> u32 {
+    let r = ray.rows();
+    let (i, n, f) = (&ray.inv, &ray.near_shift, &ray.far_shift);
+    // SAFETY: AVX2 and FMA are available (the caller's contract); `dist` is [f32; 8], 32
+    // bytes, and `storeu` has no alignment need.
+    unsafe {
+        let entry = _mm256_max_ps(
+            _mm256_max_ps(plane(node, r[0], i[0], n[0]), plane(node, r[1], i[1], n[1])),
+            _mm256_max_ps(plane(node, r[2], i[2], n[2]), _mm256_set1_ps(ray.tmin)),
+        );
+        let exit = _mm256_min_ps(
+            _mm256_min_ps(plane(node, r[3], i[0], f[0]), plane(node, r[4], i[1], f[1])),
+            _mm256_min_ps(plane(node, r[5], i[2], f[2]), _mm256_set1_ps(tmax)),
+        );
+        let abs = _mm256_castsi256_ps(_mm256_set1_epi32(0x7fff_ffff));
+        let slack = _mm256_set1_ps(SLACK);
+        let entry = _mm256_fnmadd_ps(_mm256_and_ps(entry, abs), slack, entry);
+        let exit = _mm256_fmadd_ps(_mm256_and_ps(exit, abs), slack, exit);
+        _mm256_storeu_ps(dist.as_mut_ptr(), entry);
+        _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_LE_OQ>(entry, exit)) as u32
+    }
 }
 
 /// Row `row` of a block as eight lanes.
-#[target_feature(enable = "avx2,fma,popcnt,lzcnt,bmi1,bmi2")]
-#[inline]
-fn load8(block: &Block, row: usize) -> __m256 {
+///
+/// # Safety
+/// The CPU supports AVX2, and `row < 9`.
+#[inline(always)]
+unsafe fn load8(block: &Block, row: usize) -> __m256 {
     debug_assert!(row < 9);
-    // SAFETY: callers pass rows of `TriQuery::rows`, all below 9 (its invariant), so the row
-    // exists; it is 8 f32s (32 bytes) and `_mm256_loadu_ps` reads exactly 32 bytes. (Unchecked
-    // because the bounds checks of the nine loads per test were measurable.)
+    // SAFETY: AVX2 is available and `row < 9` (the caller's contract), so the row exists; it is
+    // 8 f32s (32 bytes) and `_mm256_loadu_ps` reads exactly 32 bytes. (Unchecked because the
+    // bounds checks of the nine loads per test were measurable.)
     unsafe { _mm256_loadu_ps(block.coords.get_unchecked(row).as_ptr()) }
+}
+
+/// A vertex coordinate sheared into the ray's space: `(p - o) - s * z`.
+///
+/// # Safety
+/// The CPU supports AVX2, and `row < 9`.
+#[inline(always)]
+unsafe fn shear(block: &Block, row: usize, o: __m256, s: __m256, z: __m256) -> __m256 {
+    // SAFETY: the caller's contract is `load8`'s.
+    unsafe { _mm256_sub_ps(_mm256_sub_ps(load8(block, row), o), _mm256_mul_ps(s, z)) }
 }
 
 /// The results of [`test8`]: which lanes hit, which need the scalar f64 fallback, and per lane
@@ -146,94 +181,126 @@ struct Lanes {
 /// subtract; no FMA; IEEE division), so every lane equals the scalar result bit for bit. Lanes
 /// where an edge function is exactly zero are reported in `fallback` instead: the scalar test
 /// recomputes those in f64. The caller masks out lanes it did not ask for.
-#[target_feature(enable = "avx2,fma,popcnt,lzcnt,bmi1,bmi2")]
-#[inline]
-fn test8(q: &TriQuery, block: &Block, tmax: f32) -> Lanes {
+///
+/// # Safety
+/// The CPU supports AVX2.
+#[inline(always)]
+unsafe fn test8(q: &TriQuery, block: &Block, tmax: f32) -> Lanes {
     let r = &q.rows;
-    let [sx, sy, sz] = q.wray.shear.map(|s| _mm256_set1_ps(s));
-    let [ox, oy, oz] = q.wray.origin.map(|o| _mm256_set1_ps(o));
-    let az = _mm256_sub_ps(load8(block, r[2]), oz);
-    let bz = _mm256_sub_ps(load8(block, r[5]), oz);
-    let cz = _mm256_sub_ps(load8(block, r[8]), oz);
-    // Closures inherit the enclosing function's target features.
-    let shear = |row: usize, o: __m256, s: __m256, z: __m256| {
-        _mm256_sub_ps(_mm256_sub_ps(load8(block, row), o), _mm256_mul_ps(s, z))
-    };
-    let (ax, ay) = (shear(r[0], ox, sx, az), shear(r[1], oy, sy, az));
-    let (bx, by) = (shear(r[3], ox, sx, bz), shear(r[4], oy, sy, bz));
-    let (cx, cy) = (shear(r[6], ox, sx, cz), shear(r[7], oy, sy, cz));
-    let u = _mm256_sub_ps(_mm256_mul_ps(cx, by), _mm256_mul_ps(cy, bx));
-    let v = _mm256_sub_ps(_mm256_mul_ps(ax, cy), _mm256_mul_ps(ay, cx));
-    let w = _mm256_sub_ps(_mm256_mul_ps(bx, ay), _mm256_mul_ps(by, ax));
-    let zero = _mm256_setzero_ps();
-    let is = |a: __m256, b: __m256| -> [__m256; 3] {
-        [
-            _mm256_cmp_ps::<_CMP_EQ_OQ>(a, b),
-            _mm256_cmp_ps::<_CMP_LT_OQ>(a, b),
-            _mm256_cmp_ps::<_CMP_GT_OQ>(a, b),
-        ]
-    };
-    let ([u0, un, up], [v0, vn, vp], [w0, wn, wp]) = (is(u, zero), is(v, zero), is(w, zero));
-    let fallback = _mm256_or_ps(_mm256_or_ps(u0, v0), w0);
-    let negative = _mm256_or_ps(_mm256_or_ps(un, vn), wn);
-    let positive = _mm256_or_ps(_mm256_or_ps(up, vp), wp);
-    let det = _mm256_add_ps(_mm256_add_ps(u, v), w);
-    let t_scaled = _mm256_add_ps(
-        _mm256_add_ps(
-            _mm256_mul_ps(u, _mm256_mul_ps(sz, az)),
-            _mm256_mul_ps(v, _mm256_mul_ps(sz, bz)),
-        ),
-        _mm256_mul_ps(w, _mm256_mul_ps(sz, cz)),
-    );
-    let t = _mm256_div_ps(t_scaled, det);
-    let inside = _mm256_andnot_ps(
-        _mm256_and_ps(negative, positive),
-        _mm256_cmp_ps::<_CMP_NEQ_UQ>(det, zero),
-    );
-    let in_range = _mm256_and_ps(
-        _mm256_and_ps(
-            _mm256_cmp_ps::<_CMP_GE_OQ>(t, _mm256_set1_ps(q.tmin)),
-            _mm256_cmp_ps::<_CMP_LE_OQ>(t, _mm256_set1_ps(tmax)),
-        ),
-        _mm256_cmp_ps::<_CMP_LT_OQ>(t, _mm256_set1_ps(f32::INFINITY)),
-    );
-    let fallback = _mm256_movemask_ps(fallback) as u32;
-    let hit = _mm256_movemask_ps(_mm256_and_ps(inside, in_range)) as u32 & !fallback;
-    Lanes {
-        hit,
-        fallback,
-        t,
-        v,
-        w,
-        det,
+    let [sx, sy, sz] = q.wray.shear;
+    let [ox, oy, oz] = q.wray.origin;
+    // SAFETY: AVX2 is available (the caller's contract) and every entry of `q.rows` is below 9
+    // (`TriQuery`'s invariant), as `load8` and `shear` require.
+    unsafe {
+        let (sx, sy, sz) = (_mm256_set1_ps(sx), _mm256_set1_ps(sy), _mm256_set1_ps(sz));
+        let (ox, oy, oz) = (_mm256_set1_ps(ox), _mm256_set1_ps(oy), _mm256_set1_ps(oz));
+        let az = _mm256_sub_ps(load8(block, r[2]), oz);
+        let bz = _mm256_sub_ps(load8(block, r[5]), oz);
+        let cz = _mm256_sub_ps(load8(block, r[8]), oz);
+        let (ax, ay) = (
+            shear(block, r[0], ox, sx, az),
+            shear(block, r[1], oy, sy, az),
+        );
+        let (bx, by) = (
+            shear(block, r[3], ox, sx, bz),
+            shear(block, r[4], oy, sy, bz),
+        );
+        let (cx, cy) = (
+            shear(block, r[6], ox, sx, cz),
+            shear(block, r[7], oy, sy, cz),
+        );
+        let u = _mm256_sub_ps(_mm256_mul_ps(cx, by), _mm256_mul_ps(cy, bx));
+        let v = _mm256_sub_ps(_mm256_mul_ps(ax, cy), _mm256_mul_ps(ay, cx));
+        let w = _mm256_sub_ps(_mm256_mul_ps(bx, ay), _mm256_mul_ps(by, ax));
+        let zero = _mm256_setzero_ps();
+        let fallback = _mm256_or_ps(
+            _mm256_or_ps(
+                _mm256_cmp_ps::<_CMP_EQ_OQ>(u, zero),
+                _mm256_cmp_ps::<_CMP_EQ_OQ>(v, zero),
+            ),
+            _mm256_cmp_ps::<_CMP_EQ_OQ>(w, zero),
+        );
+        let negative = _mm256_or_ps(
+            _mm256_or_ps(
+                _mm256_cmp_ps::<_CMP_LT_OQ>(u, zero),
+                _mm256_cmp_ps::<_CMP_LT_OQ>(v, zero),
+            ),
+            _mm256_cmp_ps::<_CMP_LT_OQ>(w, zero),
+        );
+        let positive = _mm256_or_ps(
+            _mm256_or_ps(
+                _mm256_cmp_ps::<_CMP_GT_OQ>(u, zero),
+                _mm256_cmp_ps::<_CMP_GT_OQ>(v, zero),
+            ),
+            _mm256_cmp_ps::<_CMP_GT_OQ>(w, zero),
+        );
+        let det = _mm256_add_ps(_mm256_add_ps(u, v), w);
+        let t_scaled = _mm256_add_ps(
+            _mm256_add_ps(
+                _mm256_mul_ps(u, _mm256_mul_ps(sz, az)),
+                _mm256_mul_ps(v, _mm256_mul_ps(sz, bz)),
+            ),
+            _mm256_mul_ps(w, _mm256_mul_ps(sz, cz)),
+        );
+        let t = _mm256_div_ps(t_scaled, det);
+        let inside = _mm256_andnot_ps(
+            _mm256_and_ps(negative, positive),
+            _mm256_cmp_ps::<_CMP_NEQ_UQ>(det, zero),
+        );
+        let in_range = _mm256_and_ps(
+            _mm256_and_ps(
+                _mm256_cmp_ps::<_CMP_GE_OQ>(t, _mm256_set1_ps(q.tmin)),
+                _mm256_cmp_ps::<_CMP_LE_OQ>(t, _mm256_set1_ps(tmax)),
+            ),
+            _mm256_cmp_ps::<_CMP_LT_OQ>(t, _mm256_set1_ps(f32::INFINITY)),
+        );
+        let fallback = _mm256_movemask_ps(fallback) as u32;
+        let hit = _mm256_movemask_ps(_mm256_and_ps(inside, in_range)) as u32 & !fallback;
+        Lanes {
+            hit,
+            fallback,
+            t,
+            v,
+            w,
+            det,
+        }
     }
 }
 
 /// The eight lanes of `v`.
-#[target_feature(enable = "avx2,fma,popcnt,lzcnt,bmi1,bmi2")]
-#[inline]
-fn lanes(v: __m256) -> [f32; 8] {
+///
+/// # Safety
+/// The CPU supports AVX.
+#[inline(always)]
+unsafe fn lanes(v: __m256) -> [f32; 8] {
     let mut out = [0f32; 8];
-    // SAFETY: `out` is [f32; 8], 32 bytes; `storeu` has no alignment need.
+    // SAFETY: AVX is available (the caller's contract); `out` is [f32; 8], 32 bytes, and
+    // `storeu` has no alignment need.
     unsafe { _mm256_storeu_ps(out.as_mut_ptr(), v) };
     out
 }
 
-/// [`super::leaf::closest_in`] for the lanes `lanes` of block `b`, in one 8-wide step. The
+/// [`super::leaf::closest_in`] for the lanes `wanted` of block `b`, in one 8-wide step. The
 /// barycentrics are divided per kept lane: the same IEEE division as the scalar test's.
-#[target_feature(enable = "avx2,fma,popcnt,lzcnt,bmi1,bmi2")]
-#[inline]
-fn closest_in_avx2(q: &TriQuery, b: usize, lanes_wanted: u32, best: &mut Best) {
+///
+/// # Safety
+/// The CPU supports AVX2.
+#[inline(always)]
+unsafe fn closest_in_avx2(q: &TriQuery, b: usize, wanted: u32, best: &mut Best) {
     let block = &q.blocks[b];
-    let result = test8(q, block, best.t);
-    let mut hit = result.hit & lanes_wanted;
+    // SAFETY: AVX2 is available (the caller's contract).
+    let result = unsafe { test8(q, block, best.t) };
+    let mut hit = result.hit & wanted;
     if hit != 0 {
-        let (t, v, w, det) = (
-            lanes(result.t),
-            lanes(result.v),
-            lanes(result.w),
-            lanes(result.det),
-        );
+        // SAFETY: as above.
+        let (t, v, w, det) = unsafe {
+            (
+                lanes(result.t),
+                lanes(result.v),
+                lanes(result.w),
+                lanes(result.det),
+            )
+        };
         while hit != 0 {
             let i = hit.trailing_zeros() as usize & 7;
             hit &= hit - 1;
@@ -245,18 +312,21 @@ fn closest_in_avx2(q: &TriQuery, b: usize, lanes_wanted: u32, best: &mut Best) {
             best.offer(h, block.ids[i]);
         }
     }
-    let fallback = result.fallback & lanes_wanted;
+    let fallback = result.fallback & wanted;
     if fallback != 0 {
         super::leaf::closest_in(q, b * BLOCK, fallback, best);
     }
 }
 
-/// [`super::leaf::any_in`] for the lanes `lanes` of block `b`, in one 8-wide step.
-#[target_feature(enable = "avx2,fma,popcnt,lzcnt,bmi1,bmi2")]
-#[inline]
-fn any_in_avx2(q: &TriQuery, b: usize, lanes: u32, tmax: f32) -> bool {
-    let result = test8(q, &q.blocks[b], tmax);
-    result.hit & lanes != 0
-        || (result.fallback & lanes != 0
-            && super::leaf::any_in(q, b * BLOCK, result.fallback & lanes, tmax))
+/// [`super::leaf::any_in`] for the lanes `wanted` of block `b`, in one 8-wide step.
+///
+/// # Safety
+/// The CPU supports AVX2.
+#[inline(always)]
+unsafe fn any_in_avx2(q: &TriQuery, b: usize, wanted: u32, tmax: f32) -> bool {
+    // SAFETY: AVX2 is available (the caller's contract).
+    let result = unsafe { test8(q, &q.blocks[b], tmax) };
+    result.hit & wanted != 0
+        || (result.fallback & wanted != 0
+            && super::leaf::any_in(q, b * BLOCK, result.fallback & wanted, tmax))
 }

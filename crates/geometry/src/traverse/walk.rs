@@ -9,26 +9,36 @@ use crate::{Hit, Ray};
 /// The root node's index.
 const ROOT: u32 = 0;
 
-/// Calls `f(block, lanes)` for the hit leaves `leaves` (bits of `node.leaf_lanes`) of `node`,
-/// once per block: a node's leaves occupy increasing slots, so leaves in the same block are
-/// consecutive and merge into one lane mask. Returns `true` as soon as `f` does.
-#[inline(always)]
-fn leaf_groups(node: &Node8, mut leaves: u32, mut f: impl FnMut(usize, u32) -> bool) -> bool {
-    let (mut block, mut lanes) = Child::slots(node.children[leaves.trailing_zeros() as usize]);
-    leaves &= leaves - 1;
-    while leaves != 0 {
-        let (b, l) = Child::slots(node.children[leaves.trailing_zeros() as usize]);
-        leaves &= leaves - 1;
-        if b == block {
-            lanes |= l;
-        } else {
-            if f(block, lanes) {
-                return true;
-            }
-            (block, lanes) = (b, l);
+/// The hit leaves of a node, merged per block: a node's leaves occupy increasing slots, so
+/// leaves in the same block are consecutive and merge into one lane mask. (An iterator rather
+/// than a closure, so that the kernels' calls stay in the `#[target_feature]` function.)
+struct LeafGroups<'a> {
+    node: &'a Node8,
+    leaves: u32,
+}
+
+impl Iterator for LeafGroups<'_> {
+    /// A block and the lanes to test in it.
+    type Item = (usize, u32);
+
+    #[inline(always)]
+    fn next(&mut self) -> Option<(usize, u32)> {
+        if self.leaves == 0 {
+            return None;
         }
+        let child = |l: u32| self.node.children[l.trailing_zeros() as usize];
+        let (block, mut lanes) = Child::slots(child(self.leaves));
+        self.leaves &= self.leaves - 1;
+        while self.leaves != 0 {
+            let (b, l) = Child::slots(child(self.leaves));
+            if b != block {
+                break;
+            }
+            lanes |= l;
+            self.leaves &= self.leaves - 1;
+        }
+        Some((block, lanes))
     }
-    f(block, lanes)
 }
 
 /// Closest hit. Among hits at exactly the same `t` the smallest caller triangle id wins, so the
@@ -57,11 +67,8 @@ pub(crate) fn closest_hit<N: NodeTest>(
         let node = &nodes[cur as usize];
         let mask = test.hits(node, &bray, best.t * bray.t_scale, &mut dist);
         let leaves = mask & node.leaf_lanes;
-        if leaves != 0 {
-            leaf_groups(node, leaves, |block, lanes| {
-                test.closest_in(&q, block, lanes, &mut best);
-                false
-            });
+        for (block, lanes) in (LeafGroups { node, leaves }) {
+            test.closest_in(&q, block, lanes, &mut best);
         }
         let inner = mask & !node.leaf_lanes;
         if inner != 0 {
@@ -96,12 +103,10 @@ pub(crate) fn any_hit<N: NodeTest>(
         let node = &nodes[cur as usize];
         let mask = test.hits(node, &bray, tmax, &mut dist);
         let leaves = mask & node.leaf_lanes;
-        if leaves != 0
-            && leaf_groups(node, leaves, |block, lanes| {
-                test.any_in(&q, block, lanes, ray.tmax)
-            })
-        {
-            return true;
+        for (block, lanes) in (LeafGroups { node, leaves }) {
+            if test.any_in(&q, block, lanes, ray.tmax) {
+                return true;
+            }
         }
         let inner = mask & !node.leaf_lanes;
         if inner != 0 {
