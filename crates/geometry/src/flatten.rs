@@ -58,7 +58,11 @@ pub(crate) fn flatten(
         });
     }
     let counts = subtree_counts(cw);
-    let mut nodes: Vec<Node8> = vec![Node8::EMPTY];
+    // The root and every node with more than MAX_LEAF triangles below it are kept.
+    let kept_nodes = 1 + counts[1..].iter().filter(|&&c| c > MAX_LEAF).count();
+    let mut nodes: Vec<Node8> = Vec::with_capacity(kept_nodes);
+    crate::hugepage::advise(&mut nodes);
+    nodes.push(Node8::EMPTY);
     let mut source: Vec<usize> = vec![0];
     let mut depth = vec![1usize];
     let mut order: Vec<u32> = Vec::with_capacity(cw.primitive_indices.len() * 5 / 4);

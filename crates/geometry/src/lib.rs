@@ -34,6 +34,7 @@ mod build;
 mod bvh;
 mod error;
 mod flatten;
+mod hugepage;
 mod node;
 mod offset;
 mod preset;

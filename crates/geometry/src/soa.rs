@@ -60,7 +60,9 @@ impl TriangleSoA {
         order: &[u32],
         scale: f32,
     ) -> Self {
-        let mut blocks = vec![EMPTY; order.len().div_ceil(BLOCK)];
+        let mut blocks = Vec::with_capacity(order.len().div_ceil(BLOCK));
+        crate::hugepage::advise(&mut blocks);
+        blocks.resize(order.len().div_ceil(BLOCK), EMPTY);
         for (slot, &id) in order.iter().enumerate() {
             if id == HOLE {
                 continue;
