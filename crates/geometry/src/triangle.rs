@@ -37,17 +37,19 @@ impl WatertightRay {
         } else {
             2
         };
-        let mut kx = (kz + 1) % 3;
-        let mut ky = (kx + 1) % 3;
+        // (kz + 1) % 3 and (kz + 2) % 3, without divisions.
+        let (mut kx, mut ky) = [(1, 2), (2, 0), (0, 1)][kz];
+        let d = direction.to_array();
+        let o = origin.to_array();
         // Swapping x and y keeps the triangle winding, so the sign of det stays meaningful.
-        if direction[kz] < 0.0 {
+        if d[kz] < 0.0 {
             std::mem::swap(&mut kx, &mut ky);
         }
-        let sz = 1.0 / direction[kz];
+        let sz = 1.0 / d[kz];
         Self {
             axes: [kx, ky, kz],
-            shear: [direction[kx] * sz, direction[ky] * sz, sz],
-            origin: [origin[kx], origin[ky], origin[kz]],
+            shear: [d[kx] * sz, d[ky] * sz, sz],
+            origin: [o[kx], o[ky], o[kz]],
         }
     }
 }

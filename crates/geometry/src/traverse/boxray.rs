@@ -57,6 +57,8 @@ impl BoxRay {
         let largest = ray.direction.abs().max_element();
         let exponent = ((largest.to_bits() >> 23) as i32).clamp(1, 253);
         let s = f32::from_bits(((254 - exponent) as u32) << 23);
+        // 1 / s = 2^(exponent - 127), also normal: exact, without a division.
+        let t_scale = f32::from_bits((exponent as u32) << 23);
         let d = (ray.direction * s).to_array();
         let inv = d.map(|c| {
             1.0 / if c.abs() < MIN_DIRECTION {
@@ -85,8 +87,8 @@ impl BoxRay {
             // The sign bit, not `< 0`: a -0 component is clamped to -MIN_DIRECTION above, and
             // the plane order must agree with that sign.
             negative: d.map(f32::is_sign_negative),
-            tmin: ray.tmin / s,
-            t_scale: 1.0 / s,
+            tmin: ray.tmin * t_scale,
+            t_scale,
         }
     }
     /// The `Node8::bounds` rows of the near planes (x, y, z) then the far planes.
