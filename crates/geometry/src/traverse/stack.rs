@@ -88,6 +88,27 @@ impl Stack {
         self.just_popped().child
     }
 
+    /// Like [`Stack::descend`] but without sorting: returns the hit child in the lowest lane
+    /// and pushes the others in lane order. For any-hit queries, where every overlapping box
+    /// must be visited unless a hit ends the walk, the order only changes how soon a hit is
+    /// found.
+    #[inline(always)]
+    pub fn descend_unsorted(&mut self, node: &Node8, mut mask: u32) -> u32 {
+        debug_assert!(mask != 0);
+        let first = node.children[mask.trailing_zeros() as usize];
+        mask &= mask - 1;
+        while mask != 0 {
+            let i = mask.trailing_zeros() as usize;
+            mask &= mask - 1;
+            self.entries[self.len] = MaybeUninit::new(Entry {
+                child: node.children[i],
+                dist: 0.0,
+            });
+            self.len += 1;
+        }
+        first
+    }
+
     /// Pops the nearest remaining child whose entry distance is at most `tmax`, skipping the
     /// others; `None` when the stack runs out.
     #[inline(always)]

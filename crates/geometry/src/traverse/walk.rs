@@ -110,7 +110,7 @@ pub(crate) fn any_hit<N: NodeTest>(
         }
         let inner = mask & !node.leaf_lanes;
         if inner != 0 {
-            cur = stack.descend(node, inner, &dist);
+            cur = stack.descend_unsorted(node, inner);
             continue;
         }
         match stack.pop_within(f32::INFINITY) {
