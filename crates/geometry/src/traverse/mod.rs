@@ -14,6 +14,7 @@
 
 mod boxray;
 mod leaf;
+mod prefetch;
 mod scalar;
 mod stack;
 mod walk;

@@ -1,5 +1,6 @@
 //! The two queries' traversal loops, generic over the kernel.
 
+use super::prefetch::prefetch_children;
 use super::stack::Stack;
 use super::{Best, BoxRay, NodeTest, TriQuery};
 use crate::node::{Child, Node8};
@@ -44,9 +45,9 @@ impl Iterator for LeafGroups<'_> {
 /// Closest hit. Among hits at exactly the same `t` the smallest caller triangle id wins, so the
 /// answer does not depend on the tree or on the order triangles are tested in.
 ///
-/// At each node the hit leaves are tested at once, then the walk descends into the nearest
-/// hit inner child; the stack is popped (skipping entries farther than the closest hit so far)
-/// when no inner child is hit.
+/// At each node the hit leaves are tested at once, the hit inner children's nodes are
+/// prefetched, then the walk descends into the nearest one; the stack is popped (skipping
+/// entries farther than the closest hit so far) when no inner child is hit.
 #[inline(always)]
 pub(crate) fn closest_hit<N: NodeTest>(
     test: N,
@@ -71,6 +72,7 @@ pub(crate) fn closest_hit<N: NodeTest>(
             test.closest_in(&q, block, lanes, &mut best);
         }
         let inner = mask & !node.leaf_lanes;
+        prefetch_children(nodes, node, inner);
         if inner != 0 {
             cur = stack.descend(node, inner, &dist);
             continue;
@@ -109,6 +111,7 @@ pub(crate) fn any_hit<N: NodeTest>(
             }
         }
         let inner = mask & !node.leaf_lanes;
+        prefetch_children(nodes, node, inner);
         if inner != 0 {
             cur = stack.descend_unsorted(node, inner);
             continue;
