@@ -241,3 +241,75 @@ fn node_box(node: &Node8) -> (Vec3, Vec3) {
         Vec3::new(hi(0), hi(1), hi(2)),
     )
 }
+
+#[cfg(test)]
+mod tests {
+    use glam::Vec3;
+
+    use crate::node::{Child, WIDTH};
+    use crate::soa::BLOCK;
+    use crate::testing::{Rng, random_mesh};
+    use crate::triangle::is_degenerate;
+    use crate::{BuildPreset, Bvh};
+
+    #[test]
+    fn converted_tree_keeps_its_invariants() {
+        let mut rng = Rng::new(5);
+        let mesh = random_mesh(&mut rng, 3000, 1.0, Vec3::ZERO);
+        for preset in BuildPreset::ALL {
+            let bvh = Bvh::build(&mesh.positions, &mesh.indices, preset).unwrap();
+            let tris = bvh.triangles();
+            let mut seen = vec![false; mesh.indices.len()];
+            for (i, node) in bvh.nodes.iter().enumerate() {
+                for lane in 0..WIDTH {
+                    let lo = |k: usize| node.bounds[2 * k][lane];
+                    let hi = |k: usize| node.bounds[2 * k + 1][lane];
+                    let c = node.children[lane];
+                    if lo(0) == f32::INFINITY {
+                        assert!((0..3).all(|k| lo(k) == f32::INFINITY && hi(k) == -f32::INFINITY));
+                        assert_eq!(node.leaf_lanes >> lane & 1, 0, "{preset:?}: empty leaf");
+                        continue;
+                    }
+                    let inside = |p: Vec3| (0..3).all(|k| lo(k) < p[k] && p[k] < hi(k));
+                    if Child::is_leaf(c) {
+                        assert_eq!(node.leaf_lanes >> lane & 1, 1, "{preset:?}");
+                        let (block, mut mask) = Child::slots(c);
+                        assert!(
+                            mask != 0 && mask < 1 << BLOCK,
+                            "{preset:?}: leaf crosses a block"
+                        );
+                        while mask != 0 {
+                            let slot = block * BLOCK + mask.trailing_zeros() as usize;
+                            mask &= mask - 1;
+                            let id = tris.original_id(slot) as usize;
+                            seen[id] = true;
+                            for &v in &mesh.indices[id] {
+                                let p = mesh.positions[v as usize] * bvh.scale;
+                                assert!(inside(p), "{preset:?}: vertex outside its leaf box");
+                            }
+                        }
+                    } else {
+                        assert_eq!(node.leaf_lanes >> lane & 1, 0, "{preset:?}");
+                        let child = &bvh.nodes[c as usize];
+                        assert!(c as usize > i, "{preset:?}: child before parent");
+                        for l in 0..WIDTH {
+                            for k in 0..3 {
+                                let (clo, chi) =
+                                    (child.bounds[2 * k][l], child.bounds[2 * k + 1][l]);
+                                assert!(clo == f32::INFINITY || (lo(k) < clo && chi < hi(k)));
+                            }
+                        }
+                    }
+                }
+            }
+            for (id, &s) in seen.iter().enumerate() {
+                let [a, b, c] = mesh.triangle(id);
+                // Degenerate triangles are left out of the tree by design.
+                assert!(
+                    s || is_degenerate(a, b, c),
+                    "{preset:?}: triangle {id} is in no leaf"
+                );
+            }
+        }
+    }
+}

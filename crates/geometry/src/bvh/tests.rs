@@ -330,3 +330,46 @@ fn coordinates_up_to_f32_max_build_and_trace() {
         assert!(hits > 100, "scale {scale:e}: {hits}");
     }
 }
+
+#[test]
+fn far_origins_with_tiny_direction_components_agree_and_terminate() {
+    // An origin coordinate of 1e30 on an axis the direction barely moves along makes
+    // `origin * inv` overflow in the box test (the clamped reciprocal is 1e18): that axis then
+    // must stop culling without poisoning the others. Rays that can reach the mesh must still
+    // hit what the brute-force reference hits.
+    let mut rng = Rng::new(31);
+    let mesh = random_mesh(&mut rng, 500, 1.0, Vec3::ZERO);
+    let mut scalar = Bvh::build(&mesh.positions, &mesh.indices, BuildPreset::Medium).unwrap();
+    let mut avx2 = scalar.clone();
+    assert!(scalar.set_kernel(Kernel::Scalar));
+    let have_avx2 = avx2.set_kernel(Kernel::Avx2);
+    let mut hits = 0;
+    for i in 0..2000 {
+        let tri = mesh.triangle(rng.below(mesh.indices.len()));
+        let target = rng.on_triangle(tri);
+        let k = i % 3;
+        let ray = if i % 2 == 0 {
+            // Parallel to the mesh far away on axis k: can never hit.
+            let mut origin = target;
+            origin[k] = 1e30;
+            let mut d = rng.direction();
+            d[k] = 1e-30;
+            Ray::new(origin, d)
+        } else {
+            // Aimed at the mesh from far along axis k, tiny components on the others.
+            let mut origin = target;
+            origin[k] += 1e6;
+            Ray::new(origin, target - origin)
+        };
+        let want = brute_force(&mesh, &ray);
+        let got = scalar.intersect(&ray);
+        assert_eq!(got.map(|h| h.triangle).is_some(), want.is_some(), "{ray:?}");
+        if have_avx2 {
+            assert!(same_hit(got, avx2.intersect(&ray)), "{ray:?}");
+            assert_eq!(scalar.occluded(&ray), avx2.occluded(&ray), "{ray:?}");
+        }
+        assert_eq!(scalar.occluded(&ray), want.is_some(), "{ray:?}");
+        hits += got.is_some() as usize;
+    }
+    assert!(hits > 500, "only {hits} hits: the aimed rays must hit");
+}
