@@ -9,8 +9,10 @@
 //!
 //! The walk ([`walk`]) descends into the nearest hit child and keeps the others on a stack
 //! sorted by entry distance ([`stack`]), as Embree's single-ray traversal does (Wald et al.
-//! 2014); a popped entry farther than the closest hit so far is skipped. A leaf is up to eight
-//! triangles in one [`TriangleSoA`] block, tested in one 8-wide step by the AVX2 kernel.
+//! 2014); a popped entry farther than the closest hit so far is skipped. (Occlusion queries push
+//! the children unsorted, which measured cheaper.) A node's hit leaves are tested right away:
+//! a leaf is up to eight triangles in one [`TriangleSoA`] block, and the AVX2 kernel tests a
+//! block in one 8-wide step.
 
 mod boxray;
 mod leaf;
