@@ -9,20 +9,19 @@
 //! Coherent Ray Tracing"; Áfra et al. 2016, "Local Shading Coherence Extraction for SIMD-Efficient
 //! Path Tracing on CPUs").
 //!
+//! Status: the ray-parallel AVX2 kernel was written for the CWBVH node layout; since traversal
+//! moved to Radiant's own 8-wide f32 nodes ([`crate::traverse`]), a packet is answered ray by
+//! ray with the single-ray kernel until that kernel is ported (see docs/benchmarks.md, render).
+//!
 //! Results are bit-identical to [`Bvh::intersect`] and [`Bvh::occluded`] ray for ray: each lane
 //! evaluates the single-ray box test's f32 operations (the same conservative slab test, so a box
 //! holding the answer is never culled) and the watertight triangle test's exact f32 operations
 //! (lanes needing the f64 fallback take the scalar test), and the closest hit is the
 //! lexicographic minimum of (t, triangle id), which does not depend on visiting order.
 
-#[cfg(target_arch = "x86_64")]
-mod avx2;
-
 #[cfg(test)]
 mod tests;
 
-#[cfg(target_arch = "x86_64")]
-use crate::traverse::Dispatch;
 use crate::{Bvh, Hit, Ray};
 
 /// Rays per packet: one per lane of an 8 × f32 register.
@@ -36,11 +35,6 @@ impl Bvh {
             rays.len() <= PACKET && hits.len() >= rays.len(),
             "packet too large"
         );
-        #[cfg(target_arch = "x86_64")]
-        if let Dispatch::Avx2(k) = self.dispatch {
-            avx2::closest(k, self, rays, hits);
-            return;
-        }
         for (ray, hit) in rays.iter().zip(hits.iter_mut()) {
             *hit = self.intersect(ray);
         }
@@ -50,10 +44,6 @@ impl Bvh {
     /// when ray `i` hits anything. The same answers as [`Bvh::occluded`] ray by ray.
     pub fn occluded_packet(&self, rays: &[Ray]) -> u8 {
         assert!(rays.len() <= PACKET, "packet too large");
-        #[cfg(target_arch = "x86_64")]
-        if let Dispatch::Avx2(k) = self.dispatch {
-            return avx2::occluded(k, self, rays);
-        }
         let mut mask = 0;
         for (i, ray) in rays.iter().enumerate() {
             mask |= (self.occluded(ray) as u8) << i;

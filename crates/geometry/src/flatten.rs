@@ -1,0 +1,315 @@
+//! Conversion of obvhs's compressed wide BVH into Radiant's traversal layout ([`Node8`]): the
+//! same tree (obvhs's SAH-driven collapse of its binary tree, Ylitie et al. 2017), with exact f32
+//! child boxes instead of 8-bit quantised ones and each leaf's triangles inside one block.
+
+use glam::Vec3;
+use obvhs::cwbvh::CwBvh;
+use obvhs::cwbvh::node::CwBvhNode;
+
+use crate::BuildError;
+use crate::node::{Child, Node8, WIDTH};
+use crate::soa::BLOCK;
+
+/// The converted tree.
+pub(crate) struct Flat {
+    /// Nodes; the root is node 0, every child after its parent.
+    pub nodes: Vec<Node8>,
+    /// Caller triangle id per slot in leaf order, `u32::MAX` for padding slots.
+    pub order: Vec<u32>,
+    /// Depth in nodes.
+    pub depth: usize,
+}
+
+/// Padding slot marker in [`Flat::order`].
+pub(crate) const HOLE: u32 = u32::MAX;
+
+/// Subtrees with at most this many triangles become one leaf: one 8-wide triangle test costs
+/// about as much as one node test, and less than a node test plus the tests of its leaves.
+pub(crate) const MAX_LEAF: usize = 8;
+
+/// Converts `cw`, built over the triangles `kept` (caller ids) of the mesh `positions` /
+/// `indices`, whose vertices are all finite.
+///
+/// Every inner child whose subtree holds at most [`MAX_LEAF`] triangles becomes one leaf with
+/// all of them (obvhs's CWBVH leaves hold at most three). The kept nodes are numbered in
+/// breadth-first order, so children come after parents. A node's leaves take increasing slots:
+/// in one block when they fit in eight slots (starting a new block if the current one has too
+/// little room), and otherwise with each leaf inside one block (a leaf that would cross a block
+/// boundary starts a new block); the slots skipped are holes.
+///
+/// Child boxes are recomputed bottom-up from the vertices: exact, and never larger than obvhs's
+/// quantised ones except for pre-split presets, whose leaf boxes cover only part of a triangle
+/// (there the whole triangle's box is used, which is conservative). Every box is then widened
+/// by one ulp per side (see below).
+///
+/// Panics if obvhs's tree refers out of bounds or stores a child before its parent: a bug in
+/// obvhs, not bad input.
+pub(crate) fn flatten(
+    cw: &CwBvh,
+    kept: &[u32],
+    positions: &[Vec3],
+    indices: &[[u32; 3]],
+) -> Result<Flat, BuildError> {
+    if cw.nodes.is_empty() {
+        return Ok(Flat {
+            nodes: Vec::new(),
+            order: Vec::new(),
+            depth: 0,
+        });
+    }
+    let counts = subtree_counts(cw);
+    // The root and every node with more than MAX_LEAF triangles below it are kept.
+    let kept_nodes = 1 + counts[1..].iter().filter(|&&c| c > MAX_LEAF).count();
+    let mut nodes: Vec<Node8> = Vec::with_capacity(kept_nodes);
+    crate::hugepage::advise(&mut nodes);
+    nodes.push(Node8::EMPTY);
+    let mut source: Vec<usize> = vec![0];
+    let mut depth = vec![1usize];
+    let mut order: Vec<u32> = Vec::with_capacity(cw.primitive_indices.len() * 5 / 4);
+    let mut leaf = Vec::with_capacity(MAX_LEAF);
+    let mut i = 0;
+    while i < nodes.len() {
+        let node = &cw.nodes[source[i]];
+        // The triangles of every slot that becomes a leaf: the node's own leaves and its
+        // collapsed inner children.
+        let leaf_slots = |slot: usize| {
+            !node.is_child_empty(slot)
+                && (node.is_leaf(slot) || counts[node.child_node_index(slot) as usize] <= MAX_LEAF)
+        };
+        let total: usize = (0..WIDTH)
+            .filter(|&s| leaf_slots(s))
+            .map(|s| slot_count(cw, &counts, s, node))
+            .sum();
+        // All of a node's leaves in one block when they fit: they are then tested together.
+        if total <= BLOCK && order.len() % BLOCK + total > BLOCK {
+            order.resize(order.len().next_multiple_of(BLOCK), HOLE);
+        }
+        for slot in 0..WIDTH {
+            if node.is_child_empty(slot) {
+                continue;
+            }
+            let child = if leaf_slots(slot) {
+                leaf.clear();
+                gather(cw, node, slot, kept, &mut leaf);
+                leaf.sort_unstable();
+                leaf.dedup();
+                if order.len() % BLOCK + leaf.len() > BLOCK {
+                    order.resize(order.len().next_multiple_of(BLOCK), HOLE);
+                }
+                let first = order.len();
+                if first + leaf.len() > Child::MAX_SLOTS {
+                    return Err(BuildError::TooManyTriangles {
+                        count: indices.len(),
+                    });
+                }
+                order.extend_from_slice(&leaf);
+                nodes[i].leaf_lanes |= 1 << slot;
+                Child::leaf(first, leaf.len())
+            } else {
+                let c = node.child_node_index(slot) as usize;
+                assert!(
+                    c > source[i] && c < cw.nodes.len(),
+                    "child {c} out of order"
+                );
+                let index = nodes.len() as u32;
+                nodes.push(Node8::EMPTY);
+                source.push(c);
+                depth.push(depth[i] + 1);
+                index
+            };
+            nodes[i].children[slot] = child;
+        }
+        i += 1;
+    }
+    order.resize(order.len().next_multiple_of(BLOCK), HOLE);
+    // Children come after parents, so a reverse pass sees every child's box before its parent.
+    for i in (0..nodes.len()).rev() {
+        for slot in 0..WIDTH {
+            if cw.nodes[source[i]].is_child_empty(slot) {
+                continue;
+            }
+            let c = nodes[i].children[slot];
+            let (lo, hi) = if Child::is_leaf(c) {
+                let (block, mask) = Child::slots(c);
+                leaf_box(&order, block, mask, positions, indices)
+            } else {
+                node_box(&nodes[c as usize])
+            };
+            // One ulp outward: a ray running exactly in a face plane with a zero (or tiny)
+            // direction component is tilted by the box test's direction clamp and would leave
+            // an exact box at t = 0. The margin costs nothing and keeps such rays inside.
+            for k in 0..3 {
+                nodes[i].bounds[2 * k][slot] = lo[k].next_down();
+                nodes[i].bounds[2 * k + 1][slot] = hi[k].next_up();
+            }
+        }
+    }
+    Ok(Flat {
+        nodes,
+        order,
+        depth: depth.into_iter().max().unwrap_or(0),
+    })
+}
+
+/// Number of triangle references below every node (children come after parents in obvhs's
+/// order, which the assertion checks).
+fn subtree_counts(cw: &CwBvh) -> Vec<usize> {
+    let mut counts = vec![0usize; cw.nodes.len()];
+    for i in (0..cw.nodes.len()).rev() {
+        let node = &cw.nodes[i];
+        counts[i] = (0..WIDTH)
+            .filter(|&s| !node.is_child_empty(s))
+            .map(|s| {
+                if node.is_leaf(s) {
+                    let (start, count) = node.child_primitives(s);
+                    assert!((start + count) as usize <= cw.primitive_indices.len());
+                    count as usize
+                } else {
+                    let c = node.child_node_index(s) as usize;
+                    assert!(
+                        c > i && c < cw.nodes.len(),
+                        "child {c} of node {i} out of order"
+                    );
+                    counts[c]
+                }
+            })
+            .sum();
+    }
+    counts
+}
+
+/// Triangle references in child `slot` of `node`.
+fn slot_count(cw: &CwBvh, counts: &[usize], slot: usize, node: &CwBvhNode) -> usize {
+    if node.is_leaf(slot) {
+        node.child_primitives(slot).1 as usize
+    } else {
+        let _ = cw;
+        counts[node.child_node_index(slot) as usize]
+    }
+}
+
+/// Appends the caller ids of every triangle below child `slot` of `node`.
+fn gather(cw: &CwBvh, node: &CwBvhNode, slot: usize, kept: &[u32], out: &mut Vec<u32>) {
+    if node.is_leaf(slot) {
+        let (start, count) = node.child_primitives(slot);
+        let refs = &cw.primitive_indices[start as usize..(start + count) as usize];
+        out.extend(refs.iter().map(|&p| kept[p as usize]));
+    } else {
+        let child = &cw.nodes[node.child_node_index(slot) as usize];
+        for s in 0..WIDTH {
+            if !child.is_child_empty(s) {
+                gather(cw, child, s, kept, out);
+            }
+        }
+    }
+}
+
+/// The box of a leaf's triangles.
+fn leaf_box(
+    order: &[u32],
+    block: usize,
+    mut mask: u32,
+    positions: &[Vec3],
+    indices: &[[u32; 3]],
+) -> (Vec3, Vec3) {
+    let (mut lo, mut hi) = (Vec3::INFINITY, Vec3::NEG_INFINITY);
+    while mask != 0 {
+        let slot = block * BLOCK + mask.trailing_zeros() as usize;
+        mask &= mask - 1;
+        for &v in &indices[order[slot] as usize] {
+            lo = lo.min(positions[v as usize]);
+            hi = hi.max(positions[v as usize]);
+        }
+    }
+    (lo, hi)
+}
+
+/// The union of a node's child boxes.
+fn node_box(node: &Node8) -> (Vec3, Vec3) {
+    let lo = |k: usize| {
+        node.bounds[2 * k]
+            .iter()
+            .fold(f32::INFINITY, |m, &x| m.min(x))
+    };
+    let hi = |k: usize| {
+        node.bounds[2 * k + 1]
+            .iter()
+            .fold(f32::NEG_INFINITY, |m, &x| m.max(x))
+    };
+    (
+        Vec3::new(lo(0), lo(1), lo(2)),
+        Vec3::new(hi(0), hi(1), hi(2)),
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use glam::Vec3;
+
+    use crate::node::{Child, WIDTH};
+    use crate::soa::BLOCK;
+    use crate::testing::{Rng, random_mesh};
+    use crate::triangle::is_degenerate;
+    use crate::{BuildPreset, Bvh};
+
+    #[test]
+    fn converted_tree_keeps_its_invariants() {
+        let mut rng = Rng::new(5);
+        let mesh = random_mesh(&mut rng, 3000, 1.0, Vec3::ZERO);
+        for preset in BuildPreset::ALL {
+            let bvh = Bvh::build(&mesh.positions, &mesh.indices, preset).unwrap();
+            let tris = bvh.triangles();
+            let mut seen = vec![false; mesh.indices.len()];
+            for (i, node) in bvh.nodes.iter().enumerate() {
+                for lane in 0..WIDTH {
+                    let lo = |k: usize| node.bounds[2 * k][lane];
+                    let hi = |k: usize| node.bounds[2 * k + 1][lane];
+                    let c = node.children[lane];
+                    if lo(0) == f32::INFINITY {
+                        assert!((0..3).all(|k| lo(k) == f32::INFINITY && hi(k) == -f32::INFINITY));
+                        assert_eq!(node.leaf_lanes >> lane & 1, 0, "{preset:?}: empty leaf");
+                        continue;
+                    }
+                    let inside = |p: Vec3| (0..3).all(|k| lo(k) < p[k] && p[k] < hi(k));
+                    if Child::is_leaf(c) {
+                        assert_eq!(node.leaf_lanes >> lane & 1, 1, "{preset:?}");
+                        let (block, mut mask) = Child::slots(c);
+                        assert!(
+                            mask != 0 && mask < 1 << BLOCK,
+                            "{preset:?}: leaf crosses a block"
+                        );
+                        while mask != 0 {
+                            let slot = block * BLOCK + mask.trailing_zeros() as usize;
+                            mask &= mask - 1;
+                            let id = tris.original_id(slot) as usize;
+                            seen[id] = true;
+                            for &v in &mesh.indices[id] {
+                                let p = mesh.positions[v as usize] * bvh.scale;
+                                assert!(inside(p), "{preset:?}: vertex outside its leaf box");
+                            }
+                        }
+                    } else {
+                        assert_eq!(node.leaf_lanes >> lane & 1, 0, "{preset:?}");
+                        let child = &bvh.nodes[c as usize];
+                        assert!(c as usize > i, "{preset:?}: child before parent");
+                        for l in 0..WIDTH {
+                            for k in 0..3 {
+                                let (clo, chi) =
+                                    (child.bounds[2 * k][l], child.bounds[2 * k + 1][l]);
+                                assert!(clo == f32::INFINITY || (lo(k) < clo && chi < hi(k)));
+                            }
+                        }
+                    }
+                }
+            }
+            for (id, &s) in seen.iter().enumerate() {
+                let [a, b, c] = mesh.triangle(id);
+                // Degenerate triangles are left out of the tree by design.
+                assert!(
+                    s || is_degenerate(a, b, c),
+                    "{preset:?}: triangle {id} is in no leaf"
+                );
+            }
+        }
+    }
+}

@@ -1,0 +1,124 @@
+//! The two queries' traversal loops, generic over the kernel.
+
+use super::prefetch::prefetch_children;
+use super::stack::Stack;
+use super::{Best, BoxRay, NodeTest, TriQuery};
+use crate::node::{Child, Node8};
+use crate::soa::TriangleSoA;
+use crate::{Hit, Ray};
+
+/// The root node's index.
+const ROOT: u32 = 0;
+
+/// The hit leaves of a node, merged per block: a node's leaves occupy increasing slots, so
+/// leaves in the same block are consecutive and merge into one lane mask. (An iterator rather
+/// than a closure, so that the kernels' calls stay in the `#[target_feature]` function.)
+struct LeafGroups<'a> {
+    node: &'a Node8,
+    leaves: u32,
+}
+
+impl Iterator for LeafGroups<'_> {
+    /// A block and the lanes to test in it.
+    type Item = (usize, u32);
+
+    #[inline(always)]
+    fn next(&mut self) -> Option<(usize, u32)> {
+        if self.leaves == 0 {
+            return None;
+        }
+        let child = |l: u32| self.node.children[l.trailing_zeros() as usize];
+        let (block, mut lanes) = Child::slots(child(self.leaves));
+        self.leaves &= self.leaves - 1;
+        while self.leaves != 0 {
+            let (b, l) = Child::slots(child(self.leaves));
+            if b != block {
+                break;
+            }
+            lanes |= l;
+            self.leaves &= self.leaves - 1;
+        }
+        Some((block, lanes))
+    }
+}
+
+/// Closest hit. Among hits at exactly the same `t` the smallest caller triangle id wins, so the
+/// answer does not depend on the tree or on the order triangles are tested in.
+///
+/// At each node the hit leaves are tested at once, the hit inner children's nodes are
+/// prefetched, then the walk descends into the nearest one; the stack is popped (skipping
+/// entries farther than the closest hit so far) when no inner child is hit.
+#[inline(always)]
+pub(crate) fn closest_hit<N: NodeTest>(
+    test: N,
+    nodes: &[Node8],
+    tris: &TriangleSoA,
+    ray: &Ray,
+) -> Option<Hit> {
+    if !ray.is_valid() || nodes.is_empty() {
+        return None;
+    }
+    let bray = BoxRay::new(ray);
+    let q = TriQuery::new(tris, ray);
+    let mut best = Best::new(ray.tmax);
+    let mut stack = Stack::new();
+    let mut dist = [0f32; 8];
+    let mut cur = ROOT;
+    loop {
+        let node = &nodes[cur as usize];
+        let mask = test.hits(node, &bray, best.t * bray.t_scale, &mut dist);
+        let leaves = mask & node.leaf_lanes;
+        for (block, lanes) in (LeafGroups { node, leaves }) {
+            test.closest_in(&q, block, lanes, &mut best);
+        }
+        let inner = mask & !node.leaf_lanes;
+        prefetch_children(nodes, node, inner);
+        if inner != 0 {
+            cur = stack.descend(node, inner, &dist);
+            continue;
+        }
+        match stack.pop_within(best.t * bray.t_scale) {
+            Some(next) => cur = next,
+            None => return best.hit(),
+        }
+    }
+}
+
+/// Whether anything is hit in `[tmin, tmax]`; stops at the first hit found.
+#[inline(always)]
+pub(crate) fn any_hit<N: NodeTest>(
+    test: N,
+    nodes: &[Node8],
+    tris: &TriangleSoA,
+    ray: &Ray,
+) -> bool {
+    if !ray.is_valid() || nodes.is_empty() {
+        return false;
+    }
+    let bray = BoxRay::new(ray);
+    let q = TriQuery::new(tris, ray);
+    let tmax = ray.tmax * bray.t_scale;
+    let mut stack = Stack::new();
+    let mut dist = [0f32; 8];
+    let mut cur = ROOT;
+    loop {
+        let node = &nodes[cur as usize];
+        let mask = test.hits(node, &bray, tmax, &mut dist);
+        let leaves = mask & node.leaf_lanes;
+        for (block, lanes) in (LeafGroups { node, leaves }) {
+            if test.any_in(&q, block, lanes, ray.tmax) {
+                return true;
+            }
+        }
+        let inner = mask & !node.leaf_lanes;
+        prefetch_children(nodes, node, inner);
+        if inner != 0 {
+            cur = stack.descend_unsorted(node, inner);
+            continue;
+        }
+        match stack.pop_within(f32::INFINITY) {
+            Some(next) => cur = next,
+            None => return false,
+        }
+    }
+}
