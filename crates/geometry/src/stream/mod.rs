@@ -1,23 +1,15 @@
-//! Packet queries: up to eight rays traced together through the wide BVH, one ray per SIMD
-//! lane (ray-parallel, where [`crate::traverse`] is child-parallel for one ray).
+//! Packet queries: up to eight rays handed to the BVH together (the wavefront integrator's
+//! sorted streams are traced through this API).
 //!
-//! A packet visits the union of the nodes its rays visit: at each node every child box is
-//! tested against all eight rays at once, and every triangle of a hit leaf against all the rays
-//! that reached it at once. Coherent rays (camera rays of one pixel, shadow rays from nearby
-//! points, rays sorted by origin and direction) share most of their nodes, so the per-node and
-//! per-triangle work is amortised over the packet (Wald et al. 2001, "Interactive Rendering with
-//! Coherent Ray Tracing"; Áfra et al. 2016, "Local Shading Coherence Extraction for SIMD-Efficient
-//! Path Tracing on CPUs").
+//! A ray-parallel packet visits the union of the nodes its rays visit and amortises each node
+//! and triangle test over its lanes (Wald et al. 2001, "Interactive Rendering with Coherent Ray
+//! Tracing"); that pays on deep trees with coherent rays. Status: each packet is answered ray by
+//! ray with the single-ray kernel. A ray-parallel AVX2 kernel on the 8-wide f32 nodes was
+//! written and measured: bit-identical, but about 5 % slower in the wavefront on the bench
+//! scenes, whose trees are too small for packets to share work (docs/benchmarks.md, "render").
 //!
-//! Status: the ray-parallel AVX2 kernel was written for the CWBVH node layout; since traversal
-//! moved to Radiant's own 8-wide f32 nodes ([`crate::traverse`]), a packet is answered ray by
-//! ray with the single-ray kernel until that kernel is ported (see docs/benchmarks.md, render).
-//!
-//! Results are bit-identical to [`Bvh::intersect`] and [`Bvh::occluded`] ray for ray: each lane
-//! evaluates the single-ray box test's f32 operations (the same conservative slab test, so a box
-//! holding the answer is never culled) and the watertight triangle test's exact f32 operations
-//! (lanes needing the f64 fallback take the scalar test), and the closest hit is the
-//! lexicographic minimum of (t, triangle id), which does not depend on visiting order.
+//! Results are the single-ray queries' ([`Bvh::intersect`], [`Bvh::occluded`]) ray for ray,
+//! which any future packet kernel must keep (the tests compare them exactly).
 
 #[cfg(test)]
 mod tests;
