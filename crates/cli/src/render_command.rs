@@ -71,13 +71,7 @@ pub fn run(args: &RenderArgs) -> Result<Finished, String> {
     for path in out.iter().chain(&args.png) {
         check_output_dir(path)?;
     }
-    let mut scene = args.scene.load()?;
-    if let Some(resolution) = args.resolution {
-        scene.camera = scene
-            .camera
-            .with_resolution(resolution)
-            .map_err(|e| format!("--resolution: {e}"))?;
-    }
+    let scene = args.scene.load_at(args.resolution)?;
     let digest = args.scene.digest()?;
     let strategy = args.strategy.strategy(&scene.render);
     let integrator = args.strategy.integrator;

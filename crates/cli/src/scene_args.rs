@@ -35,6 +35,19 @@ impl SceneArgs {
         Ok(loaded.scene)
     }
 
+    /// [`SceneArgs::load`], with the camera's resolution replaced by `resolution` if given
+    /// (`--resolution`).
+    pub fn load_at(&self, resolution: Option<[u32; 2]>) -> Result<Scene, String> {
+        let mut scene = self.load()?;
+        if let Some(resolution) = resolution {
+            scene.camera = scene
+                .camera
+                .with_resolution(resolution)
+                .map_err(|e| format!("--resolution: {e}"))?;
+        }
+        Ok(scene)
+    }
+
     /// The scene's identity for resume and merge: the file's digest, and the parameters given.
     pub fn digest(&self) -> Result<String, String> {
         let mut digest = scene_digest(&self.path)?;

@@ -94,13 +94,7 @@ pub enum ReferenceSource {
 /// Run `radiant study`; the error is one line for stderr.
 pub fn run(args: &StudyArgs) -> Result<(), String> {
     let named = strategies::parse_strategy_list(&args.strategies)?;
-    let mut scene = args.scene.load()?;
-    if let Some(resolution) = args.resolution {
-        scene.camera = scene
-            .camera
-            .with_resolution(resolution)
-            .map_err(|e| format!("--resolution: {e}"))?;
-    }
+    let scene = args.scene.load_at(args.resolution)?;
     std::fs::create_dir_all(&args.out)
         .map_err(|e| format!("cannot create {}: {e}", args.out.display()))?;
     let digest = args.scene.digest()?;
