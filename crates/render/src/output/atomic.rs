@@ -34,6 +34,17 @@ where
         path: path.to_path_buf(),
         reason: "the output path names no file".to_owned(),
     })?;
+    // A rename would replace a device, pipe or directory of that name (`--out /dev/null` run
+    // as root would replace the system's /dev/null with an image file): refuse anything but a
+    // regular file or a new name.
+    if let Ok(meta) = std::fs::metadata(path)
+        && !meta.is_file()
+    {
+        return Err(OutputError::Invalid {
+            path: path.to_path_buf(),
+            reason: "exists and is not a regular file (a directory, device or pipe); refusing to replace it".to_owned(),
+        });
+    }
     let dir = match path.parent() {
         Some(parent) if !parent.as_os_str().is_empty() => parent,
         _ => Path::new("."),
@@ -160,13 +171,17 @@ mod tests {
     }
 
     #[test]
-    fn renaming_onto_a_directory_fails_and_cleans_up() {
+    fn a_directory_is_refused_before_anything_is_written() {
         let dir = tempfile::tempdir().unwrap();
         let target = dir.path().join("occupied");
         std::fs::create_dir(&target).unwrap();
         std::fs::write(target.join("keep"), b"k").unwrap();
         let err = write_atomically(&target, |w| w.write_all(b"x")).unwrap_err();
-        assert!(matches!(err, OutputError::Io { .. }), "{err}");
+        assert!(
+            matches!(&err, OutputError::Invalid { reason, .. } if reason.contains("not a regular file")),
+            "{err}"
+        );
         assert_eq!(entries(dir.path()), ["occupied"]);
+        assert_eq!(entries(&target), ["keep"]);
     }
 }
