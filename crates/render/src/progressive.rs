@@ -37,10 +37,7 @@ impl<'s> ProgressiveRender<'s> {
     /// An empty render of `scene` with `settings` (its `spp` and `first_sample` are ignored).
     pub fn new(scene: &'s Scene, settings: &RenderSettings) -> Result<Self, RenderError> {
         let [width, height] = scene.camera.resolution;
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(settings.threads)
-            .build()
-            .map_err(RenderError::ThreadPool)?;
+        let pool = crate::render::thread_pool(settings.threads)?;
         let film = Film::new(width, height);
         let tiles = tile_grid(width, height, TILE_SIZE)
             .into_iter()

@@ -61,13 +61,18 @@ impl std::fmt::Display for RenderError {
 
 impl std::error::Error for RenderError {}
 
+/// The pool of `threads` render workers (0: all cores).
+pub(crate) fn thread_pool(threads: usize) -> Result<rayon::ThreadPool, RenderError> {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(RenderError::ThreadPool)
+}
+
 /// Render `scene` with `settings` into a film of the camera's resolution.
 pub fn render(scene: &Scene, settings: &RenderSettings) -> Result<Film, RenderError> {
     let [width, height] = scene.camera.resolution;
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(settings.threads)
-        .build()
-        .map_err(RenderError::ThreadPool)?;
+    let pool = thread_pool(settings.threads)?;
     let film = Film::new(width, height);
     let tiles = tile_grid(width, height, TILE_SIZE);
     let rendered: Vec<FilmTile> = pool.install(|| {

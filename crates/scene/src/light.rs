@@ -55,6 +55,16 @@ pub enum LightError {
     NonFinite,
 }
 
+impl LightError {
+    /// What is wrong with the shape, as the rest of a sentence that names it.
+    pub fn reason(&self) -> &'static str {
+        match self {
+            Self::ZeroArea => "has zero area",
+            Self::NonFinite => "has an area or power that is not finite",
+        }
+    }
+}
+
 impl LightTable {
     /// Add emissive `shape`, whose triangles are `first .. first + count` of `mesh`.
     pub fn push(

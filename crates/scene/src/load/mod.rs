@@ -356,10 +356,7 @@ fn add_shape(
         )
         .map(|_| ())
         .map_err(|e| {
-            let reason = match e {
-                crate::light::LightError::ZeroArea => "has zero area",
-                crate::light::LightError::NonFinite => "has an area or power that is not finite",
-            };
+            let reason = e.reason();
             SceneError::key(
                 obj_path,
                 format!("o {}", shape.name),

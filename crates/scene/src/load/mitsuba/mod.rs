@@ -218,10 +218,7 @@ fn add_shape(
         )
         .map(|_| ())
         .map_err(|e| {
-            let reason = match e {
-                crate::light::LightError::ZeroArea => "has zero area",
-                crate::light::LightError::NonFinite => "has an area or power that is not finite",
-            };
+            let reason = e.reason();
             shape
                 .el
                 .error(format!("shape `{}` is an emitter but {reason}", shape.name))
