@@ -2,38 +2,38 @@
 //! Considered Harmful"): instead of following one path to its end, each worker keeps a *wave*
 //! of paths in SoA columns and advances all of them one bounce at a time, stage by stage:
 //!
-//! 1. [`trace`]: closest hits of every live path's ray, as one stream, sorted for coherence
-//!    ([`order`]: direction octant, then the Morton code of the origin) and traced in packets of
-//!    eight rays (`radiant_geometry::Bvh::intersect_packet`);
+//! 1. [`trace`]: closest hits of every live path's ray, as one stream in row (slot) order;
 //! 2. [`emission`]: misses and emitter hits add their MIS-weighted emission (the light pdf
 //!    includes the pick probability);
-//! 3. [`sort`]: a counting sort buckets the hits by material kind, and [`shade`] runs each
-//!    kind's kernel over its bucket: light samples into the [`shadow`] queue, the continuation
-//!    direction, the throughput update and Russian roulette;
-//! 4. [`shadow`]: the shadow queue is traced as an occlusion stream (sorted by the segments'
-//!    target cell, so segments to one light go together; packets of eight where they end in the
-//!    same cell), and the unoccluded contributions are added;
+//! 3. [`shade`]: each hit is shaded through the shared scalar dispatch on its material kind
+//!    (so every kind is handled): light samples into the [`shadow`] queue, the continuation
+//!    direction, the throughput update and Russian roulette. Stages 2 and 3 run fused, row by
+//!    row, so a hit's surface is built once and never stored;
+//! 4. [`shadow`]: the shadow queue is traced as an occlusion stream, and the unoccluded
+//!    contributions are added;
 //! 5. [`paths`]: finished paths leave (compaction) and [`camera`] refills the wave from the
 //!    tile's [`budget`] of camera samples.
+//!
+//! The design's sorts (rays by direction octant and origin Morton code, shadow rays by target
+//! cell, hits bucketed by material kind) and 8-ray packets were measured and removed: on the
+//! bench scenes (tiny trees; one or two material kinds) they cost more than they saved
+//! (`docs/benchmarks.md`, "render").
 //!
 //! It is the same estimator as the [loop integrator](super::path_loop), path for path: every
 //! sample keeps its own `IndependentSampler::new(pixel, sample, seed)` stream and draws the same
 //! numbers for the same decisions, the stages perform the loop's floating-point operations in
 //! the loop's order, and results are added to the film in the loop's (pixel, sample) order. So
 //! the two integrators give bit-identical images under every strategy, whatever the thread
-//! count (the `wavefront` integration tests check this). Tracing order and packets change only
-//! when a ray is traced, never its answer: the packet queries are bit-identical to single rays.
+//! count (the `wavefront` integration tests check this).
 //!
 //! Speed against the loop is measured by the `render` bench (`docs/benchmarks.md`).
 
 pub mod budget;
 pub mod camera;
 pub mod emission;
-pub mod order;
 pub mod paths;
 pub mod shade;
 pub mod shadow;
-pub mod sort;
 pub mod trace;
 pub mod wave;
 

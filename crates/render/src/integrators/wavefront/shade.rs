@@ -1,6 +1,6 @@
-//! Stage 3b: the shading kernel, run over one material kind's bucket at a time: next-event
-//! estimation into the shadow queue, then the continuation direction, throughput update and
-//! Russian roulette.
+//! Stage 3: the shading of one path at its hit: next-event estimation into the shadow queue,
+//! then the continuation direction, throughput update and Russian roulette, all through the
+//! shared scalar dispatch on the material kind (so every kind is handled).
 
 use super::paths::PathColumns;
 use super::shadow::ShadowQueue;
@@ -23,43 +23,43 @@ pub struct VertexColumns {
     pub beta: Vec<Vec3>,
     /// Σ unoccluded light-sample contributions at the vertex.
     pub direct: Vec<Vec3>,
+    /// The rows shaded this bounce, in increasing order.
+    pub shaded: Vec<u32>,
 }
 
 impl VertexColumns {
-    /// Makes room for `n` rows (values are set by shading).
-    pub fn resize(&mut self, n: usize) {
+    /// Makes room for `n` rows (values are set by shading) and forgets the shaded rows.
+    pub fn reset(&mut self, n: usize) {
+        self.shaded.clear();
         self.beta.resize(n, Vec3::ZERO);
         self.direct.resize(n, Vec3::ZERO);
     }
 }
 
-/// Shades the rows `rows` (all of one material kind): for each, queues its light samples, then
-/// samples the continuation (the loop integrator's second half of a bounce, operation for
-/// operation, drawing the same numbers from the path's stream). A path that ends here has
-/// `alive` cleared; one that goes on gets its next ray, throughput, depth and MIS state.
+/// Shades path `i` at `s`: queues its light samples, then samples the continuation (the loop
+/// integrator's second half of a bounce, operation for operation, drawing the same numbers from
+/// the path's stream). Returns whether the path goes on; one that does gets its next ray,
+/// throughput, depth and MIS state.
 #[allow(clippy::too_many_arguments)]
-pub fn shade_bucket(
+#[inline]
+pub fn shade_row(
     scene: &Scene,
     strategy: &Strategy,
     policy: RoulettePolicy,
-    rows: &[u32],
-    surface: &[SurfaceHit],
+    i: usize,
+    s: &SurfaceHit,
     paths: &mut PathColumns,
-    alive: &mut [bool],
     vertex: &mut VertexColumns,
     queue: &mut ShadowQueue,
-) {
-    for &row in rows {
-        let i = row as usize;
-        let s = &surface[i];
-        vertex.beta[i] = paths.beta[i];
-        vertex.direct[i] = Vec3::ZERO;
-        let sampler = &mut paths.sampler[i];
-        sample_lights(scene, strategy, s, sampler, |ls| {
-            queue.push(row, &light_shadow_ray(s, &ls), ls.contribution);
-        });
-        alive[i] = continue_row(scene, policy, strategy, s, paths, i);
-    }
+) -> bool {
+    vertex.beta[i] = paths.beta[i];
+    vertex.direct[i] = Vec3::ZERO;
+    vertex.shaded.push(i as u32);
+    let sampler = &mut paths.sampler[i];
+    sample_lights(scene, strategy, s, sampler, |ls| {
+        queue.push(i as u32, light_shadow_ray(s, &ls), ls.contribution);
+    });
+    continue_row(scene, policy, strategy, s, paths, i)
 }
 
 /// The continuation of path `i` at `s` ([`continue_path`]) written back into its row. Returns

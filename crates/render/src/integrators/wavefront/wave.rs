@@ -1,35 +1,31 @@
 //! One worker's wave: the path columns, the per-bounce scratch columns and queues, and the
-//! bounce loop that runs the five stages until the tile's budget is spent.
+//! bounce loop that runs the stages until the tile's budget is spent.
 
 use super::budget::Budget;
 use super::camera::refill;
-use super::emission::gather_emission;
-use super::order::Bounds;
+use super::emission::{add_background, add_emission};
 use super::paths::PathColumns;
-use super::shade::{VertexColumns, shade_bucket};
+use super::shade::{VertexColumns, shade_row};
 use super::shadow::ShadowQueue;
-use super::sort::KindBuckets;
-use super::trace::{TraceScratch, trace_closest};
-use crate::shading::surface::SurfaceHit;
+use super::trace::trace_closest;
+use crate::shading::surface::surface_hit;
 use crate::strategy::Strategy;
 use glam::Vec3;
-use radiant_geometry::HitBatch;
-use radiant_scene::{MaterialKind, Scene};
+use radiant_geometry::Hit;
+use radiant_scene::Scene;
 use std::ops::Range;
 
-/// Paths in flight per wave. Large enough that the stages run long loops over columns, small
-/// enough that a wave's columns stay in the core's L2 cache.
-pub const WAVE_SIZE: usize = 2048;
+/// Paths in flight per wave. Small enough that a wave's columns (about 300 bytes a path with
+/// its hit, vertex and shadow rows) stay in the core's L1 and L2 caches from stage to stage;
+/// large enough that the per-bounce fixed costs are spread over many paths.
+pub const WAVE_SIZE: usize = 256;
 
 /// A wave and its scratch space, reused from tile to tile (nothing is allocated per path).
 #[derive(Debug, Default)]
 pub struct Wave {
     paths: PathColumns,
-    hits: HitBatch,
-    surface: Vec<SurfaceHit>,
+    hits: Vec<Option<Hit>>,
     alive: Vec<bool>,
-    buckets: KindBuckets,
-    trace: TraceScratch,
     vertex: VertexColumns,
     shadow: ShadowQueue,
     /// Per-slot radiance of the tile's budget.
@@ -50,10 +46,8 @@ impl Wave {
         self.results.clear();
         self.results.resize(slots.len(), Vec3::ZERO);
         self.paths.clear();
-        let policy = strategy.roulette();
         let first = slots.start;
         let mut pending = slots;
-        let bounds = Bounds::of(&scene.mesh.positions);
         loop {
             refill(
                 scene,
@@ -67,34 +61,10 @@ impl Wave {
             if self.paths.is_empty() {
                 break;
             }
-            trace_closest(scene, &bounds, &self.paths, &mut self.hits, &mut self.trace);
-            gather_emission(
-                scene,
-                strategy,
-                &mut self.paths,
-                &self.hits,
-                &mut self.surface,
-                &mut self.alive,
-            );
-            self.buckets.sort(&self.alive, &self.surface);
-            self.vertex.resize(self.paths.len());
-            self.shadow.clear();
-            for kind in MaterialKind::ALL {
-                shade_bucket(
-                    scene,
-                    strategy,
-                    policy,
-                    self.buckets.of(kind),
-                    &self.surface,
-                    &mut self.paths,
-                    &mut self.alive,
-                    &mut self.vertex,
-                    &mut self.shadow,
-                );
-            }
-            self.shadow
-                .resolve(scene, &bounds, &mut self.trace, &mut self.vertex.direct);
-            for &row in &self.buckets.rows {
+            trace_closest(scene, &self.paths, &mut self.hits);
+            self.shade(scene, strategy);
+            self.shadow.resolve(scene, &mut self.vertex.direct);
+            for &row in &self.vertex.shaded {
                 let i = row as usize;
                 self.paths.radiance[i] += self.vertex.beta[i] * self.vertex.direct[i];
             }
@@ -103,5 +73,36 @@ impl Wave {
                 .compact(&self.alive, |slot, l| results[(slot - first) as usize] = l);
         }
         &self.results
+    }
+
+    /// Stages 2 and 3 fused, row by row: each hit's surface is built once, adds its emission
+    /// and is shaded while it is in registers (no per-bounce surface column is written and read
+    /// back). Sets `alive` for the paths that go on.
+    fn shade(&mut self, scene: &Scene, strategy: &Strategy) {
+        let policy = strategy.roulette();
+        let n = self.paths.len();
+        self.alive.clear();
+        self.alive.resize(n, false);
+        self.vertex.reset(n);
+        self.shadow.clear();
+        for i in 0..n {
+            let Some(hit) = self.hits[i] else {
+                add_background(scene, &mut self.paths, i);
+                continue;
+            };
+            let s = surface_hit(scene, self.paths.direction[i], &hit);
+            if add_emission(scene, strategy, &mut self.paths, i, &s) {
+                self.alive[i] = shade_row(
+                    scene,
+                    strategy,
+                    policy,
+                    i,
+                    &s,
+                    &mut self.paths,
+                    &mut self.vertex,
+                    &mut self.shadow,
+                );
+            }
+        }
     }
 }
