@@ -6,3 +6,4 @@ pub mod continuation;
 pub mod direction;
 pub mod light_sampling;
 pub mod surface;
+pub mod triangle_facts;

@@ -1,7 +1,8 @@
 //! What a path knows at a surface hit.
 
+use super::triangle_facts::{TriangleFacts, barycentric_point_with};
 use glam::Vec3;
-use radiant_geometry::{Hit, barycentric_point};
+use radiant_geometry::Hit;
 use radiant_sampling::frame::Frame;
 use radiant_scene::{MaterialRef, Scene};
 
@@ -40,13 +41,26 @@ pub struct SurfaceHit {
 /// The surface hit of a ray along unit direction `d` that hit `hit`.
 #[inline]
 pub fn surface_hit(scene: &Scene, d: Vec3, hit: &Hit) -> SurfaceHit {
+    let facts = TriangleFacts::of(scene, hit.triangle as usize);
+    surface_hit_on(scene, d, hit, &facts)
+}
+
+/// [`surface_hit`] with the hit triangle's `facts` given (from a [`super::triangle_facts::
+/// TriangleTable`]); the same result bit for bit.
+#[inline]
+pub fn surface_hit_on(scene: &Scene, d: Vec3, hit: &Hit, facts: &TriangleFacts) -> SurfaceHit {
     let t = hit.triangle as usize;
-    let (p, p_error) = barycentric_point(scene.mesh.corners(t), hit.u, hit.v);
+    let (p, p_error) =
+        barycentric_point_with(scene.mesh.corners(t), hit.u, hit.v, facts.test_error);
     let wo = -d;
-    let ng_front = scene.mesh.geometric_normal(t);
+    let ng_front = facts.ng_front;
     let front = ng_front.dot(wo) >= 0.0;
     let ng = if front { ng_front } else { -ng_front };
-    let mut ns = scene.mesh.shading_normal(t, hit.u, hit.v);
+    let mut ns = if facts.flat {
+        ng_front
+    } else {
+        scene.mesh.shading_normal(t, hit.u, hit.v)
+    };
     if ns.dot(ng) < 0.0 {
         ns = -ns;
     }
@@ -55,8 +69,6 @@ pub fn surface_hit(scene: &Scene, d: Vec3, hit: &Hit) -> SurfaceHit {
         ns = ng;
     }
     let frame = Frame::from_normal(ns);
-    let shape = scene.mesh.shape[t] as usize;
-    let material_id = scene.shapes.material[shape] as usize;
     SurfaceHit {
         p,
         p_error,
@@ -64,9 +76,9 @@ pub fn surface_hit(scene: &Scene, d: Vec3, hit: &Hit) -> SurfaceHit {
         frame,
         wo_local: frame.to_local(wo),
         wo,
-        material: scene.shapes.material_ref[shape],
-        reflects: front || !scene.materials.one_sided[material_id],
-        light: scene.shapes.light[shape],
+        material: facts.material,
+        reflects: front || !facts.one_sided,
+        light: facts.light,
         front,
         triangle: hit.triangle,
     }

@@ -8,7 +8,8 @@ use super::paths::PathColumns;
 use super::shade::{VertexColumns, shade_row};
 use super::shadow::ShadowQueue;
 use super::trace::trace_closest;
-use crate::shading::surface::surface_hit;
+use crate::shading::surface::{surface_hit, surface_hit_on};
+use crate::shading::triangle_facts::TriangleTable;
 use crate::strategy::Strategy;
 use glam::Vec3;
 use radiant_geometry::Hit;
@@ -20,6 +21,10 @@ use std::ops::Range;
 /// large enough that the per-bounce fixed costs are spread over many paths.
 pub const WAVE_SIZE: usize = 256;
 
+/// Meshes up to this many triangles have their triangle facts memoised per run (at most 2.4 MB
+/// a worker); larger ones build every surface from the scene.
+pub const MAX_TABLE_TRIANGLES: usize = 1 << 16;
+
 /// A wave and its scratch space, reused from tile to tile (nothing is allocated per path).
 #[derive(Debug, Default)]
 pub struct Wave {
@@ -28,6 +33,10 @@ pub struct Wave {
     alive: Vec<bool>,
     vertex: VertexColumns,
     shadow: ShadowQueue,
+    /// The scene's triangle facts, memoised in this run when `use_table`.
+    triangles: TriangleTable,
+    /// Whether surfaces are built from `triangles` rather than from the scene.
+    use_table: bool,
     /// Per-slot radiance of the tile's budget.
     results: Vec<Vec3>,
 }
@@ -46,6 +55,10 @@ impl Wave {
         self.results.clear();
         self.results.resize(slots.len(), Vec3::ZERO);
         self.paths.clear();
+        self.use_table = scene.mesh.triangle_count() <= MAX_TABLE_TRIANGLES;
+        if self.use_table {
+            self.triangles.begin(scene);
+        }
         let first = slots.start;
         let mut pending = slots;
         loop {
@@ -75,7 +88,8 @@ impl Wave {
         &self.results
     }
 
-    /// Stages 2 and 3 fused, row by row: each hit's surface is built once, adds its emission
+    /// Stages 2 and 3 fused, row by row: each hit's surface is built once (from the stored
+    /// triangle facts when the run has them), adds its emission
     /// and is shaded while it is in registers (no per-bounce surface column is written and read
     /// back). Sets `alive` for the paths that go on.
     fn shade(&mut self, scene: &Scene, strategy: &Strategy) {
@@ -90,7 +104,13 @@ impl Wave {
                 add_background(scene, &mut self.paths, i);
                 continue;
             };
-            let s = surface_hit(scene, self.paths.direction[i], &hit);
+            let d = self.paths.direction[i];
+            let s = if self.use_table {
+                let facts = self.triangles.get(scene, hit.triangle as usize);
+                surface_hit_on(scene, d, &hit, facts)
+            } else {
+                surface_hit(scene, d, &hit)
+            };
             if add_emission(scene, strategy, &mut self.paths, i, &s) {
                 self.alive[i] = shade_row(
                     scene,
