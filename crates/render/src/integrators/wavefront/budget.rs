@@ -56,6 +56,49 @@ impl Budget {
     }
 }
 
+/// A position in a budget's slot order that steps to the next slot without dividing: the
+/// slot, its full-image pixel and its sample index, as [`Budget::pixel`] and [`Budget::sample`]
+/// give them (two integer divisions and a remainder per slot, which the loop integrator's
+/// nested loops never pay).
+///
+/// Invariant: `pixel == budget.pixel(slot)` and `sample == budget.sample(slot)` for every
+/// `slot < budget.len()`.
+#[derive(Clone, Copy, Debug)]
+pub struct SlotCursor {
+    /// The slot.
+    pub slot: u32,
+    /// Its pixel (x, y).
+    pub pixel: (u32, u32),
+    /// Its sample index.
+    pub sample: u32,
+}
+
+impl SlotCursor {
+    /// The cursor at `slot` (one division, once).
+    pub fn at(budget: &Budget, slot: u32) -> Self {
+        Self {
+            slot,
+            pixel: budget.pixel(slot),
+            sample: budget.sample(slot),
+        }
+    }
+
+    /// Steps to the next slot.
+    #[inline]
+    pub fn advance(&mut self, budget: &Budget) {
+        self.slot += 1;
+        self.sample += 1;
+        if self.sample == budget.first_sample + budget.spp {
+            self.sample = budget.first_sample;
+            self.pixel.0 += 1;
+            if self.pixel.0 == budget.bounds.x + budget.bounds.width {
+                self.pixel.0 = budget.bounds.x;
+                self.pixel.1 += 1;
+            }
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -90,5 +133,31 @@ mod tests {
             .collect();
         assert_eq!(got, expected);
         assert_eq!(budget.pixel_index(17, 33), 3317);
+    }
+
+    #[test]
+    fn the_cursor_steps_through_the_slots_as_pixel_and_sample_number_them() {
+        for (width, spp, first) in [(3, 4, 10), (1, 1, 0), (5, 1, 2), (1, 3, 0)] {
+            let budget = Budget {
+                bounds: TileBounds {
+                    x: 16,
+                    y: 32,
+                    width,
+                    height: 2,
+                },
+                spp,
+                first_sample: first,
+                image_width: 100,
+            };
+            for start in 0..budget.len() as u32 {
+                let mut cursor = SlotCursor::at(&budget, start);
+                for slot in start..budget.len() as u32 {
+                    assert_eq!(cursor.slot, slot);
+                    assert_eq!(cursor.pixel, budget.pixel(slot), "slot {slot}");
+                    assert_eq!(cursor.sample, budget.sample(slot), "slot {slot}");
+                    cursor.advance(&budget);
+                }
+            }
+        }
     }
 }

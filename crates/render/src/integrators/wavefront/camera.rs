@@ -1,6 +1,6 @@
 //! Stage 5b: refill the wave with camera paths, in slot order, until the budget is spent.
 
-use super::budget::Budget;
+use super::budget::{Budget, SlotCursor};
 use super::paths::PathColumns;
 use crate::pixel_filter::sample_film_position;
 use crate::strategy::Strategy;
@@ -26,13 +26,22 @@ pub fn refill(
         return;
     }
     let camera = &scene.camera;
-    while paths.len() < capacity && pending.start < pending.end {
-        let slot = pending.start;
-        pending.start += 1;
-        let (x, y) = budget.pixel(slot);
-        let mut sampler =
-            IndependentSampler::new(budget.pixel_index(x, y), budget.sample(slot) as u64, seed);
-        let film = sample_film_position(strategy.pixel_filter, x, y, sampler.next_2d());
-        paths.push_camera(slot, camera.position, camera.direction(film), sampler);
+    if paths.len() >= capacity || pending.start >= pending.end {
+        return;
     }
+    let mut cursor = SlotCursor::at(budget, pending.start);
+    while paths.len() < capacity && cursor.slot < pending.end {
+        let (x, y) = cursor.pixel;
+        let mut sampler =
+            IndependentSampler::new(budget.pixel_index(x, y), cursor.sample as u64, seed);
+        let film = sample_film_position(strategy.pixel_filter, x, y, sampler.next_2d());
+        paths.push_camera(
+            cursor.slot,
+            camera.position,
+            camera.direction(film),
+            sampler,
+        );
+        cursor.advance(budget);
+    }
+    pending.start = cursor.slot;
 }

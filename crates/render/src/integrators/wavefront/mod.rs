@@ -78,9 +78,11 @@ pub fn add_tile_samples(scene: &Scene, settings: &RenderSettings, tile: &mut Fil
                 &budget,
                 start..end,
             );
-            for (slot, &radiance) in (start..end).zip(results) {
-                let (x, y) = budget.pixel(slot);
+            let mut cursor = budget::SlotCursor::at(&budget, start);
+            for &radiance in results {
+                let (x, y) = cursor.pixel;
                 tile.add_sample(x, y, radiance);
+                cursor.advance(&budget);
             }
             start = end;
         }
