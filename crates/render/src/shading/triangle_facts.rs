@@ -134,6 +134,44 @@ mod tests {
     use super::*;
     use radiant_geometry::barycentric_point;
 
+    fn scene(name: &str) -> Scene {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join(format!("../../scenes/{name}/scene.toml"));
+        radiant_scene::load_scene(path).unwrap()
+    }
+
+    /// The facts as comparable bits.
+    fn bits(f: &TriangleFacts) -> String {
+        let n = f.ng_front.to_array().map(f32::to_bits);
+        let e = f.test_error.to_bits();
+        format!(
+            "{n:?} {e} {} {:?} {} {:?}",
+            f.flat, f.material, f.one_sided, f.light
+        )
+    }
+
+    #[test]
+    fn the_table_gives_each_generations_scene_its_own_facts() {
+        let (cornell, veach) = (scene("cornell-box"), scene("veach-mis"));
+        let mut table = TriangleTable::default();
+        for scene in [&cornell, &veach, &cornell] {
+            table.begin(scene);
+            // Twice: derived on first use, then read back.
+            for _ in 0..2 {
+                for t in (0..scene.mesh.triangle_count()).rev() {
+                    let expected = TriangleFacts::of_with_flat(scene, t);
+                    assert_eq!(bits(table.get(scene, t)), bits(&expected), "triangle {t}");
+                }
+            }
+        }
+        // The control: the scenes' first triangles differ, so a row kept from the previous
+        // generation would have been caught.
+        assert_ne!(
+            bits(&TriangleFacts::of_with_flat(&cornell, 0)),
+            bits(&TriangleFacts::of_with_flat(&veach, 0))
+        );
+    }
+
     /// A small deterministic generator of awkward floats (no external RNG needed).
     fn values(mut state: u64) -> impl FnMut() -> f32 {
         move || {

@@ -16,10 +16,11 @@ use radiant_geometry::Hit;
 use radiant_scene::Scene;
 use std::ops::Range;
 
-/// Paths in flight per wave. Small enough that a wave's columns (about 300 bytes a path with
-/// its hit, vertex and shadow rows) stay in the core's L1 and L2 caches from stage to stage;
-/// large enough that the per-bounce fixed costs are spread over many paths.
-pub const WAVE_SIZE: usize = 256;
+/// Paths in flight per wave. Small, so that a wave's columns (about 200 bytes a path with its
+/// hit, vertex and shadow rows) stay in the core's 32 KB L1 data cache from stage to stage:
+/// against 256 paths, 64 take the same instructions and a third of the L1 misses on the Cornell
+/// box (callgrind, `docs/benchmarks.md`).
+pub const WAVE_SIZE: usize = 64;
 
 /// Meshes up to this many triangles have their triangle facts memoised per run (at most 2.4 MB
 /// a worker); larger ones build every surface from the scene.
