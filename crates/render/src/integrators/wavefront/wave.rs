@@ -22,7 +22,7 @@ use std::ops::Range;
 /// box (callgrind, `docs/benchmarks.md`).
 pub const WAVE_SIZE: usize = 64;
 
-/// Meshes up to this many triangles have their triangle facts memoised per run (at most 2.4 MB
+/// Meshes up to this many triangles have their triangle facts memoised per run (under 3 MB
 /// a worker); larger ones build every surface from the scene.
 pub const MAX_TABLE_TRIANGLES: usize = 1 << 16;
 
