@@ -40,8 +40,15 @@
 //!   against 262144. Measured: largest |z| 4.23 over the 108 direct-light films (threshold
 //!   4.66) and 3.81 over the 36 full-depth ones; the negative control passes 10% of its
 //!   pixel-channels, |z| up to 24.
+//! - `veach-mis`, the whole image at 8 × 4 pixels and full depth (8 segments): the 24
+//!   combinations of BSDF direction sampling with MIS (balance or power) × light_select × rr,
+//!   which are well-behaved everywhere, the smooth plates included, at 16384 spp against
+//!   262144. Measured: largest |z| 3.15 (threshold 4.48); the negative control passes 22% of
+//!   its pixel-channels, |z| up to 171. On the whole image the uniform and cosine MIS films fail
+//!   (|z| 5–24 on the smooth plates, where neither of their techniques finds the reflection of
+//!   the large lights often enough), which is why they are tested on the rough plates only.
 //!
-//! The four tests take about 75 s of CPU time (about 40 s on two otherwise idle cores).
+//! The five tests take about 110 s of CPU time (about 60 s on two otherwise idle cores).
 
 use glam::Vec3;
 use radiant_render::compare::{sidak_level, z_test_films};
@@ -191,6 +198,35 @@ fn every_bsdf_sampled_strategy_with_light_sampling_agrees_on_veach_mis() {
         .collect();
     let failures = disagreements(&scene, &reference, &strategies, |_| VEACH_SPP);
     assert_all_agree(&failures, strategies.len());
+}
+
+/// The whole veach-mis image at 8 × 4 pixels, full depth, for every strategy that combines
+/// BSDF sampling with light sampling by MIS (the combinations that are well-behaved everywhere,
+/// the smooth plates included; see the module docs for the others).
+/// The negative control (the light pdf without the pick probability) is rejected there too,
+/// as one film of that family.
+#[test]
+fn every_mis_strategy_with_bsdf_sampling_agrees_on_the_whole_veach_mis_image() {
+    let scene = scene("veach-mis", [8, 4]);
+    let base = base(&scene, 8);
+    let reference = film(&scene, base, VEACH_REFERENCE_SPP, 1);
+    let strategies: Vec<Strategy> = combinations(base, &LIGHT_SAMPLING_DIRECT)
+        .into_iter()
+        .filter(|s| s.direction == DirectionSampling::Bsdf && s.direct != DirectLighting::Light)
+        .collect();
+    let failures = disagreements(&scene, &reference, &strategies, |_| VEACH_SPP);
+    assert_all_agree(&failures, strategies.len());
+    let faulty = Strategy {
+        fault: Fault::OmitPickProbability,
+        ..base
+    };
+    let outcome = agrees(
+        &film(&scene, faulty, VEACH_SPP, 7),
+        &reference,
+        strategies.len(),
+    );
+    eprintln!("negative control: {outcome:?}");
+    assert!(outcome.is_err(), "the faulty light pdf passed");
 }
 
 /// Samples per pixel of the veach-mis films and of their reference.
