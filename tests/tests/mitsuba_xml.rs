@@ -284,12 +284,13 @@ fn every_plugin_scene_loads_and_renders() {
 /// The plugin scenes Mitsuba 3.9.1 rendered (scalar_rgb, 16384 spp, seed 0, box filter) into
 /// tests/scenes/mitsuba-xml/references/NAME.exr with references/generate.py.
 ///
-/// `obj.xml` and `ply.xml` are rendered there too but not compared: they shade coarse meshes
-/// with interpolated vertex normals, and Radiant's shading-normal convention gives means 1.8%
-/// and 1.5% above Mitsuba's (z ≈ 20–34). The import itself agrees there: the vertex normals
-/// are Mitsuba's to 1e-6, and the same meshes with `face_normals` (ply's `Big`) match within
-/// 0.03%. That is a renderer difference, reported separately.
-const MITSUBA_RENDERED: [&str; 9] = [
+/// `obj.xml` and `ply.xml` shade coarse meshes with interpolated vertex normals: they agree
+/// since the renderer, like Mitsuba, shows black where the viewer is below the shading normal's
+/// horizon (before, it shaded those points with the geometric normal and came out 1.8% and 1.5%
+/// brighter, z ≈ 20–34).
+const MITSUBA_RENDERED: [&str; 11] = [
+    "obj",
+    "ply",
     "rectangle",
     "cube",
     "sphere",

@@ -27,7 +27,8 @@ pub struct SurfaceHit {
     pub wo: Vec3,
     /// The material's kind and row.
     pub material: MaterialRef,
-    /// Whether the BSDF reflects on this side: false for the back of a one-sided material.
+    /// Whether the BSDF reflects on this side: false for the back of a one-sided material and
+    /// for a viewer below the shading normal's horizon.
     pub reflects: bool,
     /// The shape's light, if the shape emits.
     pub light: Option<u32>,
@@ -50,8 +51,11 @@ pub fn surface_hit(scene: &Scene, d: Vec3, hit: &Hit) -> SurfaceHit {
     if ns.dot(ng) < 0.0 {
         ns = -ns;
     }
-    // A shading normal that leaves the viewer below the horizon shades with the geometric one.
-    if ns.dot(wo) <= 0.0 {
+    // A viewer below the shading normal's horizon sees a black surface, as in Mitsuba 3 and
+    // pbrt-v4 (their BSDFs are 0 when cosθo ≤ 0 in the shading frame); the frame falls back to
+    // the geometric normal only to keep `wo_local.z ≥ 0`.
+    let above_shading_horizon = ns.dot(wo) > 0.0;
+    if !above_shading_horizon {
         ns = ng;
     }
     let frame = Frame::from_normal(ns);
@@ -65,7 +69,7 @@ pub fn surface_hit(scene: &Scene, d: Vec3, hit: &Hit) -> SurfaceHit {
         wo_local: frame.to_local(wo),
         wo,
         material: scene.shapes.material_ref[shape],
-        reflects: front || !scene.materials.one_sided[material_id],
+        reflects: above_shading_horizon && (front || !scene.materials.one_sided[material_id]),
         light: scene.shapes.light[shape],
         front,
         triangle: hit.triangle,
