@@ -4,6 +4,7 @@
 //! - [`Scene`]: camera, [`TriangleMesh`], [`Shapes`], [`MaterialTable`], [`LightTable`],
 //!   background and the [`Bvh`](radiant_geometry::Bvh);
 //! - [`bsdf`]: the BSDFs, in the local shading frame;
+//! - [`texture`]: bitmap textures (PNG, JPEG) read as Mitsuba reads them;
 //! - [`load`]: the TOML + OBJ/MTL loader, documented key by key in `docs/scene-format.md`.
 
 pub mod bsdf;
@@ -16,6 +17,7 @@ pub mod mesh;
 pub mod render_defaults;
 pub mod scene;
 pub mod shape;
+pub mod texture;
 
 pub use camera::{Camera, FovAxis};
 pub use error::{Location, SceneError};
