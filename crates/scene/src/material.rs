@@ -1,6 +1,7 @@
 //! Materials stored per kind, so that only kinds present in a scene get work.
 
 use crate::bsdf::{Conductor, Diffuse, RoughConductor};
+use crate::texture::{Bitmap, TexturedDiffuse};
 
 /// The kinds of material Radiant shades. Each kind has its own table and shading kernel.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -12,11 +13,18 @@ pub enum MaterialKind {
     RoughConductor = 1,
     /// Smooth mirror, a Dirac delta ([`Conductor`]).
     Conductor = 2,
+    /// Lambertian reflection with a bitmap albedo ([`TexturedDiffuse`]).
+    TexturedDiffuse = 3,
 }
 
 impl MaterialKind {
     /// Every kind, in table order.
-    pub const ALL: [MaterialKind; 3] = [Self::Diffuse, Self::RoughConductor, Self::Conductor];
+    pub const ALL: [MaterialKind; 4] = [
+        Self::Diffuse,
+        Self::RoughConductor,
+        Self::Conductor,
+        Self::TexturedDiffuse,
+    ];
 
     /// The kind's name as scene files spell it.
     pub fn name(self) -> &'static str {
@@ -24,6 +32,7 @@ impl MaterialKind {
             Self::Diffuse => "diffuse",
             Self::RoughConductor => "rough_conductor",
             Self::Conductor => "conductor",
+            Self::TexturedDiffuse => "textured_diffuse",
         }
     }
 }
@@ -46,6 +55,8 @@ pub enum MaterialDesc {
     RoughConductor(RoughConductor),
     /// A smooth mirror.
     Conductor(Conductor),
+    /// A Lambertian surface with a bitmap albedo.
+    TexturedDiffuse(TexturedDiffuse),
 }
 
 impl MaterialDesc {
@@ -55,6 +66,7 @@ impl MaterialDesc {
             Self::Diffuse(_) => MaterialKind::Diffuse,
             Self::RoughConductor(_) => MaterialKind::RoughConductor,
             Self::Conductor(_) => MaterialKind::Conductor,
+            Self::TexturedDiffuse(_) => MaterialKind::TexturedDiffuse,
         }
     }
 }
@@ -63,7 +75,7 @@ impl MaterialDesc {
 /// kind.
 ///
 /// Invariants: `names`, `refs` and `one_sided` have one entry per global id; `refs[i]` indexes
-/// the table of its kind. A material that is `one_sided` is black seen from its back face;
+/// the table of its kind; every `textured_diffuse[i].texture` indexes `textures`. A material that is `one_sided` is black seen from its back face;
 /// otherwise shading flips to the side of wo (the default).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct MaterialTable {
@@ -79,6 +91,10 @@ pub struct MaterialTable {
     pub rough_conductor: Vec<RoughConductor>,
     /// The mirror table.
     pub conductor: Vec<Conductor>,
+    /// The textured-diffuse table.
+    pub textured_diffuse: Vec<TexturedDiffuse>,
+    /// The bitmaps textured materials read (empty in scenes without textures).
+    pub textures: Vec<Bitmap>,
 }
 
 impl MaterialTable {
@@ -88,6 +104,7 @@ impl MaterialTable {
             MaterialDesc::Diffuse(m) => push_row(&mut self.diffuse, m),
             MaterialDesc::RoughConductor(m) => push_row(&mut self.rough_conductor, m),
             MaterialDesc::Conductor(m) => push_row(&mut self.conductor, m),
+            MaterialDesc::TexturedDiffuse(m) => push_row(&mut self.textured_diffuse, m),
         };
         self.names.push(name.to_owned());
         self.refs.push(MaterialRef {
@@ -104,6 +121,7 @@ impl MaterialTable {
             MaterialKind::Diffuse => self.diffuse.len(),
             MaterialKind::RoughConductor => self.rough_conductor.len(),
             MaterialKind::Conductor => self.conductor.len(),
+            MaterialKind::TexturedDiffuse => self.textured_diffuse.len(),
         }
     }
 
@@ -118,6 +136,13 @@ impl MaterialTable {
     /// The global id of the material called `name`.
     pub fn id_of(&self, name: &str) -> Option<u32> {
         self.names.iter().position(|n| n == name).map(|i| i as u32)
+    }
+}
+
+impl MaterialTable {
+    /// Files a bitmap for textured materials to read; returns its index in `textures`.
+    pub fn push_texture(&mut self, bitmap: Bitmap) -> u32 {
+        push_row(&mut self.textures, bitmap)
     }
 }
 

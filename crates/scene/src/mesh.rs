@@ -1,6 +1,6 @@
 //! The scene's triangles as SoA columns, in world space.
 
-use glam::Vec3;
+use glam::{Vec2, Vec3};
 
 /// All triangles of a scene, in world space.
 ///
@@ -10,7 +10,10 @@ use glam::Vec3;
 ///   geometric normal shades);
 /// - `shape[t]` is the shape that owns triangle t; a shape's triangles are contiguous;
 /// - the front face of a triangle is counter-clockwise: its geometric normal is
-///   (p1 − p0) × (p2 − p0), and a one-sided emitter emits on that side.
+///   (p1 − p0) × (p2 − p0), and a one-sided emitter emits on that side;
+/// - `uvs` is empty unless some shape has a textured material (then nothing else pays for it);
+///   otherwise it has one entry per triangle, the corners' texture coordinates in the order of
+///   `indices[t]`, and triangles whose file gave none hold [`BARYCENTRIC_UVS`].
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct TriangleMesh {
     /// Vertex positions (world units).
@@ -21,7 +24,14 @@ pub struct TriangleMesh {
     pub indices: Vec<[u32; 3]>,
     /// Owning shape per triangle.
     pub shape: Vec<u32>,
+    /// Texture coordinates per triangle corner (u along an image row, v down its rows), or
+    /// empty.
+    pub uvs: Vec<[Vec2; 3]>,
 }
+
+/// The corner uvs of a triangle without texture coordinates: (0, 0), (1, 0), (0, 1), so that
+/// its uv at barycentrics (u, v) is (u, v), as in Mitsuba's meshes.
+pub const BARYCENTRIC_UVS: [Vec2; 3] = [Vec2::ZERO, Vec2::X, Vec2::Y];
 
 impl TriangleMesh {
     /// Number of triangles.
@@ -64,6 +74,16 @@ impl TriangleMesh {
             self.geometric_normal(t)
         } else {
             n
+        }
+    }
+
+    /// Texture coordinates at barycentrics (u, v) of triangle `t` (weights 1−u−v, u, v on its
+    /// corners); (u, v) itself where the mesh stores none.
+    #[inline]
+    pub fn uv(&self, t: usize, u: f32, v: f32) -> Vec2 {
+        match self.uvs.get(t) {
+            Some([a, b, c]) => (1.0 - u - v) * *a + u * *b + v * *c,
+            None => Vec2::new(u, v),
         }
     }
 }

@@ -3,10 +3,10 @@
 use crate::camera::Camera;
 use crate::light::{LightError, LightTable};
 use crate::material::MaterialTable;
-use crate::mesh::TriangleMesh;
+use crate::mesh::{BARYCENTRIC_UVS, TriangleMesh};
 use crate::render_defaults::RenderDefaults;
 use crate::shape::Shapes;
-use glam::Vec3;
+use glam::{Vec2, Vec3};
 use radiant_geometry::{BuildError, BuildPreset, Bvh};
 use std::path::PathBuf;
 
@@ -108,6 +108,20 @@ impl SceneBuilder {
         Ok(shape)
     }
 
+    /// Give shape `shape` texture coordinates: `uvs[i]` are the corner uvs of its triangle i
+    /// (in the order of its `indices`). Loaders call this only for shapes with a textured
+    /// material, so scenes without textures store no uvs (see [`TriangleMesh`]'s invariants).
+    pub fn set_uvs(&mut self, shape: u32, uvs: &[[Vec2; 3]]) {
+        let first = self.shapes.first_triangle[shape as usize] as usize;
+        let count = self.shapes.triangle_count[shape as usize] as usize;
+        self.mesh
+            .uvs
+            .resize(self.mesh.indices.len(), BARYCENTRIC_UVS);
+        for (slot, uv) in self.mesh.uvs[first..first + count].iter_mut().zip(uvs) {
+            *slot = *uv;
+        }
+    }
+
     /// Validate and build the BVH with `preset`.
     pub fn build(
         mut self,
@@ -121,6 +135,11 @@ impl SceneBuilder {
             return Err(BuildSceneError::Empty);
         }
         self.lights.finish();
+        if !self.mesh.uvs.is_empty() {
+            self.mesh
+                .uvs
+                .resize(self.mesh.indices.len(), BARYCENTRIC_UVS);
+        }
         let bvh = Bvh::build(&self.mesh.positions, &self.mesh.indices, preset)
             .map_err(BuildSceneError::Geometry)?;
         Ok(Scene {

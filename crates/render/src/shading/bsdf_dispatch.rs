@@ -1,57 +1,69 @@
 //! BSDF calls dispatched on the material kind: each kind's table is a plain column, and only the
 //! kinds a scene has are ever reached.
 
+use super::hit_material::HitMaterial;
 use glam::{Vec2, Vec3};
 use radiant_scene::bsdf::BsdfSample;
-use radiant_scene::{MaterialKind, MaterialRef, MaterialTable};
+use radiant_scene::bsdf::Diffuse;
+use radiant_scene::{MaterialKind, MaterialTable};
 
 /// f(wo, wi) of material `m` (per sr, local frame).
 #[inline]
-pub fn eval(table: &MaterialTable, m: MaterialRef, wo: Vec3, wi: Vec3) -> Vec3 {
+pub fn eval(table: &MaterialTable, m: HitMaterial, wo: Vec3, wi: Vec3) -> Vec3 {
     let i = m.index as usize;
     match m.kind {
         MaterialKind::Diffuse => table.diffuse[i].eval(wo, wi),
         MaterialKind::RoughConductor => table.rough_conductor[i].eval(wo, wi),
         MaterialKind::Conductor => table.conductor[i].eval(wo, wi),
+        MaterialKind::TexturedDiffuse => textured(m).eval(wo, wi),
     }
 }
 
 /// The BSDF's own importance sample.
 #[inline]
-pub fn sample(table: &MaterialTable, m: MaterialRef, wo: Vec3, u: Vec2) -> Option<BsdfSample> {
+pub fn sample(table: &MaterialTable, m: HitMaterial, wo: Vec3, u: Vec2) -> Option<BsdfSample> {
     let i = m.index as usize;
     match m.kind {
         MaterialKind::Diffuse => table.diffuse[i].sample(wo, u),
         MaterialKind::RoughConductor => table.rough_conductor[i].sample(wo, u),
         MaterialKind::Conductor => table.conductor[i].sample(wo, u),
+        MaterialKind::TexturedDiffuse => textured(m).sample(wo, u),
     }
 }
 
 /// The solid-angle density of [`sample`] at wi.
 #[inline]
-pub fn pdf(table: &MaterialTable, m: MaterialRef, wo: Vec3, wi: Vec3) -> f32 {
+pub fn pdf(table: &MaterialTable, m: HitMaterial, wo: Vec3, wi: Vec3) -> f32 {
     let i = m.index as usize;
     match m.kind {
         MaterialKind::Diffuse => table.diffuse[i].pdf(wo, wi),
         MaterialKind::RoughConductor => table.rough_conductor[i].pdf(wo, wi),
         MaterialKind::Conductor => table.conductor[i].pdf(wo, wi),
+        MaterialKind::TexturedDiffuse => textured(m).pdf(wo, wi),
     }
 }
 
 /// The albedo estimate for reflectance roulette.
 #[inline]
-pub fn albedo(table: &MaterialTable, m: MaterialRef, wo: Vec3) -> Vec3 {
+pub fn albedo(table: &MaterialTable, m: HitMaterial, wo: Vec3) -> Vec3 {
     let i = m.index as usize;
     match m.kind {
         MaterialKind::Diffuse => table.diffuse[i].albedo(wo),
         MaterialKind::RoughConductor => table.rough_conductor[i].albedo(wo),
         MaterialKind::Conductor => table.conductor[i].albedo(wo),
+        MaterialKind::TexturedDiffuse => textured(m).albedo(wo),
     }
 }
 
 /// Whether the material is a Dirac delta (no direction but the sampled one carries value, so
 /// light sampling and MIS do not apply to it).
 #[inline]
-pub fn is_delta(m: MaterialRef) -> bool {
+pub fn is_delta(m: HitMaterial) -> bool {
     m.kind == MaterialKind::Conductor
+}
+
+/// The Lambertian BSDF of a textured-diffuse hit: its albedo is the texel the hit resolved.
+#[inline]
+fn textured(m: HitMaterial) -> Diffuse {
+    Diffuse { albedo: m.texel }
 }

@@ -1,6 +1,7 @@
 //! The direction sampling strategies: uniform, cosine, or the BSDF's own.
 
 use super::bsdf_dispatch;
+use super::hit_material::HitMaterial;
 use crate::strategy::DirectionSampling;
 use glam::{Vec2, Vec3};
 use radiant_sampling::warp::{
@@ -8,7 +9,7 @@ use radiant_sampling::warp::{
     uniform_hemisphere_pdf,
 };
 use radiant_scene::bsdf::BsdfSample;
-use radiant_scene::{MaterialKind, MaterialRef, MaterialTable};
+use radiant_scene::{MaterialKind, MaterialTable};
 
 /// A continuation direction under `strategy`, with weight f·cos/pdf. Delta materials are always
 /// sampled by their BSDF: no other technique can find their one direction. Cosine sampling of a
@@ -18,14 +19,19 @@ use radiant_scene::{MaterialKind, MaterialRef, MaterialTable};
 pub fn sample_direction(
     strategy: DirectionSampling,
     table: &MaterialTable,
-    m: MaterialRef,
+    m: HitMaterial,
     wo: Vec3,
     u: Vec2,
 ) -> Option<BsdfSample> {
     let wi = match strategy {
         _ if bsdf_dispatch::is_delta(m) => return bsdf_dispatch::sample(table, m, wo, u),
         DirectionSampling::Bsdf => return bsdf_dispatch::sample(table, m, wo, u),
-        DirectionSampling::Cosine if m.kind == MaterialKind::Diffuse => {
+        DirectionSampling::Cosine
+            if matches!(
+                m.kind,
+                MaterialKind::Diffuse | MaterialKind::TexturedDiffuse
+            ) =>
+        {
             return bsdf_dispatch::sample(table, m, wo, u);
         }
         DirectionSampling::Uniform => sample_uniform_hemisphere(u),
@@ -49,7 +55,7 @@ pub fn sample_direction(
 pub fn direction_pdf(
     strategy: DirectionSampling,
     table: &MaterialTable,
-    m: MaterialRef,
+    m: HitMaterial,
     wo: Vec3,
     wi: Vec3,
 ) -> f32 {

@@ -4,5 +4,6 @@
 pub mod bsdf_dispatch;
 pub mod continuation;
 pub mod direction;
+pub mod hit_material;
 pub mod light_sampling;
 pub mod surface;

@@ -1,9 +1,10 @@
 //! What a path knows at a surface hit.
 
+use super::hit_material::HitMaterial;
 use glam::Vec3;
 use radiant_geometry::{Hit, barycentric_point};
 use radiant_sampling::frame::Frame;
-use radiant_scene::{MaterialRef, Scene};
+use radiant_scene::Scene;
 
 /// A surface point seen from a ray.
 ///
@@ -25,8 +26,8 @@ pub struct SurfaceHit {
     pub wo_local: Vec3,
     /// Direction to the viewer (world, unit).
     pub wo: Vec3,
-    /// The material's kind and row.
-    pub material: MaterialRef,
+    /// The material's kind and row, with its texel at the hit if it is textured.
+    pub material: HitMaterial,
     /// Whether the BSDF reflects on this side: false for the back of a one-sided material.
     pub reflects: bool,
     /// The shape's light, if the shape emits.
@@ -64,7 +65,7 @@ pub fn surface_hit(scene: &Scene, d: Vec3, hit: &Hit) -> SurfaceHit {
         frame,
         wo_local: frame.to_local(wo),
         wo,
-        material: scene.shapes.material_ref[shape],
+        material: HitMaterial::at(scene, scene.shapes.material_ref[shape], t, hit.u, hit.v),
         reflects: front || !scene.materials.one_sided[material_id],
         light: scene.shapes.light[shape],
         front,

@@ -72,7 +72,8 @@ fn placeholder() -> SurfaceHit {
         material: MaterialRef {
             kind: MaterialKind::Diffuse,
             index: 0,
-        },
+        }
+        .into(),
         reflects: false,
         light: None,
         front: true,
