@@ -69,6 +69,13 @@ fn diffuse(e: &MaterialEntry, base: Option<MaterialDesc>) -> Result<MaterialDesc
         Some(MaterialDesc::Diffuse(d)) => d.albedo,
         _ => Vec3::splat(0.5),
     };
+    if e.albedo.is_some() && e.reflectance_texture.is_some() {
+        return err(
+            "reflectance_texture",
+            "give either `albedo` or `reflectance_texture`, not both",
+        );
+    }
+    // A `reflectance_texture` is filed by the loader when a shape first uses the material.
     let albedo = e.albedo.map(Vec3::from).unwrap_or(base_albedo);
     check_reflectance(albedo).or_else(|m| err("albedo", m))?;
     Ok(MaterialDesc::Diffuse(Diffuse { albedo }))
@@ -78,7 +85,13 @@ fn rough_conductor(
     e: &MaterialEntry,
     base: Option<MaterialDesc>,
 ) -> Result<MaterialDesc, EntryError> {
-    reject("rough_conductor", &[("albedo", e.albedo.is_some())])?;
+    reject(
+        "rough_conductor",
+        &[
+            ("albedo", e.albedo.is_some()),
+            ("reflectance_texture", e.reflectance_texture.is_some()),
+        ],
+    )?;
     let base = match base {
         Some(MaterialDesc::RoughConductor(r)) => Some(r),
         _ => None,
@@ -122,6 +135,7 @@ fn conductor(e: &MaterialEntry, base: Option<MaterialDesc>) -> Result<MaterialDe
         "conductor",
         &[
             ("albedo", e.albedo.is_some()),
+            ("reflectance_texture", e.reflectance_texture.is_some()),
             ("distribution", e.distribution.is_some()),
             ("alpha", e.alpha.is_some()),
         ],

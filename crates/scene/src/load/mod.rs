@@ -19,9 +19,11 @@ pub use mtl::MIRROR_SHININESS;
 
 use crate::camera::{Camera, CameraError, FovAxis};
 use crate::error::SceneError;
-use crate::material::MaterialDesc;
+use crate::material::{MaterialDesc, MaterialKind};
+use crate::mesh::BARYCENTRIC_UVS;
 use crate::scene::{BuildSceneError, Scene, SceneBuilder};
-use glam::{Mat3, Mat4, Vec3};
+use crate::texture::{Bitmap, BitmapOptions, TexturedDiffuse};
+use glam::{Mat3, Mat4, Vec2, Vec3};
 use obj::{ObjFile, ObjShape, read_obj};
 use radiant_geometry::BuildPreset;
 use scene_file::{CameraSection, FovAxisName, MeshEntry, SceneFile};
@@ -123,7 +125,7 @@ fn load_toml(path: &Path, files: &dyn FileSource) -> Result<Scene, SceneError> {
         let placement = placement_of(path, i, entry)?;
         for shape in &obj.shapes {
             let name = material_name(path, i, entry, obj, shape, &catalogue)?;
-            let material = catalogue.id(&name, &mut builder, &mut ids);
+            let material = catalogue.id(&name, &mut builder, &mut ids, files)?;
             let emission = catalogue.emission[&name];
             add_shape(
                 &mut builder,
@@ -185,6 +187,8 @@ fn camera_of(path: &Path, c: &CameraSection) -> Result<Camera, SceneError> {
 struct Catalogue {
     desc: HashMap<String, (MaterialDesc, bool)>,
     emission: HashMap<String, Option<(Vec3, bool)>>,
+    /// The `reflectance_texture` of a material, as (scene file, texture path).
+    texture: HashMap<String, (std::path::PathBuf, std::path::PathBuf)>,
 }
 
 /// Name of the material given to shapes that have none.
@@ -202,6 +206,8 @@ impl Catalogue {
         }
         let mut desc = HashMap::new();
         let mut emission = HashMap::new();
+        let mut texture = HashMap::new();
+        let dir = path.parent().unwrap_or(Path::new(""));
         for (name, m) in &base {
             desc.insert(name.clone(), (m.desc, false));
             emission.insert(name.clone(), m.emission.map(|le| (le, false)));
@@ -226,6 +232,9 @@ impl Catalogue {
                 None => mtl.and_then(|m| m.emission),
             };
             desc.insert(name.clone(), (d, entry.one_sided.unwrap_or(false)));
+            if let Some(file) = &entry.reflectance_texture {
+                texture.insert(name.clone(), (path.to_path_buf(), dir.join(file)));
+            }
             emission.insert(
                 name.clone(),
                 le.map(|le| (le, entry.two_sided.unwrap_or(false))),
@@ -238,18 +247,43 @@ impl Catalogue {
             desc.insert(DEFAULT_MATERIAL.to_owned(), (grey, false));
             emission.insert(DEFAULT_MATERIAL.to_owned(), None);
         }
-        Ok(Self { desc, emission })
+        Ok(Self {
+            desc,
+            emission,
+            texture,
+        })
     }
 
-    /// The global id of `name`, filing it into the table on first use.
-    fn id(&self, name: &str, builder: &mut SceneBuilder, ids: &mut HashMap<String, u32>) -> u32 {
+    /// The global id of `name`, filing it into the table on first use (reading its texture,
+    /// if it has one, only then).
+    fn id(
+        &self,
+        name: &str,
+        builder: &mut SceneBuilder,
+        ids: &mut HashMap<String, u32>,
+        files: &dyn FileSource,
+    ) -> Result<u32, SceneError> {
         if let Some(&id) = ids.get(name) {
-            return id;
+            return Ok(id);
         }
-        let (desc, one_sided) = self.desc[name];
+        let (mut desc, one_sided) = self.desc[name];
+        if let Some((scene, file)) = self.texture.get(name) {
+            let key = format!("materials.{name}.reflectance_texture");
+            let bytes = files.read(file).map_err(|e| {
+                SceneError::key(
+                    scene,
+                    &key,
+                    format!("cannot read `{}`: {e}", file.display()),
+                )
+            })?;
+            let bitmap = Bitmap::from_file_bytes(&bytes, BitmapOptions::default())
+                .map_err(|e| SceneError::key(scene, &key, format!("`{}`: {e}", file.display())))?;
+            let texture = builder.materials.push_texture(bitmap);
+            desc = MaterialDesc::TexturedDiffuse(TexturedDiffuse { texture });
+        }
         let id = builder.materials.push(name, desc, one_sided);
         ids.insert(name.to_owned(), id);
-        id
+        Ok(id)
     }
 }
 
@@ -345,7 +379,7 @@ fn add_shape(
     } else {
         shape.indices.clone()
     };
-    builder
+    let id = builder
         .add_shape(
             &shape.name,
             &positions,
@@ -354,7 +388,6 @@ fn add_shape(
             material,
             emission,
         )
-        .map(|_| ())
         .map_err(|e| {
             let reason = e.reason();
             SceneError::key(
@@ -362,7 +395,34 @@ fn add_shape(
                 format!("o {}", shape.name),
                 format!("is an emitter (material `{material_name}`) but {reason}"),
             )
+        })?;
+    if builder.materials.refs[material as usize].kind == MaterialKind::TexturedDiffuse {
+        builder.set_uvs(id, &obj_corner_uvs(shape, placement.mirrored));
+    }
+    Ok(())
+}
+
+/// The corner uvs of an OBJ shape's triangles for a texture lookup: `vt` with v flipped
+/// (1 − v: OBJ's v runs up from the image's bottom, a bitmap's v down from its top, as in
+/// Mitsuba's `flip_tex_coords`), or barycentric without `vt`; corners 1 and 2 swapped like
+/// the indices of a mirrored placement.
+fn obj_corner_uvs(shape: &ObjShape, mirrored: bool) -> Vec<[Vec2; 3]> {
+    let given = shape.texcoords.len() == shape.positions.len();
+    shape
+        .indices
+        .iter()
+        .map(|t| {
+            let [a, b, c] = if given {
+                t.map(|i| {
+                    let vt = shape.texcoords[i as usize];
+                    Vec2::new(vt.x, 1.0 - vt.y)
+                })
+            } else {
+                BARYCENTRIC_UVS
+            };
+            if mirrored { [a, c, b] } else { [a, b, c] }
         })
+        .collect()
 }
 
 #[cfg(test)]

@@ -3,7 +3,7 @@
 use super::files::FileSource;
 use super::line_counter::{LineCounter, current_line};
 use crate::error::SceneError;
-use glam::Vec3;
+use glam::{Vec2, Vec3};
 use std::cell::{Cell, RefCell};
 use std::path::{Path, PathBuf};
 
@@ -18,6 +18,9 @@ pub struct ObjShape {
     pub normals: Vec<Vec3>,
     /// Triangles.
     pub indices: Vec<[u32; 3]>,
+    /// Per-vertex texture coordinates as the file stores them (`vt`: v up from the image's
+    /// bottom), or empty when the file gives none.
+    pub texcoords: Vec<Vec2>,
     /// Index into [`ObjFile::materials`].
     pub material: Option<usize>,
 }
@@ -110,6 +113,11 @@ fn shape_of(model: tobj::Model, default_name: &str) -> ObjShape {
         positions: vec3s(&mesh.positions),
         normals: vec3s(&mesh.normals),
         indices,
+        texcoords: mesh
+            .texcoords
+            .chunks_exact(2)
+            .map(|c| Vec2::new(c[0], c[1]))
+            .collect(),
         material: mesh.material_id,
     }
 }

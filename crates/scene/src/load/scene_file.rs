@@ -117,6 +117,9 @@ pub struct MaterialEntry {
     pub kind: Option<String>,
     /// Diffuse reflectance.
     pub albedo: Option<[f32; 3]>,
+    /// A PNG or JPEG (relative to the scene file) whose sRGB pixels are the diffuse
+    /// reflectance, read at the OBJ's `vt` coordinates (instead of `albedo`).
+    pub reflectance_texture: Option<String>,
     /// `ggx` (default) or `beckmann`.
     pub distribution: Option<String>,
     /// Microfacet roughness α in [1e-4, 1].

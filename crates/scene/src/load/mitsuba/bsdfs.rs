@@ -1,6 +1,7 @@
 //! BSDF plugins mapped onto Radiant's materials: `twosided`, `diffuse`, `conductor` and
 //! `roughconductor`; every other BSDF is refused, or replaced by grey diffuse when lenient.
 
+use super::bitmap::{TextureSink, bitmap_of, texture_parameter};
 use super::errors::{Diagnostics, nearest, supported};
 use super::metals::{metal, metal_names};
 use super::props::Plugin;
@@ -11,6 +12,7 @@ use crate::bsdf::{Conductor, Diffuse, Fresnel, MicrofacetDistribution, RoughCond
 use crate::error::SceneError;
 use crate::load::validate::check_reflectance;
 use crate::material::MaterialDesc;
+use crate::texture::TexturedDiffuse;
 use glam::Vec3;
 
 /// A BSDF as Radiant files it: the material and whether its back is black.
@@ -48,12 +50,13 @@ const GREY: Material = Material {
 pub fn material_of(
     el: &Element,
     objects: &Objects,
+    textures: &mut TextureSink,
     notes: &mut Diagnostics,
 ) -> Result<Material, SceneError> {
     let plugin = Plugin::new(el)?;
     match plugin.kind {
-        "twosided" => twosided(plugin, objects, notes),
-        "diffuse" => diffuse(plugin, notes),
+        "twosided" => twosided(plugin, objects, textures, notes),
+        "diffuse" => diffuse(plugin, objects, textures, notes),
         "conductor" => conductor(plugin, notes),
         "roughconductor" => rough_conductor(plugin, notes),
         kind => {
@@ -74,6 +77,7 @@ pub fn material_of(
 fn twosided(
     plugin: Plugin,
     objects: &Objects,
+    textures: &mut TextureSink,
     notes: &mut Diagnostics,
 ) -> Result<Material, SceneError> {
     plugin.check_names(&[], notes)?;
@@ -102,19 +106,31 @@ fn twosided(
         }
     };
     let inner = objects.resolve(inner, "bsdf")?;
-    let m = material_of(inner, objects, notes)?;
+    let m = material_of(inner, objects, textures, notes)?;
     Ok(Material {
         desc: m.desc,
         one_sided: false,
     })
 }
 
-fn diffuse(plugin: Plugin, notes: &mut Diagnostics) -> Result<Material, SceneError> {
+fn diffuse(
+    plugin: Plugin,
+    objects: &Objects,
+    textures: &mut TextureSink,
+    notes: &mut Diagnostics,
+) -> Result<Material, SceneError> {
     plugin.check_names(&["reflectance"], notes)?;
-    let albedo = if plugin.texture("reflectance", notes, "reflectance 0.5 instead")? {
-        Vec3::splat(0.5)
-    } else {
-        reflectance(plugin, "reflectance", Vec3::splat(0.5))?
+    let albedo = match texture_parameter(plugin, "reflectance") {
+        Some(el) => match bitmap_of(el, objects, textures, notes)? {
+            Some(texture) => {
+                return Ok(Material {
+                    desc: MaterialDesc::TexturedDiffuse(TexturedDiffuse { texture }),
+                    one_sided: true,
+                });
+            }
+            None => Vec3::splat(0.5),
+        },
+        None => reflectance(plugin, "reflectance", Vec3::splat(0.5))?,
     };
     Ok(Material {
         desc: MaterialDesc::Diffuse(Diffuse { albedo }),

@@ -4,9 +4,10 @@
 //!
 //! - `xml`: the element tree, with `<include>` expanded; `defaults`: `$name` parameters;
 //! - `refs`: ids and `<ref>`; `props`: typed parameters; `transform`: `<transform>`;
-//! - `shapes` (with `primitives` and `ply`), `bsdfs` (with `metals`), `emitters`, `sensor`,
+//! - `shapes` (with `primitives` and `ply`), `bsdfs` (with `metals` and `bitmap`), `emitters`, `sensor`,
 //!   `integrator`: the plugins; `errors`: refusals, substitutions and warnings.
 
+mod bitmap;
 mod bsdfs;
 mod defaults;
 mod emitters;
@@ -27,8 +28,10 @@ pub use primitives::{SPHERE_RINGS, SPHERE_SEGMENTS};
 use super::{LoadOptions, LoadedScene};
 use crate::error::SceneError;
 use crate::load::files::FileSource;
+use crate::material::MaterialKind;
 use crate::render_defaults::{RenderDefaults, RouletteChoice};
 use crate::scene::{BuildSceneError, SceneBuilder};
+use bitmap::TextureSink;
 use bsdfs::{DEFAULT_EMITTER_MATERIAL, DEFAULT_MATERIAL, Material, material_of};
 use defaults::Parameters;
 use errors::Diagnostics;
@@ -66,7 +69,7 @@ pub fn load_mitsuba(
     let mut builder = SceneBuilder::default();
     let mut filed: HashMap<usize, u32> = HashMap::new();
     for shape in &parts.shapes {
-        add_shape(&mut builder, shape, &objects, &mut filed, &mut notes)?;
+        add_shape(&mut builder, shape, &objects, files, &mut filed, &mut notes)?;
     }
     let render = RenderDefaults {
         spp: Some(sensor.spp),
@@ -175,6 +178,7 @@ fn add_shape(
     builder: &mut SceneBuilder,
     shape: &WorldShape,
     objects: &Objects,
+    files: &dyn FileSource,
     filed: &mut HashMap<usize, u32>,
     notes: &mut Diagnostics,
 ) -> Result<(), SceneError> {
@@ -182,7 +186,11 @@ fn add_shape(
         Some(el) => match filed.get(&el.uid) {
             Some(&id) => id,
             None => {
-                let Material { desc, one_sided } = material_of(el, objects, notes)?;
+                let mut sink = TextureSink {
+                    files,
+                    textures: &mut builder.materials.textures,
+                };
+                let Material { desc, one_sided } = material_of(el, objects, &mut sink, notes)?;
                 let name = el
                     .attr("id")
                     .map_or_else(|| format!("{} bsdf", shape.name), str::to_owned);
@@ -207,7 +215,7 @@ fn add_shape(
         .emission
         .filter(|le| le.max_element() > 0.0)
         .map(|le| (le, false));
-    builder
+    let id = builder
         .add_shape(
             &shape.name,
             &shape.positions,
@@ -216,13 +224,17 @@ fn add_shape(
             material,
             emission,
         )
-        .map(|_| ())
         .map_err(|e| {
             let reason = e.reason();
             shape
                 .el
                 .error(format!("shape `{}` is an emitter but {reason}", shape.name))
-        })
+        })?;
+    // Only textured shapes store uvs: other scenes keep the mesh's uv column empty.
+    if builder.materials.refs[material as usize].kind == MaterialKind::TexturedDiffuse {
+        builder.set_uvs(id, &shape.corner_uvs());
+    }
+    Ok(())
 }
 
 #[cfg(test)]

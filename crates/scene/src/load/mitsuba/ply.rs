@@ -1,5 +1,7 @@
 //! A small PLY reader (ascii, binary little- and big-endian) for triangle meshes: the `vertex`
-//! element's `x y z` (and `nx ny nz` when all three are present) and the `face` element's
+//! element's `x y z` (and `nx ny nz` when all three are present, and texture coordinates
+//! under any of the names Mitsuba reads: `u v`, `s t`, `texture_u texture_v` or
+//! `texture_s texture_t`) and the `face` element's
 //! `vertex_indices` (or `vertex_index`) lists, fan-triangulated. Other elements and properties
 //! are read past. Every read is bounds-checked, and counts are checked against the bytes left
 //! before anything is allocated.
@@ -7,7 +9,7 @@
 //! (ply-rs, the usual crate, was last released in 2018; this covers the subset meshes use.)
 
 use crate::error::SceneError;
-use glam::Vec3;
+use glam::{Vec2, Vec3};
 use std::path::Path;
 
 /// A PLY mesh in its own coordinates.
@@ -19,7 +21,17 @@ pub struct PlyMesh {
     pub normals: Vec<Vec3>,
     /// Triangles (polygons fan-triangulated).
     pub indices: Vec<[u32; 3]>,
+    /// Vertex texture coordinates, as stored (empty when the file has none).
+    pub texcoords: Vec<Vec2>,
 }
+
+/// The names a PLY file may give its texture coordinates, as Mitsuba's ply plugin reads them.
+const TEXCOORD_NAMES: [(&str, &str); 4] = [
+    ("u", "v"),
+    ("s", "t"),
+    ("texture_u", "texture_v"),
+    ("texture_s", "texture_t"),
+];
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum Format {
@@ -390,6 +402,9 @@ fn vertices(body: &mut Body, e: &ElementDecl, mesh: &mut PlyMesh) -> Result<(), 
         (Some(a), Some(b), Some(c)) => Some([a, b, c]),
         _ => None,
     };
+    let texcoord = TEXCOORD_NAMES
+        .iter()
+        .find_map(|&(u, v)| Some([index(u)?, index(v)?]));
     body.check_count(e)?;
     for row in 0..e.count {
         let r = body.row(e, row)?;
@@ -424,6 +439,16 @@ fn vertices(body: &mut Body, e: &ElementDecl, mesh: &mut PlyMesh) -> Result<(), 
             let n = Vec3::new(r.values[a] as f32, r.values[b] as f32, r.values[c] as f32);
             mesh.normals
                 .push(if n.is_finite() { n } else { Vec3::ZERO });
+        }
+        if let Some([a, b]) = texcoord {
+            let uv = Vec2::new(r.values[a] as f32, r.values[b] as f32);
+            if !uv.is_finite() {
+                return Err(SceneError::file(
+                    body.path,
+                    format!("the texture coordinates of vertex {row} are not finite: {uv}"),
+                ));
+            }
+            mesh.texcoords.push(uv);
         }
     }
     Ok(())
@@ -553,6 +578,33 @@ element face 1\nproperty list uchar uint vertex_indices\nend_header\n"
         assert_eq!(m.positions.len(), 4);
         assert_eq!(m.indices, vec![[0, 1, 2], [0, 2, 3]]);
         assert!(m.normals.is_empty());
+        assert!(m.texcoords.is_empty());
+    }
+
+    #[test]
+    fn texture_coordinates_are_read_under_each_name() {
+        for (u, v) in TEXCOORD_NAMES {
+            let text = format!(
+                "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n\
+property float z\nproperty float {u}\nproperty float {v}\nelement face 1\n\
+property list uchar int vertex_indices\nend_header\n0 0 0 0.1 0.2\n1 0 0 0.3 0.4\n\
+0 1 0 0.5 0.6\n3 0 1 2\n"
+            );
+            let m = read_ply(Path::new("uv.ply"), text.as_bytes()).unwrap();
+            assert_eq!(
+                m.texcoords,
+                [
+                    Vec2::new(0.1, 0.2),
+                    Vec2::new(0.3, 0.4),
+                    Vec2::new(0.5, 0.6)
+                ],
+                "{u} {v}"
+            );
+        }
+        let nan = "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n\
+property float z\nproperty float u\nproperty float v\nend_header\n0 0 0 nan 0\n";
+        let e = read_ply(Path::new("uv.ply"), nan.as_bytes()).unwrap_err();
+        assert!(e.message.contains("texture coordinates"), "{e}");
     }
 
     #[test]

@@ -190,7 +190,8 @@ impl<'a> Plugin<'a> {
     }
 
     /// A texture in place of parameter `name` (`<texture name=...>` or `<ref name=...>` to
-    /// one), which this importer does not support: an error, or when lenient a warning and
+    /// one), which this importer does not support there (only a diffuse `reflectance` may be
+    /// one): an error, or when lenient a warning and
     /// `Ok(true)` so the caller substitutes.
     pub fn texture(
         &self,
@@ -210,8 +211,9 @@ impl<'a> Plugin<'a> {
         notes.unsupported(
             el,
             &format!(
-                "{}: `{name}` is a texture ({kind}); textures are not supported yet \
-                 (nearest: an <rgb name=\"{name}\"> with the texture's mean colour)",
+                "{}: `{name}` is a texture ({kind}); textures are supported only as a \
+                 diffuse `reflectance` (nearest: an <rgb name=\"{name}\"> with the texture's \
+                 mean colour)",
                 self.label()
             ),
             substitute,

@@ -10,8 +10,9 @@ use super::refs::Objects;
 use super::xml::Element;
 use crate::error::SceneError;
 use crate::load::files::FileSource;
-use crate::load::obj::read_obj;
-use glam::{Mat3, Mat4, Vec3};
+use crate::load::obj::{ObjShape, read_obj};
+use crate::mesh::BARYCENTRIC_UVS;
+use glam::{Mat3, Mat4, Vec2, Vec3};
 use std::io;
 use std::path::{Path, PathBuf};
 
@@ -27,6 +28,11 @@ pub struct WorldShape<'a> {
     pub normals: Vec<Vec3>,
     /// Triangles, counter-clockwise seen from the front.
     pub indices: Vec<[u32; 3]>,
+    /// Per-corner texture coordinates, or empty when the file gives none.
+    pub uvs: Vec<[Vec2; 3]>,
+    /// Whether corners 1 and 2 of every triangle were swapped (by `flip_normals` or a
+    /// mirroring `to_world`), so that a mesh without uvs keeps Mitsuba's barycentric uvs.
+    pub corners_swapped: bool,
     /// The BSDF element (resolved), if the shape has one.
     pub bsdf: Option<&'a Element>,
     /// Area-light radiance Le, if the shape emits.
@@ -79,8 +85,10 @@ pub fn shape_of<'a>(
         to_world =
             to_world * Mat4::from_translation(centre) * Mat4::from_scale(Vec3::splat(radius));
     }
-    if plugin.boolean("flip_normals")?.unwrap_or(false) {
+    let flip = plugin.boolean("flip_normals")?.unwrap_or(false);
+    if flip {
         local.indices.iter_mut().for_each(|t| t.swap(1, 2));
+        local.uvs.iter_mut().for_each(|t| t.swap(1, 2));
         local.normals.iter_mut().for_each(|n| *n = -*n);
     }
     let (bsdf, emission) = nested_objects(plugin, objects, notes)?;
@@ -88,7 +96,25 @@ pub fn shape_of<'a>(
         || format!("{} (line {})", plugin.kind, el.line),
         str::to_owned,
     );
-    place(el, &name, local, to_world, bsdf, emission)
+    let mut shape = place(el, &name, local, to_world, bsdf, emission)?;
+    shape.corners_swapped ^= flip;
+    Ok(shape)
+}
+
+impl WorldShape<'_> {
+    /// The corner uvs of every triangle: the file's, or Mitsuba's barycentric default.
+    pub fn corner_uvs(&self) -> Vec<[Vec2; 3]> {
+        if !self.uvs.is_empty() {
+            return self.uvs.clone();
+        }
+        let [a, b, c] = BARYCENTRIC_UVS;
+        let corners = if self.corners_swapped {
+            [a, c, b]
+        } else {
+            [a, b, c]
+        };
+        vec![corners; self.indices.len()]
+    }
 }
 
 fn place<'a>(
@@ -122,8 +148,11 @@ fn place<'a>(
     // A mirroring transform turns counter-clockwise into clockwise: swap to keep the front on
     // the side of the transformed normal (the inverse transpose), as Mitsuba's frames do.
     let mut indices = local.indices;
-    if linear.determinant() < 0.0 {
+    let mut uvs = local.uvs;
+    let mirrored = linear.determinant() < 0.0;
+    if mirrored {
         indices.iter_mut().for_each(|t| t.swap(1, 2));
+        uvs.iter_mut().for_each(|t| t.swap(1, 2));
     }
     Ok(WorldShape {
         el,
@@ -131,6 +160,8 @@ fn place<'a>(
         positions,
         normals,
         indices,
+        uvs,
+        corners_swapped: mirrored,
         bsdf,
         emission,
     })
@@ -205,7 +236,11 @@ fn mesh_file(plugin: Plugin, files: &dyn FileSource) -> Result<LocalMesh, SceneE
             obj: path.clone(),
         };
         let obj = read_obj(&path, &only)?;
-        let mut mesh = LocalMesh::default();
+        let flip_v = plugin.boolean("flip_tex_coords")?.unwrap_or(true);
+        let mut mesh = LocalMesh {
+            uvs: obj_uvs(&obj.shapes, flip_v),
+            ..LocalMesh::default()
+        };
         for s in obj.shapes {
             let base = mesh.positions.len() as u32;
             let with_normals = s.normals.len() == s.positions.len();
@@ -225,11 +260,16 @@ fn mesh_file(plugin: Plugin, files: &dyn FileSource) -> Result<LocalMesh, SceneE
     } else {
         let bytes = files.read(&path).map_err(missing)?;
         let ply = read_ply(&path, &bytes)?;
-        LocalMesh {
+        let mut mesh = LocalMesh {
             positions: ply.positions,
             normals: ply.normals,
             indices: ply.indices,
+            uvs: Vec::new(),
+        };
+        if !ply.texcoords.is_empty() {
+            mesh.uvs = mesh.corner_uvs(&ply.texcoords);
         }
+        mesh
     };
     if mesh.indices.is_empty() {
         return Err(plugin.error(el, format!("`{}` has no triangles", path.display())));
@@ -240,6 +280,29 @@ fn mesh_file(plugin: Plugin, files: &dyn FileSource) -> Result<LocalMesh, SceneE
         mesh.normals = vertex_normals(&mesh.positions, &mesh.indices);
     }
     Ok(mesh)
+}
+
+/// The corner uvs of an OBJ's triangles, in file order: `vt` with v flipped (1 − v) when
+/// `flip_v` (Mitsuba's `flip_tex_coords`, default true: OBJ's v runs up, a bitmap's down);
+/// barycentric for objects without `vt`; empty when no object has any.
+fn obj_uvs(shapes: &[ObjShape], flip_v: bool) -> Vec<[Vec2; 3]> {
+    if shapes.iter().all(|s| s.texcoords.is_empty()) {
+        return Vec::new();
+    }
+    let flip = |t: Vec2| if flip_v { Vec2::new(t.x, 1.0 - t.y) } else { t };
+    shapes
+        .iter()
+        .flat_map(|s| {
+            let given = s.texcoords.len() == s.positions.len();
+            s.indices.iter().map(move |t| {
+                if given {
+                    t.map(|i| flip(s.texcoords[i as usize]))
+                } else {
+                    BARYCENTRIC_UVS
+                }
+            })
+        })
+        .collect()
 }
 
 /// Vertex normals as the average of the adjacent faces' normals weighted by the angle each
