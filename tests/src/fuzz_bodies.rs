@@ -69,8 +69,14 @@ pub const TRIANGLE_PLY: &str = "ply\nformat ascii 1.0\nelement vertex 3\npropert
 /// A Mitsuba scene for `<include filename="inc.xml"/>`: a sensor and a light.
 pub const INCLUDE_XML: &str = r#"<scene version="3.0.0"><default name="spp" value="2"/><sensor type="perspective"><float name="fov" value="40"/><transform name="to_world"><lookat origin="0, 1, 3" target="0, 0, 0"/></transform><sampler type="independent"><integer name="sample_count" value="$spp"/></sampler><film type="hdrfilm"><integer name="width" value="8"/><integer name="height" value="8"/><rfilter type="box"/></film></sensor><shape type="rectangle"><transform name="to_world"><rotate x="1" angle="90"/><translate y="2"/></transform><emitter type="area"><rgb name="radiance" value="5"/></emitter></shape></scene>"#;
 
+/// The plugin scenes' checker PNG and gradient JPEG, for the Mitsuba target's `bitmap`s.
+pub const CHECKER_PNG: &[u8] = include_bytes!("../scenes/mitsuba-xml/textures/checker.png");
+/// See [`CHECKER_PNG`].
+pub const GRADIENT_JPG: &[u8] = include_bytes!("../scenes/mitsuba-xml/textures/gradient.jpg");
+
 /// Load the input as a Mitsuba XML scene, strictly and leniently, with `m.obj` ([`QUAD_OBJ`]),
-/// `m.ply` ([`TRIANGLE_PLY`]) and `inc.xml` ([`INCLUDE_XML`]) beside it and `-D res=8`. Each
+/// `m.ply` ([`TRIANGLE_PLY`]), `t.png` and `t.jpg` ([`CHECKER_PNG`], [`GRADIENT_JPG`]) and
+/// `inc.xml` ([`INCLUDE_XML`]) beside it and `-D res=8`. Each
 /// load must give a scene or an error naming the file; warnings must say something.
 pub fn mitsuba_xml(data: &[u8]) {
     let mut files = MemoryFiles::default();
@@ -79,6 +85,8 @@ pub fn mitsuba_xml(data: &[u8]) {
         .insert("f/m.obj", QUAD_OBJ)
         .insert("f/m.mtl", QUAD_MTL)
         .insert("f/m.ply", TRIANGLE_PLY)
+        .insert("f/t.png", CHECKER_PNG)
+        .insert("f/t.jpg", GRADIENT_JPG)
         .insert("f/inc.xml", INCLUDE_XML);
     for lenient in [false, true] {
         let options = LoadOptions {
@@ -108,6 +116,11 @@ fn check(result: Result<Scene, radiant_scene::SceneError>) {
             let mesh = &scene.mesh;
             assert!(mesh.positions.iter().all(|p| p.is_finite()));
             assert_eq!(mesh.shape.len(), mesh.triangle_count());
+            assert!(mesh.uvs.is_empty() || mesh.uvs.len() == mesh.triangle_count());
+            for t in &scene.materials.textures {
+                assert_eq!(t.pixels.len(), t.width as usize * t.height as usize);
+                assert!(t.pixels.iter().all(|p| p.is_finite()));
+            }
             for (l, &power) in scene.lights.power.iter().enumerate() {
                 assert!(
                     power.is_finite() && power > 0.0,

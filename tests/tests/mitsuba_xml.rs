@@ -234,7 +234,7 @@ fn cornell_xml_converges_to_mitsuba_at_the_rate_of_an_unbiased_estimator() {
 }
 
 /// One scene per supported plugin (tests/scenes/mitsuba-xml), each with the options given.
-const PLUGIN_SCENES: [(&str, &[(&str, &str)]); 16] = [
+const PLUGIN_SCENES: [(&str, &[(&str, &str)]); 17] = [
     ("obj.xml", &[]),
     ("ply.xml", &[]),
     ("rectangle.xml", &[]),
@@ -246,6 +246,7 @@ const PLUGIN_SCENES: [(&str, &[(&str, &str)]); 16] = [
     ("roughconductor.xml", &[]),
     ("area.xml", &[]),
     ("constant.xml", &[]),
+    ("bitmap.xml", &[]),
     ("cube.xml", &[("rfilter", "box")]),
     ("cube.xml", &[("fov_axis", "y")]),
     ("cube.xml", &[("fov_axis", "diagonal")]),
@@ -289,7 +290,7 @@ fn every_plugin_scene_loads_and_renders() {
 /// and 1.5% above Mitsuba's (z ≈ 20–34). The import itself agrees there: the vertex normals
 /// are Mitsuba's to 1e-6, and the same meshes with `face_normals` (ply's `Big`) match within
 /// 0.03%. That is a renderer difference, reported separately.
-const MITSUBA_RENDERED: [&str; 9] = [
+const MITSUBA_RENDERED: [&str; 10] = [
     "rectangle",
     "cube",
     "sphere",
@@ -299,6 +300,7 @@ const MITSUBA_RENDERED: [&str; 9] = [
     "roughconductor",
     "area",
     "constant",
+    "bitmap",
 ];
 
 /// Each plugin scene's image mean agrees with Mitsuba's, per channel, to within four standard
@@ -433,6 +435,69 @@ fn a_missing_obj_is_an_error_at_its_line() {
         "missing_obj.xml",
         4,
         &["shape `obj`", "no_such_mesh.obj"],
+    );
+}
+
+/// A bad bitmap (missing, corrupt, not an image, a bad `wrap_mode`) is an error at the line of
+/// the parameter at fault, naming the texture file.
+#[test]
+fn a_bad_texture_is_an_error_at_its_line() {
+    let bad = |pairs: &[(&str, &str)]| {
+        let path = scenes("malformed/bad_textures.xml");
+        match load_scene_with(&path, &defines(pairs)) {
+            Ok(_) => panic!("{pairs:?} loaded"),
+            Err(e) => {
+                println!("{e}");
+                e
+            }
+        }
+    };
+    let e = bad(&[("file", "no_such_texture.png")]);
+    assert_at(
+        &e,
+        "bad_textures.xml",
+        8,
+        &["texture `bitmap`", "no_such_texture.png", "cannot read"],
+    );
+    let e = bad(&[]);
+    assert_at(&e, "bad_textures.xml", 8, &["corrupt.png", "corrupt PNG"]);
+    let e = bad(&[("file", "not_an_image.jpg")]);
+    assert_at(
+        &e,
+        "bad_textures.xml",
+        8,
+        &["not_an_image.jpg", "not a PNG or JPEG"],
+    );
+    let e = bad(&[("file", "../textures/checker.png"), ("wrap", "tile")]);
+    assert_at(&e, "bad_textures.xml", 9, &["wrap_mode", "tile", "mirror"]);
+    // A texture where only a colour is supported names the plugin and the parameter.
+    let e = malformed("texture_on_conductor.xml");
+    assert_at(
+        &e,
+        "texture_on_conductor.xml",
+        5,
+        &[
+            "bsdf `conductor`",
+            "specular_reflectance",
+            "diffuse `reflectance`",
+        ],
+    );
+}
+
+/// The plugin scene's textured materials really read their bitmaps: its five textured shapes
+/// are TexturedDiffuse and only their triangles' uvs are stored.
+#[test]
+fn the_bitmap_scene_files_its_textures() {
+    use radiant_scene::MaterialKind;
+    let scene = load_scene(scenes("bitmap.xml")).unwrap_or_else(|e| panic!("{e}"));
+    let m = &scene.materials;
+    assert_eq!(m.count(MaterialKind::TexturedDiffuse), 5);
+    assert_eq!(m.textures.len(), 4, "the referenced checker is read once");
+    assert_eq!(scene.mesh.uvs.len(), scene.mesh.triangle_count());
+    let plain = load_scene(scenes("diffuse.xml")).unwrap();
+    assert!(
+        plain.mesh.uvs.is_empty(),
+        "a scene without textures stores no uvs"
     );
 }
 

@@ -9,14 +9,21 @@ use crate::error::SceneError;
 use crate::load::files::FileSource;
 use crate::texture::{Bitmap, BitmapOptions, FilterMode, WrapMode};
 use glam::{Affine2, Mat4, Vec2};
+use std::collections::HashMap;
 use std::path::Path;
 
 /// Where bitmaps are read from and filed.
+///
+/// Invariant: `textures` becomes the material table's `textures` whole, so a textured
+/// material's index into it holds there too; `read[uid]` is the index of the texture element
+/// `uid`, so a texture referenced by several BSDFs is read once.
 pub struct TextureSink<'a> {
     /// The scene's files.
     pub files: &'a dyn FileSource,
-    /// The material table's textures, which a textured material indexes.
-    pub textures: &'a mut Vec<Bitmap>,
+    /// The bitmaps read so far.
+    pub textures: Vec<Bitmap>,
+    /// Index in `textures` by texture element.
+    pub read: HashMap<usize, u32>,
 }
 
 /// The parameters of `bitmap` this importer reads.
@@ -49,6 +56,9 @@ pub fn bitmap_of(
     notes: &mut Diagnostics,
 ) -> Result<Option<u32>, SceneError> {
     let el = objects.resolve(el, "texture")?;
+    if let Some(&index) = sink.read.get(&el.uid) {
+        return Ok(Some(index));
+    }
     let plugin = Plugin::new(el)?;
     if plugin.kind != "bitmap" {
         notes.unsupported(
@@ -77,7 +87,9 @@ pub fn bitmap_of(
     let bitmap = Bitmap::from_file_bytes(&bytes, options)
         .map_err(|e| plugin.error(at, format!("`{}`: {e}", path.display())))?;
     sink.textures.push(bitmap);
-    Ok(Some(sink.textures.len() as u32 - 1))
+    let index = sink.textures.len() as u32 - 1;
+    sink.read.insert(el.uid, index);
+    Ok(Some(index))
 }
 
 fn options_of(plugin: Plugin) -> Result<BitmapOptions, SceneError> {

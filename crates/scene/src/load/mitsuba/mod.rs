@@ -68,9 +68,22 @@ pub fn load_mitsuba(
     })?;
     let mut builder = SceneBuilder::default();
     let mut filed: HashMap<usize, u32> = HashMap::new();
+    let mut sink = TextureSink {
+        files,
+        textures: Vec::new(),
+        read: HashMap::new(),
+    };
     for shape in &parts.shapes {
-        add_shape(&mut builder, shape, &objects, files, &mut filed, &mut notes)?;
+        add_shape(
+            &mut builder,
+            shape,
+            &objects,
+            &mut sink,
+            &mut filed,
+            &mut notes,
+        )?;
     }
+    builder.materials.textures = sink.textures;
     let render = RenderDefaults {
         spp: Some(sensor.spp),
         max_depth: Some(parts.path.max_depth),
@@ -178,7 +191,7 @@ fn add_shape(
     builder: &mut SceneBuilder,
     shape: &WorldShape,
     objects: &Objects,
-    files: &dyn FileSource,
+    sink: &mut TextureSink,
     filed: &mut HashMap<usize, u32>,
     notes: &mut Diagnostics,
 ) -> Result<(), SceneError> {
@@ -186,11 +199,7 @@ fn add_shape(
         Some(el) => match filed.get(&el.uid) {
             Some(&id) => id,
             None => {
-                let mut sink = TextureSink {
-                    files,
-                    textures: &mut builder.materials.textures,
-                };
-                let Material { desc, one_sided } = material_of(el, objects, &mut sink, notes)?;
+                let Material { desc, one_sided } = material_of(el, objects, sink, notes)?;
                 let name = el
                     .attr("id")
                     .map_or_else(|| format!("{} bsdf", shape.name), str::to_owned);

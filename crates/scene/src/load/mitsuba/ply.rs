@@ -1,7 +1,7 @@
 //! A small PLY reader (ascii, binary little- and big-endian) for triangle meshes: the `vertex`
 //! element's `x y z` (and `nx ny nz` when all three are present, and texture coordinates
-//! under any of the names Mitsuba reads: `u v`, `s t`, `texture_u texture_v` or
-//! `texture_s texture_t`) and the `face` element's
+//! under the names Mitsuba 3.9.1 reads: `u v`, `s t` or `texture_u texture_v`) and the
+//! `face` element's
 //! `vertex_indices` (or `vertex_index`) lists, fan-triangulated. Other elements and properties
 //! are read past. Every read is bounds-checked, and counts are checked against the bytes left
 //! before anything is allocated.
@@ -25,13 +25,9 @@ pub struct PlyMesh {
     pub texcoords: Vec<Vec2>,
 }
 
-/// The names a PLY file may give its texture coordinates, as Mitsuba's ply plugin reads them.
-const TEXCOORD_NAMES: [(&str, &str); 4] = [
-    ("u", "v"),
-    ("s", "t"),
-    ("texture_u", "texture_v"),
-    ("texture_s", "texture_t"),
-];
+/// The names a PLY file may give its texture coordinates, as Mitsuba 3.9.1's ply plugin reads
+/// them (it warns about and ignores `texture_s`/`texture_t`, and so does this reader).
+const TEXCOORD_NAMES: [(&str, &str); 3] = [("u", "v"), ("s", "t"), ("texture_u", "texture_v")];
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum Format {
