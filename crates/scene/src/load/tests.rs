@@ -331,3 +331,94 @@ fn degenerate_camera() {
     ));
     assert_key(&e, "s/scene.toml", "camera", "look_at must differ");
 }
+
+/// A quad with `vt` corners (0, 0) … (1, 1), for `reflectance_texture`.
+const UV_QUAD_OBJ: &str = "\
+v -1 0 -1
+v 1 0 -1
+v 1 0 1
+vt 0 0
+vt 1 0
+vt 1 1
+f 1/1 3/3 2/2
+";
+
+/// A 2 × 1 RGB PNG: red, then blue.
+fn two_pixel_png() -> Vec<u8> {
+    let mut out = Vec::new();
+    {
+        let mut enc = png::Encoder::new(&mut out, 2, 1);
+        enc.set_color(png::ColorType::Rgb);
+        enc.set_depth(png::BitDepth::Eight);
+        let mut w = enc.write_header().unwrap();
+        w.write_image_data(&[255, 0, 0, 0, 0, 255]).unwrap();
+    }
+    out
+}
+
+fn textured_files(material: &str) -> MemoryFiles {
+    let scene = format!(
+        "{CAMERA}\n[[mesh]]\nfile = \"uv.obj\"\nmaterial = \"wood\"\n\n[materials.wood]\n{material}"
+    );
+    let mut f = MemoryFiles::default();
+    f.insert("s/scene.toml", scene)
+        .insert("s/uv.obj", UV_QUAD_OBJ)
+        .insert("s/wood.png", two_pixel_png());
+    f
+}
+
+#[test]
+fn a_reflectance_texture_files_a_textured_diffuse_with_flipped_v() {
+    let scene = load(&textured_files(
+        "type = \"diffuse\"\nreflectance_texture = \"wood.png\"\n",
+    ))
+    .unwrap();
+    let m = &scene.materials;
+    assert_eq!(m.kinds_present(), vec![MaterialKind::TexturedDiffuse]);
+    assert_eq!(m.textures.len(), 1);
+    assert_eq!((m.textures[0].width, m.textures[0].height), (2, 1));
+    // vt (u, v) becomes (u, 1 − v): OBJ's v runs up, a bitmap's down.
+    use glam::Vec2;
+    assert_eq!(
+        scene.mesh.uvs,
+        vec![[
+            Vec2::new(0.0, 1.0),
+            Vec2::new(1.0, 0.0),
+            Vec2::new(1.0, 1.0)
+        ]]
+    );
+    // The left pixel's centre is red and the right one's blue, in linear values.
+    let tex = &m.textures[0];
+    assert_eq!(tex.eval(Vec2::new(0.25, 0.5)), glam::Vec3::X);
+    assert_eq!(tex.eval(Vec2::new(0.75, 0.5)), glam::Vec3::Z);
+}
+
+#[test]
+fn a_bad_reflectance_texture_is_an_error_at_its_key() {
+    let key = "materials.wood.reflectance_texture";
+    let e = load_err(&textured_files(
+        "type = \"diffuse\"\nreflectance_texture = \"missing.png\"\n",
+    ));
+    assert_key(&e, "s/scene.toml", key, "missing.png");
+    let files = textured_files("type = \"diffuse\"\nreflectance_texture = \"uv.obj\"\n");
+    assert_key(&load_err(&files), "s/scene.toml", key, "not a PNG or JPEG");
+    let e = load_err(&textured_files(
+        "type = \"diffuse\"\nalbedo = [0.5, 0.5, 0.5]\nreflectance_texture = \"wood.png\"\n",
+    ));
+    assert_key(&e, "s/scene.toml", key, "not both");
+    let e = load_err(&textured_files(
+        "type = \"conductor\"\nreflectance_texture = \"wood.png\"\n",
+    ));
+    assert_key(&e, "s/scene.toml", key, "does not apply");
+}
+
+#[test]
+fn an_unused_textured_material_reads_no_file() {
+    let scene = format!(
+        "{}\n[materials.unused]\ntype = \"diffuse\"\nreflectance_texture = \"missing.png\"\n",
+        scene_with("")
+    );
+    let scene = load(&files(&scene)).unwrap();
+    assert!(scene.materials.textures.is_empty());
+    assert!(scene.mesh.uvs.is_empty());
+}
