@@ -501,6 +501,30 @@ fn the_bitmap_scene_files_its_textures() {
     );
 }
 
+/// Textured hits go through the shading code the loop and the wavefront share, so the two
+/// integrators give bit-identical films on the bitmap scene too (and a different seed does not:
+/// the comparison can fail).
+#[test]
+fn the_wavefront_equals_the_loop_on_the_bitmap_scene() {
+    use radiant_render::IntegratorKind;
+    let scene = load_scene(scenes("bitmap.xml")).unwrap_or_else(|e| panic!("{e}"));
+    let settings = |integrator, seed| RenderSettings {
+        strategy: Strategy::from_scene(&scene.render),
+        spp: 16,
+        seed,
+        integrator,
+        ..RenderSettings::default()
+    };
+    let reference = render(&scene, &settings(IntegratorKind::Loop, 7)).unwrap();
+    let wavefront = render(&scene, &settings(IntegratorKind::Wavefront, 7)).unwrap();
+    assert!(
+        wavefront == reference,
+        "the wavefront differs from the loop"
+    );
+    let reseeded = render(&scene, &settings(IntegratorKind::Wavefront, 8)).unwrap();
+    assert!(reseeded != reference, "another seed gave the same film");
+}
+
 #[test]
 fn an_unsupported_plugin_names_the_nearest_alternative() {
     let e = malformed("unsupported_plugin.xml");
