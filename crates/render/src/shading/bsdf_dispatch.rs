@@ -65,5 +65,5 @@ pub fn is_delta(m: HitMaterial) -> bool {
 /// The Lambertian BSDF of a textured-diffuse hit: its albedo is the texel the hit resolved.
 #[inline]
 fn textured(m: HitMaterial) -> Diffuse {
-    Diffuse { albedo: m.texel }
+    Diffuse { albedo: m.texel() }
 }
