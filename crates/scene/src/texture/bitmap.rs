@@ -226,6 +226,26 @@ mod tests {
         assert!(close(shifted.eval(Vec2::new(0.25, 0.25)), [0.0, 1.0, 0.0]));
     }
 
+    /// Mitsuba 3.9.1 sRGB-decodes 16-bit PNGs too: grey 32768 reads 0.21399 there (its half
+    /// float of 0.2140482).
+    #[test]
+    fn sixteen_bit_samples_are_srgb_decoded() {
+        let img = DecodedImage {
+            width: 1,
+            height: 1,
+            channels: 1,
+            max: u16::MAX,
+            samples: vec![32768],
+        };
+        let t = Bitmap::from_decoded(&img, BitmapOptions::default());
+        assert!(
+            (t.pixel(0, 0).x - 0.214_048_2).abs() < 1e-6,
+            "{}",
+            t.pixel(0, 0)
+        );
+        assert!((t.pixel(0, 0).x - 0.213_989_26).abs() < 1e-4);
+    }
+
     #[test]
     fn grey_images_have_equal_channels() {
         let img = DecodedImage {
