@@ -1,4 +1,4 @@
-//! Fresnel reflectance of conductors.
+//! Fresnel reflectance of conductors and dielectrics.
 
 use glam::Vec3;
 
@@ -62,6 +62,40 @@ pub fn fresnel_conductor(cos_theta_i: f32, eta: f32, k: f32) -> f32 {
     let term4 = term2 * sin2;
     let r_p = r_s * (term3 - term4) / (term3 + term4).max(f32::MIN_POSITIVE);
     (0.5 * (r_s + r_p)).clamp(0.0, 1.0)
+}
+
+/// Exact unpolarised Fresnel reflectance of a smooth dielectric interface, and the cosine of the
+/// refracted direction: `(F, cosθt)`.
+///
+/// `cos_theta_i` ∈ [0, 1] is the cosine between the incident direction and the normal on the
+/// incident side (clamped into [0, 1], NaN as 0); `eta` = η_t/η_i > 0 is the index on the far side over
+/// the index on the incident side. Snell's law gives sin²θt = sin²θi/η²; when that reaches 1 the
+/// light is totally internally reflected: F = 1, cosθt = 0. Otherwise
+/// r_∥ = (η cosθi − cosθt)/(η cosθi + cosθt), r_⊥ = (cosθi − η cosθt)/(cosθi + η cosθt) and
+/// F = (r_∥² + r_⊥²)/2 (pbrt-v4 §9.3, `FrDielectric`; Mitsuba 3's `fresnel()` in
+/// include/mitsuba/render/fresnel.h, whose special cases it keeps: η = 1 gives F = 0 with
+/// cosθt = cosθi, and grazing incidence gives F = 1).
+#[inline]
+pub fn fresnel_dielectric(cos_theta_i: f32, eta: f32) -> (f32, f32) {
+    let cos_i = if cos_theta_i > 0.0 {
+        cos_theta_i.min(1.0)
+    } else {
+        0.0
+    };
+    if eta == 1.0 {
+        return (0.0, cos_i);
+    }
+    let sin2_t = (1.0 - cos_i * cos_i).max(0.0) / (eta * eta);
+    if !(sin2_t < 1.0) {
+        return (1.0, 0.0);
+    }
+    let cos_t = (1.0 - sin2_t).sqrt();
+    let r_parl = (eta * cos_i - cos_t) / (eta * cos_i + cos_t);
+    let r_perp = (cos_i - eta * cos_t) / (cos_i + eta * cos_t);
+    (
+        (0.5 * (r_parl * r_parl + r_perp * r_perp)).clamp(0.0, 1.0),
+        cos_t,
+    )
 }
 
 #[cfg(test)]
@@ -134,6 +168,73 @@ mod tests {
                     f.is_finite() && (0.0..=1.0).contains(&f),
                     "{c} {eta} {k}: {f}"
                 );
+            }
+        }
+    }
+    /// The dielectric Fresnel term against an independent f64 evaluation from the angles
+    /// themselves (Born & Wolf's sine/tangent form: r_⊥ = −sin(θi−θt)/sin(θi+θt),
+    /// r_∥ = tan(θi−θt)/tan(θi+θt)), from both sides of a glass interface.
+    #[test]
+    fn dielectric_matches_the_angle_form() {
+        for eta in [1.5f64, 1.0 / 1.5, 1.333, 2.419, 1.0 / 2.419, 1.01] {
+            for i in 1..100 {
+                let theta_i = (i as f64 / 100.0) * core::f64::consts::FRAC_PI_2;
+                let sin_t = theta_i.sin() / eta;
+                let (got, cos_t) = fresnel_dielectric(theta_i.cos() as f32, eta as f32);
+                if sin_t >= 1.0 {
+                    assert_eq!((got, cos_t), (1.0, 0.0), "η={eta} θi={theta_i}: TIR");
+                    continue;
+                }
+                let theta_t = sin_t.asin();
+                let r_perp = -(theta_i - theta_t).sin() / (theta_i + theta_t).sin();
+                let r_parl = (theta_i - theta_t).tan() / (theta_i + theta_t).tan();
+                let want = 0.5 * (r_perp * r_perp + r_parl * r_parl);
+                let tol = if 1.0 - sin_t < 1e-3 { 1e-3 } else { 2e-5 };
+                assert!(
+                    (got as f64 - want).abs() < tol,
+                    "η={eta} θi={theta_i}: {got} vs {want}"
+                );
+                assert!((cos_t as f64 - theta_t.cos()).abs() < 1e-4);
+            }
+        }
+    }
+
+    /// Normal incidence ((η − 1)/(η + 1))², the same value from either side; grazing and the
+    /// index-matched interface; a dielectric is a conductor with k = 0.
+    #[test]
+    fn dielectric_special_cases() {
+        let eta = 1.5f32;
+        let r0 = ((eta - 1.0) / (eta + 1.0)).powi(2);
+        assert!((fresnel_dielectric(1.0, eta).0 - r0).abs() < 1e-7);
+        assert!((fresnel_dielectric(1.0, 1.0 / eta).0 - r0).abs() < 1e-7);
+        assert_eq!(fresnel_dielectric(0.0, eta).0, 1.0);
+        assert_eq!(fresnel_dielectric(0.0, 1.0 / eta), (1.0, 0.0));
+        assert_eq!(fresnel_dielectric(0.3, 1.0), (0.0, 0.3));
+        for i in 0..=20 {
+            let c = i as f32 / 20.0;
+            let (f, _) = fresnel_dielectric(c, eta);
+            assert!((f - fresnel_conductor(c, eta, 0.0)).abs() < 1e-5, "cos {c}");
+        }
+    }
+
+    /// The critical angle of glass seen from inside: just below it light refracts, just above
+    /// it all of it reflects.
+    #[test]
+    fn dielectric_total_internal_reflection_starts_at_the_critical_angle() {
+        let eta = 1.0f32 / 1.5;
+        let cos_critical = (1.0f32 - eta * eta).sqrt();
+        let (f, cos_t) = fresnel_dielectric(cos_critical + 1e-3, eta);
+        assert!(f < 1.0 && cos_t > 0.0, "{f} {cos_t}");
+        assert_eq!(fresnel_dielectric(cos_critical - 1e-3, eta), (1.0, 0.0));
+    }
+
+    #[test]
+    fn dielectric_degenerate_inputs_stay_finite() {
+        for c in [0.0, 1e-30, 0.5, 1.0, -0.5, 2.0, f32::NAN] {
+            for eta in [1e-20, 1e-3, 0.5, 1.0, 1.5, 1e3, 1e20] {
+                let (f, cos_t) = fresnel_dielectric(c, eta);
+                assert!((0.0..=1.0).contains(&f), "{c} {eta}: {f}");
+                assert!((0.0..=1.0).contains(&cos_t), "{c} {eta}: {cos_t}");
             }
         }
     }

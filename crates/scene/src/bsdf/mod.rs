@@ -12,22 +12,30 @@
 //!
 //! The materials: [`Diffuse`] (Lambert), [`RoughConductor`] (microfacet GGX or Beckmann with
 //! Smith G1·G1, as Mitsuba 3's `roughconductor`) and [`Conductor`] (a smooth mirror, a delta).
+//! [`Dielectric`] (glass: Fresnel reflection or Snell refraction, deltas) and [`ThinDielectric`]
+//! (a pane: reflection or straight through) also transmit: their samples may have wi.z < 0, on
+//! the far side; the dielectric's `eta` is relative to wo's side, so a material has one row per
+//! side (see [`Dielectric`]).
 
 mod conductor;
+mod dielectric;
 mod diffuse;
 mod fresnel;
 mod local;
 mod microfacet;
 mod rough_conductor;
 mod sample;
+mod thin_dielectric;
 
 #[cfg(test)]
 mod tests;
 
 pub use conductor::Conductor;
+pub use dielectric::{Dielectric, refract};
 pub use diffuse::Diffuse;
-pub use fresnel::{Fresnel, fresnel_conductor};
+pub use fresnel::{Fresnel, fresnel_conductor, fresnel_dielectric};
 pub use local::{half_vector, reflect};
 pub use microfacet::{MAX_ALPHA, MIN_ALPHA, MicrofacetDistribution};
 pub use rough_conductor::{RoughConductor, validate_alpha};
 pub use sample::BsdfSample;
+pub use thin_dielectric::{ThinDielectric, thin_sheet_reflectance};
