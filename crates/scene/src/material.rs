@@ -1,6 +1,6 @@
 //! Materials stored per kind, so that only kinds present in a scene get work.
 
-use crate::bsdf::{Conductor, Diffuse, RoughConductor};
+use crate::bsdf::{Conductor, Dielectric, Diffuse, RoughConductor, ThinDielectric};
 
 /// The kinds of material Radiant shades. Each kind has its own table and shading kernel.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -12,11 +12,28 @@ pub enum MaterialKind {
     RoughConductor = 1,
     /// Smooth mirror, a Dirac delta ([`Conductor`]).
     Conductor = 2,
+    /// Smooth glass: Fresnel reflection or refraction, deltas ([`Dielectric`]).
+    Dielectric = 3,
+    /// A thin pane: reflection or straight through, deltas ([`ThinDielectric`]).
+    ThinDielectric = 4,
 }
 
 impl MaterialKind {
     /// Every kind, in table order.
-    pub const ALL: [MaterialKind; 3] = [Self::Diffuse, Self::RoughConductor, Self::Conductor];
+    pub const ALL: [MaterialKind; 5] = [
+        Self::Diffuse,
+        Self::RoughConductor,
+        Self::Conductor,
+        Self::Dielectric,
+        Self::ThinDielectric,
+    ];
+
+    /// Whether light passes through surfaces of this kind: their BSDF samples may leave below
+    /// the surface (wi.z < 0), and they are never one-sided.
+    #[inline]
+    pub fn transmits(self) -> bool {
+        matches!(self, Self::Dielectric | Self::ThinDielectric)
+    }
 
     /// The kind's name as scene files spell it.
     pub fn name(self) -> &'static str {
@@ -24,6 +41,8 @@ impl MaterialKind {
             Self::Diffuse => "diffuse",
             Self::RoughConductor => "rough_conductor",
             Self::Conductor => "conductor",
+            Self::Dielectric => "dielectric",
+            Self::ThinDielectric => "thin_dielectric",
         }
     }
 }
@@ -37,6 +56,23 @@ pub struct MaterialRef {
     pub index: u32,
 }
 
+impl MaterialRef {
+    /// The reference that shades a surface of this material seen from its front (`front`, the
+    /// outside) or its back: a dielectric's back is the row after its front (its inside,
+    /// [`Dielectric::seen_from_inside`]); every other kind is the same from both sides.
+    #[inline]
+    pub fn seen_from(self, front: bool) -> Self {
+        if front || self.kind != MaterialKind::Dielectric {
+            self
+        } else {
+            Self {
+                index: self.index + 1,
+                ..self
+            }
+        }
+    }
+}
+
 /// One material as a loader describes it, before it is filed into its kind's table.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum MaterialDesc {
@@ -46,6 +82,10 @@ pub enum MaterialDesc {
     RoughConductor(RoughConductor),
     /// A smooth mirror.
     Conductor(Conductor),
+    /// Smooth glass, as seen from its front (outside).
+    Dielectric(Dielectric),
+    /// A thin pane.
+    ThinDielectric(ThinDielectric),
 }
 
 impl MaterialDesc {
@@ -55,6 +95,8 @@ impl MaterialDesc {
             Self::Diffuse(_) => MaterialKind::Diffuse,
             Self::RoughConductor(_) => MaterialKind::RoughConductor,
             Self::Conductor(_) => MaterialKind::Conductor,
+            Self::Dielectric(_) => MaterialKind::Dielectric,
+            Self::ThinDielectric(_) => MaterialKind::ThinDielectric,
         }
     }
 }
@@ -64,7 +106,9 @@ impl MaterialDesc {
 ///
 /// Invariants: `names`, `refs` and `one_sided` have one entry per global id; `refs[i]` indexes
 /// the table of its kind. A material that is `one_sided` is black seen from its back face;
-/// otherwise shading flips to the side of wo (the default).
+/// otherwise shading flips to the side of wo (the default). Transmissive kinds are never
+/// one-sided. The dielectric table has two rows per material, its front (outside) at the even
+/// row `refs` points to and its back (inside) after it ([`MaterialRef::seen_from`]).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct MaterialTable {
     /// Material names, by global id.
@@ -79,22 +123,33 @@ pub struct MaterialTable {
     pub rough_conductor: Vec<RoughConductor>,
     /// The mirror table.
     pub conductor: Vec<Conductor>,
+    /// The dielectric table: two rows per material, front then back.
+    pub dielectric: Vec<Dielectric>,
+    /// The thin-dielectric table.
+    pub thin_dielectric: Vec<ThinDielectric>,
 }
 
 impl MaterialTable {
-    /// Files `desc` under `name` and returns its global id.
+    /// Files `desc` under `name` and returns its global id. `one_sided` is ignored for
+    /// transmissive kinds: light passes through them from both sides.
     pub fn push(&mut self, name: &str, desc: MaterialDesc, one_sided: bool) -> u32 {
         let index = match desc {
             MaterialDesc::Diffuse(m) => push_row(&mut self.diffuse, m),
             MaterialDesc::RoughConductor(m) => push_row(&mut self.rough_conductor, m),
             MaterialDesc::Conductor(m) => push_row(&mut self.conductor, m),
+            MaterialDesc::Dielectric(m) => {
+                let front = push_row(&mut self.dielectric, m);
+                push_row(&mut self.dielectric, m.seen_from_inside());
+                front
+            }
+            MaterialDesc::ThinDielectric(m) => push_row(&mut self.thin_dielectric, m),
         };
         self.names.push(name.to_owned());
         self.refs.push(MaterialRef {
             kind: desc.kind(),
             index,
         });
-        self.one_sided.push(one_sided);
+        self.one_sided.push(one_sided && !desc.kind().transmits());
         (self.names.len() - 1) as u32
     }
 
@@ -104,6 +159,8 @@ impl MaterialTable {
             MaterialKind::Diffuse => self.diffuse.len(),
             MaterialKind::RoughConductor => self.rough_conductor.len(),
             MaterialKind::Conductor => self.conductor.len(),
+            MaterialKind::Dielectric => self.dielectric.len() / 2,
+            MaterialKind::ThinDielectric => self.thin_dielectric.len(),
         }
     }
 

@@ -6,11 +6,12 @@
 //! only direction they reflect into).
 
 use crate::shading::bsdf_dispatch;
+use crate::shading::continuation::spawn_ray;
 use crate::shading::direction::sample_direction;
 use crate::shading::surface::{emitted, surface_hit};
 use crate::strategy::{DirectionSampling, Strategy};
 use glam::Vec3;
-use radiant_geometry::{Ray, offset_ray_origin_with_error};
+use radiant_geometry::Ray;
 use radiant_sampling::roulette::{RouletteInput, survives};
 use radiant_sampling::sampler::Sampler;
 use radiant_scene::Scene;
@@ -48,8 +49,10 @@ fn li(
     ) else {
         return le;
     };
-    let wi = s.frame.to_world(bs.wi);
-    if !(wi.dot(s.ng) > 0.0) || bs.weight == Vec3::ZERO {
+    let Some(next) = spawn_ray(&s, bs.wi) else {
+        return le;
+    };
+    if bs.weight == Vec3::ZERO {
         return le;
     }
     let input = RouletteInput {
@@ -62,7 +65,6 @@ fn li(
     if !survives(q, sampler.next_1d()) {
         return le;
     }
-    let next = Ray::new(offset_ray_origin_with_error(s.p, s.p_error, s.ng), wi);
     // bs.weight = f · cos / (1/(2π)) = 2π · f · cos: the lecture's estimator, divided by q.
     le + bs.weight / q
         * li(

@@ -13,6 +13,8 @@ pub fn eval(table: &MaterialTable, m: MaterialRef, wo: Vec3, wi: Vec3) -> Vec3 {
         MaterialKind::Diffuse => table.diffuse[i].eval(wo, wi),
         MaterialKind::RoughConductor => table.rough_conductor[i].eval(wo, wi),
         MaterialKind::Conductor => table.conductor[i].eval(wo, wi),
+        MaterialKind::Dielectric => table.dielectric[i].eval(wo, wi),
+        MaterialKind::ThinDielectric => table.thin_dielectric[i].eval(wo, wi),
     }
 }
 
@@ -24,6 +26,8 @@ pub fn sample(table: &MaterialTable, m: MaterialRef, wo: Vec3, u: Vec2) -> Optio
         MaterialKind::Diffuse => table.diffuse[i].sample(wo, u),
         MaterialKind::RoughConductor => table.rough_conductor[i].sample(wo, u),
         MaterialKind::Conductor => table.conductor[i].sample(wo, u),
+        MaterialKind::Dielectric => table.dielectric[i].sample(wo, u),
+        MaterialKind::ThinDielectric => table.thin_dielectric[i].sample(wo, u),
     }
 }
 
@@ -35,6 +39,8 @@ pub fn pdf(table: &MaterialTable, m: MaterialRef, wo: Vec3, wi: Vec3) -> f32 {
         MaterialKind::Diffuse => table.diffuse[i].pdf(wo, wi),
         MaterialKind::RoughConductor => table.rough_conductor[i].pdf(wo, wi),
         MaterialKind::Conductor => table.conductor[i].pdf(wo, wi),
+        MaterialKind::Dielectric => table.dielectric[i].pdf(wo, wi),
+        MaterialKind::ThinDielectric => table.thin_dielectric[i].pdf(wo, wi),
     }
 }
 
@@ -46,6 +52,8 @@ pub fn albedo(table: &MaterialTable, m: MaterialRef, wo: Vec3) -> Vec3 {
         MaterialKind::Diffuse => table.diffuse[i].albedo(wo),
         MaterialKind::RoughConductor => table.rough_conductor[i].albedo(wo),
         MaterialKind::Conductor => table.conductor[i].albedo(wo),
+        MaterialKind::Dielectric => table.dielectric[i].albedo(wo),
+        MaterialKind::ThinDielectric => table.thin_dielectric[i].albedo(wo),
     }
 }
 
@@ -53,5 +61,15 @@ pub fn albedo(table: &MaterialTable, m: MaterialRef, wo: Vec3) -> Vec3 {
 /// light sampling and MIS do not apply to it).
 #[inline]
 pub fn is_delta(m: MaterialRef) -> bool {
-    m.kind == MaterialKind::Conductor
+    matches!(
+        m.kind,
+        MaterialKind::Conductor | MaterialKind::Dielectric | MaterialKind::ThinDielectric
+    )
+}
+
+/// Whether the material transmits: its samples may leave below the surface (wi.z < 0), on the
+/// far side of the geometric normal ([`MaterialKind::transmits`]).
+#[inline]
+pub fn transmits(m: MaterialRef) -> bool {
+    m.kind.transmits()
 }

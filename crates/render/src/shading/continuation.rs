@@ -27,7 +27,8 @@ pub struct Continuation {
 
 /// Continue the path of throughput `beta` at vertex `s` (segment `depth` just traced): two
 /// uniforms for the direction, one for roulette. `None` when the path ends: no sample, a
-/// direction below the geometric surface, a zero weight, or roulette.
+/// direction on the wrong side of the geometric surface ([`spawn_ray`]), a zero weight, or
+/// roulette.
 #[inline]
 pub fn continue_path(
     scene: &Scene,
@@ -46,8 +47,8 @@ pub fn continue_path(
         s.wo_local,
         u,
     )?;
-    let wi = s.frame.to_world(bs.wi);
-    if !(wi.dot(s.ng) > 0.0) || bs.weight == Vec3::ZERO {
+    let ray = spawn_ray(s, bs.wi)?;
+    if bs.weight == Vec3::ZERO {
         return None;
     }
     let beta = beta * bs.weight;
@@ -62,9 +63,38 @@ pub fn continue_path(
         return None;
     }
     Some(Continuation {
-        ray: Ray::new(offset_ray_origin_with_error(s.p, s.p_error, s.ng), wi),
+        ray,
         beta: beta / q,
         pdf: bs.pdf,
         is_delta: bs.is_delta,
     })
+}
+
+/// The ray leaving `s` along the sampled local direction `wi_local`, its origin offset past the
+/// hit's error bound to the side it leaves through; `None` when the geometric normal disagrees
+/// with the shading frame about that side (a light leak through the shading normal).
+///
+/// A reflection (wi_local.z > 0) must leave on the viewer's side, wi·ng > 0, and starts there.
+/// A transmission (wi_local.z < 0, only from kinds that [`bsdf_dispatch::transmits`]) must
+/// leave on the far side, wi·ng < 0, and starts below the surface, offset along −ng. For other
+/// kinds this costs the one sign test on wi_local.z beyond the old `wi·ng > 0`.
+#[inline]
+pub fn spawn_ray(s: &SurfaceHit, wi_local: Vec3) -> Option<Ray> {
+    let wi = s.frame.to_world(wi_local);
+    let cos_g = wi.dot(s.ng);
+    let n = if !(wi_local.z < 0.0) {
+        if !(cos_g > 0.0) {
+            return None;
+        }
+        s.ng
+    } else {
+        if !(cos_g < 0.0 && bsdf_dispatch::transmits(s.material)) {
+            return None;
+        }
+        -s.ng
+    };
+    Some(Ray::new(
+        offset_ray_origin_with_error(s.p, s.p_error, n),
+        wi,
+    ))
 }

@@ -9,7 +9,9 @@ use radiant_scene::{MaterialRef, Scene};
 ///
 /// Invariants: `ng` and `frame.n` lie on the side of the incoming viewer (`wo`), and
 /// `wo_local = frame.to_local(wo)` has z ≥ 0; `front` says whether that side is the triangle's
-/// counter-clockwise front.
+/// counter-clockwise front. Since the frame is on wo's side, a BSDF that tells its sides apart
+/// (a dielectric's inside from its outside) is told by `material`: the row for the side seen
+/// ([`MaterialRef::seen_from`]).
 #[derive(Clone, Copy, Debug)]
 pub struct SurfaceHit {
     /// Position (world), interpolated from the triangle's corners.
@@ -25,7 +27,7 @@ pub struct SurfaceHit {
     pub wo_local: Vec3,
     /// Direction to the viewer (world, unit).
     pub wo: Vec3,
-    /// The material's kind and row.
+    /// The material's kind and row, for the side the viewer is on.
     pub material: MaterialRef,
     /// Whether the BSDF reflects on this side: false for the back of a one-sided material.
     pub reflects: bool,
@@ -64,7 +66,7 @@ pub fn surface_hit(scene: &Scene, d: Vec3, hit: &Hit) -> SurfaceHit {
         frame,
         wo_local: frame.to_local(wo),
         wo,
-        material: scene.shapes.material_ref[shape],
+        material: scene.shapes.material_ref[shape].seen_from(front),
         reflects: front || !scene.materials.one_sided[material_id],
         light: scene.shapes.light[shape],
         front,

@@ -2,7 +2,9 @@
 
 use super::scene_file::MaterialEntry;
 use super::validate::check_reflectance;
-use crate::bsdf::{Conductor, Diffuse, Fresnel, MicrofacetDistribution, RoughConductor};
+use crate::bsdf::{
+    Conductor, Dielectric, Diffuse, Fresnel, MicrofacetDistribution, RoughConductor, ThinDielectric,
+};
 use crate::material::MaterialDesc;
 use glam::Vec3;
 
@@ -37,10 +39,12 @@ pub fn desc_from_entry(
         "diffuse" => diffuse(entry, base),
         "rough_conductor" => rough_conductor(entry, base),
         "conductor" => conductor(entry, base),
+        "dielectric" | "thin_dielectric" => dielectric(entry, kind),
         other => err(
             "type",
             format!(
-                "unknown material type `{other}`; expected one of diffuse, rough_conductor, conductor"
+                "unknown material type `{other}`; expected one of diffuse, rough_conductor, \
+                 conductor, dielectric, thin_dielectric"
             ),
         ),
     }
@@ -63,6 +67,9 @@ fn diffuse(e: &MaterialEntry, base: Option<MaterialDesc>) -> Result<MaterialDesc
             ("k", e.k.is_some()),
             ("fresnel", e.fresnel.is_some()),
             ("specular_reflectance", e.specular_reflectance.is_some()),
+            ("int_ior", e.int_ior.is_some()),
+            ("ext_ior", e.ext_ior.is_some()),
+            ("specular_transmittance", e.specular_transmittance.is_some()),
         ],
     )?;
     let base_albedo = match base {
@@ -78,7 +85,15 @@ fn rough_conductor(
     e: &MaterialEntry,
     base: Option<MaterialDesc>,
 ) -> Result<MaterialDesc, EntryError> {
-    reject("rough_conductor", &[("albedo", e.albedo.is_some())])?;
+    reject(
+        "rough_conductor",
+        &[
+            ("albedo", e.albedo.is_some()),
+            ("int_ior", e.int_ior.is_some()),
+            ("ext_ior", e.ext_ior.is_some()),
+            ("specular_transmittance", e.specular_transmittance.is_some()),
+        ],
+    )?;
     let base = match base {
         Some(MaterialDesc::RoughConductor(r)) => Some(r),
         _ => None,
@@ -124,6 +139,9 @@ fn conductor(e: &MaterialEntry, base: Option<MaterialDesc>) -> Result<MaterialDe
             ("albedo", e.albedo.is_some()),
             ("distribution", e.distribution.is_some()),
             ("alpha", e.alpha.is_some()),
+            ("int_ior", e.int_ior.is_some()),
+            ("ext_ior", e.ext_ior.is_some()),
+            ("specular_transmittance", e.specular_transmittance.is_some()),
         ],
     )?;
     let base = match base {
@@ -135,6 +153,68 @@ fn conductor(e: &MaterialEntry, base: Option<MaterialDesc>) -> Result<MaterialDe
         fresnel,
         specular_reflectance,
     }))
+}
+
+/// BK7 glass, Mitsuba's default `int_ior`.
+pub const DEFAULT_INT_IOR: f32 = 1.5046;
+/// Air, Mitsuba's default `ext_ior`.
+pub const DEFAULT_EXT_IOR: f32 = 1.000277;
+
+/// A `dielectric` or `thin_dielectric` (`kind`): eta = int_ior/ext_ior, each finite and > 0.
+/// No MTL material is a dielectric, so there is no base to patch.
+fn dielectric(e: &MaterialEntry, kind: &str) -> Result<MaterialDesc, EntryError> {
+    reject(
+        kind,
+        &[
+            ("albedo", e.albedo.is_some()),
+            ("distribution", e.distribution.is_some()),
+            ("alpha", e.alpha.is_some()),
+            ("eta", e.eta.is_some()),
+            ("k", e.k.is_some()),
+            ("fresnel", e.fresnel.is_some()),
+        ],
+    )?;
+    if e.one_sided == Some(true) {
+        return err(
+            "one_sided",
+            format!("a `{kind}` passes light through both faces, so it cannot be one-sided"),
+        );
+    }
+    let ior = |key: &str, value: Option<f32>, default: f32| match value.unwrap_or(default) {
+        v if v.is_finite() && v > 0.0 => Ok(v),
+        v => err(
+            key,
+            format!("an index of refraction must be finite and > 0, got {v}"),
+        ),
+    };
+    let int_ior = ior("int_ior", e.int_ior, DEFAULT_INT_IOR)?;
+    let ext_ior = ior("ext_ior", e.ext_ior, DEFAULT_EXT_IOR)?;
+    let eta = int_ior / ext_ior;
+    if !(eta.is_finite() && eta > 0.0) {
+        return err(
+            "int_ior",
+            format!("int_ior / ext_ior = {int_ior} / {ext_ior} is not a finite ratio > 0"),
+        );
+    }
+    let scale = |key: &str, value: Option<[f32; 3]>| {
+        let v = value.map(Vec3::from).unwrap_or(Vec3::ONE);
+        check_reflectance(v).map(|()| v).or_else(|m| err(key, m))
+    };
+    let specular_reflectance = scale("specular_reflectance", e.specular_reflectance)?;
+    let specular_transmittance = scale("specular_transmittance", e.specular_transmittance)?;
+    Ok(if kind == "dielectric" {
+        MaterialDesc::Dielectric(Dielectric {
+            eta,
+            specular_reflectance,
+            specular_transmittance,
+        })
+    } else {
+        MaterialDesc::ThinDielectric(ThinDielectric {
+            eta,
+            specular_reflectance,
+            specular_transmittance,
+        })
+    })
 }
 
 fn fresnel_and_reflectance(

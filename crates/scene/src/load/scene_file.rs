@@ -111,8 +111,8 @@ pub struct RotateEntry {
 #[derive(Debug, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct MaterialEntry {
-    /// `diffuse`, `rough_conductor` or `conductor`; omitted to patch the MTL material of the same
-    /// name.
+    /// `diffuse`, `rough_conductor`, `conductor`, `dielectric` or `thin_dielectric`; omitted to
+    /// patch the MTL material of the same name.
     #[serde(rename = "type")]
     pub kind: Option<String>,
     /// Diffuse reflectance.
@@ -129,6 +129,12 @@ pub struct MaterialEntry {
     pub fresnel: Option<String>,
     /// Scale on the specular reflection, default 1.
     pub specular_reflectance: Option<[f32; 3]>,
+    /// A dielectric's interior index of refraction (default 1.5046, BK7 glass).
+    pub int_ior: Option<f32>,
+    /// A dielectric's exterior index of refraction (default 1.000277, air).
+    pub ext_ior: Option<f32>,
+    /// Scale on a dielectric's transmission, default 1.
+    pub specular_transmittance: Option<[f32; 3]>,
     /// Emitted radiance Le, making every shape with this material an area light.
     pub emission: Option<[f32; 3]>,
     /// Whether the light emits from both faces (default false: the counter-clockwise front).

@@ -331,3 +331,73 @@ fn degenerate_camera() {
     ));
     assert_key(&e, "s/scene.toml", "camera", "look_at must differ");
 }
+
+#[test]
+fn dielectric_materials_file_both_sides() {
+    let extra = "\n[materials.white]\ntype = \"dielectric\"\nint_ior = 1.33\n\
+                 specular_transmittance = [0.9, 0.8, 0.7]\n\n\
+                 [materials.light]\ntype = \"thin_dielectric\"\next_ior = 1.2\n";
+    let scene = load(&files(&scene_with(extra))).unwrap();
+    let m = &scene.materials;
+    assert_eq!(m.count(MaterialKind::Dielectric), 1);
+    assert_eq!(m.count(MaterialKind::ThinDielectric), 1);
+    let id = m.id_of("white").unwrap() as usize;
+    assert!(!m.one_sided[id], "a dielectric is never one-sided");
+    let front = m.refs[id];
+    assert_eq!(front.kind, MaterialKind::Dielectric);
+    let eta = 1.33 / material_entry::DEFAULT_EXT_IOR;
+    assert!((m.dielectric[front.index as usize].eta - eta).abs() < 1e-6);
+    let back = front.seen_from(false);
+    assert_eq!(back.index, front.index + 1);
+    assert!((m.dielectric[back.index as usize].eta - 1.0 / eta).abs() < 1e-6);
+    assert_eq!(
+        m.dielectric[back.index as usize].specular_transmittance,
+        glam::Vec3::new(0.9, 0.8, 0.7)
+    );
+    let thin = &m.thin_dielectric[0];
+    assert!((thin.eta - material_entry::DEFAULT_INT_IOR / 1.2).abs() < 1e-6);
+    assert_eq!(thin.specular_reflectance, glam::Vec3::ONE);
+}
+
+#[test]
+fn dielectric_parameters_are_checked() {
+    for (keys, key, reason) in [
+        ("int_ior = 0", "int_ior", "finite and > 0"),
+        ("int_ior = -1.5", "int_ior", "finite and > 0"),
+        ("ext_ior = nan", "ext_ior", "finite and > 0"),
+        ("ext_ior = inf", "ext_ior", "finite and > 0"),
+        (
+            "int_ior = 1e-30\next_ior = 1e30",
+            "int_ior",
+            "not a finite ratio",
+        ),
+        (
+            "specular_transmittance = [1, 2, 1]",
+            "specular_transmittance",
+            "[0, 1]",
+        ),
+        ("one_sided = true", "one_sided", "cannot be one-sided"),
+        ("albedo = [0.5, 0.5, 0.5]", "albedo", "does not apply"),
+        ("eta = [1, 1, 1]", "eta", "does not apply"),
+    ] {
+        for kind in ["dielectric", "thin_dielectric"] {
+            let extra = format!("\n[materials.white]\ntype = \"{kind}\"\n{keys}\n");
+            let e = load_err(&files(&scene_with(&extra)));
+            assert_key(
+                &e,
+                "s/scene.toml",
+                &format!("materials.white.{key}"),
+                reason,
+            );
+        }
+    }
+    let e = load_err(&files(&scene_with(
+        "\n[materials.white]\ntype = \"diffuse\"\nint_ior = 1.5\n",
+    )));
+    assert_key(
+        &e,
+        "s/scene.toml",
+        "materials.white.int_ior",
+        "does not apply",
+    );
+}

@@ -1,13 +1,17 @@
-//! BSDF plugins mapped onto Radiant's materials: `twosided`, `diffuse`, `conductor` and
-//! `roughconductor`; every other BSDF is refused, or replaced by grey diffuse when lenient.
+//! BSDF plugins mapped onto Radiant's materials: `twosided`, `diffuse`, `conductor`,
+//! `roughconductor`, `dielectric` and `thindielectric`; every other BSDF is refused, or replaced
+//! by grey diffuse when lenient.
 
 use super::errors::{Diagnostics, nearest, supported};
+use super::iors::{ior, ior_names};
 use super::metals::{metal, metal_names};
 use super::props::Plugin;
 use super::refs::Objects;
 use super::xml::Element;
 use crate::bsdf::validate_alpha;
-use crate::bsdf::{Conductor, Diffuse, Fresnel, MicrofacetDistribution, RoughConductor};
+use crate::bsdf::{
+    Conductor, Dielectric, Diffuse, Fresnel, MicrofacetDistribution, RoughConductor, ThinDielectric,
+};
 use crate::error::SceneError;
 use crate::load::validate::check_reflectance;
 use crate::material::MaterialDesc;
@@ -56,6 +60,7 @@ pub fn material_of(
         "diffuse" => diffuse(plugin, notes),
         "conductor" => conductor(plugin, notes),
         "roughconductor" => rough_conductor(plugin, notes),
+        "dielectric" | "thindielectric" => dielectric(plugin, notes),
         kind => {
             notes.unsupported(
                 el,
@@ -103,6 +108,13 @@ fn twosided(
     };
     let inner = objects.resolve(inner, "bsdf")?;
     let m = material_of(inner, objects, notes)?;
+    if m.desc.kind() == crate::material::MaterialKind::Dielectric {
+        notes.approximated(
+            plugin.el,
+            "bsdf `twosided` around `dielectric`: Mitsuba shades both faces as the outside; \
+             Radiant refracts into the inside from the back face, as a bare `dielectric` does",
+        );
+    }
     Ok(Material {
         desc: m.desc,
         one_sided: false,
@@ -180,6 +192,77 @@ fn rough_conductor(plugin: Plugin, notes: &mut Diagnostics) -> Result<Material, 
         }),
         one_sided: true,
     })
+}
+
+/// `dielectric` or `thindielectric`: eta = int_ior/ext_ior (each a number or one of Mitsuba's
+/// named media; defaults `bk7` and `air`), `specular_reflectance` and
+/// `specular_transmittance` (default 1). Two-sided: light passes through both faces.
+fn dielectric(plugin: Plugin, notes: &mut Diagnostics) -> Result<Material, SceneError> {
+    const SCALES: [&str; 2] = ["specular_reflectance", "specular_transmittance"];
+    plugin.check_names(&["int_ior", "ext_ior", SCALES[0], SCALES[1]], notes)?;
+    let eta = index_of(plugin, "int_ior", "bk7")? / index_of(plugin, "ext_ior", "air")?;
+    if !(eta.is_finite() && eta > 0.0) {
+        return Err(plugin.error(
+            plugin.el,
+            format!("int_ior / ext_ior = {eta} is not a finite ratio > 0"),
+        ));
+    }
+    let [specular_reflectance, specular_transmittance] = SCALES.map(|name| {
+        if plugin.texture(name, notes, "1 instead")? {
+            Ok(Vec3::ONE)
+        } else {
+            reflectance(plugin, name, Vec3::ONE)
+        }
+    });
+    let (specular_reflectance, specular_transmittance) =
+        (specular_reflectance?, specular_transmittance?);
+    let desc = if plugin.kind == "dielectric" {
+        MaterialDesc::Dielectric(Dielectric {
+            eta,
+            specular_reflectance,
+            specular_transmittance,
+        })
+    } else {
+        MaterialDesc::ThinDielectric(ThinDielectric {
+            eta,
+            specular_reflectance,
+            specular_transmittance,
+        })
+    };
+    Ok(Material {
+        desc,
+        one_sided: false,
+    })
+}
+
+/// An index of refraction: a `<float>`, or a `<string>` naming one of Mitsuba's media
+/// ([`super::iors::IORS`]); `default` names the medium when absent. Finite and > 0.
+fn index_of(plugin: Plugin, name: &str, default: &str) -> Result<f32, SceneError> {
+    let el = plugin.property(name);
+    let value = match el {
+        Some(e) if e.tag == "string" => {
+            let medium = plugin.string(name)?.unwrap_or(default);
+            ior(medium).ok_or_else(|| {
+                plugin.error(
+                    e,
+                    format!(
+                        "`{name}`: no medium is called `{medium}` (known: {}; or give a <float>)",
+                        ior_names()
+                    ),
+                )
+            })?
+        }
+        Some(_) => plugin.float(name)?.unwrap_or(0.0),
+        None => ior(default).unwrap_or(1.0),
+    };
+    if value.is_finite() && value > 0.0 {
+        Ok(value)
+    } else {
+        Err(plugin.error(
+            el.unwrap_or(plugin.el),
+            format!("`{name}` must be finite and > 0, got {value}"),
+        ))
+    }
 }
 
 /// `alpha` (default 0.1), or `alpha_u` = `alpha_v` (anisotropy is not supported).

@@ -42,7 +42,7 @@ impl Diagnostics {
 pub fn supported(class: &str) -> &'static str {
     match class {
         "shape" => "obj, ply, rectangle, cube, sphere",
-        "bsdf" => "twosided, diffuse, conductor, roughconductor",
+        "bsdf" => "twosided, diffuse, conductor, roughconductor, dielectric, thindielectric",
         "emitter" => "area (inside a shape), constant",
         "sensor" => "perspective",
         "film" => "hdrfilm",
@@ -59,9 +59,8 @@ pub fn nearest(class: &str, kind: &str) -> &'static str {
         ("bsdf", "plastic" | "roughplastic" | "principled" | "pplastic") => {
             "`diffuse` with the plastic's diffuse_reflectance (or `roughconductor` for its gloss)"
         }
-        ("bsdf", "dielectric" | "thindielectric" | "roughdielectric" | "principledthin") => {
-            "none transmits light yet; `conductor` for a mirror-like look or `diffuse`"
-        }
+        ("bsdf", "roughdielectric") => "`dielectric` (smooth glass)",
+        ("bsdf", "principledthin") => "`thindielectric`",
         ("bsdf", "blendbsdf" | "mask" | "bumpmap" | "normalmap" | "coating" | "roughcoating") => {
             "the nested BSDF on its own"
         }

@@ -214,7 +214,7 @@ fn malformed_scenes_give_errors_at_their_lines() {
 
 #[test]
 fn lenient_loads_substitute_grey_diffuse_and_warn() {
-    let text = scene(r#"<shape type="cube"><bsdf type="dielectric"/></shape>"#);
+    let text = scene(r#"<shape type="cube"><bsdf type="roughdielectric"/></shape>"#);
     let options = LoadOptions {
         defines: Vec::new(),
         lenient: true,
@@ -224,10 +224,13 @@ fn lenient_loads_substitute_grey_diffuse_and_warn() {
     assert_eq!(loaded.warnings.len(), 1, "{:?}", loaded.warnings);
     let w = &loaded.warnings[0];
     assert!(
-        w.message.contains("dielectric") && w.message.contains("lenient: grey diffuse"),
+        w.message.contains("roughdielectric") && w.message.contains("lenient: grey diffuse"),
         "{w}"
     );
-    assert_eq!(w.location, Location::Line(line_of(&text, "dielectric")));
+    assert_eq!(
+        w.location,
+        Location::Line(line_of(&text, "roughdielectric"))
+    );
 }
 
 #[test]
@@ -386,4 +389,85 @@ fn focal_length_gives_mitsubas_field_of_view() {
             camera.tan_half.x
         );
     }
+}
+
+#[test]
+fn dielectrics_map_with_mitsubas_named_iors_and_are_two_sided() {
+    let text = scene(
+        r#"<shape type="sphere"><bsdf type="dielectric"/></shape>
+        <shape type="cube"><bsdf type="dielectric">
+            <float name="int_ior" value="1.7"/><string name="ext_ior" value="Water"/>
+            <rgb name="specular_reflectance" value="0.9, 0.8, 0.7"/>
+            <rgb name="specular_transmittance" value="0.5"/>
+        </bsdf></shape>
+        <shape type="rectangle"><bsdf type="thindielectric">
+            <string name="int_ior" value="diamond"/>
+        </bsdf></shape>"#,
+    );
+    let loaded = load(&text);
+    assert!(loaded.warnings.is_empty(), "{:?}", loaded.warnings);
+    let m = &loaded.scene.materials;
+    assert_eq!(m.count(MaterialKind::Dielectric), 2);
+    assert_eq!(m.count(MaterialKind::ThinDielectric), 1);
+    assert!(m.one_sided.iter().all(|&one| !one), "{:?}", m.one_sided);
+    let bk7_in_air = m.dielectric[0];
+    assert!((bk7_in_air.eta - 1.5046 / 1.000277).abs() < 1e-6);
+    assert_eq!(bk7_in_air.specular_transmittance, Vec3::ONE);
+    assert!((m.dielectric[1].eta - 1.000277 / 1.5046).abs() < 1e-6);
+    let block = m.dielectric[2];
+    assert!((block.eta - 1.7 / 1.333).abs() < 1e-6);
+    assert_eq!(block.specular_reflectance, Vec3::new(0.9, 0.8, 0.7));
+    assert_eq!(block.specular_transmittance, Vec3::splat(0.5));
+    assert!((m.thin_dielectric[0].eta - 2.419 / 1.000277).abs() < 1e-6);
+}
+
+#[test]
+fn bad_dielectric_parameters_are_errors_at_their_lines() {
+    for (bsdf, needle, message) in [
+        (
+            r#"<string name="int_ior" value="glass"/>"#,
+            "glass",
+            "no medium is called `glass`",
+        ),
+        (
+            r#"<float name="ext_ior" value="0"/>"#,
+            "ext_ior",
+            "finite and > 0",
+        ),
+        (
+            r#"<float name="int_ior" value="-1.5"/>"#,
+            "int_ior",
+            "finite and > 0",
+        ),
+        (
+            r#"<rgb name="specular_transmittance" value="1.5"/>"#,
+            "specular_transmittance",
+            "[0, 1]",
+        ),
+        (r#"<float name="alpha" value="0.1"/>"#, "alpha", "alpha"),
+    ] {
+        for kind in ["dielectric", "thindielectric"] {
+            let text = scene(&format!(
+                "<shape type=\"cube\"><bsdf type=\"{kind}\">\n{bsdf}\n</bsdf></shape>"
+            ));
+            let e = load_err(&text);
+            assert!(e.message.contains(message), "{kind} {bsdf}: {e}");
+            assert_eq!(e.location, Location::Line(line_of(&text, needle)), "{e}");
+        }
+    }
+}
+
+#[test]
+fn a_twosided_dielectric_is_reported_as_approximated() {
+    let text = scene(
+        r#"<shape type="cube"><bsdf type="twosided"><bsdf type="dielectric"/></bsdf></shape>"#,
+    );
+    let loaded = load(&text);
+    assert_eq!(loaded.warnings.len(), 1, "{:?}", loaded.warnings);
+    assert!(
+        loaded.warnings[0]
+            .message
+            .contains("both faces as the outside")
+    );
+    assert_eq!(loaded.scene.materials.one_sided, vec![false]);
 }
