@@ -234,7 +234,7 @@ fn cornell_xml_converges_to_mitsuba_at_the_rate_of_an_unbiased_estimator() {
 }
 
 /// One scene per supported plugin (tests/scenes/mitsuba-xml), each with the options given.
-const PLUGIN_SCENES: [(&str, &[(&str, &str)]); 16] = [
+const PLUGIN_SCENES: [(&str, &[(&str, &str)]); 18] = [
     ("obj.xml", &[]),
     ("ply.xml", &[]),
     ("rectangle.xml", &[]),
@@ -246,6 +246,8 @@ const PLUGIN_SCENES: [(&str, &[(&str, &str)]); 16] = [
     ("roughconductor.xml", &[]),
     ("area.xml", &[]),
     ("constant.xml", &[]),
+    ("dielectric.xml", &[]),
+    ("thindielectric.xml", &[]),
     ("cube.xml", &[("rfilter", "box")]),
     ("cube.xml", &[("fov_axis", "y")]),
     ("cube.xml", &[("fov_axis", "diagonal")]),
@@ -289,7 +291,7 @@ fn every_plugin_scene_loads_and_renders() {
 /// and 1.5% above Mitsuba's (z ≈ 20–34). The import itself agrees there: the vertex normals
 /// are Mitsuba's to 1e-6, and the same meshes with `face_normals` (ply's `Big`) match within
 /// 0.03%. That is a renderer difference, reported separately.
-const MITSUBA_RENDERED: [&str; 9] = [
+const MITSUBA_RENDERED: [&str; 11] = [
     "rectangle",
     "cube",
     "sphere",
@@ -299,17 +301,31 @@ const MITSUBA_RENDERED: [&str; 9] = [
     "roughconductor",
     "area",
     "constant",
+    "dielectric",
+    "thindielectric",
 ];
 
+/// Radiant's samples per pixel for a plugin scene of [`MITSUBA_RENDERED`]: 1024, and 4096 for
+/// the dielectric scenes, whose caustics (light through glass onto the floor, found only by
+/// BSDF sampling from the floor) make a heavy-tailed estimator: at 1024 spp the 3% bias control
+/// sits at only 4σ there.
+fn spp_for(name: &str) -> u32 {
+    if name.contains("dielectric") {
+        4096
+    } else {
+        1024
+    }
+}
+
 /// Each plugin scene's image mean agrees with Mitsuba's, per channel, to within four standard
-/// errors of the difference (Radiant's at 1024 spp, combined with the reference's at 16384),
-/// both with the box filter.
+/// errors of the difference (Radiant's at 1024 or 4096 spp ([`spp_for`]), combined with the
+/// reference's at 16384), both with the box filter.
 /// The same renders scaled by 1.03 (a 3% bias) must fail in every scene (negative control).
 #[test]
 fn every_plugin_scene_matches_mitsubas_image_mean() {
-    let spp = 1024u32;
     let mut failures = Vec::new();
     for name in MITSUBA_RENDERED {
+        let spp = spp_for(name);
         let scene = load_scene_with(
             scenes(&format!("{name}.xml")),
             &defines(&[("rfilter", "box")]),

@@ -16,7 +16,8 @@ mi.set_variant("scalar_rgb")
 
 HERE = pathlib.Path(__file__).resolve().parent
 SCENES = ["obj", "ply", "rectangle", "cube", "sphere", "twosided", "diffuse",
-          "conductor", "roughconductor", "area", "constant"]
+          "conductor", "roughconductor", "area", "constant", "dielectric",
+          "thindielectric"]
 SPP = 16384
 
 for name in SCENES:
