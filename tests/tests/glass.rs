@@ -1,0 +1,184 @@
+//! Glass in the furnace: tests/scenes/glass-furnace puts a BK7 ball and block (`dielectric`)
+//! and a thin pane (`thin_dielectric`, η = 1.7) inside scenes/furnace's emitting sphere
+//! (diffuse ρ = 0.8, Le = 1, radiance 5 everywhere). Lossless interfaces in equilibrium leave
+//! the radiance field unchanged, so every strategy must still give 5: within 3 standard errors
+//! and 1%, as tests/furnace.rs asks of the empty furnace. This holds only if the delta samples
+//! keep their energy: reflection and refraction weights, total internal reflection (the
+//! block's faces perpendicular to a ray's entry face reflect it totally), the radiance scaling
+//! 1/η² going in undone by η² coming out (which needs the inside told from the outside),
+//! transmitted rays spawned below the surface, and no light sampling at the deltas.
+//!
+//! With roulette off, paths end at the maximum depth 200. The empty furnace's truncation
+//! 5 · 0.8^200 is 1e-19; glass segments (weight 1 each) delay it, and the few paths that spend
+//! over a hundred segments reflecting inside the glass leave the mean 7e-5 below 5 (4e-6 at a
+//! depth of 2000), inside the 3σ of that spread, 1.1e-4. Every other path of those estimators
+//! has exactly the same value (every weight is exactly ρ or 1), so one path lost early among
+//! the 16384 (1.5e-5 relative per path, for a path losing ~1 of 5) would show up against it.
+//!
+//! Negative controls, through the scene's material table: a dielectric blind to its side (its
+//! inside row replaced by its outside one, so light leaving the glass is scaled by 1/η² again)
+//! and one whose internal reflections are absorbed (its inside row's specular_reflectance 0, so
+//! total internal reflection loses the light) both fail the same check.
+
+use radiant_render::IntegratorKind;
+use radiant_render::render::{RenderSettings, render};
+use radiant_render::strategy::{DirectLighting, DirectionSampling, RouletteChoice, Strategy};
+use radiant_scene::{MaterialKind, Scene, load_scene};
+use std::path::Path;
+
+const TRUTH: f64 = 5.0;
+const DEPTH_WITHOUT_ROULETTE: u32 = 200;
+
+fn glass_furnace() -> Scene {
+    load_scene(Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/glass-furnace/scene.toml"))
+        .unwrap_or_else(|e| panic!("{e}"))
+}
+
+fn settings(strategy: Strategy, integrator: IntegratorKind) -> RenderSettings {
+    RenderSettings {
+        strategy,
+        integrator,
+        spp: 16,
+        seed: 3,
+        ..RenderSettings::default()
+    }
+}
+
+/// Renders and returns (mean over pixels and channels, its standard error).
+fn mean_and_error(scene: &Scene, settings: &RenderSettings) -> (f64, f64) {
+    let film = render(scene, settings).unwrap();
+    assert_eq!(film.total_rejected(), 0, "{settings:?}");
+    let mean = film.image_mean();
+    let se = film
+        .image_mean_standard_error()
+        .expect("several samples per pixel");
+    ((mean.x + mean.y + mean.z) / 3.0, (se.x + se.y + se.z) / 3.0)
+}
+
+fn check(scene: &Scene, settings: &RenderSettings) -> Result<(), String> {
+    let (mean, se) = mean_and_error(scene, settings);
+    let label = format!(
+        "{} {}",
+        settings.integrator.name(),
+        settings.strategy.label()
+    );
+    let err = (mean - TRUTH).abs();
+    if err > (3.0 * se).max(1e-5 * TRUTH) || err > 0.01 * TRUTH {
+        return Err(format!("{label}: mean {mean:.6} ± {se:.6}, exact {TRUTH}"));
+    }
+    println!("{label}: mean {mean:.6} ± {se:.6}");
+    Ok(())
+}
+
+/// BSDF sampling × no NEE, NEE only and MIS × roulette off, by reflectance and by throughput.
+/// Cosine sampling of the diffuse walls is their BSDF sampling (the same numbers), and uniform
+/// hemisphere sampling is left to tests/furnace.rs (its variance grows without bound with
+/// depth); the glass is always sampled by its BSDF.
+fn strategies(base: Strategy) -> Vec<Strategy> {
+    let mut out = Vec::new();
+    for direction in [DirectionSampling::Bsdf] {
+        for direct in [
+            DirectLighting::None,
+            DirectLighting::Light,
+            DirectLighting::MisBalance,
+        ] {
+            for rr in [
+                RouletteChoice::Off,
+                RouletteChoice::Reflectance,
+                RouletteChoice::Throughput,
+            ] {
+                let max_depth = if rr == RouletteChoice::Off {
+                    DEPTH_WITHOUT_ROULETTE
+                } else {
+                    base.max_depth
+                };
+                out.push(Strategy {
+                    direction,
+                    direct,
+                    rr,
+                    max_depth,
+                    ..base
+                });
+            }
+        }
+    }
+    out
+}
+
+#[test]
+fn the_scene_has_both_kinds_of_glass() {
+    let scene = glass_furnace();
+    assert_eq!(scene.materials.count(MaterialKind::Dielectric), 1);
+    assert_eq!(scene.materials.count(MaterialKind::ThinDielectric), 1);
+    assert!(scene.materials.one_sided.iter().all(|&one| !one));
+}
+
+#[test]
+fn glass_leaves_the_furnace_at_five() {
+    let scene = glass_furnace();
+    let base = Strategy::from_scene(&scene.render);
+    let failures: Vec<String> = strategies(base)
+        .into_iter()
+        .filter_map(|s| check(&scene, &settings(s, IntegratorKind::Loop)).err())
+        .collect();
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+/// The wavefront gives the loop's image bit for bit with glass too (it shares their shading),
+/// so it meets 5 as well.
+#[test]
+fn the_wavefront_renders_glass_bit_identically() {
+    let scene = glass_furnace();
+    let base = Strategy::from_scene(&scene.render);
+    for strategy in strategies(base).into_iter().step_by(4) {
+        let a = render(&scene, &settings(strategy, IntegratorKind::Loop)).unwrap();
+        let b = render(&scene, &settings(strategy, IntegratorKind::Wavefront)).unwrap();
+        let (a, b) = (a.mean_image(), b.mean_image());
+        assert!(
+            a.pixels
+                .iter()
+                .zip(&b.pixels)
+                .all(|(p, q)| p.to_array().map(f32::to_bits) == q.to_array().map(f32::to_bits)),
+            "{}",
+            strategy.label()
+        );
+    }
+}
+
+/// The negative controls of the module docs, under roulette off (zero variance) and under
+/// reflectance roulette with MIS (the default estimator).
+#[test]
+fn lossy_or_side_blind_glass_is_rejected() {
+    let scene = glass_furnace();
+    let base = Strategy::from_scene(&scene.render);
+    let side_blind = {
+        let mut s = glass_furnace();
+        let d = &mut s.materials.dielectric;
+        d[1] = d[0];
+        s
+    };
+    let absorbing_inside = {
+        let mut s = glass_furnace();
+        s.materials.dielectric[1].specular_reflectance = glam::Vec3::ZERO;
+        s
+    };
+    for strategy in [
+        Strategy {
+            rr: RouletteChoice::Off,
+            max_depth: DEPTH_WITHOUT_ROULETTE,
+            ..base
+        },
+        base,
+    ] {
+        for (what, bad) in [
+            ("side-blind", &side_blind),
+            ("absorbing", &absorbing_inside),
+        ] {
+            let settings = settings(strategy, IntegratorKind::Loop);
+            match check(bad, &settings) {
+                Ok(()) => panic!("{what} glass passed under {}", strategy.label()),
+                Err(e) => println!("{what} glass is rejected: {e}"),
+            }
+        }
+    }
+}
