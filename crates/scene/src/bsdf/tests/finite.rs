@@ -4,7 +4,9 @@
 use super::{
     DISTRIBUTIONS, GOLD, direction, direction_z, log_alpha, mirror, model, upper_direction,
 };
-use crate::bsdf::{BsdfSample, Conductor, Diffuse, Fresnel, RoughConductor};
+use crate::bsdf::{
+    BsdfSample, Conductor, Dielectric, Diffuse, Fresnel, RoughConductor, ThinDielectric,
+};
 use glam::{Vec2, Vec3};
 use proptest::prelude::*;
 use radiant_sampling::testing::sidak_cases;
@@ -203,6 +205,59 @@ fn diffuse_and_mirror_edge_cases_are_finite() {
                     s.wi.is_finite() && s.weight.is_finite() && s.wi.z > 0.0,
                     "{s:?}"
                 );
+            }
+        }
+    }
+}
+
+/// A delta sample of a transmissive BSDF: unit wi on either side (never on the horizon),
+/// finite non-negative weight, pdf 1, `is_delta`.
+fn check_transmissive_sample(s: Option<BsdfSample>, what: &str) {
+    if let Some(s) = s {
+        assert!(
+            s.wi.is_finite() && (s.wi.length() - 1.0).abs() < 1e-4 && s.wi.z != 0.0,
+            "{what}: {s:?}"
+        );
+        assert!(
+            s.weight.is_finite() && s.weight.min_element() >= 0.0,
+            "{what}: {s:?}"
+        );
+        assert!(s.pdf == 1.0 && s.is_delta, "{what}: {s:?}");
+    }
+}
+
+/// The dielectrics at the edge directions and u, for indices from nearly matched to diamond
+/// and beyond, from both sides (η and 1/η).
+#[test]
+fn dielectric_edge_cases_are_finite() {
+    for eta in [1.0f32, 1.000277, 1.0001, 1.333, 1.5046, 2.419, 10.0] {
+        for eta in [eta, eta.recip()] {
+            let (r, t) = (Vec3::new(1.0, 0.5, 0.0), Vec3::new(0.0, 0.5, 1.0));
+            let glass = Dielectric {
+                eta,
+                specular_reflectance: r,
+                specular_transmittance: t,
+            };
+            let pane = ThinDielectric {
+                eta,
+                specular_reflectance: r,
+                specular_transmittance: t,
+            };
+            for wo in edge_directions() {
+                let what = format!("η={eta} wo={wo}");
+                for wi in edge_directions() {
+                    check_value(glass.eval(wo, wi), &what);
+                    check_pdf(glass.pdf(wo, wi), &what);
+                    check_value(pane.eval(wo, wi), &what);
+                    check_pdf(pane.pdf(wo, wi), &what);
+                }
+                for u in edge_us() {
+                    check_transmissive_sample(glass.sample(wo, u), &what);
+                    check_transmissive_sample(pane.sample(wo, u), &what);
+                }
+                for a in [glass.albedo(wo), pane.albedo(wo)] {
+                    assert!(a.is_finite() && a.min_element() >= 0.0 && a.max_element() <= 1.0);
+                }
             }
         }
     }

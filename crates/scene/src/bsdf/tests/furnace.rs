@@ -3,7 +3,9 @@
 
 use super::half_vector_domain::HalfVectorDomain;
 use super::{DISTRIBUTIONS, direction, direction_z, integrate_sphere, rough};
-use crate::bsdf::{Diffuse, Fresnel, RoughConductor};
+use crate::bsdf::{
+    BsdfSample, Dielectric, Diffuse, Fresnel, RoughConductor, ThinDielectric, fresnel_dielectric,
+};
 use glam::{Vec2, Vec3};
 use radiant_sampling::testing::LobeDomain;
 
@@ -89,5 +91,63 @@ fn diffuse_white_furnace_is_one() {
         let domain = LobeDomain::new(Vec3::Z, 1.0);
         let quad = integrate_sphere(&domain, |wi| (bsdf.eval(wo, wi).x * wi.z.max(0.0)) as f64);
         assert!((quad - 1.0).abs() < 1e-3, "{quad}");
+    }
+}
+
+/// E[energy] of a delta BSDF at wo over a stratified u: the mean sample weight with the
+/// dielectric's radiance scaling (1/η² into the far side) taken out, since it moves no energy.
+fn mean_energy(sample: impl Fn(Vec2) -> Option<BsdfSample>, eta: f32, n: usize) -> f64 {
+    let mut sum = 0.0;
+    for i in 0..n {
+        if let Some(s) = sample(Vec2::new((i as f32 + 0.5) / n as f32, 0.5)) {
+            let scaling = if s.wi.z < 0.0 { eta * eta } else { 1.0 };
+            sum += (s.weight.x * scaling) as f64;
+        }
+    }
+    sum / n as f64
+}
+
+/// Lossless dielectrics (unit reflectance and transmittance) pass on all the energy at every
+/// angle, from both sides, total internal reflection included: E = F + (1 − F) = 1, and their
+/// albedo is 1. A sampler that forgets to cancel F in the reflected weight (F² + 1 − F) fails
+/// the same check away from normal incidence (negative control).
+#[test]
+fn lossless_dielectrics_conserve_energy() {
+    for eta in [1.333f32, 1.5046, 2.419] {
+        let glass = Dielectric {
+            eta,
+            specular_reflectance: Vec3::ONE,
+            specular_transmittance: Vec3::ONE,
+        };
+        let pane = ThinDielectric {
+            eta,
+            specular_reflectance: Vec3::ONE,
+            specular_transmittance: Vec3::ONE,
+        };
+        for bsdf in [glass, glass.seen_from_inside()] {
+            for theta in THETAS.into_iter().chain([30.0, 60.0]) {
+                let wo = direction(theta, 15.0);
+                let e = mean_energy(|u| bsdf.sample(wo, u), bsdf.eta, 4000);
+                assert!((e - 1.0).abs() < 1e-6, "η={} θo={theta}: {e}", bsdf.eta);
+                assert_eq!(bsdf.albedo(wo), Vec3::ONE);
+                let e_thin = mean_energy(|u| pane.sample(wo, u), 1.0, 4000);
+                assert!(
+                    (e_thin - 1.0).abs() < 1e-6,
+                    "thin η={eta} θo={theta}: {e_thin}"
+                );
+                // Negative control: the reflected weight left multiplied by F.
+                let (f, _) = fresnel_dielectric(wo.z, bsdf.eta);
+                let uncancelled = |u: Vec2| {
+                    bsdf.sample(wo, u).map(|s| BsdfSample {
+                        weight: if s.wi.z > 0.0 { s.weight * f } else { s.weight },
+                        ..s
+                    })
+                };
+                let bad = mean_energy(uncancelled, bsdf.eta, 4000);
+                if f * (1.0 - f) > 2e-3 {
+                    assert!((bad - 1.0).abs() > 1e-3, "η={} θo={theta}: {bad}", bsdf.eta);
+                }
+            }
+        }
     }
 }

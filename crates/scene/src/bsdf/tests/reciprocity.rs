@@ -1,7 +1,7 @@
 //! Helmholtz reciprocity: f(wo, wi) = f(wi, wo).
 
 use super::{log_alpha, model, upper_direction};
-use crate::bsdf::{Diffuse, RoughConductor};
+use crate::bsdf::{Dielectric, Diffuse, RoughConductor, fresnel_dielectric};
 use glam::Vec3;
 use proptest::prelude::*;
 use radiant_sampling::testing::sidak_cases;
@@ -50,5 +50,45 @@ fn rough_conductor_is_reciprocal_at_the_peak() {
             (a - b).abs().max_element() <= 1e-5 * a.max_element(),
             "{a} vs {b}"
         );
+    }
+}
+
+/// The smooth dielectric's delta transport is reciprocal in Veach's generalised sense
+/// (1997, §5.2: f(wo→wi)/η_i² = f(wi→wo)/η_o²): refracting wo into wi from one side and −wi's
+/// mirror back from the other are chosen with the same probability 1 − F (the Fresnel term is
+/// the same from both sides of the interface), and their weights are T/η² and T·η², so
+/// both equal the transmittance T once the radiance scaling is taken out.
+#[test]
+fn dielectric_transmission_is_reciprocal_up_to_the_radiance_scaling() {
+    let t = Vec3::new(0.9, 0.7, 0.4);
+    for eta in [1.333f32, 1.5046, 2.419] {
+        let outside = Dielectric {
+            eta,
+            specular_reflectance: Vec3::ONE,
+            specular_transmittance: t,
+        };
+        let inside = outside.seen_from_inside();
+        for i in 0..90 {
+            let wo = super::direction(i as f64, 40.0);
+            let (f_in, cos_t) = fresnel_dielectric(wo.z, eta);
+            let into = outside.sample(wo, glam::Vec2::new(0.999_999, 0.0)).unwrap();
+            if f_in >= 0.999_999 {
+                continue;
+            }
+            assert!(into.wi.z < 0.0 && (into.wi.z + cos_t).abs() < 1e-6);
+            // From inside, looking back along the refracted ray (frame flipped to its side).
+            let back_wo = Vec3::new(into.wi.x, into.wi.y, -into.wi.z);
+            let (f_out, _) = fresnel_dielectric(back_wo.z, eta.recip());
+            assert!(
+                (f_in - f_out).abs() < 1e-4,
+                "η={eta} θ={i}: F {f_in} vs {f_out}"
+            );
+            let out = inside
+                .sample(back_wo, glam::Vec2::new(0.999_999, 0.0))
+                .unwrap();
+            assert!((Vec3::new(out.wi.x, out.wi.y, -out.wi.z) - wo).length() < 1e-4);
+            let (a, b) = (into.weight * eta * eta, out.weight / (eta * eta));
+            assert!((a - t).abs().max_element() < 1e-6 && (b - t).abs().max_element() < 1e-6);
+        }
     }
 }
