@@ -182,3 +182,40 @@ fn lossy_or_side_blind_glass_is_rejected() {
         }
     }
 }
+
+/// The recursive v0 estimator (uniform hemisphere sampling, glass followed by its BSDF sample)
+/// and the loop with the same technique (no NEE, no roulette, depth 12, where uniform
+/// sampling's variance is mild) estimate the same truncated furnace, drawing the same numbers
+/// in the same order: their image means agree to f32 rounding (the two sum a path's terms in
+/// different orders), 1e-6 relative. The side-blind glass of the negative
+/// controls, under the recursive estimator, is 4 standard errors away (negative control).
+#[test]
+fn recursive_v0_agrees_with_the_loop_on_glass() {
+    let scene = glass_furnace();
+    let strategy = Strategy {
+        direction: DirectionSampling::Uniform,
+        direct: DirectLighting::None,
+        rr: RouletteChoice::Off,
+        max_depth: 12,
+        ..Strategy::from_scene(&scene.render)
+    };
+    let run = |scene: &Scene, integrator| {
+        let settings = RenderSettings {
+            spp: 64,
+            ..settings(strategy, integrator)
+        };
+        mean_and_error(scene, &settings)
+    };
+    let (loop_mean, loop_se) = run(&scene, IntegratorKind::Loop);
+    let z = |(mean, se): (f64, f64)| (mean - loop_mean) / (se * se + loop_se * loop_se).sqrt();
+    let recursive = run(&scene, IntegratorKind::RecursiveV0);
+    println!("loop {loop_mean:.5} ± {loop_se:.5}, recursive {recursive:?}");
+    assert!(
+        (recursive.0 - loop_mean).abs() < 1e-6 * loop_mean,
+        "recursive {recursive:?} vs loop {loop_mean}"
+    );
+    let mut side_blind = glass_furnace();
+    side_blind.materials.dielectric[1] = side_blind.materials.dielectric[0];
+    let blind = run(&side_blind, IntegratorKind::RecursiveV0);
+    assert!(z(blind).abs() > 4.0, "side-blind glass: z = {}", z(blind));
+}
