@@ -1,0 +1,37 @@
+<!-- bsdf dielectric: a BK7 ball in air (the defaults), a cube of int_ior 1.7 (a float) in
+     "water" with tinted specular_reflectance and specular_transmittance (total internal
+     reflection at its faces), and an air bubble in water (int_ior < ext_ior: total internal
+     reflection from outside), in front of a diffuse cube. -->
+<scene version="3.0.0">
+    <include filename="inc.xml"/>
+    <shape type="cube" id="Back">
+        <transform name="to_world"><scale value="0.4"/><translate x="0.1" y="0.4" z="-1.2"/></transform>
+        <bsdf type="diffuse"><rgb name="reflectance" value="0.8, 0.3, 0.2"/></bsdf>
+    </shape>
+    <shape type="sphere" id="Glass">
+        <point name="center" x="-0.7" y="0.5" z="0"/>
+        <float name="radius" value="0.5"/>
+        <bsdf type="dielectric"/>
+    </shape>
+    <shape type="cube" id="Block">
+        <transform name="to_world">
+            <scale value="0.35"/>
+            <rotate y="1" angle="30"/>
+            <translate x="0.6" y="0.35" z="0"/>
+        </transform>
+        <bsdf type="dielectric">
+            <float name="int_ior" value="1.7"/>
+            <string name="ext_ior" value="water"/>
+            <rgb name="specular_reflectance" value="0.9, 0.8, 0.7"/>
+            <rgb name="specular_transmittance" value="0.6, 0.8, 1.0"/>
+        </bsdf>
+    </shape>
+    <shape type="sphere" id="Bubble">
+        <point name="center" x="0.0" y="1.2" z="0.6"/>
+        <float name="radius" value="0.3"/>
+        <bsdf type="dielectric">
+            <string name="int_ior" value="air"/>
+            <string name="ext_ior" value="water"/>
+        </bsdf>
+    </shape>
+</scene>
