@@ -47,7 +47,7 @@ pub fn continue_path(
         s.wo_local,
         u,
     )?;
-    let ray = spawn_ray(s, bs.wi)?;
+    let (wi, n) = exit_side(s, bs.wi)?;
     if bs.weight == Vec3::ZERO {
         return None;
     }
@@ -63,7 +63,7 @@ pub fn continue_path(
         return None;
     }
     Some(Continuation {
-        ray,
+        ray: Ray::new(offset_ray_origin_with_error(s.p, s.p_error, n), wi),
         beta: beta / q,
         pdf: bs.pdf,
         is_delta: bs.is_delta,
@@ -71,30 +71,31 @@ pub fn continue_path(
 }
 
 /// The ray leaving `s` along the sampled local direction `wi_local`, its origin offset past the
-/// hit's error bound to the side it leaves through; `None` when the geometric normal disagrees
-/// with the shading frame about that side (a light leak through the shading normal).
-///
-/// A reflection (wi_local.z > 0) must leave on the viewer's side, wi·ng > 0, and starts there.
-/// A transmission (wi_local.z < 0, only from kinds that [`bsdf_dispatch::transmits`]) must
-/// leave on the far side, wi·ng < 0, and starts below the surface, offset along −ng. For other
-/// kinds this costs the one sign test on wi_local.z beyond the old `wi·ng > 0`.
+/// hit's error bound to the side it leaves through ([`exit_side`]).
 #[inline]
 pub fn spawn_ray(s: &SurfaceHit, wi_local: Vec3) -> Option<Ray> {
-    let wi = s.frame.to_world(wi_local);
-    let cos_g = wi.dot(s.ng);
-    let n = if !(wi_local.z < 0.0) {
-        if !(cos_g > 0.0) {
-            return None;
-        }
-        s.ng
-    } else {
-        if !(cos_g < 0.0 && bsdf_dispatch::transmits(s.material)) {
-            return None;
-        }
-        -s.ng
-    };
+    let (wi, n) = exit_side(s, wi_local)?;
     Some(Ray::new(
         offset_ray_origin_with_error(s.p, s.p_error, n),
         wi,
     ))
+}
+
+/// The world direction of the sampled local `wi_local` and the geometric normal of the side it
+/// leaves through, or `None` when the geometric normal disagrees with the shading frame about
+/// that side (a light leak through the shading normal).
+///
+/// A reflection (wi_local.z > 0) must leave on the viewer's side, wi·ng > 0: normal ng. A
+/// transmission (wi_local.z < 0, only from kinds that [`bsdf_dispatch::transmits`]) must leave
+/// on the far side, wi·ng < 0: normal −ng, so the spawned ray starts below the surface. For
+/// other kinds this costs the one sign test on wi_local.z beyond the old `wi·ng > 0`.
+#[inline]
+pub fn exit_side(s: &SurfaceHit, wi_local: Vec3) -> Option<(Vec3, Vec3)> {
+    let wi = s.frame.to_world(wi_local);
+    let cos_g = wi.dot(s.ng);
+    if !(wi_local.z < 0.0) {
+        (cos_g > 0.0).then_some((wi, s.ng))
+    } else {
+        (cos_g < 0.0 && bsdf_dispatch::transmits(s.material)).then_some((wi, -s.ng))
+    }
 }
