@@ -234,7 +234,7 @@ fn cornell_xml_converges_to_mitsuba_at_the_rate_of_an_unbiased_estimator() {
 }
 
 /// One scene per supported plugin (tests/scenes/mitsuba-xml), each with the options given.
-const PLUGIN_SCENES: [(&str, &[(&str, &str)]); 17] = [
+const PLUGIN_SCENES: [(&str, &[(&str, &str)]); 19] = [
     ("obj.xml", &[]),
     ("ply.xml", &[]),
     ("rectangle.xml", &[]),
@@ -247,6 +247,8 @@ const PLUGIN_SCENES: [(&str, &[(&str, &str)]); 17] = [
     ("area.xml", &[]),
     ("constant.xml", &[]),
     ("bitmap.xml", &[]),
+    ("dielectric.xml", &[]),
+    ("thindielectric.xml", &[]),
     ("cube.xml", &[("rfilter", "box")]),
     ("cube.xml", &[("fov_axis", "y")]),
     ("cube.xml", &[("fov_axis", "diagonal")]),
@@ -289,7 +291,7 @@ fn every_plugin_scene_loads_and_renders() {
 /// since the renderer, like Mitsuba, shows black where the viewer is below the shading normal's
 /// horizon (before, it shaded those points with the geometric normal and came out 1.8% and 1.5%
 /// brighter, z ≈ 20–34).
-const MITSUBA_RENDERED: [&str; 12] = [
+const MITSUBA_RENDERED: [&str; 14] = [
     "obj",
     "ply",
     "rectangle",
@@ -302,17 +304,31 @@ const MITSUBA_RENDERED: [&str; 12] = [
     "area",
     "constant",
     "bitmap",
+    "dielectric",
+    "thindielectric",
 ];
 
+/// Radiant's samples per pixel for a plugin scene of [`MITSUBA_RENDERED`]: 1024, and 4096 for
+/// the dielectric scenes, whose caustics (light through glass onto the floor, found only by
+/// BSDF sampling from the floor) make a heavy-tailed estimator: at 1024 spp the 3% bias control
+/// sits at only 4σ there.
+fn spp_for(name: &str) -> u32 {
+    if name.contains("dielectric") {
+        4096
+    } else {
+        1024
+    }
+}
+
 /// Each plugin scene's image mean agrees with Mitsuba's, per channel, to within four standard
-/// errors of the difference (Radiant's at 1024 spp, combined with the reference's at 16384),
-/// both with the box filter.
+/// errors of the difference (Radiant's at 1024 or 4096 spp ([`spp_for`]), combined with the
+/// reference's at 16384), both with the box filter.
 /// The same renders scaled by 1.03 (a 3% bias) must fail in every scene (negative control).
 #[test]
 fn every_plugin_scene_matches_mitsubas_image_mean() {
-    let spp = 1024u32;
     let mut failures = Vec::new();
     for name in MITSUBA_RENDERED {
+        let spp = spp_for(name);
         let scene = load_scene_with(
             scenes(&format!("{name}.xml")),
             &defines(&[("rfilter", "box")]),

@@ -1,6 +1,6 @@
 //! Materials stored per kind, so that only kinds present in a scene get work.
 
-use crate::bsdf::{Conductor, Diffuse, RoughConductor};
+use crate::bsdf::{Conductor, Dielectric, Diffuse, RoughConductor, ThinDielectric};
 use crate::texture::{Bitmap, TexturedDiffuse};
 
 /// The kinds of material Radiant shades. Each kind has its own table and shading kernel.
@@ -15,16 +15,29 @@ pub enum MaterialKind {
     Conductor = 2,
     /// Lambertian reflection with a bitmap albedo ([`TexturedDiffuse`]).
     TexturedDiffuse = 3,
+    /// Smooth glass: Fresnel reflection or refraction, deltas ([`Dielectric`]).
+    Dielectric = 4,
+    /// A thin pane: reflection or straight through, deltas ([`ThinDielectric`]).
+    ThinDielectric = 5,
 }
 
 impl MaterialKind {
     /// Every kind, in table order.
-    pub const ALL: [MaterialKind; 4] = [
+    pub const ALL: [MaterialKind; 6] = [
         Self::Diffuse,
         Self::RoughConductor,
         Self::Conductor,
         Self::TexturedDiffuse,
+        Self::Dielectric,
+        Self::ThinDielectric,
     ];
+
+    /// Whether light passes through surfaces of this kind: their BSDF samples may leave below
+    /// the surface (wi.z < 0), and they are never one-sided.
+    #[inline]
+    pub fn transmits(self) -> bool {
+        matches!(self, Self::Dielectric | Self::ThinDielectric)
+    }
 
     /// The kind's name as scene files spell it.
     pub fn name(self) -> &'static str {
@@ -33,6 +46,8 @@ impl MaterialKind {
             Self::RoughConductor => "rough_conductor",
             Self::Conductor => "conductor",
             Self::TexturedDiffuse => "textured_diffuse",
+            Self::Dielectric => "dielectric",
+            Self::ThinDielectric => "thin_dielectric",
         }
     }
 }
@@ -46,6 +61,23 @@ pub struct MaterialRef {
     pub index: u32,
 }
 
+impl MaterialRef {
+    /// The reference that shades a surface of this material seen from its front (`front`, the
+    /// outside) or its back: a dielectric's back is the row after its front (its inside,
+    /// [`Dielectric::seen_from_inside`]); every other kind is the same from both sides.
+    #[inline]
+    pub fn seen_from(self, front: bool) -> Self {
+        if front || self.kind != MaterialKind::Dielectric {
+            self
+        } else {
+            Self {
+                index: self.index + 1,
+                ..self
+            }
+        }
+    }
+}
+
 /// One material as a loader describes it, before it is filed into its kind's table.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum MaterialDesc {
@@ -57,6 +89,10 @@ pub enum MaterialDesc {
     Conductor(Conductor),
     /// A Lambertian surface with a bitmap albedo.
     TexturedDiffuse(TexturedDiffuse),
+    /// Smooth glass, as seen from its front (outside).
+    Dielectric(Dielectric),
+    /// A thin pane.
+    ThinDielectric(ThinDielectric),
 }
 
 impl MaterialDesc {
@@ -67,6 +103,8 @@ impl MaterialDesc {
             Self::RoughConductor(_) => MaterialKind::RoughConductor,
             Self::Conductor(_) => MaterialKind::Conductor,
             Self::TexturedDiffuse(_) => MaterialKind::TexturedDiffuse,
+            Self::Dielectric(_) => MaterialKind::Dielectric,
+            Self::ThinDielectric(_) => MaterialKind::ThinDielectric,
         }
     }
 }
@@ -75,8 +113,11 @@ impl MaterialDesc {
 /// kind.
 ///
 /// Invariants: `names`, `refs` and `one_sided` have one entry per global id; `refs[i]` indexes
-/// the table of its kind; every `textured_diffuse[i].texture` indexes `textures`. A material that is `one_sided` is black seen from its back face;
-/// otherwise shading flips to the side of wo (the default).
+/// the table of its kind; every `textured_diffuse[i].texture` indexes `textures`. A material
+/// that is `one_sided` is black seen from its back face; otherwise shading flips to the side of
+/// wo (the default). Transmissive kinds are never one-sided. The dielectric table has two rows
+/// per material, its front (outside) at the even row `refs` points to and its back (inside)
+/// after it ([`MaterialRef::seen_from`]).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct MaterialTable {
     /// Material names, by global id.
@@ -95,23 +136,34 @@ pub struct MaterialTable {
     pub textured_diffuse: Vec<TexturedDiffuse>,
     /// The bitmaps textured materials read (empty in scenes without textures).
     pub textures: Vec<Bitmap>,
+    /// The dielectric table: two rows per material, front then back.
+    pub dielectric: Vec<Dielectric>,
+    /// The thin-dielectric table.
+    pub thin_dielectric: Vec<ThinDielectric>,
 }
 
 impl MaterialTable {
-    /// Files `desc` under `name` and returns its global id.
+    /// Files `desc` under `name` and returns its global id. `one_sided` is ignored for
+    /// transmissive kinds: light passes through them from both sides.
     pub fn push(&mut self, name: &str, desc: MaterialDesc, one_sided: bool) -> u32 {
         let index = match desc {
             MaterialDesc::Diffuse(m) => push_row(&mut self.diffuse, m),
             MaterialDesc::RoughConductor(m) => push_row(&mut self.rough_conductor, m),
             MaterialDesc::Conductor(m) => push_row(&mut self.conductor, m),
             MaterialDesc::TexturedDiffuse(m) => push_row(&mut self.textured_diffuse, m),
+            MaterialDesc::Dielectric(m) => {
+                let front = push_row(&mut self.dielectric, m);
+                push_row(&mut self.dielectric, m.seen_from_inside());
+                front
+            }
+            MaterialDesc::ThinDielectric(m) => push_row(&mut self.thin_dielectric, m),
         };
         self.names.push(name.to_owned());
         self.refs.push(MaterialRef {
             kind: desc.kind(),
             index,
         });
-        self.one_sided.push(one_sided);
+        self.one_sided.push(one_sided && !desc.kind().transmits());
         (self.names.len() - 1) as u32
     }
 
@@ -122,6 +174,8 @@ impl MaterialTable {
             MaterialKind::RoughConductor => self.rough_conductor.len(),
             MaterialKind::Conductor => self.conductor.len(),
             MaterialKind::TexturedDiffuse => self.textured_diffuse.len(),
+            MaterialKind::Dielectric => self.dielectric.len() / 2,
+            MaterialKind::ThinDielectric => self.thin_dielectric.len(),
         }
     }
 

@@ -16,6 +16,8 @@ pub fn eval(table: &MaterialTable, m: HitMaterial, wo: Vec3, wi: Vec3) -> Vec3 {
         MaterialKind::RoughConductor => table.rough_conductor[i].eval(wo, wi),
         MaterialKind::Conductor => table.conductor[i].eval(wo, wi),
         MaterialKind::TexturedDiffuse => textured(m).eval(wo, wi),
+        MaterialKind::Dielectric => table.dielectric[i].eval(wo, wi),
+        MaterialKind::ThinDielectric => table.thin_dielectric[i].eval(wo, wi),
     }
 }
 
@@ -28,6 +30,8 @@ pub fn sample(table: &MaterialTable, m: HitMaterial, wo: Vec3, u: Vec2) -> Optio
         MaterialKind::RoughConductor => table.rough_conductor[i].sample(wo, u),
         MaterialKind::Conductor => table.conductor[i].sample(wo, u),
         MaterialKind::TexturedDiffuse => textured(m).sample(wo, u),
+        MaterialKind::Dielectric => table.dielectric[i].sample(wo, u),
+        MaterialKind::ThinDielectric => table.thin_dielectric[i].sample(wo, u),
     }
 }
 
@@ -40,6 +44,8 @@ pub fn pdf(table: &MaterialTable, m: HitMaterial, wo: Vec3, wi: Vec3) -> f32 {
         MaterialKind::RoughConductor => table.rough_conductor[i].pdf(wo, wi),
         MaterialKind::Conductor => table.conductor[i].pdf(wo, wi),
         MaterialKind::TexturedDiffuse => textured(m).pdf(wo, wi),
+        MaterialKind::Dielectric => table.dielectric[i].pdf(wo, wi),
+        MaterialKind::ThinDielectric => table.thin_dielectric[i].pdf(wo, wi),
     }
 }
 
@@ -52,6 +58,8 @@ pub fn albedo(table: &MaterialTable, m: HitMaterial, wo: Vec3) -> Vec3 {
         MaterialKind::RoughConductor => table.rough_conductor[i].albedo(wo),
         MaterialKind::Conductor => table.conductor[i].albedo(wo),
         MaterialKind::TexturedDiffuse => textured(m).albedo(wo),
+        MaterialKind::Dielectric => table.dielectric[i].albedo(wo),
+        MaterialKind::ThinDielectric => table.thin_dielectric[i].albedo(wo),
     }
 }
 
@@ -59,7 +67,17 @@ pub fn albedo(table: &MaterialTable, m: HitMaterial, wo: Vec3) -> Vec3 {
 /// light sampling and MIS do not apply to it).
 #[inline]
 pub fn is_delta(m: HitMaterial) -> bool {
-    m.kind == MaterialKind::Conductor
+    matches!(
+        m.kind,
+        MaterialKind::Conductor | MaterialKind::Dielectric | MaterialKind::ThinDielectric
+    )
+}
+
+/// Whether the material transmits: its samples may leave below the surface (wi.z < 0), on the
+/// far side of the geometric normal ([`MaterialKind::transmits`]).
+#[inline]
+pub fn transmits(m: HitMaterial) -> bool {
+    m.kind.transmits()
 }
 
 /// The Lambertian BSDF of a textured-diffuse hit: its albedo is the texel the hit resolved.

@@ -10,7 +10,9 @@ use radiant_scene::Scene;
 ///
 /// Invariants: `ng` and `frame.n` lie on the side of the incoming viewer (`wo`), and
 /// `wo_local = frame.to_local(wo)` has z ≥ 0; `front` says whether that side is the triangle's
-/// counter-clockwise front.
+/// counter-clockwise front. Since the frame is on wo's side, a BSDF that tells its sides apart
+/// (a dielectric's inside from its outside) is told by `material`: the row for the side seen
+/// ([`MaterialRef::seen_from`]).
 #[derive(Clone, Copy, Debug)]
 pub struct SurfaceHit {
     /// Position (world), interpolated from the triangle's corners.
@@ -26,7 +28,8 @@ pub struct SurfaceHit {
     pub wo_local: Vec3,
     /// Direction to the viewer (world, unit).
     pub wo: Vec3,
-    /// The material's kind and row, with its texel at the hit if it is textured.
+    /// The material's kind and row, for the side the viewer is on, with its texel at the hit
+    /// if it is textured.
     pub material: HitMaterial,
     /// Whether the BSDF reflects on this side: false for the back of a one-sided material and
     /// for a viewer below the shading normal's horizon.
@@ -69,7 +72,13 @@ pub fn surface_hit(scene: &Scene, d: Vec3, hit: &Hit) -> SurfaceHit {
         frame,
         wo_local: frame.to_local(wo),
         wo,
-        material: HitMaterial::at(scene, scene.shapes.material_ref[shape], t, hit.u, hit.v),
+        material: HitMaterial::at(
+            scene,
+            scene.shapes.material_ref[shape].seen_from(front),
+            t,
+            hit.u,
+            hit.v,
+        ),
         reflects: above_shading_horizon && (front || !scene.materials.one_sided[material_id]),
         light: scene.shapes.light[shape],
         front,
