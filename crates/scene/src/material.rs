@@ -1,6 +1,6 @@
 //! Materials stored per kind, so that only kinds present in a scene get work.
 
-use crate::bsdf::{Conductor, Diffuse, RoughConductor};
+use crate::bsdf::{Conductor, Diffuse, Plastic, RoughConductor, RoughPlastic};
 
 /// The kinds of material Radiant shades. Each kind has its own table and shading kernel.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -12,11 +12,21 @@ pub enum MaterialKind {
     RoughConductor = 1,
     /// Smooth mirror, a Dirac delta ([`Conductor`]).
     Conductor = 2,
+    /// Smooth plastic: a delta mirror lobe and a diffuse lobe ([`Plastic`]).
+    Plastic = 3,
+    /// Rough plastic: a microfacet lobe and a diffuse lobe ([`RoughPlastic`]).
+    RoughPlastic = 4,
 }
 
 impl MaterialKind {
     /// Every kind, in table order.
-    pub const ALL: [MaterialKind; 3] = [Self::Diffuse, Self::RoughConductor, Self::Conductor];
+    pub const ALL: [MaterialKind; 5] = [
+        Self::Diffuse,
+        Self::RoughConductor,
+        Self::Conductor,
+        Self::Plastic,
+        Self::RoughPlastic,
+    ];
 
     /// The kind's name as scene files spell it.
     pub fn name(self) -> &'static str {
@@ -24,6 +34,8 @@ impl MaterialKind {
             Self::Diffuse => "diffuse",
             Self::RoughConductor => "rough_conductor",
             Self::Conductor => "conductor",
+            Self::Plastic => "plastic",
+            Self::RoughPlastic => "rough_plastic",
         }
     }
 }
@@ -38,6 +50,9 @@ pub struct MaterialRef {
 }
 
 /// One material as a loader describes it, before it is filed into its kind's table.
+// A rough plastic carries its 64-entry coating table: this is a load-time value, filed into
+// per-kind columns, so its size costs nothing per hit.
+#[allow(clippy::large_enum_variant)]
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum MaterialDesc {
     /// A Lambertian surface.
@@ -46,6 +61,10 @@ pub enum MaterialDesc {
     RoughConductor(RoughConductor),
     /// A smooth mirror.
     Conductor(Conductor),
+    /// A smooth plastic.
+    Plastic(Plastic),
+    /// A rough plastic.
+    RoughPlastic(RoughPlastic),
 }
 
 impl MaterialDesc {
@@ -55,6 +74,8 @@ impl MaterialDesc {
             Self::Diffuse(_) => MaterialKind::Diffuse,
             Self::RoughConductor(_) => MaterialKind::RoughConductor,
             Self::Conductor(_) => MaterialKind::Conductor,
+            Self::Plastic(_) => MaterialKind::Plastic,
+            Self::RoughPlastic(_) => MaterialKind::RoughPlastic,
         }
     }
 }
@@ -79,6 +100,10 @@ pub struct MaterialTable {
     pub rough_conductor: Vec<RoughConductor>,
     /// The mirror table.
     pub conductor: Vec<Conductor>,
+    /// The smooth-plastic table.
+    pub plastic: Vec<Plastic>,
+    /// The rough-plastic table.
+    pub rough_plastic: Vec<RoughPlastic>,
 }
 
 impl MaterialTable {
@@ -88,6 +113,8 @@ impl MaterialTable {
             MaterialDesc::Diffuse(m) => push_row(&mut self.diffuse, m),
             MaterialDesc::RoughConductor(m) => push_row(&mut self.rough_conductor, m),
             MaterialDesc::Conductor(m) => push_row(&mut self.conductor, m),
+            MaterialDesc::Plastic(m) => push_row(&mut self.plastic, m),
+            MaterialDesc::RoughPlastic(m) => push_row(&mut self.rough_plastic, m),
         };
         self.names.push(name.to_owned());
         self.refs.push(MaterialRef {
@@ -104,6 +131,8 @@ impl MaterialTable {
             MaterialKind::Diffuse => self.diffuse.len(),
             MaterialKind::RoughConductor => self.rough_conductor.len(),
             MaterialKind::Conductor => self.conductor.len(),
+            MaterialKind::Plastic => self.plastic.len(),
+            MaterialKind::RoughPlastic => self.rough_plastic.len(),
         }
     }
 

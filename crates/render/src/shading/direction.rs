@@ -10,8 +10,9 @@ use radiant_sampling::warp::{
 use radiant_scene::bsdf::BsdfSample;
 use radiant_scene::{MaterialKind, MaterialRef, MaterialTable};
 
-/// A continuation direction under `strategy`, with weight f·cos/pdf. Delta materials are always
-/// sampled by their BSDF: no other technique can find their one direction. Cosine sampling of a
+/// A continuation direction under `strategy`, with weight f·cos/pdf. Materials with a delta
+/// lobe are always sampled by their BSDF: no other technique can find the delta's direction
+/// (a mixed material's sample says per sample whether it came from the delta). Cosine sampling of a
 /// diffuse material is the BSDF's own sampling (the same density), so it is delegated to it and
 /// the weight is exactly ρ, with no f·cos/pdf rounding (the lecture's analog case).
 #[inline]
@@ -23,7 +24,7 @@ pub fn sample_direction(
     u: Vec2,
 ) -> Option<BsdfSample> {
     let wi = match strategy {
-        _ if bsdf_dispatch::is_delta(m) => return bsdf_dispatch::sample(table, m, wo, u),
+        _ if bsdf_dispatch::has_delta_lobe(m) => return bsdf_dispatch::sample(table, m, wo, u),
         DirectionSampling::Bsdf => return bsdf_dispatch::sample(table, m, wo, u),
         DirectionSampling::Cosine if m.kind == MaterialKind::Diffuse => {
             return bsdf_dispatch::sample(table, m, wo, u);
@@ -44,7 +45,9 @@ pub fn sample_direction(
     })
 }
 
-/// The solid-angle density with which `strategy` picks wi (0 for delta materials).
+/// The solid-angle density with which `strategy` picks wi: 0 for pure delta materials; for a
+/// material with a delta lobe beside others, the BSDF's own density of its non-delta samples
+/// (that is the technique [`sample_direction`] uses for it, whatever `strategy`).
 #[inline]
 pub fn direction_pdf(
     strategy: DirectionSampling,
@@ -55,6 +58,9 @@ pub fn direction_pdf(
 ) -> f32 {
     if bsdf_dispatch::is_delta(m) {
         return 0.0;
+    }
+    if bsdf_dispatch::has_delta_lobe(m) {
+        return bsdf_dispatch::pdf(table, m, wo, wi);
     }
     match strategy {
         DirectionSampling::Bsdf => bsdf_dispatch::pdf(table, m, wo, wi),

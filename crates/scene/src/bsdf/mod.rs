@@ -12,22 +12,34 @@
 //!
 //! The materials: [`Diffuse`] (Lambert), [`RoughConductor`] (microfacet GGX or Beckmann with
 //! Smith G1·G1, as Mitsuba 3's `roughconductor`) and [`Conductor`] (a smooth mirror, a delta).
+//! [`Plastic`] and [`RoughPlastic`] are Mitsuba 3's `plastic` and `roughplastic` (a diffuse
+//! base under a dielectric coating); [`Plastic`] mixes a delta lobe with a diffuse one: its
+//! `eval`/`pdf` are the non-delta lobe only (the pdf including that lobe's selection
+//! probability), and `sample` returns either lobe, flagged by `is_delta` per sample.
 
+mod coating;
 mod conductor;
 mod diffuse;
 mod fresnel;
 mod local;
 mod microfacet;
+mod plastic;
 mod rough_conductor;
+mod rough_plastic;
 mod sample;
 
 #[cfg(test)]
 mod tests;
 
+pub use coating::{
+    MAX_PLASTIC_ETA, MIN_PLASTIC_ETA, ROUGH_TABLE_RES, RoughCoatingTable, validate_plastic_eta,
+};
 pub use conductor::Conductor;
 pub use diffuse::Diffuse;
 pub use fresnel::{Fresnel, fresnel_conductor};
 pub use local::{half_vector, reflect};
 pub use microfacet::{MAX_ALPHA, MIN_ALPHA, MicrofacetDistribution};
+pub use plastic::{Plastic, PlasticParams};
 pub use rough_conductor::{RoughConductor, validate_alpha};
+pub use rough_plastic::RoughPlastic;
 pub use sample::BsdfSample;
