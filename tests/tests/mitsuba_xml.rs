@@ -443,7 +443,7 @@ fn an_unsupported_plugin_names_the_nearest_alternative() {
         &e,
         "unsupported_plugin.xml",
         4,
-        &["bsdf `roughplastic`", "nearest", "diffuse", "--lenient"],
+        &["bsdf `pplastic`", "nearest", "roughplastic", "--lenient"],
     );
     let lenient = LoadOptions {
         defines: Vec::new(),
@@ -456,6 +456,6 @@ fn an_unsupported_plugin_names_the_nearest_alternative() {
         &loaded.warnings[0],
         "unsupported_plugin.xml",
         4,
-        &["roughplastic", "lenient: grey diffuse"],
+        &["pplastic", "lenient: grey diffuse"],
     );
 }

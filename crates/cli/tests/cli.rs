@@ -646,7 +646,7 @@ fn lenient_swaps_an_unsupported_bsdf_with_a_warning() {
     let out = dir.path().join("lenient.exr");
     let scene = mitsuba_scene("malformed/unsupported_plugin.xml");
     let strict = radiant(&["render", &scene, "--out", out.to_str().unwrap()]);
-    assert_one_line_error(&strict, "roughplastic");
+    assert_one_line_error(&strict, "pplastic");
     assert!(!out.exists());
     let lenient = radiant(&[
         "render",
@@ -658,7 +658,7 @@ fn lenient_swaps_an_unsupported_bsdf_with_a_warning() {
     let stderr = String::from_utf8_lossy(&lenient.stderr);
     assert!(lenient.status.success(), "{stderr}");
     assert!(
-        stderr.contains("warning") && stderr.contains("roughplastic"),
+        stderr.contains("warning") && stderr.contains("pplastic"),
         "{stderr}"
     );
     assert!(out.exists());

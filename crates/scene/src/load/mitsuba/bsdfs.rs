@@ -1,12 +1,14 @@
-//! BSDF plugins mapped onto Radiant's materials: `twosided`, `diffuse`, `conductor` and
-//! `roughconductor`; every other BSDF is refused, or replaced by grey diffuse when lenient.
+//! BSDF plugins mapped onto Radiant's materials: `twosided`, `diffuse`, `conductor`,
+//! `roughconductor`, `plastic` and `roughplastic`; every other BSDF is refused, or replaced by
+//! grey diffuse when lenient.
 
 use super::errors::{Diagnostics, nearest, supported};
+use super::iors::{ior, ior_names};
 use super::metals::{metal, metal_names};
 use super::props::Plugin;
 use super::refs::Objects;
 use super::xml::Element;
-use crate::bsdf::validate_alpha;
+use crate::bsdf::{Plastic, PlasticParams, RoughPlastic, validate_alpha, validate_plastic_eta};
 use crate::bsdf::{Conductor, Diffuse, Fresnel, MicrofacetDistribution, RoughConductor};
 use crate::error::SceneError;
 use crate::load::validate::check_reflectance;
@@ -56,6 +58,8 @@ pub fn material_of(
         "diffuse" => diffuse(plugin, notes),
         "conductor" => conductor(plugin, notes),
         "roughconductor" => rough_conductor(plugin, notes),
+        "plastic" => plastic(plugin, notes),
+        "roughplastic" => rough_plastic(plugin, notes),
         kind => {
             notes.unsupported(
                 el,
@@ -157,17 +161,7 @@ fn rough_conductor(plugin: Plugin, notes: &mut Diagnostics) -> Result<Material, 
         "sample_visible",
     ]);
     plugin.check_names(&known, notes)?;
-    let distribution = match plugin.string("distribution")?.unwrap_or("beckmann") {
-        "beckmann" => MicrofacetDistribution::Beckmann,
-        "ggx" => MicrofacetDistribution::Ggx,
-        other => {
-            let el = plugin.property("distribution").unwrap_or(plugin.el);
-            return Err(plugin.error(
-                el,
-                format!("`distribution` is `{other}`; expected beckmann or ggx"),
-            ));
-        }
-    };
+    let distribution = distribution_of(plugin)?;
     let alpha = roughness(plugin, notes)?;
     plugin.boolean("sample_visible")?;
     let (fresnel, specular_reflectance) = fresnel_of(plugin, notes)?;
@@ -180,6 +174,118 @@ fn rough_conductor(plugin: Plugin, notes: &mut Diagnostics) -> Result<Material, 
         }),
         one_sided: true,
     })
+}
+
+/// `distribution`: `beckmann` (Mitsuba's default) or `ggx`.
+fn distribution_of(plugin: Plugin) -> Result<MicrofacetDistribution, SceneError> {
+    Ok(match plugin.string("distribution")?.unwrap_or("beckmann") {
+        "beckmann" => MicrofacetDistribution::Beckmann,
+        "ggx" => MicrofacetDistribution::Ggx,
+        other => {
+            let el = plugin.property("distribution").unwrap_or(plugin.el);
+            return Err(plugin.error(
+                el,
+                format!("`distribution` is `{other}`; expected beckmann or ggx"),
+            ));
+        }
+    })
+}
+
+/// The parameters `plastic` and `roughplastic` share.
+const PLASTIC_PARAMETERS: [&str; 5] = [
+    "diffuse_reflectance",
+    "specular_reflectance",
+    "int_ior",
+    "ext_ior",
+    "nonlinear",
+];
+
+fn plastic(plugin: Plugin, notes: &mut Diagnostics) -> Result<Material, SceneError> {
+    plugin.check_names(&PLASTIC_PARAMETERS, notes)?;
+    let params = plastic_params(plugin, notes)?;
+    Ok(Material {
+        desc: MaterialDesc::Plastic(Plastic::new(params)),
+        one_sided: true,
+    })
+}
+
+fn rough_plastic(plugin: Plugin, notes: &mut Diagnostics) -> Result<Material, SceneError> {
+    let mut known = PLASTIC_PARAMETERS.to_vec();
+    known.extend([
+        "distribution",
+        "alpha",
+        "alpha_u",
+        "alpha_v",
+        "sample_visible",
+    ]);
+    plugin.check_names(&known, notes)?;
+    let distribution = distribution_of(plugin)?;
+    let alpha = roughness(plugin, notes)?;
+    plugin.boolean("sample_visible")?;
+    let params = plastic_params(plugin, notes)?;
+    Ok(Material {
+        desc: MaterialDesc::RoughPlastic(RoughPlastic::new(params, distribution, alpha)),
+        one_sided: true,
+    })
+}
+
+/// The reflectances (diffuse 0.5, specular 1 by default), the relative IOR int_ior/ext_ior
+/// (polypropylene 1.49 in air 1.000277 by default) and `nonlinear` of a plastic.
+fn plastic_params(plugin: Plugin, notes: &mut Diagnostics) -> Result<PlasticParams, SceneError> {
+    let mut colour = |name: &str, default: Vec3| -> Result<Vec3, SceneError> {
+        if plugin.texture(name, notes, &format!("{name} {} instead", default.x))? {
+            Ok(default)
+        } else {
+            reflectance(plugin, name, default)
+        }
+    };
+    let diffuse_reflectance = colour("diffuse_reflectance", Vec3::splat(0.5))?;
+    let specular_reflectance = colour("specular_reflectance", Vec3::ONE)?;
+    let int_ior = ior_of(plugin, "int_ior", 1.49)?;
+    let ext_ior = ior_of(plugin, "ext_ior", 1.000277)?;
+    let eta = validate_plastic_eta(int_ior / ext_ior).map_err(|m| {
+        let el = plugin
+            .property("int_ior")
+            .or(plugin.property("ext_ior"))
+            .unwrap_or(plugin.el);
+        plugin.error(el, format!("int_ior {int_ior} / ext_ior {ext_ior}: {m}"))
+    })?;
+    Ok(PlasticParams {
+        diffuse_reflectance,
+        specular_reflectance,
+        eta,
+        nonlinear: plugin.boolean("nonlinear")?.unwrap_or(false),
+    })
+}
+
+/// An index of refraction: a `<float>`, or a `<string>` naming one of Mitsuba's dielectrics;
+/// `default` when absent. Must be finite and > 0.
+fn ior_of(plugin: Plugin, name: &str, default: f32) -> Result<f32, SceneError> {
+    let Some(el) = plugin.property(name) else {
+        return Ok(default);
+    };
+    let value = if el.tag == "string" {
+        let label = plugin.string(name)?.unwrap_or_default();
+        ior(label).ok_or_else(|| {
+            plugin.error(
+                el,
+                format!(
+                    "`{name}`: no dielectric is called `{label}` (known: {}; or give a <float>)",
+                    ior_names()
+                ),
+            )
+        })?
+    } else {
+        plugin.float(name)?.unwrap_or(default)
+    };
+    if value.is_finite() && value > 0.0 {
+        Ok(value)
+    } else {
+        Err(plugin.error(
+            el,
+            format!("`{name}` must be a finite index of refraction > 0, got {value}"),
+        ))
+    }
 }
 
 /// `alpha` (default 0.1), or `alpha_u` = `alpha_v` (anisotropy is not supported).

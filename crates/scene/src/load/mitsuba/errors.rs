@@ -42,7 +42,7 @@ impl Diagnostics {
 pub fn supported(class: &str) -> &'static str {
     match class {
         "shape" => "obj, ply, rectangle, cube, sphere",
-        "bsdf" => "twosided, diffuse, conductor, roughconductor",
+        "bsdf" => "twosided, diffuse, conductor, roughconductor, plastic, roughplastic",
         "emitter" => "area (inside a shape), constant",
         "sensor" => "perspective",
         "film" => "hdrfilm",
@@ -56,8 +56,10 @@ pub fn supported(class: &str) -> &'static str {
 /// The nearest supported plugin to the unsupported `kind` of `class`, as advice.
 pub fn nearest(class: &str, kind: &str) -> &'static str {
     match (class, kind) {
-        ("bsdf", "plastic" | "roughplastic" | "principled" | "pplastic") => {
-            "`diffuse` with the plastic's diffuse_reflectance (or `roughconductor` for its gloss)"
+        ("bsdf", "pplastic") => "`roughplastic` (unpolarised) with the same parameters",
+        ("bsdf", "principled") => {
+            "`roughplastic` with the base colour as diffuse_reflectance (or `roughconductor` for \
+             a metallic one)"
         }
         ("bsdf", "dielectric" | "thindielectric" | "roughdielectric" | "principledthin") => {
             "none transmits light yet; `conductor` for a mirror-like look or `diffuse`"

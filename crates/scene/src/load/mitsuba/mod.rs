@@ -12,6 +12,7 @@ mod defaults;
 mod emitters;
 mod errors;
 mod integrator;
+mod iors;
 mod metals;
 mod ply;
 mod primitives;

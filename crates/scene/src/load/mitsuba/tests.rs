@@ -191,8 +191,8 @@ fn malformed_scenes_give_errors_at_their_lines() {
             "cannot read",
         ),
         (
-            r#"<shape type="cube"><bsdf type="plastic"/></shape>"#,
-            "plastic",
+            r#"<shape type="cube"><bsdf type="pplastic"/></shape>"#,
+            "pplastic",
             "not supported",
         ),
         (r#"<shape type="teapot"/>"#, "teapot", "nearest"),
@@ -385,5 +385,81 @@ fn focal_length_gives_mitsubas_field_of_view() {
             "{focal} {w}x{h}: tan {} vs {expected}",
             camera.tan_half.x
         );
+    }
+}
+
+#[test]
+fn plastics_map_with_named_iors_and_mitsubas_defaults() {
+    let text = scene(
+        r#"<shape type="cube"><bsdf type="plastic"/></shape>
+    <shape type="cube"><bsdf type="plastic">
+        <rgb name="diffuse_reflectance" value="0.1, 0.27, 0.36"/>
+        <string name="int_ior" value="BK7"/><float name="ext_ior" value="1.0"/>
+        <boolean name="nonlinear" value="true"/>
+    </bsdf></shape>
+    <shape type="cube"><bsdf type="roughplastic"/></shape>
+    <shape type="cube"><bsdf type="roughplastic">
+        <string name="distribution" value="ggx"/><float name="alpha" value="0.3"/>
+        <float name="int_ior" value="1.9"/><rgb name="specular_reflectance" value="0.5"/>
+    </bsdf></shape>"#,
+    );
+    let m = load(&text).scene.materials;
+    assert_eq!(m.count(MaterialKind::Plastic), 2);
+    assert_eq!(m.count(MaterialKind::RoughPlastic), 2);
+    let default = m.plastic[0].params();
+    assert_eq!(default.diffuse_reflectance, Vec3::splat(0.5));
+    assert_eq!(default.specular_reflectance, Vec3::ONE);
+    assert!((default.eta - 1.49 / 1.000277).abs() < 1e-6);
+    assert!(!default.nonlinear);
+    let shiny = m.plastic[1].params();
+    assert_eq!(shiny.eta, 1.5046);
+    assert!(shiny.nonlinear);
+    assert_eq!(shiny.diffuse_reflectance, Vec3::new(0.1, 0.27, 0.36));
+    let rough = &m.rough_plastic[0];
+    assert_eq!(
+        rough.distribution(),
+        crate::bsdf::MicrofacetDistribution::Beckmann
+    );
+    assert_eq!(rough.alpha(), 0.1);
+    let ggx = &m.rough_plastic[1];
+    assert_eq!(ggx.distribution(), crate::bsdf::MicrofacetDistribution::Ggx);
+    assert_eq!(ggx.alpha(), 0.3);
+    assert!((ggx.params().eta - 1.9 / 1.000277).abs() < 1e-6);
+    assert_eq!(ggx.params().specular_reflectance, Vec3::splat(0.5));
+}
+
+#[test]
+fn bad_plastic_parameters_are_errors_at_their_line() {
+    let cases = [
+        (
+            r#"<shape type="cube"><bsdf type="plastic"><string name="int_ior" value="glassy"/></bsdf></shape>"#,
+            "no dielectric is called `glassy`",
+        ),
+        (
+            r#"<shape type="cube"><bsdf type="roughplastic"><float name="int_ior" value="1.0"/></bsdf></shape>"#,
+            "must lie in (1, 10]",
+        ),
+        (
+            r#"<shape type="cube"><bsdf type="plastic"><float name="ext_ior" value="-1"/></bsdf></shape>"#,
+            "finite index of refraction > 0",
+        ),
+        (
+            r#"<shape type="cube"><bsdf type="plastic"><rgb name="diffuse_reflectance" value="1.5"/></bsdf></shape>"#,
+            "[0, 1]",
+        ),
+        (
+            r#"<shape type="cube"><bsdf type="roughplastic"><string name="distribution" value="phong"/></bsdf></shape>"#,
+            "expected beckmann or ggx",
+        ),
+        (
+            r#"<shape type="cube"><bsdf type="plastic"><float name="alpha" value="0.1"/></bsdf></shape>"#,
+            "`alpha` is not a parameter",
+        ),
+    ];
+    for (body, message) in cases {
+        let text = scene(body);
+        let e = load_err(&text);
+        assert!(e.message.contains(message), "{body}: {e}");
+        assert_eq!(e.location, Location::Line(line_of(&text, "bsdf")), "{e}");
     }
 }
