@@ -234,7 +234,7 @@ fn cornell_xml_converges_to_mitsuba_at_the_rate_of_an_unbiased_estimator() {
 }
 
 /// One scene per supported plugin (tests/scenes/mitsuba-xml), each with the options given.
-const PLUGIN_SCENES: [(&str, &[(&str, &str)]); 16] = [
+const PLUGIN_SCENES: [(&str, &[(&str, &str)]); 18] = [
     ("obj.xml", &[]),
     ("ply.xml", &[]),
     ("rectangle.xml", &[]),
@@ -244,6 +244,8 @@ const PLUGIN_SCENES: [(&str, &[(&str, &str)]); 16] = [
     ("diffuse.xml", &[]),
     ("conductor.xml", &[]),
     ("roughconductor.xml", &[]),
+    ("plastic.xml", &[]),
+    ("roughplastic.xml", &[]),
     ("area.xml", &[]),
     ("constant.xml", &[]),
     ("cube.xml", &[("rfilter", "box")]),
@@ -289,7 +291,7 @@ fn every_plugin_scene_loads_and_renders() {
 /// and 1.5% above Mitsuba's (z ≈ 20–34). The import itself agrees there: the vertex normals
 /// are Mitsuba's to 1e-6, and the same meshes with `face_normals` (ply's `Big`) match within
 /// 0.03%. That is a renderer difference, reported separately.
-const MITSUBA_RENDERED: [&str; 9] = [
+const MITSUBA_RENDERED: [&str; 11] = [
     "rectangle",
     "cube",
     "sphere",
@@ -297,6 +299,8 @@ const MITSUBA_RENDERED: [&str; 9] = [
     "diffuse",
     "conductor",
     "roughconductor",
+    "plastic",
+    "roughplastic",
     "area",
     "constant",
 ];

@@ -41,6 +41,10 @@ pub enum Fault {
     None,
     /// The light pdf leaves out the light's pick probability (in NEE and in MIS weights).
     OmitPickProbability,
+    /// The non-delta samples of a material with a delta lobe beside a diffuse one (the smooth
+    /// plastic) take the diffuse lobe's own density cosθi/π, leaving out the probability of
+    /// choosing that lobe (in the continuation's weight and the MIS pdf it carries).
+    OmitLobeSelection,
 }
 
 impl Default for Strategy {

@@ -5,12 +5,14 @@
 use super::bsdf_dispatch;
 use super::direction::sample_direction;
 use super::surface::SurfaceHit;
-use crate::strategy::Strategy;
+use crate::strategy::{Fault, Strategy};
 use glam::Vec3;
 use radiant_geometry::{Ray, offset_ray_origin_with_error};
 use radiant_sampling::roulette::{RouletteInput, RoulettePolicy, survives};
 use radiant_sampling::sampler::Sampler;
+use radiant_sampling::warp::cosine_hemisphere_pdf;
 use radiant_scene::Scene;
+use radiant_scene::bsdf::BsdfSample;
 
 /// A path that goes on from a vertex.
 #[derive(Clone, Copy, Debug)]
@@ -39,13 +41,16 @@ pub fn continue_path(
     sampler: &mut impl Sampler,
 ) -> Option<Continuation> {
     let u = sampler.next_2d();
-    let bs = sample_direction(
+    let mut bs = sample_direction(
         strategy.direction,
         &scene.materials,
         s.material,
         s.wo_local,
         u,
     )?;
+    if strategy.fault == Fault::OmitLobeSelection {
+        bs = omit_lobe_selection(s, bs);
+    }
     let wi = s.frame.to_world(bs.wi);
     if !(wi.dot(s.ng) > 0.0) || bs.weight == Vec3::ZERO {
         return None;
@@ -67,4 +72,16 @@ pub fn continue_path(
         pdf: bs.pdf,
         is_delta: bs.is_delta,
     })
+}
+
+/// [`Fault::OmitLobeSelection`]: a non-delta sample of a material with a delta lobe beside
+/// others gets the cosine density of its diffuse lobe alone, as if that lobe were always chosen.
+fn omit_lobe_selection(s: &SurfaceHit, mut bs: BsdfSample) -> BsdfSample {
+    let mixed = bsdf_dispatch::has_delta_lobe(s.material) && !bsdf_dispatch::is_delta(s.material);
+    let p = cosine_hemisphere_pdf(bs.wi);
+    if mixed && !bs.is_delta && p > 0.0 {
+        bs.weight *= bs.pdf / p;
+        bs.pdf = p;
+    }
+    bs
 }

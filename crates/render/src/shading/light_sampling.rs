@@ -225,7 +225,9 @@ pub fn emission_weight(
             let l = light as usize;
             let pick = match strategy.fault {
                 Fault::OmitPickProbability => 1.0,
-                Fault::None => scene.lights.selection_pmf(strategy.light_select, light),
+                Fault::None | Fault::OmitLobeSelection => {
+                    scene.lights.selection_pmf(strategy.light_select, light)
+                }
             };
             let pdf_area = pick as f32 / scene.lights.area[l];
             let pdf_light = area_to_solid_angle(pdf_area, distance * distance, cos_light);

@@ -83,9 +83,11 @@ pub(crate) fn remap_selected(u: f32, p_first: f32, p_second: f32, first: bool) -
 /// A smooth plastic (Mitsuba 3's `plastic`): a mirror lobe F(cosθo)·specular_reflectance, a
 /// Dirac delta, and a diffuse lobe
 /// f_d(wo, wi) = ρ′/π · (1 − F(cosθo))(1 − F(cosθi)) / η², ρ′ = ρ/(1 − F_dr(1/η)),
-/// with F the dielectric Fresnel term and F_dr(1/η) the coating's internal diffuse reflectance
-/// by Mitsuba's fit ([`fresnel_diffuse_reflectance`]); Mitsuba's plugin documentation and
-/// Weidlich & Wilkie 2007 ("Arbitrarily layered micro-facet surfaces") describe the model.
+/// with F the dielectric Fresnel term and F_dr(1/η) the coating's internal diffuse reflectance,
+/// the exact hemispherical average of F (Mitsuba uses a polynomial fit there, 0.0005 too large at
+/// η = 1.49, which lets its white plastic reflect 1.0012; see docs/mitsuba-import.md).
+/// Mitsuba's plugin documentation and Weidlich & Wilkie 2007 ("Arbitrarily layered
+/// micro-facet surfaces") describe the model.
 ///
 /// How Radiant handles its two lobes (mod.rs's conventions for a mixed material):
 /// - [`Self::eval`] and [`Self::pdf`] are the diffuse lobe only: the delta has no value at any
@@ -197,7 +199,7 @@ impl Plastic {
     }
 
     /// The directional albedo: F(cosθo)·specular_reflectance + (1 − F(cosθo))·ρ′(1 −
-    /// F_dr(η))/η² (exact for the model, up to the F_dr fit), clamped to [0, 1].
+    /// F_dr(η))/η² (exact for the model), clamped to [0, 1].
     #[inline]
     pub fn albedo(&self, wo: Vec3) -> Vec3 {
         if !(wo.z > 0.0) {

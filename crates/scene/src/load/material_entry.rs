@@ -2,7 +2,10 @@
 
 use super::scene_file::MaterialEntry;
 use super::validate::check_reflectance;
-use crate::bsdf::{Conductor, Diffuse, Fresnel, MicrofacetDistribution, RoughConductor};
+use crate::bsdf::{
+    Conductor, Diffuse, Fresnel, MicrofacetDistribution, Plastic, PlasticParams, RoughConductor,
+    RoughPlastic, validate_plastic_eta,
+};
 use crate::material::MaterialDesc;
 use glam::Vec3;
 
@@ -37,10 +40,13 @@ pub fn desc_from_entry(
         "diffuse" => diffuse(entry, base),
         "rough_conductor" => rough_conductor(entry, base),
         "conductor" => conductor(entry, base),
+        "plastic" => plastic(entry, base),
+        "rough_plastic" => rough_plastic(entry, base),
         other => err(
             "type",
             format!(
-                "unknown material type `{other}`; expected one of diffuse, rough_conductor, conductor"
+                "unknown material type `{other}`; expected one of diffuse, rough_conductor, \
+                 conductor, plastic, rough_plastic"
             ),
         ),
     }
@@ -65,6 +71,7 @@ fn diffuse(e: &MaterialEntry, base: Option<MaterialDesc>) -> Result<MaterialDesc
             ("specular_reflectance", e.specular_reflectance.is_some()),
         ],
     )?;
+    reject_plastic_keys("diffuse", e)?;
     let base_albedo = match base {
         Some(MaterialDesc::Diffuse(d)) => d.albedo,
         _ => Vec3::splat(0.5),
@@ -79,34 +86,13 @@ fn rough_conductor(
     base: Option<MaterialDesc>,
 ) -> Result<MaterialDesc, EntryError> {
     reject("rough_conductor", &[("albedo", e.albedo.is_some())])?;
+    reject_plastic_keys("rough_conductor", e)?;
     let base = match base {
         Some(MaterialDesc::RoughConductor(r)) => Some(r),
         _ => None,
     };
-    let distribution = match e.distribution.as_deref() {
-        None => base.map_or(MicrofacetDistribution::Ggx, |b| b.distribution),
-        Some("ggx") => MicrofacetDistribution::Ggx,
-        Some("beckmann") => MicrofacetDistribution::Beckmann,
-        Some(other) => {
-            return err(
-                "distribution",
-                format!("unknown distribution `{other}`; expected ggx or beckmann"),
-            );
-        }
-    };
-    let alpha = match (e.alpha, base) {
-        (Some(a), _) => a,
-        (None, Some(b)) => b.alpha,
-        (None, None) => {
-            return err(
-                "alpha",
-                "missing: a rough_conductor needs its roughness alpha in (0, 1]",
-            );
-        }
-    };
-    if !(alpha > 0.0 && alpha <= 1.0) {
-        return err("alpha", format!("must lie in (0, 1], got {alpha}"));
-    }
+    let distribution = distribution_of(e, base.map(|b| b.distribution))?;
+    let alpha = alpha_of(e, base.map(|b| b.alpha), "rough_conductor")?;
     let (fresnel, specular_reflectance) =
         fresnel_and_reflectance(e, base.map(|b| (b.fresnel, b.specular_reflectance)))?;
     Ok(MaterialDesc::RoughConductor(RoughConductor {
@@ -126,6 +112,7 @@ fn conductor(e: &MaterialEntry, base: Option<MaterialDesc>) -> Result<MaterialDe
             ("alpha", e.alpha.is_some()),
         ],
     )?;
+    reject_plastic_keys("conductor", e)?;
     let base = match base {
         Some(MaterialDesc::Conductor(c)) => Some((c.fresnel, c.specular_reflectance)),
         _ => None,
@@ -182,4 +169,139 @@ fn fresnel_and_reflectance(
         .unwrap_or(base_reflectance);
     check_reflectance(specular_reflectance).or_else(|m| err("specular_reflectance", m))?;
     Ok((fresnel, specular_reflectance))
+}
+
+/// `distribution`: `ggx` (the default) or `beckmann`; `base` when absent.
+fn distribution_of(
+    e: &MaterialEntry,
+    base: Option<MicrofacetDistribution>,
+) -> Result<MicrofacetDistribution, EntryError> {
+    match e.distribution.as_deref() {
+        None => Ok(base.unwrap_or(MicrofacetDistribution::Ggx)),
+        Some("ggx") => Ok(MicrofacetDistribution::Ggx),
+        Some("beckmann") => Ok(MicrofacetDistribution::Beckmann),
+        Some(other) => err(
+            "distribution",
+            format!("unknown distribution `{other}`; expected ggx or beckmann"),
+        ),
+    }
+}
+
+/// `alpha` in (0, 1] (raised to 1e-4), or `base`'s; required for a `kind` without a base.
+fn alpha_of(e: &MaterialEntry, base: Option<f32>, kind: &str) -> Result<f32, EntryError> {
+    let alpha = match (e.alpha, base) {
+        (Some(a), _) => a,
+        (None, Some(b)) => b,
+        (None, None) => {
+            return err(
+                "alpha",
+                format!("missing: a {kind} needs its roughness alpha in (0, 1]"),
+            );
+        }
+    };
+    if !(alpha > 0.0 && alpha <= 1.0) {
+        return err("alpha", format!("must lie in (0, 1], got {alpha}"));
+    }
+    Ok(alpha.max(MIN_ALPHA))
+}
+
+/// The keys only plastics take, refused on other kinds.
+fn reject_plastic_keys(kind: &str, e: &MaterialEntry) -> Result<(), EntryError> {
+    reject(
+        kind,
+        &[
+            ("int_ior", e.int_ior.is_some()),
+            ("ext_ior", e.ext_ior.is_some()),
+            ("nonlinear", e.nonlinear.is_some()),
+        ],
+    )
+}
+
+fn plastic(e: &MaterialEntry, base: Option<MaterialDesc>) -> Result<MaterialDesc, EntryError> {
+    reject(
+        "plastic",
+        &[
+            ("distribution", e.distribution.is_some()),
+            ("alpha", e.alpha.is_some()),
+        ],
+    )?;
+    let base = match base {
+        Some(MaterialDesc::Plastic(p)) => Some(*p.params()),
+        _ => None,
+    };
+    Ok(MaterialDesc::Plastic(Plastic::new(plastic_params(
+        e, base,
+    )?)))
+}
+
+fn rough_plastic(
+    e: &MaterialEntry,
+    base: Option<MaterialDesc>,
+) -> Result<MaterialDesc, EntryError> {
+    let base = match base {
+        Some(MaterialDesc::RoughPlastic(p)) => Some(p),
+        _ => None,
+    };
+    let distribution = distribution_of(e, base.map(|b| b.distribution()))?;
+    let alpha = alpha_of(e, base.map(|b| b.alpha()), "rough_plastic")?;
+    let params = plastic_params(e, base.map(|b| *b.params()))?;
+    Ok(MaterialDesc::RoughPlastic(RoughPlastic::new(
+        params,
+        distribution,
+        alpha,
+    )))
+}
+
+/// A plastic's `albedo` (its base's diffuse reflectance, default 0.5), `specular_reflectance`
+/// (1), `int_ior` (1.49) and `ext_ior` (1.000277), whose ratio must lie in (1, 10], and
+/// `nonlinear` (false); `base`'s where absent. A Fresnel term of its own is refused: the
+/// coating's is the dielectric one of its IORs.
+fn plastic_params(
+    e: &MaterialEntry,
+    base: Option<PlasticParams>,
+) -> Result<PlasticParams, EntryError> {
+    reject(
+        "plastic",
+        &[
+            ("eta", e.eta.is_some()),
+            ("k", e.k.is_some()),
+            ("fresnel", e.fresnel.is_some()),
+        ],
+    )?;
+    let defaults = base.unwrap_or(PlasticParams {
+        diffuse_reflectance: Vec3::splat(0.5),
+        specular_reflectance: Vec3::ONE,
+        eta: 1.49 / 1.000277,
+        nonlinear: false,
+    });
+    let diffuse_reflectance = e.albedo.map_or(defaults.diffuse_reflectance, Vec3::from);
+    check_reflectance(diffuse_reflectance).or_else(|m| err("albedo", m))?;
+    let specular_reflectance = e
+        .specular_reflectance
+        .map_or(defaults.specular_reflectance, Vec3::from);
+    check_reflectance(specular_reflectance).or_else(|m| err("specular_reflectance", m))?;
+    for (key, v) in [("int_ior", e.int_ior), ("ext_ior", e.ext_ior)] {
+        if let Some(v) = v.filter(|v| !(v.is_finite() && *v > 0.0)) {
+            return err(
+                key,
+                format!("must be a finite index of refraction > 0, got {v}"),
+            );
+        }
+    }
+    let eta = match (e.int_ior, e.ext_ior) {
+        (None, None) => defaults.eta,
+        (int, ext) => int.unwrap_or(1.49) / ext.unwrap_or(1.000277),
+    };
+    let key = if e.int_ior.is_some() {
+        "int_ior"
+    } else {
+        "ext_ior"
+    };
+    let eta = validate_plastic_eta(eta).or_else(|m| err(key, m))?;
+    Ok(PlasticParams {
+        diffuse_reflectance,
+        specular_reflectance,
+        eta,
+        nonlinear: e.nonlinear.unwrap_or(defaults.nonlinear),
+    })
 }

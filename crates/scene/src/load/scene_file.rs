@@ -111,11 +111,11 @@ pub struct RotateEntry {
 #[derive(Debug, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct MaterialEntry {
-    /// `diffuse`, `rough_conductor` or `conductor`; omitted to patch the MTL material of the same
-    /// name.
+    /// `diffuse`, `rough_conductor`, `conductor`, `plastic` or `rough_plastic`; omitted to patch
+    /// the MTL material of the same name.
     #[serde(rename = "type")]
     pub kind: Option<String>,
-    /// Diffuse reflectance.
+    /// Diffuse reflectance (of a plastic: its base's, default 0.5).
     pub albedo: Option<[f32; 3]>,
     /// `ggx` (default) or `beckmann`.
     pub distribution: Option<String>,
@@ -129,6 +129,12 @@ pub struct MaterialEntry {
     pub fresnel: Option<String>,
     /// Scale on the specular reflection, default 1.
     pub specular_reflectance: Option<[f32; 3]>,
+    /// A plastic's interior index of refraction (default 1.49, polypropylene).
+    pub int_ior: Option<f32>,
+    /// A plastic's exterior index of refraction (default 1.000277, air).
+    pub ext_ior: Option<f32>,
+    /// A plastic's `nonlinear` colour shift of internal scattering (default false).
+    pub nonlinear: Option<bool>,
     /// Emitted radiance Le, making every shape with this material an area light.
     pub emission: Option<[f32; 3]>,
     /// Whether the light emits from both faces (default false: the counter-clockwise front).

@@ -331,3 +331,73 @@ fn degenerate_camera() {
     ));
     assert_key(&e, "s/scene.toml", "camera", "look_at must differ");
 }
+
+#[test]
+fn plastic_kinds_load_with_their_defaults() {
+    let extra = "\n[materials.white]\ntype = \"plastic\"\nalbedo = [0.8, 0.3, 0.2]\nint_ior = 1.9\nnonlinear = true\n\n[materials.light]\ntype = \"rough_plastic\"\nalpha = 0.2\ndistribution = \"beckmann\"\n";
+    let scene = load(&files(&scene_with(extra))).unwrap();
+    let m = &scene.materials;
+    assert_eq!(m.count(MaterialKind::Plastic), 1);
+    assert_eq!(m.count(MaterialKind::RoughPlastic), 1);
+    let p = m.plastic[0].params();
+    assert_eq!(p.diffuse_reflectance, Vec3::new(0.8, 0.3, 0.2));
+    assert!((p.eta - 1.9 / 1.000277).abs() < 1e-6 && p.nonlinear);
+    let r = &m.rough_plastic[0];
+    assert_eq!(r.alpha(), 0.2);
+    assert_eq!(
+        r.distribution(),
+        crate::bsdf::MicrofacetDistribution::Beckmann
+    );
+    assert_eq!(r.params().diffuse_reflectance, Vec3::splat(0.5));
+    assert!((r.params().eta - 1.49 / 1.000277).abs() < 1e-6 && !r.params().nonlinear);
+}
+
+#[test]
+fn bad_plastic_entries_name_their_key() {
+    let cases = [
+        ("type = \"plastic\"\nint_ior = 1.0\n", "int_ior", "(1, 10]"),
+        ("type = \"plastic\"\next_ior = -2\n", "ext_ior", "> 0"),
+        (
+            "type = \"plastic\"\nalpha = 0.1\n",
+            "alpha",
+            "does not apply",
+        ),
+        (
+            "type = \"plastic\"\neta = [1, 1, 1]\n",
+            "eta",
+            "does not apply",
+        ),
+        ("type = \"rough_plastic\"\n", "alpha", "missing"),
+        (
+            "type = \"rough_plastic\"\nalpha = 0.1\ndistribution = \"phong\"\n",
+            "distribution",
+            "ggx or beckmann",
+        ),
+        (
+            "type = \"rough_plastic\"\nalpha = 0.1\nspecular_reflectance = [2, 1, 1]\n",
+            "specular_reflectance",
+            "[0, 1]",
+        ),
+        (
+            "type = \"diffuse\"\nint_ior = 1.5\n",
+            "int_ior",
+            "does not apply",
+        ),
+        (
+            "type = \"conductor\"\nnonlinear = true\n",
+            "nonlinear",
+            "does not apply",
+        ),
+    ];
+    for (entry, key, message) in cases {
+        let e = load_err(&files(&scene_with(&format!(
+            "\n[materials.white]\n{entry}"
+        ))));
+        assert_key(
+            &e,
+            "s/scene.toml",
+            &format!("materials.white.{key}"),
+            message,
+        );
+    }
+}

@@ -47,9 +47,11 @@ pub fn fresnel_diffuse_reflectance(eta: f32) -> f32 {
         let eta = eta as f64;
         return (1.0 - (1.0 - outside) * eta * eta).clamp(0.0, 1.0) as f32;
     }
-    let sum: f64 = gauss_legendre(DIFFUSE_NODES)
-        .into_iter()
-        .map(|(x, w)| {
+    static RULE: std::sync::OnceLock<Vec<(f64, f64)>> = std::sync::OnceLock::new();
+    let rule = RULE.get_or_init(|| gauss_legendre(DIFFUSE_NODES));
+    let sum: f64 = rule
+        .iter()
+        .map(|&(x, w)| {
             let mu = 0.5 * x + 0.5;
             w * mu * fresnel_dielectric(mu as f32, eta) as f64
         })

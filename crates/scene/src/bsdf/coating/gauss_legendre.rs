@@ -12,12 +12,14 @@ pub(super) fn gauss_legendre(n: usize) -> Vec<(f64, f64)> {
         .map(|i| {
             let mut x = (core::f64::consts::PI * (i as f64 + 0.75) / (n as f64 + 0.5)).cos();
             let mut derivative = 1.0;
-            for _ in 0..100 {
+            // Newton converges quadratically from these guesses: a handful of steps reach the
+            // f64 rounding level (1e-14), below which the step only oscillates.
+            for _ in 0..32 {
                 let (p, dp) = legendre(n, x);
                 derivative = dp;
                 let step = p / dp;
                 x -= step;
-                if step.abs() < 1e-15 {
+                if step.abs() < 1e-14 {
                     break;
                 }
             }

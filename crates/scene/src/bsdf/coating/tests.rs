@@ -1,6 +1,6 @@
 //! The coating's terms against independent computations: the dielectric Fresnel term against
-//! the complex (conductor) formula with k = 0, Mitsuba's F_dr fits against the integral they
-//! fit, and the rough table against adaptive quadrature of its defining integrals.
+//! the complex (conductor) formula with k = 0, the diffuse Fresnel reflectance against adaptive
+//! quadrature of its integral, and the rough table against adaptive quadrature of its own.
 
 use super::rough_table::{external_transmission, internal_reflection, table_mu};
 use super::*;
@@ -96,12 +96,13 @@ fn reference_integral(
     })
 }
 
-const TABLE_CASES: [(MicrofacetDistribution, f32, f32); 6] = [
+const TABLE_CASES: [(MicrofacetDistribution, f32, f32); 7] = [
     (MicrofacetDistribution::Ggx, 0.1, 1.49),
     (MicrofacetDistribution::Ggx, 0.5, 1.49),
     (MicrofacetDistribution::Ggx, 0.3, 2.4),
     (MicrofacetDistribution::Beckmann, 0.1, 1.49),
     (MicrofacetDistribution::Beckmann, 0.5, 1.33),
+    (MicrofacetDistribution::Beckmann, 0.6, 1.49),
     (MicrofacetDistribution::Beckmann, 1.0, 1.49),
 ];
 
@@ -109,7 +110,7 @@ const TABLE_CASES: [(MicrofacetDistribution, f32, f32); 6] = [
 fn the_transmittance_table_matches_its_integral() {
     for (dist, alpha, eta) in TABLE_CASES {
         let table = RoughCoatingTable::new(dist, alpha, eta);
-        for k in [0, 1, 8, 20, 40, 63] {
+        for k in [0, 1, 8, 16, 20, 31, 40, 42, 59, 63] {
             let mu = table_mu(k);
             let wi = Vec3::new((1.0 - mu * mu).sqrt(), 0.0, mu);
             let want = reference_integral(dist, alpha, wi, |m| {

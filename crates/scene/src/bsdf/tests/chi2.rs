@@ -200,3 +200,130 @@ fn scaled_pdf_is_rejected() {
         );
     }
 }
+
+/// The smooth plastic's sampler: its diffuse samples against `pdf` (the mirror samples are
+/// declined, so ∫pdf must be the diffuse lobe's selection probability P_d), and the fraction of
+/// mirror samples against P_s by a binomial z-test. Returns the χ² outcome and that z.
+fn chi2_plastic(
+    bsdf: &crate::bsdf::Plastic,
+    wo: Vec3,
+    pdf: impl Fn(Vec3) -> f64,
+) -> (ChiSquareOutcome, f64) {
+    let mirror = Vec3::new(-wo.x, -wo.y, wo.z);
+    let outcome = ChiSquareTest::new(SphereDomain).with_samples(SAMPLES).run(
+        |u| {
+            let s = bsdf.sample(wo, u)?;
+            assert!(
+                !s.is_delta || s.wi == mirror,
+                "a delta sample off the mirror: {s:?}"
+            );
+            (!s.is_delta).then_some(s.wi)
+        },
+        pdf,
+    );
+    let p_s = bsdf
+        .lobe_probabilities(crate::bsdf::coating::fresnel_dielectric(
+            wo.z,
+            bsdf.params().eta,
+        ))
+        .0 as f64;
+    let n = SAMPLES as f64;
+    let z = (outcome.declined_samples as f64 - n * p_s) / (n * p_s * (1.0 - p_s)).sqrt().max(1e-9);
+    (outcome, z)
+}
+
+#[test]
+fn plastic_sampling_matches_its_lobe_probabilities_and_pdf() {
+    let wos = [Vec3::Z, direction(60.0, 10.0), direction(85.0, 200.0)];
+    let plastics = super::smooth_plastics();
+    let cases = wos.len() * 2;
+    // |z| of a binomial count beyond the Šidák-corrected two-sided normal quantile fails.
+    let z_limit = 4.0;
+    for bsdf in &plastics[..2] {
+        for wo in wos {
+            let (outcome, z) = chi2_plastic(bsdf, wo, |wi| bsdf.pdf(wo, wi) as f64);
+            eprintln!(
+                "χ² plastic η={} wo.z={:.3e}: {outcome}, mirror z {z:.2}",
+                bsdf.params().eta,
+                wo.z
+            );
+            assert!(outcome.passes(ALPHA_FW, cases), "{outcome}");
+            let accepted = 1.0 - outcome.declined_samples as f64 / SAMPLES as f64;
+            assert!((outcome.pdf_integral - accepted).abs() < 6e-3, "{outcome}");
+            assert!(z.abs() < z_limit, "mirror fraction off P_s: z = {z}");
+        }
+    }
+}
+
+/// Negative control: the diffuse pdf without the lobe-selection probability (cosθi/π alone)
+/// is rejected.
+#[test]
+fn plastic_pdf_without_the_selection_probability_is_rejected() {
+    let bsdf = super::smooth_plastics()[0];
+    for wo in [Vec3::Z, direction(60.0, 10.0)] {
+        let (outcome, _) = chi2_plastic(&bsdf, wo, |wi| {
+            (wi.z.max(0.0) * core::f32::consts::FRAC_1_PI) as f64
+        });
+        assert!(!outcome.passes(ALPHA_FW, 1), "not rejected: {outcome}");
+    }
+}
+
+/// The rough plastic's mixed sampler (both lobes) against its mixture pdf, in half-vector cells
+/// of the microfacet lobe's width.
+fn chi2_rough_plastic(
+    bsdf: &crate::bsdf::RoughPlastic,
+    wo: Vec3,
+    pdf: impl Fn(Vec3) -> f64,
+) -> ChiSquareOutcome {
+    ChiSquareTest::new(HalfVectorDomain::new(wo, bsdf.alpha().max(0.02)))
+        .with_samples(SAMPLES)
+        .with_resolution(RESOLUTION)
+        .with_quadrature_splits(2)
+        .with_quadrature_tolerance(1e-5)
+        .run(|u| bsdf.sample(wo, u).map(|s| s.wi), pdf)
+}
+
+#[test]
+fn rough_plastic_sampling_matches_pdf() {
+    let plastics = super::rough_plastics();
+    // (plastic, θo): GGX and Beckmann at α = 0.05, 0.3 and 1, from normal to 80°.
+    let cases = [
+        (2, 0.0),
+        (3, 45.0),
+        (4, 80.0),
+        (7, 30.0),
+        (8, 60.0),
+        (9, 80.0),
+    ];
+    for (i, theta) in cases {
+        let bsdf = &plastics[i];
+        let wo = direction(theta, 33.0);
+        let outcome = chi2_rough_plastic(bsdf, wo, |wi| bsdf.pdf(wo, wi) as f64);
+        eprintln!(
+            "χ² rough plastic {:?} α={} θo={theta}: {outcome}",
+            bsdf.distribution(),
+            bsdf.alpha()
+        );
+        assert!(outcome.passes(ALPHA_FW, cases.len()), "{outcome}");
+        let accepted = 1.0 - outcome.declined_samples as f64 / SAMPLES as f64;
+        assert!((outcome.pdf_integral - accepted).abs() < 6e-3, "{outcome}");
+    }
+}
+
+/// Negative control: the mixture pdf with the diffuse lobe's selection probability left out
+/// (P_s·p_s + cosθi/π) is rejected.
+#[test]
+fn rough_plastic_pdf_without_the_selection_probability_is_rejected() {
+    let plastics = super::rough_plastics();
+    for i in [3, 8] {
+        let bsdf = &plastics[i];
+        let wo = direction(40.0, 0.0);
+        let (p_s, p_d) = bsdf.lobe_probabilities(bsdf.table().transmittance(wo.z));
+        let outcome = chi2_rough_plastic(bsdf, wo, |wi| {
+            let full = bsdf.pdf(wo, wi) as f64;
+            let cosine = (wi.z.max(0.0) * core::f32::consts::FRAC_1_PI) as f64;
+            full + (1.0 - p_d as f64) * cosine * (p_s > 0.0) as u8 as f64
+        });
+        assert!(!outcome.passes(ALPHA_FW, 1), "not rejected: {outcome}");
+    }
+}

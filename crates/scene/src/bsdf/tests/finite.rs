@@ -4,7 +4,9 @@
 use super::{
     DISTRIBUTIONS, GOLD, direction, direction_z, log_alpha, mirror, model, upper_direction,
 };
-use crate::bsdf::{BsdfSample, Conductor, Diffuse, Fresnel, RoughConductor};
+use crate::bsdf::{
+    BsdfSample, Conductor, Diffuse, Fresnel, MicrofacetDistribution, RoughConductor,
+};
 use glam::{Vec2, Vec3};
 use proptest::prelude::*;
 use radiant_sampling::testing::sidak_cases;
@@ -204,6 +206,103 @@ fn diffuse_and_mirror_edge_cases_are_finite() {
                     "{s:?}"
                 );
             }
+        }
+    }
+}
+
+/// A smooth plastic's every method is finite on the edge directions and uniforms, for every
+/// test plastic and the extreme IORs (just above 1, and 10).
+#[test]
+fn plastic_edge_cases_are_finite() {
+    let mut plastics = super::smooth_plastics().to_vec();
+    for eta in [1.0001, 10.0] {
+        plastics.push(crate::bsdf::Plastic::new(super::plastic_params(
+            Vec3::ONE,
+            eta,
+            true,
+        )));
+    }
+    for bsdf in &plastics {
+        for wo in edge_directions() {
+            for wi in edge_directions() {
+                check_value(bsdf.eval(wo, wi), "plastic");
+                check_pdf(bsdf.pdf(wo, wi), "plastic");
+            }
+            for u in edge_us() {
+                let s = bsdf.sample(wo, u);
+                match s {
+                    Some(s) if s.is_delta => {
+                        assert!(s.wi == mirror(wo) && s.weight.is_finite(), "{s:?}");
+                        assert!(s.weight.min_element() >= 0.0 && s.pdf == 1.0, "{s:?}");
+                    }
+                    other => check_sample(other, &format!("plastic wo={wo} u={u}")),
+                }
+            }
+            let albedo = bsdf.albedo(wo);
+            assert!(
+                albedo.is_finite() && albedo.min_element() >= 0.0 && albedo.max_element() <= 1.0
+            );
+        }
+    }
+}
+
+/// Every test rough plastic (α from 1e-4 to 1, both distributions, two IORs) is finite on the
+/// edge directions and uniforms.
+#[test]
+fn rough_plastic_edge_cases_are_finite() {
+    let mut plastics = super::rough_plastics().to_vec();
+    for eta in [1.0001, 10.0] {
+        let params = super::plastic_params(Vec3::ONE, eta, false);
+        plastics.push(crate::bsdf::RoughPlastic::new(
+            params,
+            MicrofacetDistribution::Ggx,
+            0.2,
+        ));
+    }
+    for bsdf in &plastics {
+        for wo in edge_directions() {
+            for wi in edge_directions().into_iter().chain([wo]) {
+                let what = format!(
+                    "{:?} α={} wo={wo} wi={wi}",
+                    bsdf.distribution(),
+                    bsdf.alpha()
+                );
+                check_value(bsdf.eval(wo, wi), &what);
+                check_pdf(bsdf.pdf(wo, wi), &what);
+            }
+            for u in edge_us() {
+                check_sample(bsdf.sample(wo, u), &format!("rough plastic wo={wo} u={u}"));
+            }
+            let albedo = bsdf.albedo(wo);
+            assert!(
+                albedo.is_finite() && albedo.min_element() >= 0.0 && albedo.max_element() <= 1.0
+            );
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(sidak_cases(20_000))]
+
+    #[test]
+    fn plastics_are_finite(
+        i in 0usize..10, j in 0usize..3,
+        wo in any_upper_direction(), wi in any_upper_direction(),
+        u in proptest::array::uniform2(0.0f32..1.0)
+    ) {
+        let rough = &super::rough_plastics()[i];
+        let smooth = super::smooth_plastics()[j];
+        let u = Vec2::from(u);
+        let what = format!("α={} wo={wo} wi={wi} u={u}", rough.alpha());
+        for wi in [wi, mirror(wo)] {
+            check_value(rough.eval(wo, wi), &what);
+            check_pdf(rough.pdf(wo, wi), &what);
+            check_value(smooth.eval(wo, wi), &what);
+            check_pdf(smooth.pdf(wo, wi), &what);
+        }
+        check_sample(rough.sample(wo, u), &what);
+        if let Some(s) = smooth.sample(wo, u) {
+            prop_assert!(s.weight.is_finite() && s.weight.min_element() >= 0.0 && s.wi.z > 0.0, "{s:?}");
         }
     }
 }

@@ -91,3 +91,113 @@ fn diffuse_white_furnace_is_one() {
         assert!((quad - 1.0).abs() < 1e-3, "{quad}");
     }
 }
+
+/// E[weight] (red channel) of any sampler over a stratified n × n grid of u, delta samples
+/// included.
+fn mean_sample_weight(sample: impl Fn(Vec2) -> Option<crate::bsdf::BsdfSample>, n: usize) -> f64 {
+    let mut sum = 0.0;
+    for j in 0..n {
+        for i in 0..n {
+            let u = Vec2::new((i as f32 + 0.5) / n as f32, (j as f32 + 0.5) / n as f32);
+            if let Some(s) = sample(u) {
+                sum += s.weight.x as f64;
+            }
+        }
+    }
+    sum / (n * n) as f64
+}
+
+/// The smooth plastic's directional albedo: the mirror's F(cosθo)·specular_reflectance plus
+/// ∫ f_d cosθi dωi by quadrature.
+fn plastic_albedo(bsdf: &crate::bsdf::Plastic, wo: Vec3) -> f64 {
+    let f_o = crate::bsdf::coating::fresnel_dielectric(wo.z, bsdf.params().eta) as f64;
+    let domain = LobeDomain::new(Vec3::Z, 1.0);
+    let diffuse = integrate_sphere(&domain, |wi| (bsdf.eval(wo, wi).x * wi.z.max(0.0)) as f64);
+    f_o * bsdf.params().specular_reflectance.x as f64 + diffuse
+}
+
+/// A white plastic (ρ = 1, unit specular reflectance) reflects at most everything at every
+/// angle, and exactly everything: the coating's internal diffuse reflectance is the exact
+/// F_dr(1/η), which makes F + (1 − F)(1 − F_dr(η))/(η²(1 − F_dr(1/η))) = 1 by reciprocity.
+/// The mean sample weight (mirror and diffuse samples alike) agrees.
+#[test]
+fn white_plastic_reflects_everything() {
+    for eta in [1.05, 1.49, 2.419, 10.0] {
+        for nonlinear in [false, true] {
+            let bsdf = crate::bsdf::Plastic::new(super::plastic_params(Vec3::ONE, eta, nonlinear));
+            for theta in THETAS {
+                let wo = direction(theta, 15.0);
+                let quad = plastic_albedo(&bsdf, wo);
+                let mc = mean_sample_weight(|u| bsdf.sample(wo, u), 300);
+                eprintln!(
+                    "furnace plastic η={eta} nonlinear={nonlinear} θo={theta}: {quad:.6}, E[w] = {mc:.6}"
+                );
+                assert!(quad <= 1.0 + 1e-4, "η={eta} θo={theta}: {quad}");
+                assert!(
+                    (quad - 1.0).abs() < 1e-3 || nonlinear && quad < 1.0,
+                    "η={eta} θo={theta}: {quad}"
+                );
+                assert!(
+                    (quad - mc).abs() < 5e-3,
+                    "η={eta} θo={theta}: {quad} vs {mc}"
+                );
+            }
+        }
+    }
+}
+
+/// A white rough plastic (ρ = 1, unit specular reflectance: every other one reflects less)
+/// stays at or below 1 at every angle, by quadrature in half-vector cells, and its mean sample
+/// weight agrees. It is below 1 by the masking losses of the coating (measured: 0.98 at
+/// α = 0.01, 0.69 for GGX and 0.88 for Beckmann at α = 0.3: like Mitsuba's, the model has no
+/// multiple scattering between facets).
+#[test]
+fn rough_plastic_conserves_energy() {
+    let mut plastics = Vec::new();
+    for dist in DISTRIBUTIONS {
+        for alpha in [0.01, 0.3, 1.0] {
+            let white = super::plastic_params(Vec3::ONE, 1.49, false);
+            plastics.push(crate::bsdf::RoughPlastic::new(white, dist, alpha));
+        }
+    }
+    for bsdf in &plastics {
+        for theta in THETAS {
+            let wo = direction(theta, 15.0);
+            let domain = HalfVectorDomain::new(wo, bsdf.alpha().max(0.01));
+            let quad = integrate_sphere(&domain, |wi| (bsdf.eval(wo, wi).x * wi.z.max(0.0)) as f64);
+            let mc = mean_sample_weight(|u| bsdf.sample(wo, u), 300);
+            eprintln!(
+                "furnace rough plastic {:?} α={} ρ={} θo={theta}: {quad:.6}, E[w] = {mc:.6}",
+                bsdf.distribution(),
+                bsdf.alpha(),
+                bsdf.params().diffuse_reflectance.x
+            );
+            assert!(quad <= 1.0 + 1e-3, "{bsdf:?} θo={theta}: {quad}");
+            assert!(
+                (quad - mc).abs() < 1e-2,
+                "α={} θo={theta}: {quad} vs {mc}",
+                bsdf.alpha()
+            );
+        }
+    }
+}
+
+/// Negative control: a base reflectance of 1.05 (which loaders refuse) makes the white furnace
+/// exceed 1, and the same check rejects it (for the rough plastic at α = 0.01, where the white
+/// one's masking losses are smallest, 2%).
+#[test]
+fn a_plastic_base_above_one_fails_the_furnace() {
+    let wo = direction(30.0, 0.0);
+    let smooth = crate::bsdf::Plastic::new(super::plastic_params(Vec3::splat(1.05), 1.49, false));
+    let quad = plastic_albedo(&smooth, wo);
+    assert!(quad > 1.0 + 1e-3, "{quad}");
+    for dist in DISTRIBUTIONS {
+        let params = super::plastic_params(Vec3::splat(1.05), 1.49, false);
+        let rough = crate::bsdf::RoughPlastic::new(params, dist, 0.01);
+        let quad = integrate_sphere(&HalfVectorDomain::new(wo, 0.01), |wi| {
+            (rough.eval(wo, wi).x * wi.z.max(0.0)) as f64
+        });
+        eprintln!("furnace negative control {dist:?}: {quad}");
+        assert!(quad > 1.0 + 1e-3, "{dist:?}: {quad}");
+    }
+}

@@ -91,3 +91,45 @@ pub(crate) fn model() -> impl Strategy<Value = (MicrofacetDistribution, Fresnel)
         prop::sample::select(vec![Fresnel::None, GOLD]),
     )
 }
+
+/// Plastic parameters with reflectance `rho`, unit specular reflectance and relative IOR `eta`.
+pub(crate) fn plastic_params(rho: Vec3, eta: f32, nonlinear: bool) -> crate::bsdf::PlasticParams {
+    crate::bsdf::PlasticParams {
+        diffuse_reflectance: rho,
+        specular_reflectance: Vec3::ONE,
+        eta,
+        nonlinear,
+    }
+}
+
+/// Rough plastics for the property tests, built once (each tabulates its coating): both
+/// distributions at α = 1e-4, 1e-3, 0.05, 0.3 and 1, alternately linear at η = 1.49 and
+/// nonlinear at η = 2.4, with a coloured base.
+pub(crate) fn rough_plastics() -> &'static [crate::bsdf::RoughPlastic] {
+    static TABLE: std::sync::OnceLock<Vec<crate::bsdf::RoughPlastic>> = std::sync::OnceLock::new();
+    TABLE.get_or_init(|| {
+        let mut out = Vec::new();
+        for dist in DISTRIBUTIONS {
+            for (i, alpha) in [1e-4, 1e-3, 0.05, 0.3, 1.0].into_iter().enumerate() {
+                let (eta, nonlinear) = if i % 2 == 0 {
+                    (1.49, false)
+                } else {
+                    (2.4, true)
+                };
+                let params = plastic_params(Vec3::new(0.9, 0.6, 0.3), eta, nonlinear);
+                out.push(crate::bsdf::RoughPlastic::new(params, dist, alpha));
+            }
+        }
+        out
+    })
+}
+
+/// Smooth plastics for the property tests: linear at η = 1.49, nonlinear at η = 2.4, and one
+/// with a black base (the mirror lobe only).
+pub(crate) fn smooth_plastics() -> [crate::bsdf::Plastic; 3] {
+    [
+        crate::bsdf::Plastic::new(plastic_params(Vec3::new(0.9, 0.6, 0.3), 1.49, false)),
+        crate::bsdf::Plastic::new(plastic_params(Vec3::new(0.9, 0.6, 0.3), 2.4, true)),
+        crate::bsdf::Plastic::new(plastic_params(Vec3::ZERO, 1.49, false)),
+    ]
+}

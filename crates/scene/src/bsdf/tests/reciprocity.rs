@@ -52,3 +52,30 @@ fn rough_conductor_is_reciprocal_at_the_peak() {
         );
     }
 }
+
+proptest! {
+    #![proptest_config(sidak_cases(20_000))]
+
+    #[test]
+    fn plastics_are_reciprocal(
+        i in 0usize..10, j in 0usize..3, wo in upper_direction(), wi in upper_direction()
+    ) {
+        let rough = &super::rough_plastics()[i];
+        assert_reciprocal(rough.eval(wo, wi), rough.eval(wi, wo))?;
+        let smooth = super::smooth_plastics()[j];
+        assert_reciprocal(smooth.eval(wo, wi), smooth.eval(wi, wo))?;
+    }
+}
+
+/// Negative control: a diffuse lobe with the Fresnel transmittance of wo alone, squared
+/// (instead of (1 − F_o)(1 − F_i)), is not reciprocal, and the same check rejects it.
+#[test]
+fn a_one_sided_fresnel_product_is_not_reciprocal() {
+    let bsdf = super::smooth_plastics()[0];
+    let one_sided = |wo: Vec3| {
+        let t = 1.0 - crate::bsdf::coating::fresnel_dielectric(wo.z, bsdf.params().eta);
+        bsdf.eval(Vec3::Z, Vec3::Z) * t * t
+    };
+    let (wo, wi) = (super::direction(80.0, 0.0), super::direction(10.0, 90.0));
+    assert!(assert_reciprocal(one_sided(wo), one_sided(wi)).is_err());
+}
