@@ -306,3 +306,61 @@ fn the_wavefront_renders_the_loops_plastic_films() {
         assert!(a != film(&scene, strategy, 16, 2, IntegratorKind::Wavefront));
     }
 }
+
+/// The shading kernels' view of the two plastics: the smooth one has a delta lobe but is not a
+/// pure delta, so every direction strategy continues with its own sample (mirror or diffuse,
+/// flagged per sample) and reports its own pdf for MIS; the rough one is an ordinary BSDF that
+/// each strategy samples its own way (which shows the comparison can fail).
+#[test]
+fn the_shading_kernels_treat_the_smooth_plastic_as_mixed() {
+    use radiant_render::shading::bsdf_dispatch::{has_delta_lobe, is_delta, pdf, sample};
+    use radiant_render::shading::direction::{direction_pdf, sample_direction};
+    use radiant_scene::MaterialRef;
+    let smooth = spheres("plastic.xml");
+    let rough = spheres("roughplastic.xml");
+    let plastic = MaterialRef {
+        kind: MaterialKind::Plastic,
+        index: 1,
+    };
+    let rough_plastic = MaterialRef {
+        kind: MaterialKind::RoughPlastic,
+        index: 1,
+    };
+    assert!(has_delta_lobe(plastic) && !is_delta(plastic));
+    assert!(!has_delta_lobe(rough_plastic) && !is_delta(rough_plastic));
+    let wo = direction(50.0, 20.0);
+    let (mut deltas, mut diffuse, mut rough_differs) = (0, 0, 0);
+    for strategy in [
+        DirectionSampling::Uniform,
+        DirectionSampling::Cosine,
+        DirectionSampling::Bsdf,
+    ] {
+        for i in 0..64 {
+            let u = glam::Vec2::new(
+                (i as f32 + 0.5) / 64.0,
+                ((i * 37) % 64) as f32 / 64.0 + 0.005,
+            );
+            let own = sample(&smooth.materials, plastic, wo, u).unwrap();
+            let chosen = sample_direction(strategy, &smooth.materials, plastic, wo, u).unwrap();
+            assert_eq!(chosen, own, "{strategy:?}: not the plastic's own sample");
+            if own.is_delta {
+                deltas += 1;
+                assert_eq!(own.wi, Vec3::new(-wo.x, -wo.y, wo.z));
+            } else {
+                diffuse += 1;
+                let p = direction_pdf(strategy, &smooth.materials, plastic, wo, own.wi);
+                assert_eq!(p, pdf(&smooth.materials, plastic, wo, own.wi));
+                assert!((p - own.pdf).abs() <= 1e-6 * p, "{p} vs {}", own.pdf);
+            }
+            let a = sample(&rough.materials, rough_plastic, wo, u);
+            let b = sample_direction(strategy, &rough.materials, rough_plastic, wo, u);
+            rough_differs += (a != b) as u32;
+        }
+    }
+    assert!(
+        deltas > 0 && diffuse > 0,
+        "{deltas} mirror and {diffuse} diffuse samples"
+    );
+    // Uniform and cosine sampling of the rough plastic are their own techniques.
+    assert!(rough_differs >= 100, "{rough_differs}");
+}
