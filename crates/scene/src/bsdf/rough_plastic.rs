@@ -43,7 +43,7 @@ pub struct RoughPlastic {
 
 impl RoughPlastic {
     /// The rough plastic of `params` with microfacet `distribution` and roughness `alpha`
-    /// (clamped into [1e-4, 1]). Tabulates the coating (tens of milliseconds).
+    /// (clamped into [1e-4, 1]). Tabulates the coating ([`RoughCoatingTable::new`]).
     pub fn new(params: PlasticParams, distribution: MicrofacetDistribution, alpha: f32) -> Self {
         let lobe = RoughConductor::new(distribution, alpha, Fresnel::None, Vec3::ONE);
         let table = RoughCoatingTable::new(distribution, lobe.alpha, params.eta);

@@ -14,11 +14,15 @@ pub const ROUGH_TABLE_RES: usize = 64;
 
 /// Gauss–Legendre nodes per dimension for a transmittance into the denser side (η > 1), and
 /// for a reflectance from inside (η < 1, where total internal reflection makes the integrand
-/// steep): Mitsuba's 32 and 128. Beckmann's transmittance gets 64: its integrand in the
-/// D(m)cosθm sampler's square has a kink where wi·m = 0, which costs accuracy at grazing wi.
+/// steep). Mitsuba uses 32 and 128. Radiant uses 32 for GGX's transmittance and 64 for
+/// Beckmann's (its integrand in the D(m)cosθm sampler's square has a kink where wi·m = 0, which
+/// costs accuracy at grazing wi), and 64 for the reflectance: R_int is a mean over 64 cosines,
+/// and 64² nodes give it within 4e-5 of adaptive quadrature (the unit tests), as 128² do, at a
+/// quarter of the cost (the table then takes ~0.3 million integrand evaluations for GGX, 0.5
+/// for Beckmann).
 const NODES_INTO_DENSER: usize = 32;
 const NODES_INTO_DENSER_BECKMANN: usize = 64;
-const NODES_FROM_INSIDE: usize = 128;
+const NODES_FROM_INSIDE: usize = 64;
 
 /// What a rough dielectric interface (microfacet distribution and α, relative IOR η > 1) does
 /// to light crossing it, as Mitsuba's `roughplastic` precomputes it:
@@ -32,10 +36,10 @@ const NODES_FROM_INSIDE: usize = 128;
 ///   averages with `dr::mean` (equal weights on a grid with both ends), which this follows.
 ///
 /// The m-integrals are tensor Gauss–Legendre rules in the unit square of a normal sampler
-/// (32² nodes for t, 128² for r, as Mitsuba; 64² for Beckmann's t): for GGX the visible-normal sampler, whose density
-/// is D_wi itself (as Mitsuba); for Beckmann, for which Radiant has no visible-normal sampler,
-/// the sampler of D(m)cosθm with the integrand multiplied by D_wi/(D cosθm) =
-/// G1(wi, m) max(0, wi·m)/(cosθi cosθm). Both are quadratures of the same integrals; the unit
+/// (32² nodes for GGX's t, 64² for Beckmann's t and for r; Mitsuba uses 128² for r): for GGX
+/// the visible-normal sampler, whose density is D_wi itself (as Mitsuba); for Beckmann, for
+/// which Radiant has no visible-normal sampler, the sampler of D(m)cosθm with the integrand
+/// multiplied by D_wi/(D cosθm) = G1(wi, m) max(0, wi·m)/(cosθi cosθm). Both are quadratures of the same integrals; the unit
 /// tests check them against adaptive quadrature over the sphere.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RoughCoatingTable {
@@ -46,7 +50,7 @@ pub struct RoughCoatingTable {
 
 impl RoughCoatingTable {
     /// The table of the interface (`distribution`, `alpha` ∈ [1e-4, 1], relative IOR
-    /// `eta` > 1). About 1.1 million integrand evaluations (tens of milliseconds).
+    /// `eta` > 1). About 0.3 (GGX) or 0.5 (Beckmann) million integrand evaluations.
     pub fn new(distribution: MicrofacetDistribution, alpha: f32, eta: f32) -> Self {
         let outer = gauss_legendre(match distribution {
             MicrofacetDistribution::Ggx => NODES_INTO_DENSER,
