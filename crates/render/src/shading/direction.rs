@@ -11,10 +11,10 @@ use radiant_scene::bsdf::BsdfSample;
 use radiant_scene::{MaterialKind, MaterialRef, MaterialTable};
 
 /// A continuation direction under `strategy`, with weight f·cos/pdf. Materials with a delta
-/// lobe are always sampled by their BSDF: no other technique can find the delta's direction
-/// (a mixed material's sample says per sample whether it came from the delta). Cosine sampling of a
-/// diffuse material is the BSDF's own sampling (the same density), so it is delegated to it and
-/// the weight is exactly ρ, with no f·cos/pdf rounding (the lecture's analog case).
+/// lobe are always sampled by their BSDF: no other technique can find the delta's direction (a
+/// mixed material's sample says whether it came from the delta). Cosine sampling of a diffuse
+/// material is the BSDF's own sampling (the same density), so it is delegated to it and the
+/// weight is exactly ρ, with no f·cos/pdf rounding (the lecture's analog case).
 #[inline]
 pub fn sample_direction(
     strategy: DirectionSampling,

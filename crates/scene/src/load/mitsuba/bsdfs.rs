@@ -176,6 +176,106 @@ fn rough_conductor(plugin: Plugin, notes: &mut Diagnostics) -> Result<Material, 
     })
 }
 
+/// `alpha` (default 0.1), or `alpha_u` = `alpha_v` (anisotropy is not supported).
+fn roughness(plugin: Plugin, notes: &mut Diagnostics) -> Result<f32, SceneError> {
+    for name in ["alpha", "alpha_u", "alpha_v"] {
+        plugin.texture(name, notes, "alpha 0.1 instead")?;
+    }
+    let alpha = match (
+        plugin.float("alpha")?,
+        plugin.float("alpha_u")?,
+        plugin.float("alpha_v")?,
+    ) {
+        (Some(a), None, None) => a,
+        (None, None, None) => 0.1,
+        (None, Some(u), Some(v)) if u == v => u,
+        (None, Some(u), Some(v)) => {
+            notes.unsupported(
+                plugin.el,
+                &format!(
+                    "{}: anisotropic roughness (alpha_u {u} ≠ alpha_v {v}) is not supported \
+                     (nearest: one `alpha`)",
+                    plugin.label()
+                ),
+                "alpha = sqrt(alpha_u · alpha_v)",
+            )?;
+            (u * v).sqrt()
+        }
+        _ => {
+            return Err(plugin.error(
+                plugin.el,
+                "give either `alpha`, or both `alpha_u` and `alpha_v`",
+            ));
+        }
+    };
+    validate_alpha(alpha).map_err(|m| {
+        let el = plugin.property("alpha").unwrap_or(plugin.el);
+        plugin.error(el, m)
+    })
+}
+
+/// The Fresnel term and `specular_reflectance` of a conductor: `eta` and `k` together, or
+/// `material`: `none` (the default: F = 1) or one of Mitsuba's named conductors.
+fn fresnel_of(plugin: Plugin, notes: &mut Diagnostics) -> Result<(Fresnel, Vec3), SceneError> {
+    for name in ["eta", "k", "specular_reflectance"] {
+        if plugin.texture(name, notes, "no Fresnel term (material `none`) instead")? {
+            return Ok((Fresnel::None, Vec3::ONE));
+        }
+    }
+    let material = plugin.string("material")?;
+    let fresnel = match (plugin.color("eta")?, plugin.color("k")?) {
+        (Some(eta), Some(k)) => {
+            if material.is_some() {
+                return Err(plugin.error(
+                    plugin.property("material").unwrap_or(plugin.el),
+                    "give either `material` or `eta` and `k`, not both",
+                ));
+            }
+            if eta.min_element() <= 0.0 {
+                return Err(plugin.error(
+                    plugin.property("eta").unwrap_or(plugin.el),
+                    format!("`eta` must be > 0 in every channel, got {eta}"),
+                ));
+            }
+            if k.min_element() < 0.0 {
+                return Err(plugin.error(
+                    plugin.property("k").unwrap_or(plugin.el),
+                    format!("`k` must be ≥ 0 in every channel, got {k}"),
+                ));
+            }
+            Fresnel::Conductor { eta, k }
+        }
+        (None, None) => match material.unwrap_or("none") {
+            "none" => Fresnel::None,
+            name => match metal(name) {
+                Some((eta, k)) => Fresnel::Conductor {
+                    eta: Vec3::from(eta),
+                    k: Vec3::from(k),
+                },
+                None => {
+                    let el = plugin.property("material").unwrap_or(plugin.el);
+                    notes.unsupported(
+                        el,
+                        &format!(
+                            "{}: no conductor is called `{name}` (known: none, {}; or give \
+                             eta and k as <rgb>)",
+                            plugin.label(),
+                            metal_names()
+                        ),
+                        "material `none` (a perfect reflector) instead",
+                    )?;
+                    Fresnel::None
+                }
+            },
+        },
+        _ => {
+            return Err(plugin.error(plugin.el, "`eta` and `k` must be given together"));
+        }
+    };
+    let specular_reflectance = reflectance(plugin, "specular_reflectance", Vec3::ONE)?;
+    Ok((fresnel, specular_reflectance))
+}
+
 /// `distribution`: `beckmann` (Mitsuba's default) or `ggx`.
 fn distribution_of(plugin: Plugin) -> Result<MicrofacetDistribution, SceneError> {
     Ok(match plugin.string("distribution")?.unwrap_or("beckmann") {
@@ -286,104 +386,4 @@ fn ior_of(plugin: Plugin, name: &str, default: f32) -> Result<f32, SceneError> {
             format!("`{name}` must be a finite index of refraction > 0, got {value}"),
         ))
     }
-}
-
-/// `alpha` (default 0.1), or `alpha_u` = `alpha_v` (anisotropy is not supported).
-fn roughness(plugin: Plugin, notes: &mut Diagnostics) -> Result<f32, SceneError> {
-    for name in ["alpha", "alpha_u", "alpha_v"] {
-        plugin.texture(name, notes, "alpha 0.1 instead")?;
-    }
-    let alpha = match (
-        plugin.float("alpha")?,
-        plugin.float("alpha_u")?,
-        plugin.float("alpha_v")?,
-    ) {
-        (Some(a), None, None) => a,
-        (None, None, None) => 0.1,
-        (None, Some(u), Some(v)) if u == v => u,
-        (None, Some(u), Some(v)) => {
-            notes.unsupported(
-                plugin.el,
-                &format!(
-                    "{}: anisotropic roughness (alpha_u {u} ≠ alpha_v {v}) is not supported \
-                     (nearest: one `alpha`)",
-                    plugin.label()
-                ),
-                "alpha = sqrt(alpha_u · alpha_v)",
-            )?;
-            (u * v).sqrt()
-        }
-        _ => {
-            return Err(plugin.error(
-                plugin.el,
-                "give either `alpha`, or both `alpha_u` and `alpha_v`",
-            ));
-        }
-    };
-    validate_alpha(alpha).map_err(|m| {
-        let el = plugin.property("alpha").unwrap_or(plugin.el);
-        plugin.error(el, m)
-    })
-}
-
-/// The Fresnel term and `specular_reflectance` of a conductor: `eta` and `k` together, or
-/// `material`: `none` (the default: F = 1) or one of Mitsuba's named conductors.
-fn fresnel_of(plugin: Plugin, notes: &mut Diagnostics) -> Result<(Fresnel, Vec3), SceneError> {
-    for name in ["eta", "k", "specular_reflectance"] {
-        if plugin.texture(name, notes, "no Fresnel term (material `none`) instead")? {
-            return Ok((Fresnel::None, Vec3::ONE));
-        }
-    }
-    let material = plugin.string("material")?;
-    let fresnel = match (plugin.color("eta")?, plugin.color("k")?) {
-        (Some(eta), Some(k)) => {
-            if material.is_some() {
-                return Err(plugin.error(
-                    plugin.property("material").unwrap_or(plugin.el),
-                    "give either `material` or `eta` and `k`, not both",
-                ));
-            }
-            if eta.min_element() <= 0.0 {
-                return Err(plugin.error(
-                    plugin.property("eta").unwrap_or(plugin.el),
-                    format!("`eta` must be > 0 in every channel, got {eta}"),
-                ));
-            }
-            if k.min_element() < 0.0 {
-                return Err(plugin.error(
-                    plugin.property("k").unwrap_or(plugin.el),
-                    format!("`k` must be ≥ 0 in every channel, got {k}"),
-                ));
-            }
-            Fresnel::Conductor { eta, k }
-        }
-        (None, None) => match material.unwrap_or("none") {
-            "none" => Fresnel::None,
-            name => match metal(name) {
-                Some((eta, k)) => Fresnel::Conductor {
-                    eta: Vec3::from(eta),
-                    k: Vec3::from(k),
-                },
-                None => {
-                    let el = plugin.property("material").unwrap_or(plugin.el);
-                    notes.unsupported(
-                        el,
-                        &format!(
-                            "{}: no conductor is called `{name}` (known: none, {}; or give \
-                             eta and k as <rgb>)",
-                            plugin.label(),
-                            metal_names()
-                        ),
-                        "material `none` (a perfect reflector) instead",
-                    )?;
-                    Fresnel::None
-                }
-            },
-        },
-        _ => {
-            return Err(plugin.error(plugin.el, "`eta` and `k` must be given together"));
-        }
-    };
-    let specular_reflectance = reflectance(plugin, "specular_reflectance", Vec3::ONE)?;
-    Ok((fresnel, specular_reflectance))
 }
