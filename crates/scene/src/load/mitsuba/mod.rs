@@ -4,8 +4,8 @@
 //!
 //! - `xml`: the element tree, with `<include>` expanded; `defaults`: `$name` parameters;
 //! - `refs`: ids and `<ref>`; `props`: typed parameters; `transform`: `<transform>`;
-//! - `shapes` (with `primitives` and `ply`), `bsdfs` (with `metals`), `emitters`, `sensor`,
-//!   `integrator`: the plugins; `errors`: refusals, substitutions and warnings.
+//! - `shapes` (with `primitives` and `ply`), `bsdfs` (with `metals` and `iors`), `emitters`,
+//!   `sensor`, `integrator`: the plugins; `errors`: refusals, substitutions and warnings.
 
 mod bsdfs;
 mod defaults;
