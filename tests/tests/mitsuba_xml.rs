@@ -234,7 +234,7 @@ fn cornell_xml_converges_to_mitsuba_at_the_rate_of_an_unbiased_estimator() {
 }
 
 /// One scene per supported plugin (tests/scenes/mitsuba-xml), each with the options given.
-const PLUGIN_SCENES: [(&str, &[(&str, &str)]); 19] = [
+const PLUGIN_SCENES: [(&str, &[(&str, &str)]); 21] = [
     ("obj.xml", &[]),
     ("ply.xml", &[]),
     ("rectangle.xml", &[]),
@@ -244,6 +244,8 @@ const PLUGIN_SCENES: [(&str, &[(&str, &str)]); 19] = [
     ("diffuse.xml", &[]),
     ("conductor.xml", &[]),
     ("roughconductor.xml", &[]),
+    ("plastic.xml", &[]),
+    ("roughplastic.xml", &[]),
     ("area.xml", &[]),
     ("constant.xml", &[]),
     ("bitmap.xml", &[]),
@@ -291,7 +293,7 @@ fn every_plugin_scene_loads_and_renders() {
 /// since the renderer, like Mitsuba, shows black where the viewer is below the shading normal's
 /// horizon (before, it shaded those points with the geometric normal and came out 1.8% and 1.5%
 /// brighter, z ≈ 20–34).
-const MITSUBA_RENDERED: [&str; 14] = [
+const MITSUBA_RENDERED: [&str; 16] = [
     "obj",
     "ply",
     "rectangle",
@@ -301,6 +303,8 @@ const MITSUBA_RENDERED: [&str; 14] = [
     "diffuse",
     "conductor",
     "roughconductor",
+    "plastic",
+    "roughplastic",
     "area",
     "constant",
     "bitmap",
@@ -549,7 +553,7 @@ fn an_unsupported_plugin_names_the_nearest_alternative() {
         &e,
         "unsupported_plugin.xml",
         4,
-        &["bsdf `roughplastic`", "nearest", "diffuse", "--lenient"],
+        &["bsdf `pplastic`", "nearest", "roughplastic", "--lenient"],
     );
     let lenient = LoadOptions {
         defines: Vec::new(),
@@ -562,6 +566,6 @@ fn an_unsupported_plugin_names_the_nearest_alternative() {
         &loaded.warnings[0],
         "unsupported_plugin.xml",
         4,
-        &["roughplastic", "lenient: grey diffuse"],
+        &["pplastic", "lenient: grey diffuse"],
     );
 }

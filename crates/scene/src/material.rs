@@ -1,6 +1,8 @@
 //! Materials stored per kind, so that only kinds present in a scene get work.
 
-use crate::bsdf::{Conductor, Dielectric, Diffuse, RoughConductor, ThinDielectric};
+use crate::bsdf::{
+    Conductor, Dielectric, Diffuse, Plastic, RoughConductor, RoughPlastic, ThinDielectric,
+};
 use crate::texture::{Bitmap, TexturedDiffuse};
 
 /// The kinds of material Radiant shades. Each kind has its own table and shading kernel.
@@ -19,17 +21,23 @@ pub enum MaterialKind {
     Dielectric = 4,
     /// A thin pane: reflection or straight through, deltas ([`ThinDielectric`]).
     ThinDielectric = 5,
+    /// Smooth plastic: a delta mirror lobe and a diffuse lobe ([`Plastic`]).
+    Plastic = 6,
+    /// Rough plastic: a microfacet lobe and a diffuse lobe ([`RoughPlastic`]).
+    RoughPlastic = 7,
 }
 
 impl MaterialKind {
     /// Every kind, in table order.
-    pub const ALL: [MaterialKind; 6] = [
+    pub const ALL: [MaterialKind; 8] = [
         Self::Diffuse,
         Self::RoughConductor,
         Self::Conductor,
         Self::TexturedDiffuse,
         Self::Dielectric,
         Self::ThinDielectric,
+        Self::Plastic,
+        Self::RoughPlastic,
     ];
 
     /// Whether light passes through surfaces of this kind: their BSDF samples may leave below
@@ -48,6 +56,8 @@ impl MaterialKind {
             Self::TexturedDiffuse => "textured_diffuse",
             Self::Dielectric => "dielectric",
             Self::ThinDielectric => "thin_dielectric",
+            Self::Plastic => "plastic",
+            Self::RoughPlastic => "rough_plastic",
         }
     }
 }
@@ -79,6 +89,9 @@ impl MaterialRef {
 }
 
 /// One material as a loader describes it, before it is filed into its kind's table.
+// A rough plastic carries its 64-entry coating table: this is a load-time value, filed into
+// per-kind columns, so its size costs nothing per hit.
+#[allow(clippy::large_enum_variant)]
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum MaterialDesc {
     /// A Lambertian surface.
@@ -93,6 +106,10 @@ pub enum MaterialDesc {
     Dielectric(Dielectric),
     /// A thin pane.
     ThinDielectric(ThinDielectric),
+    /// A smooth plastic.
+    Plastic(Plastic),
+    /// A rough plastic.
+    RoughPlastic(RoughPlastic),
 }
 
 impl MaterialDesc {
@@ -105,6 +122,8 @@ impl MaterialDesc {
             Self::TexturedDiffuse(_) => MaterialKind::TexturedDiffuse,
             Self::Dielectric(_) => MaterialKind::Dielectric,
             Self::ThinDielectric(_) => MaterialKind::ThinDielectric,
+            Self::Plastic(_) => MaterialKind::Plastic,
+            Self::RoughPlastic(_) => MaterialKind::RoughPlastic,
         }
     }
 }
@@ -140,6 +159,10 @@ pub struct MaterialTable {
     pub dielectric: Vec<Dielectric>,
     /// The thin-dielectric table.
     pub thin_dielectric: Vec<ThinDielectric>,
+    /// The smooth-plastic table.
+    pub plastic: Vec<Plastic>,
+    /// The rough-plastic table.
+    pub rough_plastic: Vec<RoughPlastic>,
 }
 
 impl MaterialTable {
@@ -157,6 +180,8 @@ impl MaterialTable {
                 front
             }
             MaterialDesc::ThinDielectric(m) => push_row(&mut self.thin_dielectric, m),
+            MaterialDesc::Plastic(m) => push_row(&mut self.plastic, m),
+            MaterialDesc::RoughPlastic(m) => push_row(&mut self.rough_plastic, m),
         };
         self.names.push(name.to_owned());
         self.refs.push(MaterialRef {
@@ -176,6 +201,8 @@ impl MaterialTable {
             MaterialKind::TexturedDiffuse => self.textured_diffuse.len(),
             MaterialKind::Dielectric => self.dielectric.len() / 2,
             MaterialKind::ThinDielectric => self.thin_dielectric.len(),
+            MaterialKind::Plastic => self.plastic.len(),
+            MaterialKind::RoughPlastic => self.rough_plastic.len(),
         }
     }
 

@@ -7,7 +7,8 @@ use radiant_scene::bsdf::BsdfSample;
 use radiant_scene::bsdf::Diffuse;
 use radiant_scene::{MaterialKind, MaterialTable};
 
-/// f(wo, wi) of material `m` (per sr, local frame).
+/// f(wo, wi) of material `m` (per sr, local frame): the non-delta lobes only (a delta lobe has
+/// no value at any pair of directions).
 #[inline]
 pub fn eval(table: &MaterialTable, m: HitMaterial, wo: Vec3, wi: Vec3) -> Vec3 {
     let i = m.index as usize;
@@ -18,6 +19,8 @@ pub fn eval(table: &MaterialTable, m: HitMaterial, wo: Vec3, wi: Vec3) -> Vec3 {
         MaterialKind::TexturedDiffuse => textured(m).eval(wo, wi),
         MaterialKind::Dielectric => table.dielectric[i].eval(wo, wi),
         MaterialKind::ThinDielectric => table.thin_dielectric[i].eval(wo, wi),
+        MaterialKind::Plastic => table.plastic[i].eval(wo, wi),
+        MaterialKind::RoughPlastic => table.rough_plastic[i].eval(wo, wi),
     }
 }
 
@@ -32,10 +35,13 @@ pub fn sample(table: &MaterialTable, m: HitMaterial, wo: Vec3, u: Vec2) -> Optio
         MaterialKind::TexturedDiffuse => textured(m).sample(wo, u),
         MaterialKind::Dielectric => table.dielectric[i].sample(wo, u),
         MaterialKind::ThinDielectric => table.thin_dielectric[i].sample(wo, u),
+        MaterialKind::Plastic => table.plastic[i].sample(wo, u),
+        MaterialKind::RoughPlastic => table.rough_plastic[i].sample(wo, u),
     }
 }
 
-/// The solid-angle density of [`sample`] at wi.
+/// The solid-angle density of [`sample`] at wi: of its non-delta samples, so for a material
+/// that mixes lobes it includes the probability of choosing the non-delta lobe.
 #[inline]
 pub fn pdf(table: &MaterialTable, m: HitMaterial, wo: Vec3, wi: Vec3) -> f32 {
     let i = m.index as usize;
@@ -46,6 +52,8 @@ pub fn pdf(table: &MaterialTable, m: HitMaterial, wo: Vec3, wi: Vec3) -> f32 {
         MaterialKind::TexturedDiffuse => textured(m).pdf(wo, wi),
         MaterialKind::Dielectric => table.dielectric[i].pdf(wo, wi),
         MaterialKind::ThinDielectric => table.thin_dielectric[i].pdf(wo, wi),
+        MaterialKind::Plastic => table.plastic[i].pdf(wo, wi),
+        MaterialKind::RoughPlastic => table.rough_plastic[i].pdf(wo, wi),
     }
 }
 
@@ -60,11 +68,13 @@ pub fn albedo(table: &MaterialTable, m: HitMaterial, wo: Vec3) -> Vec3 {
         MaterialKind::TexturedDiffuse => textured(m).albedo(wo),
         MaterialKind::Dielectric => table.dielectric[i].albedo(wo),
         MaterialKind::ThinDielectric => table.thin_dielectric[i].albedo(wo),
+        MaterialKind::Plastic => table.plastic[i].albedo(wo),
+        MaterialKind::RoughPlastic => table.rough_plastic[i].albedo(wo),
     }
 }
 
-/// Whether the material is a Dirac delta (no direction but the sampled one carries value, so
-/// light sampling and MIS do not apply to it).
+/// Whether the material is a pure Dirac delta (no direction but the sampled one carries value,
+/// so light sampling and MIS do not apply to it).
 #[inline]
 pub fn is_delta(m: HitMaterial) -> bool {
     matches!(
@@ -84,4 +94,13 @@ pub fn transmits(m: HitMaterial) -> bool {
 #[inline]
 fn textured(m: HitMaterial) -> Diffuse {
     Diffuse { albedo: m.texel() }
+}
+
+/// Whether the material has a delta lobe, alone ([`is_delta`]) or beside non-delta ones (the
+/// smooth plastic). No direction strategy but the BSDF's own sampling finds a delta lobe, so the
+/// continuation of such a material is always [`sample`]; next-event estimation still runs for
+/// its non-delta lobes unless it [`is_delta`].
+#[inline]
+pub fn has_delta_lobe(m: HitMaterial) -> bool {
+    is_delta(m) || m.kind == MaterialKind::Plastic
 }

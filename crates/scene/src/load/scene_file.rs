@@ -111,11 +111,11 @@ pub struct RotateEntry {
 #[derive(Debug, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct MaterialEntry {
-    /// `diffuse`, `rough_conductor`, `conductor`, `dielectric` or `thin_dielectric`; omitted to
-    /// patch the MTL material of the same name.
+    /// `diffuse`, `rough_conductor`, `conductor`, `dielectric`, `thin_dielectric`, `plastic` or
+    /// `rough_plastic`; omitted to patch the MTL material of the same name.
     #[serde(rename = "type")]
     pub kind: Option<String>,
-    /// Diffuse reflectance.
+    /// Diffuse reflectance (of a plastic: its base's, default 0.5).
     pub albedo: Option<[f32; 3]>,
     /// A PNG or JPEG (relative to the scene file) whose sRGB pixels are the diffuse
     /// reflectance, read at the OBJ's `vt` coordinates (instead of `albedo`).
@@ -132,12 +132,15 @@ pub struct MaterialEntry {
     pub fresnel: Option<String>,
     /// Scale on the specular reflection, default 1.
     pub specular_reflectance: Option<[f32; 3]>,
-    /// A dielectric's interior index of refraction (default 1.5046, BK7 glass).
+    /// A dielectric's or plastic's interior index of refraction (default 1.5046, BK7 glass, for
+    /// dielectrics; 1.49, polypropylene, for plastics).
     pub int_ior: Option<f32>,
-    /// A dielectric's exterior index of refraction (default 1.000277, air).
+    /// A dielectric's or plastic's exterior index of refraction (default 1.000277, air).
     pub ext_ior: Option<f32>,
     /// Scale on a dielectric's transmission, default 1.
     pub specular_transmittance: Option<[f32; 3]>,
+    /// A plastic's `nonlinear` colour shift of internal scattering (default false).
+    pub nonlinear: Option<bool>,
     /// Emitted radiance Le, making every shape with this material an area light.
     pub emission: Option<[f32; 3]>,
     /// Whether the light emits from both faces (default false: the counter-clockwise front).

@@ -4,8 +4,9 @@
 //!
 //! - `xml`: the element tree, with `<include>` expanded; `defaults`: `$name` parameters;
 //! - `refs`: ids and `<ref>`; `props`: typed parameters; `transform`: `<transform>`;
-//! - `shapes` (with `primitives` and `ply`), `bsdfs` (with `metals` and `bitmap`), `emitters`, `sensor`,
-//!   `integrator`: the plugins; `errors`: refusals, substitutions and warnings.
+//! - `shapes` (with `primitives` and `ply`), `bsdfs` (with `metals`, `iors` and `bitmap`),
+//!   `emitters`, `sensor`, `integrator`: the plugins; `errors`: refusals, substitutions and
+//!   warnings.
 
 mod bitmap;
 mod bsdfs;
