@@ -234,7 +234,7 @@ fn cornell_xml_converges_to_mitsuba_at_the_rate_of_an_unbiased_estimator() {
 }
 
 /// One scene per supported plugin (tests/scenes/mitsuba-xml), each with the options given.
-const PLUGIN_SCENES: [(&str, &[(&str, &str)]); 16] = [
+const PLUGIN_SCENES: [(&str, &[(&str, &str)]); 21] = [
     ("obj.xml", &[]),
     ("ply.xml", &[]),
     ("rectangle.xml", &[]),
@@ -244,8 +244,13 @@ const PLUGIN_SCENES: [(&str, &[(&str, &str)]); 16] = [
     ("diffuse.xml", &[]),
     ("conductor.xml", &[]),
     ("roughconductor.xml", &[]),
+    ("plastic.xml", &[]),
+    ("roughplastic.xml", &[]),
     ("area.xml", &[]),
     ("constant.xml", &[]),
+    ("bitmap.xml", &[]),
+    ("dielectric.xml", &[]),
+    ("thindielectric.xml", &[]),
     ("cube.xml", &[("rfilter", "box")]),
     ("cube.xml", &[("fov_axis", "y")]),
     ("cube.xml", &[("fov_axis", "diagonal")]),
@@ -284,12 +289,13 @@ fn every_plugin_scene_loads_and_renders() {
 /// The plugin scenes Mitsuba 3.9.1 rendered (scalar_rgb, 16384 spp, seed 0, box filter) into
 /// tests/scenes/mitsuba-xml/references/NAME.exr with references/generate.py.
 ///
-/// `obj.xml` and `ply.xml` are rendered there too but not compared: they shade coarse meshes
-/// with interpolated vertex normals, and Radiant's shading-normal convention gives means 1.8%
-/// and 1.5% above Mitsuba's (z ≈ 20–34). The import itself agrees there: the vertex normals
-/// are Mitsuba's to 1e-6, and the same meshes with `face_normals` (ply's `Big`) match within
-/// 0.03%. That is a renderer difference, reported separately.
-const MITSUBA_RENDERED: [&str; 9] = [
+/// `obj.xml` and `ply.xml` shade coarse meshes with interpolated vertex normals: they agree
+/// since the renderer, like Mitsuba, shows black where the viewer is below the shading normal's
+/// horizon (before, it shaded those points with the geometric normal and came out 1.8% and 1.5%
+/// brighter, z ≈ 20–34).
+const MITSUBA_RENDERED: [&str; 16] = [
+    "obj",
+    "ply",
     "rectangle",
     "cube",
     "sphere",
@@ -297,19 +303,36 @@ const MITSUBA_RENDERED: [&str; 9] = [
     "diffuse",
     "conductor",
     "roughconductor",
+    "plastic",
+    "roughplastic",
     "area",
     "constant",
+    "bitmap",
+    "dielectric",
+    "thindielectric",
 ];
 
+/// Radiant's samples per pixel for a plugin scene of [`MITSUBA_RENDERED`]: 1024, and 4096 for
+/// the dielectric scenes, whose caustics (light through glass onto the floor, found only by
+/// BSDF sampling from the floor) make a heavy-tailed estimator: at 1024 spp the 3% bias control
+/// sits at only 4σ there.
+fn spp_for(name: &str) -> u32 {
+    if name.contains("dielectric") {
+        4096
+    } else {
+        1024
+    }
+}
+
 /// Each plugin scene's image mean agrees with Mitsuba's, per channel, to within four standard
-/// errors of the difference (Radiant's at 1024 spp, combined with the reference's at 16384),
-/// both with the box filter.
+/// errors of the difference (Radiant's at 1024 or 4096 spp ([`spp_for`]), combined with the
+/// reference's at 16384), both with the box filter.
 /// The same renders scaled by 1.03 (a 3% bias) must fail in every scene (negative control).
 #[test]
 fn every_plugin_scene_matches_mitsubas_image_mean() {
-    let spp = 1024u32;
     let mut failures = Vec::new();
     for name in MITSUBA_RENDERED {
+        let spp = spp_for(name);
         let scene = load_scene_with(
             scenes(&format!("{name}.xml")),
             &defines(&[("rfilter", "box")]),
@@ -436,6 +459,93 @@ fn a_missing_obj_is_an_error_at_its_line() {
     );
 }
 
+/// A bad bitmap (missing, corrupt, not an image, a bad `wrap_mode`) is an error at the line of
+/// the parameter at fault, naming the texture file.
+#[test]
+fn a_bad_texture_is_an_error_at_its_line() {
+    let bad = |pairs: &[(&str, &str)]| {
+        let path = scenes("malformed/bad_textures.xml");
+        match load_scene_with(&path, &defines(pairs)) {
+            Ok(_) => panic!("{pairs:?} loaded"),
+            Err(e) => {
+                println!("{e}");
+                e
+            }
+        }
+    };
+    let e = bad(&[("file", "no_such_texture.png")]);
+    assert_at(
+        &e,
+        "bad_textures.xml",
+        8,
+        &["texture `bitmap`", "no_such_texture.png", "cannot read"],
+    );
+    let e = bad(&[]);
+    assert_at(&e, "bad_textures.xml", 8, &["corrupt.png", "corrupt PNG"]);
+    let e = bad(&[("file", "not_an_image.jpg")]);
+    assert_at(
+        &e,
+        "bad_textures.xml",
+        8,
+        &["not_an_image.jpg", "not a PNG or JPEG"],
+    );
+    let e = bad(&[("file", "../textures/checker.png"), ("wrap", "tile")]);
+    assert_at(&e, "bad_textures.xml", 9, &["wrap_mode", "tile", "mirror"]);
+    // A texture where only a colour is supported names the plugin and the parameter.
+    let e = malformed("texture_on_conductor.xml");
+    assert_at(
+        &e,
+        "texture_on_conductor.xml",
+        5,
+        &[
+            "bsdf `conductor`",
+            "specular_reflectance",
+            "diffuse `reflectance`",
+        ],
+    );
+}
+
+/// The plugin scene's textured materials really read their bitmaps: its five textured shapes
+/// are TexturedDiffuse and only their triangles' uvs are stored.
+#[test]
+fn the_bitmap_scene_files_its_textures() {
+    use radiant_scene::MaterialKind;
+    let scene = load_scene(scenes("bitmap.xml")).unwrap_or_else(|e| panic!("{e}"));
+    let m = &scene.materials;
+    assert_eq!(m.count(MaterialKind::TexturedDiffuse), 5);
+    assert_eq!(m.textures.len(), 4, "the referenced checker is read once");
+    assert_eq!(scene.mesh.uvs.len(), scene.mesh.triangle_count());
+    let plain = load_scene(scenes("diffuse.xml")).unwrap();
+    assert!(
+        plain.mesh.uvs.is_empty(),
+        "a scene without textures stores no uvs"
+    );
+}
+
+/// Textured hits go through the shading code the loop and the wavefront share, so the two
+/// integrators give bit-identical films on the bitmap scene too (and a different seed does not:
+/// the comparison can fail).
+#[test]
+fn the_wavefront_equals_the_loop_on_the_bitmap_scene() {
+    use radiant_render::IntegratorKind;
+    let scene = load_scene(scenes("bitmap.xml")).unwrap_or_else(|e| panic!("{e}"));
+    let settings = |integrator, seed| RenderSettings {
+        strategy: Strategy::from_scene(&scene.render),
+        spp: 16,
+        seed,
+        integrator,
+        ..RenderSettings::default()
+    };
+    let reference = render(&scene, &settings(IntegratorKind::Loop, 7)).unwrap();
+    let wavefront = render(&scene, &settings(IntegratorKind::Wavefront, 7)).unwrap();
+    assert!(
+        wavefront == reference,
+        "the wavefront differs from the loop"
+    );
+    let reseeded = render(&scene, &settings(IntegratorKind::Wavefront, 8)).unwrap();
+    assert!(reseeded != reference, "another seed gave the same film");
+}
+
 #[test]
 fn an_unsupported_plugin_names_the_nearest_alternative() {
     let e = malformed("unsupported_plugin.xml");
@@ -443,7 +553,7 @@ fn an_unsupported_plugin_names_the_nearest_alternative() {
         &e,
         "unsupported_plugin.xml",
         4,
-        &["bsdf `roughplastic`", "nearest", "diffuse", "--lenient"],
+        &["bsdf `pplastic`", "nearest", "roughplastic", "--lenient"],
     );
     let lenient = LoadOptions {
         defines: Vec::new(),
@@ -456,6 +566,6 @@ fn an_unsupported_plugin_names_the_nearest_alternative() {
         &loaded.warnings[0],
         "unsupported_plugin.xml",
         4,
-        &["roughplastic", "lenient: grey diffuse"],
+        &["pplastic", "lenient: grey diffuse"],
     );
 }

@@ -1,6 +1,9 @@
 //! Materials stored per kind, so that only kinds present in a scene get work.
 
-use crate::bsdf::{Conductor, Diffuse, RoughConductor};
+use crate::bsdf::{
+    Conductor, Dielectric, Diffuse, Plastic, RoughConductor, RoughPlastic, ThinDielectric,
+};
+use crate::texture::{Bitmap, TexturedDiffuse};
 
 /// The kinds of material Radiant shades. Each kind has its own table and shading kernel.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -12,11 +15,37 @@ pub enum MaterialKind {
     RoughConductor = 1,
     /// Smooth mirror, a Dirac delta ([`Conductor`]).
     Conductor = 2,
+    /// Lambertian reflection with a bitmap albedo ([`TexturedDiffuse`]).
+    TexturedDiffuse = 3,
+    /// Smooth glass: Fresnel reflection or refraction, deltas ([`Dielectric`]).
+    Dielectric = 4,
+    /// A thin pane: reflection or straight through, deltas ([`ThinDielectric`]).
+    ThinDielectric = 5,
+    /// Smooth plastic: a delta mirror lobe and a diffuse lobe ([`Plastic`]).
+    Plastic = 6,
+    /// Rough plastic: a microfacet lobe and a diffuse lobe ([`RoughPlastic`]).
+    RoughPlastic = 7,
 }
 
 impl MaterialKind {
     /// Every kind, in table order.
-    pub const ALL: [MaterialKind; 3] = [Self::Diffuse, Self::RoughConductor, Self::Conductor];
+    pub const ALL: [MaterialKind; 8] = [
+        Self::Diffuse,
+        Self::RoughConductor,
+        Self::Conductor,
+        Self::TexturedDiffuse,
+        Self::Dielectric,
+        Self::ThinDielectric,
+        Self::Plastic,
+        Self::RoughPlastic,
+    ];
+
+    /// Whether light passes through surfaces of this kind: their BSDF samples may leave below
+    /// the surface (wi.z < 0), and they are never one-sided.
+    #[inline]
+    pub fn transmits(self) -> bool {
+        matches!(self, Self::Dielectric | Self::ThinDielectric)
+    }
 
     /// The kind's name as scene files spell it.
     pub fn name(self) -> &'static str {
@@ -24,6 +53,11 @@ impl MaterialKind {
             Self::Diffuse => "diffuse",
             Self::RoughConductor => "rough_conductor",
             Self::Conductor => "conductor",
+            Self::TexturedDiffuse => "textured_diffuse",
+            Self::Dielectric => "dielectric",
+            Self::ThinDielectric => "thin_dielectric",
+            Self::Plastic => "plastic",
+            Self::RoughPlastic => "rough_plastic",
         }
     }
 }
@@ -37,7 +71,27 @@ pub struct MaterialRef {
     pub index: u32,
 }
 
+impl MaterialRef {
+    /// The reference that shades a surface of this material seen from its front (`front`, the
+    /// outside) or its back: a dielectric's back is the row after its front (its inside,
+    /// [`Dielectric::seen_from_inside`]); every other kind is the same from both sides.
+    #[inline]
+    pub fn seen_from(self, front: bool) -> Self {
+        if front || self.kind != MaterialKind::Dielectric {
+            self
+        } else {
+            Self {
+                index: self.index + 1,
+                ..self
+            }
+        }
+    }
+}
+
 /// One material as a loader describes it, before it is filed into its kind's table.
+// A rough plastic carries its 64-entry coating table: this is a load-time value, filed into
+// per-kind columns, so its size costs nothing per hit.
+#[allow(clippy::large_enum_variant)]
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum MaterialDesc {
     /// A Lambertian surface.
@@ -46,6 +100,16 @@ pub enum MaterialDesc {
     RoughConductor(RoughConductor),
     /// A smooth mirror.
     Conductor(Conductor),
+    /// A Lambertian surface with a bitmap albedo.
+    TexturedDiffuse(TexturedDiffuse),
+    /// Smooth glass, as seen from its front (outside).
+    Dielectric(Dielectric),
+    /// A thin pane.
+    ThinDielectric(ThinDielectric),
+    /// A smooth plastic.
+    Plastic(Plastic),
+    /// A rough plastic.
+    RoughPlastic(RoughPlastic),
 }
 
 impl MaterialDesc {
@@ -55,6 +119,11 @@ impl MaterialDesc {
             Self::Diffuse(_) => MaterialKind::Diffuse,
             Self::RoughConductor(_) => MaterialKind::RoughConductor,
             Self::Conductor(_) => MaterialKind::Conductor,
+            Self::TexturedDiffuse(_) => MaterialKind::TexturedDiffuse,
+            Self::Dielectric(_) => MaterialKind::Dielectric,
+            Self::ThinDielectric(_) => MaterialKind::ThinDielectric,
+            Self::Plastic(_) => MaterialKind::Plastic,
+            Self::RoughPlastic(_) => MaterialKind::RoughPlastic,
         }
     }
 }
@@ -63,8 +132,11 @@ impl MaterialDesc {
 /// kind.
 ///
 /// Invariants: `names`, `refs` and `one_sided` have one entry per global id; `refs[i]` indexes
-/// the table of its kind. A material that is `one_sided` is black seen from its back face;
-/// otherwise shading flips to the side of wo (the default).
+/// the table of its kind; every `textured_diffuse[i].texture` indexes `textures`. A material
+/// that is `one_sided` is black seen from its back face; otherwise shading flips to the side of
+/// wo (the default). Transmissive kinds are never one-sided. The dielectric table has two rows
+/// per material, its front (outside) at the even row `refs` points to and its back (inside)
+/// after it ([`MaterialRef::seen_from`]).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct MaterialTable {
     /// Material names, by global id.
@@ -79,22 +151,44 @@ pub struct MaterialTable {
     pub rough_conductor: Vec<RoughConductor>,
     /// The mirror table.
     pub conductor: Vec<Conductor>,
+    /// The textured-diffuse table.
+    pub textured_diffuse: Vec<TexturedDiffuse>,
+    /// The bitmaps textured materials read (empty in scenes without textures).
+    pub textures: Vec<Bitmap>,
+    /// The dielectric table: two rows per material, front then back.
+    pub dielectric: Vec<Dielectric>,
+    /// The thin-dielectric table.
+    pub thin_dielectric: Vec<ThinDielectric>,
+    /// The smooth-plastic table.
+    pub plastic: Vec<Plastic>,
+    /// The rough-plastic table.
+    pub rough_plastic: Vec<RoughPlastic>,
 }
 
 impl MaterialTable {
-    /// Files `desc` under `name` and returns its global id.
+    /// Files `desc` under `name` and returns its global id. `one_sided` is ignored for
+    /// transmissive kinds: light passes through them from both sides.
     pub fn push(&mut self, name: &str, desc: MaterialDesc, one_sided: bool) -> u32 {
         let index = match desc {
             MaterialDesc::Diffuse(m) => push_row(&mut self.diffuse, m),
             MaterialDesc::RoughConductor(m) => push_row(&mut self.rough_conductor, m),
             MaterialDesc::Conductor(m) => push_row(&mut self.conductor, m),
+            MaterialDesc::TexturedDiffuse(m) => push_row(&mut self.textured_diffuse, m),
+            MaterialDesc::Dielectric(m) => {
+                let front = push_row(&mut self.dielectric, m);
+                push_row(&mut self.dielectric, m.seen_from_inside());
+                front
+            }
+            MaterialDesc::ThinDielectric(m) => push_row(&mut self.thin_dielectric, m),
+            MaterialDesc::Plastic(m) => push_row(&mut self.plastic, m),
+            MaterialDesc::RoughPlastic(m) => push_row(&mut self.rough_plastic, m),
         };
         self.names.push(name.to_owned());
         self.refs.push(MaterialRef {
             kind: desc.kind(),
             index,
         });
-        self.one_sided.push(one_sided);
+        self.one_sided.push(one_sided && !desc.kind().transmits());
         (self.names.len() - 1) as u32
     }
 
@@ -104,6 +198,11 @@ impl MaterialTable {
             MaterialKind::Diffuse => self.diffuse.len(),
             MaterialKind::RoughConductor => self.rough_conductor.len(),
             MaterialKind::Conductor => self.conductor.len(),
+            MaterialKind::TexturedDiffuse => self.textured_diffuse.len(),
+            MaterialKind::Dielectric => self.dielectric.len() / 2,
+            MaterialKind::ThinDielectric => self.thin_dielectric.len(),
+            MaterialKind::Plastic => self.plastic.len(),
+            MaterialKind::RoughPlastic => self.rough_plastic.len(),
         }
     }
 
@@ -118,6 +217,13 @@ impl MaterialTable {
     /// The global id of the material called `name`.
     pub fn id_of(&self, name: &str) -> Option<u32> {
         self.names.iter().position(|n| n == name).map(|i| i as u32)
+    }
+}
+
+impl MaterialTable {
+    /// Files a bitmap for textured materials to read; returns its index in `textures`.
+    pub fn push_texture(&mut self, bitmap: Bitmap) -> u32 {
+        push_row(&mut self.textures, bitmap)
     }
 }
 

@@ -5,12 +5,14 @@
 use super::bsdf_dispatch;
 use super::direction::sample_direction;
 use super::surface::SurfaceHit;
-use crate::strategy::Strategy;
+use crate::strategy::{Fault, Strategy};
 use glam::Vec3;
 use radiant_geometry::{Ray, offset_ray_origin_with_error};
 use radiant_sampling::roulette::{RouletteInput, RoulettePolicy, survives};
 use radiant_sampling::sampler::Sampler;
+use radiant_sampling::warp::cosine_hemisphere_pdf;
 use radiant_scene::Scene;
+use radiant_scene::bsdf::BsdfSample;
 
 /// A path that goes on from a vertex.
 #[derive(Clone, Copy, Debug)]
@@ -27,7 +29,8 @@ pub struct Continuation {
 
 /// Continue the path of throughput `beta` at vertex `s` (segment `depth` just traced): two
 /// uniforms for the direction, one for roulette. `None` when the path ends: no sample, a
-/// direction below the geometric surface, a zero weight, or roulette.
+/// direction on the wrong side of the geometric surface ([`spawn_ray`]), a zero weight, or
+/// roulette.
 #[inline]
 pub fn continue_path(
     scene: &Scene,
@@ -39,15 +42,18 @@ pub fn continue_path(
     sampler: &mut impl Sampler,
 ) -> Option<Continuation> {
     let u = sampler.next_2d();
-    let bs = sample_direction(
+    let mut bs = sample_direction(
         strategy.direction,
         &scene.materials,
         s.material,
         s.wo_local,
         u,
     )?;
-    let wi = s.frame.to_world(bs.wi);
-    if !(wi.dot(s.ng) > 0.0) || bs.weight == Vec3::ZERO {
+    if strategy.fault == Fault::OmitLobeSelection {
+        bs = omit_lobe_selection(s, bs);
+    }
+    let (wi, n) = exit_side(s, bs.wi)?;
+    if bs.weight == Vec3::ZERO {
         return None;
     }
     let beta = beta * bs.weight;
@@ -62,9 +68,51 @@ pub fn continue_path(
         return None;
     }
     Some(Continuation {
-        ray: Ray::new(offset_ray_origin_with_error(s.p, s.p_error, s.ng), wi),
+        ray: Ray::new(offset_ray_origin_with_error(s.p, s.p_error, n), wi),
         beta: beta / q,
         pdf: bs.pdf,
         is_delta: bs.is_delta,
     })
+}
+
+/// The ray leaving `s` along the sampled local direction `wi_local`, its origin offset past the
+/// hit's error bound to the side it leaves through ([`exit_side`]).
+#[inline]
+pub fn spawn_ray(s: &SurfaceHit, wi_local: Vec3) -> Option<Ray> {
+    let (wi, n) = exit_side(s, wi_local)?;
+    Some(Ray::new(
+        offset_ray_origin_with_error(s.p, s.p_error, n),
+        wi,
+    ))
+}
+
+/// The world direction of the sampled local `wi_local` and the geometric normal of the side it
+/// leaves through, or `None` when the geometric normal disagrees with the shading frame about
+/// that side (a light leak through the shading normal).
+///
+/// A reflection (wi_local.z > 0) must leave on the viewer's side, wi·ng > 0: normal ng. A
+/// transmission (wi_local.z < 0, only from kinds that [`bsdf_dispatch::transmits`]) must leave
+/// on the far side, wi·ng < 0: normal −ng, so the spawned ray starts below the surface. For
+/// other kinds this costs the one sign test on wi_local.z beyond the old `wi·ng > 0`.
+#[inline]
+pub fn exit_side(s: &SurfaceHit, wi_local: Vec3) -> Option<(Vec3, Vec3)> {
+    let wi = s.frame.to_world(wi_local);
+    let cos_g = wi.dot(s.ng);
+    if !(wi_local.z < 0.0) {
+        (cos_g > 0.0).then_some((wi, s.ng))
+    } else {
+        (cos_g < 0.0 && bsdf_dispatch::transmits(s.material)).then_some((wi, -s.ng))
+    }
+}
+
+/// [`Fault::OmitLobeSelection`]: a non-delta sample of a material with a delta lobe beside
+/// others gets the cosine density of its diffuse lobe alone, as if that lobe were always chosen.
+fn omit_lobe_selection(s: &SurfaceHit, mut bs: BsdfSample) -> BsdfSample {
+    let mixed = bsdf_dispatch::has_delta_lobe(s.material) && !bsdf_dispatch::is_delta(s.material);
+    let p = cosine_hemisphere_pdf(bs.wi);
+    if mixed && !bs.is_delta && p > 0.0 {
+        bs.weight *= bs.pdf / p;
+        bs.pdf = p;
+    }
+    bs
 }

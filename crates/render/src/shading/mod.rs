@@ -4,6 +4,7 @@
 pub mod bsdf_dispatch;
 pub mod continuation;
 pub mod direction;
+pub mod hit_material;
 pub mod light_sampling;
 pub mod surface;
 pub mod triangle_facts;

@@ -1,16 +1,19 @@
 //! What a path knows at a surface hit.
 
+use super::hit_material::HitMaterial;
 use super::triangle_facts::{TriangleFacts, barycentric_point_with};
 use glam::Vec3;
 use radiant_geometry::Hit;
 use radiant_sampling::frame::Frame;
-use radiant_scene::{MaterialRef, Scene};
+use radiant_scene::Scene;
 
 /// A surface point seen from a ray.
 ///
 /// Invariants: `ng` and `frame.n` lie on the side of the incoming viewer (`wo`), and
 /// `wo_local = frame.to_local(wo)` has z ≥ 0; `front` says whether that side is the triangle's
-/// counter-clockwise front.
+/// counter-clockwise front. Since the frame is on wo's side, a BSDF that tells its sides apart
+/// (a dielectric's inside from its outside) is told by `material`: the row for the side seen
+/// ([`MaterialRef::seen_from`]).
 #[derive(Clone, Copy, Debug)]
 pub struct SurfaceHit {
     /// Position (world), interpolated from the triangle's corners.
@@ -26,9 +29,11 @@ pub struct SurfaceHit {
     pub wo_local: Vec3,
     /// Direction to the viewer (world, unit).
     pub wo: Vec3,
-    /// The material's kind and row.
-    pub material: MaterialRef,
-    /// Whether the BSDF reflects on this side: false for the back of a one-sided material.
+    /// The material's kind and row, for the side the viewer is on, with its texel at the hit
+    /// if it is textured.
+    pub material: HitMaterial,
+    /// Whether the BSDF reflects on this side: false for the back of a one-sided material and
+    /// for a viewer below the shading normal's horizon.
     pub reflects: bool,
     /// The shape's light, if the shape emits.
     pub light: Option<u32>,
@@ -64,8 +69,11 @@ pub fn surface_hit_on(scene: &Scene, d: Vec3, hit: &Hit, facts: &TriangleFacts) 
     if ns.dot(ng) < 0.0 {
         ns = -ns;
     }
-    // A shading normal that leaves the viewer below the horizon shades with the geometric one.
-    if ns.dot(wo) <= 0.0 {
+    // A viewer below the shading normal's horizon sees a black surface, as in Mitsuba 3 and
+    // pbrt-v4 (their BSDFs are 0 when cosθo ≤ 0 in the shading frame); the frame falls back to
+    // the geometric normal only to keep `wo_local.z ≥ 0`.
+    let above_shading_horizon = ns.dot(wo) > 0.0;
+    if !above_shading_horizon {
         ns = ng;
     }
     let frame = Frame::from_normal(ns);
@@ -76,8 +84,8 @@ pub fn surface_hit_on(scene: &Scene, d: Vec3, hit: &Hit, facts: &TriangleFacts) 
         frame,
         wo_local: frame.to_local(wo),
         wo,
-        material: facts.material,
-        reflects: front || !facts.one_sided,
+        material: HitMaterial::at(scene, facts.material.seen_from(front), t, hit.u, hit.v),
+        reflects: above_shading_horizon && (front || !facts.one_sided),
         light: facts.light,
         front,
         triangle: hit.triangle,

@@ -331,3 +331,234 @@ fn degenerate_camera() {
     ));
     assert_key(&e, "s/scene.toml", "camera", "look_at must differ");
 }
+
+/// A quad with `vt` corners (0, 0) … (1, 1), for `reflectance_texture`.
+const UV_QUAD_OBJ: &str = "\
+v -1 0 -1
+v 1 0 -1
+v 1 0 1
+vt 0 0
+vt 1 0
+vt 1 1
+f 1/1 3/3 2/2
+";
+
+/// A 2 × 1 RGB PNG: red, then blue.
+fn two_pixel_png() -> Vec<u8> {
+    let mut out = Vec::new();
+    {
+        let mut enc = png::Encoder::new(&mut out, 2, 1);
+        enc.set_color(png::ColorType::Rgb);
+        enc.set_depth(png::BitDepth::Eight);
+        let mut w = enc.write_header().unwrap();
+        w.write_image_data(&[255, 0, 0, 0, 0, 255]).unwrap();
+    }
+    out
+}
+
+fn textured_files(material: &str) -> MemoryFiles {
+    let scene = format!(
+        "{CAMERA}\n[[mesh]]\nfile = \"uv.obj\"\nmaterial = \"wood\"\n\n[materials.wood]\n{material}"
+    );
+    let mut f = MemoryFiles::default();
+    f.insert("s/scene.toml", scene)
+        .insert("s/uv.obj", UV_QUAD_OBJ)
+        .insert("s/wood.png", two_pixel_png());
+    f
+}
+
+#[test]
+fn a_reflectance_texture_files_a_textured_diffuse_with_flipped_v() {
+    let scene = load(&textured_files(
+        "type = \"diffuse\"\nreflectance_texture = \"wood.png\"\n",
+    ))
+    .unwrap();
+    let m = &scene.materials;
+    assert_eq!(m.kinds_present(), vec![MaterialKind::TexturedDiffuse]);
+    assert_eq!(m.textures.len(), 1);
+    assert_eq!((m.textures[0].width, m.textures[0].height), (2, 1));
+    // vt (u, v) becomes (u, 1 − v): OBJ's v runs up, a bitmap's down.
+    use glam::Vec2;
+    assert_eq!(
+        scene.mesh.uvs,
+        vec![[
+            Vec2::new(0.0, 1.0),
+            Vec2::new(1.0, 0.0),
+            Vec2::new(1.0, 1.0)
+        ]]
+    );
+    // The left pixel's centre is red and the right one's blue, in linear values.
+    let tex = &m.textures[0];
+    assert_eq!(tex.eval(Vec2::new(0.25, 0.5)), glam::Vec3::X);
+    assert_eq!(tex.eval(Vec2::new(0.75, 0.5)), glam::Vec3::Z);
+}
+
+#[test]
+fn a_bad_reflectance_texture_is_an_error_at_its_key() {
+    let key = "materials.wood.reflectance_texture";
+    let e = load_err(&textured_files(
+        "type = \"diffuse\"\nreflectance_texture = \"missing.png\"\n",
+    ));
+    assert_key(&e, "s/scene.toml", key, "missing.png");
+    let files = textured_files("type = \"diffuse\"\nreflectance_texture = \"uv.obj\"\n");
+    assert_key(&load_err(&files), "s/scene.toml", key, "not a PNG or JPEG");
+    let e = load_err(&textured_files(
+        "type = \"diffuse\"\nalbedo = [0.5, 0.5, 0.5]\nreflectance_texture = \"wood.png\"\n",
+    ));
+    assert_key(&e, "s/scene.toml", key, "not both");
+    let e = load_err(&textured_files(
+        "type = \"conductor\"\nreflectance_texture = \"wood.png\"\n",
+    ));
+    assert_key(&e, "s/scene.toml", key, "does not apply");
+}
+
+#[test]
+fn an_unused_textured_material_reads_no_file() {
+    let scene = format!(
+        "{}\n[materials.unused]\ntype = \"diffuse\"\nreflectance_texture = \"missing.png\"\n",
+        scene_with("")
+    );
+    let scene = load(&files(&scene)).unwrap();
+    assert!(scene.materials.textures.is_empty());
+    assert!(scene.mesh.uvs.is_empty());
+}
+
+#[test]
+fn dielectric_materials_file_both_sides() {
+    let extra = "\n[materials.white]\ntype = \"dielectric\"\nint_ior = 1.33\n\
+                 specular_transmittance = [0.9, 0.8, 0.7]\n\n\
+                 [materials.light]\ntype = \"thin_dielectric\"\next_ior = 1.2\n";
+    let scene = load(&files(&scene_with(extra))).unwrap();
+    let m = &scene.materials;
+    assert_eq!(m.count(MaterialKind::Dielectric), 1);
+    assert_eq!(m.count(MaterialKind::ThinDielectric), 1);
+    let id = m.id_of("white").unwrap() as usize;
+    assert!(!m.one_sided[id], "a dielectric is never one-sided");
+    let front = m.refs[id];
+    assert_eq!(front.kind, MaterialKind::Dielectric);
+    let eta = 1.33 / material_entry::DEFAULT_EXT_IOR;
+    assert!((m.dielectric[front.index as usize].eta - eta).abs() < 1e-6);
+    let back = front.seen_from(false);
+    assert_eq!(back.index, front.index + 1);
+    assert!((m.dielectric[back.index as usize].eta - 1.0 / eta).abs() < 1e-6);
+    assert_eq!(
+        m.dielectric[back.index as usize].specular_transmittance,
+        glam::Vec3::new(0.9, 0.8, 0.7)
+    );
+    let thin = &m.thin_dielectric[0];
+    assert!((thin.eta - material_entry::DEFAULT_INT_IOR / 1.2).abs() < 1e-6);
+    assert_eq!(thin.specular_reflectance, glam::Vec3::ONE);
+}
+
+#[test]
+fn dielectric_parameters_are_checked() {
+    for (keys, key, reason) in [
+        ("int_ior = 0", "int_ior", "finite and > 0"),
+        ("int_ior = -1.5", "int_ior", "finite and > 0"),
+        ("ext_ior = nan", "ext_ior", "finite and > 0"),
+        ("ext_ior = inf", "ext_ior", "finite and > 0"),
+        (
+            "int_ior = 1e-30\next_ior = 1e30",
+            "int_ior",
+            "not a finite ratio",
+        ),
+        (
+            "specular_transmittance = [1, 2, 1]",
+            "specular_transmittance",
+            "[0, 1]",
+        ),
+        ("one_sided = true", "one_sided", "cannot be one-sided"),
+        ("albedo = [0.5, 0.5, 0.5]", "albedo", "does not apply"),
+        ("eta = [1, 1, 1]", "eta", "does not apply"),
+    ] {
+        for kind in ["dielectric", "thin_dielectric"] {
+            let extra = format!("\n[materials.white]\ntype = \"{kind}\"\n{keys}\n");
+            let e = load_err(&files(&scene_with(&extra)));
+            assert_key(
+                &e,
+                "s/scene.toml",
+                &format!("materials.white.{key}"),
+                reason,
+            );
+        }
+    }
+    let e = load_err(&files(&scene_with(
+        "\n[materials.white]\ntype = \"diffuse\"\nint_ior = 1.5\n",
+    )));
+    assert_key(
+        &e,
+        "s/scene.toml",
+        "materials.white.int_ior",
+        "does not apply",
+    );
+}
+
+#[test]
+fn plastic_kinds_load_with_their_defaults() {
+    let extra = "\n[materials.white]\ntype = \"plastic\"\nalbedo = [0.8, 0.3, 0.2]\nint_ior = 1.9\nnonlinear = true\n\n[materials.light]\ntype = \"rough_plastic\"\nalpha = 0.2\ndistribution = \"beckmann\"\n";
+    let scene = load(&files(&scene_with(extra))).unwrap();
+    let m = &scene.materials;
+    assert_eq!(m.count(MaterialKind::Plastic), 1);
+    assert_eq!(m.count(MaterialKind::RoughPlastic), 1);
+    let p = m.plastic[0].params();
+    assert_eq!(p.diffuse_reflectance, Vec3::new(0.8, 0.3, 0.2));
+    assert!((p.eta - 1.9 / 1.000277).abs() < 1e-6 && p.nonlinear);
+    let r = &m.rough_plastic[0];
+    assert_eq!(r.alpha(), 0.2);
+    assert_eq!(
+        r.distribution(),
+        crate::bsdf::MicrofacetDistribution::Beckmann
+    );
+    assert_eq!(r.params().diffuse_reflectance, Vec3::splat(0.5));
+    assert!((r.params().eta - 1.49 / 1.000277).abs() < 1e-6 && !r.params().nonlinear);
+}
+
+#[test]
+fn bad_plastic_entries_name_their_key() {
+    let cases = [
+        ("type = \"plastic\"\nint_ior = 1.0\n", "int_ior", "(1, 10]"),
+        ("type = \"plastic\"\next_ior = -2\n", "ext_ior", "> 0"),
+        (
+            "type = \"plastic\"\nalpha = 0.1\n",
+            "alpha",
+            "does not apply",
+        ),
+        (
+            "type = \"plastic\"\neta = [1, 1, 1]\n",
+            "eta",
+            "does not apply",
+        ),
+        ("type = \"rough_plastic\"\n", "alpha", "missing"),
+        (
+            "type = \"rough_plastic\"\nalpha = 0.1\ndistribution = \"phong\"\n",
+            "distribution",
+            "ggx or beckmann",
+        ),
+        (
+            "type = \"rough_plastic\"\nalpha = 0.1\nspecular_reflectance = [2, 1, 1]\n",
+            "specular_reflectance",
+            "[0, 1]",
+        ),
+        (
+            "type = \"diffuse\"\nint_ior = 1.5\n",
+            "int_ior",
+            "does not apply",
+        ),
+        (
+            "type = \"conductor\"\nnonlinear = true\n",
+            "nonlinear",
+            "does not apply",
+        ),
+    ];
+    for (entry, key, message) in cases {
+        let e = load_err(&files(&scene_with(&format!(
+            "\n[materials.white]\n{entry}"
+        ))));
+        assert_key(
+            &e,
+            "s/scene.toml",
+            &format!("materials.white.{key}"),
+            message,
+        );
+    }
+}

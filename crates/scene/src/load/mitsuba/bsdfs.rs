@@ -1,16 +1,23 @@
-//! BSDF plugins mapped onto Radiant's materials: `twosided`, `diffuse`, `conductor` and
-//! `roughconductor`; every other BSDF is refused, or replaced by grey diffuse when lenient.
+//! BSDF plugins mapped onto Radiant's materials: `twosided`, `diffuse`, `conductor`,
+//! `roughconductor`, `dielectric`, `thindielectric`, `plastic` and `roughplastic`; every other
+//! BSDF is refused, or replaced by grey diffuse when lenient.
 
+use super::bitmap::{TextureSink, bitmap_of, texture_parameter};
 use super::errors::{Diagnostics, nearest, supported};
+use super::iors::{ior, ior_names};
 use super::metals::{metal, metal_names};
 use super::props::Plugin;
 use super::refs::Objects;
 use super::xml::Element;
 use crate::bsdf::validate_alpha;
-use crate::bsdf::{Conductor, Diffuse, Fresnel, MicrofacetDistribution, RoughConductor};
+use crate::bsdf::{
+    Conductor, Dielectric, Diffuse, Fresnel, MicrofacetDistribution, RoughConductor, ThinDielectric,
+};
+use crate::bsdf::{Plastic, PlasticParams, RoughPlastic, validate_plastic_eta};
 use crate::error::SceneError;
 use crate::load::validate::check_reflectance;
 use crate::material::MaterialDesc;
+use crate::texture::TexturedDiffuse;
 use glam::Vec3;
 
 /// A BSDF as Radiant files it: the material and whether its back is black.
@@ -48,14 +55,18 @@ const GREY: Material = Material {
 pub fn material_of(
     el: &Element,
     objects: &Objects,
+    textures: &mut TextureSink,
     notes: &mut Diagnostics,
 ) -> Result<Material, SceneError> {
     let plugin = Plugin::new(el)?;
     match plugin.kind {
-        "twosided" => twosided(plugin, objects, notes),
-        "diffuse" => diffuse(plugin, notes),
+        "twosided" => twosided(plugin, objects, textures, notes),
+        "diffuse" => diffuse(plugin, objects, textures, notes),
         "conductor" => conductor(plugin, notes),
         "roughconductor" => rough_conductor(plugin, notes),
+        "dielectric" | "thindielectric" => dielectric(plugin, notes),
+        "plastic" => plastic(plugin, notes),
+        "roughplastic" => rough_plastic(plugin, notes),
         kind => {
             notes.unsupported(
                 el,
@@ -74,6 +85,7 @@ pub fn material_of(
 fn twosided(
     plugin: Plugin,
     objects: &Objects,
+    textures: &mut TextureSink,
     notes: &mut Diagnostics,
 ) -> Result<Material, SceneError> {
     plugin.check_names(&[], notes)?;
@@ -102,19 +114,38 @@ fn twosided(
         }
     };
     let inner = objects.resolve(inner, "bsdf")?;
-    let m = material_of(inner, objects, notes)?;
+    let m = material_of(inner, objects, textures, notes)?;
+    if m.desc.kind() == crate::material::MaterialKind::Dielectric {
+        notes.approximated(
+            plugin.el,
+            "bsdf `twosided` around `dielectric`: Mitsuba shades both faces as the outside; \
+             Radiant refracts into the inside from the back face, as a bare `dielectric` does",
+        );
+    }
     Ok(Material {
         desc: m.desc,
         one_sided: false,
     })
 }
 
-fn diffuse(plugin: Plugin, notes: &mut Diagnostics) -> Result<Material, SceneError> {
+fn diffuse(
+    plugin: Plugin,
+    objects: &Objects,
+    textures: &mut TextureSink,
+    notes: &mut Diagnostics,
+) -> Result<Material, SceneError> {
     plugin.check_names(&["reflectance"], notes)?;
-    let albedo = if plugin.texture("reflectance", notes, "reflectance 0.5 instead")? {
-        Vec3::splat(0.5)
-    } else {
-        reflectance(plugin, "reflectance", Vec3::splat(0.5))?
+    let albedo = match texture_parameter(plugin, "reflectance") {
+        Some(el) => match bitmap_of(el, objects, textures, notes)? {
+            Some(texture) => {
+                return Ok(Material {
+                    desc: MaterialDesc::TexturedDiffuse(TexturedDiffuse { texture }),
+                    one_sided: true,
+                });
+            }
+            None => Vec3::splat(0.5),
+        },
+        None => reflectance(plugin, "reflectance", Vec3::splat(0.5))?,
     };
     Ok(Material {
         desc: MaterialDesc::Diffuse(Diffuse { albedo }),
@@ -157,17 +188,7 @@ fn rough_conductor(plugin: Plugin, notes: &mut Diagnostics) -> Result<Material, 
         "sample_visible",
     ]);
     plugin.check_names(&known, notes)?;
-    let distribution = match plugin.string("distribution")?.unwrap_or("beckmann") {
-        "beckmann" => MicrofacetDistribution::Beckmann,
-        "ggx" => MicrofacetDistribution::Ggx,
-        other => {
-            let el = plugin.property("distribution").unwrap_or(plugin.el);
-            return Err(plugin.error(
-                el,
-                format!("`distribution` is `{other}`; expected beckmann or ggx"),
-            ));
-        }
-    };
+    let distribution = distribution_of(plugin)?;
     let alpha = roughness(plugin, notes)?;
     plugin.boolean("sample_visible")?;
     let (fresnel, specular_reflectance) = fresnel_of(plugin, notes)?;
@@ -180,6 +201,77 @@ fn rough_conductor(plugin: Plugin, notes: &mut Diagnostics) -> Result<Material, 
         }),
         one_sided: true,
     })
+}
+
+/// `dielectric` or `thindielectric`: eta = int_ior/ext_ior (each a number or one of Mitsuba's
+/// named media; defaults `bk7` and `air`), `specular_reflectance` and
+/// `specular_transmittance` (default 1). Two-sided: light passes through both faces.
+fn dielectric(plugin: Plugin, notes: &mut Diagnostics) -> Result<Material, SceneError> {
+    const SCALES: [&str; 2] = ["specular_reflectance", "specular_transmittance"];
+    plugin.check_names(&["int_ior", "ext_ior", SCALES[0], SCALES[1]], notes)?;
+    let eta = index_of(plugin, "int_ior", "bk7")? / index_of(plugin, "ext_ior", "air")?;
+    if !(eta.is_finite() && eta > 0.0) {
+        return Err(plugin.error(
+            plugin.el,
+            format!("int_ior / ext_ior = {eta} is not a finite ratio > 0"),
+        ));
+    }
+    let [specular_reflectance, specular_transmittance] = SCALES.map(|name| {
+        if plugin.texture(name, notes, "1 instead")? {
+            Ok(Vec3::ONE)
+        } else {
+            reflectance(plugin, name, Vec3::ONE)
+        }
+    });
+    let (specular_reflectance, specular_transmittance) =
+        (specular_reflectance?, specular_transmittance?);
+    let desc = if plugin.kind == "dielectric" {
+        MaterialDesc::Dielectric(Dielectric {
+            eta,
+            specular_reflectance,
+            specular_transmittance,
+        })
+    } else {
+        MaterialDesc::ThinDielectric(ThinDielectric {
+            eta,
+            specular_reflectance,
+            specular_transmittance,
+        })
+    };
+    Ok(Material {
+        desc,
+        one_sided: false,
+    })
+}
+
+/// An index of refraction: a `<float>`, or a `<string>` naming one of Mitsuba's media
+/// ([`super::iors::IORS`]); `default` names the medium when absent. Finite and > 0.
+fn index_of(plugin: Plugin, name: &str, default: &str) -> Result<f32, SceneError> {
+    let el = plugin.property(name);
+    let value = match el {
+        Some(e) if e.tag == "string" => {
+            let medium = plugin.string(name)?.unwrap_or(default);
+            ior(medium).ok_or_else(|| {
+                plugin.error(
+                    e,
+                    format!(
+                        "`{name}`: no medium is called `{medium}` (known: {}; or give a <float>)",
+                        ior_names()
+                    ),
+                )
+            })?
+        }
+        Some(_) => plugin.float(name)?.unwrap_or(0.0),
+        None => ior(default).unwrap_or(1.0),
+    };
+    if value.is_finite() && value > 0.0 {
+        Ok(value)
+    } else {
+        Err(plugin.error(
+            el.unwrap_or(plugin.el),
+            format!("`{name}` must be finite and > 0, got {value}"),
+        ))
+    }
 }
 
 /// `alpha` (default 0.1), or `alpha_u` = `alpha_v` (anisotropy is not supported).
@@ -280,4 +372,116 @@ fn fresnel_of(plugin: Plugin, notes: &mut Diagnostics) -> Result<(Fresnel, Vec3)
     };
     let specular_reflectance = reflectance(plugin, "specular_reflectance", Vec3::ONE)?;
     Ok((fresnel, specular_reflectance))
+}
+
+/// `distribution`: `beckmann` (Mitsuba's default) or `ggx`.
+fn distribution_of(plugin: Plugin) -> Result<MicrofacetDistribution, SceneError> {
+    Ok(match plugin.string("distribution")?.unwrap_or("beckmann") {
+        "beckmann" => MicrofacetDistribution::Beckmann,
+        "ggx" => MicrofacetDistribution::Ggx,
+        other => {
+            let el = plugin.property("distribution").unwrap_or(plugin.el);
+            return Err(plugin.error(
+                el,
+                format!("`distribution` is `{other}`; expected beckmann or ggx"),
+            ));
+        }
+    })
+}
+
+/// The parameters `plastic` and `roughplastic` share.
+const PLASTIC_PARAMETERS: [&str; 5] = [
+    "diffuse_reflectance",
+    "specular_reflectance",
+    "int_ior",
+    "ext_ior",
+    "nonlinear",
+];
+
+fn plastic(plugin: Plugin, notes: &mut Diagnostics) -> Result<Material, SceneError> {
+    plugin.check_names(&PLASTIC_PARAMETERS, notes)?;
+    let params = plastic_params(plugin, notes)?;
+    Ok(Material {
+        desc: MaterialDesc::Plastic(Plastic::new(params)),
+        one_sided: true,
+    })
+}
+
+fn rough_plastic(plugin: Plugin, notes: &mut Diagnostics) -> Result<Material, SceneError> {
+    let mut known = PLASTIC_PARAMETERS.to_vec();
+    known.extend([
+        "distribution",
+        "alpha",
+        "alpha_u",
+        "alpha_v",
+        "sample_visible",
+    ]);
+    plugin.check_names(&known, notes)?;
+    let distribution = distribution_of(plugin)?;
+    let alpha = roughness(plugin, notes)?;
+    plugin.boolean("sample_visible")?;
+    let params = plastic_params(plugin, notes)?;
+    Ok(Material {
+        desc: MaterialDesc::RoughPlastic(RoughPlastic::new(params, distribution, alpha)),
+        one_sided: true,
+    })
+}
+
+/// The reflectances (diffuse 0.5, specular 1 by default), the relative IOR int_ior/ext_ior
+/// (polypropylene 1.49 in air 1.000277 by default) and `nonlinear` of a plastic.
+fn plastic_params(plugin: Plugin, notes: &mut Diagnostics) -> Result<PlasticParams, SceneError> {
+    let mut colour = |name: &str, default: Vec3| -> Result<Vec3, SceneError> {
+        if plugin.texture(name, notes, &format!("{name} {} instead", default.x))? {
+            Ok(default)
+        } else {
+            reflectance(plugin, name, default)
+        }
+    };
+    let diffuse_reflectance = colour("diffuse_reflectance", Vec3::splat(0.5))?;
+    let specular_reflectance = colour("specular_reflectance", Vec3::ONE)?;
+    let int_ior = ior_of(plugin, "int_ior", 1.49)?;
+    let ext_ior = ior_of(plugin, "ext_ior", 1.000277)?;
+    let eta = validate_plastic_eta(int_ior / ext_ior).map_err(|m| {
+        let el = plugin
+            .property("int_ior")
+            .or(plugin.property("ext_ior"))
+            .unwrap_or(plugin.el);
+        plugin.error(el, format!("int_ior {int_ior} / ext_ior {ext_ior}: {m}"))
+    })?;
+    Ok(PlasticParams {
+        diffuse_reflectance,
+        specular_reflectance,
+        eta,
+        nonlinear: plugin.boolean("nonlinear")?.unwrap_or(false),
+    })
+}
+
+/// An index of refraction: a `<float>`, or a `<string>` naming one of Mitsuba's dielectrics;
+/// `default` when absent. Must be finite and > 0.
+fn ior_of(plugin: Plugin, name: &str, default: f32) -> Result<f32, SceneError> {
+    let Some(el) = plugin.property(name) else {
+        return Ok(default);
+    };
+    let value = if el.tag == "string" {
+        let label = plugin.string(name)?.unwrap_or_default();
+        ior(label).ok_or_else(|| {
+            plugin.error(
+                el,
+                format!(
+                    "`{name}`: no dielectric is called `{label}` (known: {}; or give a <float>)",
+                    ior_names()
+                ),
+            )
+        })?
+    } else {
+        plugin.float(name)?.unwrap_or(default)
+    };
+    if value.is_finite() && value > 0.0 {
+        Ok(value)
+    } else {
+        Err(plugin.error(
+            el,
+            format!("`{name}` must be a finite index of refraction > 0, got {value}"),
+        ))
+    }
 }

@@ -191,8 +191,8 @@ fn malformed_scenes_give_errors_at_their_lines() {
             "cannot read",
         ),
         (
-            r#"<shape type="cube"><bsdf type="plastic"/></shape>"#,
-            "plastic",
+            r#"<shape type="cube"><bsdf type="pplastic"/></shape>"#,
+            "pplastic",
             "not supported",
         ),
         (r#"<shape type="teapot"/>"#, "teapot", "nearest"),
@@ -214,7 +214,7 @@ fn malformed_scenes_give_errors_at_their_lines() {
 
 #[test]
 fn lenient_loads_substitute_grey_diffuse_and_warn() {
-    let text = scene(r#"<shape type="cube"><bsdf type="dielectric"/></shape>"#);
+    let text = scene(r#"<shape type="cube"><bsdf type="roughdielectric"/></shape>"#);
     let options = LoadOptions {
         defines: Vec::new(),
         lenient: true,
@@ -224,10 +224,13 @@ fn lenient_loads_substitute_grey_diffuse_and_warn() {
     assert_eq!(loaded.warnings.len(), 1, "{:?}", loaded.warnings);
     let w = &loaded.warnings[0];
     assert!(
-        w.message.contains("dielectric") && w.message.contains("lenient: grey diffuse"),
+        w.message.contains("roughdielectric") && w.message.contains("lenient: grey diffuse"),
         "{w}"
     );
-    assert_eq!(w.location, Location::Line(line_of(&text, "dielectric")));
+    assert_eq!(
+        w.location,
+        Location::Line(line_of(&text, "roughdielectric"))
+    );
 }
 
 #[test]
@@ -385,5 +388,162 @@ fn focal_length_gives_mitsubas_field_of_view() {
             "{focal} {w}x{h}: tan {} vs {expected}",
             camera.tan_half.x
         );
+    }
+}
+
+#[test]
+fn dielectrics_map_with_mitsubas_named_iors_and_are_two_sided() {
+    let text = scene(
+        r#"<shape type="sphere"><bsdf type="dielectric"/></shape>
+        <shape type="cube"><bsdf type="dielectric">
+            <float name="int_ior" value="1.7"/><string name="ext_ior" value="Water"/>
+            <rgb name="specular_reflectance" value="0.9, 0.8, 0.7"/>
+            <rgb name="specular_transmittance" value="0.5"/>
+        </bsdf></shape>
+        <shape type="rectangle"><bsdf type="thindielectric">
+            <string name="int_ior" value="diamond"/>
+        </bsdf></shape>"#,
+    );
+    let loaded = load(&text);
+    assert!(loaded.warnings.is_empty(), "{:?}", loaded.warnings);
+    let m = &loaded.scene.materials;
+    assert_eq!(m.count(MaterialKind::Dielectric), 2);
+    assert_eq!(m.count(MaterialKind::ThinDielectric), 1);
+    assert!(m.one_sided.iter().all(|&one| !one), "{:?}", m.one_sided);
+    let bk7_in_air = m.dielectric[0];
+    assert!((bk7_in_air.eta - 1.5046 / 1.000277).abs() < 1e-6);
+    assert_eq!(bk7_in_air.specular_transmittance, Vec3::ONE);
+    assert!((m.dielectric[1].eta - 1.000277 / 1.5046).abs() < 1e-6);
+    let block = m.dielectric[2];
+    assert!((block.eta - 1.7 / 1.333).abs() < 1e-6);
+    assert_eq!(block.specular_reflectance, Vec3::new(0.9, 0.8, 0.7));
+    assert_eq!(block.specular_transmittance, Vec3::splat(0.5));
+    assert!((m.thin_dielectric[0].eta - 2.419 / 1.000277).abs() < 1e-6);
+}
+
+#[test]
+fn bad_dielectric_parameters_are_errors_at_their_lines() {
+    for (bsdf, needle, message) in [
+        (
+            r#"<string name="int_ior" value="glass"/>"#,
+            "glass",
+            "no medium is called `glass`",
+        ),
+        (
+            r#"<float name="ext_ior" value="0"/>"#,
+            "ext_ior",
+            "finite and > 0",
+        ),
+        (
+            r#"<float name="int_ior" value="-1.5"/>"#,
+            "int_ior",
+            "finite and > 0",
+        ),
+        (
+            r#"<rgb name="specular_transmittance" value="1.5"/>"#,
+            "specular_transmittance",
+            "[0, 1]",
+        ),
+        (r#"<float name="alpha" value="0.1"/>"#, "alpha", "alpha"),
+    ] {
+        for kind in ["dielectric", "thindielectric"] {
+            let text = scene(&format!(
+                "<shape type=\"cube\"><bsdf type=\"{kind}\">\n{bsdf}\n</bsdf></shape>"
+            ));
+            let e = load_err(&text);
+            assert!(e.message.contains(message), "{kind} {bsdf}: {e}");
+            assert_eq!(e.location, Location::Line(line_of(&text, needle)), "{e}");
+        }
+    }
+}
+
+#[test]
+fn a_twosided_dielectric_is_reported_as_approximated() {
+    let text = scene(
+        r#"<shape type="cube"><bsdf type="twosided"><bsdf type="dielectric"/></bsdf></shape>"#,
+    );
+    let loaded = load(&text);
+    assert_eq!(loaded.warnings.len(), 1, "{:?}", loaded.warnings);
+    assert!(
+        loaded.warnings[0]
+            .message
+            .contains("both faces as the outside")
+    );
+    assert_eq!(loaded.scene.materials.one_sided, vec![false]);
+}
+
+#[test]
+fn plastics_map_with_named_iors_and_mitsubas_defaults() {
+    let text = scene(
+        r#"<shape type="cube"><bsdf type="plastic"/></shape>
+    <shape type="cube"><bsdf type="plastic">
+        <rgb name="diffuse_reflectance" value="0.1, 0.27, 0.36"/>
+        <string name="int_ior" value="BK7"/><float name="ext_ior" value="1.0"/>
+        <boolean name="nonlinear" value="true"/>
+    </bsdf></shape>
+    <shape type="cube"><bsdf type="roughplastic"/></shape>
+    <shape type="cube"><bsdf type="roughplastic">
+        <string name="distribution" value="ggx"/><float name="alpha" value="0.3"/>
+        <float name="int_ior" value="1.9"/><rgb name="specular_reflectance" value="0.5"/>
+    </bsdf></shape>"#,
+    );
+    let m = load(&text).scene.materials;
+    assert_eq!(m.count(MaterialKind::Plastic), 2);
+    assert_eq!(m.count(MaterialKind::RoughPlastic), 2);
+    let default = m.plastic[0].params();
+    assert_eq!(default.diffuse_reflectance, Vec3::splat(0.5));
+    assert_eq!(default.specular_reflectance, Vec3::ONE);
+    assert!((default.eta - 1.49 / 1.000277).abs() < 1e-6);
+    assert!(!default.nonlinear);
+    let shiny = m.plastic[1].params();
+    assert_eq!(shiny.eta, 1.5046);
+    assert!(shiny.nonlinear);
+    assert_eq!(shiny.diffuse_reflectance, Vec3::new(0.1, 0.27, 0.36));
+    let rough = &m.rough_plastic[0];
+    assert_eq!(
+        rough.distribution(),
+        crate::bsdf::MicrofacetDistribution::Beckmann
+    );
+    assert_eq!(rough.alpha(), 0.1);
+    let ggx = &m.rough_plastic[1];
+    assert_eq!(ggx.distribution(), crate::bsdf::MicrofacetDistribution::Ggx);
+    assert_eq!(ggx.alpha(), 0.3);
+    assert!((ggx.params().eta - 1.9 / 1.000277).abs() < 1e-6);
+    assert_eq!(ggx.params().specular_reflectance, Vec3::splat(0.5));
+}
+
+#[test]
+fn bad_plastic_parameters_are_errors_at_their_line() {
+    let cases = [
+        (
+            r#"<shape type="cube"><bsdf type="plastic"><string name="int_ior" value="glassy"/></bsdf></shape>"#,
+            "no dielectric is called `glassy`",
+        ),
+        (
+            r#"<shape type="cube"><bsdf type="roughplastic"><float name="int_ior" value="1.0"/></bsdf></shape>"#,
+            "must lie in (1, 10]",
+        ),
+        (
+            r#"<shape type="cube"><bsdf type="plastic"><float name="ext_ior" value="-1"/></bsdf></shape>"#,
+            "finite index of refraction > 0",
+        ),
+        (
+            r#"<shape type="cube"><bsdf type="plastic"><rgb name="diffuse_reflectance" value="1.5"/></bsdf></shape>"#,
+            "[0, 1]",
+        ),
+        (
+            r#"<shape type="cube"><bsdf type="roughplastic"><string name="distribution" value="phong"/></bsdf></shape>"#,
+            "expected beckmann or ggx",
+        ),
+        (
+            r#"<shape type="cube"><bsdf type="plastic"><float name="alpha" value="0.1"/></bsdf></shape>"#,
+            "`alpha` is not a parameter",
+        ),
+    ];
+    for (body, message) in cases {
+        let text = scene(body);
+        let e = load_err(&text);
+        assert!(e.message.contains(message), "{body}: {e}");
+        assert_eq!(e.location, Location::Line(line_of(&text, "bsdf")), "{e}");
     }
 }
