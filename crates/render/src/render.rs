@@ -4,6 +4,7 @@
 use crate::film::{Film, FilmTile, TileBounds, tile_grid};
 use crate::integrators::{IntegratorKind, path_loop, recursive_v0, wavefront};
 use crate::pixel_filter::sample_film_position;
+use crate::shading::triangle_facts::TriangleTable;
 use crate::strategy::Strategy;
 use radiant_geometry::Ray;
 use radiant_sampling::sampler::{IndependentSampler, Sampler};
@@ -112,16 +113,18 @@ pub fn add_tile_samples(scene: &Scene, settings: &RenderSettings, tile: &mut Fil
     }
     let bounds = tile.bounds();
     let width = scene.camera.resolution[0];
-    for y in bounds.y..bounds.y + bounds.height {
-        for x in bounds.x..bounds.x + bounds.width {
-            let pixel = y as u64 * width as u64 + x as u64;
-            for s in settings.first_sample..settings.first_sample + settings.spp {
-                let mut sampler = IndependentSampler::new(pixel, s as u64, settings.seed);
-                let radiance = sample_pixel(scene, settings, x, y, &mut sampler);
-                tile.add_sample(x, y, radiance);
+    path_loop::with_triangles(scene, |triangles| {
+        for y in bounds.y..bounds.y + bounds.height {
+            for x in bounds.x..bounds.x + bounds.width {
+                let pixel = y as u64 * width as u64 + x as u64;
+                for s in settings.first_sample..settings.first_sample + settings.spp {
+                    let mut sampler = IndependentSampler::new(pixel, s as u64, settings.seed);
+                    let radiance = sample_pixel_in(scene, settings, x, y, &mut sampler, triangles);
+                    tile.add_sample(x, y, radiance);
+                }
             }
         }
-    }
+    });
 }
 
 /// One camera sample of pixel (x, y). The wavefront integrator renders whole tiles; one sample
@@ -134,12 +137,32 @@ pub fn sample_pixel(
     y: u32,
     sampler: &mut impl Sampler,
 ) -> glam::Vec3 {
+    sample_pixel_in(
+        scene,
+        settings,
+        x,
+        y,
+        sampler,
+        &mut TriangleTable::default(),
+    )
+}
+
+/// [`sample_pixel`] with the loop's surfaces built through `triangles` (the same bits).
+#[inline]
+pub fn sample_pixel_in(
+    scene: &Scene,
+    settings: &RenderSettings,
+    x: u32,
+    y: u32,
+    sampler: &mut impl Sampler,
+    triangles: &mut TriangleTable,
+) -> glam::Vec3 {
     let film_position =
         sample_film_position(settings.strategy.pixel_filter, x, y, sampler.next_2d());
     let ray = Ray::new(scene.camera.position, scene.camera.direction(film_position));
     match settings.integrator {
         IntegratorKind::Loop | IntegratorKind::Wavefront => {
-            path_loop::radiance(scene, &settings.strategy, ray, sampler)
+            path_loop::radiance_in(scene, &settings.strategy, ray, sampler, triangles)
         }
         IntegratorKind::RecursiveV0 => {
             recursive_v0::radiance(scene, &settings.strategy, ray, sampler)

@@ -4,20 +4,52 @@
 //! One continuation ray serves both the indirect light and the BSDF technique of direct light:
 //! emission it finds is weighted by MIS (the direct term only), and the light technique's sample
 //! at each vertex carries the complementary weight.
+//!
+//! Surfaces are built through the worker's [`TriangleTable`] ([`with_triangles`]), the memo of
+//! per-triangle facts the wavefront integrator uses too.
 
 use crate::shading::continuation::continue_path;
 use crate::shading::light_sampling::{emission_weight, estimate_direct};
-use crate::shading::surface::{emitted, surface_hit};
+use crate::shading::surface::emitted;
+use crate::shading::triangle_facts::TriangleTable;
 use crate::strategy::Strategy;
 use glam::Vec3;
 use radiant_geometry::Ray;
 use radiant_sampling::sampler::Sampler;
 use radiant_scene::Scene;
+use std::cell::RefCell;
+
+thread_local! {
+    /// Each worker thread's triangle facts, reused across the tiles it renders.
+    static TRIANGLES: RefCell<TriangleTable> = RefCell::new(TriangleTable::default());
+}
+
+/// Runs `f` with this thread's [`TriangleTable`], in a new generation for `scene` (one per
+/// tile: the rows it derives serve all of the tile's samples).
+pub fn with_triangles<R>(scene: &Scene, f: impl FnOnce(&mut TriangleTable) -> R) -> R {
+    TRIANGLES.with(|table| {
+        let mut table = table.borrow_mut();
+        table.begin(scene);
+        f(&mut table)
+    })
+}
 
 /// The radiance arriving along the unit-direction camera ray `ray`.
 #[inline]
 pub fn radiance(scene: &Scene, strategy: &Strategy, ray: Ray, sampler: &mut impl Sampler) -> Vec3 {
-    radiance_observed(scene, strategy, ray, sampler, &mut |_, _| {})
+    radiance_in(scene, strategy, ray, sampler, &mut TriangleTable::default())
+}
+
+/// [`radiance`] with its surfaces built through `triangles` (the same bits).
+#[inline]
+pub fn radiance_in(
+    scene: &Scene,
+    strategy: &Strategy,
+    ray: Ray,
+    sampler: &mut impl Sampler,
+    triangles: &mut TriangleTable,
+) -> Vec3 {
+    trace_path(scene, strategy, ray, sampler, triangles, &mut |_, _| {})
 }
 
 /// [`radiance`], calling `observe(depth, β)` with the throughput of every path that survives a
@@ -25,8 +57,23 @@ pub fn radiance(scene: &Scene, strategy: &Strategy, ray: Ray, sampler: &mut impl
 pub fn radiance_observed(
     scene: &Scene,
     strategy: &Strategy,
+    ray: Ray,
+    sampler: &mut impl Sampler,
+    observe: &mut impl FnMut(u32, Vec3),
+) -> Vec3 {
+    let mut triangles = TriangleTable::default();
+    trace_path(scene, strategy, ray, sampler, &mut triangles, observe)
+}
+
+/// The path of camera ray `ray`, its surfaces built through `triangles`; `observe` as in
+/// [`radiance_observed`].
+#[inline]
+fn trace_path(
+    scene: &Scene,
+    strategy: &Strategy,
     mut ray: Ray,
     sampler: &mut impl Sampler,
+    triangles: &mut TriangleTable,
     observe: &mut impl FnMut(u32, Vec3),
 ) -> Vec3 {
     let policy = strategy.roulette();
@@ -44,7 +91,7 @@ pub fn radiance_observed(
             }
             break;
         };
-        let s = surface_hit(scene, ray.direction, &hit);
+        let s = triangles.surface_hit(scene, ray.direction, &hit);
         if let Some(light) = s.light {
             let le = emitted(scene, &s);
             if le != Vec3::ZERO {

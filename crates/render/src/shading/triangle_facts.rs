@@ -6,8 +6,9 @@
 //! product, a normalisation, four square roots and a division per hit, and a second
 //! normalisation where a flat triangle's shading normal falls back to the geometric one).
 
+use super::surface::{SurfaceHit, surface_hit, surface_hit_on};
 use glam::Vec3;
-use radiant_geometry::{gamma, triangle_test_error};
+use radiant_geometry::{Hit, gamma, triangle_test_error};
 use radiant_scene::{MaterialKind, MaterialRef, Scene};
 
 /// The hit-independent facts of one triangle.
@@ -65,23 +66,36 @@ impl TriangleFacts {
     }
 }
 
+/// Meshes up to this many triangles have their triangle facts memoised (under 3 MB a worker);
+/// larger ones build every surface from the scene.
+pub const MAX_TABLE_TRIANGLES: usize = 1 << 16;
+
 /// A memo of [`TriangleFacts`], one row per triangle id, filled on first use in each
-/// *generation* ([`TriangleTable::begin`]): a wave that hits a few triangles thousands of times
-/// derives each one's facts once.
+/// *generation* ([`TriangleTable::begin`]): a tile that hits a few triangles thousands of times
+/// derives each one's facts once. The loop and the wavefront integrators both build their
+/// surfaces through one ([`TriangleTable::surface_hit`]), so their speed ratio measures their
+/// designs, not a memo only one of them has.
 ///
-/// Invariant: `rows[t]` holds triangle `t`'s facts for the current scene exactly when
-/// `stamp[t] == generation`; a new generation (a new run, perhaps of another scene) therefore
-/// never sees an older one's rows.
+/// Invariant: when `enabled`, `rows[t]` holds triangle `t`'s facts for the current scene
+/// exactly when `stamp[t] == generation`; a new generation (a new run, perhaps of another
+/// scene) therefore never sees an older one's rows. A table that is not `enabled` (the default,
+/// or a mesh over [`MAX_TABLE_TRIANGLES`]) stores nothing and derives facts from the scene.
 #[derive(Clone, Debug, Default)]
 pub struct TriangleTable {
     rows: Vec<TriangleFacts>,
     stamp: Vec<u32>,
     generation: u32,
+    enabled: bool,
 }
 
 impl TriangleTable {
-    /// Starts a generation for `scene`: every row is stale until used.
+    /// Starts a generation for `scene`: every row is stale until used. The memo is enabled
+    /// for meshes of at most [`MAX_TABLE_TRIANGLES`] triangles.
     pub fn begin(&mut self, scene: &Scene) {
+        self.enabled = scene.mesh.triangle_count() <= MAX_TABLE_TRIANGLES;
+        if !self.enabled {
+            return;
+        }
         self.generation = self.generation.wrapping_add(1);
         if self.generation == 0 {
             self.stamp.fill(0);
@@ -105,7 +119,32 @@ impl TriangleTable {
         }
     }
 
-    /// The facts of triangle `t` of the generation's `scene`, derived on first use.
+    /// The surface hit of a ray along unit direction `d` that hit `hit`: [`surface_hit`],
+    /// bit for bit, from the memoised facts when the table is enabled.
+    #[inline]
+    pub fn surface_hit(&mut self, scene: &Scene, d: Vec3, hit: &Hit) -> SurfaceHit {
+        if self.enabled {
+            let facts = self.get(scene, hit.triangle as usize);
+            surface_hit_on(scene, d, hit, facts)
+        } else {
+            surface_hit(scene, d, hit)
+        }
+    }
+
+    /// The kind of triangle `t`'s material (the same from either side: [`MaterialRef::
+    /// seen_from`] keeps the kind).
+    #[inline]
+    pub fn material_kind(&mut self, scene: &Scene, t: usize) -> MaterialKind {
+        if self.enabled {
+            self.get(scene, t).material.kind
+        } else {
+            scene.shapes.material_ref[scene.mesh.shape[t] as usize].kind
+        }
+    }
+
+    /// The facts of triangle `t` of the generation's `scene`, derived on first use. Only for
+    /// an enabled table (after a [`TriangleTable::begin`] of a scene within
+    /// [`MAX_TABLE_TRIANGLES`]).
     #[inline]
     pub fn get(&mut self, scene: &Scene, t: usize) -> &TriangleFacts {
         if self.stamp[t] != self.generation {

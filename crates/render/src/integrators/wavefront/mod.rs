@@ -2,22 +2,24 @@
 //! Considered Harmful"): instead of following one path to its end, each worker keeps a *wave*
 //! of paths in SoA columns and advances all of them one bounce at a time, stage by stage:
 //!
-//! 1. [`trace`]: closest hits of every live path's ray, as one stream in row (slot) order;
-//! 2. [`emission`]: misses and emitter hits add their MIS-weighted emission (the light pdf
+//! 1. [`trace`]: closest hits of every live path's ray, as one stream through the geometry
+//!    crate's batch API over the wave's SoA ray columns, in row (slot) order;
+//! 2. [`buckets`]: the hit rows are bucketed by material kind (a counting sort keyed by the
+//!    triangle facts' material; skipped when the scene has a single kind), and
+//!    [`emission`]: misses and emitter hits add their MIS-weighted emission (the light pdf
 //!    includes the pick probability);
-//! 3. [`shade`]: each hit is shaded through the shared scalar dispatch on its material kind
-//!    (so every kind is handled): light samples into the [`shadow`] queue, the continuation
-//!    direction, the throughput update and Russian roulette. Stages 2 and 3 run fused, row by
-//!    row, so a hit's surface is built once and never stored;
-//! 4. [`shadow`]: the shadow queue is traced as an occlusion stream, and the unoccluded
-//!    contributions are added;
+//! 3. [`shade`]: bucket by bucket, each hit is shaded through the shared scalar dispatch on its
+//!    material kind (so every kind is handled): light samples into the [`shadow`] queue, the
+//!    continuation direction, the throughput update and Russian roulette. Emission and shading
+//!    run fused, row by row, so a hit's surface is built once and never stored;
+//! 4. [`shadow`]: the shadow queue is traced as an occlusion stream through the batch API, and
+//!    the unoccluded contributions are added;
 //! 5. [`paths`]: finished paths leave (compaction) and [`camera`] refills the wave from the
 //!    tile's [`budget`] of camera samples.
 //!
-//! The design's sorts (rays by direction octant and origin Morton code, shadow rays by target
-//! cell, hits bucketed by material kind) and 8-ray packets were measured and removed: on the
-//! bench scenes (tiny trees; one or two material kinds) they cost more than they saved
-//! (`docs/benchmarks.md`, "render").
+//! The design's ray sorts (rays by direction octant and origin Morton code, shadow rays by target
+//! cell) and 8-ray packets were measured and removed: on the bench scenes (tiny trees) they cost
+//! more than they saved (`docs/benchmarks.md`, "render").
 //!
 //! It is the same estimator as the [loop integrator](super::path_loop), path for path: every
 //! sample keeps its own `IndependentSampler::new(pixel, sample, seed)` stream and draws the same
@@ -28,6 +30,7 @@
 //!
 //! Speed against the loop is measured by the `render` bench (`docs/benchmarks.md`).
 
+pub mod buckets;
 pub mod budget;
 pub mod camera;
 pub mod emission;

@@ -1,24 +1,25 @@
 //! The wave's paths as SoA columns: one row per path in flight.
 
 use glam::Vec3;
+use radiant_geometry::{Ray, RayBatch};
 use radiant_sampling::sampler::IndependentSampler;
 
 /// The state a path carries from bounce to bounce (pbrt-v4 §15.1's `RayQueue` and
 /// `PixelSampleState`, merged): the ray to trace next, the throughput β, the radiance gathered
 /// so far, where the sample goes, and what MIS needs of the previous bounce.
 ///
-/// Invariants: every column has `len()` rows; `direction` is unit length; `depth` is the index
-/// (from 1) of the segment `origin + t·direction` about to be traced, at most the strategy's
+/// Invariants: every column (and every column of `rays`) has `len()` rows; ray directions are
+/// unit length, with `[tmin, tmax] = [0, ∞)`; `depth` is the index (from 1) of the segment
+/// `origin + t·direction` about to be traced, at most the strategy's
 /// `max_depth`; `prev_pdf` is the solid-angle density (sr⁻¹) with which the previous vertex
 /// chose `direction`, meaningful only when `prev_delta` is false (camera rays and delta BSDF
 /// samples set it true); `sampler` is the sample's own stream, positioned exactly where the loop
 /// integrator's stream would be at this point of the same path.
 #[derive(Clone, Debug, Default)]
 pub struct PathColumns {
-    /// Ray origins (world).
-    pub origin: Vec<Vec3>,
-    /// Unit ray directions (world).
-    pub direction: Vec<Vec3>,
+    /// The rays to trace next (world), as the geometry crate's SoA batch: written here by the
+    /// stages that make the rays (refill and shading) and traced as they are.
+    pub rays: RayBatch,
     /// Throughput β: the path's f·cos/pdf product so far, divided by roulette survival
     /// probabilities.
     pub beta: Vec<Vec3>,
@@ -52,18 +53,24 @@ impl PathColumns {
         self.slot.is_empty()
     }
 
+    /// Unit direction of path `i`'s ray.
+    #[inline]
+    pub fn direction(&self, i: usize) -> Vec3 {
+        Vec3::new(self.rays.dx[i], self.rays.dy[i], self.rays.dz[i])
+    }
+
+    /// Sets path `i`'s next ray.
+    #[inline]
+    pub fn set_ray(&mut self, i: usize, ray: &Ray) {
+        let r = &mut self.rays;
+        (r.ox[i], r.oy[i], r.oz[i]) = (ray.origin.x, ray.origin.y, ray.origin.z);
+        (r.dx[i], r.dy[i], r.dz[i]) = (ray.direction.x, ray.direction.y, ray.direction.z);
+        (r.tmin[i], r.tmax[i]) = (ray.tmin, ray.tmax);
+    }
+
     /// Removes every path, keeping the allocations.
     pub fn clear(&mut self) {
-        self.origin.clear();
-        self.direction.clear();
-        self.beta.clear();
-        self.radiance.clear();
-        self.slot.clear();
-        self.depth.clear();
-        self.prev_pdf.clear();
-        self.prev_delta.clear();
-        self.prev_p.clear();
-        self.sampler.clear();
+        self.truncate(0);
     }
 
     /// Appends a camera path: β = 1, no radiance yet, depth 1, and a "delta" previous bounce
@@ -76,8 +83,7 @@ impl PathColumns {
         direction: Vec3,
         sampler: IndependentSampler,
     ) {
-        self.origin.push(origin);
-        self.direction.push(direction);
+        self.rays.push(&Ray::new(origin, direction));
         self.beta.push(Vec3::ONE);
         self.radiance.push(Vec3::ZERO);
         self.slot.push(slot);
@@ -99,8 +105,19 @@ impl PathColumns {
                 continue;
             }
             if w != r {
-                self.origin[w] = self.origin[r];
-                self.direction[w] = self.direction[r];
+                let rays = &mut self.rays;
+                for column in [
+                    &mut rays.ox,
+                    &mut rays.oy,
+                    &mut rays.oz,
+                    &mut rays.dx,
+                    &mut rays.dy,
+                    &mut rays.dz,
+                    &mut rays.tmin,
+                    &mut rays.tmax,
+                ] {
+                    column[w] = column[r];
+                }
                 self.beta[w] = self.beta[r];
                 self.radiance[w] = self.radiance[r];
                 self.slot[w] = self.slot[r];
@@ -116,8 +133,19 @@ impl PathColumns {
     }
 
     fn truncate(&mut self, n: usize) {
-        self.origin.truncate(n);
-        self.direction.truncate(n);
+        let rays = &mut self.rays;
+        for column in [
+            &mut rays.ox,
+            &mut rays.oy,
+            &mut rays.oz,
+            &mut rays.dx,
+            &mut rays.dy,
+            &mut rays.dz,
+            &mut rays.tmin,
+            &mut rays.tmax,
+        ] {
+            column.truncate(n);
+        }
         self.beta.truncate(n);
         self.radiance.truncate(n);
         self.slot.truncate(n);
@@ -146,10 +174,8 @@ mod tests {
             retired.push((s, l))
         });
         assert_eq!(paths.slot, [1, 3, 4]);
-        assert_eq!(
-            paths.origin,
-            [Vec3::ONE, Vec3::splat(3.0), Vec3::splat(4.0)]
-        );
+        assert_eq!(paths.rays.ox, [1.0, 3.0, 4.0]);
+        assert_eq!(paths.rays.oz, [1.0, 3.0, 4.0]);
         assert_eq!(retired, [(0, Vec3::ZERO), (2, Vec3::splat(2.0))]);
         assert_eq!(paths.sampler.len(), 3);
     }

@@ -23,7 +23,7 @@ pub struct VertexColumns {
     pub beta: Vec<Vec3>,
     /// Σ unoccluded light-sample contributions at the vertex.
     pub direct: Vec<Vec3>,
-    /// The rows shaded this bounce, in increasing order.
+    /// The rows shaded this bounce, in shading order.
     pub shaded: Vec<u32>,
 }
 
@@ -83,8 +83,7 @@ fn continue_row(
     paths.prev_pdf[i] = next.pdf;
     paths.prev_delta[i] = next.is_delta;
     paths.prev_p[i] = s.p;
-    paths.origin[i] = next.ray.origin;
-    paths.direction[i] = next.ray.direction;
+    paths.set_ray(i, &next.ray);
     paths.depth[i] += 1;
     true
 }

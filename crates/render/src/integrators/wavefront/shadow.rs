@@ -1,24 +1,28 @@
-//! Stage 4: the shadow queue, traced as one occlusion stream in queue order; unoccluded samples
-//! add their contribution to their path's direct-light sum.
+//! Stage 4: the shadow queue, traced as one occlusion stream through the geometry crate's batch
+//! API ([`radiant_geometry::Bvh::occluded_batch`]); unoccluded samples add their contribution to
+//! their path's direct-light sum.
 
 use glam::Vec3;
-use radiant_geometry::Ray;
+use radiant_geometry::{Ray, RayBatch};
 use radiant_scene::Scene;
 
 /// Light samples waiting for their visibility test, in the order shading queued them (rows in
-/// increasing order; for one path, its lights in increasing order).
+/// shading order; one path's samples together, its lights in increasing order).
 ///
 /// Invariant: `rays`, `row` and `contribution` have one entry per queued sample; `row` is the
 /// path's row in the wave; `contribution` is f·cosθi·Le·w / p_light, the value of the sample if
 /// its segment is unoccluded (already finite).
 #[derive(Clone, Debug, Default)]
 pub struct ShadowQueue {
-    /// The segments, from just off the shading point to just short of the light point.
-    pub rays: Vec<Ray>,
+    /// The segments, from just off the shading point to just short of the light point, as the
+    /// SoA batch the occlusion query reads (filled by shading as it samples the lights).
+    pub rays: RayBatch,
     /// Which path each sample belongs to.
     pub row: Vec<u32>,
     /// Each sample's unoccluded contribution.
     pub contribution: Vec<Vec3>,
+    /// Occlusion bits of the last [`ShadowQueue::resolve`] (bit `j % 64` of word `j / 64`).
+    occluded: Vec<u64>,
 }
 
 impl ShadowQueue {
@@ -36,7 +40,19 @@ impl ShadowQueue {
 
     /// Empties the queue, keeping the allocations.
     pub fn clear(&mut self) {
-        self.rays.clear();
+        let rays = &mut self.rays;
+        for column in [
+            &mut rays.ox,
+            &mut rays.oy,
+            &mut rays.oz,
+            &mut rays.dx,
+            &mut rays.dy,
+            &mut rays.dz,
+            &mut rays.tmin,
+            &mut rays.tmax,
+        ] {
+            column.clear();
+        }
         self.row.clear();
         self.contribution.clear();
     }
@@ -44,18 +60,22 @@ impl ShadowQueue {
     /// Queues the sample of path `row` along `ray` worth `contribution` if unoccluded.
     #[inline]
     pub fn push(&mut self, row: u32, ray: Ray, contribution: Vec3) {
-        self.rays.push(ray);
+        self.rays.push(&ray);
         self.row.push(row);
         self.contribution.push(contribution);
     }
 
-    /// Traces every queued segment for occlusion, in queue order, and adds each unoccluded
-    /// contribution to `direct[row]` (so each path's sum is formed in its lights' order, as the
-    /// loop integrator forms it).
-    pub fn resolve(&self, scene: &Scene, direct: &mut [Vec3]) {
-        crate::control::count_rays(self.len() as u64);
-        for ((ray, &row), &c) in self.rays.iter().zip(&self.row).zip(&self.contribution) {
-            if !scene.bvh.occluded(ray) {
+    /// Traces every queued segment for occlusion as one batch, then adds each unoccluded
+    /// contribution to `direct[row]` in queue order (so each path's sum is formed in its
+    /// lights' order, as the loop integrator forms it).
+    pub fn resolve(&mut self, scene: &Scene, direct: &mut [Vec3]) {
+        let n = self.len();
+        crate::control::count_rays(n as u64);
+        self.occluded.clear();
+        self.occluded.resize(n.div_ceil(64), 0);
+        scene.bvh.occluded_batch(&self.rays, &mut self.occluded);
+        for (j, (&row, &c)) in self.row.iter().zip(&self.contribution).enumerate() {
+            if self.occluded[j / 64] >> (j % 64) & 1 == 0 {
                 direct[row as usize] += c;
             }
         }

@@ -1,4 +1,5 @@
-//! Stage 1: the closest hit of every path's ray, as one stream in row order.
+//! Stage 1: the closest hit of every path's ray, as one stream through the geometry crate's
+//! batch API ([`radiant_geometry::Bvh::intersect_batch`]) over the wave's SoA ray columns.
 //!
 //! Rows are in slot order (compaction keeps it), so consecutive rays belong to the samples of
 //! one pixel and its neighbours: camera rays, and the first bounces, are as coherent as a sort
@@ -6,18 +7,11 @@
 //! bench scenes: `docs/benchmarks.md`, "render").
 
 use super::paths::PathColumns;
-use radiant_geometry::{Hit, Ray};
+use radiant_geometry::HitBatch;
 use radiant_scene::Scene;
 
-/// Fills `hits` with the closest hit of each path's ray `[0, ∞)`, row for row.
-pub fn trace_closest(scene: &Scene, paths: &PathColumns, hits: &mut Vec<Option<Hit>>) {
-    let n = paths.len();
-    crate::control::count_rays(n as u64);
-    hits.clear();
-    hits.extend(
-        paths.origin[..n]
-            .iter()
-            .zip(&paths.direction[..n])
-            .map(|(&o, &d)| scene.bvh.intersect(&Ray::new(o, d))),
-    );
+/// Fills `hits` with the closest hit of each path's ray, row for row.
+pub fn trace_closest(scene: &Scene, paths: &PathColumns, hits: &mut HitBatch) {
+    crate::control::count_rays(paths.len() as u64);
+    scene.bvh.intersect_batch(&paths.rays, hits);
 }

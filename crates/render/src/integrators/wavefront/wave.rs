@@ -1,6 +1,7 @@
 //! One worker's wave: the path columns, the per-bounce scratch columns and queues, and the
 //! bounce loop that runs the stages until the tile's budget is spent.
 
+use super::buckets::KindBuckets;
 use super::budget::Budget;
 use super::camera::refill;
 use super::emission::{add_background, add_emission};
@@ -8,11 +9,11 @@ use super::paths::PathColumns;
 use super::shade::{VertexColumns, shade_row};
 use super::shadow::ShadowQueue;
 use super::trace::trace_closest;
-use crate::shading::surface::{surface_hit, surface_hit_on};
 use crate::shading::triangle_facts::TriangleTable;
 use crate::strategy::Strategy;
 use glam::Vec3;
-use radiant_geometry::Hit;
+use radiant_geometry::HitBatch;
+use radiant_sampling::roulette::RoulettePolicy;
 use radiant_scene::Scene;
 use std::ops::Range;
 
@@ -22,22 +23,20 @@ use std::ops::Range;
 /// box (callgrind, `docs/benchmarks.md`).
 pub const WAVE_SIZE: usize = 64;
 
-/// Meshes up to this many triangles have their triangle facts memoised per run (under 3 MB
-/// a worker); larger ones build every surface from the scene.
-pub const MAX_TABLE_TRIANGLES: usize = 1 << 16;
-
 /// A wave and its scratch space, reused from tile to tile (nothing is allocated per path).
 #[derive(Debug, Default)]
 pub struct Wave {
     paths: PathColumns,
-    hits: Vec<Option<Hit>>,
+    hits: HitBatch,
     alive: Vec<bool>,
     vertex: VertexColumns,
     shadow: ShadowQueue,
-    /// The scene's triangle facts, memoised in this run when `use_table`.
+    /// The hit rows by material kind (used when the scene has more than one kind).
+    buckets: KindBuckets,
+    /// Whether the scene has more than one material kind, so hits are bucketed.
+    bucketed: bool,
+    /// The scene's triangle facts, memoised in this run (the loop integrator's memo too).
     triangles: TriangleTable,
-    /// Whether surfaces are built from `triangles` rather than from the scene.
-    use_table: bool,
     /// Per-slot radiance of the tile's budget.
     results: Vec<Vec3>,
 }
@@ -56,10 +55,8 @@ impl Wave {
         self.results.clear();
         self.results.resize(slots.len(), Vec3::ZERO);
         self.paths.clear();
-        self.use_table = scene.mesh.triangle_count() <= MAX_TABLE_TRIANGLES;
-        if self.use_table {
-            self.triangles.begin(scene);
-        }
+        self.triangles.begin(scene);
+        self.bucketed = scene.materials.kinds_present().len() > 1;
         let first = slots.start;
         let mut pending = slots;
         loop {
@@ -89,10 +86,11 @@ impl Wave {
         &self.results
     }
 
-    /// Stages 2 and 3 fused, row by row: each hit's surface is built once (from the stored
-    /// triangle facts when the run has them), adds its emission
-    /// and is shaded while it is in registers (no per-bounce surface column is written and read
-    /// back). Sets `alive` for the paths that go on.
+    /// Stages 2 and 3, fused row by row: each hit's surface is built once (from the triangle
+    /// facts), adds its emission and is shaded while it is in registers (no per-bounce surface
+    /// column is written and read back). With more than one material kind in the scene, the
+    /// hit rows are first bucketed by kind and shaded bucket by bucket; with one, row order is
+    /// already a single bucket. Sets `alive` for the paths that go on.
     fn shade(&mut self, scene: &Scene, strategy: &Strategy) {
         let policy = strategy.roulette();
         let n = self.paths.len();
@@ -100,30 +98,51 @@ impl Wave {
         self.alive.resize(n, false);
         self.vertex.reset(n);
         self.shadow.clear();
-        for i in 0..n {
-            let Some(hit) = self.hits[i] else {
-                add_background(scene, &mut self.paths, i);
-                continue;
-            };
-            let d = self.paths.direction[i];
-            let s = if self.use_table {
-                let facts = self.triangles.get(scene, hit.triangle as usize);
-                surface_hit_on(scene, d, &hit, facts)
-            } else {
-                surface_hit(scene, d, &hit)
-            };
-            if add_emission(scene, strategy, &mut self.paths, i, &s) {
-                self.alive[i] = shade_row(
-                    scene,
-                    strategy,
-                    policy,
-                    i,
-                    &s,
-                    &mut self.paths,
-                    &mut self.vertex,
-                    &mut self.shadow,
-                );
+        if !self.bucketed {
+            for i in 0..n {
+                match self.hits.triangle[i] {
+                    HitBatch::MISS => add_background(scene, &mut self.paths, i),
+                    _ => self.shade_hit(scene, strategy, policy, i),
+                }
             }
+            return;
+        }
+        let (triangles, paths) = (&mut self.triangles, &mut self.paths);
+        self.buckets.sort(
+            &self.hits,
+            n,
+            |t| triangles.material_kind(scene, t),
+            |i| add_background(scene, paths, i),
+        );
+        for k in 0..self.buckets.order.len() {
+            let i = self.buckets.order[k] as usize;
+            self.shade_hit(scene, strategy, policy, i);
+        }
+    }
+
+    /// Emission and shading of hit row `i`.
+    #[inline]
+    fn shade_hit(&mut self, scene: &Scene, strategy: &Strategy, policy: RoulettePolicy, i: usize) {
+        let hit = radiant_geometry::Hit {
+            t: self.hits.t[i],
+            triangle: self.hits.triangle[i],
+            u: self.hits.u[i],
+            v: self.hits.v[i],
+        };
+        let s = self
+            .triangles
+            .surface_hit(scene, self.paths.direction(i), &hit);
+        if add_emission(scene, strategy, &mut self.paths, i, &s) {
+            self.alive[i] = shade_row(
+                scene,
+                strategy,
+                policy,
+                i,
+                &s,
+                &mut self.paths,
+                &mut self.vertex,
+                &mut self.shadow,
+            );
         }
     }
 }
