@@ -107,6 +107,10 @@ pub fn render_tile(
 /// Add samples `first_sample .. first_sample + spp` of every pixel of `tile` to its statistics.
 /// Each pixel's samples are added in sample order onto what the tile holds, so a tile rendered in
 /// passes (0..a, then a..b) holds the same bits as one rendered 0..b at once.
+///
+/// Kept out of line (one call per tile) so that profilers can scope the rendering of tiles to
+/// it (`callgrind --toggle-collect`, `docs/benchmarks.md`).
+#[inline(never)]
 pub fn add_tile_samples(scene: &Scene, settings: &RenderSettings, tile: &mut FilmTile) {
     if settings.integrator == IntegratorKind::Wavefront {
         return wavefront::add_tile_samples(scene, settings, tile);

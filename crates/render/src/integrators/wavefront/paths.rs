@@ -83,7 +83,7 @@ impl PathColumns {
         direction: Vec3,
         sampler: IndependentSampler,
     ) {
-        self.rays.push(&Ray::new(origin, direction));
+        push_ray(&mut self.rays, &Ray::new(origin, direction));
         self.beta.push(Vec3::ONE);
         self.radiance.push(Vec3::ZERO);
         self.slot.push(slot);
@@ -106,18 +106,14 @@ impl PathColumns {
             }
             if w != r {
                 let rays = &mut self.rays;
-                for column in [
-                    &mut rays.ox,
-                    &mut rays.oy,
-                    &mut rays.oz,
-                    &mut rays.dx,
-                    &mut rays.dy,
-                    &mut rays.dz,
-                    &mut rays.tmin,
-                    &mut rays.tmax,
-                ] {
-                    column[w] = column[r];
-                }
+                rays.ox[w] = rays.ox[r];
+                rays.oy[w] = rays.oy[r];
+                rays.oz[w] = rays.oz[r];
+                rays.dx[w] = rays.dx[r];
+                rays.dy[w] = rays.dy[r];
+                rays.dz[w] = rays.dz[r];
+                rays.tmin[w] = rays.tmin[r];
+                rays.tmax[w] = rays.tmax[r];
                 self.beta[w] = self.beta[r];
                 self.radiance[w] = self.radiance[r];
                 self.slot[w] = self.slot[r];
@@ -133,19 +129,7 @@ impl PathColumns {
     }
 
     fn truncate(&mut self, n: usize) {
-        let rays = &mut self.rays;
-        for column in [
-            &mut rays.ox,
-            &mut rays.oy,
-            &mut rays.oz,
-            &mut rays.dx,
-            &mut rays.dy,
-            &mut rays.dz,
-            &mut rays.tmin,
-            &mut rays.tmax,
-        ] {
-            column.truncate(n);
-        }
+        truncate_rays(&mut self.rays, n);
         self.beta.truncate(n);
         self.radiance.truncate(n);
         self.slot.truncate(n);
@@ -155,6 +139,32 @@ impl PathColumns {
         self.prev_p.truncate(n);
         self.sampler.truncate(n);
     }
+}
+
+/// Appends `ray` to the batch's columns (inlined here, unlike [`RayBatch::push`], since every
+/// camera and shadow ray passes through it).
+#[inline(always)]
+pub fn push_ray(rays: &mut RayBatch, ray: &Ray) {
+    rays.ox.push(ray.origin.x);
+    rays.oy.push(ray.origin.y);
+    rays.oz.push(ray.origin.z);
+    rays.dx.push(ray.direction.x);
+    rays.dy.push(ray.direction.y);
+    rays.dz.push(ray.direction.z);
+    rays.tmin.push(ray.tmin);
+    rays.tmax.push(ray.tmax);
+}
+
+/// Keeps the first `n` rays of the batch (all of them if it holds fewer).
+pub fn truncate_rays(rays: &mut RayBatch, n: usize) {
+    rays.ox.truncate(n);
+    rays.oy.truncate(n);
+    rays.oz.truncate(n);
+    rays.dx.truncate(n);
+    rays.dy.truncate(n);
+    rays.dz.truncate(n);
+    rays.tmin.truncate(n);
+    rays.tmax.truncate(n);
 }
 
 #[cfg(test)]

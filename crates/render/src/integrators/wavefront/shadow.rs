@@ -2,6 +2,7 @@
 //! API ([`radiant_geometry::Bvh::occluded_batch`]); unoccluded samples add their contribution to
 //! their path's direct-light sum.
 
+use super::paths::{push_ray, truncate_rays};
 use glam::Vec3;
 use radiant_geometry::{Ray, RayBatch};
 use radiant_scene::Scene;
@@ -40,19 +41,7 @@ impl ShadowQueue {
 
     /// Empties the queue, keeping the allocations.
     pub fn clear(&mut self) {
-        let rays = &mut self.rays;
-        for column in [
-            &mut rays.ox,
-            &mut rays.oy,
-            &mut rays.oz,
-            &mut rays.dx,
-            &mut rays.dy,
-            &mut rays.dz,
-            &mut rays.tmin,
-            &mut rays.tmax,
-        ] {
-            column.clear();
-        }
+        truncate_rays(&mut self.rays, 0);
         self.row.clear();
         self.contribution.clear();
     }
@@ -60,7 +49,7 @@ impl ShadowQueue {
     /// Queues the sample of path `row` along `ray` worth `contribution` if unoccluded.
     #[inline]
     pub fn push(&mut self, row: u32, ray: Ray, contribution: Vec3) {
-        self.rays.push(&ray);
+        push_ray(&mut self.rays, &ray);
         self.row.push(row);
         self.contribution.push(contribution);
     }
