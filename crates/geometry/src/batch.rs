@@ -78,6 +78,36 @@ impl RayBatch {
     }
 }
 
+impl RayBatch {
+    /// The eight columns of rays `first..first + n`, each exactly `n` long (so that indexing
+    /// below `n` needs no further bounds checks).
+    #[inline(always)]
+    fn columns(&self, first: usize, n: usize) -> [&[f32]; 8] {
+        let r = first..first + n;
+        [
+            &self.ox[r.clone()],
+            &self.oy[r.clone()],
+            &self.oz[r.clone()],
+            &self.dx[r.clone()],
+            &self.dy[r.clone()],
+            &self.dz[r.clone()],
+            &self.tmin[r.clone()],
+            &self.tmax[r],
+        ]
+    }
+
+    /// Ray `j` of columns from [`RayBatch::columns`].
+    #[inline(always)]
+    fn ray_of(c: &[&[f32]; 8], j: usize) -> Ray {
+        Ray {
+            origin: Vec3::new(c[0][j], c[1][j], c[2][j]),
+            direction: Vec3::new(c[3][j], c[4][j], c[5][j]),
+            tmin: c[6][j],
+            tmax: c[7][j],
+        }
+    }
+}
+
 impl FromIterator<Ray> for RayBatch {
     fn from_iter<I: IntoIterator<Item = Ray>>(iter: I) -> Self {
         let mut batch = Self::default();
@@ -175,8 +205,11 @@ impl Bvh {
         u: &mut [f32],
         v: &mut [f32],
     ) {
-        for j in 0..t.len() {
-            let hit = self.intersect(&rays.get(first + j));
+        let n = t.len();
+        let (id, u, v) = (&mut id[..n], &mut u[..n], &mut v[..n]);
+        let c = rays.columns(first, n);
+        for j in 0..n {
+            let hit = self.intersect(&RayBatch::ray_of(&c, j));
             store(hit, &mut t[j], &mut id[j], &mut u[j], &mut v[j]);
         }
     }
@@ -219,10 +252,11 @@ impl Bvh {
     /// the last ray are cleared.
     fn occluded_range(&self, rays: &RayBatch, first: usize, words: &mut [u64]) {
         for (w, word) in words.iter_mut().enumerate() {
-            let start = first + 64 * w;
+            let start = (first + 64 * w).min(rays.len());
+            let c = rays.columns(start, rays.len().min(start + 64) - start);
             let mut bits = 0u64;
-            for i in start..rays.len().min(start + 64) {
-                bits |= (self.occluded(&rays.get(i)) as u64) << (i - start);
+            for j in 0..c[0].len() {
+                bits |= (self.occluded(&RayBatch::ray_of(&c, j)) as u64) << j;
             }
             *word = bits;
         }

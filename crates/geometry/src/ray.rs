@@ -1,6 +1,6 @@
 //! Rays and hits, the single-ray query types.
 
-use glam::Vec3;
+use glam::{Vec3, Vec3A};
 
 /// A ray `origin + t * direction` for `t` in `[tmin, tmax]`.
 ///
@@ -41,10 +41,12 @@ impl Ray {
     }
 
     /// Whether queries will consider this ray at all (see the type's documentation).
+    #[inline]
     pub fn is_valid(&self) -> bool {
-        self.origin.is_finite()
-            && self.direction.is_finite()
-            && self.direction != Vec3::ZERO
+        // Three lanes at a time (glam's `Vec3A`): the same tests, fewer branches.
+        let (o, d) = (Vec3A::from(self.origin), Vec3A::from(self.direction));
+        (o.is_finite_mask() & d.is_finite_mask()).all()
+            && d.cmpne(Vec3A::ZERO).any()
             && self.tmin <= self.tmax
     }
 

@@ -30,22 +30,26 @@ impl WatertightRay {
     #[inline(always)]
     pub fn new(origin: Vec3, direction: Vec3) -> Self {
         let a = direction.abs();
-        let kz = if a.x > a.y {
-            if a.x > a.z { 0 } else { 2 }
-        } else if a.y > a.z {
-            1
-        } else {
-            2
-        };
-        // (kz + 1) % 3 and (kz + 2) % 3, without divisions.
-        let (mut kx, mut ky) = [(1, 2), (2, 0), (0, 1)][kz];
         let d = direction.to_array();
         let o = origin.to_array();
+        // kz, then kx = (kz + 1) % 3 and ky = (kz + 2) % 3, as constants per branch (no table,
+        // no bounds checks).
+        let (kz, mut kx, mut ky, dz) = if a.x > a.y {
+            if a.x > a.z {
+                (0, 1, 2, d[0])
+            } else {
+                (2, 0, 1, d[2])
+            }
+        } else if a.y > a.z {
+            (1, 2, 0, d[1])
+        } else {
+            (2, 0, 1, d[2])
+        };
         // Swapping x and y keeps the triangle winding, so the sign of det stays meaningful.
-        if d[kz] < 0.0 {
+        if dz < 0.0 {
             std::mem::swap(&mut kx, &mut ky);
         }
-        let sz = 1.0 / d[kz];
+        let sz = 1.0 / dz;
         Self {
             axes: [kx, ky, kz],
             shear: [d[kx] * sz, d[ky] * sz, sz],

@@ -1,6 +1,8 @@
 //! [`BoxRay`]: the per-ray constants of the child box test, shared by every kernel so that all
 //! kernels compute bit-identical plane distances.
 
+use glam::Vec3A;
+
 use crate::Ray;
 
 /// After the direction is scaled so its largest component is in `[1, 2)`, components smaller
@@ -35,7 +37,7 @@ pub(crate) const SLACK: f32 = 16.0 * f32::EPSILON;
 /// Invariants: `inv` is finite with no zero component; `inv[k]` is the reciprocal of the
 /// scaled direction component, clamped to `|d| >= MIN_DIRECTION`; `near_shift` and `far_shift`
 /// are finite (when `o * inv` overflows they are `-f32::MAX` and `f32::MAX`: that axis then never
-/// culls); `negative[k]` is the sign bit of the scaled direction, which picks the near plane
+/// culls); `negative[k]` is the sign bit (0 or 1) of the scaled direction, which picks the near plane
 /// (`Node8::bounds` row `2k + negative[k]`) and the far plane (`2k + !negative[k]`); `tmin` is
 /// already multiplied by `t_scale`.
 #[derive(Clone, Copy, Debug)]
@@ -43,50 +45,43 @@ pub(crate) struct BoxRay {
     pub inv: [f32; 3],
     pub near_shift: [f32; 3],
     pub far_shift: [f32; 3],
-    pub negative: [bool; 3],
+    pub negative: [usize; 3],
     pub tmin: f32,
     pub t_scale: f32,
 }
 
 impl BoxRay {
     /// Precomputes the box-test constants of a valid ray.
+    ///
+    /// Computed three lanes at a time (glam's `Vec3A`, SSE on x86-64): every operation is a
+    /// lane-wise IEEE operation, so the values are those of the same expressions per axis.
     #[inline(always)]
     pub fn new(ray: &Ray) -> Self {
+        let direction = Vec3A::from(ray.direction);
         // s = 2^(127 - biased exponent of the largest component), kept within 2^±126 so that it
         // and its reciprocal are normal floats (exact powers of two, no rounding).
-        let largest = ray.direction.abs().max_element();
+        let largest = direction.abs().max_element();
         let exponent = ((largest.to_bits() >> 23) as i32).clamp(1, 253);
         let s = f32::from_bits(((254 - exponent) as u32) << 23);
         // 1 / s = 2^(exponent - 127), also normal: exact, without a division.
         let t_scale = f32::from_bits((exponent as u32) << 23);
-        let d = (ray.direction * s).to_array();
-        let inv = d.map(|c| {
-            1.0 / if c.abs() < MIN_DIRECTION {
-                MIN_DIRECTION.copysign(c)
-            } else {
-                c
-            }
-        });
-        let o = ray.origin.to_array();
-        let mut near_shift = [0.0; 3];
-        let mut far_shift = [0.0; 3];
-        for k in 0..3 {
-            let oinv = o[k] * inv[k];
-            let margin = 2.0 * f32::EPSILON * oinv.abs();
-            let (near, far) = (-(oinv + margin), -(oinv - margin));
-            (near_shift[k], far_shift[k]) = if near.is_finite() && far.is_finite() {
-                (near, far)
-            } else {
-                (-f32::MAX, f32::MAX)
-            };
-        }
+        let d = direction * s;
+        let min = Vec3A::splat(MIN_DIRECTION);
+        let inv = Vec3A::ONE / Vec3A::select(d.abs().cmplt(min), min.copysign(d), d);
+        let oinv = Vec3A::from(ray.origin) * inv;
+        let margin = (2.0 * f32::EPSILON) * oinv.abs();
+        let (near, far) = (-(oinv + margin), -(oinv - margin));
+        let finite = near.is_finite_mask() & far.is_finite_mask();
+        let near_shift = Vec3A::select(finite, near, Vec3A::splat(-f32::MAX));
+        let far_shift = Vec3A::select(finite, far, Vec3A::splat(f32::MAX));
+        // The sign bit, not `< 0`: a -0 component is clamped to -MIN_DIRECTION above, and the
+        // plane order must agree with that sign.
+        let negative = d.is_negative_bitmask() as usize;
         Self {
-            inv,
-            near_shift,
-            far_shift,
-            // The sign bit, not `< 0`: a -0 component is clamped to -MIN_DIRECTION above, and
-            // the plane order must agree with that sign.
-            negative: d.map(f32::is_sign_negative),
+            inv: inv.to_array(),
+            near_shift: near_shift.to_array(),
+            far_shift: far_shift.to_array(),
+            negative: [negative & 1, negative >> 1 & 1, negative >> 2],
             tmin: ray.tmin * t_scale,
             t_scale,
         }
@@ -94,7 +89,7 @@ impl BoxRay {
     /// The `Node8::bounds` rows of the near planes (x, y, z) then the far planes.
     #[inline(always)]
     pub fn rows(&self) -> [usize; 6] {
-        let n = self.negative.map(usize::from);
+        let n = self.negative;
         [n[0], 2 + n[1], 4 + n[2], 1 - n[0], 3 - n[1], 5 - n[2]]
     }
 }

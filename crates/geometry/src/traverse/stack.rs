@@ -42,12 +42,26 @@ impl Stack {
         }
     }
 
-    /// Entry `i < len`.
+    /// Entry `i`.
+    ///
+    /// # Safety
+    /// `entries[i]` was written and `i < CAPACITY`.
     #[inline(always)]
-    fn get(&self, i: usize) -> Entry {
-        debug_assert!(i < self.len);
-        // SAFETY: callers pass `i < len`, and `entries[..len]` is initialised (invariant).
-        unsafe { self.entries[i].assume_init() }
+    unsafe fn read(&self, i: usize) -> Entry {
+        debug_assert!(i < CAPACITY);
+        // SAFETY: the caller's contract.
+        unsafe { self.entries.get_unchecked(i).assume_init() }
+    }
+
+    /// Writes entry `i <= len` (unchecked: the bounds checks of the stack's accesses were a
+    /// measurable part of a node visit).
+    #[inline(always)]
+    fn set(&mut self, i: usize, e: Entry) {
+        debug_assert!(i < CAPACITY);
+        // SAFETY: callers pass `i <= len`, and a push never takes `len` past `CAPACITY`: the
+        // entries are unvisited siblings of the path to the current node, at most seven per
+        // level of a tree at most `MAX_DEPTH` deep (`Bvh`'s invariant), so `i < CAPACITY`.
+        unsafe { self.entries.get_unchecked_mut(i).write(e) };
     }
 
     /// Given the hit mask (`mask != 0`) and entry distances of `node`'s children, returns the
@@ -63,11 +77,15 @@ impl Stack {
             return node.children[first];
         }
         let base = self.len;
-        self.entries[self.len] = MaybeUninit::new(Entry {
-            child: node.children[first],
-            dist: dist[first],
-        });
-        self.len += 1;
+        let mut len = base;
+        self.set(
+            len,
+            Entry {
+                child: node.children[first],
+                dist: dist[first],
+            },
+        );
+        len += 1;
         while mask != 0 {
             let i = mask.trailing_zeros() as usize;
             mask &= mask - 1;
@@ -75,16 +93,23 @@ impl Stack {
                 child: node.children[i],
                 dist: dist[i],
             };
-            // Insertion: entries nearer than `e` move up one place.
-            let mut j = self.len;
-            while j > base && self.get(j - 1).dist < e.dist {
-                self.entries[j] = self.entries[j - 1];
-                j -= 1;
+            // Insertion: entries nearer than `e` move up one place. (`len` is a local so that
+            // it stays in a register; `self.len` is written once below.)
+            let mut j = len;
+            while j > base {
+                // SAFETY: `base <= j - 1 < len`: written by this call.
+                let below = unsafe { self.read(j - 1) };
+                if below.dist < e.dist {
+                    self.set(j, below);
+                    j -= 1;
+                } else {
+                    break;
+                }
             }
-            self.entries[j] = MaybeUninit::new(e);
-            self.len += 1;
+            self.set(j, e);
+            len += 1;
         }
-        self.len -= 1;
+        self.len = len - 1;
         self.just_popped().child
     }
 
@@ -97,15 +122,20 @@ impl Stack {
         debug_assert!(mask != 0);
         let first = node.children[mask.trailing_zeros() as usize];
         mask &= mask - 1;
+        let mut len = self.len;
         while mask != 0 {
             let i = mask.trailing_zeros() as usize;
             mask &= mask - 1;
-            self.entries[self.len] = MaybeUninit::new(Entry {
-                child: node.children[i],
-                dist: 0.0,
-            });
-            self.len += 1;
+            self.set(
+                len,
+                Entry {
+                    child: node.children[i],
+                    dist: 0.0,
+                },
+            );
+            len += 1;
         }
+        self.len = len;
         first
     }
 
@@ -123,11 +153,22 @@ impl Stack {
         None
     }
 
+    /// Pops the most recently pushed child; `None` when the stack is empty. (Any-hit queries:
+    /// no distance test.)
+    #[inline(always)]
+    pub fn pop(&mut self) -> Option<u32> {
+        if self.len == 0 {
+            return None;
+        }
+        self.len -= 1;
+        Some(self.just_popped().child)
+    }
+
     /// The entry at `len`, read right after `len` was decremented.
     #[inline(always)]
     fn just_popped(&self) -> Entry {
         // SAFETY: both callers decrement `len` just before, so `entries[len]` lay below the
-        // old `len` and is initialised.
-        unsafe { self.entries[self.len].assume_init() }
+        // old `len <= CAPACITY` and is initialised.
+        unsafe { self.entries.get_unchecked(self.len).assume_init() }
     }
 }

@@ -116,7 +116,7 @@ pub(crate) fn any_hit<N: NodeTest>(
             cur = stack.descend_unsorted(node, inner);
             continue;
         }
-        match stack.pop_within(f32::INFINITY) {
+        match stack.pop() {
             Some(next) => cur = next,
             None => return false,
         }
