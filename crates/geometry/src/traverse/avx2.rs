@@ -141,121 +141,244 @@ unsafe fn hits_avx2(node: &Node8, ray: &BoxRay, tmax: f32, dist: &mut [f32; 8]) 
     }
 }
 
-/// Row `row` of a block as eight lanes.
+/// The f32 vector operations the triangle test needs, implemented for 8 lanes (`__m256`):
+/// the test then reads like the scalar one. Every operation is the lane-wise IEEE operation
+/// (or comparison, with the same predicate), so each lane gives the scalar test's bits.
+/// (A 4-lane SSE instantiation for leaves in one half of a block was measured: it halves the
+/// vector micro-operations of such a test on CPUs that split 256-bit operations (AMD Zen 1),
+/// but the dispatch cost about 45 more instructions and two more mispredicted branches per ray
+/// than it saved, so it was not kept.)
 ///
 /// # Safety
-/// The CPU supports AVX2, and `row < 9`.
+/// Every method needs the CPU features of [`Avx2::detect`]; `load` needs `LANES` readable
+/// f32s at `p`, `store` `LANES` writable f32s at `out`.
+trait Simd: Copy {
+    /// Lanes per vector.
+    const LANES: usize;
+    unsafe fn load(p: *const f32) -> Self;
+    unsafe fn splat(x: f32) -> Self;
+    unsafe fn add(self, b: Self) -> Self;
+    unsafe fn sub(self, b: Self) -> Self;
+    unsafe fn mul(self, b: Self) -> Self;
+    unsafe fn div(self, b: Self) -> Self;
+    unsafe fn or(self, b: Self) -> Self;
+    unsafe fn and(self, b: Self) -> Self;
+    /// `!self & b`.
+    unsafe fn andnot(self, b: Self) -> Self;
+    /// Ordered `==`, `<`, `>`, `>=`, `<=` and unordered `!=` (false, false, false, false,
+    /// false and true on NaN, like the scalar operators).
+    unsafe fn eq(self, b: Self) -> Self;
+    unsafe fn lt(self, b: Self) -> Self;
+    unsafe fn gt(self, b: Self) -> Self;
+    unsafe fn ge(self, b: Self) -> Self;
+    unsafe fn le(self, b: Self) -> Self;
+    unsafe fn ne(self, b: Self) -> Self;
+    /// The lanes' sign bits.
+    unsafe fn mask(self) -> u32;
+    /// Writes the lanes to `out[..LANES]`.
+    unsafe fn store(self, out: *mut f32);
+}
+
+impl Simd for __m256 {
+    const LANES: usize = 8;
+    #[inline(always)]
+    unsafe fn load(p: *const f32) -> Self {
+        // SAFETY: AVX is available; the caller guarantees 8 readable f32s at `p`.
+        unsafe { _mm256_loadu_ps(p) }
+    }
+    #[inline(always)]
+    unsafe fn splat(x: f32) -> Self {
+        // SAFETY: AVX is available (the trait's contract); register operation only.
+        unsafe { _mm256_set1_ps(x) }
+    }
+    #[inline(always)]
+    unsafe fn add(self, b: Self) -> Self {
+        // SAFETY: AVX is available (the trait's contract); register operation only.
+        unsafe { _mm256_add_ps(self, b) }
+    }
+    #[inline(always)]
+    unsafe fn sub(self, b: Self) -> Self {
+        // SAFETY: AVX is available (the trait's contract); register operation only.
+        unsafe { _mm256_sub_ps(self, b) }
+    }
+    #[inline(always)]
+    unsafe fn mul(self, b: Self) -> Self {
+        // SAFETY: AVX is available (the trait's contract); register operation only.
+        unsafe { _mm256_mul_ps(self, b) }
+    }
+    #[inline(always)]
+    unsafe fn div(self, b: Self) -> Self {
+        // SAFETY: AVX is available (the trait's contract); register operation only.
+        unsafe { _mm256_div_ps(self, b) }
+    }
+    #[inline(always)]
+    unsafe fn or(self, b: Self) -> Self {
+        // SAFETY: AVX is available (the trait's contract); register operation only.
+        unsafe { _mm256_or_ps(self, b) }
+    }
+    #[inline(always)]
+    unsafe fn and(self, b: Self) -> Self {
+        // SAFETY: AVX is available (the trait's contract); register operation only.
+        unsafe { _mm256_and_ps(self, b) }
+    }
+    #[inline(always)]
+    unsafe fn andnot(self, b: Self) -> Self {
+        // SAFETY: AVX is available (the trait's contract); register operation only.
+        unsafe { _mm256_andnot_ps(self, b) }
+    }
+    #[inline(always)]
+    unsafe fn eq(self, b: Self) -> Self {
+        // SAFETY: AVX is available (the trait's contract); register operation only.
+        unsafe { _mm256_cmp_ps::<_CMP_EQ_OQ>(self, b) }
+    }
+    #[inline(always)]
+    unsafe fn lt(self, b: Self) -> Self {
+        // SAFETY: AVX is available (the trait's contract); register operation only.
+        unsafe { _mm256_cmp_ps::<_CMP_LT_OQ>(self, b) }
+    }
+    #[inline(always)]
+    unsafe fn gt(self, b: Self) -> Self {
+        // SAFETY: AVX is available (the trait's contract); register operation only.
+        unsafe { _mm256_cmp_ps::<_CMP_GT_OQ>(self, b) }
+    }
+    #[inline(always)]
+    unsafe fn ge(self, b: Self) -> Self {
+        // SAFETY: AVX is available (the trait's contract); register operation only.
+        unsafe { _mm256_cmp_ps::<_CMP_GE_OQ>(self, b) }
+    }
+    #[inline(always)]
+    unsafe fn le(self, b: Self) -> Self {
+        // SAFETY: AVX is available (the trait's contract); register operation only.
+        unsafe { _mm256_cmp_ps::<_CMP_LE_OQ>(self, b) }
+    }
+    #[inline(always)]
+    unsafe fn ne(self, b: Self) -> Self {
+        // SAFETY: AVX is available (the trait's contract); register operation only.
+        unsafe { _mm256_cmp_ps::<_CMP_NEQ_UQ>(self, b) }
+    }
+    #[inline(always)]
+    unsafe fn mask(self) -> u32 {
+        // SAFETY: AVX is available (the trait's contract); register operation only.
+        unsafe { _mm256_movemask_ps(self) as u32 }
+    }
+    #[inline(always)]
+    unsafe fn store(self, out: *mut f32) {
+        // SAFETY: AVX is available; the caller guarantees 8 writable f32s at `out`.
+        unsafe { _mm256_storeu_ps(out, self) }
+    }
+}
+
+/// Lanes `first..first + V::LANES` of row `row` of a block.
+///
+/// # Safety
+/// The CPU supports AVX2, `row < 9` and `first + V::LANES <= BLOCK`.
 #[inline(always)]
-unsafe fn load8(block: &Block, row: usize) -> __m256 {
-    debug_assert!(row < 9);
-    // SAFETY: AVX2 is available and `row < 9` (the caller's contract), so the row exists; it is
-    // 8 f32s (32 bytes) and `_mm256_loadu_ps` reads exactly 32 bytes. (Unchecked because the
-    // bounds checks of the nine loads per test were measurable.)
-    unsafe { _mm256_loadu_ps(block.coords.get_unchecked(row).as_ptr()) }
+unsafe fn load_row<V: Simd>(block: &Block, row: usize, first: usize) -> V {
+    debug_assert!(row < 9 && first + V::LANES <= BLOCK);
+    // SAFETY: AVX2 is available, `row < 9` and `first + LANES <= BLOCK` (the caller's
+    // contract), so the row exists and the `LANES` f32s read lie inside it. (Unchecked because
+    // the bounds checks of the nine loads per test were measurable.)
+    unsafe { V::load(block.coords.get_unchecked(row).as_ptr().add(first)) }
 }
 
 /// A vertex coordinate sheared into the ray's space: `(p - o) - s * z`.
 ///
 /// # Safety
-/// The CPU supports AVX2, and `row < 9`.
+/// As [`load_row`].
 #[inline(always)]
-unsafe fn shear(block: &Block, row: usize, o: __m256, s: __m256, z: __m256) -> __m256 {
-    // SAFETY: the caller's contract is `load8`'s.
-    unsafe { _mm256_sub_ps(_mm256_sub_ps(load8(block, row), o), _mm256_mul_ps(s, z)) }
+unsafe fn shear<V: Simd>(block: &Block, row: usize, first: usize, o: V, s: V, z: V) -> V {
+    // SAFETY: the caller's contract is `load_row`'s.
+    unsafe { load_row::<V>(block, row, first).sub(o).sub(s.mul(z)) }
 }
 
-/// The results of [`test8`]: which lanes hit, which need the scalar f64 fallback, and per lane
-/// `t` and the scaled barycentrics `v`, `w` with their sum `det` (the hit's `u = v / det`,
-/// `v = w / det`, divided only for the lanes that are kept).
-struct Lanes {
+/// The results of [`test_lanes`]: which lanes hit, which need the scalar f64 fallback (both as
+/// bit masks over the block's eight lanes), and per tested lane `t` and the scaled
+/// barycentrics `v`, `w` with their sum `det` (the hit's `u = v / det`, `v = w / det`, divided
+/// only for the lanes that are kept).
+struct Lanes<V> {
     hit: u32,
     fallback: u32,
-    t: __m256,
-    v: __m256,
-    w: __m256,
-    det: __m256,
+    t: V,
+    v: V,
+    w: V,
+    det: V,
 }
 
-/// The watertight test ([`crate::triangle::intersect_permuted`]) of the eight slots of one
-/// block, lane for lane the same f32 operations in the same order (multiply, then add or
-/// subtract; no FMA; IEEE division), so every lane equals the scalar result bit for bit. Lanes
-/// where an edge function is exactly zero are reported in `fallback` instead: the scalar test
-/// recomputes those in f64. The caller masks out lanes it did not ask for.
+/// The watertight test ([`crate::triangle::intersect_permuted`]) of slots `first..first +
+/// V::LANES` of one block, lane for lane the same f32 operations in the same order (multiply,
+/// then add or subtract; no FMA; IEEE division), so every lane equals the scalar result bit for
+/// bit. Lanes where an edge function is exactly zero are reported in `fallback` instead: the
+/// scalar test recomputes those in f64. The caller masks out lanes it did not ask for (not in
+/// `wanted`); when none of the wanted lanes passes the sign tests, `hit` is 0 and the distances
+/// are not computed (`t` then holds no distance).
 ///
 /// # Safety
-/// The CPU supports AVX2.
+/// The CPU supports AVX2, and `first + V::LANES <= BLOCK`.
 #[inline(always)]
-unsafe fn test8(q: &TriQuery, block: &Block, tmax: f32) -> Lanes {
+unsafe fn test_lanes<V: Simd>(
+    q: &TriQuery,
+    block: &Block,
+    first: usize,
+    wanted: u32,
+    tmax: f32,
+) -> Lanes<V> {
     let r = &q.rows;
     let [sx, sy, sz] = q.wray.shear;
     let [ox, oy, oz] = q.wray.origin;
-    // SAFETY: AVX2 is available (the caller's contract) and every entry of `q.rows` is below 9
-    // (`TriQuery`'s invariant), as `load8` and `shear` require.
+    let f = first;
+    // SAFETY: AVX2 is available and `first + LANES <= BLOCK` (the caller's contract), and every
+    // entry of `q.rows` is below 9 (`TriQuery`'s invariant), as `load_row` and `shear` require.
     unsafe {
-        let (sx, sy, sz) = (_mm256_set1_ps(sx), _mm256_set1_ps(sy), _mm256_set1_ps(sz));
-        let (ox, oy, oz) = (_mm256_set1_ps(ox), _mm256_set1_ps(oy), _mm256_set1_ps(oz));
-        let az = _mm256_sub_ps(load8(block, r[2]), oz);
-        let bz = _mm256_sub_ps(load8(block, r[5]), oz);
-        let cz = _mm256_sub_ps(load8(block, r[8]), oz);
+        let (sx, sy, sz) = (V::splat(sx), V::splat(sy), V::splat(sz));
+        let (ox, oy, oz) = (V::splat(ox), V::splat(oy), V::splat(oz));
+        let az = load_row::<V>(block, r[2], f).sub(oz);
+        let bz = load_row::<V>(block, r[5], f).sub(oz);
+        let cz = load_row::<V>(block, r[8], f).sub(oz);
         let (ax, ay) = (
-            shear(block, r[0], ox, sx, az),
-            shear(block, r[1], oy, sy, az),
+            shear(block, r[0], f, ox, sx, az),
+            shear(block, r[1], f, oy, sy, az),
         );
         let (bx, by) = (
-            shear(block, r[3], ox, sx, bz),
-            shear(block, r[4], oy, sy, bz),
+            shear(block, r[3], f, ox, sx, bz),
+            shear(block, r[4], f, oy, sy, bz),
         );
         let (cx, cy) = (
-            shear(block, r[6], ox, sx, cz),
-            shear(block, r[7], oy, sy, cz),
+            shear(block, r[6], f, ox, sx, cz),
+            shear(block, r[7], f, oy, sy, cz),
         );
-        let u = _mm256_sub_ps(_mm256_mul_ps(cx, by), _mm256_mul_ps(cy, bx));
-        let v = _mm256_sub_ps(_mm256_mul_ps(ax, cy), _mm256_mul_ps(ay, cx));
-        let w = _mm256_sub_ps(_mm256_mul_ps(bx, ay), _mm256_mul_ps(by, ax));
-        let zero = _mm256_setzero_ps();
-        let fallback = _mm256_or_ps(
-            _mm256_or_ps(
-                _mm256_cmp_ps::<_CMP_EQ_OQ>(u, zero),
-                _mm256_cmp_ps::<_CMP_EQ_OQ>(v, zero),
-            ),
-            _mm256_cmp_ps::<_CMP_EQ_OQ>(w, zero),
-        );
-        let negative = _mm256_or_ps(
-            _mm256_or_ps(
-                _mm256_cmp_ps::<_CMP_LT_OQ>(u, zero),
-                _mm256_cmp_ps::<_CMP_LT_OQ>(v, zero),
-            ),
-            _mm256_cmp_ps::<_CMP_LT_OQ>(w, zero),
-        );
-        let positive = _mm256_or_ps(
-            _mm256_or_ps(
-                _mm256_cmp_ps::<_CMP_GT_OQ>(u, zero),
-                _mm256_cmp_ps::<_CMP_GT_OQ>(v, zero),
-            ),
-            _mm256_cmp_ps::<_CMP_GT_OQ>(w, zero),
-        );
-        let det = _mm256_add_ps(_mm256_add_ps(u, v), w);
-        let t_scaled = _mm256_add_ps(
-            _mm256_add_ps(
-                _mm256_mul_ps(u, _mm256_mul_ps(sz, az)),
-                _mm256_mul_ps(v, _mm256_mul_ps(sz, bz)),
-            ),
-            _mm256_mul_ps(w, _mm256_mul_ps(sz, cz)),
-        );
-        let t = _mm256_div_ps(t_scaled, det);
-        let inside = _mm256_andnot_ps(
-            _mm256_and_ps(negative, positive),
-            _mm256_cmp_ps::<_CMP_NEQ_UQ>(det, zero),
-        );
-        let in_range = _mm256_and_ps(
-            _mm256_and_ps(
-                _mm256_cmp_ps::<_CMP_GE_OQ>(t, _mm256_set1_ps(q.tmin)),
-                _mm256_cmp_ps::<_CMP_LE_OQ>(t, _mm256_set1_ps(tmax)),
-            ),
-            _mm256_cmp_ps::<_CMP_LT_OQ>(t, _mm256_set1_ps(f32::INFINITY)),
-        );
-        let fallback = _mm256_movemask_ps(fallback) as u32;
-        let hit = _mm256_movemask_ps(_mm256_and_ps(inside, in_range)) as u32 & !fallback;
+        let u = cx.mul(by).sub(cy.mul(bx));
+        let v = ax.mul(cy).sub(ay.mul(cx));
+        let w = bx.mul(ay).sub(by.mul(ax));
+        let zero = V::splat(0.0);
+        let fallback = u.eq(zero).or(v.eq(zero)).or(w.eq(zero));
+        let negative = u.lt(zero).or(v.lt(zero)).or(w.lt(zero));
+        let positive = u.gt(zero).or(v.gt(zero)).or(w.gt(zero));
+        let det = u.add(v).add(w);
+        let inside = negative.and(positive).andnot(det.ne(zero));
+        let fallback = fallback.mask() << first;
+        let inside = (inside.mask() << first) & !fallback;
+        if inside & wanted == 0 {
+            // No wanted lane passes the sign tests: no hit whatever `t` is, so the distance
+            // (its division) is not computed. The results are the same as the full test's.
+            return Lanes {
+                hit: 0,
+                fallback,
+                t: det,
+                v,
+                w,
+                det,
+            };
+        }
+        let t_scaled = u
+            .mul(sz.mul(az))
+            .add(v.mul(sz.mul(bz)))
+            .add(w.mul(sz.mul(cz)));
+        let t = t_scaled.div(det);
+        let in_range = t
+            .ge(V::splat(q.tmin))
+            .and(t.le(V::splat(tmax)))
+            .and(t.lt(V::splat(f32::INFINITY)));
+        let hit = (in_range.mask() << first) & inside;
         Lanes {
             hit,
             fallback,
@@ -267,38 +390,45 @@ unsafe fn test8(q: &TriQuery, block: &Block, tmax: f32) -> Lanes {
     }
 }
 
-/// The eight lanes of `v`.
+/// The lanes of `v` at their block lanes `first..first + V::LANES` (the others zero).
 ///
 /// # Safety
-/// The CPU supports AVX.
+/// The CPU supports AVX2, and `first + V::LANES <= BLOCK`.
 #[inline(always)]
-unsafe fn lanes(v: __m256) -> [f32; 8] {
-    let mut out = [0f32; 8];
-    // SAFETY: AVX is available (the caller's contract); `out` is [f32; 8], 32 bytes, and
-    // `storeu` has no alignment need.
-    unsafe { _mm256_storeu_ps(out.as_mut_ptr(), v) };
+unsafe fn lanes<V: Simd>(v: V, first: usize) -> [f32; BLOCK] {
+    let mut out = [0f32; BLOCK];
+    // SAFETY: AVX2 is available and `first + LANES <= BLOCK` (the caller's contract): the
+    // store writes inside `out`.
+    unsafe { v.store(out.as_mut_ptr().add(first)) };
     out
 }
 
-/// [`super::leaf::closest_in`] for the lanes `wanted` of block `b`, in one 8-wide step. The
-/// barycentrics are divided per kept lane: the same IEEE division as the scalar test's.
+/// [`super::leaf::closest_in`] for the lanes `wanted` (all in `first..first + V::LANES`) of
+/// block `b`. The barycentrics are divided per kept lane: the same IEEE division as the scalar
+/// test's.
 ///
 /// # Safety
-/// The CPU supports AVX2.
+/// The CPU supports AVX2, and `first + V::LANES <= BLOCK`.
 #[inline(always)]
-unsafe fn closest_in_avx2(q: &TriQuery, b: usize, wanted: u32, best: &mut Best) {
+unsafe fn closest_lanes<V: Simd>(
+    q: &TriQuery,
+    b: usize,
+    first: usize,
+    wanted: u32,
+    best: &mut Best,
+) {
     let block = &q.blocks[b];
-    // SAFETY: AVX2 is available (the caller's contract).
-    let result = unsafe { test8(q, block, best.t) };
+    // SAFETY: the caller's contract.
+    let result = unsafe { test_lanes::<V>(q, block, first, wanted, best.t) };
     let mut hit = result.hit & wanted;
     if hit != 0 {
         // SAFETY: as above.
         let (t, v, w, det) = unsafe {
             (
-                lanes(result.t),
-                lanes(result.v),
-                lanes(result.w),
-                lanes(result.det),
+                lanes(result.t, first),
+                lanes(result.v, first),
+                lanes(result.w, first),
+                lanes(result.det, first),
             )
         };
         while hit != 0 {
@@ -318,15 +448,36 @@ unsafe fn closest_in_avx2(q: &TriQuery, b: usize, wanted: u32, best: &mut Best) 
     }
 }
 
+/// [`super::leaf::any_in`] for the lanes `wanted` (all in `first..first + V::LANES`) of block
+/// `b`.
+///
+/// # Safety
+/// The CPU supports AVX2, and `first + V::LANES <= BLOCK`.
+#[inline(always)]
+unsafe fn any_lanes<V: Simd>(q: &TriQuery, b: usize, first: usize, wanted: u32, tmax: f32) -> bool {
+    // SAFETY: the caller's contract.
+    let result = unsafe { test_lanes::<V>(q, &q.blocks[b], first, wanted, tmax) };
+    result.hit & wanted != 0
+        || (result.fallback & wanted != 0
+            && super::leaf::any_in(q, b * BLOCK, result.fallback & wanted, tmax))
+}
+
+/// [`super::leaf::closest_in`] for the lanes `wanted` of block `b`, in one 8-wide step.
+///
+/// # Safety
+/// The CPU supports AVX2.
+#[inline(always)]
+unsafe fn closest_in_avx2(q: &TriQuery, b: usize, wanted: u32, best: &mut Best) {
+    // SAFETY: AVX2 is available (the caller's contract), and `0 + LANES == BLOCK`.
+    unsafe { closest_lanes::<__m256>(q, b, 0, wanted, best) }
+}
+
 /// [`super::leaf::any_in`] for the lanes `wanted` of block `b`, in one 8-wide step.
 ///
 /// # Safety
 /// The CPU supports AVX2.
 #[inline(always)]
 unsafe fn any_in_avx2(q: &TriQuery, b: usize, wanted: u32, tmax: f32) -> bool {
-    // SAFETY: AVX2 is available (the caller's contract).
-    let result = unsafe { test8(q, &q.blocks[b], tmax) };
-    result.hit & wanted != 0
-        || (result.fallback & wanted != 0
-            && super::leaf::any_in(q, b * BLOCK, result.fallback & wanted, tmax))
+    // SAFETY: AVX2 is available (the caller's contract), and `0 + LANES == BLOCK`.
+    unsafe { any_lanes::<__m256>(q, b, 0, wanted, tmax) }
 }

@@ -2,23 +2,23 @@
 
 use crate::node::Node8;
 
-/// Asks the CPU to fetch the four cache lines of every hit inner child of `node` (bits of
-/// `inner`) while the current node's leaves are tested and the children sorted: the nearest is
-/// read right after, the others when popped. Measured on the bench machine: about +30 % on the
-/// sphere's primary rays and +10 % on the terrain's incoherent rays, nothing lost elsewhere.
-/// Prefetching does not change any result. A no-op off x86-64.
+/// Asks the CPU to fetch the four cache lines of node `child` while the current node's
+/// leaves are tested and its children sorted: the nearest child is read right after, the others
+/// when popped. Called by the stack for every hit inner child as it is handled (a separate loop
+/// over the hit children mispredicted its exit about three times per ray). Measured on the
+/// bench machine: about +30 % on the sphere's primary rays and +10 % on the terrain's
+/// incoherent rays, nothing lost elsewhere. Prefetching does not change any result. A no-op off
+/// x86-64.
 #[inline(always)]
-pub(crate) fn prefetch_children(nodes: &[Node8], node: &Node8, mut inner: u32) {
+pub(crate) fn prefetch_node(nodes: &[Node8], child: u32) {
     #[cfg(target_arch = "x86_64")]
-    while inner != 0 {
+    {
         use core::arch::x86_64::{_MM_HINT_T0, _mm_prefetch};
 
-        let child = node.children[inner.trailing_zeros() as usize] as usize;
-        inner &= inner - 1;
         // Pointer arithmetic only (`wrapping_add`, never dereferenced here): a child index of a
         // hit inner lane is in bounds of `nodes` (`Node8`'s invariant), but even if it were not,
         // computing the address would be harmless.
-        let p = nodes.as_ptr().wrapping_add(child).cast::<i8>();
+        let p = nodes.as_ptr().wrapping_add(child as usize).cast::<i8>();
         // SAFETY: `prefetcht0` is a hint: it never faults, reads nothing into the program's
         // state and is valid for any address; SSE is part of the x86-64 baseline.
         unsafe {
@@ -29,5 +29,5 @@ pub(crate) fn prefetch_children(nodes: &[Node8], node: &Node8, mut inner: u32) {
         }
     }
     #[cfg(not(target_arch = "x86_64"))]
-    let _ = (nodes, node, inner);
+    let _ = (nodes, child);
 }

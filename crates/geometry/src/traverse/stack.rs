@@ -3,6 +3,7 @@
 use std::mem::MaybeUninit;
 
 use super::MAX_DEPTH;
+use super::prefetch::prefetch_node;
 use crate::node::Node8;
 
 /// A child reference (`Child` encoding) and its box's entry distance in box-test units.
@@ -67,12 +68,20 @@ impl Stack {
     /// Given the hit mask (`mask != 0`) and entry distances of `node`'s children, returns the
     /// nearest hit child and pushes the others, sorted so that the nearer ones are popped
     /// first. Equal distances keep lane order, so the order depends only on the distances'
-    /// bits, which every kernel computes identically.
+    /// bits, which every kernel computes identically. Every hit child's node (in `nodes`) is
+    /// prefetched.
     #[inline(always)]
-    pub fn descend(&mut self, node: &Node8, mut mask: u32, dist: &[f32; 8]) -> u32 {
+    pub fn descend(
+        &mut self,
+        nodes: &[Node8],
+        node: &Node8,
+        mut mask: u32,
+        dist: &[f32; 8],
+    ) -> u32 {
         debug_assert!(mask != 0);
         let first = mask.trailing_zeros() as usize;
         mask &= mask - 1;
+        prefetch_node(nodes, node.children[first]);
         if mask == 0 {
             return node.children[first];
         }
@@ -93,6 +102,7 @@ impl Stack {
                 child: node.children[i],
                 dist: dist[i],
             };
+            prefetch_node(nodes, e.child);
             // Insertion: entries nearer than `e` move up one place. (`len` is a local so that
             // it stays in a register; `self.len` is written once below.)
             let mut j = len;
@@ -116,16 +126,18 @@ impl Stack {
     /// Like [`Stack::descend`] but without sorting: returns the hit child in the lowest lane
     /// and pushes the others in lane order. For any-hit queries, where every overlapping box
     /// must be visited unless a hit ends the walk, the order only changes how soon a hit is
-    /// found.
+    /// found. Every hit child's node (in `nodes`) is prefetched.
     #[inline(always)]
-    pub fn descend_unsorted(&mut self, node: &Node8, mut mask: u32) -> u32 {
+    pub fn descend_unsorted(&mut self, nodes: &[Node8], node: &Node8, mut mask: u32) -> u32 {
         debug_assert!(mask != 0);
         let first = node.children[mask.trailing_zeros() as usize];
         mask &= mask - 1;
+        prefetch_node(nodes, first);
         let mut len = self.len;
         while mask != 0 {
             let i = mask.trailing_zeros() as usize;
             mask &= mask - 1;
+            prefetch_node(nodes, node.children[i]);
             self.set(
                 len,
                 Entry {

@@ -1,6 +1,5 @@
 //! The two queries' traversal loops, generic over the kernel.
 
-use super::prefetch::prefetch_children;
 use super::stack::Stack;
 use super::{Best, BoxRay, NodeTest, TriQuery};
 use crate::node::{Child, Node8};
@@ -45,8 +44,8 @@ impl Iterator for LeafGroups<'_> {
 /// Closest hit. Among hits at exactly the same `t` the smallest caller triangle id wins, so the
 /// answer does not depend on the tree or on the order triangles are tested in.
 ///
-/// At each node the hit leaves are tested at once, the hit inner children's nodes are
-/// prefetched, then the walk descends into the nearest one; the stack is popped (skipping
+/// At each node the hit leaves are tested at once, then the walk descends into the nearest
+/// hit inner child (prefetching the nodes of all of them); the stack is popped (skipping
 /// entries farther than the closest hit so far) when no inner child is hit.
 #[inline(always)]
 pub(crate) fn closest_hit<N: NodeTest>(
@@ -72,9 +71,8 @@ pub(crate) fn closest_hit<N: NodeTest>(
             test.closest_in(&q, block, lanes, &mut best);
         }
         let inner = mask & !node.leaf_lanes;
-        prefetch_children(nodes, node, inner);
         if inner != 0 {
-            cur = stack.descend(node, inner, &dist);
+            cur = stack.descend(nodes, node, inner, &dist);
             continue;
         }
         match stack.pop_within(best.t * bray.t_scale) {
@@ -111,9 +109,8 @@ pub(crate) fn any_hit<N: NodeTest>(
             }
         }
         let inner = mask & !node.leaf_lanes;
-        prefetch_children(nodes, node, inner);
         if inner != 0 {
-            cur = stack.descend_unsorted(node, inner);
+            cur = stack.descend_unsorted(nodes, node, inner);
             continue;
         }
         match stack.pop() {
