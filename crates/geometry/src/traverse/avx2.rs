@@ -150,11 +150,9 @@ unsafe fn hits_avx2(node: &Node8, ray: &BoxRay, tmax: f32, dist: &mut [f32; 8]) 
 /// than it saved, so it was not kept.)
 ///
 /// # Safety
-/// Every method needs the CPU features of [`Avx2::detect`]; `load` needs `LANES` readable
-/// f32s at `p`, `store` `LANES` writable f32s at `out`.
+/// Every method needs the CPU features of [`Avx2::detect`]; `load` needs 8 readable
+/// f32s at `p`, `store` 8 writable f32s at `out`.
 trait Simd: Copy {
-    /// Lanes per vector.
-    const LANES: usize;
     unsafe fn load(p: *const f32) -> Self;
     unsafe fn splat(x: f32) -> Self;
     unsafe fn add(self, b: Self) -> Self;
@@ -175,12 +173,11 @@ trait Simd: Copy {
     unsafe fn ne(self, b: Self) -> Self;
     /// The lanes' sign bits.
     unsafe fn mask(self) -> u32;
-    /// Writes the lanes to `out[..LANES]`.
+    /// Writes the lanes to `out[..8]`.
     unsafe fn store(self, out: *mut f32);
 }
 
 impl Simd for __m256 {
-    const LANES: usize = 8;
     #[inline(always)]
     unsafe fn load(p: *const f32) -> Self {
         // SAFETY: AVX is available; the caller guarantees 8 readable f32s at `p`.
@@ -268,17 +265,17 @@ impl Simd for __m256 {
     }
 }
 
-/// Lanes `first..first + V::LANES` of row `row` of a block.
+/// Row `row` of a block as eight lanes.
 ///
 /// # Safety
-/// The CPU supports AVX2, `row < 9` and `first + V::LANES <= BLOCK`.
+/// The CPU supports AVX2, and `row < 9`.
 #[inline(always)]
-unsafe fn load_row<V: Simd>(block: &Block, row: usize, first: usize) -> V {
-    debug_assert!(row < 9 && first + V::LANES <= BLOCK);
-    // SAFETY: AVX2 is available, `row < 9` and `first + LANES <= BLOCK` (the caller's
-    // contract), so the row exists and the `LANES` f32s read lie inside it. (Unchecked because
-    // the bounds checks of the nine loads per test were measurable.)
-    unsafe { V::load(block.coords.get_unchecked(row).as_ptr().add(first)) }
+unsafe fn load_row<V: Simd>(block: &Block, row: usize) -> V {
+    debug_assert!(row < 9);
+    // SAFETY: AVX2 is available and `row < 9` (the caller's contract), so the row exists; it
+    // is 8 f32s, exactly what `load` reads. (Unchecked because the bounds checks of the nine
+    // loads per test were measurable.)
+    unsafe { V::load(block.coords.get_unchecked(row).as_ptr()) }
 }
 
 /// A vertex coordinate sheared into the ray's space: `(p - o) - s * z`.
@@ -286,9 +283,9 @@ unsafe fn load_row<V: Simd>(block: &Block, row: usize, first: usize) -> V {
 /// # Safety
 /// As [`load_row`].
 #[inline(always)]
-unsafe fn shear<V: Simd>(block: &Block, row: usize, first: usize, o: V, s: V, z: V) -> V {
+unsafe fn shear<V: Simd>(block: &Block, row: usize, o: V, s: V, z: V) -> V {
     // SAFETY: the caller's contract is `load_row`'s.
-    unsafe { load_row::<V>(block, row, first).sub(o).sub(s.mul(z)) }
+    unsafe { load_row::<V>(block, row).sub(o).sub(s.mul(z)) }
 }
 
 /// The results of [`test_lanes`]: which lanes hit, which need the scalar f64 fallback (both as
@@ -304,47 +301,40 @@ struct Lanes<V> {
     det: V,
 }
 
-/// The watertight test ([`crate::triangle::intersect_permuted`]) of slots `first..first +
-/// V::LANES` of one block, lane for lane the same f32 operations in the same order (multiply,
-/// then add or subtract; no FMA; IEEE division), so every lane equals the scalar result bit for
-/// bit. Lanes where an edge function is exactly zero are reported in `fallback` instead: the
-/// scalar test recomputes those in f64. The caller masks out lanes it did not ask for (not in
+/// The watertight test ([`crate::triangle::intersect_permuted`]) of the slots of one block,
+/// lane for lane the same f32 operations in the same order (multiply, then add or subtract; no
+/// FMA; IEEE division), so every lane equals the scalar result bit for bit. Lanes where an edge
+/// function is exactly zero are reported in `fallback` instead: the scalar test recomputes those
+/// in f64. The caller masks out lanes it did not ask for (not in
 /// `wanted`); when none of the wanted lanes passes the sign tests, `hit` is 0 and the distances
 /// are not computed (`t` then holds no distance).
 ///
 /// # Safety
-/// The CPU supports AVX2, and `first + V::LANES <= BLOCK`.
+/// The CPU supports AVX2.
 #[inline(always)]
-unsafe fn test_lanes<V: Simd>(
-    q: &TriQuery,
-    block: &Block,
-    first: usize,
-    wanted: u32,
-    tmax: f32,
-) -> Lanes<V> {
+unsafe fn test_lanes<V: Simd>(q: &TriQuery, block: &Block, wanted: u32, tmax: f32) -> Lanes<V> {
     let r = &q.rows;
     let [sx, sy, sz] = q.wray.shear;
     let [ox, oy, oz] = q.wray.origin;
-    let f = first;
-    // SAFETY: AVX2 is available and `first + LANES <= BLOCK` (the caller's contract), and every
+    // SAFETY: AVX2 is available (the caller's contract), and every
     // entry of `q.rows` is below 9 (`TriQuery`'s invariant), as `load_row` and `shear` require.
     unsafe {
         let (sx, sy, sz) = (V::splat(sx), V::splat(sy), V::splat(sz));
         let (ox, oy, oz) = (V::splat(ox), V::splat(oy), V::splat(oz));
-        let az = load_row::<V>(block, r[2], f).sub(oz);
-        let bz = load_row::<V>(block, r[5], f).sub(oz);
-        let cz = load_row::<V>(block, r[8], f).sub(oz);
+        let az = load_row::<V>(block, r[2]).sub(oz);
+        let bz = load_row::<V>(block, r[5]).sub(oz);
+        let cz = load_row::<V>(block, r[8]).sub(oz);
         let (ax, ay) = (
-            shear(block, r[0], f, ox, sx, az),
-            shear(block, r[1], f, oy, sy, az),
+            shear(block, r[0], ox, sx, az),
+            shear(block, r[1], oy, sy, az),
         );
         let (bx, by) = (
-            shear(block, r[3], f, ox, sx, bz),
-            shear(block, r[4], f, oy, sy, bz),
+            shear(block, r[3], ox, sx, bz),
+            shear(block, r[4], oy, sy, bz),
         );
         let (cx, cy) = (
-            shear(block, r[6], f, ox, sx, cz),
-            shear(block, r[7], f, oy, sy, cz),
+            shear(block, r[6], ox, sx, cz),
+            shear(block, r[7], oy, sy, cz),
         );
         let u = cx.mul(by).sub(cy.mul(bx));
         let v = ax.mul(cy).sub(ay.mul(cx));
@@ -355,8 +345,8 @@ unsafe fn test_lanes<V: Simd>(
         let positive = u.gt(zero).or(v.gt(zero)).or(w.gt(zero));
         let det = u.add(v).add(w);
         let inside = negative.and(positive).andnot(det.ne(zero));
-        let fallback = fallback.mask() << first;
-        let inside = (inside.mask() << first) & !fallback;
+        let fallback = fallback.mask();
+        let inside = inside.mask() & !fallback;
         if inside & wanted == 0 {
             // No wanted lane passes the sign tests: no hit whatever `t` is, so the distance
             // (its division) is not computed. The results are the same as the full test's.
@@ -378,7 +368,7 @@ unsafe fn test_lanes<V: Simd>(
             .ge(V::splat(q.tmin))
             .and(t.le(V::splat(tmax)))
             .and(t.lt(V::splat(f32::INFINITY)));
-        let hit = (in_range.mask() << first) & inside;
+        let hit = in_range.mask() & inside;
         Lanes {
             hit,
             fallback,
@@ -390,45 +380,38 @@ unsafe fn test_lanes<V: Simd>(
     }
 }
 
-/// The lanes of `v` at their block lanes `first..first + V::LANES` (the others zero).
+/// The eight lanes of `v`.
 ///
 /// # Safety
-/// The CPU supports AVX2, and `first + V::LANES <= BLOCK`.
+/// The CPU supports AVX2.
 #[inline(always)]
-unsafe fn lanes<V: Simd>(v: V, first: usize) -> [f32; BLOCK] {
+unsafe fn lanes<V: Simd>(v: V) -> [f32; BLOCK] {
     let mut out = [0f32; BLOCK];
-    // SAFETY: AVX2 is available and `first + LANES <= BLOCK` (the caller's contract): the
+    // SAFETY: AVX2 is available (the caller's contract), and the 8 lanes written fill `out`:
     // store writes inside `out`.
-    unsafe { v.store(out.as_mut_ptr().add(first)) };
+    unsafe { v.store(out.as_mut_ptr()) };
     out
 }
 
-/// [`super::leaf::closest_in`] for the lanes `wanted` (all in `first..first + V::LANES`) of
-/// block `b`. The barycentrics are divided per kept lane: the same IEEE division as the scalar
-/// test's.
+/// [`super::leaf::closest_in`] for the lanes `wanted` of block `b`. The barycentrics are
+/// divided per kept lane: the same IEEE division as the scalar test's.
 ///
 /// # Safety
-/// The CPU supports AVX2, and `first + V::LANES <= BLOCK`.
+/// The CPU supports AVX2.
 #[inline(always)]
-unsafe fn closest_lanes<V: Simd>(
-    q: &TriQuery,
-    b: usize,
-    first: usize,
-    wanted: u32,
-    best: &mut Best,
-) {
+unsafe fn closest_lanes<V: Simd>(q: &TriQuery, b: usize, wanted: u32, best: &mut Best) {
     let block = &q.blocks[b];
     // SAFETY: the caller's contract.
-    let result = unsafe { test_lanes::<V>(q, block, first, wanted, best.t) };
+    let result = unsafe { test_lanes::<V>(q, block, wanted, best.t) };
     let mut hit = result.hit & wanted;
     if hit != 0 {
         // SAFETY: as above.
         let (t, v, w, det) = unsafe {
             (
-                lanes(result.t, first),
-                lanes(result.v, first),
-                lanes(result.w, first),
-                lanes(result.det, first),
+                lanes(result.t),
+                lanes(result.v),
+                lanes(result.w),
+                lanes(result.det),
             )
         };
         while hit != 0 {
@@ -448,15 +431,14 @@ unsafe fn closest_lanes<V: Simd>(
     }
 }
 
-/// [`super::leaf::any_in`] for the lanes `wanted` (all in `first..first + V::LANES`) of block
-/// `b`.
+/// [`super::leaf::any_in`] for the lanes `wanted` of block `b`.
 ///
 /// # Safety
-/// The CPU supports AVX2, and `first + V::LANES <= BLOCK`.
+/// The CPU supports AVX2.
 #[inline(always)]
-unsafe fn any_lanes<V: Simd>(q: &TriQuery, b: usize, first: usize, wanted: u32, tmax: f32) -> bool {
+unsafe fn any_lanes<V: Simd>(q: &TriQuery, b: usize, wanted: u32, tmax: f32) -> bool {
     // SAFETY: the caller's contract.
-    let result = unsafe { test_lanes::<V>(q, &q.blocks[b], first, wanted, tmax) };
+    let result = unsafe { test_lanes::<V>(q, &q.blocks[b], wanted, tmax) };
     result.hit & wanted != 0
         || (result.fallback & wanted != 0
             && super::leaf::any_in(q, b * BLOCK, result.fallback & wanted, tmax))
@@ -468,8 +450,8 @@ unsafe fn any_lanes<V: Simd>(q: &TriQuery, b: usize, first: usize, wanted: u32, 
 /// The CPU supports AVX2.
 #[inline(always)]
 unsafe fn closest_in_avx2(q: &TriQuery, b: usize, wanted: u32, best: &mut Best) {
-    // SAFETY: AVX2 is available (the caller's contract), and `0 + LANES == BLOCK`.
-    unsafe { closest_lanes::<__m256>(q, b, 0, wanted, best) }
+    // SAFETY: AVX2 is available (the caller's contract).
+    unsafe { closest_lanes::<__m256>(q, b, wanted, best) }
 }
 
 /// [`super::leaf::any_in`] for the lanes `wanted` of block `b`, in one 8-wide step.
@@ -478,6 +460,6 @@ unsafe fn closest_in_avx2(q: &TriQuery, b: usize, wanted: u32, best: &mut Best) 
 /// The CPU supports AVX2.
 #[inline(always)]
 unsafe fn any_in_avx2(q: &TriQuery, b: usize, wanted: u32, tmax: f32) -> bool {
-    // SAFETY: AVX2 is available (the caller's contract), and `0 + LANES == BLOCK`.
-    unsafe { any_lanes::<__m256>(q, b, 0, wanted, tmax) }
+    // SAFETY: AVX2 is available (the caller's contract).
+    unsafe { any_lanes::<__m256>(q, b, wanted, tmax) }
 }
