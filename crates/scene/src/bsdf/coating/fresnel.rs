@@ -2,25 +2,12 @@
 
 use super::gauss_legendre::gauss_legendre;
 
-/// Exact unpolarised Fresnel reflectance of a dielectric interface, F = (r_s² + r_p²)/2 with
-/// r_s = (cosθi − η cosθt)/(cosθi + η cosθt), r_p = (η cosθi − cosθt)/(η cosθi + cosθt) and
-/// Snell's law sinθt = sinθi/η (pbrt-v4 §9.3.2, `FrDielectric`; Mitsuba 3's `fresnel`).
-///
-/// `cos_theta_i` is the cosine between the incident direction and the (micro)surface normal on
-/// the incident side, clamped to [0, 1]; η = n_t/n_i is the relative IOR across the interface
-/// (η < 1 from the denser side: total internal reflection gives 1). η > 0. The result lies in
-/// [0, 1]; 1 at grazing incidence, ((η − 1)/(η + 1))² at normal incidence.
+/// The coating's Fresnel reflectance F(cosθi, η): the reflectance of the shared exact form,
+/// [`crate::bsdf::fresnel_dielectric`] (pbrt-v4 §9.3.2; Mitsuba 3's `fresnel`), with η = n_t/n_i
+/// across the interface (η < 1 from the denser side: total internal reflection gives 1).
 #[inline]
 pub fn fresnel_dielectric(cos_theta_i: f32, eta: f32) -> f32 {
-    let cos_i = cos_theta_i.clamp(0.0, 1.0);
-    let sin2_t = (1.0 - cos_i * cos_i) / (eta * eta);
-    if !(sin2_t < 1.0) {
-        return 1.0;
-    }
-    let cos_t = (1.0 - sin2_t).sqrt();
-    let r_s = (cos_i - eta * cos_t) / (cos_i + eta * cos_t);
-    let r_p = (eta * cos_i - cos_t) / (eta * cos_i + cos_t);
-    (0.5 * (r_s * r_s + r_p * r_p)).clamp(0.0, 1.0)
+    crate::bsdf::fresnel::fresnel_dielectric(cos_theta_i, eta).0
 }
 
 /// Gauss–Legendre nodes of [`fresnel_diffuse_reflectance`]'s integral.

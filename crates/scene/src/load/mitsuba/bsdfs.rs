@@ -179,18 +179,7 @@ fn conductor(plugin: Plugin, notes: &mut Diagnostics) -> Result<Material, SceneE
 }
 
 fn rough_conductor(plugin: Plugin, notes: &mut Diagnostics) -> Result<Material, SceneError> {
-    let mut known = CONDUCTOR_PARAMETERS.to_vec();
-    known.extend([
-        "distribution",
-        "alpha",
-        "alpha_u",
-        "alpha_v",
-        "sample_visible",
-    ]);
-    plugin.check_names(&known, notes)?;
-    let distribution = distribution_of(plugin)?;
-    let alpha = roughness(plugin, notes)?;
-    plugin.boolean("sample_visible")?;
+    let (distribution, alpha) = microfacet_of(plugin, &CONDUCTOR_PARAMETERS, notes)?;
     let (fresnel, specular_reflectance) = fresnel_of(plugin, notes)?;
     Ok(Material {
         desc: MaterialDesc::RoughConductor(RoughConductor {
@@ -408,18 +397,7 @@ fn plastic(plugin: Plugin, notes: &mut Diagnostics) -> Result<Material, SceneErr
 }
 
 fn rough_plastic(plugin: Plugin, notes: &mut Diagnostics) -> Result<Material, SceneError> {
-    let mut known = PLASTIC_PARAMETERS.to_vec();
-    known.extend([
-        "distribution",
-        "alpha",
-        "alpha_u",
-        "alpha_v",
-        "sample_visible",
-    ]);
-    plugin.check_names(&known, notes)?;
-    let distribution = distribution_of(plugin)?;
-    let alpha = roughness(plugin, notes)?;
-    plugin.boolean("sample_visible")?;
+    let (distribution, alpha) = microfacet_of(plugin, &PLASTIC_PARAMETERS, notes)?;
     let params = plastic_params(plugin, notes)?;
     Ok(Material {
         desc: MaterialDesc::RoughPlastic(RoughPlastic::new(params, distribution, alpha)),
@@ -484,4 +462,27 @@ fn ior_of(plugin: Plugin, name: &str, default: f32) -> Result<f32, SceneError> {
             format!("`{name}` must be a finite index of refraction > 0, got {value}"),
         ))
     }
+}
+
+/// The microfacet lobe of a rough plugin whose other parameters are `others`: its parameter
+/// names checked, then its distribution and roughness (`sample_visible` is read and has no
+/// effect: it changes how directions are sampled, not the image).
+fn microfacet_of(
+    plugin: Plugin,
+    others: &[&str],
+    notes: &mut Diagnostics,
+) -> Result<(MicrofacetDistribution, f32), SceneError> {
+    let mut known = others.to_vec();
+    known.extend([
+        "distribution",
+        "alpha",
+        "alpha_u",
+        "alpha_v",
+        "sample_visible",
+    ]);
+    plugin.check_names(&known, notes)?;
+    let distribution = distribution_of(plugin)?;
+    let alpha = roughness(plugin, notes)?;
+    plugin.boolean("sample_visible")?;
+    Ok((distribution, alpha))
 }
