@@ -12,7 +12,7 @@ use radiant_scene::Scene;
 /// `wo_local = frame.to_local(wo)` has z ≥ 0; `front` says whether that side is the triangle's
 /// counter-clockwise front. Since the frame is on wo's side, a BSDF that tells its sides apart
 /// (a dielectric's inside from its outside) is told by `material`: the row for the side seen
-/// ([`MaterialRef::seen_from`]).
+/// ([`radiant_scene::MaterialRef::seen_from`]).
 #[derive(Clone, Copy, Debug)]
 pub struct SurfaceHit {
     /// Position (world), interpolated from the triangle's corners.
