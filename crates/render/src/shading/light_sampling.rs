@@ -62,7 +62,7 @@ pub fn uses_light_sampling(scene: &Scene, strategy: &Strategy, s: &SurfaceHit) -
 
 /// The MIS heuristic of `direct`, if it combines techniques.
 #[inline]
-fn heuristic(direct: DirectLighting) -> Option<Heuristic> {
+pub fn heuristic(direct: DirectLighting) -> Option<Heuristic> {
     match direct {
         DirectLighting::MisBalance => Some(Heuristic::Balance),
         DirectLighting::MisPower => Some(Heuristic::Power),
@@ -162,14 +162,26 @@ pub fn sample_lights(
     if !uses_light_sampling(scene, strategy, s) {
         return;
     }
-    let mut one = |light: u32, pmf: f64, u: &LightSampleUniforms| {
+    pick_lights(scene, strategy, sampler, |light, pmf, u| {
         if let Some(ls) = sample_light(scene, strategy, s, light, pmf, u) {
             emit(ls);
         }
-    };
+    });
+}
+
+/// The lights one NEE vertex samples and their uniforms, as [`sample_lights`] draws them:
+/// `each(light, pick_pmf, uniforms)` is called per sampled light, lights in increasing order for
+/// `LightSelection::All` (the caller has checked [`uses_light_sampling`]).
+#[inline]
+pub fn pick_lights(
+    scene: &Scene,
+    strategy: &Strategy,
+    sampler: &mut impl Sampler,
+    mut each: impl FnMut(u32, f64, &LightSampleUniforms),
+) {
     let first = LightSampleUniforms::draw(sampler);
     match lights_to_sample(scene, strategy, first.select) {
-        LightPicks::One(l, pmf) => one(l, pmf, &first),
+        LightPicks::One(l, pmf) => each(l, pmf, &first),
         LightPicks::All(n) => {
             for l in 0..n {
                 let u = if l == 0 {
@@ -177,7 +189,7 @@ pub fn sample_lights(
                 } else {
                     LightSampleUniforms::draw(sampler)
                 };
-                one(l, 1.0, &u);
+                each(l, 1.0, &u);
             }
         }
     }

@@ -14,8 +14,9 @@
 //!    run fused, row by row, so a hit's surface is built once and never stored;
 //! 4. [`shadow`]: the shadow queue is traced as an occlusion stream through the batch API, and
 //!    the unoccluded contributions are added;
-//! 5. [`paths`]: finished paths leave (compaction) and [`camera`] refills the wave from the
-//!    tile's [`budget`] of camera samples.
+//! 5. [`paths`]: the paths that go on were appended by shading to the next bounce's columns
+//!    (the compaction), finished ones hand in their radiance, and [`camera`] refills the wave
+//!    from the tile's [`budget`] of camera samples.
 //!
 //! The design's ray sorts (rays by direction octant and origin Morton code, shadow rays by target
 //! cell) and 8-ray packets were measured and removed: on the bench scenes (tiny trees) they cost
@@ -34,6 +35,7 @@ pub mod buckets;
 pub mod budget;
 pub mod camera;
 pub mod emission;
+pub mod light_lanes;
 pub mod paths;
 pub mod shade;
 pub mod shadow;

@@ -94,41 +94,38 @@ impl PathColumns {
         self.sampler.push(sampler);
     }
 
-    /// Keeps the rows whose `alive` flag is set, in order, and drops the rest; `retire(slot,
-    /// radiance)` receives each dropped path's result first.
-    pub fn compact(&mut self, alive: &[bool], mut retire: impl FnMut(u32, Vec3)) {
-        debug_assert_eq!(alive.len(), self.len());
-        let mut w = 0;
-        for (r, &keep) in alive.iter().enumerate() {
-            if !keep {
-                retire(self.slot[r], self.radiance[r]);
-                continue;
-            }
-            if w != r {
-                let rays = &mut self.rays;
-                rays.ox[w] = rays.ox[r];
-                rays.oy[w] = rays.oy[r];
-                rays.oz[w] = rays.oz[r];
-                rays.dx[w] = rays.dx[r];
-                rays.dy[w] = rays.dy[r];
-                rays.dz[w] = rays.dz[r];
-                rays.tmin[w] = rays.tmin[r];
-                rays.tmax[w] = rays.tmax[r];
-                self.beta[w] = self.beta[r];
-                self.radiance[w] = self.radiance[r];
-                self.slot[w] = self.slot[r];
-                self.depth[w] = self.depth[r];
-                self.prev_pdf[w] = self.prev_pdf[r];
-                self.prev_delta[w] = self.prev_delta[r];
-                self.prev_p[w] = self.prev_p[r];
-                self.sampler[w] = self.sampler[r].clone();
-            }
-            w += 1;
-        }
-        self.truncate(w);
+    /// Appends path `i` of `from` as it goes on from its vertex: its next `ray`, throughput
+    /// `beta`, the density `pdf` (`is_delta`) of the ray's direction and the vertex `p`; its
+    /// slot, radiance and stream are carried over and its depth steps by one. Returns the new
+    /// row. This is how the wave's rows are compacted: shading appends every path that goes on
+    /// to the next bounce's columns, so nothing is moved afterwards.
+    #[allow(clippy::too_many_arguments)]
+    #[inline]
+    pub fn push_continued(
+        &mut self,
+        from: &PathColumns,
+        i: usize,
+        ray: &Ray,
+        beta: Vec3,
+        pdf: f32,
+        is_delta: bool,
+        p: Vec3,
+    ) -> u32 {
+        let row = self.len() as u32;
+        push_ray(&mut self.rays, ray);
+        self.beta.push(beta);
+        self.radiance.push(from.radiance[i]);
+        self.slot.push(from.slot[i]);
+        self.depth.push(from.depth[i] + 1);
+        self.prev_pdf.push(pdf);
+        self.prev_delta.push(is_delta);
+        self.prev_p.push(p);
+        self.sampler.push(from.sampler[i].clone());
+        row
     }
 
-    fn truncate(&mut self, n: usize) {
+    /// Keeps the first `n` rows.
+    pub fn truncate(&mut self, n: usize) {
         truncate_rays(&mut self.rays, n);
         self.beta.truncate(n);
         self.radiance.truncate(n);
@@ -170,23 +167,31 @@ pub fn truncate_rays(rays: &mut RayBatch, n: usize) {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use radiant_sampling::sampler::Sampler;
 
     #[test]
-    fn compact_keeps_live_rows_in_order_and_retires_the_rest() {
-        let mut paths = PathColumns::default();
-        for slot in 0..5 {
+    fn a_continued_row_keeps_its_sample_and_steps_its_depth() {
+        let mut from = PathColumns::default();
+        for slot in 0..3 {
             let o = Vec3::splat(slot as f32);
-            paths.push_camera(slot, o, Vec3::Z, IndependentSampler::new(0, slot as u64, 0));
-            paths.radiance[slot as usize] = o;
+            from.push_camera(slot, o, Vec3::Z, IndependentSampler::new(0, slot as u64, 0));
+            from.radiance[slot as usize] = o;
         }
-        let mut retired = Vec::new();
-        paths.compact(&[false, true, false, true, true], |s, l| {
-            retired.push((s, l))
-        });
-        assert_eq!(paths.slot, [1, 3, 4]);
-        assert_eq!(paths.rays.ox, [1.0, 3.0, 4.0]);
-        assert_eq!(paths.rays.oz, [1.0, 3.0, 4.0]);
-        assert_eq!(retired, [(0, Vec3::ZERO), (2, Vec3::splat(2.0))]);
-        assert_eq!(paths.sampler.len(), 3);
+        let mut next = PathColumns::default();
+        let ray = Ray::new(Vec3::X, Vec3::Y);
+        for (k, i) in [2, 0].into_iter().enumerate() {
+            let row = next.push_continued(&from, i, &ray, Vec3::splat(0.5), 0.25, false, Vec3::Z);
+            assert_eq!(row, k as u32);
+        }
+        assert_eq!(next.slot, [2, 0]);
+        assert_eq!(next.radiance, [Vec3::splat(2.0), Vec3::ZERO]);
+        assert_eq!(next.depth, [2, 2]);
+        assert_eq!(next.rays.ox, [1.0, 1.0]);
+        assert_eq!(next.rays.dy, [1.0, 1.0]);
+        assert_eq!(next.prev_pdf, [0.25, 0.25]);
+        assert_eq!(next.prev_delta, [false, false]);
+        let mut a = next.sampler[0].clone();
+        let mut b = IndependentSampler::new(0, 2, 0);
+        assert_eq!(a.next_f64(), b.next_f64());
     }
 }

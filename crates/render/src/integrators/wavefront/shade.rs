@@ -2,15 +2,17 @@
 //! then the continuation direction, throughput update and Russian roulette, all through the
 //! shared scalar dispatch on the material kind (so every kind is handled).
 
+use super::light_lanes::LightLanes;
 use super::paths::PathColumns;
 use super::shadow::ShadowQueue;
 use crate::shading::continuation::continue_path;
-use crate::shading::light_sampling::{light_shadow_ray, sample_lights};
+use crate::shading::light_sampling::{light_shadow_ray, sample_lights, uses_light_sampling};
 use crate::shading::surface::SurfaceHit;
 use crate::strategy::Strategy;
+use core::f32::consts::FRAC_1_PI;
 use glam::Vec3;
 use radiant_sampling::roulette::RoulettePolicy;
-use radiant_scene::Scene;
+use radiant_scene::{MaterialKind, Scene};
 
 /// What shading leaves for the direct-light step of one vertex.
 ///
@@ -36,10 +38,13 @@ impl VertexColumns {
     }
 }
 
-/// Shades path `i` at `s`: queues its light samples, then samples the continuation (the loop
-/// integrator's second half of a bounce, operation for operation, drawing the same numbers from
-/// the path's stream). Returns whether the path goes on; one that does gets its next ray,
-/// throughput, depth and MIS state.
+/// Shades path `i` of `paths` at `s`: queues its light samples, then samples the continuation
+/// (the loop integrator's second half of a bounce, operation for operation, drawing the same
+/// numbers from the path's stream). A path that goes on is appended to `next` with its next
+/// ray, throughput, depth and MIS state; returns its row there, `None` if the path ends.
+///
+/// With `lanes` (the caller has made room for one vertex), a diffuse vertex's light samples go
+/// to the lanes, to be valued by their kernel; other vertices value theirs here.
 #[allow(clippy::too_many_arguments)]
 #[inline]
 pub fn shade_row(
@@ -49,41 +54,29 @@ pub fn shade_row(
     i: usize,
     s: &SurfaceHit,
     paths: &mut PathColumns,
+    next: &mut PathColumns,
     vertex: &mut VertexColumns,
     queue: &mut ShadowQueue,
-) -> bool {
+    lanes: Option<&mut LightLanes>,
+) -> Option<u32> {
     vertex.beta[i] = paths.beta[i];
     vertex.direct[i] = Vec3::ZERO;
     vertex.shaded.push(i as u32);
     let sampler = &mut paths.sampler[i];
-    sample_lights(scene, strategy, s, sampler, |ls| {
-        queue.push(i as u32, light_shadow_ray(s, &ls), ls.contribution);
-    });
-    continue_row(scene, policy, strategy, s, paths, i)
-}
-
-/// The continuation of path `i` at `s` ([`continue_path`]) written back into its row. Returns
-/// whether the path goes on.
-#[inline]
-fn continue_row(
-    scene: &Scene,
-    policy: RoulettePolicy,
-    strategy: &Strategy,
-    s: &SurfaceHit,
-    paths: &mut PathColumns,
-    i: usize,
-) -> bool {
+    match lanes {
+        Some(lanes)
+            if s.material.kind == MaterialKind::Diffuse
+                && uses_light_sampling(scene, strategy, s) =>
+        {
+            let rho = scene.materials.diffuse[s.material.index as usize].albedo;
+            lanes.push_vertex(scene, strategy, i as u32, s, rho * FRAC_1_PI, sampler);
+        }
+        _ => sample_lights(scene, strategy, s, sampler, |ls| {
+            queue.push(i as u32, light_shadow_ray(s, &ls), ls.contribution);
+        }),
+    }
     let sampler = &mut paths.sampler[i];
     let depth = paths.depth[i];
-    let Some(next) = continue_path(scene, strategy, policy, s, paths.beta[i], depth, sampler)
-    else {
-        return false;
-    };
-    paths.beta[i] = next.beta;
-    paths.prev_pdf[i] = next.pdf;
-    paths.prev_delta[i] = next.is_delta;
-    paths.prev_p[i] = s.p;
-    paths.set_ray(i, &next.ray);
-    paths.depth[i] += 1;
-    true
+    let c = continue_path(scene, strategy, policy, s, paths.beta[i], depth, sampler)?;
+    Some(next.push_continued(paths, i, &c.ray, c.beta, c.pdf, c.is_delta, s.p))
 }

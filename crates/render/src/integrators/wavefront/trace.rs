@@ -1,9 +1,10 @@
 //! Stage 1: the closest hit of every path's ray, as one stream through the geometry crate's
 //! batch API ([`radiant_geometry::Bvh::intersect_batch`]) over the wave's SoA ray columns.
 //!
-//! Rows are in slot order (compaction keeps it), so consecutive rays belong to the samples of
-//! one pixel and its neighbours: camera rays, and the first bounces, are as coherent as a sort
-//! would make them, without the sort's keys and passes (which cost more than they saved on the
+//! Rows are in slot order for camera rays, and shading keeps its own order when it appends the
+//! paths that go on (row order on a one-kind scene, kind by kind otherwise), so consecutive rays
+//! mostly belong to the samples of one pixel and its neighbours: camera rays, and the first
+//! bounces, are as coherent as a sort would make them, without the sort's keys and passes (which cost more than they saved on the
 //! bench scenes: `docs/benchmarks.md`, "render").
 
 use super::paths::PathColumns;

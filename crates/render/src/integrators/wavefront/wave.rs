@@ -5,6 +5,7 @@ use super::buckets::KindBuckets;
 use super::budget::Budget;
 use super::camera::refill;
 use super::emission::{add_background, add_emission};
+use super::light_lanes::{LaneWeighting, LightLanes};
 use super::paths::PathColumns;
 use super::shade::{VertexColumns, shade_row};
 use super::shadow::ShadowQueue;
@@ -23,18 +24,29 @@ use std::ops::Range;
 /// box (callgrind, `docs/benchmarks.md`).
 pub const WAVE_SIZE: usize = 64;
 
+/// [`Wave::dest`] of a path that ends.
+const GONE: u32 = u32::MAX;
+
 /// A wave and its scratch space, reused from tile to tile (nothing is allocated per path).
 #[derive(Debug, Default)]
 pub struct Wave {
     paths: PathColumns,
+    /// The next bounce's rows: shading appends each path that goes on (the wave's compaction).
+    next: PathColumns,
     hits: HitBatch,
-    alive: Vec<bool>,
+    /// Each row's row in `next`, [`GONE`] for a path that ends this bounce.
+    dest: Vec<u32>,
     vertex: VertexColumns,
     shadow: ShadowQueue,
     /// The hit rows by material kind (used when the scene has more than one kind).
     buckets: KindBuckets,
     /// Whether the scene has more than one material kind, so hits are bucketed.
     bucketed: bool,
+    /// The light samples of diffuse vertices, valued by one kernel per batch.
+    lanes: LightLanes,
+    /// Whether the scene's vertices fit the lanes (at most [`super::light_lanes::LANES`]
+    /// lights), so diffuse vertices use them.
+    use_lanes: bool,
     /// The scene's triangle facts, memoised in this run (the loop integrator's memo too).
     triangles: TriangleTable,
     /// Per-slot radiance of the tile's budget.
@@ -55,8 +67,10 @@ impl Wave {
         self.results.clear();
         self.results.resize(slots.len(), Vec3::ZERO);
         self.paths.clear();
+        self.next.clear();
         self.triangles.begin(scene);
         self.bucketed = scene.materials.kinds_present().len() > 1;
+        self.use_lanes = LightLanes::fit(scene);
         let first = slots.start;
         let mut pending = slots;
         loop {
@@ -75,13 +89,7 @@ impl Wave {
             trace_closest(scene, &self.paths, &mut self.hits);
             self.shade(scene, strategy);
             self.shadow.resolve(scene, &mut self.vertex.direct);
-            for &row in &self.vertex.shaded {
-                let i = row as usize;
-                self.paths.radiance[i] += self.vertex.beta[i] * self.vertex.direct[i];
-            }
-            let results = &mut self.results;
-            self.paths
-                .compact(&self.alive, |slot, l| results[(slot - first) as usize] = l);
+            self.finish_bounce(first);
         }
         &self.results
     }
@@ -90,12 +98,13 @@ impl Wave {
     /// facts), adds its emission and is shaded while it is in registers (no per-bounce surface
     /// column is written and read back). With more than one material kind in the scene, the
     /// hit rows are first bucketed by kind and shaded bucket by bucket; with one, row order is
-    /// already a single bucket. Sets `alive` for the paths that go on.
+    /// already a single bucket. The paths that go on are appended to `next` (in shading order)
+    /// and `dest` maps each row to its row there.
     fn shade(&mut self, scene: &Scene, strategy: &Strategy) {
         let policy = strategy.roulette();
         let n = self.paths.len();
-        self.alive.clear();
-        self.alive.resize(n, false);
+        self.dest.clear();
+        self.dest.resize(n, GONE);
         self.vertex.reset(n);
         self.shadow.clear();
         if !self.bucketed {
@@ -105,6 +114,8 @@ impl Wave {
                     _ => self.shade_hit(scene, strategy, policy, i),
                 }
             }
+            self.lanes
+                .flush(LaneWeighting::of(strategy), &mut self.shadow);
             return;
         }
         let (triangles, paths) = (&mut self.triangles, &mut self.paths);
@@ -118,6 +129,8 @@ impl Wave {
             let i = self.buckets.order[k] as usize;
             self.shade_hit(scene, strategy, policy, i);
         }
+        self.lanes
+            .flush(LaneWeighting::of(strategy), &mut self.shadow);
     }
 
     /// Emission and shading of hit row `i`.
@@ -133,16 +146,50 @@ impl Wave {
             .triangles
             .surface_hit(scene, self.paths.direction(i), &hit);
         if add_emission(scene, strategy, &mut self.paths, i, &s) {
-            self.alive[i] = shade_row(
+            let lanes = if self.use_lanes {
+                if self.lanes.nearly_full(scene) {
+                    self.lanes
+                        .flush(LaneWeighting::of(strategy), &mut self.shadow);
+                }
+                Some(&mut self.lanes)
+            } else {
+                None
+            };
+            let row = shade_row(
                 scene,
                 strategy,
                 policy,
                 i,
                 &s,
                 &mut self.paths,
+                &mut self.next,
                 &mut self.vertex,
                 &mut self.shadow,
+                lanes,
             );
+            self.dest[i] = row.unwrap_or(GONE);
         }
+    }
+
+    /// The end of a bounce: each shaded vertex's direct light β·Σ joins its path's radiance
+    /// (in `next` if the path goes on), the paths that ended hand their radiance to the
+    /// results (slots from `first`), and `next` becomes the wave.
+    fn finish_bounce(&mut self, first: u32) {
+        let (paths, next) = (&mut self.paths, &mut self.next);
+        for &row in &self.vertex.shaded {
+            let i = row as usize;
+            let direct = self.vertex.beta[i] * self.vertex.direct[i];
+            match self.dest[i] {
+                GONE => paths.radiance[i] += direct,
+                d => next.radiance[d as usize] += direct,
+            }
+        }
+        for (i, &d) in self.dest.iter().enumerate() {
+            if d == GONE {
+                self.results[(paths.slot[i] - first) as usize] = paths.radiance[i];
+            }
+        }
+        std::mem::swap(paths, next);
+        next.clear();
     }
 }

@@ -1,0 +1,388 @@
+//! Stage 3b: the light samples of the wave's diffuse vertices, valued by one column kernel.
+//!
+//! Shading picks each diffuse vertex's lights and points on them (scalar: random numbers, alias
+//! tables, mesh reads) and writes one lane per light sample into [`LightLanes`]. The value of a
+//! sample — direction, light pdf, Lambertian f, the MIS weight and f·cosθi·Le·w / p_light
+//! (Veach 1997, eq. 9.13 with the balance or power heuristic) — is then computed for all lanes at
+//! once by [`value_lanes`], a loop over plain f32 and f64 columns without branches or calls that
+//! the compiler turns into SIMD across samples (8 lanes with AVX2, 4 with SSE2). Its operations
+//! are those of [`crate::shading::light_sampling::sample_light`] for a diffuse BSDF, in the same
+//! order, so each lane's result is bit for bit the scalar one (IEEE operations are exact per lane
+//! whatever the vector width; Rust never contracts them into FMAs). Lanes that carry an estimate
+//! then queue their shadow ray.
+
+use super::shadow::ShadowQueue;
+use crate::shading::light_sampling::{LightSampleUniforms, heuristic, pick_lights};
+use crate::shading::surface::SurfaceHit;
+use crate::strategy::{DirectionSampling, Fault, Strategy};
+use core::f32::consts::FRAC_1_PI;
+use radiant_geometry::{assumed_error, shadow_ray_with_error};
+use radiant_sampling::mis::Heuristic;
+use radiant_sampling::sampler::Sampler;
+use radiant_scene::Scene;
+
+/// Lanes per kernel call; shading flushes the lanes before a vertex could overflow them.
+pub const LANES: usize = 256;
+
+/// What [`value_lanes`] reads: one entry per light sample (lane), `len` of them.
+///
+/// Invariant: lane `j < len` holds a sample of a diffuse vertex at which next-event estimation
+/// runs: its shading point `p` (with error bound `e`), viewer-side geometric normal `g`, shading
+/// frame `s`, `t`, `n`, the viewer's `wo.z` in that frame, the Lambertian `f = ρ/π`, the light
+/// point `l` with its front normal `m`, `pick_area` = P(pick) · (1/A), the light's radiance `le`
+/// and whether it is two-sided.
+#[derive(Clone, Debug)]
+pub struct LaneInputs {
+    /// Number of lanes in use.
+    pub len: usize,
+    /// The path's row in the wave.
+    pub row: [u32; LANES],
+    p: [[f32; LANES]; 3],
+    e: [[f32; LANES]; 3],
+    g: [[f32; LANES]; 3],
+    s: [[f32; LANES]; 3],
+    t: [[f32; LANES]; 3],
+    n: [[f32; LANES]; 3],
+    wo_z: [f32; LANES],
+    f: [[f32; LANES]; 3],
+    l: [[f32; LANES]; 3],
+    m: [[f32; LANES]; 3],
+    pick_area: [f32; LANES],
+    le: [[f32; LANES]; 3],
+    two_sided: [bool; LANES],
+}
+
+/// What [`value_lanes`] writes, lane for lane.
+#[derive(Clone, Debug)]
+pub struct LaneOutputs {
+    /// f·cosθi·Le·w / p_light per channel.
+    contribution: [[f32; LANES]; 3],
+    /// Whether the lane carries an estimate (the scalar code's `Some`).
+    valid: [bool; LANES],
+}
+
+/// The wave's light lanes: inputs, outputs and the strategy's choices the kernel needs.
+#[derive(Clone, Debug)]
+pub struct LightLanes {
+    /// The samples.
+    pub inputs: Box<LaneInputs>,
+    outputs: Box<LaneOutputs>,
+}
+
+impl Default for LightLanes {
+    fn default() -> Self {
+        let z = [[0.0; LANES]; 3];
+        Self {
+            inputs: Box::new(LaneInputs {
+                len: 0,
+                row: [0; LANES],
+                p: z,
+                e: z,
+                g: z,
+                s: z,
+                t: z,
+                n: z,
+                wo_z: [0.0; LANES],
+                f: z,
+                l: z,
+                m: z,
+                pick_area: [0.0; LANES],
+                le: z,
+                two_sided: [false; LANES],
+            }),
+            outputs: Box::new(LaneOutputs {
+                contribution: z,
+                valid: [false; LANES],
+            }),
+        }
+    }
+}
+
+/// How the kernel weighs a sample: the MIS heuristic (none: weight 1, light sampling alone) and
+/// whether the direction technique it competes with is uniform (density 1/2π) rather than the
+/// cosine density cosθi/π of the BSDF's own or cosine sampling.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct LaneWeighting {
+    heuristic: Option<Heuristic>,
+    uniform_directions: bool,
+}
+
+impl LaneWeighting {
+    /// The weighting of `strategy`.
+    pub fn of(strategy: &Strategy) -> Self {
+        Self {
+            heuristic: heuristic(strategy.direct),
+            uniform_directions: strategy.direction == DirectionSampling::Uniform,
+        }
+    }
+}
+
+impl LightLanes {
+    /// Whether the lanes can take the samples of any vertex of `scene` (one per light at most).
+    pub fn fit(scene: &Scene) -> bool {
+        scene.lights.len() <= LANES
+    }
+
+    /// Whether one more vertex's samples might not fit.
+    #[inline]
+    pub fn nearly_full(&self, scene: &Scene) -> bool {
+        self.inputs.len + scene.lights.len() > LANES
+    }
+
+    /// Picks the lights of diffuse vertex `s` (path row `row`) and a point on each, drawing from
+    /// `sampler` exactly what [`crate::shading::light_sampling::sample_lights`] draws, and writes
+    /// one lane per sample. The caller has checked that NEE runs at `s`, that `s` is diffuse with
+    /// `f = ρ/π`, and that the vertex fits ([`Self::nearly_full`]).
+    #[inline]
+    pub fn push_vertex(
+        &mut self,
+        scene: &Scene,
+        strategy: &Strategy,
+        row: u32,
+        s: &SurfaceHit,
+        f: glam::Vec3,
+        sampler: &mut impl Sampler,
+    ) {
+        let lanes = &mut *self.inputs;
+        pick_lights(
+            scene,
+            strategy,
+            sampler,
+            |light, pmf, u: &LightSampleUniforms| {
+                let lp = scene
+                    .lights
+                    .sample_point(&scene.mesh, light, u.triangle, u.point);
+                let pick = if strategy.fault == Fault::OmitPickProbability {
+                    1.0
+                } else {
+                    pmf as f32
+                };
+                let k = lanes.len;
+                assert!(k < LANES);
+                let li = light as usize;
+                lanes.row[k] = row;
+                let put = |c: &mut [[f32; LANES]; 3], v: glam::Vec3| {
+                    (c[0][k], c[1][k], c[2][k]) = (v.x, v.y, v.z);
+                };
+                put(&mut lanes.p, s.p);
+                put(&mut lanes.e, s.p_error);
+                put(&mut lanes.g, s.ng);
+                put(&mut lanes.s, s.frame.s);
+                put(&mut lanes.t, s.frame.t);
+                put(&mut lanes.n, s.frame.n);
+                put(&mut lanes.f, f);
+                put(&mut lanes.l, lp.p);
+                put(&mut lanes.m, lp.n);
+                put(&mut lanes.le, scene.lights.radiance[li]);
+                lanes.wo_z[k] = s.wo_local.z;
+                lanes.pick_area[k] = pick * lp.pdf_area;
+                lanes.two_sided[k] = scene.lights.two_sided[li];
+                lanes.len = k + 1;
+            },
+        );
+    }
+
+    /// Values every lane ([`value_lanes`]), queues the shadow rays of those that carry an
+    /// estimate (in lane order, so each path's samples keep their lights' order) and empties the
+    /// lanes.
+    pub fn flush(&mut self, weighting: LaneWeighting, queue: &mut ShadowQueue) {
+        let n = self.inputs.len;
+        value_lanes(&self.inputs, &mut self.outputs, weighting);
+        let (i, o) = (&*self.inputs, &*self.outputs);
+        for j in 0..n {
+            if !o.valid[j] {
+                continue;
+            }
+            let v = |c: &[[f32; LANES]; 3]| glam::Vec3::new(c[0][j], c[1][j], c[2][j]);
+            let (p, e, g, l, m) = (v(&i.p), v(&i.e), v(&i.g), v(&i.l), v(&i.m));
+            let ray = shadow_ray_with_error(p, e, g, l, assumed_error(l), m);
+            queue.push(i.row[j], ray, v(&o.contribution));
+        }
+        self.inputs.len = 0;
+    }
+}
+
+/// Values the lanes of `inputs` into `outputs` under `weighting`, choosing the widest SIMD the
+/// CPU has for the one loop ([`value_lanes_in`]).
+pub fn value_lanes(inputs: &LaneInputs, outputs: &mut LaneOutputs, weighting: LaneWeighting) {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU has AVX2 (checked just above), the only requirement of a
+        // `target_feature(enable = "avx2")` function; the function itself is safe code.
+        unsafe { value_lanes_avx2(inputs, outputs, weighting) };
+        return;
+    }
+    value_lanes_in(inputs, outputs, weighting);
+}
+
+/// [`value_lanes_in`] compiled for AVX2 (8 f32 lanes per instruction); the same operations.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn value_lanes_avx2(inputs: &LaneInputs, outputs: &mut LaneOutputs, weighting: LaneWeighting) {
+    value_lanes_in(inputs, outputs, weighting);
+}
+
+/// The kernel: for each lane, [`sample_light`](crate::shading::light_sampling::sample_light)'s
+/// arithmetic for a diffuse BSDF, each early return turned into a lane mask. The strategy's
+/// choices are constant over the loop, so each combination is its own loop.
+#[inline(always)]
+fn value_lanes_in(inputs: &LaneInputs, outputs: &mut LaneOutputs, weighting: LaneWeighting) {
+    let n = inputs.len;
+    match (weighting.heuristic, weighting.uniform_directions) {
+        (None, _) => lanes_loop::<0, false>(inputs, outputs, n),
+        (Some(Heuristic::Balance), false) => lanes_loop::<1, false>(inputs, outputs, n),
+        (Some(Heuristic::Balance), true) => lanes_loop::<1, true>(inputs, outputs, n),
+        (Some(Heuristic::Power), false) => lanes_loop::<2, false>(inputs, outputs, n),
+        (Some(Heuristic::Power), true) => lanes_loop::<2, true>(inputs, outputs, n),
+    }
+}
+
+/// The loop over lanes `0..n`: `H` is 0 (no MIS), 1 (balance) or 2 (power); `UNIFORM` says the
+/// direction technique's density is 1/2π.
+#[inline(always)]
+fn lanes_loop<const H: u8, const UNIFORM: bool>(i: &LaneInputs, o: &mut LaneOutputs, n: usize) {
+    for j in 0..n.min(LANES) {
+        // d = l − p, dist² = d·d, ωi = d / |d| (glam's operation order).
+        let d = [
+            i.l[0][j] - i.p[0][j],
+            i.l[1][j] - i.p[1][j],
+            i.l[2][j] - i.p[2][j],
+        ];
+        let dist_sq = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+        let r = dist_sq.sqrt();
+        let wi = [d[0] / r, d[1] / r, d[2] / r];
+        let dot =
+            |a: &[[f32; LANES]; 3], v: [f32; 3]| a[0][j] * v[0] + a[1][j] * v[1] + a[2][j] * v[2];
+        let above = dot(&i.g, wi) > 0.0;
+        // Le towards −ωi: two-sided, or the light's front faces the point.
+        let neg = [-wi[0], -wi[1], -wi[2]];
+        let emits = i.two_sided[j] | (dot(&i.m, neg) > 0.0);
+        let le = [
+            if emits { i.le[0][j] } else { 0.0 },
+            if emits { i.le[1][j] } else { 0.0 },
+            if emits { i.le[2][j] } else { 0.0 },
+        ];
+        let le_zero = le[0] == 0.0 && le[1] == 0.0 && le[2] == 0.0;
+        // area_to_solid_angle(pick·(1/A), dist², m·ωi).
+        let pick_area = i.pick_area[j];
+        let cos_light = dot(&i.m, wi);
+        let cos_abs = cos_light.abs();
+        let to_solid = pick_area * dist_sq / cos_abs;
+        let pdf_light = if !(pick_area > 0.0) | !(dist_sq > 0.0) | cos_light.is_nan() {
+            0.0
+        } else if cos_abs == 0.0 {
+            f32::INFINITY
+        } else {
+            to_solid
+        };
+        let pdf_ok = pdf_light > 0.0 && pdf_light.is_finite();
+        // cosθi = ωi·n in the shading frame; f = ρ/π above both horizons.
+        let cos = dot(&i.n, wi);
+        let f_on = i.wo_z[j] > 0.0 && cos > 0.0;
+        let f = [
+            if f_on { i.f[0][j] } else { 0.0 },
+            if f_on { i.f[1][j] } else { 0.0 },
+            if f_on { i.f[2][j] } else { 0.0 },
+        ];
+        let f_zero = f[0] == 0.0 && f[1] == 0.0 && f[2] == 0.0;
+        let w = match H {
+            0 => 1.0,
+            _ => {
+                let pdf_dir = if UNIFORM {
+                    if cos >= 0.0 { 0.5 * FRAC_1_PI } else { 0.0 }
+                } else {
+                    cos.max(0.0) * FRAC_1_PI
+                };
+                weight2_lane::<H>(pdf_light, pdf_dir)
+            }
+        };
+        let scale = cos * w / pdf_light;
+        let c = [
+            f[0] * le[0] * scale,
+            f[1] * le[1] * scale,
+            f[2] * le[2] * scale,
+        ];
+        let finite = c[0].is_finite() && c[1].is_finite() && c[2].is_finite();
+        o.contribution[0][j] = c[0];
+        o.contribution[1][j] = c[1];
+        o.contribution[2][j] = c[2];
+        o.valid[j] = above & !le_zero & pdf_ok & (cos > 0.0) & !f_zero & finite;
+    }
+}
+
+/// [`radiant_sampling::mis::weight2`] of `a` against `b` without branches: `H` = 1 balance,
+/// 2 power. The same f64 operations as the general `mis_weight` on two one-sample techniques
+/// (Veach 1997, eqs. 9.4 and 9.8): each density scaled by the larger, infinite densities sharing
+/// the weight, and 0 when neither is positive.
+#[inline(always)]
+fn weight2_lane<const H: u8>(a: f32, b: f32) -> f32 {
+    let raw = |p: f32| {
+        let p = p as f64;
+        if p > 0.0 { p * 1.0 } else { 0.0 }
+    };
+    let (ra, rb) = (raw(a), raw(b));
+    let max = f64::max(f64::max(0.0, ra), rb);
+    let infinite = max == f64::INFINITY;
+    let term = |r: f64| {
+        let x = if infinite {
+            f64::from(u8::from(r == f64::INFINITY))
+        } else if max > 0.0 {
+            r / max
+        } else {
+            0.0
+        };
+        if H == 2 { x * x } else { x }
+    };
+    let (ta, tb) = (term(ra), term(rb));
+    let total = -0.0 + ta + tb;
+    if total > 0.0 {
+        (ta / total) as f32
+    } else {
+        0.0
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use radiant_sampling::mis::weight2;
+
+    #[test]
+    fn the_lane_weight_is_the_general_weight_bit_for_bit() {
+        let values = [
+            0.0,
+            -1.0,
+            f32::NAN,
+            f32::from_bits(1),
+            f32::MIN_POSITIVE,
+            1e-30,
+            0.3,
+            1.0,
+            7.5,
+            1e30,
+            f32::MAX,
+            f32::INFINITY,
+        ];
+        for &a in &values {
+            for &b in &values {
+                let balance = weight2(Heuristic::Balance, a, b);
+                let power = weight2(Heuristic::Power, a, b);
+                assert_eq!(
+                    weight2_lane::<1>(a, b).to_bits(),
+                    balance.to_bits(),
+                    "{a} {b}"
+                );
+                assert_eq!(
+                    weight2_lane::<2>(a, b).to_bits(),
+                    power.to_bits(),
+                    "{a} {b}"
+                );
+            }
+        }
+        // Negative control: the two heuristics differ, so the comparison can fail.
+        assert_ne!(
+            weight2_lane::<1>(0.3, 1.0),
+            weight2(Heuristic::Power, 0.3, 1.0)
+        );
+    }
+}
