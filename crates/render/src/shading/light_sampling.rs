@@ -162,14 +162,30 @@ pub fn sample_lights(
     if !uses_light_sampling(scene, strategy, s) {
         return;
     }
-    pick_lights(scene, strategy, sampler, |light, pmf, u| {
+    let mut one = |light: u32, pmf: f64, u: &LightSampleUniforms| {
         if let Some(ls) = sample_light(scene, strategy, s, light, pmf, u) {
             emit(ls);
         }
-    });
+    };
+    let first = LightSampleUniforms::draw(sampler);
+    match lights_to_sample(scene, strategy, first.select) {
+        LightPicks::One(l, pmf) => one(l, pmf, &first),
+        LightPicks::All(n) => {
+            for l in 0..n {
+                let u = if l == 0 {
+                    first
+                } else {
+                    LightSampleUniforms::draw(sampler)
+                };
+                one(l, 1.0, &u);
+            }
+        }
+    }
 }
 
-/// The lights one NEE vertex samples and their uniforms, as [`sample_lights`] draws them:
+/// The lights one NEE vertex samples and their uniforms, drawn as [`sample_lights`] draws them
+/// (the same control flow, kept separate because routing `sample_lights` through it cost the
+/// loop integrator 0.6 M instructions in 98 M on the Cornell box, in callgrind):
 /// `each(light, pick_pmf, uniforms)` is called per sampled light, lights in increasing order for
 /// `LightSelection::All` (the caller has checked [`uses_light_sampling`]).
 #[inline]

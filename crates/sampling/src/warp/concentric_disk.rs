@@ -1,24 +1,32 @@
 //! Shirley–Chiu concentric mapping of the square to the unit disk.
 
-use core::f32::consts::{FRAC_1_PI, FRAC_PI_2, FRAC_PI_4};
+use super::quarter_sin_cos::quarter_sin_cos;
+use core::f32::consts::{FRAC_1_PI, FRAC_PI_4};
 use glam::Vec2;
 
 /// A point uniformly distributed on the unit disk by the concentric map, which keeps
 /// neighbouring squares neighbouring (Shirley & Chiu 1997, "A Low Distortion Map Between Disk and
 /// Square"; pbrt-v4 §A.5.1).
+///
+/// The angle is θ = π/4 · y/x where |x| > |y| and π/2 − φ with φ = π/4 · x/y otherwise; there
+/// sin θ = cos φ and cos θ = sin φ, so one [`quarter_sin_cos`] on [−π/4, π/4] serves both, and
+/// the body has no branch or call (the wavefront integrator runs it SIMD across paths).
 #[inline]
 pub fn sample_concentric_disk(u: Vec2) -> Vec2 {
     let o = 2.0 * u - Vec2::ONE;
-    if o.x == 0.0 && o.y == 0.0 {
-        return Vec2::ZERO;
-    }
-    let (r, theta) = if o.x.abs() > o.y.abs() {
+    let x_major = o.x.abs() > o.y.abs();
+    let (r, phi) = if x_major {
         (o.x, FRAC_PI_4 * (o.y / o.x))
     } else {
-        (o.y, FRAC_PI_2 - FRAC_PI_4 * (o.x / o.y))
+        (o.y, FRAC_PI_4 * (o.x / o.y))
     };
-    let (s, c) = theta.sin_cos();
-    Vec2::new(r * c, r * s)
+    let (s, c) = quarter_sin_cos(phi);
+    let (sin_theta, cos_theta) = if x_major { (s, c) } else { (c, s) };
+    if o.x == 0.0 && o.y == 0.0 {
+        Vec2::ZERO
+    } else {
+        Vec2::new(r * cos_theta, r * sin_theta)
+    }
 }
 
 /// Density of [`sample_concentric_disk`] per unit area: 1/π inside the unit disk, 0 outside.

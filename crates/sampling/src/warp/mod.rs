@@ -9,6 +9,7 @@
 
 mod concentric_disk;
 mod cosine_hemisphere;
+mod quarter_sin_cos;
 mod spherical;
 mod uniform_cone;
 mod uniform_hemisphere;
@@ -19,6 +20,7 @@ pub use concentric_disk::{concentric_disk_pdf, invert_concentric_disk, sample_co
 pub use cosine_hemisphere::{
     cosine_hemisphere_pdf, invert_cosine_hemisphere, sample_cosine_hemisphere,
 };
+pub use quarter_sin_cos::quarter_sin_cos;
 pub use spherical::{phi_to_unit, spherical_direction};
 pub use uniform_cone::{invert_uniform_cone, sample_uniform_cone, uniform_cone_pdf};
 pub use uniform_hemisphere::{

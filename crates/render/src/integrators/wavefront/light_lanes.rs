@@ -11,24 +11,27 @@
 //! whatever the vector width; Rust never contracts them into FMAs). Lanes that carry an estimate
 //! then queue their shadow ray.
 
+use super::offset_lanes::{facing_lane, offset_lane};
 use super::shadow::ShadowQueue;
 use crate::shading::light_sampling::{LightSampleUniforms, heuristic, pick_lights};
 use crate::shading::surface::SurfaceHit;
 use crate::strategy::{DirectionSampling, Fault, Strategy};
 use core::f32::consts::FRAC_1_PI;
-use radiant_geometry::{assumed_error, shadow_ray_with_error};
+use radiant_geometry::{Ray, SHADOW_EPSILON, gamma};
 use radiant_sampling::mis::Heuristic;
 use radiant_sampling::sampler::Sampler;
 use radiant_scene::Scene;
 
-/// Lanes per kernel call; shading flushes the lanes before a vertex could overflow them.
+/// Lanes per kernel call (a multiple of 8); shading flushes the lanes before a vertex could
+/// overflow them.
 pub const LANES: usize = 256;
+const _: () = assert!(LANES.is_multiple_of(8));
 
 /// What [`value_lanes`] reads: one entry per light sample (lane), `len` of them.
 ///
 /// Invariant: lane `j < len` holds a sample of a diffuse vertex at which next-event estimation
 /// runs: its shading point `p` (with error bound `e`), viewer-side geometric normal `g`, shading
-/// frame `s`, `t`, `n`, the viewer's `wo.z` in that frame, the Lambertian `f = ρ/π`, the light
+/// normal `n`, the viewer's `wo.z` in the shading frame, the Lambertian `f = ρ/π`, the light
 /// point `l` with its front normal `m`, `pick_area` = P(pick) · (1/A), the light's radiance `le`
 /// and whether it is two-sided.
 #[derive(Clone, Debug)]
@@ -40,8 +43,6 @@ pub struct LaneInputs {
     p: [[f32; LANES]; 3],
     e: [[f32; LANES]; 3],
     g: [[f32; LANES]; 3],
-    s: [[f32; LANES]; 3],
-    t: [[f32; LANES]; 3],
     n: [[f32; LANES]; 3],
     wo_z: [f32; LANES],
     f: [[f32; LANES]; 3],
@@ -59,6 +60,10 @@ pub struct LaneOutputs {
     contribution: [[f32; LANES]; 3],
     /// Whether the lane carries an estimate (the scalar code's `Some`).
     valid: [bool; LANES],
+    /// The shadow ray's origin: p moved off its surface towards the light.
+    origin: [[f32; LANES]; 3],
+    /// The shadow ray's direction: to the light point moved off the light, unnormalised.
+    direction: [[f32; LANES]; 3],
 }
 
 /// The wave's light lanes: inputs, outputs and the strategy's choices the kernel needs.
@@ -79,8 +84,6 @@ impl Default for LightLanes {
                 p: z,
                 e: z,
                 g: z,
-                s: z,
-                t: z,
                 n: z,
                 wo_z: [0.0; LANES],
                 f: z,
@@ -93,6 +96,8 @@ impl Default for LightLanes {
             outputs: Box::new(LaneOutputs {
                 contribution: z,
                 valid: [false; LANES],
+                origin: z,
+                direction: z,
             }),
         }
     }
@@ -167,8 +172,6 @@ impl LightLanes {
                 put(&mut lanes.p, s.p);
                 put(&mut lanes.e, s.p_error);
                 put(&mut lanes.g, s.ng);
-                put(&mut lanes.s, s.frame.s);
-                put(&mut lanes.t, s.frame.t);
                 put(&mut lanes.n, s.frame.n);
                 put(&mut lanes.f, f);
                 put(&mut lanes.l, lp.p);
@@ -189,13 +192,12 @@ impl LightLanes {
         let n = self.inputs.len;
         value_lanes(&self.inputs, &mut self.outputs, weighting);
         let (i, o) = (&*self.inputs, &*self.outputs);
-        for j in 0..n {
+        for j in 0..n.min(LANES) {
             if !o.valid[j] {
                 continue;
             }
             let v = |c: &[[f32; LANES]; 3]| glam::Vec3::new(c[0][j], c[1][j], c[2][j]);
-            let (p, e, g, l, m) = (v(&i.p), v(&i.e), v(&i.g), v(&i.l), v(&i.m));
-            let ray = shadow_ray_with_error(p, e, g, l, assumed_error(l), m);
+            let ray = Ray::with_interval(v(&o.origin), v(&o.direction), 0.0, 1.0 - SHADOW_EPSILON);
             queue.push(i.row[j], ray, v(&o.contribution));
         }
         self.inputs.len = 0;
@@ -241,7 +243,9 @@ fn value_lanes_in(inputs: &LaneInputs, outputs: &mut LaneOutputs, weighting: Lan
 /// direction technique's density is 1/2π.
 #[inline(always)]
 fn lanes_loop<const H: u8, const UNIFORM: bool>(i: &LaneInputs, o: &mut LaneOutputs, n: usize) {
-    for j in 0..n.min(LANES) {
+    // Whole vectors only: lanes past `n` hold stale but harmless values (no operation here can
+    // fault), and their results are never read; a scalar remainder loop would cost more.
+    for j in 0..n.next_multiple_of(8).min(LANES) {
         // d = l − p, dist² = d·d, ωi = d / |d| (glam's operation order).
         let d = [
             i.l[0][j] - i.p[0][j],
@@ -307,6 +311,26 @@ fn lanes_loop<const H: u8, const UNIFORM: bool>(i: &LaneInputs, o: &mut LaneOutp
         o.contribution[1][j] = c[1];
         o.contribution[2][j] = c[2];
         o.valid[j] = above & !le_zero & pdf_ok & (cos > 0.0) & !f_zero & finite;
+        // shadow_ray_with_error(p, e, g, l, γ7·|l|, m): each normal turned towards the other
+        // end, the origin moved off the surface, then the target off the light towards it.
+        let g = [i.g[0][j], i.g[1][j], i.g[2][j]];
+        let p = [i.p[0][j], i.p[1][j], i.p[2][j]];
+        let e = [i.e[0][j], i.e[1][j], i.e[2][j]];
+        let origin = offset_lane(p, e, facing_lane(g, d));
+        let l = [i.l[0][j], i.l[1][j], i.l[2][j]];
+        let m = [i.m[0][j], i.m[1][j], i.m[2][j]];
+        let gamma7 = gamma(7);
+        let le_err = [
+            gamma7 * l[0].abs(),
+            gamma7 * l[1].abs(),
+            gamma7 * l[2].abs(),
+        ];
+        let back = [origin[0] - l[0], origin[1] - l[1], origin[2] - l[2]];
+        let target = offset_lane(l, le_err, facing_lane(m, back));
+        for k in 0..3 {
+            o.origin[k][j] = origin[k];
+            o.direction[k][j] = target[k] - origin[k];
+        }
     }
 }
 

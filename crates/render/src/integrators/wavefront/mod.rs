@@ -34,8 +34,10 @@
 pub mod buckets;
 pub mod budget;
 pub mod camera;
+pub mod continue_lanes;
 pub mod emission;
 pub mod light_lanes;
+pub mod offset_lanes;
 pub mod paths;
 pub mod shade;
 pub mod shadow;

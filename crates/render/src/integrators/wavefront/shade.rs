@@ -2,6 +2,7 @@
 //! then the continuation direction, throughput update and Russian roulette, all through the
 //! shared scalar dispatch on the material kind (so every kind is handled).
 
+use super::continue_lanes::ContinueLanes;
 use super::light_lanes::LightLanes;
 use super::paths::PathColumns;
 use super::shadow::ShadowQueue;
@@ -38,13 +39,27 @@ impl VertexColumns {
     }
 }
 
+/// The lanes diffuse vertices are valued in (see [`shade_row`]).
+#[derive(Clone, Debug, Default)]
+pub struct DiffuseLanes {
+    /// Light samples.
+    pub light: LightLanes,
+    /// Continuations.
+    pub next: ContinueLanes,
+    /// Whether continuations go to `next` (not when directions are sampled uniformly, which is
+    /// not the Lambertian BSDF's own sampling).
+    pub continue_in_lanes: bool,
+}
+
 /// Shades path `i` of `paths` at `s`: queues its light samples, then samples the continuation
 /// (the loop integrator's second half of a bounce, operation for operation, drawing the same
 /// numbers from the path's stream). A path that goes on is appended to `next` with its next
 /// ray, throughput, depth and MIS state; returns its row there, `None` if the path ends.
 ///
 /// With `lanes` (the caller has made room for one vertex), a diffuse vertex's light samples go
-/// to the lanes, to be valued by their kernel; other vertices value theirs here.
+/// to the light lanes and (unless directions are sampled uniformly) its continuation to the
+/// continuation lanes, to be valued by their kernels; the function then returns `None` and the
+/// continuation lanes set the path's row later. Other vertices are valued here.
 #[allow(clippy::too_many_arguments)]
 #[inline]
 pub fn shade_row(
@@ -57,19 +72,25 @@ pub fn shade_row(
     next: &mut PathColumns,
     vertex: &mut VertexColumns,
     queue: &mut ShadowQueue,
-    lanes: Option<&mut LightLanes>,
+    lanes: Option<&mut DiffuseLanes>,
 ) -> Option<u32> {
     vertex.beta[i] = paths.beta[i];
     vertex.direct[i] = Vec3::ZERO;
     vertex.shaded.push(i as u32);
     let sampler = &mut paths.sampler[i];
     match lanes {
-        Some(lanes)
-            if s.material.kind == MaterialKind::Diffuse
-                && uses_light_sampling(scene, strategy, s) =>
-        {
+        Some(lanes) if s.material.kind == MaterialKind::Diffuse => {
             let rho = scene.materials.diffuse[s.material.index as usize].albedo;
-            lanes.push_vertex(scene, strategy, i as u32, s, rho * FRAC_1_PI, sampler);
+            if uses_light_sampling(scene, strategy, s) {
+                let f = rho * FRAC_1_PI;
+                lanes
+                    .light
+                    .push_vertex(scene, strategy, i as u32, s, f, sampler);
+            }
+            if lanes.continue_in_lanes {
+                lanes.next.push_vertex(paths, i, s, rho);
+                return None;
+            }
         }
         _ => sample_lights(scene, strategy, s, sampler, |ls| {
             queue.push(i as u32, light_shadow_ray(s, &ls), ls.contribution);

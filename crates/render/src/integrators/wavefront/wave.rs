@@ -7,10 +7,12 @@ use super::camera::refill;
 use super::emission::{add_background, add_emission};
 use super::light_lanes::{LaneWeighting, LightLanes};
 use super::paths::PathColumns;
+use super::shade::DiffuseLanes;
 use super::shade::{VertexColumns, shade_row};
 use super::shadow::ShadowQueue;
 use super::trace::trace_closest;
 use crate::shading::triangle_facts::TriangleTable;
+use crate::strategy::DirectionSampling;
 use crate::strategy::Strategy;
 use glam::Vec3;
 use radiant_geometry::HitBatch;
@@ -42,8 +44,8 @@ pub struct Wave {
     buckets: KindBuckets,
     /// Whether the scene has more than one material kind, so hits are bucketed.
     bucketed: bool,
-    /// The light samples of diffuse vertices, valued by one kernel per batch.
-    lanes: LightLanes,
+    /// The light samples and continuations of diffuse vertices, valued by kernels per batch.
+    lanes: DiffuseLanes,
     /// Whether the scene's vertices fit the lanes (at most [`super::light_lanes::LANES`]
     /// lights), so diffuse vertices use them.
     use_lanes: bool,
@@ -71,6 +73,7 @@ impl Wave {
         self.triangles.begin(scene);
         self.bucketed = scene.materials.kinds_present().len() > 1;
         self.use_lanes = LightLanes::fit(scene);
+        self.lanes.continue_in_lanes = strategy.direction != DirectionSampling::Uniform;
         let first = slots.start;
         let mut pending = slots;
         loop {
@@ -114,8 +117,7 @@ impl Wave {
                     _ => self.shade_hit(scene, strategy, policy, i),
                 }
             }
-            self.lanes
-                .flush(LaneWeighting::of(strategy), &mut self.shadow);
+            self.flush_lanes(strategy, policy);
             return;
         }
         let (triangles, paths) = (&mut self.triangles, &mut self.paths);
@@ -129,8 +131,18 @@ impl Wave {
             let i = self.buckets.order[k] as usize;
             self.shade_hit(scene, strategy, policy, i);
         }
-        self.lanes
+        self.flush_lanes(strategy, policy);
+    }
+
+    /// Values what the lanes hold: light samples into the shadow queue, continuations into the
+    /// next bounce's rows.
+    fn flush_lanes(&mut self, strategy: &Strategy, policy: RoulettePolicy) {
+        let lanes = &mut self.lanes;
+        lanes
+            .light
             .flush(LaneWeighting::of(strategy), &mut self.shadow);
+        let (paths, next) = (&mut self.paths, &mut self.next);
+        lanes.next.flush(policy, paths, next, &mut self.dest);
     }
 
     /// Emission and shading of hit row `i`.
@@ -147,9 +159,9 @@ impl Wave {
             .surface_hit(scene, self.paths.direction(i), &hit);
         if add_emission(scene, strategy, &mut self.paths, i, &s) {
             let lanes = if self.use_lanes {
-                if self.lanes.nearly_full(scene) {
-                    self.lanes
-                        .flush(LaneWeighting::of(strategy), &mut self.shadow);
+                if self.lanes.light.nearly_full(scene) {
+                    let weighting = LaneWeighting::of(strategy);
+                    self.lanes.light.flush(weighting, &mut self.shadow);
                 }
                 Some(&mut self.lanes)
             } else {

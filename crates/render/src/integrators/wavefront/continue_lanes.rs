@@ -1,0 +1,253 @@
+//! Stage 3c: the continuation of the wave's diffuse vertices, valued by one column kernel.
+//!
+//! Shading draws each diffuse vertex's two direction uniforms (after its light samples, as the
+//! loop integrator draws them) and writes one lane per vertex into [`ContinueLanes`]. One loop
+//! over the lanes then does [`crate::shading::continuation::continue_path`]'s arithmetic for a
+//! Lambertian BSDF (pbrt-v4 §13.4.2–13.4.3): Malley's cosine-weighted direction through the
+//! concentric disk (whose sin and cos are polynomials, [`radiant_sampling::warp::quarter_sin_cos`],
+//! so the loop has no call), the frame to world, the side test, β·ρ, the roulette survival
+//! probability and the offset origin. It has no branches, so the compiler runs it SIMD across
+//! vertices, with each lane's IEEE operations those of the scalar code in the same order (the
+//! same bits). A scalar pass then draws the roulette number of each vertex whose sample stands,
+//! exactly when the scalar code draws it, and appends the survivors to the next bounce's rows.
+
+use super::offset_lanes::offset_lane;
+use super::paths::PathColumns;
+use super::wave::WAVE_SIZE;
+use crate::shading::surface::SurfaceHit;
+use glam::{Vec2, Vec3};
+use radiant_geometry::Ray;
+use radiant_sampling::frame::Frame;
+use radiant_sampling::roulette::{RoulettePolicy, survival_from, survives};
+use radiant_sampling::sampler::Sampler;
+use radiant_sampling::warp::{cosine_hemisphere_pdf, sample_cosine_hemisphere};
+use radiant_scene::bsdf::Diffuse;
+
+/// Lanes: one per path of a wave, so a bounce never overflows them (a multiple of 8).
+const LANES: usize = WAVE_SIZE;
+const _: () = assert!(LANES.is_multiple_of(8));
+
+/// Three columns of one vector quantity.
+type Col3 = [[f32; LANES]; 3];
+
+/// What the kernel reads, one lane per diffuse vertex, `len` of them.
+///
+/// Invariant: lane `j < len` is path `row[j]` at a diffuse vertex: direction uniforms `u`, the
+/// shading frame `s`, `t`, `n`, the viewer-side geometric normal `g`, the point `p` with its
+/// error bound `e`, the viewer's `wo.z` in the shading frame, the albedo ρ, the throughput β and
+/// the depth of the segment just traced.
+#[derive(Clone, Debug)]
+struct Inputs {
+    len: usize,
+    row: [u32; LANES],
+    u: [[f32; LANES]; 2],
+    s: Col3,
+    t: Col3,
+    n: Col3,
+    g: Col3,
+    p: Col3,
+    e: Col3,
+    wo_z: [f32; LANES],
+    albedo: Col3,
+    beta: Col3,
+    depth: [u32; LANES],
+}
+
+/// What the kernel writes, lane for lane.
+#[derive(Clone, Debug)]
+struct Outputs {
+    /// Whether the sample stands before roulette (sampled, on the viewer's side, ρ ≠ 0).
+    stands: [bool; LANES],
+    /// ωi (world).
+    wi: Col3,
+    /// Its solid-angle density cosθi/π.
+    pdf: [f32; LANES],
+    /// Roulette's survival probability q.
+    q: [f32; LANES],
+    /// β·ρ / q, the throughput if the path survives.
+    beta: Col3,
+    /// The next ray's origin, off the surface on the viewer's side.
+    origin: Col3,
+}
+
+/// The wave's continuation lanes.
+#[derive(Clone, Debug)]
+pub struct ContinueLanes {
+    inputs: Box<Inputs>,
+    outputs: Box<Outputs>,
+}
+
+impl Default for ContinueLanes {
+    fn default() -> Self {
+        let z = [[0.0; LANES]; 3];
+        Self {
+            inputs: Box::new(Inputs {
+                len: 0,
+                row: [0; LANES],
+                u: [[0.0; LANES]; 2],
+                s: z,
+                t: z,
+                n: z,
+                g: z,
+                p: z,
+                e: z,
+                wo_z: [0.0; LANES],
+                albedo: z,
+                beta: z,
+                depth: [0; LANES],
+            }),
+            outputs: Box::new(Outputs {
+                stands: [false; LANES],
+                wi: z,
+                pdf: [0.0; LANES],
+                q: [0.0; LANES],
+                beta: z,
+                origin: z,
+            }),
+        }
+    }
+}
+
+impl ContinueLanes {
+    /// Draws the direction uniforms of path `row` (of `paths`) at diffuse vertex `s` with
+    /// albedo `albedo` and writes its lane.
+    #[inline]
+    pub fn push_vertex(
+        &mut self,
+        paths: &mut PathColumns,
+        row: usize,
+        s: &SurfaceHit,
+        albedo: Vec3,
+    ) {
+        let u = paths.sampler[row].next_2d();
+        let (beta, depth) = (paths.beta[row], paths.depth[row]);
+        let l = &mut *self.inputs;
+        let k = l.len;
+        assert!(k < LANES);
+        let put = |c: &mut Col3, v: Vec3| (c[0][k], c[1][k], c[2][k]) = (v.x, v.y, v.z);
+        l.row[k] = row as u32;
+        (l.u[0][k], l.u[1][k]) = (u.x, u.y);
+        put(&mut l.s, s.frame.s);
+        put(&mut l.t, s.frame.t);
+        put(&mut l.n, s.frame.n);
+        put(&mut l.g, s.ng);
+        put(&mut l.p, s.p);
+        put(&mut l.e, s.p_error);
+        put(&mut l.albedo, albedo);
+        put(&mut l.beta, beta);
+        l.wo_z[k] = s.wo_local.z;
+        l.depth[k] = depth;
+        l.len = k + 1;
+    }
+
+    /// Values every lane under `policy`, plays roulette for those whose sample stands (one
+    /// number from the path's stream each, in lane order), appends the survivors to `next`
+    /// with `dest[row]` set to their new row, and empties the lanes.
+    pub fn flush(
+        &mut self,
+        policy: RoulettePolicy,
+        paths: &mut PathColumns,
+        next: &mut PathColumns,
+        dest: &mut [u32],
+    ) {
+        let n = self.inputs.len;
+        continue_lanes(&self.inputs, &mut self.outputs, policy);
+        let (i, o) = (&*self.inputs, &*self.outputs);
+        for j in 0..n.min(LANES) {
+            if !o.stands[j] {
+                continue;
+            }
+            let row = i.row[j] as usize;
+            if !survives(o.q[j], paths.sampler[row].next_1d()) {
+                continue;
+            }
+            let v = |c: &Col3| Vec3::new(c[0][j], c[1][j], c[2][j]);
+            let ray = Ray::new(v(&o.origin), v(&o.wi));
+            let p = v(&i.p);
+            dest[row] = next.push_continued(paths, row, &ray, v(&o.beta), o.pdf[j], false, p);
+        }
+        self.inputs.len = 0;
+    }
+}
+
+/// The kernel over the lanes, compiled for AVX2 when the CPU has it (8 f32 lanes per
+/// instruction), else for the baseline SSE2 (4).
+fn continue_lanes(i: &Inputs, o: &mut Outputs, policy: RoulettePolicy) {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU has AVX2 (checked just above), the only requirement of a
+        // `target_feature(enable = "avx2")` function; the function itself is safe code.
+        unsafe { continue_lanes_avx2(i, o, policy) };
+        return;
+    }
+    continue_lanes_loop(i, o, policy);
+}
+
+/// [`continue_lanes_loop`] compiled for AVX2; the same operations.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn continue_lanes_avx2(i: &Inputs, o: &mut Outputs, policy: RoulettePolicy) {
+    continue_lanes_loop(i, o, policy);
+}
+
+/// One loop per roulette policy (a `match` inside the loop keeps it from vectorising).
+#[inline(always)]
+fn continue_lanes_loop(i: &Inputs, o: &mut Outputs, policy: RoulettePolicy) {
+    match policy {
+        RoulettePolicy::Off => lanes_loop::<0>(i, o, 0),
+        RoulettePolicy::Reflectance => lanes_loop::<1>(i, o, 0),
+        RoulettePolicy::SampledDirection => lanes_loop::<2>(i, o, 0),
+        RoulettePolicy::Throughput { start_depth } => lanes_loop::<3>(i, o, start_depth),
+    }
+}
+
+/// For each lane, `continue_path` for a Lambertian BSDF sampled by its own (cosine) density up
+/// to the roulette number: the scalar code's early returns are the mask `stands`. `P` is the
+/// roulette policy (0 off, 1 reflectance, 2 sampled direction, 3 throughput from
+/// `start_depth`), with [`RoulettePolicy::survival`]'s operations.
+#[inline(always)]
+fn lanes_loop<const P: u8>(i: &Inputs, o: &mut Outputs, start_depth: u32) {
+    // Whole vectors only: lanes past `len` hold stale but harmless values (no operation here can
+    // fault), and their results are never read; a scalar remainder loop would cost more.
+    for j in 0..i.len.next_multiple_of(8).min(LANES) {
+        let v = |c: &Col3| Vec3::new(c[0][j], c[1][j], c[2][j]);
+        // Diffuse::sample: Malley's method; None below the horizon or for a zero pdf.
+        let wi_local = sample_cosine_hemisphere(Vec2::new(i.u[0][j], i.u[1][j]));
+        let pdf = cosine_hemisphere_pdf(wi_local);
+        let wo_z = i.wo_z[j];
+        let sampled = wo_z > 0.0 && pdf > 0.0;
+        // exit_side: a reflection (z ≥ 0 here) must leave on the viewer's side of ng.
+        let frame = Frame {
+            s: v(&i.s),
+            t: v(&i.t),
+            n: v(&i.n),
+        };
+        let wi = frame.to_world(wi_local);
+        let ng = v(&i.g);
+        let exits = !(wi_local.z < 0.0) && wi.dot(ng) > 0.0;
+        // The weight f·cos/pdf is exactly ρ; roulette reads ρ, the weight and β·ρ.
+        let albedo = v(&i.albedo);
+        let beta = v(&i.beta) * albedo;
+        let q = match P {
+            0 => 1.0,
+            1 => survival_from(
+                Diffuse { albedo }
+                    .albedo(Vec3::new(0.0, 0.0, wo_z))
+                    .max_element(),
+            ),
+            2 => survival_from(albedo.max_element()),
+            _ if i.depth[j] >= start_depth => survival_from(beta.max_element()),
+            _ => 1.0,
+        };
+        o.stands[j] = sampled & exits & (albedo != Vec3::ZERO);
+        let origin = offset_lane(v(&i.p).into(), v(&i.e).into(), ng.into());
+        let beta_q = beta / q;
+        for k in 0..3 {
+            o.wi[k][j] = wi[k];
+            o.beta[k][j] = beta_q[k];
+            o.origin[k][j] = origin[k];
+        }
+        o.pdf[j] = pdf;
+        o.q[j] = q;
+    }
+}
