@@ -16,7 +16,6 @@ use super::paths::PathColumns;
 use super::wave::WAVE_SIZE;
 use crate::shading::surface::SurfaceHit;
 use glam::{Vec2, Vec3};
-use radiant_geometry::Ray;
 use radiant_sampling::frame::Frame;
 use radiant_sampling::roulette::{RoulettePolicy, survival_from, survives};
 use radiant_sampling::sampler::Sampler;
@@ -153,21 +152,57 @@ impl ContinueLanes {
         let n = self.inputs.len;
         continue_lanes(&self.inputs, &mut self.outputs, policy);
         let (i, o) = (&*self.inputs, &*self.outputs);
+        let mut kept = [0u8; LANES];
+        let mut m = 0;
         for j in 0..n.min(LANES) {
-            if !o.stands[j] {
-                continue;
+            if o.stands[j] && survives(o.q[j], paths.sampler[i.row[j] as usize].next_1d()) {
+                kept[m] = j as u8;
+                m += 1;
             }
-            let row = i.row[j] as usize;
-            if !survives(o.q[j], paths.sampler[row].next_1d()) {
-                continue;
-            }
-            let v = |c: &Col3| Vec3::new(c[0][j], c[1][j], c[2][j]);
-            let ray = Ray::new(v(&o.origin), v(&o.wi));
-            let p = v(&i.p);
-            dest[row] = next.push_continued(paths, row, &ray, v(&o.beta), o.pdf[j], false, p);
         }
+        append_survivors(i, o, &kept[..m], paths, next, dest);
         self.inputs.len = 0;
     }
+}
+
+/// Appends the paths of lanes `kept` to `next`, column by column (one `extend` per column: no
+/// capacity check per value), as [`PathColumns::push_continued`] would row by row: the ray from
+/// the offset origin along ωi, β·ρ/q, the density of ωi (not a delta), the vertex; slot,
+/// radiance and stream carried over, depth + 1. Sets `dest[row]` to each path's new row.
+fn append_survivors(
+    i: &Inputs,
+    o: &Outputs,
+    kept: &[u8],
+    paths: &PathColumns,
+    next: &mut PathColumns,
+    dest: &mut [u32],
+) {
+    let base = next.len();
+    let lanes = || kept.iter().map(|&j| j as usize);
+    let rows = || lanes().map(|j| i.row[j] as usize);
+    for (k, row) in rows().enumerate() {
+        dest[row] = (base + k) as u32;
+    }
+    let v = |c: &Col3, j: usize| Vec3::new(c[0][j], c[1][j], c[2][j]);
+    let r = &mut next.rays;
+    for (column, c) in [&mut r.ox, &mut r.oy, &mut r.oz].into_iter().zip(&o.origin) {
+        column.extend(lanes().map(|j| c[j]));
+    }
+    for (column, c) in [&mut r.dx, &mut r.dy, &mut r.dz].into_iter().zip(&o.wi) {
+        column.extend(lanes().map(|j| c[j]));
+    }
+    // Ray::new's interval.
+    r.tmin.extend(lanes().map(|_| 0.0));
+    r.tmax.extend(lanes().map(|_| f32::INFINITY));
+    next.beta.extend(lanes().map(|j| v(&o.beta, j)));
+    next.radiance.extend(rows().map(|row| paths.radiance[row]));
+    next.slot.extend(rows().map(|row| paths.slot[row]));
+    next.depth.extend(rows().map(|row| paths.depth[row] + 1));
+    next.prev_pdf.extend(lanes().map(|j| o.pdf[j]));
+    next.prev_delta.extend(lanes().map(|_| false));
+    next.prev_p.extend(lanes().map(|j| v(&i.p, j)));
+    next.sampler
+        .extend(rows().map(|row| paths.sampler[row].clone()));
 }
 
 /// The kernel over the lanes, compiled for AVX2 when the CPU has it (8 f32 lanes per

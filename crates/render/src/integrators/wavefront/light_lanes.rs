@@ -17,7 +17,7 @@ use crate::shading::light_sampling::{LightSampleUniforms, heuristic, pick_lights
 use crate::shading::surface::SurfaceHit;
 use crate::strategy::{DirectionSampling, Fault, Strategy};
 use core::f32::consts::FRAC_1_PI;
-use radiant_geometry::{Ray, SHADOW_EPSILON, gamma};
+use radiant_geometry::{SHADOW_EPSILON, gamma};
 use radiant_sampling::mis::Heuristic;
 use radiant_sampling::sampler::Sampler;
 use radiant_scene::Scene;
@@ -192,14 +192,31 @@ impl LightLanes {
         let n = self.inputs.len;
         value_lanes(&self.inputs, &mut self.outputs, weighting);
         let (i, o) = (&*self.inputs, &*self.outputs);
+        let mut kept = [0u8; LANES];
+        let mut m = 0;
         for j in 0..n.min(LANES) {
-            if !o.valid[j] {
-                continue;
-            }
-            let v = |c: &[[f32; LANES]; 3]| glam::Vec3::new(c[0][j], c[1][j], c[2][j]);
-            let ray = Ray::with_interval(v(&o.origin), v(&o.direction), 0.0, 1.0 - SHADOW_EPSILON);
-            queue.push(i.row[j], ray, v(&o.contribution));
+            kept[m] = j as u8;
+            m += usize::from(o.valid[j]);
         }
+        // One `extend` per queue column (no capacity check per value); the interval is
+        // `shadow_ray_with_error`'s.
+        let lanes = || kept[..m].iter().map(|&j| j as usize);
+        let r = &mut queue.rays;
+        for (column, c) in [&mut r.ox, &mut r.oy, &mut r.oz].into_iter().zip(&o.origin) {
+            column.extend(lanes().map(|j| c[j]));
+        }
+        for (column, c) in [&mut r.dx, &mut r.dy, &mut r.dz]
+            .into_iter()
+            .zip(&o.direction)
+        {
+            column.extend(lanes().map(|j| c[j]));
+        }
+        r.tmin.extend(lanes().map(|_| 0.0));
+        r.tmax.extend(lanes().map(|_| 1.0 - SHADOW_EPSILON));
+        queue.row.extend(lanes().map(|j| i.row[j]));
+        let c = &o.contribution;
+        let value = |j: usize| glam::Vec3::new(c[0][j], c[1][j], c[2][j]);
+        queue.contribution.extend(lanes().map(value));
         self.inputs.len = 0;
     }
 }
