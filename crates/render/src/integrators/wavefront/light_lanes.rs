@@ -222,7 +222,7 @@ impl LightLanes {
 }
 
 /// Values the lanes of `inputs` into `outputs` under `weighting`, choosing the widest SIMD the
-/// CPU has for the one loop ([`value_lanes_in`]).
+/// CPU has for the one loop (`value_lanes_in`).
 pub fn value_lanes(inputs: &LaneInputs, outputs: &mut LaneOutputs, weighting: LaneWeighting) {
     #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("avx2") {

@@ -11,7 +11,10 @@
 //! 3. [`shade`]: bucket by bucket, each hit is shaded through the shared scalar dispatch on its
 //!    material kind (so every kind is handled): light samples into the [`shadow`] queue, the
 //!    continuation direction, the throughput update and Russian roulette. Emission and shading
-//!    run fused, row by row, so a hit's surface is built once and never stored;
+//!    run fused, row by row, so a hit's surface is built once and never stored. Diffuse
+//!    vertices only draw their random numbers and pick their light points there: their light
+//!    samples ([`light_lanes`]) and continuations ([`continue_lanes`]) are valued afterwards
+//!    by column kernels, SIMD across vertices, with the scalar code's operations;
 //! 4. [`shadow`]: the shadow queue is traced as an occlusion stream through the batch API, and
 //!    the unoccluded contributions are added;
 //! 5. [`paths`]: the paths that go on were appended by shading to the next bounce's columns
