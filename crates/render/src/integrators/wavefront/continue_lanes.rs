@@ -286,3 +286,63 @@ fn lanes_loop<const P: u8>(i: &Inputs, o: &mut Outputs, start_depth: u32) {
         o.q[j] = q;
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_avx2_and_baseline_builds_of_the_kernel_agree_bit_for_bit() {
+        // The run-time dispatch picks AVX2 here when the CPU has it; `continue_lanes_loop` is
+        // the baseline build. Random lanes (xorshift64) exercise every output.
+        let mut x = 0x9e37_79b9_7f4a_7c15u64;
+        let mut r = move || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            (x >> 40) as f32 / (1u64 << 23) as f32 - 1.0
+        };
+        let mut lanes = ContinueLanes::default();
+        let i = &mut *lanes.inputs;
+        for c in [&mut i.s, &mut i.t, &mut i.n, &mut i.g, &mut i.p, &mut i.e] {
+            c.iter_mut().flatten().for_each(|v| *v = r());
+        }
+        i.u.iter_mut()
+            .flatten()
+            .for_each(|v| *v = 0.5 * (r() + 1.0));
+        i.albedo.iter_mut().flatten().for_each(|v| *v = r().abs());
+        i.beta
+            .iter_mut()
+            .flatten()
+            .for_each(|v| *v = 2.0 * r().abs());
+        i.wo_z.iter_mut().for_each(|v| *v = r());
+        i.depth
+            .iter_mut()
+            .enumerate()
+            .for_each(|(j, d)| *d = j as u32 % 7);
+        i.len = LANES - 5;
+        let mut other = ContinueLanes::default();
+        for policy in [
+            RoulettePolicy::Off,
+            RoulettePolicy::Reflectance,
+            RoulettePolicy::SampledDirection,
+            RoulettePolicy::Throughput { start_depth: 3 },
+        ] {
+            continue_lanes(&lanes.inputs, &mut lanes.outputs, policy);
+            continue_lanes_loop(&lanes.inputs, &mut other.outputs, policy);
+            let (a, b) = (&*lanes.outputs, &*other.outputs);
+            for j in 0..LANES - 5 {
+                assert_eq!(a.stands[j], b.stands[j], "lane {j}");
+                assert_eq!(a.pdf[j].to_bits(), b.pdf[j].to_bits(), "lane {j}");
+                assert_eq!(a.q[j].to_bits(), b.q[j].to_bits(), "lane {j}");
+                for k in 0..3 {
+                    let bits = |c: &Col3| c[k][j].to_bits();
+                    assert_eq!(bits(&a.wi), bits(&b.wi), "lane {j}");
+                    assert_eq!(bits(&a.beta), bits(&b.beta), "lane {j}");
+                    assert_eq!(bits(&a.origin), bits(&b.origin), "lane {j}");
+                }
+            }
+            assert!(a.stands[..LANES - 5].iter().any(|&v| v), "no lane stands");
+        }
+    }
+}

@@ -386,7 +386,65 @@ fn weight2_lane<const H: u8>(a: f32, b: f32) -> f32 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::strategy::DirectLighting;
     use radiant_sampling::mis::weight2;
+
+    /// xorshift64 numbers in [−1, 1) (test data only).
+    fn numbers(mut x: u64) -> impl FnMut() -> f32 {
+        move || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            (x >> 40) as f32 / (1u64 << 23) as f32 - 1.0
+        }
+    }
+
+    #[test]
+    fn the_avx2_and_baseline_builds_of_the_kernel_agree_bit_for_bit() {
+        // The run-time dispatch picks AVX2 here when the CPU has it; `value_lanes_in` is the
+        // baseline build. Random lanes (most invalid) exercise every output.
+        let mut lanes = LightLanes::default();
+        let mut r = numbers(0x2545_f491_4f6c_dd1d);
+        let i = &mut *lanes.inputs;
+        for c in [
+            &mut i.p, &mut i.e, &mut i.g, &mut i.n, &mut i.f, &mut i.l, &mut i.m,
+        ] {
+            c.iter_mut().flatten().for_each(|v| *v = r());
+        }
+        i.le.iter_mut().flatten().for_each(|v| *v = r().max(0.0));
+        i.wo_z.iter_mut().for_each(|v| *v = r());
+        i.pick_area.iter_mut().for_each(|v| *v = r() + 0.5);
+        i.two_sided.iter_mut().for_each(|v| *v = r() > 0.0);
+        i.len = LANES - 3;
+        let mut other = LightLanes::default();
+        for direct in [
+            DirectLighting::Light,
+            DirectLighting::MisBalance,
+            DirectLighting::MisPower,
+        ] {
+            for direction in [DirectionSampling::Bsdf, DirectionSampling::Uniform] {
+                let strategy = Strategy {
+                    direct,
+                    direction,
+                    ..Strategy::default()
+                };
+                let w = LaneWeighting::of(&strategy);
+                value_lanes(&lanes.inputs, &mut lanes.outputs, w);
+                value_lanes_in(&lanes.inputs, &mut other.outputs, w);
+                let (a, b) = (&*lanes.outputs, &*other.outputs);
+                for j in 0..LANES - 3 {
+                    assert_eq!(a.valid[j], b.valid[j], "lane {j}");
+                    for k in 0..3 {
+                        let bits = |c: &[[f32; LANES]; 3]| c[k][j].to_bits();
+                        assert_eq!(bits(&a.contribution), bits(&b.contribution), "lane {j}");
+                        assert_eq!(bits(&a.origin), bits(&b.origin), "lane {j}");
+                        assert_eq!(bits(&a.direction), bits(&b.direction), "lane {j}");
+                    }
+                }
+                assert!(a.valid[..LANES - 3].iter().any(|&v| v), "no valid lane");
+            }
+        }
+    }
 
     #[test]
     fn the_lane_weight_is_the_general_weight_bit_for_bit() {
