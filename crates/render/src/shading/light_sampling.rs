@@ -62,7 +62,7 @@ pub fn uses_light_sampling(scene: &Scene, strategy: &Strategy, s: &SurfaceHit) -
 
 /// The MIS heuristic of `direct`, if it combines techniques.
 #[inline]
-fn heuristic(direct: DirectLighting) -> Option<Heuristic> {
+pub fn heuristic(direct: DirectLighting) -> Option<Heuristic> {
     match direct {
         DirectLighting::MisBalance => Some(Heuristic::Balance),
         DirectLighting::MisPower => Some(Heuristic::Power),
@@ -178,6 +178,34 @@ pub fn sample_lights(
                     LightSampleUniforms::draw(sampler)
                 };
                 one(l, 1.0, &u);
+            }
+        }
+    }
+}
+
+/// The lights one NEE vertex samples and their uniforms, drawn as [`sample_lights`] draws them
+/// (the same control flow, kept separate because routing `sample_lights` through it cost the
+/// loop integrator 0.6 M instructions in 98 M on the Cornell box, in callgrind):
+/// `each(light, pick_pmf, uniforms)` is called per sampled light, lights in increasing order for
+/// `LightSelection::All` (the caller has checked [`uses_light_sampling`]).
+#[inline]
+pub fn pick_lights(
+    scene: &Scene,
+    strategy: &Strategy,
+    sampler: &mut impl Sampler,
+    mut each: impl FnMut(u32, f64, &LightSampleUniforms),
+) {
+    let first = LightSampleUniforms::draw(sampler);
+    match lights_to_sample(scene, strategy, first.select) {
+        LightPicks::One(l, pmf) => each(l, pmf, &first),
+        LightPicks::All(n) => {
+            for l in 0..n {
+                let u = if l == 0 {
+                    first
+                } else {
+                    LightSampleUniforms::draw(sampler)
+                };
+                each(l, 1.0, &u);
             }
         }
     }

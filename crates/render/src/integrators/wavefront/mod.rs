@@ -11,11 +11,15 @@
 //! 3. [`shade`]: bucket by bucket, each hit is shaded through the shared scalar dispatch on its
 //!    material kind (so every kind is handled): light samples into the [`shadow`] queue, the
 //!    continuation direction, the throughput update and Russian roulette. Emission and shading
-//!    run fused, row by row, so a hit's surface is built once and never stored;
+//!    run fused, row by row, so a hit's surface is built once and never stored. Diffuse
+//!    vertices only draw their random numbers and pick their light points there: their light
+//!    samples ([`light_lanes`]) and continuations ([`continue_lanes`]) are valued afterwards
+//!    by column kernels, SIMD across vertices, with the scalar code's operations;
 //! 4. [`shadow`]: the shadow queue is traced as an occlusion stream through the batch API, and
 //!    the unoccluded contributions are added;
-//! 5. [`paths`]: finished paths leave (compaction) and [`camera`] refills the wave from the
-//!    tile's [`budget`] of camera samples.
+//! 5. [`paths`]: the paths that go on were appended by shading to the next bounce's columns
+//!    (the compaction), finished ones hand in their radiance, and [`camera`] refills the wave
+//!    from the tile's [`budget`] of camera samples.
 //!
 //! The design's ray sorts (rays by direction octant and origin Morton code, shadow rays by target
 //! cell) and 8-ray packets were measured and removed: on the bench scenes (tiny trees) they cost
@@ -33,7 +37,10 @@
 pub mod buckets;
 pub mod budget;
 pub mod camera;
+pub mod continue_lanes;
 pub mod emission;
+pub mod light_lanes;
+pub mod offset_lanes;
 pub mod paths;
 pub mod shade;
 pub mod shadow;
