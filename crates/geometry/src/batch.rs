@@ -79,32 +79,27 @@ impl RayBatch {
 }
 
 impl RayBatch {
-    /// The eight columns of rays `first..first + n`, each exactly `n` long (so that indexing
-    /// below `n` needs no further bounds checks).
+    /// Rays `first..first + n` in order (zipped column iterators: no per-ray bounds checks).
     #[inline(always)]
-    fn columns(&self, first: usize, n: usize) -> [&[f32]; 8] {
-        let r = first..first + n;
-        [
-            &self.ox[r.clone()],
-            &self.oy[r.clone()],
-            &self.oz[r.clone()],
-            &self.dx[r.clone()],
-            &self.dy[r.clone()],
-            &self.dz[r.clone()],
-            &self.tmin[r.clone()],
-            &self.tmax[r],
-        ]
-    }
-
-    /// Ray `j` of columns from [`RayBatch::columns`].
-    #[inline(always)]
-    fn ray_of(c: &[&[f32]; 8], j: usize) -> Ray {
-        Ray {
-            origin: Vec3::new(c[0][j], c[1][j], c[2][j]),
-            direction: Vec3::new(c[3][j], c[4][j], c[5][j]),
-            tmin: c[6][j],
-            tmax: c[7][j],
+    fn rays(&self, first: usize, n: usize) -> impl Iterator<Item = Ray> + '_ {
+        fn c(v: &[f32], first: usize, n: usize) -> std::iter::Copied<std::slice::Iter<'_, f32>> {
+            v[first..first + n].iter().copied()
         }
+        let c = |v| c(v, first, n);
+        c(&self.ox)
+            .zip(c(&self.oy))
+            .zip(c(&self.oz))
+            .zip(c(&self.dx))
+            .zip(c(&self.dy))
+            .zip(c(&self.dz))
+            .zip(c(&self.tmin))
+            .zip(c(&self.tmax))
+            .map(|(((((((ox, oy), oz), dx), dy), dz), tmin), tmax)| Ray {
+                origin: Vec3::new(ox, oy, oz),
+                direction: Vec3::new(dx, dy, dz),
+                tmin,
+                tmax,
+            })
     }
 }
 
@@ -206,12 +201,31 @@ impl Bvh {
         v: &mut [f32],
     ) {
         let n = t.len();
-        let (id, u, v) = (&mut id[..n], &mut u[..n], &mut v[..n]);
-        let c = rays.columns(first, n);
-        for j in 0..n {
-            let hit = self.intersect(&RayBatch::ray_of(&c, j));
-            store(hit, &mut t[j], &mut id[j], &mut u[j], &mut v[j]);
-        }
+        let scale = self.scale;
+        let outs = t.iter_mut().zip(id).zip(u).zip(v);
+        self.dispatch.closest_each(
+            &self.nodes,
+            &self.triangles,
+            self.rays_internal(rays, first, n).zip(outs),
+            |(((t, id), u), v), hit| {
+                let hit = hit.map(|h| Hit {
+                    t: h.t / scale,
+                    ..h
+                });
+                store(hit, t, id, u, v);
+            },
+        );
+    }
+
+    /// Rays `first..first + n` of `rays` in the tree's normalised coordinates.
+    #[inline(always)]
+    fn rays_internal<'a>(
+        &'a self,
+        rays: &'a RayBatch,
+        first: usize,
+        n: usize,
+    ) -> impl Iterator<Item = Ray> + 'a {
+        rays.rays(first, n).map(|r| self.to_internal(&r))
     }
 
     /// Occlusion of every ray as a bitmask: bit `i % 64` of `mask[i / 64]` is set when ray `i`
@@ -253,11 +267,14 @@ impl Bvh {
     fn occluded_range(&self, rays: &RayBatch, first: usize, words: &mut [u64]) {
         for (w, word) in words.iter_mut().enumerate() {
             let start = (first + 64 * w).min(rays.len());
-            let c = rays.columns(start, rays.len().min(start + 64) - start);
+            let n = rays.len().min(start + 64) - start;
             let mut bits = 0u64;
-            for j in 0..c[0].len() {
-                bits |= (self.occluded(&RayBatch::ray_of(&c, j)) as u64) << j;
-            }
+            self.dispatch.occluded_each(
+                &self.nodes,
+                &self.triangles,
+                self.rays_internal(rays, start, n).zip(0..),
+                |j, hit| bits |= (hit as u64) << j,
+            );
             *word = bits;
         }
     }

@@ -48,7 +48,7 @@ impl Bvh {
     /// same direction, so `t_internal = t * scale`. Exact for powers of two unless the origin
     /// overflows (then the ray is invalid and hits nothing) or becomes subnormal.
     #[inline(always)]
-    fn to_internal(&self, ray: &Ray) -> Ray {
+    pub(crate) fn to_internal(&self, ray: &Ray) -> Ray {
         Ray {
             origin: ray.origin * self.scale,
             direction: ray.direction,

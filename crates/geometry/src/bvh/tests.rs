@@ -27,7 +27,14 @@ fn test_rays(rng: &mut Rng, mesh: &Mesh, scale: f32, center: Vec3, n: usize) -> 
             } else {
                 f32::INFINITY
             };
-            Ray::with_interval(origin, direction, 0.0, tmax)
+            // Mostly `tmin = 0`; some rays also accept hits behind the origin (the box test
+            // then widens with the general form, see `NodeTest::hits`) or start ahead of it.
+            let tmin = match k % 7 {
+                0 => -rng.range(0.0, 1.5),
+                1 => rng.range(0.0, 0.5).min(tmax),
+                _ => 0.0,
+            };
+            Ray::with_interval(origin, direction, tmin, tmax)
         })
         .collect()
 }

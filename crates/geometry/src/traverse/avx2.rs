@@ -4,7 +4,7 @@
 use core::arch::x86_64::*;
 
 use super::boxray::SLACK;
-use super::{Best, BoxRay, NodeTest, TriQuery, any_hit, closest_hit};
+use super::{Best, BoxRay, NodeTest, TriQuery, any_hit, closest_hit, each_any, each_closest};
 use crate::node::Node8;
 use crate::soa::{BLOCK, Block, TriangleSoA};
 use crate::triangle::TriangleHit;
@@ -40,6 +40,30 @@ impl Avx2 {
         // SAFETY: `self` exists only if the CPU supports AVX2 and FMA (see `detect`).
         unsafe { any_hit_avx2(self, nodes, tris, ray) }
     }
+
+    /// [`super::Dispatch::closest_each`] with the AVX2 kernel.
+    pub fn closest_each<T>(
+        self,
+        nodes: &[Node8],
+        tris: &TriangleSoA,
+        rays: impl Iterator<Item = (Ray, T)>,
+        hit: impl FnMut(T, Option<Hit>),
+    ) {
+        // SAFETY: `self` exists only if the CPU supports AVX2 and FMA (see `detect`).
+        unsafe { closest_each_avx2(self, nodes, tris, rays, hit) }
+    }
+
+    /// [`super::Dispatch::occluded_each`] with the AVX2 kernel.
+    pub fn occluded_each<T>(
+        self,
+        nodes: &[Node8],
+        tris: &TriangleSoA,
+        rays: impl Iterator<Item = (Ray, T)>,
+        hit: impl FnMut(T, bool),
+    ) {
+        // SAFETY: `self` exists only if the CPU supports AVX2 and FMA (see `detect`).
+        unsafe { any_each_avx2(self, nodes, tris, rays, hit) }
+    }
 }
 
 /// The whole traversal compiled with AVX2 enabled.
@@ -61,11 +85,43 @@ fn any_hit_avx2(k: Avx2, nodes: &[Node8], tris: &TriangleSoA, ray: &Ray) -> bool
     any_hit(k, nodes, tris, ray)
 }
 
+/// The closest-hit loop over a batch compiled with AVX2 enabled: the iterator and the closure
+/// (the batch's ray reads and hit writes, plain code without target features) are inlined
+/// into it.
+#[target_feature(enable = "avx2,fma,popcnt,lzcnt,bmi1,bmi2")]
+fn closest_each_avx2<T>(
+    k: Avx2,
+    nodes: &[Node8],
+    tris: &TriangleSoA,
+    rays: impl Iterator<Item = (Ray, T)>,
+    hit: impl FnMut(T, Option<Hit>),
+) {
+    each_closest(k, nodes, tris, rays, hit)
+}
+
+/// The any-hit loop over a batch compiled with AVX2 enabled.
+#[target_feature(enable = "avx2,fma,popcnt,lzcnt,bmi1,bmi2")]
+fn any_each_avx2<T>(
+    k: Avx2,
+    nodes: &[Node8],
+    tris: &TriangleSoA,
+    rays: impl Iterator<Item = (Ray, T)>,
+    hit: impl FnMut(T, bool),
+) {
+    each_any(k, nodes, tris, rays, hit)
+}
+
 impl NodeTest for Avx2 {
     #[inline(always)]
-    fn hits(self, node: &Node8, ray: &BoxRay, tmax: f32, dist: &mut [f32; 8]) -> u32 {
+    fn hits<const NONNEG: bool>(
+        self,
+        node: &Node8,
+        ray: &BoxRay,
+        tmax: f32,
+        dist: &mut [f32; 8],
+    ) -> u32 {
         // SAFETY: `self` exists only if the CPU supports AVX2 and FMA (see `Avx2::detect`).
-        unsafe { hits_avx2(node, ray, tmax, dist) }
+        unsafe { hits_avx2::<NONNEG>(node, ray, tmax, dist) }
     }
 
     #[inline(always)]
@@ -118,7 +174,12 @@ unsafe fn plane(node: &Node8, row: usize, inv: f32, shift: f32) -> __m256 {
 /// # Safety
 /// The CPU supports AVX2 and FMA.
 #[inline(always)]
-unsafe fn hits_avx2(node: &Node8, ray: &BoxRay, tmax: f32, dist: &mut [f32; 8]) -> u32 {
+unsafe fn hits_avx2<const NONNEG: bool>(
+    node: &Node8,
+    ray: &BoxRay,
+    tmax: f32,
+    dist: &mut [f32; 8],
+) -> u32 {
     let r = ray.rows();
     let (i, n, f) = (&ray.inv, &ray.near_shift, &ray.far_shift);
     // SAFETY: AVX2 and FMA are available (the caller's contract); `dist` is [f32; 8], 32
@@ -132,10 +193,20 @@ unsafe fn hits_avx2(node: &Node8, ray: &BoxRay, tmax: f32, dist: &mut [f32; 8]) 
             _mm256_min_ps(plane(node, r[3], i[0], f[0]), plane(node, r[4], i[1], f[1])),
             _mm256_min_ps(plane(node, r[5], i[2], f[2]), _mm256_set1_ps(tmax)),
         );
-        let abs = _mm256_castsi256_ps(_mm256_set1_epi32(0x7fff_ffff));
-        let slack = _mm256_set1_ps(SLACK);
-        let entry = _mm256_fnmadd_ps(_mm256_and_ps(entry, abs), slack, entry);
-        let exit = _mm256_fmadd_ps(_mm256_and_ps(exit, abs), slack, exit);
+        let (entry, exit) = if NONNEG {
+            // `tmin >= 0`: the same bits with one multiply each (see `NodeTest::hits`).
+            (
+                _mm256_mul_ps(entry, _mm256_set1_ps(1.0 - SLACK)),
+                _mm256_mul_ps(exit, _mm256_set1_ps(1.0 + SLACK)),
+            )
+        } else {
+            let abs = _mm256_castsi256_ps(_mm256_set1_epi32(0x7fff_ffff));
+            let slack = _mm256_set1_ps(SLACK);
+            (
+                _mm256_fnmadd_ps(_mm256_and_ps(entry, abs), slack, entry),
+                _mm256_fmadd_ps(_mm256_and_ps(exit, abs), slack, exit),
+            )
+        };
         _mm256_storeu_ps(dist.as_mut_ptr(), entry);
         _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_LE_OQ>(entry, exit)) as u32
     }

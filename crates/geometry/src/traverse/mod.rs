@@ -27,7 +27,7 @@ pub(crate) mod avx2;
 pub(crate) use boxray::BoxRay;
 pub(crate) use leaf::{Best, TriQuery};
 pub(crate) use scalar::Scalar;
-pub(crate) use walk::{any_hit, closest_hit};
+pub(crate) use walk::{any_hit, closest_hit, each_any, each_closest};
 
 use crate::node::Node8;
 use crate::soa::{BLOCK, TriangleSoA};
@@ -118,6 +118,41 @@ impl Dispatch {
             Self::Avx2(k) => k.occluded(nodes, tris, ray),
         }
     }
+
+    /// Closest hit of each ray of `rays`, handed with its tag to `hit`: the same answers as
+    /// [`Dispatch::closest`] ray by ray, with the whole loop compiled into the kernel (no call,
+    /// dispatch or stack-frame setup per ray).
+    #[inline]
+    pub fn closest_each<T>(
+        self,
+        nodes: &[Node8],
+        tris: &TriangleSoA,
+        rays: impl Iterator<Item = (Ray, T)>,
+        hit: impl FnMut(T, Option<Hit>),
+    ) {
+        match self {
+            Self::Scalar => each_closest(Scalar, nodes, tris, rays, hit),
+            #[cfg(target_arch = "x86_64")]
+            Self::Avx2(k) => k.closest_each(nodes, tris, rays, hit),
+        }
+    }
+
+    /// Occlusion of each ray of `rays`, handed with its tag to `hit`: [`Dispatch::occluded`]
+    /// ray by ray, the loop compiled into the kernel.
+    #[inline]
+    pub fn occluded_each<T>(
+        self,
+        nodes: &[Node8],
+        tris: &TriangleSoA,
+        rays: impl Iterator<Item = (Ray, T)>,
+        hit: impl FnMut(T, bool),
+    ) {
+        match self {
+            Self::Scalar => each_any(Scalar, nodes, tris, rays, hit),
+            #[cfg(target_arch = "x86_64")]
+            Self::Avx2(k) => k.occluded_each(nodes, tris, rays, hit),
+        }
+    }
 }
 
 fn avx2_supported() -> bool {
@@ -136,7 +171,19 @@ pub(crate) trait NodeTest: Copy {
     /// Bit `i` is set when child lane `i`'s box overlaps the ray's `[tmin, tmax]` (`tmax`
     /// already in the box test's scaled units, see [`BoxRay`]); `dist[i]` is then that child's
     /// (widened) entry distance. Other lanes of `dist` hold unspecified values.
-    fn hits(self, node: &Node8, ray: &BoxRay, tmax: f32, dist: &mut [f32; 8]) -> u32;
+    ///
+    /// `NONNEG` promises `ray.tmin >= 0`: every entry distance is then at least 0, the widening
+    /// `e - |e| * SLACK` of an entry `e` equals `e * (1 - SLACK)`, and the widening of an exit
+    /// `x >= 0` equals `x * (1 + SLACK)` (`1 ∓ SLACK` are exact and each form rounds the same
+    /// exact value once); a negative exit gives a miss with either form. So the kernels may
+    /// widen with one multiply and report the same bits.
+    fn hits<const NONNEG: bool>(
+        self,
+        node: &Node8,
+        ray: &BoxRay,
+        tmax: f32,
+        dist: &mut [f32; 8],
+    ) -> u32;
 
     /// Folds the hits of lanes `lanes` (bit `i` for lane `i`) of block `block` into `best`.
     #[inline(always)]

@@ -15,7 +15,13 @@ impl NodeTest for Scalar {
     /// multiply-add. `mul_add` rounds once, like the AVX2 kernel's FMA instructions, so the
     /// results are bit-identical (without hardware FMA it is computed in software, slowly).
     #[inline(always)]
-    fn hits(self, node: &Node8, ray: &BoxRay, tmax: f32, dist: &mut [f32; 8]) -> u32 {
+    fn hits<const NONNEG: bool>(
+        self,
+        node: &Node8,
+        ray: &BoxRay,
+        tmax: f32,
+        dist: &mut [f32; 8],
+    ) -> u32 {
         let rows = ray.rows();
         let mut mask = 0;
         for (i, d) in dist.iter_mut().enumerate() {
@@ -23,8 +29,15 @@ impl NodeTest for Scalar {
             let far = |k: usize| node.bounds[rows[3 + k]][i].mul_add(ray.inv[k], ray.far_shift[k]);
             let entry = max_ps(max_ps(near(0), near(1)), max_ps(near(2), ray.tmin));
             let exit = min_ps(min_ps(far(0), far(1)), min_ps(far(2), tmax));
-            let entry = (-entry.abs()).mul_add(SLACK, entry);
-            let exit = exit.abs().mul_add(SLACK, exit);
+            let (entry, exit) = if NONNEG {
+                // `tmin >= 0`: the same bits with one multiply each (see `NodeTest::hits`).
+                (entry * (1.0 - SLACK), exit * (1.0 + SLACK))
+            } else {
+                (
+                    (-entry.abs()).mul_add(SLACK, entry),
+                    exit.abs().mul_add(SLACK, exit),
+                )
+            };
             *d = entry;
             mask |= ((entry <= exit) as u32) << i;
         }

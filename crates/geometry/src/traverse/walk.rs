@@ -58,24 +58,59 @@ pub(crate) fn closest_hit<N: NodeTest>(
         return None;
     }
     let bray = BoxRay::new(ray);
+    if bray.tmin >= 0.0 {
+        closest_walk::<N, true>(test, nodes, tris, ray, &bray)
+    } else {
+        closest_walk::<N, false>(test, nodes, tris, ray, &bray)
+    }
+}
+
+/// The node at index `cur`, unchecked.
+///
+/// # Safety
+/// `cur < nodes.len()`.
+#[inline(always)]
+unsafe fn node_at(nodes: &[Node8], cur: u32) -> &Node8 {
+    debug_assert!((cur as usize) < nodes.len());
+    // SAFETY: the caller's contract. (The bounds check was a compare and branch per visit.)
+    unsafe { nodes.get_unchecked(cur as usize) }
+}
+
+/// [`closest_hit`]'s walk for a valid ray over a non-empty tree; `NONNEG` when the box test's
+/// `tmin` is at least 0 (see [`NodeTest::hits`]).
+#[inline(always)]
+fn closest_walk<N: NodeTest, const NONNEG: bool>(
+    test: N,
+    nodes: &[Node8],
+    tris: &TriangleSoA,
+    ray: &Ray,
+    bray: &BoxRay,
+) -> Option<Hit> {
     let q = TriQuery::new(tris, ray);
     let mut best = Best::new(ray.tmax);
+    let mut tmax = best.t * bray.t_scale;
     let mut stack = Stack::new();
     let mut dist = [0f32; 8];
     let mut cur = ROOT;
     loop {
-        let node = &nodes[cur as usize];
-        let mask = test.hits(node, &bray, best.t * bray.t_scale, &mut dist);
+        // SAFETY: `cur` is the root of a non-empty tree or a child reference read from a node,
+        // and every inner child index is below `nodes.len()` (`flatten` pushes a node before
+        // it stores its index; `Bvh`'s invariant).
+        let node = unsafe { node_at(nodes, cur) };
+        let mask = test.hits::<NONNEG>(node, bray, tmax, &mut dist);
         let leaves = mask & node.leaf_lanes;
-        for (block, lanes) in (LeafGroups { node, leaves }) {
-            test.closest_in(&q, block, lanes, &mut best);
+        if leaves != 0 {
+            for (block, lanes) in (LeafGroups { node, leaves }) {
+                test.closest_in(&q, block, lanes, &mut best);
+            }
+            tmax = best.t * bray.t_scale;
         }
         let inner = mask & !node.leaf_lanes;
         if inner != 0 {
             cur = stack.descend(nodes, node, inner, &dist);
             continue;
         }
-        match stack.pop_within(best.t * bray.t_scale) {
+        match stack.pop_within(tmax) {
             Some(next) => cur = next,
             None => return best.hit(),
         }
@@ -94,14 +129,31 @@ pub(crate) fn any_hit<N: NodeTest>(
         return false;
     }
     let bray = BoxRay::new(ray);
+    if bray.tmin >= 0.0 {
+        any_walk::<N, true>(test, nodes, tris, ray, &bray)
+    } else {
+        any_walk::<N, false>(test, nodes, tris, ray, &bray)
+    }
+}
+
+/// [`any_hit`]'s walk for a valid ray over a non-empty tree; `NONNEG` as in [`closest_walk`].
+#[inline(always)]
+fn any_walk<N: NodeTest, const NONNEG: bool>(
+    test: N,
+    nodes: &[Node8],
+    tris: &TriangleSoA,
+    ray: &Ray,
+    bray: &BoxRay,
+) -> bool {
     let q = TriQuery::new(tris, ray);
     let tmax = ray.tmax * bray.t_scale;
     let mut stack = Stack::new();
     let mut dist = [0f32; 8];
     let mut cur = ROOT;
     loop {
-        let node = &nodes[cur as usize];
-        let mask = test.hits(node, &bray, tmax, &mut dist);
+        // SAFETY: as in `closest_walk`: the root or a child index read from a node.
+        let node = unsafe { node_at(nodes, cur) };
+        let mask = test.hits::<NONNEG>(node, bray, tmax, &mut dist);
         let leaves = mask & node.leaf_lanes;
         for (block, lanes) in (LeafGroups { node, leaves }) {
             if test.any_in(&q, block, lanes, ray.tmax) {
@@ -117,5 +169,33 @@ pub(crate) fn any_hit<N: NodeTest>(
             Some(next) => cur = next,
             None => return false,
         }
+    }
+}
+
+/// [`closest_hit`] of each ray of `rays`, handed in order to `hit` with its tag.
+#[inline(always)]
+pub(crate) fn each_closest<N: NodeTest, T>(
+    test: N,
+    nodes: &[Node8],
+    tris: &TriangleSoA,
+    rays: impl Iterator<Item = (Ray, T)>,
+    mut hit: impl FnMut(T, Option<Hit>),
+) {
+    for (ray, tag) in rays {
+        hit(tag, closest_hit(test, nodes, tris, &ray));
+    }
+}
+
+/// [`any_hit`] of each ray of `rays`, handed in order to `hit` with its tag.
+#[inline(always)]
+pub(crate) fn each_any<N: NodeTest, T>(
+    test: N,
+    nodes: &[Node8],
+    tris: &TriangleSoA,
+    rays: impl Iterator<Item = (Ray, T)>,
+    mut hit: impl FnMut(T, bool),
+) {
+    for (ray, tag) in rays {
+        hit(tag, any_hit(test, nodes, tris, &ray));
     }
 }
