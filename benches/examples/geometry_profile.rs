@@ -9,6 +9,11 @@
 //!
 //! Arguments: mesh (`sphere`, `terrain`), ray set (`primary`, `incoherent`, `shadow`), engine
 //! (`radiant`, `embree`), and optionally the stride (default 52).
+//!
+//! With engine `ab` (feature `embree`) it times instead: all rays of the set in chunks of 16 384,
+//! each chunk traced by Radiant and then by Embree, for `passes` passes (the fourth argument,
+//! default 3), and prints both engines' Mrays/s and their ratio. Interleaving the engines chunk
+//! by chunk gives both the same share of a shared machine's load.
 
 use radiant_benches::geometry_scenes::{
     displaced_sphere, incoherent_rays, primary_rays, shadow_rays, terrain,
@@ -58,6 +63,11 @@ fn main() {
         _ => shadow_rays(&scene),
     };
     let shadow = args[2] == "shadow";
+    #[cfg(feature = "embree")]
+    if args[3] == "ab" {
+        let passes: usize = args.get(4).map_or(3, |s| s.parse().unwrap());
+        return interleaved(&scene, &all, shadow, passes);
+    }
     let stride: usize = args.get(4).map_or(52, |s| s.parse().unwrap());
     let rays: RayBatch = (0..all.len()).step_by(stride).map(|i| all.get(i)).collect();
     let n = rays.len();
@@ -73,4 +83,54 @@ fn main() {
         }
     };
     println!("{n} rays, {hits} hits");
+}
+
+#[cfg(feature = "embree")]
+fn interleaved(
+    scene: &radiant_benches::geometry_scenes::Scene,
+    all: &RayBatch,
+    shadow: bool,
+    passes: usize,
+) {
+    use std::time::Instant;
+    const CHUNK: usize = 16_384;
+    let bvh = Bvh::build(&scene.positions, &scene.indices, BuildPreset::Medium).unwrap();
+    let e = radiant_benches::embree::EmbreeScene::new(&scene.positions, &scene.indices);
+    let chunks: Vec<RayBatch> = (0..all.len())
+        .step_by(CHUNK)
+        .map(|s| {
+            (s..(s + CHUNK).min(all.len()))
+                .map(|i| all.get(i))
+                .collect()
+        })
+        .collect();
+    if std::env::var_os("FTZ").is_some() {
+        // Scratch experiment: flush subnormals to zero (FTZ | DAZ) for the timing loop.
+        #[allow(deprecated)]
+        // SAFETY: sets MXCSR bits on x86-64; no memory is touched.
+        unsafe {
+            use std::arch::x86_64::{_mm_getcsr, _mm_setcsr};
+            _mm_setcsr(_mm_getcsr() | 0x8040);
+        }
+    }
+    let (mut tr, mut te) = (0f64, 0f64);
+    let (mut hr, mut he) = (0usize, 0usize);
+    for _ in 0..passes {
+        for c in &chunks {
+            let t0 = Instant::now();
+            hr += std::hint::black_box(radiant_batch(&bvh, c, shadow));
+            let t1 = Instant::now();
+            he += std::hint::black_box(embree_batch(&e, c, shadow));
+            let t2 = Instant::now();
+            tr += (t1 - t0).as_secs_f64();
+            te += (t2 - t1).as_secs_f64();
+        }
+    }
+    let n = (passes * all.len()) as f64;
+    println!(
+        "radiant {:.3} Mrays/s, embree {:.3} Mrays/s, radiant/embree {:.3} (hits {hr} / {he})",
+        n / tr / 1e6,
+        n / te / 1e6,
+        te / tr
+    );
 }

@@ -79,27 +79,54 @@ impl RayBatch {
 }
 
 impl RayBatch {
-    /// Rays `first..first + n` in order (zipped column iterators: no per-ray bounds checks).
+    /// Rays `first..first + n` in order.
     #[inline(always)]
-    fn rays(&self, first: usize, n: usize) -> impl Iterator<Item = Ray> + '_ {
-        fn c(v: &[f32], first: usize, n: usize) -> std::iter::Copied<std::slice::Iter<'_, f32>> {
-            v[first..first + n].iter().copied()
+    fn rays(&self, first: usize, n: usize) -> Rays<'_> {
+        let r = first..first + n;
+        Rays {
+            columns: [
+                &self.ox[r.clone()],
+                &self.oy[r.clone()],
+                &self.oz[r.clone()],
+                &self.dx[r.clone()],
+                &self.dy[r.clone()],
+                &self.dz[r.clone()],
+                &self.tmin[r.clone()],
+                &self.tmax[r],
+            ],
+            next: 0,
         }
-        let c = |v| c(v, first, n);
-        c(&self.ox)
-            .zip(c(&self.oy))
-            .zip(c(&self.oz))
-            .zip(c(&self.dx))
-            .zip(c(&self.dy))
-            .zip(c(&self.dz))
-            .zip(c(&self.tmin))
-            .zip(c(&self.tmax))
-            .map(|(((((((ox, oy), oz), dx), dy), dz), tmin), tmax)| Ray {
-                origin: Vec3::new(ox, oy, oz),
-                direction: Vec3::new(dx, dy, dz),
-                tmin,
-                tmax,
-            })
+    }
+}
+
+/// The rays of a slice of a [`RayBatch`], in order.
+///
+/// Invariant: the eight columns have the same length (so one check per ray covers them all:
+/// the per-column bounds checks, and the offset arithmetic of eight zipped iterators, were
+/// measurable per ray).
+struct Rays<'a> {
+    columns: [&'a [f32]; 8],
+    next: usize,
+}
+
+impl Iterator for Rays<'_> {
+    type Item = Ray;
+
+    #[inline(always)]
+    fn next(&mut self) -> Option<Ray> {
+        let j = self.next;
+        if j >= self.columns[0].len() {
+            return None;
+        }
+        self.next = j + 1;
+        // SAFETY: `j < columns[0].len()`, the length of every column (the invariant).
+        let c = |k: usize| unsafe { *self.columns[k].get_unchecked(j) };
+        Some(Ray {
+            origin: Vec3::new(c(0), c(1), c(2)),
+            direction: Vec3::new(c(3), c(4), c(5)),
+            tmin: c(6),
+            tmax: c(7),
+        })
     }
 }
 
@@ -172,6 +199,23 @@ fn store(hit: Option<Hit>, t: &mut f32, id: &mut u32, u: &mut f32, v: &mut f32) 
     (*t, *id, *u, *v) = (h.t, h.triangle, h.u, h.v);
 }
 
+/// Rays traced per tile: a tile's rays are first copied out of the batch's columns, and its
+/// closest hits are written to the hit columns only after the whole tile is traced. The eight
+/// ray and four hit columns are separate allocations, usually at the same offset within a page
+/// (so in the same L1 cache sets); read and written one ray at a time between traversals,
+/// their cache lines were evicted by the traversal's node and triangle lines over and over
+/// (callgrind: about 5 of the 18 L1 misses per primary ray of the 1M-triangle terrain). One
+/// occlusion mask word per tile.
+const TILE: usize = 64;
+
+/// Placeholder for the unused slots of a tile buffer (never traced).
+const TILE_FILL: Ray = Ray {
+    origin: Vec3::ZERO,
+    direction: Vec3::ZERO,
+    tmin: 0.0,
+    tmax: 0.0,
+};
+
 /// Rays per rayon task: large enough to amortise scheduling, a multiple of 64 so occlusion
 /// bitmask words are never shared between tasks.
 const CHUNK: usize = 4096;
@@ -201,31 +245,44 @@ impl Bvh {
         v: &mut [f32],
     ) {
         let n = t.len();
+        let (id, u, v) = (&mut id[..n], &mut u[..n], &mut v[..n]);
         let scale = self.scale;
-        let outs = t.iter_mut().zip(id).zip(u).zip(v);
-        self.dispatch.closest_each(
-            &self.nodes,
-            &self.triangles,
-            self.rays_internal(rays, first, n).zip(outs),
-            |(((t, id), u), v), hit| {
+        let mut tile = [TILE_FILL; TILE];
+        let mut found: [Option<Hit>; TILE] = [None; TILE];
+        for start in (0..n).step_by(TILE) {
+            let k = TILE.min(n - start);
+            let tile = self.load_tile(rays, first + start, k, &mut tile);
+            self.dispatch.closest_each(
+                &self.nodes,
+                &self.triangles,
+                tile.iter().copied().zip(&mut found),
+                |out, hit| *out = hit,
+            );
+            for (j, hit) in found[..k].iter().enumerate() {
                 let hit = hit.map(|h| Hit {
                     t: h.t / scale,
                     ..h
                 });
-                store(hit, t, id, u, v);
-            },
-        );
+                let i = start + j;
+                store(hit, &mut t[i], &mut id[i], &mut u[i], &mut v[i]);
+            }
+        }
     }
 
-    /// Rays `first..first + n` of `rays` in the tree's normalised coordinates.
+    /// Copies rays `first..first + k` (`k <= TILE`) of `rays`, in the tree's normalised
+    /// coordinates, into `tile[..k]`, and returns that part.
     #[inline(always)]
-    fn rays_internal<'a>(
-        &'a self,
-        rays: &'a RayBatch,
+    fn load_tile<'t>(
+        &self,
+        rays: &RayBatch,
         first: usize,
-        n: usize,
-    ) -> impl Iterator<Item = Ray> + 'a {
-        rays.rays(first, n).map(|r| self.to_internal(&r))
+        k: usize,
+        tile: &'t mut [Ray; TILE],
+    ) -> &'t [Ray] {
+        for (slot, ray) in tile.iter_mut().zip(rays.rays(first, k)) {
+            *slot = self.to_internal(&ray);
+        }
+        &tile[..k]
     }
 
     /// Occlusion of every ray as a bitmask: bit `i % 64` of `mask[i / 64]` is set when ray `i`
@@ -265,14 +322,16 @@ impl Bvh {
     /// Occlusion of rays `first..` into `words` (bit 0 of `words[0]` is ray `first`); words past
     /// the last ray are cleared.
     fn occluded_range(&self, rays: &RayBatch, first: usize, words: &mut [u64]) {
+        let mut tile = [TILE_FILL; TILE];
         for (w, word) in words.iter_mut().enumerate() {
-            let start = (first + 64 * w).min(rays.len());
-            let n = rays.len().min(start + 64) - start;
+            let start = (first + TILE * w).min(rays.len());
+            let k = rays.len().min(start + TILE) - start;
+            let tile = self.load_tile(rays, start, k, &mut tile);
             let mut bits = 0u64;
             self.dispatch.occluded_each(
                 &self.nodes,
                 &self.triangles,
-                self.rays_internal(rays, start, n).zip(0..),
+                tile.iter().copied().zip(0..),
                 |j, hit| bits |= (hit as u64) << j,
             );
             *word = bits;

@@ -139,8 +139,8 @@ pub(crate) fn flatten(
             // direction component is tilted by the box test's direction clamp and would leave
             // an exact box at t = 0. The margin costs nothing and keeps such rays inside.
             for k in 0..3 {
-                nodes[i].bounds[2 * k][slot] = lo[k].next_down();
-                nodes[i].bounds[2 * k + 1][slot] = hi[k].next_up();
+                nodes[i].bounds[2 * k][slot] = normal_down(lo[k].next_down());
+                nodes[i].bounds[2 * k + 1][slot] = normal_up(hi[k].next_up());
             }
         }
     }
@@ -149,6 +149,29 @@ pub(crate) fn flatten(
         order,
         depth: depth.into_iter().max().unwrap_or(0),
     })
+}
+
+/// `x`, or when it is subnormal the next value below it that is not: `-f32::MIN_POSITIVE` or 0.
+/// (One ulp below a coordinate of exactly 0 is the smallest subnormal; box planes there made
+/// every node test that read them take the CPU's slow subnormal path: on an Intel Xeon the
+/// 1M-triangle terrain's primary rays, whose grid has vertices at 0, traced at half speed
+/// unless subnormals were flushed to zero.)
+fn normal_down(x: f32) -> f32 {
+    if x.is_subnormal() {
+        if x < 0.0 { -f32::MIN_POSITIVE } else { 0.0 }
+    } else {
+        x
+    }
+}
+
+/// `x`, or when it is subnormal the next value above it that is not: `f32::MIN_POSITIVE` or 0
+/// (see [`normal_down`]).
+fn normal_up(x: f32) -> f32 {
+    if x.is_subnormal() {
+        if x > 0.0 { f32::MIN_POSITIVE } else { 0.0 }
+    } else {
+        x
+    }
 }
 
 /// Number of triangle references below every node (children come after parents in obvhs's
@@ -251,6 +274,35 @@ mod tests {
     use crate::testing::{Rng, random_mesh};
     use crate::triangle::is_degenerate;
     use crate::{BuildPreset, Bvh};
+
+    #[test]
+    fn box_planes_are_never_subnormal() {
+        // A grid through the origin: one ulp outward from its zero coordinates is subnormal.
+        let n = 40;
+        let positions: Vec<Vec3> = (0..n * n)
+            .map(|i| Vec3::new((i % n) as f32 - 20.0, 0.0, (i / n) as f32 - 20.0))
+            .collect();
+        let indices: Vec<[u32; 3]> = (0..(n - 1) * (n - 1))
+            .flat_map(|c| {
+                let (x, z) = ((c % (n - 1)) as u32, (c / (n - 1)) as u32);
+                let v = |dx: u32, dz: u32| (z + dz) * n as u32 + x + dx;
+                [[v(0, 0), v(0, 1), v(1, 0)], [v(1, 0), v(0, 1), v(1, 1)]]
+            })
+            .collect();
+        let bvh = Bvh::build(&positions, &indices, BuildPreset::Medium).unwrap();
+        assert!(bvh.nodes.len() > 10);
+        for node in &bvh.nodes {
+            for row in &node.bounds {
+                assert!(row.iter().all(|b| !b.is_subnormal()), "{row:?}");
+            }
+        }
+        // The widening still moves the zero heights outward, on every non-empty lane.
+        for node in &bvh.nodes {
+            for (&lo, &hi) in node.bounds[2].iter().zip(&node.bounds[3]) {
+                assert!(lo == f32::INFINITY || (lo < 0.0 && hi > 0.0), "{lo} {hi}");
+            }
+        }
+    }
 
     #[test]
     fn converted_tree_keeps_its_invariants() {
