@@ -388,4 +388,50 @@ mod tests {
         );
         assert_eq!(mask_seq[words - 1], 0);
     }
+
+    /// The batch loops of every kernel build give the same bits: the portable kernel, the AVX2
+    /// build and (where the CPU has AVX-512) the AVX-512 build of the same AVX2 code.
+    #[test]
+    fn batch_kernels_agree_exactly() {
+        use crate::traverse::Dispatch;
+        let mut rng = Rng::new(21);
+        let mesh = random_mesh(&mut rng, 2000, 1.0, Vec3::ZERO);
+        let bvh = Bvh::build(&mesh.positions, &mesh.indices, BuildPreset::Medium).unwrap();
+        let rays: RayBatch = (0..5000)
+            .map(|k| {
+                let o = 2.0 * rng.vec3(-1.0, 1.0);
+                let tmin = if k % 3 == 0 {
+                    -rng.range(0.0, 1.0)
+                } else {
+                    0.0
+                };
+                Ray::with_interval(o, rng.direction(), tmin, rng.range(0.5, 4.0))
+            })
+            .collect();
+        let mut builds = vec![bvh.clone()];
+        let mut scalar = bvh.clone();
+        assert!(scalar.set_kernel(crate::Kernel::Scalar));
+        builds.push(scalar);
+        #[cfg(target_arch = "x86_64")]
+        if let Dispatch::Avx2(k) = bvh.dispatch {
+            let mut plain = bvh.clone();
+            plain.dispatch = Dispatch::Avx2(k.without_avx512());
+            builds.push(plain);
+        }
+        let bits = |b: &Bvh| {
+            let mut hits = HitBatch::default();
+            b.intersect_batch(&rays, &mut hits);
+            let mut mask = vec![0u64; rays.len().div_ceil(64)];
+            b.occluded_batch(&rays, &mut mask);
+            let t: Vec<u32> = hits.t.iter().map(|x| x.to_bits()).collect();
+            let u: Vec<u32> = hits.u.iter().map(|x| x.to_bits()).collect();
+            let v: Vec<u32> = hits.v.iter().map(|x| x.to_bits()).collect();
+            (t, hits.triangle, u, v, mask)
+        };
+        let want = bits(&builds[0]);
+        assert!(want.1.iter().filter(|&&id| id != HitBatch::MISS).count() > 500);
+        for b in &builds[1..] {
+            assert!(bits(b) == want, "{:?}", b.kernel());
+        }
+    }
 }

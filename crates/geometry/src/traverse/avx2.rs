@@ -14,8 +14,16 @@ use crate::{Hit, Ray};
 /// has and the traversal's bit manipulation uses): the only constructor, [`Avx2::detect`], checks
 /// with `is_x86_feature_detected!`. Every `unsafe` call of a `#[target_feature]` function below
 /// relies on holding this token.
+///
+/// `avx512` records whether the CPU also has AVX-512F and AVX-512VL; the batch loops are then
+/// run from a second build of the same code with those features enabled. The source and so the
+/// IEEE operations are the same (the results are bit-identical); the compiler may then encode
+/// the same 256-bit operations with EVEX, use 32 vector registers instead of 16 (the traversal
+/// no longer keeps its per-ray constants in stack slots) and compare into mask registers.
 #[derive(Clone, Copy, Debug)]
-pub(crate) struct Avx2(());
+pub(crate) struct Avx2 {
+    avx512: bool,
+}
 
 impl Avx2 {
     /// The token, if this CPU has AVX2, FMA, POPCNT, LZCNT, BMI1 and BMI2.
@@ -26,7 +34,15 @@ impl Avx2 {
             && is_x86_feature_detected!("lzcnt")
             && is_x86_feature_detected!("bmi1")
             && is_x86_feature_detected!("bmi2");
-        all.then_some(Self(()))
+        let avx512 = is_x86_feature_detected!("avx512f") && is_x86_feature_detected!("avx512vl");
+        all.then_some(Self { avx512 })
+    }
+
+    /// The same token, using the AVX2-only build even where AVX-512 is available (tests
+    /// compare the two builds).
+    #[cfg(test)]
+    pub fn without_avx512(self) -> Self {
+        Self { avx512: false }
     }
 
     /// Closest hit with the AVX2 kernel.
@@ -49,8 +65,14 @@ impl Avx2 {
         rays: impl Iterator<Item = (Ray, T)>,
         hit: impl FnMut(T, Option<Hit>),
     ) {
-        // SAFETY: `self` exists only if the CPU supports AVX2 and FMA (see `detect`).
-        unsafe { closest_each_avx2(self, nodes, tris, rays, hit) }
+        if self.avx512 {
+            // SAFETY: `avx512` is set only if the CPU has AVX-512F and VL (see `detect`),
+            // besides the AVX2 and FMA that `self` proves.
+            unsafe { closest_each_avx512(self, nodes, tris, rays, hit) }
+        } else {
+            // SAFETY: `self` exists only if the CPU supports AVX2 and FMA (see `detect`).
+            unsafe { closest_each_avx2(self, nodes, tris, rays, hit) }
+        }
     }
 
     /// [`super::Dispatch::occluded_each`] with the AVX2 kernel.
@@ -61,8 +83,13 @@ impl Avx2 {
         rays: impl Iterator<Item = (Ray, T)>,
         hit: impl FnMut(T, bool),
     ) {
-        // SAFETY: `self` exists only if the CPU supports AVX2 and FMA (see `detect`).
-        unsafe { any_each_avx2(self, nodes, tris, rays, hit) }
+        if self.avx512 {
+            // SAFETY: as in `closest_each`.
+            unsafe { any_each_avx512(self, nodes, tris, rays, hit) }
+        } else {
+            // SAFETY: `self` exists only if the CPU supports AVX2 and FMA (see `detect`).
+            unsafe { any_each_avx2(self, nodes, tris, rays, hit) }
+        }
     }
 }
 
@@ -102,6 +129,30 @@ fn closest_each_avx2<T>(
 /// The any-hit loop over a batch compiled with AVX2 enabled.
 #[target_feature(enable = "avx2,fma,popcnt,lzcnt,bmi1,bmi2")]
 fn any_each_avx2<T>(
+    k: Avx2,
+    nodes: &[Node8],
+    tris: &TriangleSoA,
+    rays: impl Iterator<Item = (Ray, T)>,
+    hit: impl FnMut(T, bool),
+) {
+    each_any(k, nodes, tris, rays, hit)
+}
+
+/// [`closest_each_avx2`] compiled with AVX-512F and VL enabled too (see [`Avx2`]).
+#[target_feature(enable = "avx2,fma,popcnt,lzcnt,bmi1,bmi2,avx512f,avx512vl")]
+fn closest_each_avx512<T>(
+    k: Avx2,
+    nodes: &[Node8],
+    tris: &TriangleSoA,
+    rays: impl Iterator<Item = (Ray, T)>,
+    hit: impl FnMut(T, Option<Hit>),
+) {
+    each_closest(k, nodes, tris, rays, hit)
+}
+
+/// [`any_each_avx2`] compiled with AVX-512F and VL enabled too (see [`Avx2`]).
+#[target_feature(enable = "avx2,fma,popcnt,lzcnt,bmi1,bmi2,avx512f,avx512vl")]
+fn any_each_avx512<T>(
     k: Avx2,
     nodes: &[Node8],
     tris: &TriangleSoA,
