@@ -13,7 +13,8 @@
 //! With engine `ab` (feature `embree`) it times instead: all rays of the set in chunks of 16 384,
 //! each chunk traced by Radiant and then by Embree, for `passes` passes (the fourth argument,
 //! default 3), and prints both engines' Mrays/s and their ratio. Interleaving the engines chunk
-//! by chunk gives both the same share of a shared machine's load.
+//! by chunk gives both the same share of a shared machine's load. With `FTZ` set in the
+//! environment the timing runs with subnormals flushed to zero.
 
 use radiant_benches::geometry_scenes::{
     displaced_sphere, incoherent_rays, primary_rays, shadow_rays, terrain,
@@ -104,8 +105,10 @@ fn interleaved(
                 .collect()
         })
         .collect();
+    #[cfg(target_arch = "x86_64")]
     if std::env::var_os("FTZ").is_some() {
-        // Scratch experiment: flush subnormals to zero (FTZ | DAZ) for the timing loop.
+        // With `FTZ` set in the environment, subnormals are flushed to zero (MXCSR FTZ | DAZ)
+        // for the timing loop: a quick test of whether subnormal arithmetic slows a set down.
         #[allow(deprecated)]
         // SAFETY: sets MXCSR bits on x86-64; no memory is touched.
         unsafe {

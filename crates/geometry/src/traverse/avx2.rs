@@ -218,7 +218,8 @@ unsafe fn plane(node: &Node8, row: usize, inv: f32, shift: f32) -> __m256 {
 
 /// The slab test of all eight children ([`super::Scalar`]'s `hits`, lane for lane the same
 /// operations: one FMA per plane, `maxps`/`minps` in the same nesting, the widening by
-/// [`SLACK`] as one FMA each). FMA rounds once like scalar `mul_add`; `maxps`/`minps` pick
+/// [`SLACK`] as one FMA each, or with `NONNEG` one multiply each, as the scalar kernel does it).
+/// FMA rounds once like scalar `mul_add`; `maxps`/`minps` pick
 /// their second operand when unordered, as the scalar `max_ps`/`min_ps` do, and `_CMP_LE_OQ`
 /// is false on NaN like scalar `<=`, so the mask and the distances are the scalar kernel's bits.
 ///

@@ -12,8 +12,9 @@ impl NodeTest for Scalar {
     /// Slab test per child: plane distances `b * inv + shift` (one fused multiply-add, see
     /// [`BoxRay`]), entry `max(max(tx, ty), max(tz, tmin))` and exit `min(min(tx, ty),
     /// min(tz, tmax))` over the near and far planes, both widened by [`SLACK`] with a fused
-    /// multiply-add. `mul_add` rounds once, like the AVX2 kernel's FMA instructions, so the
-    /// results are bit-identical (without hardware FMA it is computed in software, slowly).
+    /// multiply-add (or, with `NONNEG`, the single multiply that gives the same bits). `mul_add`
+    /// rounds once, like the AVX2 kernel's FMA instructions, so the results are bit-identical
+    /// (without hardware FMA it is computed in software, slowly).
     #[inline(always)]
     fn hits<const NONNEG: bool>(
         self,
