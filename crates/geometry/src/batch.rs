@@ -79,32 +79,54 @@ impl RayBatch {
 }
 
 impl RayBatch {
-    /// The eight columns of rays `first..first + n`, each exactly `n` long (so that indexing
-    /// below `n` needs no further bounds checks).
+    /// Rays `first..first + n` in order.
     #[inline(always)]
-    fn columns(&self, first: usize, n: usize) -> [&[f32]; 8] {
+    fn rays(&self, first: usize, n: usize) -> Rays<'_> {
         let r = first..first + n;
-        [
-            &self.ox[r.clone()],
-            &self.oy[r.clone()],
-            &self.oz[r.clone()],
-            &self.dx[r.clone()],
-            &self.dy[r.clone()],
-            &self.dz[r.clone()],
-            &self.tmin[r.clone()],
-            &self.tmax[r],
-        ]
-    }
-
-    /// Ray `j` of columns from [`RayBatch::columns`].
-    #[inline(always)]
-    fn ray_of(c: &[&[f32]; 8], j: usize) -> Ray {
-        Ray {
-            origin: Vec3::new(c[0][j], c[1][j], c[2][j]),
-            direction: Vec3::new(c[3][j], c[4][j], c[5][j]),
-            tmin: c[6][j],
-            tmax: c[7][j],
+        Rays {
+            columns: [
+                &self.ox[r.clone()],
+                &self.oy[r.clone()],
+                &self.oz[r.clone()],
+                &self.dx[r.clone()],
+                &self.dy[r.clone()],
+                &self.dz[r.clone()],
+                &self.tmin[r.clone()],
+                &self.tmax[r],
+            ],
+            next: 0,
         }
+    }
+}
+
+/// The rays of a slice of a [`RayBatch`], in order.
+///
+/// Invariant: the eight columns have the same length (so one check per ray covers them all:
+/// the per-column bounds checks, and the offset arithmetic of eight zipped iterators, were
+/// measurable per ray).
+struct Rays<'a> {
+    columns: [&'a [f32]; 8],
+    next: usize,
+}
+
+impl Iterator for Rays<'_> {
+    type Item = Ray;
+
+    #[inline(always)]
+    fn next(&mut self) -> Option<Ray> {
+        let j = self.next;
+        if j >= self.columns[0].len() {
+            return None;
+        }
+        self.next = j + 1;
+        // SAFETY: `j < columns[0].len()`, the length of every column (the invariant).
+        let c = |k: usize| unsafe { *self.columns[k].get_unchecked(j) };
+        Some(Ray {
+            origin: Vec3::new(c(0), c(1), c(2)),
+            direction: Vec3::new(c(3), c(4), c(5)),
+            tmin: c(6),
+            tmax: c(7),
+        })
     }
 }
 
@@ -177,6 +199,23 @@ fn store(hit: Option<Hit>, t: &mut f32, id: &mut u32, u: &mut f32, v: &mut f32) 
     (*t, *id, *u, *v) = (h.t, h.triangle, h.u, h.v);
 }
 
+/// Rays traced per tile: a tile's rays are first copied out of the batch's columns, and its
+/// closest hits are written to the hit columns only after the whole tile is traced. The eight
+/// ray and four hit columns are separate allocations, usually at the same offset within a page
+/// (so in the same L1 cache sets); read and written one ray at a time between traversals,
+/// their cache lines were evicted by the traversal's node and triangle lines over and over
+/// (callgrind: about 5 of the 18 L1 misses per primary ray of the 1M-triangle terrain). One
+/// occlusion mask word per tile.
+const TILE: usize = 64;
+
+/// Placeholder for the unused slots of a tile buffer (never traced).
+const TILE_FILL: Ray = Ray {
+    origin: Vec3::ZERO,
+    direction: Vec3::ZERO,
+    tmin: 0.0,
+    tmax: 0.0,
+};
+
 /// Rays per rayon task: large enough to amortise scheduling, a multiple of 64 so occlusion
 /// bitmask words are never shared between tasks.
 const CHUNK: usize = 4096;
@@ -207,11 +246,43 @@ impl Bvh {
     ) {
         let n = t.len();
         let (id, u, v) = (&mut id[..n], &mut u[..n], &mut v[..n]);
-        let c = rays.columns(first, n);
-        for j in 0..n {
-            let hit = self.intersect(&RayBatch::ray_of(&c, j));
-            store(hit, &mut t[j], &mut id[j], &mut u[j], &mut v[j]);
+        let scale = self.scale;
+        let mut tile = [TILE_FILL; TILE];
+        let mut found: [Option<Hit>; TILE] = [None; TILE];
+        for start in (0..n).step_by(TILE) {
+            let k = TILE.min(n - start);
+            let tile = self.load_tile(rays, first + start, k, &mut tile);
+            self.dispatch.closest_each(
+                &self.nodes,
+                &self.triangles,
+                tile.iter().copied().zip(&mut found),
+                |out, hit| *out = hit,
+            );
+            for (j, hit) in found[..k].iter().enumerate() {
+                let hit = hit.map(|h| Hit {
+                    t: h.t / scale,
+                    ..h
+                });
+                let i = start + j;
+                store(hit, &mut t[i], &mut id[i], &mut u[i], &mut v[i]);
+            }
         }
+    }
+
+    /// Copies rays `first..first + k` (`k <= TILE`) of `rays`, in the tree's normalised
+    /// coordinates, into `tile[..k]`, and returns that part.
+    #[inline(always)]
+    fn load_tile<'t>(
+        &self,
+        rays: &RayBatch,
+        first: usize,
+        k: usize,
+        tile: &'t mut [Ray; TILE],
+    ) -> &'t [Ray] {
+        for (slot, ray) in tile.iter_mut().zip(rays.rays(first, k)) {
+            *slot = self.to_internal(&ray);
+        }
+        &tile[..k]
     }
 
     /// Occlusion of every ray as a bitmask: bit `i % 64` of `mask[i / 64]` is set when ray `i`
@@ -251,13 +322,18 @@ impl Bvh {
     /// Occlusion of rays `first..` into `words` (bit 0 of `words[0]` is ray `first`); words past
     /// the last ray are cleared.
     fn occluded_range(&self, rays: &RayBatch, first: usize, words: &mut [u64]) {
+        let mut tile = [TILE_FILL; TILE];
         for (w, word) in words.iter_mut().enumerate() {
-            let start = (first + 64 * w).min(rays.len());
-            let c = rays.columns(start, rays.len().min(start + 64) - start);
+            let start = (first + TILE * w).min(rays.len());
+            let k = rays.len().min(start + TILE) - start;
+            let tile = self.load_tile(rays, start, k, &mut tile);
             let mut bits = 0u64;
-            for j in 0..c[0].len() {
-                bits |= (self.occluded(&RayBatch::ray_of(&c, j)) as u64) << j;
-            }
+            self.dispatch.occluded_each(
+                &self.nodes,
+                &self.triangles,
+                tile.iter().copied().zip(0..),
+                |j, hit| bits |= (hit as u64) << j,
+            );
             *word = bits;
         }
     }
@@ -311,5 +387,51 @@ mod tests {
             "bits past the last ray are cleared"
         );
         assert_eq!(mask_seq[words - 1], 0);
+    }
+
+    /// The batch loops of every kernel build give the same bits: the portable kernel, the AVX2
+    /// build and (where the CPU has AVX-512) the AVX-512 build of the same AVX2 code.
+    #[test]
+    fn batch_kernels_agree_exactly() {
+        use crate::traverse::Dispatch;
+        let mut rng = Rng::new(21);
+        let mesh = random_mesh(&mut rng, 2000, 1.0, Vec3::ZERO);
+        let bvh = Bvh::build(&mesh.positions, &mesh.indices, BuildPreset::Medium).unwrap();
+        let rays: RayBatch = (0..5000)
+            .map(|k| {
+                let o = 2.0 * rng.vec3(-1.0, 1.0);
+                let tmin = if k % 3 == 0 {
+                    -rng.range(0.0, 1.0)
+                } else {
+                    0.0
+                };
+                Ray::with_interval(o, rng.direction(), tmin, rng.range(0.5, 4.0))
+            })
+            .collect();
+        let mut builds = vec![bvh.clone()];
+        let mut scalar = bvh.clone();
+        assert!(scalar.set_kernel(crate::Kernel::Scalar));
+        builds.push(scalar);
+        #[cfg(target_arch = "x86_64")]
+        if let Dispatch::Avx2(k) = bvh.dispatch {
+            let mut plain = bvh.clone();
+            plain.dispatch = Dispatch::Avx2(k.without_avx512());
+            builds.push(plain);
+        }
+        let bits = |b: &Bvh| {
+            let mut hits = HitBatch::default();
+            b.intersect_batch(&rays, &mut hits);
+            let mut mask = vec![0u64; rays.len().div_ceil(64)];
+            b.occluded_batch(&rays, &mut mask);
+            let t: Vec<u32> = hits.t.iter().map(|x| x.to_bits()).collect();
+            let u: Vec<u32> = hits.u.iter().map(|x| x.to_bits()).collect();
+            let v: Vec<u32> = hits.v.iter().map(|x| x.to_bits()).collect();
+            (t, hits.triangle, u, v, mask)
+        };
+        let want = bits(&builds[0]);
+        assert!(want.1.iter().filter(|&&id| id != HitBatch::MISS).count() > 500);
+        for b in &builds[1..] {
+            assert!(bits(b) == want, "{:?}", b.kernel());
+        }
     }
 }

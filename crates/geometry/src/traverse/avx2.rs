@@ -4,7 +4,7 @@
 use core::arch::x86_64::*;
 
 use super::boxray::SLACK;
-use super::{Best, BoxRay, NodeTest, TriQuery, any_hit, closest_hit};
+use super::{Best, BoxRay, NodeTest, TriQuery, any_hit, closest_hit, each_any, each_closest};
 use crate::node::Node8;
 use crate::soa::{BLOCK, Block, TriangleSoA};
 use crate::triangle::TriangleHit;
@@ -14,8 +14,16 @@ use crate::{Hit, Ray};
 /// has and the traversal's bit manipulation uses): the only constructor, [`Avx2::detect`], checks
 /// with `is_x86_feature_detected!`. Every `unsafe` call of a `#[target_feature]` function below
 /// relies on holding this token.
+///
+/// `avx512` records whether the CPU also has AVX-512F and AVX-512VL; the batch loops are then
+/// run from a second build of the same code with those features enabled. The source and so the
+/// IEEE operations are the same (the results are bit-identical); the compiler may then encode
+/// the same 256-bit operations with EVEX, use 32 vector registers instead of 16 (the traversal
+/// no longer keeps its per-ray constants in stack slots) and compare into mask registers.
 #[derive(Clone, Copy, Debug)]
-pub(crate) struct Avx2(());
+pub(crate) struct Avx2 {
+    avx512: bool,
+}
 
 impl Avx2 {
     /// The token, if this CPU has AVX2, FMA, POPCNT, LZCNT, BMI1 and BMI2.
@@ -26,7 +34,15 @@ impl Avx2 {
             && is_x86_feature_detected!("lzcnt")
             && is_x86_feature_detected!("bmi1")
             && is_x86_feature_detected!("bmi2");
-        all.then_some(Self(()))
+        let avx512 = is_x86_feature_detected!("avx512f") && is_x86_feature_detected!("avx512vl");
+        all.then_some(Self { avx512 })
+    }
+
+    /// The same token, using the AVX2-only build even where AVX-512 is available (tests
+    /// compare the two builds).
+    #[cfg(test)]
+    pub fn without_avx512(self) -> Self {
+        Self { avx512: false }
     }
 
     /// Closest hit with the AVX2 kernel.
@@ -39,6 +55,41 @@ impl Avx2 {
     pub fn occluded(self, nodes: &[Node8], tris: &TriangleSoA, ray: &Ray) -> bool {
         // SAFETY: `self` exists only if the CPU supports AVX2 and FMA (see `detect`).
         unsafe { any_hit_avx2(self, nodes, tris, ray) }
+    }
+
+    /// [`super::Dispatch::closest_each`] with the AVX2 kernel.
+    pub fn closest_each<T>(
+        self,
+        nodes: &[Node8],
+        tris: &TriangleSoA,
+        rays: impl Iterator<Item = (Ray, T)>,
+        hit: impl FnMut(T, Option<Hit>),
+    ) {
+        if self.avx512 {
+            // SAFETY: `avx512` is set only if the CPU has AVX-512F and VL (see `detect`),
+            // besides the AVX2 and FMA that `self` proves.
+            unsafe { closest_each_avx512(self, nodes, tris, rays, hit) }
+        } else {
+            // SAFETY: `self` exists only if the CPU supports AVX2 and FMA (see `detect`).
+            unsafe { closest_each_avx2(self, nodes, tris, rays, hit) }
+        }
+    }
+
+    /// [`super::Dispatch::occluded_each`] with the AVX2 kernel.
+    pub fn occluded_each<T>(
+        self,
+        nodes: &[Node8],
+        tris: &TriangleSoA,
+        rays: impl Iterator<Item = (Ray, T)>,
+        hit: impl FnMut(T, bool),
+    ) {
+        if self.avx512 {
+            // SAFETY: as in `closest_each`.
+            unsafe { any_each_avx512(self, nodes, tris, rays, hit) }
+        } else {
+            // SAFETY: `self` exists only if the CPU supports AVX2 and FMA (see `detect`).
+            unsafe { any_each_avx2(self, nodes, tris, rays, hit) }
+        }
     }
 }
 
@@ -61,11 +112,67 @@ fn any_hit_avx2(k: Avx2, nodes: &[Node8], tris: &TriangleSoA, ray: &Ray) -> bool
     any_hit(k, nodes, tris, ray)
 }
 
+/// The closest-hit loop over a batch compiled with AVX2 enabled: the iterator and the closure
+/// (the batch's ray reads and hit writes, plain code without target features) are inlined
+/// into it.
+#[target_feature(enable = "avx2,fma,popcnt,lzcnt,bmi1,bmi2")]
+fn closest_each_avx2<T>(
+    k: Avx2,
+    nodes: &[Node8],
+    tris: &TriangleSoA,
+    rays: impl Iterator<Item = (Ray, T)>,
+    hit: impl FnMut(T, Option<Hit>),
+) {
+    each_closest(k, nodes, tris, rays, hit)
+}
+
+/// The any-hit loop over a batch compiled with AVX2 enabled.
+#[target_feature(enable = "avx2,fma,popcnt,lzcnt,bmi1,bmi2")]
+fn any_each_avx2<T>(
+    k: Avx2,
+    nodes: &[Node8],
+    tris: &TriangleSoA,
+    rays: impl Iterator<Item = (Ray, T)>,
+    hit: impl FnMut(T, bool),
+) {
+    each_any(k, nodes, tris, rays, hit)
+}
+
+/// [`closest_each_avx2`] compiled with AVX-512F and VL enabled too (see [`Avx2`]).
+#[target_feature(enable = "avx2,fma,popcnt,lzcnt,bmi1,bmi2,avx512f,avx512vl")]
+fn closest_each_avx512<T>(
+    k: Avx2,
+    nodes: &[Node8],
+    tris: &TriangleSoA,
+    rays: impl Iterator<Item = (Ray, T)>,
+    hit: impl FnMut(T, Option<Hit>),
+) {
+    each_closest(k, nodes, tris, rays, hit)
+}
+
+/// [`any_each_avx2`] compiled with AVX-512F and VL enabled too (see [`Avx2`]).
+#[target_feature(enable = "avx2,fma,popcnt,lzcnt,bmi1,bmi2,avx512f,avx512vl")]
+fn any_each_avx512<T>(
+    k: Avx2,
+    nodes: &[Node8],
+    tris: &TriangleSoA,
+    rays: impl Iterator<Item = (Ray, T)>,
+    hit: impl FnMut(T, bool),
+) {
+    each_any(k, nodes, tris, rays, hit)
+}
+
 impl NodeTest for Avx2 {
     #[inline(always)]
-    fn hits(self, node: &Node8, ray: &BoxRay, tmax: f32, dist: &mut [f32; 8]) -> u32 {
+    fn hits<const NONNEG: bool>(
+        self,
+        node: &Node8,
+        ray: &BoxRay,
+        tmax: f32,
+        dist: &mut [f32; 8],
+    ) -> u32 {
         // SAFETY: `self` exists only if the CPU supports AVX2 and FMA (see `Avx2::detect`).
-        unsafe { hits_avx2(node, ray, tmax, dist) }
+        unsafe { hits_avx2::<NONNEG>(node, ray, tmax, dist) }
     }
 
     #[inline(always)]
@@ -111,14 +218,20 @@ unsafe fn plane(node: &Node8, row: usize, inv: f32, shift: f32) -> __m256 {
 
 /// The slab test of all eight children ([`super::Scalar`]'s `hits`, lane for lane the same
 /// operations: one FMA per plane, `maxps`/`minps` in the same nesting, the widening by
-/// [`SLACK`] as one FMA each). FMA rounds once like scalar `mul_add`; `maxps`/`minps` pick
+/// [`SLACK`] as one FMA each, or with `NONNEG` one multiply each, as the scalar kernel does it).
+/// FMA rounds once like scalar `mul_add`; `maxps`/`minps` pick
 /// their second operand when unordered, as the scalar `max_ps`/`min_ps` do, and `_CMP_LE_OQ`
 /// is false on NaN like scalar `<=`, so the mask and the distances are the scalar kernel's bits.
 ///
 /// # Safety
 /// The CPU supports AVX2 and FMA.
 #[inline(always)]
-unsafe fn hits_avx2(node: &Node8, ray: &BoxRay, tmax: f32, dist: &mut [f32; 8]) -> u32 {
+unsafe fn hits_avx2<const NONNEG: bool>(
+    node: &Node8,
+    ray: &BoxRay,
+    tmax: f32,
+    dist: &mut [f32; 8],
+) -> u32 {
     let r = ray.rows();
     let (i, n, f) = (&ray.inv, &ray.near_shift, &ray.far_shift);
     // SAFETY: AVX2 and FMA are available (the caller's contract); `dist` is [f32; 8], 32
@@ -132,10 +245,20 @@ unsafe fn hits_avx2(node: &Node8, ray: &BoxRay, tmax: f32, dist: &mut [f32; 8]) 
             _mm256_min_ps(plane(node, r[3], i[0], f[0]), plane(node, r[4], i[1], f[1])),
             _mm256_min_ps(plane(node, r[5], i[2], f[2]), _mm256_set1_ps(tmax)),
         );
-        let abs = _mm256_castsi256_ps(_mm256_set1_epi32(0x7fff_ffff));
-        let slack = _mm256_set1_ps(SLACK);
-        let entry = _mm256_fnmadd_ps(_mm256_and_ps(entry, abs), slack, entry);
-        let exit = _mm256_fmadd_ps(_mm256_and_ps(exit, abs), slack, exit);
+        let (entry, exit) = if NONNEG {
+            // `tmin >= 0`: the same bits with one multiply each (see `NodeTest::hits`).
+            (
+                _mm256_mul_ps(entry, _mm256_set1_ps(1.0 - SLACK)),
+                _mm256_mul_ps(exit, _mm256_set1_ps(1.0 + SLACK)),
+            )
+        } else {
+            let abs = _mm256_castsi256_ps(_mm256_set1_epi32(0x7fff_ffff));
+            let slack = _mm256_set1_ps(SLACK);
+            (
+                _mm256_fnmadd_ps(_mm256_and_ps(entry, abs), slack, entry),
+                _mm256_fmadd_ps(_mm256_and_ps(exit, abs), slack, exit),
+            )
+        };
         _mm256_storeu_ps(dist.as_mut_ptr(), entry);
         _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_LE_OQ>(entry, exit)) as u32
     }
