@@ -76,8 +76,55 @@ unsafe fn node_at(nodes: &[Node8], cur: u32) -> &Node8 {
     unsafe { nodes.get_unchecked(cur as usize) }
 }
 
+/// Walks from the root until a node with a hit leaf is reached, for a valid ray over a
+/// non-empty tree: returns that node and its hit mask (with `dist` its children's entry
+/// distances), or `None` if the walk ends first. It visits the nodes the full walk would
+/// visit, in the same order, as long as no leaf is hit (with `tmax` unchanged, since nothing
+/// has been hit); `sorted` picks [`Stack::descend`] (closest hit) or
+/// [`Stack::descend_unsorted`] (any hit), and pops are [`Stack::pop_within`]`(tmax)` or
+/// [`Stack::pop`] to match.
+///
+/// Split off so that the triangle test's per-ray constants ([`TriQuery`]: the watertight
+/// axis choice, shear and their eight-lane broadcasts) are computed only by rays that reach
+/// a leaf: many rays, most incoherent and shadow rays among them, never do.
+#[inline(always)]
+fn to_first_leaf<'n, N: NodeTest, const NONNEG: bool, const SORTED: bool>(
+    test: N,
+    nodes: &'n [Node8],
+    bray: &BoxRay,
+    tmax: f32,
+    stack: &mut Stack,
+    dist: &mut [f32; 8],
+) -> Option<(&'n Node8, u32)> {
+    let mut cur = ROOT;
+    loop {
+        // SAFETY: `cur` is the root of a non-empty tree or a child reference read from a node,
+        // and every inner child index is below `nodes.len()` (`flatten` pushes a node before
+        // it stores its index; `Bvh`'s invariant).
+        let node = unsafe { node_at(nodes, cur) };
+        let mask = test.hits::<NONNEG>(node, bray, tmax, dist);
+        if mask & node.leaf_lanes != 0 {
+            return Some((node, mask));
+        }
+        if mask != 0 {
+            cur = if SORTED {
+                stack.descend(nodes, node, mask, dist)
+            } else {
+                stack.descend_unsorted(nodes, node, mask)
+            };
+            continue;
+        }
+        cur = if SORTED {
+            stack.pop_within(tmax)?
+        } else {
+            stack.pop()?
+        };
+    }
+}
+
 /// [`closest_hit`]'s walk for a valid ray over a non-empty tree; `NONNEG` when the box test's
-/// `tmin` is at least 0 (see [`NodeTest::hits`]).
+/// `tmin` is at least 0 (see [`NodeTest::hits`]). [`to_first_leaf`], then the loop that also
+/// tests leaves, entered at the node where the first walk stopped.
 #[inline(always)]
 fn closest_walk<N: NodeTest, const NONNEG: bool>(
     test: N,
@@ -86,18 +133,14 @@ fn closest_walk<N: NodeTest, const NONNEG: bool>(
     ray: &Ray,
     bray: &BoxRay,
 ) -> Option<Hit> {
-    let q = TriQuery::new(tris, ray);
     let mut best = Best::new(ray.tmax);
     let mut tmax = best.t * bray.t_scale;
     let mut stack = Stack::new();
     let mut dist = [0f32; 8];
-    let mut cur = ROOT;
+    let (mut node, mut mask) =
+        to_first_leaf::<N, NONNEG, true>(test, nodes, bray, tmax, &mut stack, &mut dist)?;
+    let q = TriQuery::new(tris, ray);
     loop {
-        // SAFETY: `cur` is the root of a non-empty tree or a child reference read from a node,
-        // and every inner child index is below `nodes.len()` (`flatten` pushes a node before
-        // it stores its index; `Bvh`'s invariant).
-        let node = unsafe { node_at(nodes, cur) };
-        let mask = test.hits::<NONNEG>(node, bray, tmax, &mut dist);
         let leaves = mask & node.leaf_lanes;
         if leaves != 0 {
             for (block, lanes) in (LeafGroups { node, leaves }) {
@@ -106,14 +149,17 @@ fn closest_walk<N: NodeTest, const NONNEG: bool>(
             tmax = best.t * bray.t_scale;
         }
         let inner = mask & !node.leaf_lanes;
-        if inner != 0 {
-            cur = stack.descend(nodes, node, inner, &dist);
-            continue;
-        }
-        match stack.pop_within(tmax) {
-            Some(next) => cur = next,
-            None => return best.hit(),
-        }
+        let cur = if inner != 0 {
+            stack.descend(nodes, node, inner, &dist)
+        } else {
+            match stack.pop_within(tmax) {
+                Some(next) => next,
+                None => return best.hit(),
+            }
+        };
+        // SAFETY: as in `to_first_leaf`: a child index read from a node.
+        node = unsafe { node_at(nodes, cur) };
+        mask = test.hits::<NONNEG>(node, bray, tmax, &mut dist);
     }
 }
 
@@ -136,7 +182,8 @@ pub(crate) fn any_hit<N: NodeTest>(
     }
 }
 
-/// [`any_hit`]'s walk for a valid ray over a non-empty tree; `NONNEG` as in [`closest_walk`].
+/// [`any_hit`]'s walk for a valid ray over a non-empty tree; `NONNEG` as in [`closest_walk`],
+/// and like it split at the first hit leaf ([`to_first_leaf`]).
 #[inline(always)]
 fn any_walk<N: NodeTest, const NONNEG: bool>(
     test: N,
@@ -145,15 +192,16 @@ fn any_walk<N: NodeTest, const NONNEG: bool>(
     ray: &Ray,
     bray: &BoxRay,
 ) -> bool {
-    let q = TriQuery::new(tris, ray);
     let tmax = ray.tmax * bray.t_scale;
     let mut stack = Stack::new();
     let mut dist = [0f32; 8];
-    let mut cur = ROOT;
+    let Some((mut node, mut mask)) =
+        to_first_leaf::<N, NONNEG, false>(test, nodes, bray, tmax, &mut stack, &mut dist)
+    else {
+        return false;
+    };
+    let q = TriQuery::new(tris, ray);
     loop {
-        // SAFETY: as in `closest_walk`: the root or a child index read from a node.
-        let node = unsafe { node_at(nodes, cur) };
-        let mask = test.hits::<NONNEG>(node, bray, tmax, &mut dist);
         let leaves = mask & node.leaf_lanes;
         for (block, lanes) in (LeafGroups { node, leaves }) {
             if test.any_in(&q, block, lanes, ray.tmax) {
@@ -161,14 +209,17 @@ fn any_walk<N: NodeTest, const NONNEG: bool>(
             }
         }
         let inner = mask & !node.leaf_lanes;
-        if inner != 0 {
-            cur = stack.descend_unsorted(nodes, node, inner);
-            continue;
-        }
-        match stack.pop() {
-            Some(next) => cur = next,
-            None => return false,
-        }
+        let cur = if inner != 0 {
+            stack.descend_unsorted(nodes, node, inner)
+        } else {
+            match stack.pop() {
+                Some(next) => next,
+                None => return false,
+            }
+        };
+        // SAFETY: as in `to_first_leaf`: a child index read from a node.
+        node = unsafe { node_at(nodes, cur) };
+        mask = test.hits::<NONNEG>(node, bray, tmax, &mut dist);
     }
 }
 
