@@ -80,7 +80,7 @@ unsafe fn node_at(nodes: &[Node8], cur: u32) -> &Node8 {
 /// non-empty tree: returns that node and its hit mask (with `dist` its children's entry
 /// distances), or `None` if the walk ends first. It visits the nodes the full walk would
 /// visit, in the same order, as long as no leaf is hit (with `tmax` unchanged, since nothing
-/// has been hit); `sorted` picks [`Stack::descend`] (closest hit) or
+/// has been hit); `SORTED` picks [`Stack::descend`] (closest hit) or
 /// [`Stack::descend_unsorted`] (any hit), and pops are [`Stack::pop_within`]`(tmax)` or
 /// [`Stack::pop`] to match.
 ///
