@@ -188,28 +188,39 @@ impl NodeTest for Avx2 {
     }
 }
 
-/// Row `row` of a node's bounds as eight lanes.
+/// The `Node8::bounds` row at byte offset `offset` in `node` as eight lanes.
 ///
 /// # Safety
-/// The CPU supports AVX2 (see [`closest_avx2`]).
+/// The CPU supports AVX2 (see [`closest_avx2`]), and `offset` is one of [`BoxRay::offsets`].
 #[inline(always)]
-unsafe fn bounds8(node: &Node8, row: usize) -> __m256 {
-    let lanes: &[f32; 8] = &node.bounds[row];
-    // SAFETY: AVX2 is available (the caller's contract). `lanes` is 8 f32s (32 bytes) at a
-    // multiple of 32 bytes into a 64-byte aligned `Node8`, so the aligned load reads exactly them.
-    unsafe { _mm256_load_ps(lanes.as_ptr()) }
+unsafe fn bounds8(node: &Node8, offset: usize) -> __m256 {
+    debug_assert!(offset.is_multiple_of(32) && offset < 6 * 32);
+    // SAFETY: AVX2 is available (the caller's contract). `offset` is `32 * row` with
+    // `row < 6` (`BoxRay`'s invariant), the offset of `node.bounds[row]` (`bounds` is the first
+    // field of the `repr(C)` `Node8`): 8 f32s (32 bytes) at a multiple of 32 bytes into a
+    // 64-byte aligned `Node8`, so the aligned load reads exactly them. (A byte offset rather
+    // than a checked index: the rows come from a table whose bound the compiler cannot see.)
+    unsafe {
+        _mm256_load_ps(
+            (node as *const Node8)
+                .cast::<u8>()
+                .add(offset)
+                .cast::<f32>(),
+        )
+    }
 }
 
-/// `row * inv + shift` for the eight lanes of a bounds row: one plane distance per child.
+/// `row * inv + shift` for the eight lanes of the bounds row at byte offset `offset`: one plane
+/// distance per child.
 ///
 /// # Safety
-/// The CPU supports AVX2 and FMA.
+/// The CPU supports AVX2 and FMA, and `offset` is one of [`BoxRay::offsets`].
 #[inline(always)]
-unsafe fn plane(node: &Node8, row: usize, inv: f32, shift: f32) -> __m256 {
-    // SAFETY: AVX2 and FMA are available (the caller's contract).
+unsafe fn plane(node: &Node8, offset: usize, inv: f32, shift: f32) -> __m256 {
+    // SAFETY: AVX2 and FMA are available and `offset` is a row's (the caller's contract).
     unsafe {
         _mm256_fmadd_ps(
-            bounds8(node, row),
+            bounds8(node, offset),
             _mm256_set1_ps(inv),
             _mm256_set1_ps(shift),
         )
@@ -232,9 +243,10 @@ unsafe fn hits_avx2<const NONNEG: bool>(
     tmax: f32,
     dist: &mut [f32; 8],
 ) -> u32 {
-    let r = ray.rows();
+    let r = ray.offsets;
     let (i, n, f) = (&ray.inv, &ray.near_shift, &ray.far_shift);
-    // SAFETY: AVX2 and FMA are available (the caller's contract); `dist` is [f32; 8], 32
+    // SAFETY: AVX2 and FMA are available (the caller's contract), `ray.offsets` are row offsets
+    // as `plane` requires; `dist` is [f32; 8], 32
     // bytes, and `storeu` has no alignment need.
     unsafe {
         let entry = _mm256_max_ps(

@@ -37,15 +37,15 @@ pub(crate) const SLACK: f32 = 16.0 * f32::EPSILON;
 /// Invariants: `inv` is finite with no zero component; `inv[k]` is the reciprocal of the
 /// scaled direction component, clamped to `|d| >= MIN_DIRECTION`; `near_shift` and `far_shift`
 /// are finite (when `o * inv` overflows they are `-f32::MAX` and `f32::MAX`: that axis then never
-/// culls); `negative[k]` is the sign bit (0 or 1) of the scaled direction, which picks the near plane
-/// (`Node8::bounds` row `2k + negative[k]`) and the far plane (`2k + !negative[k]`); `tmin` is
-/// already multiplied by `t_scale`.
+/// culls); `offsets` are the byte offsets in `Node8` of the `Node8::bounds` rows of the near
+/// planes (x, y, z) then the far planes, `32 * row` with each row below 6 (see [`BoxRay::rows`]);
+/// `tmin` is already multiplied by `t_scale`.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct BoxRay {
     pub inv: [f32; 3],
     pub near_shift: [f32; 3],
     pub far_shift: [f32; 3],
-    pub negative: [usize; 3],
+    pub offsets: [usize; 6],
     pub tmin: f32,
     pub t_scale: f32,
 }
@@ -76,23 +76,47 @@ impl BoxRay {
         let far_shift = Vec3A::select(finite, far, Vec3A::splat(f32::MAX));
         // The sign bit, not `< 0`: a -0 component is clamped to -MIN_DIRECTION above, and the
         // plane order must agree with that sign.
-        let negative = d.is_negative_bitmask() as usize;
+        let negative = d.is_negative_bitmask() as usize & 7;
         Self {
             inv: inv.to_array(),
             near_shift: near_shift.to_array(),
             far_shift: far_shift.to_array(),
-            negative: [negative & 1, negative >> 1 & 1, negative >> 2],
+            offsets: OFFSETS[negative],
             tmin: ray.tmin * t_scale,
             t_scale,
         }
     }
-    /// The `Node8::bounds` rows of the near planes (x, y, z) then the far planes.
+
+    /// The `Node8::bounds` rows of the near planes (x, y, z) then the far planes: with `n` the
+    /// sign bit (0 or 1) of the scaled direction's component `k`, the near plane is row
+    /// `2k + n` and the far plane `2k + 1 - n`.
     #[inline(always)]
     pub fn rows(&self) -> [usize; 6] {
-        let n = self.negative;
-        [n[0], 2 + n[1], 4 + n[2], 1 - n[0], 3 - n[1], 5 - n[2]]
+        self.offsets.map(|o| o / ROW_BYTES)
     }
 }
+
+/// The size of one `Node8::bounds` row: eight f32s.
+const ROW_BYTES: usize = 32;
+
+/// [`BoxRay::offsets`] for each direction sign mask (bit `k` set when component `k` is
+/// negative), tabulated once instead of derived bit by bit for every ray, and in bytes so that
+/// the vector kernel adds them to the node's address as they are.
+const OFFSETS: [[usize; 6]; 8] = {
+    let mut table = [[0; 6]; 8];
+    let mut m = 0;
+    while m < 8 {
+        let mut k = 0;
+        while k < 3 {
+            let n = (m >> k) & 1;
+            table[m][k] = (2 * k + n) * ROW_BYTES;
+            table[m][3 + k] = (2 * k + 1 - n) * ROW_BYTES;
+            k += 1;
+        }
+        m += 1;
+    }
+    table
+};
 
 /// `max` with the semantics of x86 `maxps`: `a` if `a > b`, else `b` (also when either is NaN).
 #[inline(always)]
