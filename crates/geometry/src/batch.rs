@@ -54,7 +54,25 @@ impl RayBatch {
         self.ox.is_empty()
     }
 
-    /// Appends a ray.
+    /// Keeps the first `n` rays (all of them if there are fewer).
+    pub fn truncate(&mut self, n: usize) {
+        for column in [
+            &mut self.ox,
+            &mut self.oy,
+            &mut self.oz,
+            &mut self.dx,
+            &mut self.dy,
+            &mut self.dz,
+            &mut self.tmin,
+            &mut self.tmax,
+        ] {
+            column.truncate(n);
+        }
+    }
+
+    /// Appends a ray (always inlined: the wavefront integrator writes every camera, bounce and
+    /// shadow ray through it).
+    #[inline(always)]
     pub fn push(&mut self, ray: &Ray) {
         self.ox.push(ray.origin.x);
         self.oy.push(ray.origin.y);
@@ -346,6 +364,24 @@ mod tests {
     use super::*;
     use crate::BuildPreset;
     use crate::testing::{Rng, random_mesh};
+
+    #[test]
+    fn truncate_keeps_the_first_rays_in_every_column() {
+        let ray = |k: f32| Ray::with_interval(Vec3::splat(k), Vec3::new(k, 1.0, 2.0), k, 10.0 + k);
+        let mut rays: RayBatch = (0..3).map(|k| ray(k as f32)).collect();
+        rays.truncate(5);
+        assert_eq!(rays.len(), 3, "truncating past the end keeps every ray");
+        rays.truncate(2);
+        assert_eq!(rays.len(), 2);
+        for column in [
+            &rays.oy, &rays.oz, &rays.dx, &rays.dy, &rays.dz, &rays.tmin, &rays.tmax,
+        ] {
+            assert_eq!(column.len(), 2, "every column is cut");
+        }
+        for k in 0..2 {
+            assert_eq!(rays.get(k), ray(k as f32));
+        }
+    }
 
     #[test]
     fn batches_match_single_rays_sequential_and_parallel() {

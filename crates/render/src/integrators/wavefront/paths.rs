@@ -83,7 +83,7 @@ impl PathColumns {
         direction: Vec3,
         sampler: IndependentSampler,
     ) {
-        push_ray(&mut self.rays, &Ray::new(origin, direction));
+        self.rays.push(&Ray::new(origin, direction));
         self.beta.push(Vec3::ONE);
         self.radiance.push(Vec3::ZERO);
         self.slot.push(slot);
@@ -112,7 +112,7 @@ impl PathColumns {
         p: Vec3,
     ) -> u32 {
         let row = self.len() as u32;
-        push_ray(&mut self.rays, ray);
+        self.rays.push(ray);
         self.beta.push(beta);
         self.radiance.push(from.radiance[i]);
         self.slot.push(from.slot[i]);
@@ -126,7 +126,7 @@ impl PathColumns {
 
     /// Keeps the first `n` rows.
     pub fn truncate(&mut self, n: usize) {
-        truncate_rays(&mut self.rays, n);
+        self.rays.truncate(n);
         self.beta.truncate(n);
         self.radiance.truncate(n);
         self.slot.truncate(n);
@@ -136,32 +136,6 @@ impl PathColumns {
         self.prev_p.truncate(n);
         self.sampler.truncate(n);
     }
-}
-
-/// Appends `ray` to the batch's columns (inlined here, unlike [`RayBatch::push`], since every
-/// camera and shadow ray passes through it).
-#[inline(always)]
-pub fn push_ray(rays: &mut RayBatch, ray: &Ray) {
-    rays.ox.push(ray.origin.x);
-    rays.oy.push(ray.origin.y);
-    rays.oz.push(ray.origin.z);
-    rays.dx.push(ray.direction.x);
-    rays.dy.push(ray.direction.y);
-    rays.dz.push(ray.direction.z);
-    rays.tmin.push(ray.tmin);
-    rays.tmax.push(ray.tmax);
-}
-
-/// Keeps the first `n` rays of the batch (all of them if it holds fewer).
-pub fn truncate_rays(rays: &mut RayBatch, n: usize) {
-    rays.ox.truncate(n);
-    rays.oy.truncate(n);
-    rays.oz.truncate(n);
-    rays.dx.truncate(n);
-    rays.dy.truncate(n);
-    rays.dz.truncate(n);
-    rays.tmin.truncate(n);
-    rays.tmax.truncate(n);
 }
 
 #[cfg(test)]

@@ -2,7 +2,6 @@
 //! API ([`radiant_geometry::Bvh::occluded_batch`]); unoccluded samples add their contribution to
 //! their path's direct-light sum.
 
-use super::paths::{push_ray, truncate_rays};
 use glam::Vec3;
 use radiant_geometry::{Ray, RayBatch};
 use radiant_scene::Scene;
@@ -41,7 +40,7 @@ impl ShadowQueue {
 
     /// Empties the queue, keeping the allocations.
     pub fn clear(&mut self) {
-        truncate_rays(&mut self.rays, 0);
+        self.rays.truncate(0);
         self.row.clear();
         self.contribution.clear();
     }
@@ -49,7 +48,7 @@ impl ShadowQueue {
     /// Queues the sample of path `row` along `ray` worth `contribution` if unoccluded.
     #[inline]
     pub fn push(&mut self, row: u32, ray: Ray, contribution: Vec3) {
-        push_ray(&mut self.rays, &ray);
+        self.rays.push(&ray);
         self.row.push(row);
         self.contribution.push(contribution);
     }
