@@ -2,5 +2,6 @@
 //! `cargo test` replays every input of `fuzz/corpus/` on the stable toolchain.
 
 pub mod corpus;
+pub mod furnace_mean;
 pub mod fuzz_bodies;
 pub mod strategies;

@@ -22,9 +22,10 @@
 //! variance; for them the 3σ bound is floored at 1e-5 relative, f32 rounding.
 
 use radiant_render::IntegratorKind;
-use radiant_render::render::{RenderSettings, render};
+use radiant_render::render::RenderSettings;
 use radiant_render::strategy::{DirectionSampling, RouletteChoice, Strategy};
 use radiant_scene::{Scene, load_scene};
+use radiant_tests::furnace_mean::mean_and_error;
 use radiant_tests::strategies::{ALL_DIRECT, combinations};
 use std::path::Path;
 
@@ -45,17 +46,6 @@ fn furnace() -> Scene {
 /// The exact pixel value for a maximum of `max_depth` segments.
 fn exact(max_depth: u32) -> f64 {
     (1.0 - RHO.powi(max_depth as i32)) / (1.0 - RHO)
-}
-
-/// Renders and returns (mean over pixels and channels, its standard error).
-fn mean_and_error(scene: &Scene, settings: &RenderSettings) -> (f64, f64) {
-    let film = render(scene, settings).unwrap();
-    assert_eq!(film.total_rejected(), 0, "{settings:?}");
-    let mean = film.image_mean();
-    let se = film
-        .image_mean_standard_error()
-        .expect("several samples per pixel");
-    ((mean.x + mean.y + mean.z) / 3.0, (se.x + se.y + se.z) / 3.0)
 }
 
 fn check(scene: &Scene, settings: &RenderSettings) -> Result<(), String> {

@@ -24,6 +24,7 @@ use radiant_render::IntegratorKind;
 use radiant_render::render::{RenderSettings, render};
 use radiant_render::strategy::{DirectLighting, DirectionSampling, RouletteChoice, Strategy};
 use radiant_scene::{MaterialKind, Scene, load_scene};
+use radiant_tests::furnace_mean::mean_and_error;
 use std::path::Path;
 
 const TRUTH: f64 = 5.0;
@@ -42,17 +43,6 @@ fn settings(strategy: Strategy, integrator: IntegratorKind) -> RenderSettings {
         seed: 3,
         ..RenderSettings::default()
     }
-}
-
-/// Renders and returns (mean over pixels and channels, its standard error).
-fn mean_and_error(scene: &Scene, settings: &RenderSettings) -> (f64, f64) {
-    let film = render(scene, settings).unwrap();
-    assert_eq!(film.total_rejected(), 0, "{settings:?}");
-    let mean = film.image_mean();
-    let se = film
-        .image_mean_standard_error()
-        .expect("several samples per pixel");
-    ((mean.x + mean.y + mean.z) / 3.0, (se.x + se.y + se.z) / 3.0)
 }
 
 fn check(scene: &Scene, settings: &RenderSettings) -> Result<(), String> {

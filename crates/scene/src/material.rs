@@ -4,6 +4,7 @@ use crate::bsdf::{
     Conductor, Dielectric, Diffuse, Plastic, RoughConductor, RoughPlastic, ThinDielectric,
 };
 use crate::texture::{Bitmap, TexturedDiffuse};
+use glam::Vec3;
 
 /// The kinds of material Radiant shades. Each kind has its own table and shading kernel.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -113,6 +114,29 @@ pub enum MaterialDesc {
 }
 
 impl MaterialDesc {
+    /// A smooth dielectric interface, or a thin one (a pane) when `thin`: both loaders read
+    /// the same three parameters for the two.
+    pub fn glass(
+        thin: bool,
+        eta: f32,
+        specular_reflectance: Vec3,
+        specular_transmittance: Vec3,
+    ) -> Self {
+        if thin {
+            Self::ThinDielectric(ThinDielectric {
+                eta,
+                specular_reflectance,
+                specular_transmittance,
+            })
+        } else {
+            Self::Dielectric(Dielectric {
+                eta,
+                specular_reflectance,
+                specular_transmittance,
+            })
+        }
+    }
+
     /// The kind of this material.
     pub fn kind(&self) -> MaterialKind {
         match self {

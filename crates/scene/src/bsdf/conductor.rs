@@ -1,5 +1,6 @@
 //! The smooth conductor: a Fresnel-weighted mirror, a Dirac delta in direction.
 
+use super::local::mirror;
 use super::{BsdfSample, Fresnel};
 use glam::{Vec2, Vec3};
 
@@ -29,11 +30,11 @@ impl Conductor {
     /// `None` for wo on or below the surface. `u` is unused.
     #[inline]
     pub fn sample(&self, wo: Vec3, _u: Vec2) -> Option<BsdfSample> {
-        (wo.z > 0.0).then(|| BsdfSample {
-            wi: Vec3::new(-wo.x, -wo.y, wo.z),
-            weight: self.fresnel.eval(wo.z) * self.specular_reflectance,
-            pdf: 1.0,
-            is_delta: true,
+        (wo.z > 0.0).then(|| {
+            BsdfSample::delta(
+                mirror(wo),
+                self.fresnel.eval(wo.z) * self.specular_reflectance,
+            )
         })
     }
 

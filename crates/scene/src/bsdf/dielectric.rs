@@ -2,6 +2,7 @@
 
 use super::BsdfSample;
 use super::fresnel::fresnel_dielectric;
+use super::local::mirror;
 use glam::{Vec2, Vec3};
 
 /// A smooth interface between two dielectrics (Mitsuba 3's `dielectric`): glass, water.
@@ -67,17 +68,12 @@ impl Dielectric {
         }
         let (f, cos_t) = fresnel_dielectric(wo.z, self.eta);
         let (wi, weight) = if u.x < f {
-            (Vec3::new(-wo.x, -wo.y, wo.z), self.specular_reflectance)
+            (mirror(wo), self.specular_reflectance)
         } else {
             let w = self.specular_transmittance / (self.eta * self.eta);
             (refract(wo, self.eta, cos_t), w)
         };
-        Some(BsdfSample {
-            wi,
-            weight,
-            pdf: 1.0,
-            is_delta: true,
-        })
+        Some(BsdfSample::delta(wi, weight))
     }
 
     /// 0: no solid-angle density exists for a delta lobe.

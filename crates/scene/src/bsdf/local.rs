@@ -9,6 +9,12 @@ pub fn reflect(w: Vec3, m: Vec3) -> Vec3 {
     2.0 * w.dot(m) * m - w
 }
 
+/// The mirror direction of `wo` about the local normal +z: (−wo.x, −wo.y, wo.z).
+#[inline]
+pub fn mirror(wo: Vec3) -> Vec3 {
+    Vec3::new(-wo.x, -wo.y, wo.z)
+}
+
 /// The half vector m = (wo + wi)/|wo + wi| of a reflection (Walter et al. 2007, eq. 13) with
 /// the cosine wo·m = wi·m = |wo + wi|/2 (for unit wo, wi), or `None` when wo + wi vanishes
 /// (wi = −wo), where m is undefined.

@@ -3,6 +3,7 @@
 
 use super::BsdfSample;
 use super::coating::{fresnel_dielectric, fresnel_diffuse_reflectance};
+use super::local::mirror;
 use core::f32::consts::FRAC_1_PI;
 use glam::{Vec2, Vec3};
 use radiant_sampling::warp::{cosine_hemisphere_pdf, sample_cosine_hemisphere};
@@ -165,12 +166,10 @@ impl Plastic {
         let f_o = self.fresnel(wo.z);
         let (p_s, p_d) = self.lobe_probabilities(f_o);
         if u.x < p_s {
-            return Some(BsdfSample {
-                wi: Vec3::new(-wo.x, -wo.y, wo.z),
-                weight: self.params.specular_reflectance * (f_o / p_s),
-                pdf: 1.0,
-                is_delta: true,
-            });
+            return Some(BsdfSample::delta(
+                mirror(wo),
+                self.params.specular_reflectance * (f_o / p_s),
+            ));
         }
         let wi = sample_cosine_hemisphere(Vec2::new(remap_selected(u.x, p_s, p_d, false), u.y));
         let pdf = p_d * cosine_hemisphere_pdf(wi);

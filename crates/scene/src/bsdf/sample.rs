@@ -20,3 +20,17 @@ pub struct BsdfSample {
     /// Whether `wi` came from a Dirac delta lobe (a mirror): no other technique can produce it.
     pub is_delta: bool,
 }
+
+impl BsdfSample {
+    /// A sample of a Dirac delta lobe: direction `wi`, the lobe's `weight` (the delta
+    /// cancelled), pdf 1 by convention (pbrt-v4), `is_delta`.
+    #[inline]
+    pub fn delta(wi: Vec3, weight: Vec3) -> Self {
+        Self {
+            wi,
+            weight,
+            pdf: 1.0,
+            is_delta: true,
+        }
+    }
+}

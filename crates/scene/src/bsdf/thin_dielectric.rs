@@ -3,6 +3,7 @@
 
 use super::BsdfSample;
 use super::fresnel::fresnel_dielectric;
+use super::local::mirror;
 use glam::{Vec2, Vec3};
 
 /// A thin dielectric sheet (Mitsuba 3's `thindielectric`): two parallel interfaces of relative
@@ -56,16 +57,11 @@ impl ThinDielectric {
             return None;
         }
         let (wi, weight) = if u.x < self.reflectance(wo.z) {
-            (Vec3::new(-wo.x, -wo.y, wo.z), self.specular_reflectance)
+            (mirror(wo), self.specular_reflectance)
         } else {
             (-wo, self.specular_transmittance)
         };
-        Some(BsdfSample {
-            wi,
-            weight,
-            pdf: 1.0,
-            is_delta: true,
-        })
+        Some(BsdfSample::delta(wi, weight))
     }
 
     /// 0: no solid-angle density exists for a delta lobe.

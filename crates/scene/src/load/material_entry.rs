@@ -3,8 +3,8 @@
 use super::scene_file::MaterialEntry;
 use super::validate::check_reflectance;
 use crate::bsdf::{
-    Conductor, Dielectric, Diffuse, Fresnel, MicrofacetDistribution, Plastic, PlasticParams,
-    RoughConductor, RoughPlastic, ThinDielectric, validate_plastic_eta,
+    Conductor, Diffuse, Fresnel, MicrofacetDistribution, Plastic, PlasticParams, RoughConductor,
+    RoughPlastic, validate_plastic_eta,
 };
 use crate::material::MaterialDesc;
 use glam::Vec3;
@@ -195,19 +195,12 @@ fn dielectric(e: &MaterialEntry, kind: &str) -> Result<MaterialDesc, EntryError>
     };
     let specular_reflectance = scale("specular_reflectance", e.specular_reflectance)?;
     let specular_transmittance = scale("specular_transmittance", e.specular_transmittance)?;
-    Ok(if kind == "dielectric" {
-        MaterialDesc::Dielectric(Dielectric {
-            eta,
-            specular_reflectance,
-            specular_transmittance,
-        })
-    } else {
-        MaterialDesc::ThinDielectric(ThinDielectric {
-            eta,
-            specular_reflectance,
-            specular_transmittance,
-        })
-    })
+    Ok(MaterialDesc::glass(
+        kind != "dielectric",
+        eta,
+        specular_reflectance,
+        specular_transmittance,
+    ))
 }
 
 fn fresnel_and_reflectance(

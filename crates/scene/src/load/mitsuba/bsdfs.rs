@@ -10,9 +10,7 @@ use super::props::Plugin;
 use super::refs::Objects;
 use super::xml::Element;
 use crate::bsdf::validate_alpha;
-use crate::bsdf::{
-    Conductor, Dielectric, Diffuse, Fresnel, MicrofacetDistribution, RoughConductor, ThinDielectric,
-};
+use crate::bsdf::{Conductor, Diffuse, Fresnel, MicrofacetDistribution, RoughConductor};
 use crate::bsdf::{Plastic, PlasticParams, RoughPlastic, validate_plastic_eta};
 use crate::error::SceneError;
 use crate::load::validate::check_reflectance;
@@ -214,19 +212,12 @@ fn dielectric(plugin: Plugin, notes: &mut Diagnostics) -> Result<Material, Scene
     });
     let (specular_reflectance, specular_transmittance) =
         (specular_reflectance?, specular_transmittance?);
-    let desc = if plugin.kind == "dielectric" {
-        MaterialDesc::Dielectric(Dielectric {
-            eta,
-            specular_reflectance,
-            specular_transmittance,
-        })
-    } else {
-        MaterialDesc::ThinDielectric(ThinDielectric {
-            eta,
-            specular_reflectance,
-            specular_transmittance,
-        })
-    };
+    let desc = MaterialDesc::glass(
+        plugin.kind != "dielectric",
+        eta,
+        specular_reflectance,
+        specular_transmittance,
+    );
     Ok(Material {
         desc,
         one_sided: false,
