@@ -2,16 +2,23 @@
 
 use super::budget::{Budget, SlotCursor};
 use super::paths::PathColumns;
+use super::wave::WAVE_SIZE;
 use crate::pixel_filter::sample_film_position;
 use crate::strategy::Strategy;
+use glam::Vec2;
 use radiant_sampling::sampler::{IndependentSampler, Sampler};
 use radiant_scene::Scene;
 use std::ops::Range;
 
 /// Appends camera paths for the slots of `pending`, first to last, until `paths` holds
-/// `capacity` paths or `pending` is empty, advancing `pending.start`. Each path's stream is `IndependentSampler::new(pixel, sample,
-/// seed)` and its first two numbers place the sample in the pixel, as in the loop integrator.
+/// `capacity` paths (at most [`WAVE_SIZE`]) or `pending` is empty, advancing `pending.start`.
+/// Each path's stream is `IndependentSampler::new(pixel, sample, seed)` and its first two
+/// numbers place the sample in the pixel, as in the loop integrator.
 /// With `max_depth == 0` no segment is traced: the slots are skipped (their radiance is 0).
+///
+/// Column by column: the streams and film positions first (scalar), then the camera directions
+/// as one loop over the new rows (the same `Camera::direction` per row, so the same bits), then
+/// the constant columns, each appended in one piece.
 pub fn refill(
     scene: &Scene,
     strategy: &Strategy,
@@ -25,23 +32,28 @@ pub fn refill(
         pending.start = pending.end;
         return;
     }
-    let camera = &scene.camera;
-    if paths.len() >= capacity || pending.start >= pending.end {
+    let room = capacity.min(WAVE_SIZE).saturating_sub(paths.len());
+    let n = room.min(pending.len());
+    if n == 0 {
         return;
     }
+    let mut film = [Vec2::ZERO; WAVE_SIZE];
     let mut cursor = SlotCursor::at(budget, pending.start);
-    while paths.len() < capacity && cursor.slot < pending.end {
+    paths.sampler.extend(film[..n].iter_mut().map(|f| {
         let (x, y) = cursor.pixel;
         let mut sampler =
             IndependentSampler::new(budget.pixel_index(x, y), cursor.sample as u64, seed);
-        let film = sample_film_position(strategy.pixel_filter, x, y, sampler.next_2d());
-        paths.push_camera(
-            cursor.slot,
-            camera.position,
-            camera.direction(film),
-            sampler,
-        );
+        *f = sample_film_position(strategy.pixel_filter, x, y, sampler.next_2d());
         cursor.advance(budget);
+        sampler
+    }));
+    let camera = &scene.camera;
+    let mut d = [[0.0f32; WAVE_SIZE]; 3];
+    for (k, &f) in film[..n].iter().enumerate() {
+        let v = camera.direction(f);
+        (d[0][k], d[1][k], d[2][k]) = (v.x, v.y, v.z);
     }
+    let directions = [&d[0][..n], &d[1][..n], &d[2][..n]];
+    paths.extend_camera(pending.start, camera.position, directions);
     pending.start = cursor.slot;
 }

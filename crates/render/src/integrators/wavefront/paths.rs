@@ -94,6 +94,33 @@ impl PathColumns {
         self.sampler.push(sampler);
     }
 
+    /// Appends `directions[0].len()` camera paths whose streams the caller has just appended to
+    /// `sampler` (the one column already longer): slots `first_slot, first_slot + 1, …`, rays
+    /// from `origin` along `directions` (unit, per axis), and the state [`Self::push_camera`]
+    /// gives. Each column grows in one piece (no capacity check per value).
+    pub fn extend_camera(&mut self, first_slot: u32, origin: Vec3, directions: [&[f32]; 3]) {
+        let n = directions[0].len();
+        let len = self.len() + n;
+        debug_assert_eq!(self.sampler.len(), len);
+        let r = &mut self.rays;
+        r.ox.resize(len, origin.x);
+        r.oy.resize(len, origin.y);
+        r.oz.resize(len, origin.z);
+        r.dx.extend_from_slice(directions[0]);
+        r.dy.extend_from_slice(directions[1]);
+        r.dz.extend_from_slice(directions[2]);
+        // Ray::new's interval.
+        r.tmin.resize(len, 0.0);
+        r.tmax.resize(len, f32::INFINITY);
+        self.beta.resize(len, Vec3::ONE);
+        self.radiance.resize(len, Vec3::ZERO);
+        self.slot.extend(first_slot..first_slot + n as u32);
+        self.depth.resize(len, 1);
+        self.prev_pdf.resize(len, 1.0);
+        self.prev_delta.resize(len, true);
+        self.prev_p.resize(len, origin);
+    }
+
     /// Appends path `i` of `from` as it goes on from its vertex: its next `ray`, throughput
     /// `beta`, the density `pdf` (`is_delta`) of the ray's direction and the vertex `p`; its
     /// slot, radiance and stream are carried over and its depth steps by one. Returns the new
@@ -142,6 +169,41 @@ impl PathColumns {
 mod tests {
     use super::*;
     use radiant_sampling::sampler::Sampler;
+
+    #[test]
+    fn camera_rows_appended_in_one_piece_are_pushed_rows() {
+        let (o, d) = (Vec3::new(1.0, 2.0, 3.0), [Vec3::X, Vec3::Y, Vec3::NEG_Z]);
+        let mut pushed = PathColumns::default();
+        pushed.push_camera(4, o, Vec3::Z, IndependentSampler::new(0, 9, 0));
+        let mut extended = pushed.clone();
+        for (k, &dir) in d.iter().enumerate() {
+            pushed.push_camera(
+                5 + k as u32,
+                o,
+                dir,
+                IndependentSampler::new(1, k as u64, 2),
+            );
+        }
+        extended
+            .sampler
+            .extend((0..3).map(|k| IndependentSampler::new(1, k, 2)));
+        let axis = |a: usize| d.map(|v| v[a]);
+        let (x, y, z) = (axis(0), axis(1), axis(2));
+        extended.extend_camera(5, o, [&x, &y, &z]);
+        assert_eq!(format!("{extended:?}"), format!("{pushed:?}"));
+        // Negative control: another first slot gives other rows.
+        let mut other = PathColumns::default();
+        other.sampler.push(IndependentSampler::new(0, 9, 0));
+        other.extend_camera(3, o, [&[0.0], &[0.0], &[1.0]]);
+        assert_ne!(
+            format!("{other:?}"),
+            format!("{:?}", {
+                let mut p = PathColumns::default();
+                p.push_camera(4, o, Vec3::Z, IndependentSampler::new(0, 9, 0));
+                p
+            })
+        );
+    }
 
     #[test]
     fn a_continued_row_keeps_its_sample_and_steps_its_depth() {
