@@ -153,6 +153,8 @@ impl LightLanes {
             scene,
             strategy,
             sampler,
+            // Inlined at both of `pick_lights`' call sites (out of line it spilled its state).
+            #[inline(always)]
             |light, pmf, u: &LightSampleUniforms| {
                 let lp = scene
                     .lights
