@@ -157,16 +157,23 @@ impl LightTable {
     /// then a point on it with `u`.
     #[inline]
     pub fn sample_point(&self, mesh: &TriangleMesh, light: u32, u_tri: f64, u: Vec2) -> LightPoint {
-        let l = light as usize;
-        let (offset, _) = self.triangles[l].sample(u_tri);
-        let triangle = self.first_triangle[l] + offset as u32;
+        let triangle = self.sample_triangle(light, u_tri);
         let [p0, p1, p2] = mesh.corners(triangle as usize);
         LightPoint {
             p: sample_triangle_point(u, p0, p1, p2),
             n: mesh.geometric_normal(triangle as usize),
             triangle,
-            pdf_area: 1.0 / self.area[l],
+            pdf_area: 1.0 / self.area[light as usize],
         }
+    }
+
+    /// The triangle (in the scene mesh) of `light` that `u_tri` picks by area: the first step of
+    /// [`Self::sample_point`].
+    #[inline]
+    pub fn sample_triangle(&self, light: u32, u_tri: f64) -> u32 {
+        let l = light as usize;
+        let (offset, _) = self.triangles[l].sample(u_tri);
+        self.first_triangle[l] + offset as u32
     }
 
     /// Radiance leaving `light` towards unit direction `w` from a point with front normal `n`:

@@ -56,8 +56,7 @@ impl TriangleMesh {
     /// Unit geometric normal of triangle `t` (front = counter-clockwise side); zero if degenerate.
     #[inline]
     pub fn geometric_normal(&self, t: usize) -> Vec3 {
-        let [p0, p1, p2] = self.corners(t);
-        (p1 - p0).cross(p2 - p0).normalize_or_zero()
+        triangle_normal(self.corners(t))
     }
 
     /// The shading normal at barycentrics (u, v) of triangle `t` (weights 1−u−v, u, v on its
@@ -86,4 +85,11 @@ impl TriangleMesh {
             None => Vec2::new(u, v),
         }
     }
+}
+
+/// Unit normal of the triangle with corners `[p0, p1, p2]` on its counter-clockwise (front)
+/// side, (p1 − p0) × (p2 − p0) normalised; zero if the triangle is degenerate.
+#[inline]
+pub fn triangle_normal([p0, p1, p2]: [Vec3; 3]) -> Vec3 {
+    (p1 - p0).cross(p2 - p0).normalize_or_zero()
 }

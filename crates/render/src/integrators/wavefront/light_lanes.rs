@@ -17,10 +17,13 @@ use crate::shading::light_sampling::{LightSampleUniforms, heuristic, pick_lights
 use crate::shading::surface::SurfaceHit;
 use crate::strategy::{DirectionSampling, Fault, Strategy};
 use core::f32::consts::FRAC_1_PI;
+use glam::{Vec2, Vec3};
 use radiant_geometry::{SHADOW_EPSILON, gamma};
 use radiant_sampling::mis::Heuristic;
 use radiant_sampling::sampler::Sampler;
+use radiant_sampling::warp::sample_triangle_point;
 use radiant_scene::Scene;
+use radiant_scene::mesh::triangle_normal;
 
 /// Lanes per kernel call (a multiple of 8); shading flushes the lanes before a vertex could
 /// overflow them.
@@ -31,9 +34,10 @@ const _: () = assert!(LANES.is_multiple_of(8));
 ///
 /// Invariant: lane `j < len` holds a sample of a diffuse vertex at which next-event estimation
 /// runs: its shading point `p` (with error bound `e`), viewer-side geometric normal `g`, shading
-/// normal `n`, the viewer's `wo.z` in the shading frame, the Lambertian `f = ρ/π`, the light
-/// point `l` with its front normal `m`, `pick_area` = P(pick) · (1/A), the light's radiance `le`
-/// and whether it is two-sided.
+/// normal `n`, the viewer's `wo.z` in the shading frame, the Lambertian `f = ρ/π`, the corners
+/// `q` of the light triangle picked and the uniforms `uv` that place the light point on it, the
+/// light's pick probability `pick` and total area `area`, its radiance `le` and whether it is
+/// two-sided.
 #[derive(Clone, Debug)]
 pub struct LaneInputs {
     /// Number of lanes in use.
@@ -46,9 +50,10 @@ pub struct LaneInputs {
     n: [[f32; LANES]; 3],
     wo_z: [f32; LANES],
     f: [[f32; LANES]; 3],
-    l: [[f32; LANES]; 3],
-    m: [[f32; LANES]; 3],
-    pick_area: [f32; LANES],
+    q: [[[f32; LANES]; 3]; 3],
+    uv: [[f32; LANES]; 2],
+    pick: [f32; LANES],
+    area: [f32; LANES],
     le: [[f32; LANES]; 3],
     two_sided: [bool; LANES],
 }
@@ -87,9 +92,10 @@ impl Default for LightLanes {
                 n: z,
                 wo_z: [0.0; LANES],
                 f: z,
-                l: z,
-                m: z,
-                pick_area: [0.0; LANES],
+                q: [z; 3],
+                uv: [[0.0; LANES]; 2],
+                pick: [0.0; LANES],
+                area: [0.0; LANES],
                 le: z,
                 two_sided: [false; LANES],
             }),
@@ -145,7 +151,7 @@ impl LightLanes {
         strategy: &Strategy,
         row: u32,
         s: &SurfaceHit,
-        f: glam::Vec3,
+        f: Vec3,
         sampler: &mut impl Sampler,
     ) {
         let lanes = &mut *self.inputs;
@@ -156,9 +162,10 @@ impl LightLanes {
             // Inlined at both of `pick_lights`' call sites (out of line it spilled its state).
             #[inline(always)]
             |light, pmf, u: &LightSampleUniforms| {
-                let lp = scene
-                    .lights
-                    .sample_point(&scene.mesh, light, u.triangle, u.point);
+                // `sample_point`'s scalar half: the triangle and its corners (the kernel places
+                // the point and takes the normal).
+                let triangle = scene.lights.sample_triangle(light, u.triangle);
+                let corners = scene.mesh.corners(triangle as usize);
                 let pick = if strategy.fault == Fault::OmitPickProbability {
                     1.0
                 } else {
@@ -168,7 +175,7 @@ impl LightLanes {
                 assert!(k < LANES);
                 let li = light as usize;
                 lanes.row[k] = row;
-                let put = |c: &mut [[f32; LANES]; 3], v: glam::Vec3| {
+                let put = |c: &mut [[f32; LANES]; 3], v: Vec3| {
                     (c[0][k], c[1][k], c[2][k]) = (v.x, v.y, v.z);
                 };
                 put(&mut lanes.p, s.p);
@@ -176,11 +183,14 @@ impl LightLanes {
                 put(&mut lanes.g, s.ng);
                 put(&mut lanes.n, s.frame.n);
                 put(&mut lanes.f, f);
-                put(&mut lanes.l, lp.p);
-                put(&mut lanes.m, lp.n);
+                for (c, q) in lanes.q.iter_mut().zip(corners) {
+                    put(c, q);
+                }
+                (lanes.uv[0][k], lanes.uv[1][k]) = (u.point.x, u.point.y);
                 put(&mut lanes.le, scene.lights.radiance[li]);
                 lanes.wo_z[k] = s.wo_local.z;
-                lanes.pick_area[k] = pick * lp.pdf_area;
+                lanes.pick[k] = pick;
+                lanes.area[k] = scene.lights.area[li];
                 lanes.two_sided[k] = scene.lights.two_sided[li];
                 lanes.len = k + 1;
             },
@@ -217,7 +227,7 @@ impl LightLanes {
         r.tmax.extend(lanes().map(|_| 1.0 - SHADOW_EPSILON));
         queue.row.extend(lanes().map(|j| i.row[j]));
         let c = &o.contribution;
-        let value = |j: usize| glam::Vec3::new(c[0][j], c[1][j], c[2][j]);
+        let value = |j: usize| Vec3::new(c[0][j], c[1][j], c[2][j]);
         queue.contribution.extend(lanes().map(value));
         self.inputs.len = 0;
     }
@@ -265,12 +275,16 @@ fn lanes_loop<const H: u8, const UNIFORM: bool>(i: &LaneInputs, o: &mut LaneOutp
     // Whole vectors only: lanes past `n` hold stale but harmless values (no operation here can
     // fault), and their results are never read; a scalar remainder loop would cost more.
     for j in 0..n.next_multiple_of(8).min(LANES) {
+        // sample_point's second half: the point at `uv` on the light triangle, its front
+        // normal, and pick·(1/A).
+        let corner = |c: &[[f32; LANES]; 3]| Vec3::new(c[0][j], c[1][j], c[2][j]);
+        let q = [corner(&i.q[0]), corner(&i.q[1]), corner(&i.q[2])];
+        let uv = Vec2::new(i.uv[0][j], i.uv[1][j]);
+        let l: [f32; 3] = sample_triangle_point(uv, q[0], q[1], q[2]).into();
+        let m: [f32; 3] = triangle_normal(q).into();
+        let pick_area = i.pick[j] * (1.0 / i.area[j]);
         // d = l − p, dist² = d·d, ωi = d / |d| (glam's operation order).
-        let d = [
-            i.l[0][j] - i.p[0][j],
-            i.l[1][j] - i.p[1][j],
-            i.l[2][j] - i.p[2][j],
-        ];
+        let d = [l[0] - i.p[0][j], l[1] - i.p[1][j], l[2] - i.p[2][j]];
         let dist_sq = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
         let r = dist_sq.sqrt();
         let wi = [d[0] / r, d[1] / r, d[2] / r];
@@ -279,7 +293,8 @@ fn lanes_loop<const H: u8, const UNIFORM: bool>(i: &LaneInputs, o: &mut LaneOutp
         let above = dot(&i.g, wi) > 0.0;
         // Le towards −ωi: two-sided, or the light's front faces the point.
         let neg = [-wi[0], -wi[1], -wi[2]];
-        let emits = i.two_sided[j] | (dot(&i.m, neg) > 0.0);
+        let dot3 = |a: [f32; 3], v: [f32; 3]| a[0] * v[0] + a[1] * v[1] + a[2] * v[2];
+        let emits = i.two_sided[j] | (dot3(m, neg) > 0.0);
         let le = [
             if emits { i.le[0][j] } else { 0.0 },
             if emits { i.le[1][j] } else { 0.0 },
@@ -287,8 +302,7 @@ fn lanes_loop<const H: u8, const UNIFORM: bool>(i: &LaneInputs, o: &mut LaneOutp
         ];
         let le_zero = le[0] == 0.0 && le[1] == 0.0 && le[2] == 0.0;
         // area_to_solid_angle(pick·(1/A), dist², m·ωi).
-        let pick_area = i.pick_area[j];
-        let cos_light = dot(&i.m, wi);
+        let cos_light = dot3(m, wi);
         let cos_abs = cos_light.abs();
         let to_solid = pick_area * dist_sq / cos_abs;
         let pdf_light = if !(pick_area > 0.0) | !(dist_sq > 0.0) | cos_light.is_nan() {
@@ -336,8 +350,6 @@ fn lanes_loop<const H: u8, const UNIFORM: bool>(i: &LaneInputs, o: &mut LaneOutp
         let p = [i.p[0][j], i.p[1][j], i.p[2][j]];
         let e = [i.e[0][j], i.e[1][j], i.e[2][j]];
         let origin = offset_lane(p, e, facing_lane(g, d));
-        let l = [i.l[0][j], i.l[1][j], i.l[2][j]];
-        let m = [i.m[0][j], i.m[1][j], i.m[2][j]];
         let gamma7 = gamma(7);
         let le_err = [
             gamma7 * l[0].abs(),
@@ -408,14 +420,17 @@ mod tests {
         let mut lanes = LightLanes::default();
         let mut r = numbers(0x2545_f491_4f6c_dd1d);
         let i = &mut *lanes.inputs;
-        for c in [
-            &mut i.p, &mut i.e, &mut i.g, &mut i.n, &mut i.f, &mut i.l, &mut i.m,
-        ] {
+        let [q0, q1, q2] = &mut i.q;
+        for c in [&mut i.p, &mut i.e, &mut i.g, &mut i.n, &mut i.f, q0, q1, q2] {
             c.iter_mut().flatten().for_each(|v| *v = r());
         }
+        i.uv.iter_mut()
+            .flatten()
+            .for_each(|v| *v = 0.5 * (r() + 1.0));
+        i.area.iter_mut().for_each(|v| *v = r().abs() + 0.01);
         i.le.iter_mut().flatten().for_each(|v| *v = r().max(0.0));
         i.wo_z.iter_mut().for_each(|v| *v = r());
-        i.pick_area.iter_mut().for_each(|v| *v = r() + 0.5);
+        i.pick.iter_mut().for_each(|v| *v = r() + 0.5);
         i.two_sided.iter_mut().for_each(|v| *v = r() > 0.0);
         i.len = LANES - 3;
         let mut other = LightLanes::default();
