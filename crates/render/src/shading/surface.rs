@@ -55,39 +55,104 @@ pub fn surface_hit(scene: &Scene, d: Vec3, hit: &Hit) -> SurfaceHit {
 #[inline]
 pub fn surface_hit_on(scene: &Scene, d: Vec3, hit: &Hit, facts: &TriangleFacts) -> SurfaceHit {
     let t = hit.triangle as usize;
-    let (p, p_error) =
-        barycentric_point_with(scene.mesh.corners(t), hit.u, hit.v, facts.test_error);
-    let wo = -d;
-    let ng_front = facts.ng_front;
-    let front = ng_front.dot(wo) >= 0.0;
-    let ng = if front { ng_front } else { -ng_front };
-    let mut ns = if facts.flat {
-        ng_front
+    let ns = if facts.flat {
+        facts.ng_front
     } else {
         scene.mesh.shading_normal(t, hit.u, hit.v)
     };
-    if ns.dot(ng) < 0.0 {
-        ns = -ns;
-    }
+    let corners = scene.mesh.corners(t);
+    let g = hit_geometry(
+        corners,
+        hit.u,
+        hit.v,
+        facts.test_error,
+        d,
+        facts.ng_front,
+        ns,
+    );
+    surface_from(scene, &g, hit, facts)
+}
+
+/// The geometry of a hit: what [`SurfaceHit`] holds of the point and its frames.
+#[derive(Clone, Copy, Debug)]
+pub struct HitGeometry {
+    /// [`SurfaceHit::p`].
+    pub p: Vec3,
+    /// [`SurfaceHit::p_error`].
+    pub p_error: Vec3,
+    /// [`SurfaceHit::ng`].
+    pub ng: Vec3,
+    /// [`SurfaceHit::frame`].
+    pub frame: Frame,
+    /// [`SurfaceHit::wo_local`].
+    pub wo_local: Vec3,
+    /// [`SurfaceHit::wo`].
+    pub wo: Vec3,
+    /// [`SurfaceHit::front`].
+    pub front: bool,
+    /// Whether the viewer is above the shading normal's horizon.
+    pub above: bool,
+}
+
+/// The hit geometry at barycentrics (u, v) of the triangle with `corners`, seen along unit
+/// direction `d`, from the triangle's `test_error`, front normal `ng_front` and the shading
+/// normal `ns` (interpolated, or `ng_front` for a flat triangle) at the hit. Arithmetic only
+/// (no table reads), so the wavefront runs it as a column kernel with these operations.
+#[inline(always)]
+pub fn hit_geometry(
+    corners: [Vec3; 3],
+    u: f32,
+    v: f32,
+    test_error: f32,
+    d: Vec3,
+    ng_front: Vec3,
+    ns: Vec3,
+) -> HitGeometry {
+    let (p, p_error) = barycentric_point_with(corners, u, v, test_error);
+    let wo = -d;
+    let front = ng_front.dot(wo) >= 0.0;
+    let ng = if front { ng_front } else { -ng_front };
+    // Selects, not branches, so the column kernel vectorises.
+    let ns = if ns.dot(ng) < 0.0 { -ns } else { ns };
     // A viewer below the shading normal's horizon sees a black surface, as in Mitsuba 3 and
     // pbrt-v4 (their BSDFs are 0 when cosθo ≤ 0 in the shading frame); the frame falls back to
     // the geometric normal only to keep `wo_local.z ≥ 0`.
-    let above_shading_horizon = ns.dot(wo) > 0.0;
-    if !above_shading_horizon {
-        ns = ng;
-    }
+    let above = ns.dot(wo) > 0.0;
+    let ns = if above { ns } else { ng };
     let frame = Frame::from_normal(ns);
-    SurfaceHit {
+    HitGeometry {
         p,
         p_error,
         ng,
         frame,
         wo_local: frame.to_local(wo),
         wo,
-        material: HitMaterial::at(scene, facts.material.seen_from(front), t, hit.u, hit.v),
-        reflects: above_shading_horizon && (front || !facts.one_sided),
-        light: facts.light,
         front,
+        above,
+    }
+}
+
+/// The surface hit with geometry `g` of `hit`, on the triangle with `facts`: the material for
+/// the side seen (with its texel), whether it reflects there, and its light.
+#[inline]
+pub fn surface_from(
+    scene: &Scene,
+    g: &HitGeometry,
+    hit: &Hit,
+    facts: &TriangleFacts,
+) -> SurfaceHit {
+    let t = hit.triangle as usize;
+    SurfaceHit {
+        p: g.p,
+        p_error: g.p_error,
+        ng: g.ng,
+        frame: g.frame,
+        wo_local: g.wo_local,
+        wo: g.wo,
+        material: HitMaterial::at(scene, facts.material.seen_from(g.front), t, hit.u, hit.v),
+        reflects: g.above && (g.front || !facts.one_sided),
+        light: facts.light,
+        front: g.front,
         triangle: hit.triangle,
     }
 }

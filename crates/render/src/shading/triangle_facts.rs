@@ -36,6 +36,19 @@ pub struct TriangleFacts {
 }
 
 impl TriangleFacts {
+    /// Facts of no triangle, for rows not yet filled.
+    pub const PLACEHOLDER: Self = Self {
+        ng_front: Vec3::Z,
+        test_error: 0.0,
+        flat: true,
+        material: MaterialRef {
+            kind: MaterialKind::Diffuse,
+            index: 0,
+        },
+        one_sided: false,
+        light: None,
+    };
+
     /// The facts of triangle `t`, derived from the scene, with `flat` unset (the shading normal
     /// is left to the mesh: the cheapest form for one hit).
     #[inline]
@@ -103,18 +116,7 @@ impl TriangleTable {
         }
         let n = scene.mesh.triangle_count();
         if self.rows.len() < n {
-            let placeholder = TriangleFacts {
-                ng_front: Vec3::Z,
-                test_error: 0.0,
-                flat: true,
-                material: MaterialRef {
-                    kind: MaterialKind::Diffuse,
-                    index: 0,
-                },
-                one_sided: false,
-                light: None,
-            };
-            self.rows.resize(n, placeholder);
+            self.rows.resize(n, TriangleFacts::PLACEHOLDER);
             self.stamp.resize(n, 0);
         }
     }
@@ -128,6 +130,17 @@ impl TriangleTable {
             surface_hit_on(scene, d, hit, facts)
         } else {
             surface_hit(scene, d, hit)
+        }
+    }
+
+    /// The facts of triangle `t`: memoised when the table is enabled, else derived from the
+    /// scene ([`TriangleFacts::of`], `flat` unset), as [`Self::surface_hit`] uses them.
+    #[inline]
+    pub fn facts(&mut self, scene: &Scene, t: usize) -> TriangleFacts {
+        if self.enabled {
+            *self.get(scene, t)
+        } else {
+            TriangleFacts::of(scene, t)
         }
     }
 

@@ -44,6 +44,7 @@ pub mod offset_lanes;
 pub mod paths;
 pub mod shade;
 pub mod shadow;
+pub mod surface_lanes;
 pub mod trace;
 pub mod wave;
 

@@ -10,6 +10,7 @@ use super::paths::PathColumns;
 use super::shade::DiffuseLanes;
 use super::shade::{VertexColumns, shade_row};
 use super::shadow::ShadowQueue;
+use super::surface_lanes::SurfaceLanes;
 use super::trace::trace_closest;
 use crate::shading::triangle_facts::TriangleTable;
 use crate::strategy::DirectionSampling;
@@ -39,6 +40,8 @@ pub struct Wave {
     /// Each row's row in `next`, [`GONE`] for a path that ends this bounce.
     dest: Vec<u32>,
     vertex: VertexColumns,
+    /// The hits' surfaces, reconstructed by a column kernel.
+    surfaces: SurfaceLanes,
     shadow: ShadowQueue,
     /// The hit rows by material kind (used when the scene has more than one kind).
     buckets: KindBuckets,
@@ -110,6 +113,9 @@ impl Wave {
         self.dest.resize(n, GONE);
         self.vertex.reset(n);
         self.shadow.clear();
+        let (rays, hits) = (&self.paths.rays, &self.hits);
+        self.surfaces
+            .build(scene, &mut self.triangles, hits, rays, n);
         if !self.bucketed {
             for i in 0..n {
                 match self.hits.triangle[i] {
@@ -154,9 +160,7 @@ impl Wave {
             u: self.hits.u[i],
             v: self.hits.v[i],
         };
-        let s = self
-            .triangles
-            .surface_hit(scene, self.paths.direction(i), &hit);
+        let s = self.surfaces.surface(scene, i, &hit);
         if add_emission(scene, strategy, &mut self.paths, i, &s) {
             let lanes = if self.use_lanes {
                 if self.lanes.light.nearly_full(scene) {
