@@ -39,18 +39,29 @@ impl From<MaterialRef> for HitMaterial {
 impl HitMaterial {
     /// Material `m` at barycentrics (u, v) of triangle `t`: only a textured kind does a
     /// lookup (a uv interpolation and a bilinear fetch); every other kind pays one compare.
-    #[inline]
+    /// The compare is inlined into the caller and the lookup is not (out of line, the whole
+    /// function cost every hit a call).
+    #[inline(always)]
     pub fn at(scene: &Scene, m: MaterialRef, t: usize, u: f32, v: f32) -> Self {
-        let mut hm = Self::from(m);
         if m.kind == MaterialKind::TexturedDiffuse {
-            let uv = scene.mesh.uv(t, u, v);
-            let table = &scene.materials;
-            let albedo = table.textured_diffuse[m.index as usize]
-                .at(&table.textures, uv)
-                .albedo;
-            hm.texel = encode(albedo);
+            Self::textured_at(scene, m, t, u, v)
+        } else {
+            Self::from(m)
         }
-        hm
+    }
+
+    /// [`Self::at`] for a textured kind: the texel at the hit's uv.
+    #[inline(never)]
+    fn textured_at(scene: &Scene, m: MaterialRef, t: usize, u: f32, v: f32) -> Self {
+        let uv = scene.mesh.uv(t, u, v);
+        let table = &scene.materials;
+        let albedo = table.textured_diffuse[m.index as usize]
+            .at(&table.textures, uv)
+            .albedo;
+        Self {
+            texel: encode(albedo),
+            ..Self::from(m)
+        }
     }
 
     /// The texel as linear values in [0, 1].

@@ -115,8 +115,8 @@ impl SurfaceLanes {
             c[..n].copy_from_slice(&r[..n]);
         }
         self.facts.resize(n, TriangleFacts::PLACEHOLDER);
-        for j in 0..n {
-            let t = hits.triangle[j];
+        let facts_out = &mut self.facts[..n];
+        for (j, &t) in hits.triangle[..n].iter().enumerate() {
             if t == HitBatch::MISS {
                 continue;
             }
@@ -134,7 +134,7 @@ impl SurfaceLanes {
             put(&mut l.ng_front, facts.ng_front);
             put(&mut l.ns, ns);
             l.test_error[j] = facts.test_error;
-            self.facts[j] = facts;
+            facts_out[j] = facts;
         }
         geometry_lanes(&self.inputs, &mut self.outputs);
     }
