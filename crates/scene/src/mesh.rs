@@ -43,7 +43,10 @@ impl TriangleMesh {
     /// The three corners of triangle `t`.
     #[inline]
     pub fn corners(&self, t: usize) -> [Vec3; 3] {
-        self.indices[t].map(|v| self.positions[v as usize])
+        // Indexed one by one: `array::map` was sometimes left out of line (a call per use).
+        let [a, b, c] = self.indices[t];
+        let p = &self.positions;
+        [p[a as usize], p[b as usize], p[c as usize]]
     }
 
     /// Area of triangle `t` (world units²).

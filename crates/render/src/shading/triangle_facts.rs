@@ -144,17 +144,6 @@ impl TriangleTable {
         }
     }
 
-    /// The kind of triangle `t`'s material (the same from either side: [`MaterialRef::
-    /// seen_from`] keeps the kind).
-    #[inline]
-    pub fn material_kind(&mut self, scene: &Scene, t: usize) -> MaterialKind {
-        if self.enabled {
-            self.get(scene, t).material.kind
-        } else {
-            scene.shapes.material_ref[scene.mesh.shape[t] as usize].kind
-        }
-    }
-
     /// The facts of triangle `t` of the generation's `scene`, derived on first use. Only for
     /// an enabled table (after a [`TriangleTable::begin`] of a scene within
     /// [`MAX_TABLE_TRIANGLES`]).

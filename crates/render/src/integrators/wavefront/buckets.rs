@@ -1,8 +1,8 @@
 //! Stage 2a: the wave's hit rows bucketed by material kind (a counting sort), so that shading
 //! runs kind by kind: one BSDF's code and tables at a time.
 //!
-//! Each row's key is its triangle's material kind, read from the worker's triangle facts (the
-//! kind is the same from either side), so nothing of the surface is stored. A scene with one
+//! Each row's key is its triangle's material kind, read from the triangle facts the surface
+//! stage fetched for the row (the kind is the same from either side). A scene with one
 //! material kind needs no buckets: the wave skips this stage and shades in row order.
 
 use radiant_geometry::HitBatch;
@@ -25,8 +25,8 @@ pub struct KindBuckets {
 }
 
 impl KindBuckets {
-    /// Sorts the first `n` rows of `hits` by `kind_of(triangle)`; `on_miss(row)` is called for
-    /// every miss (which joins no bucket), in row order.
+    /// Sorts the first `n` rows of `hits` by `kind_of(row)` (the kind of the row's triangle);
+    /// `on_miss(row)` is called for every miss (which joins no bucket), in row order.
     pub fn sort(
         &mut self,
         hits: &HitBatch,
@@ -42,7 +42,7 @@ impl KindBuckets {
                 on_miss(i);
                 KINDS
             } else {
-                kind_of(t as usize) as usize
+                kind_of(i) as usize
             };
             self.key.push(k as u8);
             start[k] += 1;
@@ -85,7 +85,8 @@ mod tests {
         };
         let mut buckets = KindBuckets::default();
         let mut misses = Vec::new();
-        buckets.sort(&hits, 6, |t| kinds[t], |row| misses.push(row));
+        let kind_of = |row: usize| kinds[hits.triangle[row] as usize];
+        buckets.sort(&hits, 6, kind_of, |row| misses.push(row));
         // Diffuse (rows 1, 5), then Dielectric (row 4), then Plastic (rows 0, 3).
         assert_eq!(buckets.order, [1, 5, 4, 0, 3]);
         assert_eq!(misses, [2]);

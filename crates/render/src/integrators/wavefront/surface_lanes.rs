@@ -14,7 +14,7 @@ use crate::shading::triangle_facts::{TriangleFacts, TriangleTable};
 use glam::Vec3;
 use radiant_geometry::{Hit, HitBatch, RayBatch};
 use radiant_sampling::frame::Frame;
-use radiant_scene::Scene;
+use radiant_scene::{MaterialKind, Scene};
 
 /// Lanes: one per row of a wave (a multiple of 8).
 const LANES: usize = WAVE_SIZE;
@@ -137,6 +137,12 @@ impl SurfaceLanes {
             facts_out[j] = facts;
         }
         geometry_lanes(&self.inputs, &mut self.outputs);
+    }
+
+    /// The material kind of hit row `i`'s triangle (built by [`Self::build`]).
+    #[inline]
+    pub fn kind(&self, i: usize) -> MaterialKind {
+        self.facts[i].material.kind
     }
 
     /// The surface hit of hit row `i` (built by [`Self::build`]), bit for bit

@@ -126,11 +126,11 @@ impl Wave {
             self.flush_lanes(strategy, policy);
             return;
         }
-        let (triangles, paths) = (&mut self.triangles, &mut self.paths);
+        let (surfaces, paths) = (&self.surfaces, &mut self.paths);
         self.buckets.sort(
             &self.hits,
             n,
-            |t| triangles.material_kind(scene, t),
+            |i| surfaces.kind(i),
             |i| add_background(scene, paths, i),
         );
         for k in 0..self.buckets.order.len() {
