@@ -89,7 +89,10 @@ impl DiscreteDistribution {
     pub fn sample(&self, u: f64) -> (usize, f64) {
         let n = self.pmf.len();
         let scaled = u.clamp(0.0, 1.0) * n as f64;
-        let bin = (scaled as usize).min(n - 1);
+        // 0 ≤ scaled ≤ n < 2³² (construction caps the length at u32), so the u32 conversion
+        // (one instruction; f64 → u64 takes a branch and a fix-up) truncates exactly as the
+        // usize one would, NaN included (both give 0).
+        let bin = (scaled as u32 as usize).min(n - 1);
         let fraction = scaled - bin as f64;
         let index = if fraction < self.keep[bin] {
             bin
