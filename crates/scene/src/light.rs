@@ -169,7 +169,7 @@ impl LightTable {
 
     /// The triangle (in the scene mesh) of `light` that `u_tri` picks by area: the first step of
     /// [`Self::sample_point`].
-    #[inline]
+    #[inline(always)]
     pub fn sample_triangle(&self, light: u32, u_tri: f64) -> u32 {
         let l = light as usize;
         let (offset, _) = self.triangles[l].sample(u_tri);
