@@ -4,14 +4,17 @@
 //!
 //! 1. [`trace`]: closest hits of every live path's ray, as one stream through the geometry
 //!    crate's batch API over the wave's SoA ray columns, in row (slot) order;
-//! 2. [`buckets`]: the hit rows are bucketed by material kind (a counting sort keyed by the
+//! 2. [`surface_lanes`]: the hits' surfaces (point, error bound, normals, shading frame, ωo)
+//!    are reconstructed by one column kernel over the wave's rows, SIMD across rows, with the
+//!    scalar code's function applied lane by lane;
+//!    [`buckets`]: the hit rows are bucketed by material kind (a counting sort keyed by the
 //!    triangle facts' material; skipped when the scene has a single kind), and
 //!    [`emission`]: misses and emitter hits add their MIS-weighted emission (the light pdf
 //!    includes the pick probability);
 //! 3. [`shade`]: bucket by bucket, each hit is shaded through the shared scalar dispatch on its
 //!    material kind (so every kind is handled): light samples into the [`shadow`] queue, the
 //!    continuation direction, the throughput update and Russian roulette. Emission and shading
-//!    run fused, row by row, so a hit's surface is built once and never stored. Diffuse
+//!    run fused, row by row, from the surface columns. Diffuse
 //!    vertices only draw their random numbers and pick their light points there: their light
 //!    samples ([`light_lanes`]) and continuations ([`continue_lanes`]) are valued afterwards
 //!    by column kernels, SIMD across vertices, with the scalar code's operations;

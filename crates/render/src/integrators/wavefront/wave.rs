@@ -100,9 +100,9 @@ impl Wave {
         &self.results
     }
 
-    /// Stages 2 and 3, fused row by row: each hit's surface is built once (from the triangle
-    /// facts), adds its emission and is shaded while it is in registers (no per-bounce surface
-    /// column is written and read back). With more than one material kind in the scene, the
+    /// Stages 2 and 3: the surfaces of all hit rows are reconstructed by the surface kernel,
+    /// then each hit adds its emission and is shaded, row by row. With more than one material
+    /// kind in the scene, the
     /// hit rows are first bucketed by kind and shaded bucket by bucket; with one, row order is
     /// already a single bucket. The paths that go on are appended to `next` (in shading order)
     /// and `dest` maps each row to its row there.
