@@ -26,8 +26,14 @@ use radiant_scene::bsdf::Diffuse;
 const LANES: usize = WAVE_SIZE;
 const _: () = assert!(LANES.is_multiple_of(8));
 
+/// Length of each lane column: [`LANES`] plus one cache line of padding, so that the columns
+/// are not a power of two apart (at 1 KB or 256 B apart, the column entries one vertex writes
+/// fell into the same few L1 sets and evicted each other: callgrind's L1 write misses of the
+/// wave went from 0.32 M to 1.08 M when the lanes grew to 33 columns).
+const COL: usize = LANES + 16;
+
 /// Three columns of one vector quantity.
-type Col3 = [[f32; LANES]; 3];
+type Col3 = [[f32; COL]; 3];
 
 /// What the kernel reads, one lane per diffuse vertex, `len` of them.
 ///
@@ -38,31 +44,31 @@ type Col3 = [[f32; LANES]; 3];
 #[derive(Clone, Debug)]
 struct Inputs {
     len: usize,
-    row: [u32; LANES],
-    u: [[f32; LANES]; 2],
+    row: [u32; COL],
+    u: [[f32; COL]; 2],
     s: Col3,
     t: Col3,
     n: Col3,
     g: Col3,
     p: Col3,
     e: Col3,
-    wo_z: [f32; LANES],
+    wo_z: [f32; COL],
     albedo: Col3,
     beta: Col3,
-    depth: [u32; LANES],
+    depth: [u32; COL],
 }
 
 /// What the kernel writes, lane for lane.
 #[derive(Clone, Debug)]
 struct Outputs {
     /// Whether the sample stands before roulette (sampled, on the viewer's side, ρ ≠ 0).
-    stands: [bool; LANES],
+    stands: [bool; COL],
     /// ωi (world).
     wi: Col3,
     /// Its solid-angle density cosθi/π.
-    pdf: [f32; LANES],
+    pdf: [f32; COL],
     /// Roulette's survival probability q.
-    q: [f32; LANES],
+    q: [f32; COL],
     /// β·ρ / q, the throughput if the path survives.
     beta: Col3,
     /// The next ray's origin, off the surface on the viewer's side.
@@ -78,28 +84,28 @@ pub struct ContinueLanes {
 
 impl Default for ContinueLanes {
     fn default() -> Self {
-        let z = [[0.0; LANES]; 3];
+        let z = [[0.0; COL]; 3];
         Self {
             inputs: Box::new(Inputs {
                 len: 0,
-                row: [0; LANES],
-                u: [[0.0; LANES]; 2],
+                row: [0; COL],
+                u: [[0.0; COL]; 2],
                 s: z,
                 t: z,
                 n: z,
                 g: z,
                 p: z,
                 e: z,
-                wo_z: [0.0; LANES],
+                wo_z: [0.0; COL],
                 albedo: z,
                 beta: z,
-                depth: [0; LANES],
+                depth: [0; COL],
             }),
             outputs: Box::new(Outputs {
-                stands: [false; LANES],
+                stands: [false; COL],
                 wi: z,
-                pdf: [0.0; LANES],
-                q: [0.0; LANES],
+                pdf: [0.0; COL],
+                q: [0.0; COL],
                 beta: z,
                 origin: z,
             }),

@@ -30,6 +30,12 @@ use radiant_scene::mesh::triangle_normal;
 pub const LANES: usize = 256;
 const _: () = assert!(LANES.is_multiple_of(8));
 
+/// Length of each lane column: [`LANES`] plus one cache line of padding, so that the columns
+/// are not a power of two apart (at 1 KB or 256 B apart, the column entries one vertex writes
+/// fell into the same few L1 sets and evicted each other: callgrind's L1 write misses of the
+/// wave went from 0.32 M to 1.08 M when the lanes grew to 33 columns).
+const COL: usize = LANES + 16;
+
 /// What [`value_lanes`] reads: one entry per light sample (lane), `len` of them.
 ///
 /// Invariant: lane `j < len` holds a sample of a diffuse vertex at which next-event estimation
@@ -43,32 +49,32 @@ pub struct LaneInputs {
     /// Number of lanes in use.
     pub len: usize,
     /// The path's row in the wave.
-    pub row: [u32; LANES],
-    p: [[f32; LANES]; 3],
-    e: [[f32; LANES]; 3],
-    g: [[f32; LANES]; 3],
-    n: [[f32; LANES]; 3],
-    wo_z: [f32; LANES],
-    f: [[f32; LANES]; 3],
-    q: [[[f32; LANES]; 3]; 3],
-    uv: [[f32; LANES]; 2],
-    pick: [f32; LANES],
-    area: [f32; LANES],
-    le: [[f32; LANES]; 3],
-    two_sided: [bool; LANES],
+    pub row: [u32; COL],
+    p: [[f32; COL]; 3],
+    e: [[f32; COL]; 3],
+    g: [[f32; COL]; 3],
+    n: [[f32; COL]; 3],
+    wo_z: [f32; COL],
+    f: [[f32; COL]; 3],
+    q: [[[f32; COL]; 3]; 3],
+    uv: [[f32; COL]; 2],
+    pick: [f32; COL],
+    area: [f32; COL],
+    le: [[f32; COL]; 3],
+    two_sided: [bool; COL],
 }
 
 /// What [`value_lanes`] writes, lane for lane.
 #[derive(Clone, Debug)]
 pub struct LaneOutputs {
     /// f·cosθi·Le·w / p_light per channel.
-    contribution: [[f32; LANES]; 3],
+    contribution: [[f32; COL]; 3],
     /// Whether the lane carries an estimate (the scalar code's `Some`).
-    valid: [bool; LANES],
+    valid: [bool; COL],
     /// The shadow ray's origin: p moved off its surface towards the light.
-    origin: [[f32; LANES]; 3],
+    origin: [[f32; COL]; 3],
     /// The shadow ray's direction: to the light point moved off the light, unnormalised.
-    direction: [[f32; LANES]; 3],
+    direction: [[f32; COL]; 3],
 }
 
 /// The wave's light lanes: inputs, outputs and the strategy's choices the kernel needs.
@@ -81,27 +87,27 @@ pub struct LightLanes {
 
 impl Default for LightLanes {
     fn default() -> Self {
-        let z = [[0.0; LANES]; 3];
+        let z = [[0.0; COL]; 3];
         Self {
             inputs: Box::new(LaneInputs {
                 len: 0,
-                row: [0; LANES],
+                row: [0; COL],
                 p: z,
                 e: z,
                 g: z,
                 n: z,
-                wo_z: [0.0; LANES],
+                wo_z: [0.0; COL],
                 f: z,
                 q: [z; 3],
-                uv: [[0.0; LANES]; 2],
-                pick: [0.0; LANES],
-                area: [0.0; LANES],
+                uv: [[0.0; COL]; 2],
+                pick: [0.0; COL],
+                area: [0.0; COL],
                 le: z,
-                two_sided: [false; LANES],
+                two_sided: [false; COL],
             }),
             outputs: Box::new(LaneOutputs {
                 contribution: z,
-                valid: [false; LANES],
+                valid: [false; COL],
                 origin: z,
                 direction: z,
             }),
@@ -175,7 +181,7 @@ impl LightLanes {
                 assert!(k < LANES);
                 let li = light as usize;
                 lanes.row[k] = row;
-                let put = |c: &mut [[f32; LANES]; 3], v: Vec3| {
+                let put = |c: &mut [[f32; COL]; 3], v: Vec3| {
                     (c[0][k], c[1][k], c[2][k]) = (v.x, v.y, v.z);
                 };
                 put(&mut lanes.p, s.p);
@@ -277,7 +283,7 @@ fn lanes_loop<const H: u8, const UNIFORM: bool>(i: &LaneInputs, o: &mut LaneOutp
     for j in 0..n.next_multiple_of(8).min(LANES) {
         // sample_point's second half: the point at `uv` on the light triangle, its front
         // normal, and pick·(1/A).
-        let corner = |c: &[[f32; LANES]; 3]| Vec3::new(c[0][j], c[1][j], c[2][j]);
+        let corner = |c: &[[f32; COL]; 3]| Vec3::new(c[0][j], c[1][j], c[2][j]);
         let q = [corner(&i.q[0]), corner(&i.q[1]), corner(&i.q[2])];
         let uv = Vec2::new(i.uv[0][j], i.uv[1][j]);
         let l: [f32; 3] = sample_triangle_point(uv, q[0], q[1], q[2]).into();
@@ -289,7 +295,7 @@ fn lanes_loop<const H: u8, const UNIFORM: bool>(i: &LaneInputs, o: &mut LaneOutp
         let r = dist_sq.sqrt();
         let wi = [d[0] / r, d[1] / r, d[2] / r];
         let dot =
-            |a: &[[f32; LANES]; 3], v: [f32; 3]| a[0][j] * v[0] + a[1][j] * v[1] + a[2][j] * v[2];
+            |a: &[[f32; COL]; 3], v: [f32; 3]| a[0][j] * v[0] + a[1][j] * v[1] + a[2][j] * v[2];
         let above = dot(&i.g, wi) > 0.0;
         // Le towards −ωi: two-sided, or the light's front faces the point.
         let neg = [-wi[0], -wi[1], -wi[2]];
@@ -452,7 +458,7 @@ mod tests {
                 for j in 0..LANES - 3 {
                     assert_eq!(a.valid[j], b.valid[j], "lane {j}");
                     for k in 0..3 {
-                        let bits = |c: &[[f32; LANES]; 3]| c[k][j].to_bits();
+                        let bits = |c: &[[f32; COL]; 3]| c[k][j].to_bits();
                         assert_eq!(bits(&a.contribution), bits(&b.contribution), "lane {j}");
                         assert_eq!(bits(&a.origin), bits(&b.origin), "lane {j}");
                         assert_eq!(bits(&a.direction), bits(&b.direction), "lane {j}");

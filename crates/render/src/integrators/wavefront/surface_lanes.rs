@@ -20,8 +20,14 @@ use radiant_scene::{MaterialKind, Scene};
 const LANES: usize = WAVE_SIZE;
 const _: () = assert!(LANES.is_multiple_of(8));
 
+/// Length of each lane column: [`LANES`] plus one cache line of padding, so that the columns
+/// are not a power of two apart (at 1 KB or 256 B apart, the column entries one vertex writes
+/// fell into the same few L1 sets and evicted each other: callgrind's L1 write misses of the
+/// wave went from 0.32 M to 1.08 M when the lanes grew to 33 columns).
+const COL: usize = LANES + 16;
+
 /// Three columns of one vector quantity.
-type Col3 = [[f32; LANES]; 3];
+type Col3 = [[f32; COL]; 3];
 
 /// What the kernel reads, one lane per wave row (`len` rows; miss rows hold stale values whose
 /// results are never read).
@@ -33,9 +39,9 @@ type Col3 = [[f32; LANES]; 3];
 struct Inputs {
     len: usize,
     q: [Col3; 3],
-    u: [f32; LANES],
-    v: [f32; LANES],
-    test_error: [f32; LANES],
+    u: [f32; COL],
+    v: [f32; COL],
+    test_error: [f32; COL],
     d: Col3,
     ng_front: Col3,
     ns: Col3,
@@ -52,8 +58,8 @@ struct Outputs {
     t: Col3,
     n: Col3,
     wo_local: Col3,
-    front: [u32; LANES],
-    above: [u32; LANES],
+    front: [u32; COL],
+    above: [u32; COL],
 }
 
 /// The wave's surface lanes, and each hit row's triangle facts.
@@ -66,8 +72,8 @@ pub struct SurfaceLanes {
 
 impl Default for SurfaceLanes {
     fn default() -> Self {
-        let z = [[0.0; LANES]; 3];
-        let l = [0.0; LANES];
+        let z = [[0.0; COL]; 3];
+        let l = [0.0; COL];
         Self {
             inputs: Box::new(Inputs {
                 len: 0,
@@ -87,8 +93,8 @@ impl Default for SurfaceLanes {
                 t: z,
                 n: z,
                 wo_local: z,
-                front: [0; LANES],
-                above: [0; LANES],
+                front: [0; COL],
+                above: [0; COL],
             }),
             facts: Vec::new(),
         }
@@ -268,7 +274,10 @@ mod tests {
                 }
             }
         }
-        let some = |f: &[u32]| f[..LANES - 3].iter().any(|&v| v != 0) && f.contains(&0);
+        let some = |f: &[u32]| {
+            let f = &f[..LANES - 3];
+            f.iter().any(|&v| v != 0) && f.contains(&0)
+        };
         assert!(some(&a.front) && some(&a.above), "one-sided test data");
     }
 }
