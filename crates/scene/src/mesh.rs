@@ -43,7 +43,10 @@ impl TriangleMesh {
     /// The three corners of triangle `t`.
     #[inline]
     pub fn corners(&self, t: usize) -> [Vec3; 3] {
-        self.indices[t].map(|v| self.positions[v as usize])
+        // Indexed one by one: `array::map` was sometimes left out of line (a call per use).
+        let [a, b, c] = self.indices[t];
+        let p = &self.positions;
+        [p[a as usize], p[b as usize], p[c as usize]]
     }
 
     /// Area of triangle `t` (world units²).
@@ -56,8 +59,7 @@ impl TriangleMesh {
     /// Unit geometric normal of triangle `t` (front = counter-clockwise side); zero if degenerate.
     #[inline]
     pub fn geometric_normal(&self, t: usize) -> Vec3 {
-        let [p0, p1, p2] = self.corners(t);
-        (p1 - p0).cross(p2 - p0).normalize_or_zero()
+        triangle_normal(self.corners(t))
     }
 
     /// The shading normal at barycentrics (u, v) of triangle `t` (weights 1−u−v, u, v on its
@@ -86,4 +88,11 @@ impl TriangleMesh {
             None => Vec2::new(u, v),
         }
     }
+}
+
+/// Unit normal of the triangle with corners `[p0, p1, p2]` on its counter-clockwise (front)
+/// side, (p1 − p0) × (p2 − p0) normalised; zero if the triangle is degenerate.
+#[inline]
+pub fn triangle_normal([p0, p1, p2]: [Vec3; 3]) -> Vec3 {
+    (p1 - p0).cross(p2 - p0).normalize_or_zero()
 }
