@@ -3,6 +3,7 @@
 use glam::Vec3;
 use rayon::prelude::*;
 
+use crate::traverse::{RayTile, TILE};
 use crate::{Bvh, Hit, Ray};
 
 /// Rays as separate f32 columns.
@@ -96,58 +97,6 @@ impl RayBatch {
     }
 }
 
-impl RayBatch {
-    /// Rays `first..first + n` in order.
-    #[inline(always)]
-    fn rays(&self, first: usize, n: usize) -> Rays<'_> {
-        let r = first..first + n;
-        Rays {
-            columns: [
-                &self.ox[r.clone()],
-                &self.oy[r.clone()],
-                &self.oz[r.clone()],
-                &self.dx[r.clone()],
-                &self.dy[r.clone()],
-                &self.dz[r.clone()],
-                &self.tmin[r.clone()],
-                &self.tmax[r],
-            ],
-            next: 0,
-        }
-    }
-}
-
-/// The rays of a slice of a [`RayBatch`], in order.
-///
-/// Invariant: the eight columns have the same length (so one check per ray covers them all:
-/// the per-column bounds checks, and the offset arithmetic of eight zipped iterators, were
-/// measurable per ray).
-struct Rays<'a> {
-    columns: [&'a [f32]; 8],
-    next: usize,
-}
-
-impl Iterator for Rays<'_> {
-    type Item = Ray;
-
-    #[inline(always)]
-    fn next(&mut self) -> Option<Ray> {
-        let j = self.next;
-        if j >= self.columns[0].len() {
-            return None;
-        }
-        self.next = j + 1;
-        // SAFETY: `j < columns[0].len()`, the length of every column (the invariant).
-        let c = |k: usize| unsafe { *self.columns[k].get_unchecked(j) };
-        Some(Ray {
-            origin: Vec3::new(c(0), c(1), c(2)),
-            direction: Vec3::new(c(3), c(4), c(5)),
-            tmin: c(6),
-            tmax: c(7),
-        })
-    }
-}
-
 impl FromIterator<Ray> for RayBatch {
     fn from_iter<I: IntoIterator<Item = Ray>>(iter: I) -> Self {
         let mut batch = Self::default();
@@ -217,23 +166,6 @@ fn store(hit: Option<Hit>, t: &mut f32, id: &mut u32, u: &mut f32, v: &mut f32) 
     (*t, *id, *u, *v) = (h.t, h.triangle, h.u, h.v);
 }
 
-/// Rays traced per tile: a tile's rays are first copied out of the batch's columns, and its
-/// closest hits are written to the hit columns only after the whole tile is traced. The eight
-/// ray and four hit columns are separate allocations, usually at the same offset within a page
-/// (so in the same L1 cache sets); read and written one ray at a time between traversals,
-/// their cache lines were evicted by the traversal's node and triangle lines over and over
-/// (callgrind: about 5 of the 18 L1 misses per primary ray of the 1M-triangle terrain). One
-/// occlusion mask word per tile.
-const TILE: usize = 64;
-
-/// Placeholder for the unused slots of a tile buffer (never traced).
-const TILE_FILL: Ray = Ray {
-    origin: Vec3::ZERO,
-    direction: Vec3::ZERO,
-    tmin: 0.0,
-    tmax: 0.0,
-};
-
 /// Rays per rayon task: large enough to amortise scheduling, a multiple of 64 so occlusion
 /// bitmask words are never shared between tasks.
 const CHUNK: usize = 4096;
@@ -265,17 +197,13 @@ impl Bvh {
         let n = t.len();
         let (id, u, v) = (&mut id[..n], &mut u[..n], &mut v[..n]);
         let scale = self.scale;
-        let mut tile = [TILE_FILL; TILE];
+        let mut tile = RayTile::new();
         let mut found: [Option<Hit>; TILE] = [None; TILE];
         for start in (0..n).step_by(TILE) {
             let k = TILE.min(n - start);
-            let tile = self.load_tile(rays, first + start, k, &mut tile);
-            self.dispatch.closest_each(
-                &self.nodes,
-                &self.triangles,
-                tile.iter().copied().zip(&mut found),
-                |out, hit| *out = hit,
-            );
+            self.load_tile(rays, first + start, k, &mut tile);
+            self.dispatch
+                .closest_tile(&self.nodes, &self.triangles, &mut tile, &mut found);
             for (j, hit) in found[..k].iter().enumerate() {
                 let hit = hit.map(|h| Hit {
                     t: h.t / scale,
@@ -287,20 +215,26 @@ impl Bvh {
         }
     }
 
-    /// Copies rays `first..first + k` (`k <= TILE`) of `rays`, in the tree's normalised
-    /// coordinates, into `tile[..k]`, and returns that part.
+    /// Copies rays `first..first + k` (`k <= TILE`) of `rays` into `tile` in the tree's
+    /// normalised coordinates ([`Bvh::to_internal`], column by column).
     #[inline(always)]
-    fn load_tile<'t>(
-        &self,
-        rays: &RayBatch,
-        first: usize,
-        k: usize,
-        tile: &'t mut [Ray; TILE],
-    ) -> &'t [Ray] {
-        for (slot, ray) in tile.iter_mut().zip(rays.rays(first, k)) {
-            *slot = self.to_internal(&ray);
-        }
-        &tile[..k]
+    fn load_tile(&self, rays: &RayBatch, first: usize, k: usize, tile: &mut RayTile) {
+        let scale = self.scale;
+        let r = first..first + k;
+        let scaled = |dst: &mut [f32; TILE], src: &[f32], by: f32| {
+            for (d, s) in dst.iter_mut().zip(src) {
+                *d = s * by;
+            }
+        };
+        scaled(&mut tile.rays.origin[0], &rays.ox[r.clone()], scale);
+        scaled(&mut tile.rays.origin[1], &rays.oy[r.clone()], scale);
+        scaled(&mut tile.rays.origin[2], &rays.oz[r.clone()], scale);
+        tile.rays.direction[0][..k].copy_from_slice(&rays.dx[r.clone()]);
+        tile.rays.direction[1][..k].copy_from_slice(&rays.dy[r.clone()]);
+        tile.rays.direction[2][..k].copy_from_slice(&rays.dz[r.clone()]);
+        scaled(&mut tile.rays.tmin, &rays.tmin[r.clone()], scale);
+        scaled(&mut tile.rays.tmax, &rays.tmax[r], scale);
+        tile.len = k;
     }
 
     /// Occlusion of every ray as a bitmask: bit `i % 64` of `mask[i / 64]` is set when ray `i`
@@ -340,19 +274,14 @@ impl Bvh {
     /// Occlusion of rays `first..` into `words` (bit 0 of `words[0]` is ray `first`); words past
     /// the last ray are cleared.
     fn occluded_range(&self, rays: &RayBatch, first: usize, words: &mut [u64]) {
-        let mut tile = [TILE_FILL; TILE];
+        let mut tile = RayTile::new();
         for (w, word) in words.iter_mut().enumerate() {
             let start = (first + TILE * w).min(rays.len());
             let k = rays.len().min(start + TILE) - start;
-            let tile = self.load_tile(rays, start, k, &mut tile);
-            let mut bits = 0u64;
-            self.dispatch.occluded_each(
-                &self.nodes,
-                &self.triangles,
-                tile.iter().copied().zip(0..),
-                |j, hit| bits |= (hit as u64) << j,
-            );
-            *word = bits;
+            self.load_tile(rays, start, k, &mut tile);
+            *word = self
+                .dispatch
+                .occluded_tile(&self.nodes, &self.triangles, &mut tile);
         }
     }
 }

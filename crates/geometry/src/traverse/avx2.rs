@@ -4,7 +4,9 @@
 use core::arch::x86_64::*;
 
 use super::boxray::SLACK;
-use super::{Best, BoxRay, NodeTest, TriQuery, any_hit, closest_hit, each_any, each_closest};
+use super::{
+    Best, BoxRay, NodeTest, RayTile, TILE, TriQuery, any_hit, any_tile, closest_hit, closest_tile,
+};
 use crate::node::Node8;
 use crate::soa::{BLOCK, Block, TriangleSoA};
 use crate::triangle::TriangleHit;
@@ -57,38 +59,32 @@ impl Avx2 {
         unsafe { any_hit_avx2(self, nodes, tris, ray) }
     }
 
-    /// [`super::Dispatch::closest_each`] with the AVX2 kernel.
-    pub fn closest_each<T>(
+    /// [`super::Dispatch::closest_tile`] with the AVX2 kernel.
+    pub fn closest_tile(
         self,
         nodes: &[Node8],
         tris: &TriangleSoA,
-        rays: impl Iterator<Item = (Ray, T)>,
-        hit: impl FnMut(T, Option<Hit>),
+        tile: &mut RayTile,
+        out: &mut [Option<Hit>; TILE],
     ) {
         if self.avx512 {
             // SAFETY: `avx512` is set only if the CPU has AVX-512F and VL (see `detect`),
             // besides the AVX2 and FMA that `self` proves.
-            unsafe { closest_each_avx512(self, nodes, tris, rays, hit) }
+            unsafe { closest_tile_avx512(self, nodes, tris, tile, out) }
         } else {
             // SAFETY: `self` exists only if the CPU supports AVX2 and FMA (see `detect`).
-            unsafe { closest_each_avx2(self, nodes, tris, rays, hit) }
+            unsafe { closest_tile_avx2(self, nodes, tris, tile, out) }
         }
     }
 
-    /// [`super::Dispatch::occluded_each`] with the AVX2 kernel.
-    pub fn occluded_each<T>(
-        self,
-        nodes: &[Node8],
-        tris: &TriangleSoA,
-        rays: impl Iterator<Item = (Ray, T)>,
-        hit: impl FnMut(T, bool),
-    ) {
+    /// [`super::Dispatch::occluded_tile`] with the AVX2 kernel.
+    pub fn occluded_tile(self, nodes: &[Node8], tris: &TriangleSoA, tile: &mut RayTile) -> u64 {
         if self.avx512 {
-            // SAFETY: as in `closest_each`.
-            unsafe { any_each_avx512(self, nodes, tris, rays, hit) }
+            // SAFETY: as in `closest_tile`.
+            unsafe { any_tile_avx512(self, nodes, tris, tile) }
         } else {
             // SAFETY: `self` exists only if the CPU supports AVX2 and FMA (see `detect`).
-            unsafe { any_each_avx2(self, nodes, tris, rays, hit) }
+            unsafe { any_tile_avx2(self, nodes, tris, tile) }
         }
     }
 }
@@ -112,54 +108,41 @@ fn any_hit_avx2(k: Avx2, nodes: &[Node8], tris: &TriangleSoA, ray: &Ray) -> bool
     any_hit(k, nodes, tris, ray)
 }
 
-/// The closest-hit loop over a batch compiled with AVX2 enabled: the iterator and the closure
-/// (the batch's ray reads and hit writes, plain code without target features) are inlined
-/// into it.
+/// The closest-hit loop over a tile compiled with AVX2 enabled: the column kernel of the
+/// box-test constants is vectorised with it.
 #[target_feature(enable = "avx2,fma,popcnt,lzcnt,bmi1,bmi2")]
-fn closest_each_avx2<T>(
+fn closest_tile_avx2(
     k: Avx2,
     nodes: &[Node8],
     tris: &TriangleSoA,
-    rays: impl Iterator<Item = (Ray, T)>,
-    hit: impl FnMut(T, Option<Hit>),
+    tile: &mut RayTile,
+    out: &mut [Option<Hit>; TILE],
 ) {
-    each_closest(k, nodes, tris, rays, hit)
+    closest_tile(k, nodes, tris, tile, out)
 }
 
-/// The any-hit loop over a batch compiled with AVX2 enabled.
+/// The any-hit loop over a tile compiled with AVX2 enabled.
 #[target_feature(enable = "avx2,fma,popcnt,lzcnt,bmi1,bmi2")]
-fn any_each_avx2<T>(
-    k: Avx2,
-    nodes: &[Node8],
-    tris: &TriangleSoA,
-    rays: impl Iterator<Item = (Ray, T)>,
-    hit: impl FnMut(T, bool),
-) {
-    each_any(k, nodes, tris, rays, hit)
+fn any_tile_avx2(k: Avx2, nodes: &[Node8], tris: &TriangleSoA, tile: &mut RayTile) -> u64 {
+    any_tile(k, nodes, tris, tile)
 }
 
-/// [`closest_each_avx2`] compiled with AVX-512F and VL enabled too (see [`Avx2`]).
+/// [`closest_tile_avx2`] compiled with AVX-512F and VL enabled too (see [`Avx2`]).
 #[target_feature(enable = "avx2,fma,popcnt,lzcnt,bmi1,bmi2,avx512f,avx512vl")]
-fn closest_each_avx512<T>(
+fn closest_tile_avx512(
     k: Avx2,
     nodes: &[Node8],
     tris: &TriangleSoA,
-    rays: impl Iterator<Item = (Ray, T)>,
-    hit: impl FnMut(T, Option<Hit>),
+    tile: &mut RayTile,
+    out: &mut [Option<Hit>; TILE],
 ) {
-    each_closest(k, nodes, tris, rays, hit)
+    closest_tile(k, nodes, tris, tile, out)
 }
 
-/// [`any_each_avx2`] compiled with AVX-512F and VL enabled too (see [`Avx2`]).
+/// [`any_tile_avx2`] compiled with AVX-512F and VL enabled too (see [`Avx2`]).
 #[target_feature(enable = "avx2,fma,popcnt,lzcnt,bmi1,bmi2,avx512f,avx512vl")]
-fn any_each_avx512<T>(
-    k: Avx2,
-    nodes: &[Node8],
-    tris: &TriangleSoA,
-    rays: impl Iterator<Item = (Ray, T)>,
-    hit: impl FnMut(T, bool),
-) {
-    each_any(k, nodes, tris, rays, hit)
+fn any_tile_avx512(k: Avx2, nodes: &[Node8], tris: &TriangleSoA, tile: &mut RayTile) -> u64 {
+    any_tile(k, nodes, tris, tile)
 }
 
 impl NodeTest for Avx2 {

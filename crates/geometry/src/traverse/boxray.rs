@@ -3,6 +3,7 @@
 
 use glam::Vec3A;
 
+use super::tile::{RayColumns, TILE};
 use crate::Ray;
 
 /// After the direction is scaled so its largest component is in `[1, 2)`, components smaller
@@ -128,4 +129,180 @@ pub(crate) fn max_ps(a: f32, b: f32) -> f32 {
 #[inline(always)]
 pub(crate) fn min_ps(a: f32, b: f32) -> f32 {
     if a < b { a } else { b }
+}
+
+/// [`BoxRay`]s of a whole tile of rays as columns: the same expressions as [`BoxRay::new`], lane
+/// by lane, computed for all [`TILE`] rays in one loop that the compiler vectorises (eight rays
+/// per AVX2 operation instead of three lanes of one ray), so that each ray's walk starts with
+/// loads only. Every operation is a lane-wise IEEE operation or a bit operation, in the order
+/// of [`BoxRay::new`], so [`BoxColumns::get`] returns exactly `BoxRay::new`'s bits for every
+/// valid ray (tested). Entries of invalid rays, and of slots past the tile's length, hold
+/// unspecified values.
+pub(crate) struct BoxColumns {
+    inv: [[f32; TILE]; 3],
+    near: [[f32; TILE]; 3],
+    far: [[f32; TILE]; 3],
+    tmin: [f32; TILE],
+    t_scale: [f32; TILE],
+    /// The direction's sign mask (bit `k` for axis `k`), the index into [`OFFSETS`].
+    sign: [u32; TILE],
+    /// 1 when the ray is valid ([`Ray::is_valid`]), else 0.
+    valid: [u32; TILE],
+}
+
+impl BoxColumns {
+    /// Zeroed columns, to be [`BoxColumns::fill`]ed (a buffer reused from tile to tile:
+    /// zeroing 3 KiB per tile cost about 50 instructions per ray).
+    pub fn new() -> Self {
+        Self {
+            inv: [[0.0; TILE]; 3],
+            near: [[0.0; TILE]; 3],
+            far: [[0.0; TILE]; 3],
+            tmin: [0.0; TILE],
+            t_scale: [0.0; TILE],
+            sign: [0; TILE],
+            valid: [0; TILE],
+        }
+    }
+
+    /// The columns of every slot of the rays `origin`, `direction`, `tmin`, `tmax` (also of
+    /// slots past a tile's length, whose values are unspecified but harmless: plain float
+    /// arithmetic).
+    #[inline(always)]
+    pub fn fill(&mut self, rays: &RayColumns) {
+        let c = self;
+        let (o, d) = (&rays.origin, &rays.direction);
+        let tile = rays;
+        for j in 0..TILE {
+            let (dx, dy, dz) = (d[0][j], d[1][j], d[2][j]);
+            // The same largest component as `max_element` for a valid ray (non-negative
+            // finite values: the maximum does not depend on the order).
+            let largest = max_ps(max_ps(dx.abs(), dy.abs()), dz.abs());
+            let exponent = (largest.to_bits() >> 23).clamp(1, 253);
+            let s = f32::from_bits((254 - exponent) << 23);
+            let t_scale = f32::from_bits(exponent << 23);
+            let mut sign = 0;
+            for k in 0..3 {
+                let dk = d[k][j] * s;
+                let clamped = if dk.abs() < MIN_DIRECTION {
+                    MIN_DIRECTION.copysign(dk)
+                } else {
+                    dk
+                };
+                let inv = 1.0 / clamped;
+                let oinv = o[k][j] * inv;
+                let margin = (2.0 * f32::EPSILON) * oinv.abs();
+                let (near, far) = (-(oinv + margin), -(oinv - margin));
+                let finite = near.is_finite() & far.is_finite();
+                c.inv[k][j] = inv;
+                c.near[k][j] = if finite { near } else { -f32::MAX };
+                c.far[k][j] = if finite { far } else { f32::MAX };
+                sign |= (dk.to_bits() >> 31) << k;
+            }
+            c.sign[j] = sign;
+            c.t_scale[j] = t_scale;
+            c.tmin[j] = tile.tmin[j] * t_scale;
+            let finite = o[0][j].is_finite()
+                & o[1][j].is_finite()
+                & o[2][j].is_finite()
+                & dx.is_finite()
+                & dy.is_finite()
+                & dz.is_finite();
+            let nonzero = (dx != 0.0) | (dy != 0.0) | (dz != 0.0);
+            c.valid[j] = (finite & nonzero & (tile.tmin[j] <= tile.tmax[j])) as u32;
+        }
+    }
+
+    /// Whether ray `j` is valid ([`Ray::is_valid`]).
+    #[inline(always)]
+    pub fn valid(&self, j: usize) -> bool {
+        self.valid[j] != 0
+    }
+
+    /// Ray `j`'s [`BoxRay`]: `BoxRay::new`'s bits if the ray is valid.
+    #[inline(always)]
+    pub fn get(&self, j: usize) -> BoxRay {
+        let col = |c: &[[f32; TILE]; 3]| [c[0][j], c[1][j], c[2][j]];
+        BoxRay {
+            inv: col(&self.inv),
+            near_shift: col(&self.near),
+            far_shift: col(&self.far),
+            offsets: OFFSETS[self.sign[j] as usize & 7],
+            tmin: self.tmin[j],
+            t_scale: self.t_scale[j],
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use glam::Vec3;
+
+    use super::*;
+    use crate::testing::Rng;
+
+    fn bits(b: &BoxRay) -> Vec<u32> {
+        let f = b.inv.iter().chain(&b.near_shift).chain(&b.far_shift);
+        let mut v: Vec<u32> = f.map(|x| x.to_bits()).collect();
+        v.extend(b.offsets.iter().map(|&o| o as u32));
+        v.extend([b.tmin.to_bits(), b.t_scale.to_bits()]);
+        v
+    }
+
+    /// The columns give `BoxRay::new`'s bits for valid rays, and the same validity as
+    /// `Ray::is_valid`, over random rays and the edge cases of the scaling and clamping
+    /// (tiny, huge, zero and negative-zero components, overflowing origin terms, NaN, inf).
+    #[test]
+    fn columns_match_box_ray_new() {
+        let mut rng = Rng::new(5);
+        let special = [
+            0.0,
+            -0.0,
+            1e-30,
+            -1e-30,
+            1e-45,
+            3e38,
+            -3e38,
+            1.0,
+            -2.0,
+            f32::NAN,
+            f32::INFINITY,
+        ];
+        let mut pick = |rng: &mut Rng| {
+            if rng.range(0.0, 1.0) < 0.3 {
+                special[(rng.range(0.0, special.len() as f32) as usize).min(special.len() - 1)]
+            } else {
+                rng.range(-1.0, 1.0) * 10f32.powf(rng.range(-20.0, 20.0))
+            }
+        };
+        let (mut valid, mut invalid) = (0, 0);
+        for _ in 0..200 {
+            let mut tile = RayColumns::new();
+            let rays: Vec<Ray> = (0..TILE)
+                .map(|_| {
+                    let o = Vec3::new(pick(&mut rng), pick(&mut rng), pick(&mut rng));
+                    let d = Vec3::new(pick(&mut rng), pick(&mut rng), pick(&mut rng));
+                    Ray::with_interval(o, d, rng.range(-1.0, 1.0), rng.range(-0.5, 5.0))
+                })
+                .collect();
+            for (j, r) in rays.iter().enumerate() {
+                tile.set(j, r);
+            }
+            let mut c = BoxColumns::new();
+            c.fill(&tile);
+            for (j, r) in rays.iter().enumerate() {
+                assert_eq!(c.valid(j), r.is_valid(), "{r:?}");
+                if r.is_valid() {
+                    valid += 1;
+                    assert_eq!(bits(&c.get(j)), bits(&BoxRay::new(r)), "{r:?}");
+                } else {
+                    invalid += 1;
+                }
+            }
+        }
+        assert!(
+            valid > 2000 && invalid > 2000,
+            "{valid} valid, {invalid} invalid"
+        );
+    }
 }

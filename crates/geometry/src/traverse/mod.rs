@@ -19,6 +19,7 @@ mod leaf;
 mod prefetch;
 mod scalar;
 mod stack;
+mod tile;
 mod walk;
 
 #[cfg(target_arch = "x86_64")]
@@ -27,7 +28,8 @@ pub(crate) mod avx2;
 pub(crate) use boxray::BoxRay;
 pub(crate) use leaf::{Best, TriQuery};
 pub(crate) use scalar::Scalar;
-pub(crate) use walk::{any_hit, closest_hit, each_any, each_closest};
+pub(crate) use tile::{RayTile, TILE, any_tile, closest_tile};
+pub(crate) use walk::{any_hit, closest_hit};
 
 use crate::node::Node8;
 use crate::soa::{BLOCK, TriangleSoA};
@@ -119,38 +121,32 @@ impl Dispatch {
         }
     }
 
-    /// Closest hit of each ray of `rays`, handed with its tag to `hit`: the same answers as
-    /// [`Dispatch::closest`] ray by ray, with the whole loop compiled into the kernel (no call,
-    /// dispatch or stack-frame setup per ray).
+    /// Closest hit of each ray of `tile` into `out[..tile.len]`: the same answers as
+    /// [`Dispatch::closest`] ray by ray, the whole tile traced in one call of the kernel (no
+    /// call, dispatch or stack-frame setup per ray; the box-test constants as columns).
     #[inline]
-    pub fn closest_each<T>(
+    pub fn closest_tile(
         self,
         nodes: &[Node8],
         tris: &TriangleSoA,
-        rays: impl Iterator<Item = (Ray, T)>,
-        hit: impl FnMut(T, Option<Hit>),
+        tile: &mut RayTile,
+        out: &mut [Option<Hit>; TILE],
     ) {
         match self {
-            Self::Scalar => each_closest(Scalar, nodes, tris, rays, hit),
+            Self::Scalar => closest_tile(Scalar, nodes, tris, tile, out),
             #[cfg(target_arch = "x86_64")]
-            Self::Avx2(k) => k.closest_each(nodes, tris, rays, hit),
+            Self::Avx2(k) => k.closest_tile(nodes, tris, tile, out),
         }
     }
 
-    /// Occlusion of each ray of `rays`, handed with its tag to `hit`: [`Dispatch::occluded`]
-    /// ray by ray, the loop compiled into the kernel.
+    /// Occlusion of each ray of `tile` (bit `j` for ray `j`): [`Dispatch::occluded`] ray by
+    /// ray, the tile traced in one call of the kernel.
     #[inline]
-    pub fn occluded_each<T>(
-        self,
-        nodes: &[Node8],
-        tris: &TriangleSoA,
-        rays: impl Iterator<Item = (Ray, T)>,
-        hit: impl FnMut(T, bool),
-    ) {
+    pub fn occluded_tile(self, nodes: &[Node8], tris: &TriangleSoA, tile: &mut RayTile) -> u64 {
         match self {
-            Self::Scalar => each_any(Scalar, nodes, tris, rays, hit),
+            Self::Scalar => any_tile(Scalar, nodes, tris, tile),
             #[cfg(target_arch = "x86_64")]
-            Self::Avx2(k) => k.occluded_each(nodes, tris, rays, hit),
+            Self::Avx2(k) => k.occluded_tile(nodes, tris, tile),
         }
     }
 }

@@ -126,7 +126,7 @@ fn to_first_leaf<'n, N: NodeTest, const NONNEG: bool, const SORTED: bool>(
 /// `tmin` is at least 0 (see [`NodeTest::hits`]). [`to_first_leaf`], then the loop that also
 /// tests leaves, entered at the node where the first walk stopped.
 #[inline(always)]
-fn closest_walk<N: NodeTest, const NONNEG: bool>(
+pub(super) fn closest_walk<N: NodeTest, const NONNEG: bool>(
     test: N,
     nodes: &[Node8],
     tris: &TriangleSoA,
@@ -185,7 +185,7 @@ pub(crate) fn any_hit<N: NodeTest>(
 /// [`any_hit`]'s walk for a valid ray over a non-empty tree; `NONNEG` as in [`closest_walk`],
 /// and like it split at the first hit leaf ([`to_first_leaf`]).
 #[inline(always)]
-fn any_walk<N: NodeTest, const NONNEG: bool>(
+pub(super) fn any_walk<N: NodeTest, const NONNEG: bool>(
     test: N,
     nodes: &[Node8],
     tris: &TriangleSoA,
@@ -220,33 +220,5 @@ fn any_walk<N: NodeTest, const NONNEG: bool>(
         // SAFETY: as in `to_first_leaf`: a child index read from a node.
         node = unsafe { node_at(nodes, cur) };
         mask = test.hits::<NONNEG>(node, bray, tmax, &mut dist);
-    }
-}
-
-/// [`closest_hit`] of each ray of `rays`, handed in order to `hit` with its tag.
-#[inline(always)]
-pub(crate) fn each_closest<N: NodeTest, T>(
-    test: N,
-    nodes: &[Node8],
-    tris: &TriangleSoA,
-    rays: impl Iterator<Item = (Ray, T)>,
-    mut hit: impl FnMut(T, Option<Hit>),
-) {
-    for (ray, tag) in rays {
-        hit(tag, closest_hit(test, nodes, tris, &ray));
-    }
-}
-
-/// [`any_hit`] of each ray of `rays`, handed in order to `hit` with its tag.
-#[inline(always)]
-pub(crate) fn each_any<N: NodeTest, T>(
-    test: N,
-    nodes: &[Node8],
-    tris: &TriangleSoA,
-    rays: impl Iterator<Item = (Ray, T)>,
-    mut hit: impl FnMut(T, bool),
-) {
-    for (ray, tag) in rays {
-        hit(tag, any_hit(test, nodes, tris, &ray));
     }
 }

@@ -1,0 +1,138 @@
+//! Tiles: up to [`TILE`] rays traced by one kernel call. The box-test constants of all of a
+//! tile's rays are computed first, as column kernels ([`BoxColumns`]), so each ray's walk
+//! starts from loads only; the walk itself is the single-ray walk, so every ray's answer is
+//! exactly [`closest_hit`](super::closest_hit)'s or [`any_hit`](super::any_hit)'s.
+
+use glam::Vec3;
+
+use super::NodeTest;
+use super::boxray::BoxColumns;
+use super::walk::{any_walk, closest_walk};
+use crate::node::Node8;
+use crate::soa::TriangleSoA;
+use crate::{Hit, Ray};
+
+/// Up to [`TILE`] rays, in the tree's normalised coordinates, and the buffer of their box-test
+/// constants (reused from tile to tile). Slots at or past `len` hold unspecified (but
+/// initialised) values and are never traced.
+pub(crate) struct RayTile {
+    pub rays: RayColumns,
+    pub len: usize,
+    cols: BoxColumns,
+}
+
+impl RayTile {
+    /// An empty tile.
+    pub fn new() -> Self {
+        Self {
+            rays: RayColumns::new(),
+            len: 0,
+            cols: BoxColumns::new(),
+        }
+    }
+}
+
+/// Rays per tile. A tile's rays are copied out of the batch's columns first, and its closest
+/// hits are written to the hit columns only after the whole tile is traced: the eight ray and
+/// four hit columns are separate allocations, usually at the same offset within a page (so in
+/// the same L1 cache sets); read and written one ray at a time between traversals, their cache
+/// lines were evicted by the traversal's node and triangle lines over and over (callgrind:
+/// about 5 of the 18 L1 misses per primary ray of the 1M-triangle terrain). One occlusion mask
+/// word per tile.
+pub(crate) const TILE: usize = 64;
+
+/// [`TILE`] rays as columns.
+pub(crate) struct RayColumns {
+    pub origin: [[f32; TILE]; 3],
+    pub direction: [[f32; TILE]; 3],
+    pub tmin: [f32; TILE],
+    pub tmax: [f32; TILE],
+}
+
+impl RayColumns {
+    /// All slots zero.
+    pub fn new() -> Self {
+        Self {
+            origin: [[0.0; TILE]; 3],
+            direction: [[0.0; TILE]; 3],
+            tmin: [0.0; TILE],
+            tmax: [0.0; TILE],
+        }
+    }
+
+    /// Ray `j`.
+    #[inline(always)]
+    pub fn ray(&self, j: usize) -> Ray {
+        let (o, d) = (&self.origin, &self.direction);
+        Ray {
+            origin: Vec3::new(o[0][j], o[1][j], o[2][j]),
+            direction: Vec3::new(d[0][j], d[1][j], d[2][j]),
+            tmin: self.tmin[j],
+            tmax: self.tmax[j],
+        }
+    }
+
+    /// Writes `ray` into slot `j` (tests; the batches fill the columns directly).
+    #[cfg(test)]
+    pub fn set(&mut self, j: usize, ray: &Ray) {
+        for k in 0..3 {
+            self.origin[k][j] = ray.origin[k];
+            self.direction[k][j] = ray.direction[k];
+        }
+        self.tmin[j] = ray.tmin;
+        self.tmax[j] = ray.tmax;
+    }
+}
+
+/// The closest hit of each ray of `tile` into `out[..tile.len]`: [`super::closest_hit`] ray by
+/// ray, with the box-test constants from [`BoxColumns`] (the same bits as `BoxRay::new`).
+#[inline(always)]
+pub(crate) fn closest_tile<N: NodeTest>(
+    test: N,
+    nodes: &[Node8],
+    tris: &TriangleSoA,
+    tile: &mut RayTile,
+    out: &mut [Option<Hit>; TILE],
+) {
+    tile.cols.fill(&tile.rays);
+    let (cols, rays) = (&tile.cols, &tile.rays);
+    let len = tile.len.min(TILE);
+    for (j, out) in out[..len].iter_mut().enumerate() {
+        *out = if cols.valid(j) && !nodes.is_empty() {
+            let (bray, ray) = (cols.get(j), rays.ray(j));
+            if bray.tmin >= 0.0 {
+                closest_walk::<N, true>(test, nodes, tris, &ray, &bray)
+            } else {
+                closest_walk::<N, false>(test, nodes, tris, &ray, &bray)
+            }
+        } else {
+            None
+        };
+    }
+}
+
+/// Occlusion of each ray of `tile`: bit `j` is set when ray `j` hits anything
+/// ([`super::any_hit`] ray by ray, the box-test constants from [`BoxColumns`]).
+#[inline(always)]
+pub(crate) fn any_tile<N: NodeTest>(
+    test: N,
+    nodes: &[Node8],
+    tris: &TriangleSoA,
+    tile: &mut RayTile,
+) -> u64 {
+    tile.cols.fill(&tile.rays);
+    let (cols, rays) = (&tile.cols, &tile.rays);
+    let mut bits = 0u64;
+    for j in 0..tile.len.min(TILE) {
+        let hit = cols.valid(j) && !nodes.is_empty() && {
+            let (bray, ray) = (cols.get(j), rays.ray(j));
+            if bray.tmin >= 0.0 {
+                any_walk::<N, true>(test, nodes, tris, &ray, &bray)
+            } else {
+                any_walk::<N, false>(test, nodes, tris, &ray, &bray)
+            }
+        };
+        bits |= (hit as u64) << j;
+    }
+    bits
+}
