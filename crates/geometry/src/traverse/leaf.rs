@@ -1,6 +1,7 @@
 //! Triangle groups: the triangles of a node's hit leaves, tested one slot at a time (the
 //! portable path, also the AVX2 kernel's fallback for single lanes).
 
+use super::tile::{RayColumns, TILE};
 use crate::soa::{BLOCK, Block, TriangleSoA, permuted_rows};
 use crate::triangle::{TriangleHit, WatertightRay, intersect_permuted};
 use crate::{Hit, HitBatch, Ray};
@@ -118,4 +119,153 @@ pub(crate) fn any_in(q: &TriQuery, base: usize, mut bits: u32, tmax: f32) -> boo
         }
     }
     false
+}
+
+/// The watertight test's per-ray constants ([`WatertightRay::new`]) of a whole tile as
+/// columns, computed in one loop the compiler vectorises: the axis choice becomes compares and
+/// blends instead of two data-dependent branches per ray (often mispredicted for incoherent
+/// rays), and the division is one vector division per eight rays. Every value is the same IEEE
+/// operation on the same operands as in `WatertightRay::new` (the same comparisons pick the
+/// same axes, `1 / dz` and the two products are computed once each), so [`TriColumns::query`]
+/// gives exactly `TriQuery::new`'s constants for every valid ray (tested). Entries of invalid
+/// rays and of slots past a tile's length are unspecified (but within `0..3` for the axes).
+pub(crate) struct TriColumns {
+    /// `[kx, ky, kz]` per slot.
+    axes: [[u32; TILE]; 3],
+    shear: [[f32; TILE]; 3],
+    origin: [[f32; TILE]; 3],
+}
+
+impl TriColumns {
+    /// Zeroed columns, to be [`TriColumns::fill`]ed.
+    pub fn new() -> Self {
+        Self {
+            axes: [[0; TILE]; 3],
+            shear: [[0.0; TILE]; 3],
+            origin: [[0.0; TILE]; 3],
+        }
+    }
+
+    /// The constants of every slot of `rays`.
+    #[inline(always)]
+    pub fn fill(&mut self, rays: &RayColumns) {
+        let (o, d) = (&rays.origin, &rays.direction);
+        // Component `k` of `v` for an axis `k < 3`, as selects (vectorisable).
+        let pick = |v: [f32; 3], k: u32| {
+            if k == 0 {
+                v[0]
+            } else if k == 1 {
+                v[1]
+            } else {
+                v[2]
+            }
+        };
+        for j in 0..TILE {
+            let dv = [d[0][j], d[1][j], d[2][j]];
+            let ov = [o[0][j], o[1][j], o[2][j]];
+            let (ax, ay, az) = (dv[0].abs(), dv[1].abs(), dv[2].abs());
+            // `WatertightRay::new`'s nested comparisons, as selects.
+            let kz: u32 = if ax > ay {
+                if ax > az { 0 } else { 2 }
+            } else if ay > az {
+                1
+            } else {
+                2
+            };
+            let dz = pick(dv, kz);
+            let (kx, ky) = (
+                if kz == 2 { 0 } else { kz + 1 },
+                if kz == 0 { 2 } else { kz - 1 },
+            );
+            let (kx, ky) = if dz < 0.0 { (ky, kx) } else { (kx, ky) };
+            let sz = 1.0 / dz;
+            self.axes[0][j] = kx;
+            self.axes[1][j] = ky;
+            self.axes[2][j] = kz;
+            self.shear[0][j] = pick(dv, kx) * sz;
+            self.shear[1][j] = pick(dv, ky) * sz;
+            self.shear[2][j] = sz;
+            self.origin[0][j] = pick(ov, kx);
+            self.origin[1][j] = pick(ov, ky);
+            self.origin[2][j] = pick(ov, kz);
+        }
+    }
+
+    /// Slot `j`'s query over `tris`, with `tmin` the ray's: `TriQuery::new`'s values if the
+    /// ray is valid.
+    #[inline(always)]
+    pub fn query<'a>(&self, j: usize, tris: &'a TriangleSoA, tmin: f32) -> TriQuery<'a> {
+        // `& 3` keeps the invariant (rows below 9) visible to the compiler; the axes are below 3.
+        let axes = [0, 1, 2].map(|k| (self.axes[k][j] & 3).min(2) as usize);
+        let col = |c: &[[f32; TILE]; 3]| [c[0][j], c[1][j], c[2][j]];
+        TriQuery {
+            blocks: tris.blocks(),
+            rows: permuted_rows(axes),
+            wray: WatertightRay {
+                axes,
+                shear: col(&self.shear),
+                origin: col(&self.origin),
+            },
+            tmin,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use glam::Vec3;
+
+    use super::*;
+    use crate::testing::Rng;
+
+    fn bits(q: &TriQuery) -> Vec<u32> {
+        let w = &q.wray;
+        let mut v: Vec<u32> = w
+            .shear
+            .iter()
+            .chain(&w.origin)
+            .map(|x| x.to_bits())
+            .collect();
+        v.extend(w.axes.iter().chain(&q.rows).map(|&a| a as u32));
+        v.push(q.tmin.to_bits());
+        v
+    }
+
+    /// The columns give `TriQuery::new`'s constants for valid rays: random directions, ties
+    /// between components (where the axis choice's comparisons decide), zero and negative
+    /// components.
+    #[test]
+    fn columns_match_tri_query_new() {
+        let mut rng = Rng::new(8);
+        let tris = TriangleSoA::gather(&[], &[], &[], 1.0);
+        let choices = [0.0, -0.0, 1.0, -1.0, 0.5, -0.5, 1e-30, -3e38];
+        let mut tested = 0;
+        for _ in 0..100 {
+            let mut rays = RayColumns::new();
+            let list: Vec<Ray> = (0..TILE)
+                .map(|k| {
+                    let d = if k % 2 == 0 {
+                        rng.vec3(-1.0, 1.0)
+                    } else {
+                        let mut c = || choices[(rng.range(0.0, 8.0) as usize).min(7)];
+                        Vec3::new(c(), c(), c())
+                    };
+                    Ray::with_interval(rng.vec3(-5.0, 5.0), d, rng.range(-1.0, 1.0), 9.0)
+                })
+                .collect();
+            for (j, r) in list.iter().enumerate() {
+                rays.set(j, r);
+            }
+            let mut c = TriColumns::new();
+            c.fill(&rays);
+            for (j, r) in list.iter().enumerate() {
+                if r.is_valid() {
+                    tested += 1;
+                    let want = TriQuery::new(&tris, r);
+                    assert_eq!(bits(&c.query(j, &tris, r.tmin)), bits(&want), "{r:?}");
+                }
+            }
+        }
+        assert!(tested > 5000, "{tested}");
+    }
 }

@@ -3,14 +3,15 @@
 //! starts from loads only; the walk itself is the single-ray walk, so every ray's answer is
 //! exactly [`closest_hit`](super::closest_hit)'s or [`any_hit`](super::any_hit)'s.
 
-use glam::Vec3;
-
 use super::NodeTest;
 use super::boxray::BoxColumns;
+use super::leaf::TriColumns;
 use super::walk::{any_walk, closest_walk};
+use crate::Hit;
+#[cfg(test)]
+use crate::Ray;
 use crate::node::Node8;
 use crate::soa::TriangleSoA;
-use crate::{Hit, Ray};
 
 /// Up to [`TILE`] rays, in the tree's normalised coordinates, and the buffer of their box-test
 /// constants (reused from tile to tile). Slots at or past `len` hold unspecified (but
@@ -19,6 +20,7 @@ pub(crate) struct RayTile {
     pub rays: RayColumns,
     pub len: usize,
     cols: BoxColumns,
+    tri: TriColumns,
 }
 
 impl RayTile {
@@ -28,6 +30,7 @@ impl RayTile {
             rays: RayColumns::new(),
             len: 0,
             cols: BoxColumns::new(),
+            tri: TriColumns::new(),
         }
     }
 }
@@ -60,18 +63,6 @@ impl RayColumns {
         }
     }
 
-    /// Ray `j`.
-    #[inline(always)]
-    pub fn ray(&self, j: usize) -> Ray {
-        let (o, d) = (&self.origin, &self.direction);
-        Ray {
-            origin: Vec3::new(o[0][j], o[1][j], o[2][j]),
-            direction: Vec3::new(d[0][j], d[1][j], d[2][j]),
-            tmin: self.tmin[j],
-            tmax: self.tmax[j],
-        }
-    }
-
     /// Writes `ray` into slot `j` (tests; the batches fill the columns directly).
     #[cfg(test)]
     pub fn set(&mut self, j: usize, ray: &Ray) {
@@ -95,15 +86,17 @@ pub(crate) fn closest_tile<N: NodeTest>(
     out: &mut [Option<Hit>; TILE],
 ) {
     tile.cols.fill(&tile.rays);
-    let (cols, rays) = (&tile.cols, &tile.rays);
+    tile.tri.fill(&tile.rays);
+    let (cols, tri, rays) = (&tile.cols, &tile.tri, &tile.rays);
     let len = tile.len.min(TILE);
     for (j, out) in out[..len].iter_mut().enumerate() {
         *out = if cols.valid(j) && !nodes.is_empty() {
-            let (bray, ray) = (cols.get(j), rays.ray(j));
+            let (bray, tmax) = (cols.get(j), rays.tmax[j]);
+            let query = || tri.query(j, tris, rays.tmin[j]);
             if bray.tmin >= 0.0 {
-                closest_walk::<N, true>(test, nodes, tris, &ray, &bray)
+                closest_walk::<N, true>(test, nodes, tmax, &bray, query)
             } else {
-                closest_walk::<N, false>(test, nodes, tris, &ray, &bray)
+                closest_walk::<N, false>(test, nodes, tmax, &bray, query)
             }
         } else {
             None
@@ -121,15 +114,17 @@ pub(crate) fn any_tile<N: NodeTest>(
     tile: &mut RayTile,
 ) -> u64 {
     tile.cols.fill(&tile.rays);
-    let (cols, rays) = (&tile.cols, &tile.rays);
+    tile.tri.fill(&tile.rays);
+    let (cols, tri, rays) = (&tile.cols, &tile.tri, &tile.rays);
     let mut bits = 0u64;
     for j in 0..tile.len.min(TILE) {
         let hit = cols.valid(j) && !nodes.is_empty() && {
-            let (bray, ray) = (cols.get(j), rays.ray(j));
+            let (bray, tmax) = (cols.get(j), rays.tmax[j]);
+            let query = || tri.query(j, tris, rays.tmin[j]);
             if bray.tmin >= 0.0 {
-                any_walk::<N, true>(test, nodes, tris, &ray, &bray)
+                any_walk::<N, true>(test, nodes, tmax, &bray, query)
             } else {
-                any_walk::<N, false>(test, nodes, tris, &ray, &bray)
+                any_walk::<N, false>(test, nodes, tmax, &bray, query)
             }
         };
         bits |= (hit as u64) << j;

@@ -58,10 +58,11 @@ pub(crate) fn closest_hit<N: NodeTest>(
         return None;
     }
     let bray = BoxRay::new(ray);
+    let query = || TriQuery::new(tris, ray);
     if bray.tmin >= 0.0 {
-        closest_walk::<N, true>(test, nodes, tris, ray, &bray)
+        closest_walk::<N, true>(test, nodes, ray.tmax, &bray, query)
     } else {
-        closest_walk::<N, false>(test, nodes, tris, ray, &bray)
+        closest_walk::<N, false>(test, nodes, ray.tmax, &bray, query)
     }
 }
 
@@ -126,20 +127,20 @@ fn to_first_leaf<'n, N: NodeTest, const NONNEG: bool, const SORTED: bool>(
 /// `tmin` is at least 0 (see [`NodeTest::hits`]). [`to_first_leaf`], then the loop that also
 /// tests leaves, entered at the node where the first walk stopped.
 #[inline(always)]
-pub(super) fn closest_walk<N: NodeTest, const NONNEG: bool>(
+pub(super) fn closest_walk<'t, N: NodeTest, const NONNEG: bool>(
     test: N,
     nodes: &[Node8],
-    tris: &TriangleSoA,
-    ray: &Ray,
+    ray_tmax: f32,
     bray: &BoxRay,
+    query: impl FnOnce() -> TriQuery<'t>,
 ) -> Option<Hit> {
-    let mut best = Best::new(ray.tmax);
+    let mut best = Best::new(ray_tmax);
     let mut tmax = best.t * bray.t_scale;
     let mut stack = Stack::new();
     let mut dist = [0f32; 8];
     let (mut node, mut mask) =
         to_first_leaf::<N, NONNEG, true>(test, nodes, bray, tmax, &mut stack, &mut dist)?;
-    let q = TriQuery::new(tris, ray);
+    let q = query();
     loop {
         let leaves = mask & node.leaf_lanes;
         if leaves != 0 {
@@ -175,24 +176,25 @@ pub(crate) fn any_hit<N: NodeTest>(
         return false;
     }
     let bray = BoxRay::new(ray);
+    let query = || TriQuery::new(tris, ray);
     if bray.tmin >= 0.0 {
-        any_walk::<N, true>(test, nodes, tris, ray, &bray)
+        any_walk::<N, true>(test, nodes, ray.tmax, &bray, query)
     } else {
-        any_walk::<N, false>(test, nodes, tris, ray, &bray)
+        any_walk::<N, false>(test, nodes, ray.tmax, &bray, query)
     }
 }
 
 /// [`any_hit`]'s walk for a valid ray over a non-empty tree; `NONNEG` as in [`closest_walk`],
 /// and like it split at the first hit leaf ([`to_first_leaf`]).
 #[inline(always)]
-pub(super) fn any_walk<N: NodeTest, const NONNEG: bool>(
+pub(super) fn any_walk<'t, N: NodeTest, const NONNEG: bool>(
     test: N,
     nodes: &[Node8],
-    tris: &TriangleSoA,
-    ray: &Ray,
+    ray_tmax: f32,
     bray: &BoxRay,
+    query: impl FnOnce() -> TriQuery<'t>,
 ) -> bool {
-    let tmax = ray.tmax * bray.t_scale;
+    let tmax = ray_tmax * bray.t_scale;
     let mut stack = Stack::new();
     let mut dist = [0f32; 8];
     let Some((mut node, mut mask)) =
@@ -200,11 +202,11 @@ pub(super) fn any_walk<N: NodeTest, const NONNEG: bool>(
     else {
         return false;
     };
-    let q = TriQuery::new(tris, ray);
+    let q = query();
     loop {
         let leaves = mask & node.leaf_lanes;
         for (block, lanes) in (LeafGroups { node, leaves }) {
-            if test.any_in(&q, block, lanes, ray.tmax) {
+            if test.any_in(&q, block, lanes, ray_tmax) {
                 return true;
             }
         }
