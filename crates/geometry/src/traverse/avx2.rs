@@ -226,7 +226,7 @@ unsafe fn hits_avx2<const NONNEG: bool>(
     tmax: f32,
     dist: &mut [f32; 8],
 ) -> u32 {
-    let r = ray.offsets;
+    let r = ray.offsets();
     let (i, n, f) = (&ray.inv, &ray.near_shift, &ray.far_shift);
     // SAFETY: AVX2 and FMA are available (the caller's contract), `ray.offsets` are row offsets
     // as `plane` requires; `dist` is [f32; 8], 32

@@ -38,15 +38,16 @@ pub(crate) const SLACK: f32 = 16.0 * f32::EPSILON;
 /// Invariants: `inv` is finite with no zero component; `inv[k]` is the reciprocal of the
 /// scaled direction component, clamped to `|d| >= MIN_DIRECTION`; `near_shift` and `far_shift`
 /// are finite (when `o * inv` overflows they are `-f32::MAX` and `f32::MAX`: that axis then never
-/// culls); `offsets` are the byte offsets in `Node8` of the `Node8::bounds` rows of the near
-/// planes (x, y, z) then the far planes, `32 * row` with each row below 6 (see [`BoxRay::rows`]);
-/// `tmin` is already multiplied by `t_scale`.
+/// culls); `sign` is the scaled direction's sign mask (bit `k` for axis `k`, so below 8), whose
+/// [`BoxRay::offsets`] are the byte offsets in `Node8` of the `Node8::bounds` rows of the near
+/// planes (x, y, z) then the far planes, `32 * row` with each row below 6 (see
+/// [`BoxRay::rows`]); `tmin` is already multiplied by `t_scale`.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct BoxRay {
     pub inv: [f32; 3],
     pub near_shift: [f32; 3],
     pub far_shift: [f32; 3],
-    pub offsets: [usize; 6],
+    pub sign: usize,
     pub tmin: f32,
     pub t_scale: f32,
 }
@@ -82,10 +83,19 @@ impl BoxRay {
             inv: inv.to_array(),
             near_shift: near_shift.to_array(),
             far_shift: far_shift.to_array(),
-            offsets: OFFSETS[negative],
+            sign: negative,
             tmin: ray.tmin * t_scale,
             t_scale,
         }
+    }
+
+    /// [`BoxRay::sign`]'s row of [`OFFSETS`]: the byte offsets in `Node8` of the near-plane
+    /// rows (x, y, z) then the far-plane rows. Read from the static table rather than copied
+    /// into every ray's constants (a tile's rays are set up from columns; the copy of six
+    /// words was about 15 instructions per ray).
+    #[inline(always)]
+    pub fn offsets(&self) -> &'static [usize; 6] {
+        &OFFSETS[self.sign & 7]
     }
 
     /// The `Node8::bounds` rows of the near planes (x, y, z) then the far planes: with `n` the
@@ -93,7 +103,7 @@ impl BoxRay {
     /// `2k + n` and the far plane `2k + 1 - n`.
     #[inline(always)]
     pub fn rows(&self) -> [usize; 6] {
-        self.offsets.map(|o| o / ROW_BYTES)
+        self.offsets().map(|o| o / ROW_BYTES)
     }
 }
 
@@ -227,7 +237,7 @@ impl BoxColumns {
             inv: col(&self.inv),
             near_shift: col(&self.near),
             far_shift: col(&self.far),
-            offsets: OFFSETS[self.sign[j] as usize & 7],
+            sign: self.sign[j] as usize & 7,
             tmin: self.tmin[j],
             t_scale: self.t_scale[j],
         }
@@ -244,7 +254,7 @@ mod tests {
     fn bits(b: &BoxRay) -> Vec<u32> {
         let f = b.inv.iter().chain(&b.near_shift).chain(&b.far_shift);
         let mut v: Vec<u32> = f.map(|x| x.to_bits()).collect();
-        v.extend(b.offsets.iter().map(|&o| o as u32));
+        v.extend(b.offsets().iter().map(|&o| o as u32));
         v.extend([b.tmin.to_bits(), b.t_scale.to_bits()]);
         v
     }
