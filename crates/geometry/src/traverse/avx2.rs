@@ -145,6 +145,16 @@ fn any_tile_avx512(k: Avx2, nodes: &[Node8], tris: &TriangleSoA, tile: &mut RayT
     any_tile(k, nodes, tris, tile)
 }
 
+/// A tile's column kernels compiled with AVX2 only, also for the AVX-512 build, and kept out
+/// of line: with AVX-512 enabled LLVM vectorised them with 512-bit registers, and on this
+/// Intel core family 512-bit operations in flight shut down one of the three vector ports
+/// that the (256-bit) traversal uses. The same IEEE operations either way (same bits).
+#[inline(never)]
+#[target_feature(enable = "avx2,fma")]
+fn fill_columns_avx2(tile: &mut RayTile) {
+    tile.fill_columns()
+}
+
 impl NodeTest for Avx2 {
     #[inline(always)]
     fn hits<const NONNEG: bool>(
@@ -156,6 +166,12 @@ impl NodeTest for Avx2 {
     ) -> u32 {
         // SAFETY: `self` exists only if the CPU supports AVX2 and FMA (see `Avx2::detect`).
         unsafe { hits_avx2::<NONNEG>(node, ray, tmax, dist) }
+    }
+
+    #[inline(always)]
+    fn fill_columns(self, tile: &mut RayTile) {
+        // SAFETY: `self` exists only if the CPU supports AVX2 and FMA (see `Avx2::detect`).
+        unsafe { fill_columns_avx2(tile) }
     }
 
     #[inline(always)]

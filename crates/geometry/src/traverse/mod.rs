@@ -181,6 +181,12 @@ pub(crate) trait NodeTest: Copy {
         dist: &mut [f32; 8],
     ) -> u32;
 
+    /// [`RayTile::fill_columns`]: the per-ray constants of a tile, as column kernels.
+    #[inline(always)]
+    fn fill_columns(self, tile: &mut RayTile) {
+        tile.fill_columns();
+    }
+
     /// Folds the hits of lanes `lanes` (bit `i` for lane `i`) of block `block` into `best`.
     #[inline(always)]
     fn closest_in(self, q: &TriQuery, block: usize, lanes: u32, best: &mut Best) {

@@ -33,6 +33,13 @@ impl RayTile {
             tri: TriColumns::new(),
         }
     }
+
+    /// Computes the box-test and watertight constants of every slot (the column kernels).
+    #[inline(always)]
+    pub fn fill_columns(&mut self) {
+        self.cols.fill(&self.rays);
+        self.tri.fill(&self.rays);
+    }
 }
 
 /// Rays per tile. A tile's rays are copied out of the batch's columns first, and its closest
@@ -85,8 +92,7 @@ pub(crate) fn closest_tile<N: NodeTest>(
     tile: &mut RayTile,
     out: &mut [Option<Hit>; TILE],
 ) {
-    tile.cols.fill(&tile.rays);
-    tile.tri.fill(&tile.rays);
+    test.fill_columns(tile);
     let (cols, tri, rays) = (&tile.cols, &tile.tri, &tile.rays);
     let len = tile.len.min(TILE);
     for (j, out) in out[..len].iter_mut().enumerate() {
@@ -113,8 +119,7 @@ pub(crate) fn any_tile<N: NodeTest>(
     tris: &TriangleSoA,
     tile: &mut RayTile,
 ) -> u64 {
-    tile.cols.fill(&tile.rays);
-    tile.tri.fill(&tile.rays);
+    test.fill_columns(tile);
     let (cols, tri, rays) = (&tile.cols, &tile.tri, &tile.rays);
     let mut bits = 0u64;
     for j in 0..tile.len.min(TILE) {
