@@ -278,7 +278,7 @@ mod tests {
             f32::NAN,
             f32::INFINITY,
         ];
-        let mut pick = |rng: &mut Rng| {
+        let pick = |rng: &mut Rng| {
             if rng.range(0.0, 1.0) < 0.3 {
                 special[(rng.range(0.0, special.len() as f32) as usize).min(special.len() - 1)]
             } else {
