@@ -3,7 +3,7 @@
 
 use glam::Vec3A;
 
-use super::tile::{RayColumns, TILE};
+use super::tile::{RayColumns, TILE, filled_slots};
 use crate::Ray;
 
 /// After the direction is scaled so its largest component is in `[1, 2)`, components smaller
@@ -175,15 +175,15 @@ impl BoxColumns {
         }
     }
 
-    /// The columns of every slot of the rays `origin`, `direction`, `tmin`, `tmax` (also of
-    /// slots past a tile's length, whose values are unspecified but harmless: plain float
-    /// arithmetic).
+    /// The columns of the first [`filled_slots`]`(len)` slots of the rays `origin`,
+    /// `direction`, `tmin`, `tmax` (the slots from `len` up to a whole vector hold unspecified
+    /// values: harmless, plain float arithmetic).
     #[inline(always)]
-    pub fn fill(&mut self, rays: &RayColumns) {
+    pub fn fill(&mut self, rays: &RayColumns, len: usize) {
         let c = self;
         let (o, d) = (&rays.origin, &rays.direction);
         let tile = rays;
-        for j in 0..TILE {
+        for j in (0..filled_slots(len)).map(|j| j % TILE) {
             let (dx, dy, dz) = (d[0][j], d[1][j], d[2][j]);
             // The same largest component as `max_element` for a valid ray (non-negative
             // finite values: the maximum does not depend on the order).
@@ -299,7 +299,7 @@ mod tests {
                 tile.set(j, r);
             }
             let mut c = BoxColumns::new();
-            c.fill(&tile);
+            c.fill(&tile, TILE);
             for (j, r) in rays.iter().enumerate() {
                 assert_eq!(c.valid(j), r.is_valid(), "{r:?}");
                 if r.is_valid() {

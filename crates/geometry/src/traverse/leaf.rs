@@ -1,7 +1,7 @@
 //! Triangle groups: the triangles of a node's hit leaves, tested one slot at a time (the
 //! portable path, also the AVX2 kernel's fallback for single lanes).
 
-use super::tile::{RayColumns, TILE};
+use super::tile::{RayColumns, TILE, filled_slots};
 use crate::soa::{BLOCK, Block, TriangleSoA, permuted_rows};
 use crate::triangle::{TriangleHit, WatertightRay, intersect_permuted};
 use crate::{Hit, HitBatch, Ray};
@@ -146,9 +146,9 @@ impl TriColumns {
         }
     }
 
-    /// The constants of every slot of `rays`.
+    /// The constants of the first [`filled_slots`]`(len)` slots of `rays`.
     #[inline(always)]
-    pub fn fill(&mut self, rays: &RayColumns) {
+    pub fn fill(&mut self, rays: &RayColumns, len: usize) {
         let (o, d) = (&rays.origin, &rays.direction);
         // Component `k` of `v` for an axis `k < 3`, as selects (vectorisable).
         let pick = |v: [f32; 3], k: u32| {
@@ -160,7 +160,7 @@ impl TriColumns {
                 v[2]
             }
         };
-        for j in 0..TILE {
+        for j in (0..filled_slots(len)).map(|j| j % TILE) {
             let dv = [d[0][j], d[1][j], d[2][j]];
             let ov = [o[0][j], o[1][j], o[2][j]];
             let (ax, ay, az) = (dv[0].abs(), dv[1].abs(), dv[2].abs());
@@ -257,7 +257,7 @@ mod tests {
                 rays.set(j, r);
             }
             let mut c = TriColumns::new();
-            c.fill(&rays);
+            c.fill(&rays, TILE);
             for (j, r) in list.iter().enumerate() {
                 if r.is_valid() {
                     tested += 1;

@@ -37,8 +37,8 @@ impl RayTile {
     /// Computes the box-test and watertight constants of every slot (the column kernels).
     #[inline(always)]
     pub fn fill_columns(&mut self) {
-        self.cols.fill(&self.rays);
-        self.tri.fill(&self.rays);
+        self.cols.fill(&self.rays, self.len);
+        self.tri.fill(&self.rays, self.len);
     }
 }
 
@@ -50,6 +50,14 @@ impl RayTile {
 /// about 5 of the 18 L1 misses per primary ray of the 1M-triangle terrain). One occlusion mask
 /// word per tile.
 pub(crate) const TILE: usize = 64;
+
+/// The slots the column kernels fill for a tile of `len` rays: `len` rounded up to whole
+/// 8-lane vectors, at most [`TILE`]. The slots past it keep what an earlier tile left there;
+/// no walk reads them (only slots below `len` are traced).
+#[inline(always)]
+pub(crate) fn filled_slots(len: usize) -> usize {
+    len.next_multiple_of(8).min(TILE)
+}
 
 /// [`TILE`] rays as columns.
 pub(crate) struct RayColumns {
