@@ -21,11 +21,14 @@ use radiant_sampling::roulette::RoulettePolicy;
 use radiant_scene::Scene;
 use std::ops::Range;
 
-/// Paths in flight per wave. Small, so that a wave's columns (about 200 bytes a path with its
-/// hit, vertex and shadow rows) stay in the core's 32 KB L1 data cache from stage to stage:
-/// against 256 paths, 64 take the same instructions and a third of the L1 misses on the Cornell
-/// box (callgrind, `docs/benchmarks.md`).
-pub const WAVE_SIZE: usize = 64;
+/// Paths in flight per wave. Small, so that a wave's columns (a few hundred bytes a path with
+/// its hit, surface, lane, vertex and shadow rows) mostly stay in the core's L1 and L2 caches
+/// from stage to stage: 256 paths had three times the L1 misses of 64 on the Cornell box. Since
+/// the geometry batches set up whole tiles of rays per call, 128 paths take 1.5 % fewer
+/// instructions than 64 (fewer, fuller batch calls and lane flushes) and were 5–10 % faster in
+/// an interleaved criterion A/B on both bench scenes (callgrind and criterion in
+/// `docs/benchmarks.md`).
+pub const WAVE_SIZE: usize = 128;
 
 /// [`Wave::dest`] of a path that ends.
 const GONE: u32 = u32::MAX;
