@@ -11,9 +11,9 @@
 //! same bits). A scalar pass then draws the roulette number of each vertex whose sample stands,
 //! exactly when the scalar code draws it, and appends the survivors to the next bounce's rows.
 
+use super::lane_columns::{COL, Col3, LANES};
 use super::offset_lanes::offset_lane;
 use super::paths::PathColumns;
-use super::wave::WAVE_SIZE;
 use crate::shading::surface::SurfaceHit;
 use glam::{Vec2, Vec3};
 use radiant_sampling::frame::Frame;
@@ -21,19 +21,6 @@ use radiant_sampling::roulette::{RoulettePolicy, survival_from, survives};
 use radiant_sampling::sampler::Sampler;
 use radiant_sampling::warp::{cosine_hemisphere_pdf, sample_cosine_hemisphere};
 use radiant_scene::bsdf::Diffuse;
-
-/// Lanes: one per path of a wave, so a bounce never overflows them (a multiple of 8).
-const LANES: usize = WAVE_SIZE;
-const _: () = assert!(LANES.is_multiple_of(8));
-
-/// Length of each lane column: [`LANES`] plus one cache line of padding, so that the columns
-/// are not a power of two apart (at 1 KB or 256 B apart, the column entries one vertex writes
-/// fell into the same few L1 sets and evicted each other: callgrind's L1 write misses of the
-/// wave went from 0.32 M to 1.08 M when the lanes grew to 33 columns).
-const COL: usize = LANES + 16;
-
-/// Three columns of one vector quantity.
-type Col3 = [[f32; COL]; 3];
 
 /// What the kernel reads, one lane per diffuse vertex, `len` of them.
 ///

@@ -11,6 +11,7 @@
 //! whatever the vector width; Rust never contracts them into FMAs). Lanes that carry an estimate
 //! then queue their shadow ray.
 
+use super::lane_columns::padded;
 use super::offset_lanes::{facing_lane, offset_lane};
 use super::shadow::ShadowQueue;
 use crate::shading::light_sampling::{LightSampleUniforms, heuristic, pick_lights};
@@ -30,11 +31,8 @@ use radiant_scene::mesh::triangle_normal;
 pub const LANES: usize = 256;
 const _: () = assert!(LANES.is_multiple_of(8));
 
-/// Length of each lane column: [`LANES`] plus one cache line of padding, so that the columns
-/// are not a power of two apart (at 1 KB or 256 B apart, the column entries one vertex writes
-/// fell into the same few L1 sets and evicted each other: callgrind's L1 write misses of the
-/// wave went from 0.32 M to 1.08 M when the lanes grew to 33 columns).
-const COL: usize = LANES + 16;
+/// Length of each lane column ([`padded`]: not a power of two apart).
+const COL: usize = padded(LANES);
 
 /// What [`value_lanes`] reads: one entry per light sample (lane), `len` of them.
 ///

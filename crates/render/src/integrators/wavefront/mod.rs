@@ -42,6 +42,7 @@ pub mod budget;
 pub mod camera;
 pub mod continue_lanes;
 pub mod emission;
+pub mod lane_columns;
 pub mod light_lanes;
 pub mod offset_lanes;
 pub mod paths;

@@ -8,26 +8,13 @@
 //! lane, so each row gets the loop integrator's bits. Shading then builds each row's
 //! [`SurfaceHit`] from the columns ([`surface_from`]: the material and its texel, scalar).
 
-use super::wave::WAVE_SIZE;
+use super::lane_columns::{COL, Col3, LANES};
 use crate::shading::surface::{HitGeometry, SurfaceHit, hit_geometry, surface_from};
 use crate::shading::triangle_facts::{TriangleFacts, TriangleTable};
 use glam::Vec3;
 use radiant_geometry::{Hit, HitBatch, RayBatch};
 use radiant_sampling::frame::Frame;
 use radiant_scene::{MaterialKind, Scene};
-
-/// Lanes: one per row of a wave (a multiple of 8).
-const LANES: usize = WAVE_SIZE;
-const _: () = assert!(LANES.is_multiple_of(8));
-
-/// Length of each lane column: [`LANES`] plus one cache line of padding, so that the columns
-/// are not a power of two apart (at 1 KB or 256 B apart, the column entries one vertex writes
-/// fell into the same few L1 sets and evicted each other: callgrind's L1 write misses of the
-/// wave went from 0.32 M to 1.08 M when the lanes grew to 33 columns).
-const COL: usize = LANES + 16;
-
-/// Three columns of one vector quantity.
-type Col3 = [[f32; COL]; 3];
 
 /// What the kernel reads, one lane per wave row (`len` rows; miss rows hold stale values whose
 /// results are never read).
@@ -102,7 +89,7 @@ impl Default for SurfaceLanes {
 }
 
 impl SurfaceLanes {
-    /// Reads the triangles of the first `n` (at most [`WAVE_SIZE`]) rows of `hits`, hit along
+    /// Reads the triangles of the first `n` (at most [`WAVE_SIZE`](super::wave::WAVE_SIZE)) rows of `hits`, hit along
     /// the directions of `rays`, and runs the kernel over them.
     pub fn build(
         &mut self,

@@ -1,0 +1,23 @@
+//! The shape of the lane kernels' columns: how many lanes the per-wave kernels have and how
+//! long a column is.
+
+use super::wave::WAVE_SIZE;
+
+/// Lanes of the per-wave kernels (surface reconstruction, continuations): one per path of a
+/// wave, so a bounce never overflows them (a multiple of 8: whole vectors).
+pub const LANES: usize = WAVE_SIZE;
+const _: () = assert!(LANES.is_multiple_of(8));
+
+/// Length of a column of `lanes` entries: `lanes` plus one cache line of padding, so that the
+/// columns are not a power of two apart (at 1 KB or 256 B apart, the column entries one vertex
+/// writes fell into the same few L1 sets and evicted each other: callgrind's L1 write misses of
+/// the wave went from 0.32 M to 1.08 M when the lanes grew to 33 columns).
+pub const fn padded(lanes: usize) -> usize {
+    lanes + 16
+}
+
+/// Length of each per-wave lane column.
+pub const COL: usize = padded(LANES);
+
+/// Three columns of one vector quantity.
+pub type Col3 = [[f32; COL]; 3];
