@@ -2,6 +2,8 @@
 //! (truncated, corrupted, absurd sizes) that must give an error and never a panic.
 
 use super::*;
+use rand_core::{Rng, SeedableRng};
+use rand_xoshiro::Xoshiro256PlusPlus;
 
 /// The JPEG the bitmap plugin scene uses (16 × 16, written by Mitsuba 3's libjpeg writer).
 const GRADIENT_JPG: &[u8] =
@@ -111,37 +113,19 @@ fn unknown_and_empty_files_are_refused() {
     );
 }
 
-/// A PNG signature, an IHDR chunk claiming `width` × `height` and the start of an empty IDAT
-/// chunk, all with valid CRCs: what a decoder reads before it allocates the image.
+/// A PNG signature, an IHDR chunk claiming `width` × `height` and an empty IDAT chunk, written
+/// by the `png` encoder (valid CRCs): what a decoder reads before it allocates the image.
 fn png_header(width: u32, height: u32) -> Vec<u8> {
-    let mut ihdr = b"IHDR".to_vec();
-    ihdr.extend(width.to_be_bytes());
-    ihdr.extend(height.to_be_bytes());
-    ihdr.extend([8, 2, 0, 0, 0]);
-    let mut out = b"\x89PNG\r\n\x1a\n".to_vec();
-    out.extend(13u32.to_be_bytes());
-    out.extend(&ihdr);
-    out.extend(crc32(&ihdr).to_be_bytes());
-    out.extend(0u32.to_be_bytes());
-    out.extend(b"IDAT");
-    out.extend(crc32(b"IDAT").to_be_bytes());
+    let mut out = Vec::new();
+    let mut encoder = png::Encoder::new(&mut out, width, height);
+    encoder.set_color(png::ColorType::Rgb);
+    encoder.set_depth(png::BitDepth::Eight);
+    let mut writer = encoder.write_header().expect("header into a Vec");
+    writer
+        .write_chunk(png::chunk::IDAT, &[])
+        .expect("chunk into a Vec");
+    drop(writer);
     out
-}
-
-/// CRC-32 (ISO 3309), as PNG chunks carry it.
-fn crc32(bytes: &[u8]) -> u32 {
-    let mut crc = !0u32;
-    for &b in bytes {
-        crc ^= u32::from(b);
-        for _ in 0..8 {
-            crc = if crc & 1 != 0 {
-                (crc >> 1) ^ 0xEDB8_8320
-            } else {
-                crc >> 1
-            };
-        }
-    }
-    !crc
 }
 
 #[test]
@@ -173,13 +157,8 @@ fn truncated_files_are_errors() {
 /// never panic, and whatever decodes keeps the invariants of [`DecodedImage`].
 #[test]
 fn corrupted_files_never_panic() {
-    let mut state = 0x2545_F491_4F6C_DD1Du64;
-    let mut next = move || {
-        state ^= state << 13;
-        state ^= state >> 7;
-        state ^= state << 17;
-        state
-    };
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(0x2545_F491_4F6C_DD1D);
+    let mut next = move || rng.next_u64();
     for original in [CHECKER_PNG, GRADIENT_JPG] {
         for _ in 0..1500 {
             let mut bytes = original.to_vec();
