@@ -122,6 +122,14 @@ impl LightTable {
     /// `u`. `All` has no single pick: it returns `None`, and the caller loops over every light.
     #[inline]
     pub fn select(&self, mode: LightSelection, u: f64) -> Option<(u32, f64)> {
+        self.select_inlined(mode, u)
+    }
+
+    /// [`Self::select`], always inlined: for the wavefront's light lanes, whose large shading
+    /// function LLVM otherwise called it from (1.7 M instructions more on the Cornell box at
+    /// 48 × 48 × 8 spp).
+    #[inline(always)]
+    pub fn select_inlined(&self, mode: LightSelection, u: f64) -> Option<(u32, f64)> {
         let n = self.len();
         if n == 0 {
             return None;

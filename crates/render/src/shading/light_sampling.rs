@@ -129,9 +129,19 @@ pub fn sample_light(
 /// The light(s) NEE samples at a vertex: one picked light with its pmf, or every light.
 #[inline]
 pub fn lights_to_sample(scene: &Scene, strategy: &Strategy, u_select: f64) -> LightPicks {
+    picks(scene, strategy, |mode| scene.lights.select(mode, u_select))
+}
+
+/// [`lights_to_sample`] with the pick of one light by `select(mode)`.
+#[inline(always)]
+fn picks(
+    scene: &Scene,
+    strategy: &Strategy,
+    select: impl FnOnce(LightSelection) -> Option<(u32, f64)>,
+) -> LightPicks {
     match strategy.light_select {
         LightSelection::All => LightPicks::All(scene.lights.len() as u32),
-        mode => match scene.lights.select(mode, u_select) {
+        mode => match select(mode) {
             Some((l, pmf)) => LightPicks::One(l, pmf),
             None => LightPicks::All(0),
         },
@@ -196,7 +206,8 @@ pub fn pick_lights(
     mut each: impl FnMut(u32, f64, &LightSampleUniforms),
 ) {
     let first = LightSampleUniforms::draw(sampler);
-    match lights_to_sample(scene, strategy, first.select) {
+    let u = first.select;
+    match picks(scene, strategy, |mode| scene.lights.select_inlined(mode, u)) {
         LightPicks::One(l, pmf) => each(l, pmf, &first),
         LightPicks::All(n) => {
             for l in 0..n {

@@ -144,6 +144,18 @@ impl TriangleTable {
         }
     }
 
+    /// [`Self::facts`] with the table-less derivation kept out of line: for the wavefront's
+    /// surface stage, whose row loop the memo serves (inlined there, `TriangleFacts::of` cost
+    /// the loop 0.5–1.2 M instructions in register spills at 48 × 48 × 8 spp).
+    #[inline]
+    pub fn facts_memoised(&mut self, scene: &Scene, t: usize) -> TriangleFacts {
+        if self.enabled {
+            *self.get(scene, t)
+        } else {
+            derive_out_of_line(scene, t)
+        }
+    }
+
     /// The facts of triangle `t` of the generation's `scene`, derived on first use. Only for
     /// an enabled table (after a [`TriangleTable::begin`] of a scene within
     /// [`MAX_TABLE_TRIANGLES`]).
@@ -155,6 +167,12 @@ impl TriangleTable {
         }
         &self.rows[t]
     }
+}
+
+/// [`TriangleFacts::of`], never inlined.
+#[inline(never)]
+fn derive_out_of_line(scene: &Scene, t: usize) -> TriangleFacts {
+    TriangleFacts::of(scene, t)
 }
 
 /// [`radiant_geometry::barycentric_point`] with the triangle's `test_error`

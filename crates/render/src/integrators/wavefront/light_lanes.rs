@@ -1,6 +1,7 @@
-//! Stage 3b: the light samples of the wave's diffuse vertices, valued by one column kernel.
+//! Stage 3b: the light samples of the wave's diffuse and GGX rough-conductor vertices, valued
+//! by one column kernel per BSDF.
 //!
-//! Shading picks each diffuse vertex's lights and points on them (scalar: random numbers, alias
+//! Shading picks each such vertex's lights and points on them (scalar: random numbers, alias
 //! tables, mesh reads) and writes one lane per light sample into [`LightLanes`]. The value of a
 //! sample — direction, light pdf, Lambertian f, the MIS weight and f·cosθi·Le·w / p_light
 //! (Veach 1997, eq. 9.13 with the balance or power heuristic) — is then computed for all lanes at
@@ -8,8 +9,12 @@
 //! the compiler turns into SIMD across samples (8 lanes with AVX2, 4 with SSE2). Its operations
 //! are those of [`crate::shading::light_sampling::sample_light`] for a diffuse BSDF, in the same
 //! order, so each lane's result is bit for bit the scalar one (IEEE operations are exact per lane
-//! whatever the vector width; Rust never contracts them into FMAs). Lanes that carry an estimate
-//! then queue their shadow ray.
+//! whatever the vector width; Rust never contracts them into FMAs). For a rough conductor
+//! ([`LaneBsdf::Ggx`]: GGX without a Fresnel term, as veach-mis's plates) the kernel applies the
+//! [`RoughConductor::eval`] and [`RoughConductor::pdf`] lane by lane (their branch-free form
+//! [`ggx_eval_pdf_lane`], tested bit for bit against them) instead of ρ/π and cosθi/π (Walter
+//! et al. 2007, eqs. 20 and 14). Lanes that carry an estimate then queue their
+//! shadow ray.
 
 use super::lane_columns::padded;
 use super::offset_lanes::{facing_lane, offset_lane};
@@ -23,8 +28,9 @@ use radiant_geometry::{SHADOW_EPSILON, gamma};
 use radiant_sampling::mis::Heuristic;
 use radiant_sampling::sampler::Sampler;
 use radiant_sampling::warp::sample_triangle_point;
-use radiant_scene::Scene;
+use radiant_scene::bsdf::{Fresnel, MicrofacetDistribution, RoughConductor, ggx_eval_pdf_lane};
 use radiant_scene::mesh::triangle_normal;
+use radiant_scene::{MaterialKind, Scene};
 
 /// Lanes per kernel call (a multiple of 8); shading flushes the lanes before a vertex could
 /// overflow them.
@@ -36,12 +42,15 @@ const COL: usize = padded(LANES);
 
 /// What [`value_lanes`] reads: one entry per light sample (lane), `len` of them.
 ///
-/// Invariant: lane `j < len` holds a sample of a diffuse vertex at which next-event estimation
-/// runs: its shading point `p` (with error bound `e`), viewer-side geometric normal `g`, shading
-/// normal `n`, the viewer's `wo.z` in the shading frame, the Lambertian `f = ρ/π`, the corners
+/// Invariant: lane `j < len` holds a sample of a vertex at wave row `row[j]` at which
+/// next-event estimation runs: its shading point `p` (with error bound `e`), viewer-side
+/// geometric normal `g`, shading normal `n`, the viewer's `wo.z` in the shading frame, the
+/// Lambertian `f = ρ/π`, the corners
 /// `q` of the light triangle picked and the uniforms `uv` that place the light point on it, the
 /// light's pick probability `pick` and total area `area`, its radiance `le` and whether it is
-/// two-sided.
+/// two-sided. For [`LaneBsdf::Ggx`] lanes, `f` holds the specular reflectance instead, and
+/// the lane also holds the shading frame's tangents `s`, `t`, the viewer's `wo.x`, `wo.y` and
+/// the roughness `alpha`.
 #[derive(Clone, Debug)]
 pub struct LaneInputs {
     /// Number of lanes in use.
@@ -51,8 +60,10 @@ pub struct LaneInputs {
     p: [[f32; COL]; 3],
     e: [[f32; COL]; 3],
     g: [[f32; COL]; 3],
+    s: [[f32; COL]; 3],
+    t: [[f32; COL]; 3],
     n: [[f32; COL]; 3],
-    wo_z: [f32; COL],
+    wo: [[f32; COL]; 3],
     f: [[f32; COL]; 3],
     q: [[[f32; COL]; 3]; 3],
     uv: [[f32; COL]; 2],
@@ -60,6 +71,7 @@ pub struct LaneInputs {
     area: [f32; COL],
     le: [[f32; COL]; 3],
     two_sided: [bool; COL],
+    alpha: [f32; COL],
 }
 
 /// What [`value_lanes`] writes, lane for lane.
@@ -75,16 +87,36 @@ pub struct LaneOutputs {
     direction: [[f32; COL]; 3],
 }
 
-/// The wave's light lanes: inputs, outputs and the strategy's choices the kernel needs.
+/// The BSDF of every vertex in one set of lanes.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum LaneBsdf {
+    /// Lambertian: f = ρ/π.
+    #[default]
+    Lambert,
+    /// A rough conductor with the GGX distribution and no Fresnel term
+    /// ([`LightLanes::takes_rough`]).
+    Ggx,
+}
+
+/// The wave's light lanes: inputs, outputs and the BSDF of their vertices.
 #[derive(Clone, Debug)]
 pub struct LightLanes {
     /// The samples.
     pub inputs: Box<LaneInputs>,
     outputs: Box<LaneOutputs>,
+    /// The BSDF of every lane.
+    pub bsdf: LaneBsdf,
 }
 
 impl Default for LightLanes {
     fn default() -> Self {
+        Self::new(LaneBsdf::Lambert)
+    }
+}
+
+impl LightLanes {
+    /// Empty lanes for vertices of `bsdf`.
+    pub fn new(bsdf: LaneBsdf) -> Self {
         let z = [[0.0; COL]; 3];
         Self {
             inputs: Box::new(LaneInputs {
@@ -93,8 +125,10 @@ impl Default for LightLanes {
                 p: z,
                 e: z,
                 g: z,
+                s: z,
+                t: z,
                 n: z,
-                wo_z: [0.0; COL],
+                wo: z,
                 f: z,
                 q: [z; 3],
                 uv: [[0.0; COL]; 2],
@@ -102,6 +136,7 @@ impl Default for LightLanes {
                 area: [0.0; COL],
                 le: z,
                 two_sided: [false; COL],
+                alpha: [0.0; COL],
             }),
             outputs: Box::new(LaneOutputs {
                 contribution: z,
@@ -109,6 +144,7 @@ impl Default for LightLanes {
                 origin: z,
                 direction: z,
             }),
+            bsdf,
         }
     }
 }
@@ -138,6 +174,25 @@ impl LightLanes {
         scene.lights.len() <= LANES
     }
 
+    /// The rough conductor of vertex `s` if [`LaneBsdf::Ggx`] lanes value it exactly as the
+    /// scalar code does: GGX, no Fresnel term, and directions sampled by the BSDF (the kernel's
+    /// MIS density is the BSDF's own pdf).
+    #[inline]
+    pub fn takes_rough<'a>(
+        scene: &'a Scene,
+        strategy: &Strategy,
+        s: &SurfaceHit,
+    ) -> Option<&'a RoughConductor> {
+        if s.material.kind != MaterialKind::RoughConductor
+            || strategy.direction != DirectionSampling::Bsdf
+        {
+            return None;
+        }
+        let m = &scene.materials.rough_conductor[s.material.index as usize];
+        let ggx = m.distribution == MicrofacetDistribution::Ggx && m.fresnel == Fresnel::None;
+        ggx.then_some(m)
+    }
+
     /// Whether one more vertex's samples might not fit.
     #[inline]
     pub fn nearly_full(&self, scene: &Scene) -> bool {
@@ -147,7 +202,8 @@ impl LightLanes {
     /// Picks the lights of diffuse vertex `s` (path row `row`) and a point on each, drawing from
     /// `sampler` exactly what [`crate::shading::light_sampling::sample_lights`] draws, and writes
     /// one lane per sample. The caller has checked that NEE runs at `s`, that `s` is diffuse with
-    /// `f = ρ/π`, and that the vertex fits ([`Self::nearly_full`]).
+    /// `f = ρ/π`, that these are [`LaneBsdf::Lambert`] lanes and that the vertex fits
+    /// ([`Self::nearly_full`]).
     #[inline]
     pub fn push_vertex(
         &mut self,
@@ -156,6 +212,39 @@ impl LightLanes {
         row: u32,
         s: &SurfaceHit,
         f: Vec3,
+        sampler: &mut impl Sampler,
+    ) {
+        self.push::<false>(scene, strategy, row, s, f, 0.0, sampler);
+    }
+
+    /// [`Self::push_vertex`] for a rough conductor `m` that [`Self::takes_rough`], into
+    /// [`LaneBsdf::Ggx`] lanes. Out of line: inlined into the large `shade_hit` beside the
+    /// diffuse push, it pushed the light picks' alias-table reads out of line for every vertex.
+    #[inline(never)]
+    pub fn push_rough_vertex(
+        &mut self,
+        scene: &Scene,
+        strategy: &Strategy,
+        row: u32,
+        s: &SurfaceHit,
+        m: &RoughConductor,
+        sampler: &mut impl Sampler,
+    ) {
+        let (f, alpha) = (m.specular_reflectance, m.alpha);
+        self.push::<true>(scene, strategy, row, s, f, alpha, sampler);
+    }
+
+    /// The pushes: `GGX` also writes the lane's tangents, ωo's x and y and α.
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    fn push<const GGX: bool>(
+        &mut self,
+        scene: &Scene,
+        strategy: &Strategy,
+        row: u32,
+        s: &SurfaceHit,
+        f: Vec3,
+        alpha: f32,
         sampler: &mut impl Sampler,
     ) {
         let lanes = &mut *self.inputs;
@@ -192,10 +281,16 @@ impl LightLanes {
                 }
                 (lanes.uv[0][k], lanes.uv[1][k]) = (u.point.x, u.point.y);
                 put(&mut lanes.le, scene.lights.radiance[li]);
-                lanes.wo_z[k] = s.wo_local.z;
+                lanes.wo[2][k] = s.wo_local.z;
                 lanes.pick[k] = pick;
                 lanes.area[k] = scene.lights.area[li];
                 lanes.two_sided[k] = scene.lights.two_sided[li];
+                if GGX {
+                    put(&mut lanes.s, s.frame.s);
+                    put(&mut lanes.t, s.frame.t);
+                    (lanes.wo[0][k], lanes.wo[1][k]) = (s.wo_local.x, s.wo_local.y);
+                    lanes.alpha[k] = alpha;
+                }
                 lanes.len = k + 1;
             },
         );
@@ -206,7 +301,7 @@ impl LightLanes {
     /// lanes.
     pub fn flush(&mut self, weighting: LaneWeighting, queue: &mut ShadowQueue) {
         let n = self.inputs.len;
-        value_lanes(&self.inputs, &mut self.outputs, weighting);
+        value_lanes(&self.inputs, &mut self.outputs, weighting, self.bsdf);
         let (i, o) = (&*self.inputs, &*self.outputs);
         let mut kept = [0u8; LANES];
         let mut m = 0;
@@ -237,48 +332,82 @@ impl LightLanes {
     }
 }
 
-/// Values the lanes of `inputs` into `outputs` under `weighting`, choosing the widest SIMD the
-/// CPU has for the one loop (`value_lanes_in`).
-pub fn value_lanes(inputs: &LaneInputs, outputs: &mut LaneOutputs, weighting: LaneWeighting) {
+/// Values the lanes of `inputs` (vertices of `bsdf`) into `outputs` under `weighting`,
+/// choosing the widest SIMD the CPU has for the one loop (`value_lanes_in`).
+pub fn value_lanes(
+    inputs: &LaneInputs,
+    outputs: &mut LaneOutputs,
+    weighting: LaneWeighting,
+    bsdf: LaneBsdf,
+) {
     #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("avx2") {
         // SAFETY: the CPU has AVX2 (checked just above), the only requirement of a
         // `target_feature(enable = "avx2")` function; the function itself is safe code.
-        unsafe { value_lanes_avx2(inputs, outputs, weighting) };
+        unsafe { value_lanes_avx2(inputs, outputs, weighting, bsdf) };
         return;
     }
-    value_lanes_in(inputs, outputs, weighting);
+    value_lanes_in(inputs, outputs, weighting, bsdf);
 }
 
 /// [`value_lanes_in`] compiled for AVX2 (8 f32 lanes per instruction); the same operations.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-fn value_lanes_avx2(inputs: &LaneInputs, outputs: &mut LaneOutputs, weighting: LaneWeighting) {
-    value_lanes_in(inputs, outputs, weighting);
+fn value_lanes_avx2(
+    inputs: &LaneInputs,
+    outputs: &mut LaneOutputs,
+    weighting: LaneWeighting,
+    bsdf: LaneBsdf,
+) {
+    value_lanes_in(inputs, outputs, weighting, bsdf);
 }
 
 /// The kernel: for each lane, [`sample_light`](crate::shading::light_sampling::sample_light)'s
-/// arithmetic for a diffuse BSDF, each early return turned into a lane mask. The strategy's
-/// choices are constant over the loop, so each combination is its own loop.
+/// arithmetic for the lanes' BSDF, each early return turned into a lane mask. The strategy's
+/// choices and the BSDF are constant over the loop, so each combination is its own loop (GGX
+/// lanes only exist under BSDF direction sampling, [`LightLanes::takes_rough`]).
 #[inline(always)]
-fn value_lanes_in(inputs: &LaneInputs, outputs: &mut LaneOutputs, weighting: LaneWeighting) {
+fn value_lanes_in(
+    inputs: &LaneInputs,
+    outputs: &mut LaneOutputs,
+    weighting: LaneWeighting,
+    bsdf: LaneBsdf,
+) {
     let n = inputs.len;
-    match (weighting.heuristic, weighting.uniform_directions) {
-        (None, _) => lanes_loop::<0, false>(inputs, outputs, n),
-        (Some(Heuristic::Balance), false) => lanes_loop::<1, false>(inputs, outputs, n),
-        (Some(Heuristic::Balance), true) => lanes_loop::<1, true>(inputs, outputs, n),
-        (Some(Heuristic::Power), false) => lanes_loop::<2, false>(inputs, outputs, n),
-        (Some(Heuristic::Power), true) => lanes_loop::<2, true>(inputs, outputs, n),
+    let (i, o) = (inputs, outputs);
+    match (bsdf, weighting.heuristic, weighting.uniform_directions) {
+        (LaneBsdf::Lambert, None, _) => lanes_loop::<0, false, false>(i, o, n),
+        (LaneBsdf::Lambert, Some(Heuristic::Balance), false) => {
+            lanes_loop::<1, false, false>(i, o, n)
+        }
+        (LaneBsdf::Lambert, Some(Heuristic::Balance), true) => {
+            lanes_loop::<1, true, false>(i, o, n)
+        }
+        (LaneBsdf::Lambert, Some(Heuristic::Power), false) => {
+            lanes_loop::<2, false, false>(i, o, n)
+        }
+        (LaneBsdf::Lambert, Some(Heuristic::Power), true) => lanes_loop::<2, true, false>(i, o, n),
+        (LaneBsdf::Ggx, None, _) => lanes_loop::<0, false, true>(i, o, n),
+        (LaneBsdf::Ggx, Some(Heuristic::Balance), _) => lanes_loop::<1, false, true>(i, o, n),
+        (LaneBsdf::Ggx, Some(Heuristic::Power), _) => lanes_loop::<2, false, true>(i, o, n),
     }
 }
 
 /// The loop over lanes `0..n`: `H` is 0 (no MIS), 1 (balance) or 2 (power); `UNIFORM` says the
-/// direction technique's density is 1/2π.
+/// direction technique's density is 1/2π; `GGX` that the lanes' BSDF is [`LaneBsdf::Ggx`]
+/// (else Lambertian).
 #[inline(always)]
-fn lanes_loop<const H: u8, const UNIFORM: bool>(i: &LaneInputs, o: &mut LaneOutputs, n: usize) {
+fn lanes_loop<const H: u8, const UNIFORM: bool, const GGX: bool>(
+    i: &LaneInputs,
+    o: &mut LaneOutputs,
+    n: usize,
+) {
     // Whole vectors only: lanes past `n` hold stale but harmless values (no operation here can
     // fault), and their results are never read; a scalar remainder loop would cost more.
     for j in 0..n.next_multiple_of(8).min(LANES) {
+        let at = |c: &[[f32; COL]; 3]| [c[0][j], c[1][j], c[2][j]];
+        let (sp, se, sg, sn) = (at(&i.p), at(&i.e), at(&i.g), at(&i.n));
+        let wo_z = i.wo[2][j];
         // sample_point's second half: the point at `uv` on the light triangle, its front
         // normal, and pick·(1/A).
         let corner = |c: &[[f32; COL]; 3]| Vec3::new(c[0][j], c[1][j], c[2][j]);
@@ -288,16 +417,14 @@ fn lanes_loop<const H: u8, const UNIFORM: bool>(i: &LaneInputs, o: &mut LaneOutp
         let m: [f32; 3] = triangle_normal(q).into();
         let pick_area = i.pick[j] * (1.0 / i.area[j]);
         // d = l − p, dist² = d·d, ωi = d / |d| (glam's operation order).
-        let d = [l[0] - i.p[0][j], l[1] - i.p[1][j], l[2] - i.p[2][j]];
+        let d = [l[0] - sp[0], l[1] - sp[1], l[2] - sp[2]];
         let dist_sq = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
         let r = dist_sq.sqrt();
         let wi = [d[0] / r, d[1] / r, d[2] / r];
-        let dot =
-            |a: &[[f32; COL]; 3], v: [f32; 3]| a[0][j] * v[0] + a[1][j] * v[1] + a[2][j] * v[2];
-        let above = dot(&i.g, wi) > 0.0;
+        let dot3 = |a: [f32; 3], v: [f32; 3]| a[0] * v[0] + a[1] * v[1] + a[2] * v[2];
+        let above = dot3(sg, wi) > 0.0;
         // Le towards −ωi: two-sided, or the light's front faces the point.
         let neg = [-wi[0], -wi[1], -wi[2]];
-        let dot3 = |a: [f32; 3], v: [f32; 3]| a[0] * v[0] + a[1] * v[1] + a[2] * v[2];
         let emits = i.two_sided[j] | (dot3(m, neg) > 0.0);
         let le = [
             if emits { i.le[0][j] } else { 0.0 },
@@ -317,14 +444,24 @@ fn lanes_loop<const H: u8, const UNIFORM: bool>(i: &LaneInputs, o: &mut LaneOutp
             to_solid
         };
         let pdf_ok = pdf_light > 0.0 && pdf_light.is_finite();
-        // cosθi = ωi·n in the shading frame; f = ρ/π above both horizons.
-        let cos = dot(&i.n, wi);
-        let f_on = i.wo_z[j] > 0.0 && cos > 0.0;
-        let f = [
-            if f_on { i.f[0][j] } else { 0.0 },
-            if f_on { i.f[1][j] } else { 0.0 },
-            if f_on { i.f[2][j] } else { 0.0 },
-        ];
+        // cosθi = ωi·n in the shading frame; f = ρ/π above both horizons, or the rough
+        // conductor's f and pdf at (ωo, ωi) in the shading frame (Frame::to_local's dots).
+        let cos = dot3(sn, wi);
+        let (f, pdf_bsdf) = if GGX {
+            let wi_local = Vec3::new(dot3(at(&i.s), wi), dot3(at(&i.t), wi), cos);
+            let wo = Vec3::from(at(&i.wo));
+            let spec = Vec3::new(i.f[0][j], i.f[1][j], i.f[2][j]);
+            let (f, pdf) = ggx_eval_pdf_lane(i.alpha[j], spec, wo, wi_local);
+            (f.into(), pdf)
+        } else {
+            let f_on = wo_z > 0.0 && cos > 0.0;
+            let f = [
+                if f_on { i.f[0][j] } else { 0.0 },
+                if f_on { i.f[1][j] } else { 0.0 },
+                if f_on { i.f[2][j] } else { 0.0 },
+            ];
+            (f, cos.max(0.0) * FRAC_1_PI)
+        };
         let f_zero = f[0] == 0.0 && f[1] == 0.0 && f[2] == 0.0;
         let w = match H {
             0 => 1.0,
@@ -332,7 +469,7 @@ fn lanes_loop<const H: u8, const UNIFORM: bool>(i: &LaneInputs, o: &mut LaneOutp
                 let pdf_dir = if UNIFORM {
                     if cos >= 0.0 { 0.5 * FRAC_1_PI } else { 0.0 }
                 } else {
-                    cos.max(0.0) * FRAC_1_PI
+                    pdf_bsdf
                 };
                 weight2_lane::<H>(pdf_light, pdf_dir)
             }
@@ -350,10 +487,7 @@ fn lanes_loop<const H: u8, const UNIFORM: bool>(i: &LaneInputs, o: &mut LaneOutp
         o.valid[j] = above & !le_zero & pdf_ok & (cos > 0.0) & !f_zero & finite;
         // shadow_ray_with_error(p, e, g, l, γ7·|l|, m): each normal turned towards the other
         // end, the origin moved off the surface, then the target off the light towards it.
-        let g = [i.g[0][j], i.g[1][j], i.g[2][j]];
-        let p = [i.p[0][j], i.p[1][j], i.p[2][j]];
-        let e = [i.e[0][j], i.e[1][j], i.e[2][j]];
-        let origin = offset_lane(p, e, facing_lane(g, d));
+        let origin = offset_lane(sp, se, facing_lane(sg, d));
         let gamma7 = gamma(7);
         let le_err = [
             gamma7 * l[0].abs(),
@@ -428,30 +562,38 @@ mod tests {
         for c in [&mut i.p, &mut i.e, &mut i.g, &mut i.n, &mut i.f, q0, q1, q2] {
             c.iter_mut().flatten().for_each(|v| *v = r());
         }
+        for c in [&mut i.s, &mut i.t, &mut i.wo] {
+            c.iter_mut().flatten().for_each(|v| *v = r());
+        }
+        i.alpha.iter_mut().for_each(|v| *v = r().abs());
         i.uv.iter_mut()
             .flatten()
             .for_each(|v| *v = 0.5 * (r() + 1.0));
         i.area.iter_mut().for_each(|v| *v = r().abs() + 0.01);
         i.le.iter_mut().flatten().for_each(|v| *v = r().max(0.0));
-        i.wo_z.iter_mut().for_each(|v| *v = r());
         i.pick.iter_mut().for_each(|v| *v = r() + 0.5);
         i.two_sided.iter_mut().for_each(|v| *v = r() > 0.0);
         i.len = LANES - 3;
         let mut other = LightLanes::default();
+        let kinds = [
+            (LaneBsdf::Lambert, DirectionSampling::Bsdf),
+            (LaneBsdf::Lambert, DirectionSampling::Uniform),
+            (LaneBsdf::Ggx, DirectionSampling::Bsdf),
+        ];
         for direct in [
             DirectLighting::Light,
             DirectLighting::MisBalance,
             DirectLighting::MisPower,
         ] {
-            for direction in [DirectionSampling::Bsdf, DirectionSampling::Uniform] {
+            for (bsdf, direction) in kinds {
                 let strategy = Strategy {
                     direct,
                     direction,
                     ..Strategy::default()
                 };
                 let w = LaneWeighting::of(&strategy);
-                value_lanes(&lanes.inputs, &mut lanes.outputs, w);
-                value_lanes_in(&lanes.inputs, &mut other.outputs, w);
+                value_lanes(&lanes.inputs, &mut lanes.outputs, w, bsdf);
+                value_lanes_in(&lanes.inputs, &mut other.outputs, w, bsdf);
                 let (a, b) = (&*lanes.outputs, &*other.outputs);
                 for j in 0..LANES - 3 {
                     assert_eq!(a.valid[j], b.valid[j], "lane {j}");
@@ -462,7 +604,10 @@ mod tests {
                         assert_eq!(bits(&a.direction), bits(&b.direction), "lane {j}");
                     }
                 }
-                assert!(a.valid[..LANES - 3].iter().any(|&v| v), "no valid lane");
+                assert!(
+                    a.valid[..LANES - 3].iter().any(|&v| v),
+                    "no valid lane {bsdf:?}"
+                );
             }
         }
     }

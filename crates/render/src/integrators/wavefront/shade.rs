@@ -3,7 +3,7 @@
 //! shared scalar dispatch on the material kind (so every kind is handled).
 
 use super::continue_lanes::ContinueLanes;
-use super::light_lanes::LightLanes;
+use super::light_lanes::{LaneBsdf, LaneWeighting, LightLanes};
 use super::paths::PathColumns;
 use super::shadow::ShadowQueue;
 use crate::shading::continuation::continue_path;
@@ -39,11 +39,14 @@ impl VertexColumns {
     }
 }
 
-/// The lanes diffuse vertices are valued in (see [`shade_row`]).
-#[derive(Clone, Debug, Default)]
+/// The lanes diffuse (and, for light samples, GGX rough-conductor) vertices are valued in (see
+/// [`shade_row`]).
+#[derive(Clone, Debug)]
 pub struct DiffuseLanes {
-    /// Light samples.
+    /// Light samples of diffuse vertices.
     pub light: LightLanes,
+    /// Light samples of rough-conductor vertices that [`LightLanes::takes_rough`].
+    pub rough_light: LightLanes,
     /// Continuations.
     pub next: ContinueLanes,
     /// Whether continuations go to `next` (not when directions are sampled uniformly, which is
@@ -51,15 +54,28 @@ pub struct DiffuseLanes {
     pub continue_in_lanes: bool,
 }
 
+impl Default for DiffuseLanes {
+    fn default() -> Self {
+        Self {
+            light: LightLanes::new(LaneBsdf::Lambert),
+            rough_light: LightLanes::new(LaneBsdf::Ggx),
+            next: ContinueLanes::default(),
+            continue_in_lanes: false,
+        }
+    }
+}
+
 /// Shades path `i` of `paths` at `s`: queues its light samples, then samples the continuation
 /// (the loop integrator's second half of a bounce, operation for operation, drawing the same
 /// numbers from the path's stream). A path that goes on is appended to `next` with its next
 /// ray, throughput, depth and MIS state; returns its row there, `None` if the path ends.
 ///
-/// With `lanes` (the caller has made room for one vertex), a diffuse vertex's light samples go
-/// to the light lanes and (unless directions are sampled uniformly) its continuation to the
-/// continuation lanes, to be valued by their kernels; the function then returns `None` and the
-/// continuation lanes set the path's row later. Other vertices are valued here.
+/// With `lanes`, a diffuse
+/// vertex's light samples go to the light lanes and (unless directions are sampled uniformly)
+/// its continuation to the continuation lanes, to be valued by their kernels; the function then
+/// returns `None` and the continuation lanes set the path's row later. A GGX rough conductor's
+/// light samples go to the rough light lanes ([`LightLanes::takes_rough`]). Other vertices and
+/// continuations are valued here.
 #[allow(clippy::too_many_arguments)]
 #[inline]
 pub fn shade_row(
@@ -78,11 +94,17 @@ pub fn shade_row(
     vertex.direct[i] = Vec3::ZERO;
     vertex.shaded.push(i as u32);
     let sampler = &mut paths.sampler[i];
-    match lanes {
-        Some(lanes) if s.material.kind == MaterialKind::Diffuse => {
+    let diffuse = s.material.kind == MaterialKind::Diffuse;
+    let rough = match lanes {
+        Some(_) if !diffuse => LightLanes::takes_rough(scene, strategy, s),
+        _ => None,
+    };
+    match (lanes, rough) {
+        (Some(lanes), _) if diffuse => {
             let rho = scene.materials.diffuse[s.material.index as usize].albedo;
             if uses_light_sampling(scene, strategy, s) {
                 let f = rho * FRAC_1_PI;
+                make_room(scene, strategy, &mut lanes.light, queue);
                 lanes
                     .light
                     .push_vertex(scene, strategy, i as u32, s, f, sampler);
@@ -90,6 +112,13 @@ pub fn shade_row(
             if lanes.continue_in_lanes {
                 lanes.next.push_vertex(paths, i, s, rho);
                 return None;
+            }
+        }
+        (Some(lanes), Some(m)) => {
+            if uses_light_sampling(scene, strategy, s) {
+                let light = &mut lanes.rough_light;
+                make_room(scene, strategy, light, queue);
+                light.push_rough_vertex(scene, strategy, i as u32, s, m, sampler);
             }
         }
         _ => sample_lights(scene, strategy, s, sampler, |ls| {
@@ -100,4 +129,12 @@ pub fn shade_row(
     let depth = paths.depth[i];
     let c = continue_path(scene, strategy, policy, s, paths.beta[i], depth, sampler)?;
     Some(next.push_continued(paths, i, &c.ray, c.beta, c.pdf, c.is_delta, s.p))
+}
+
+/// Flushes `light` into `queue` if one more vertex's samples might not fit.
+#[inline]
+fn make_room(scene: &Scene, strategy: &Strategy, light: &mut LightLanes, queue: &mut ShadowQueue) {
+    if light.nearly_full(scene) {
+        light.flush(LaneWeighting::of(strategy), queue);
+    }
 }

@@ -114,7 +114,7 @@ impl SurfaceLanes {
                 continue;
             }
             let t = t as usize;
-            let facts = triangles.facts(scene, t);
+            let facts = triangles.facts_memoised(scene, t);
             let ns = if facts.flat {
                 facts.ng_front
             } else {

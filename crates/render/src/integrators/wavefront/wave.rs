@@ -147,9 +147,9 @@ impl Wave {
     /// next bounce's rows.
     fn flush_lanes(&mut self, strategy: &Strategy, policy: RoulettePolicy) {
         let lanes = &mut self.lanes;
-        lanes
-            .light
-            .flush(LaneWeighting::of(strategy), &mut self.shadow);
+        let weighting = LaneWeighting::of(strategy);
+        lanes.light.flush(weighting, &mut self.shadow);
+        lanes.rough_light.flush(weighting, &mut self.shadow);
         let (paths, next) = (&mut self.paths, &mut self.next);
         lanes.next.flush(policy, paths, next, &mut self.dest);
     }
@@ -165,15 +165,7 @@ impl Wave {
         };
         let s = self.surfaces.surface(scene, i, &hit);
         if add_emission(scene, strategy, &mut self.paths, i, &s) {
-            let lanes = if self.use_lanes {
-                if self.lanes.light.nearly_full(scene) {
-                    let weighting = LaneWeighting::of(strategy);
-                    self.lanes.light.flush(weighting, &mut self.shadow);
-                }
-                Some(&mut self.lanes)
-            } else {
-                None
-            };
+            let lanes = self.use_lanes.then_some(&mut self.lanes);
             let row = shade_row(
                 scene,
                 strategy,
