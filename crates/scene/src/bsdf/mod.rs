@@ -49,7 +49,7 @@ pub use local::{half_vector, reflect};
 pub use microfacet::{MAX_ALPHA, MIN_ALPHA, MicrofacetDistribution};
 pub use plastic::{Plastic, PlasticParams};
 pub use rough_conductor::{RoughConductor, validate_alpha};
-pub use rough_conductor_lane::ggx_eval_pdf_lane;
+pub use rough_conductor_lane::{ggx_eval_pdf_lane, ggx_sample_lane, no_fresnel_albedo_lane};
 pub use rough_plastic::RoughPlastic;
 pub use sample::BsdfSample;
 pub use thin_dielectric::{ThinDielectric, thin_sheet_reflectance};

@@ -67,6 +67,70 @@ pub fn ggx_eval_pdf_lane(
     (f, pdf)
 }
 
+/// [`RoughConductor::sample`](super::RoughConductor::sample) of a GGX rough conductor with
+/// `Fresnel::None`, roughness `alpha` and `specular_reflectance` for `wo`, given the disk point's
+/// r = √u.x and the sine and cosine of 2π·u.y (`(2π·u.y).sin_cos()`, as the scalar code forms
+/// them), bit for bit: m by Heitz's visible normals (2018), wi = reflect(wo, m), weight =
+/// F·G1(wi, m), pdf = G1(wo, m)·D(m)/(4 cosθo). Returns `(sampled, wi, weight, pdf)`: `sampled`
+/// is the scalar method's `Some`. Branch-free, as [`ggx_eval_pdf_lane`].
+#[inline(always)]
+pub fn ggx_sample_lane(
+    alpha: f32,
+    specular_reflectance: Vec3,
+    wo: Vec3,
+    r: f32,
+    sin_phi: f32,
+    cos_phi: f32,
+) -> (bool, Vec3, Vec3, f32) {
+    let alpha = if alpha >= MIN_ALPHA {
+        alpha.min(MAX_ALPHA)
+    } else {
+        MIN_ALPHA
+    };
+    let m = super::microfacet::sample_visible_at(alpha, wo, r, sin_phi, cos_phi);
+    let wo_m = wo.dot(m);
+    let wi = super::reflect(wo, m);
+    // G1/cosθ for GGX, 0 when v is below the surface or sees the back of m.
+    let g1_over_cos = |v: Vec3| {
+        let sin2 = v.x * v.x + v.y * v.y;
+        let g = 2.0 / (v.z + (v.z * v.z + alpha * alpha * sin2).sqrt());
+        if !(v.z > 0.0) || !(v.dot(m) > 0.0) {
+            0.0
+        } else {
+            g
+        }
+    };
+    // pdf_of_m for GGX.
+    let a2 = alpha * alpha;
+    let t = a2 * m.z * m.z + (m.x * m.x + m.y * m.y);
+    let d = if !(m.z > 0.0) {
+        0.0
+    } else {
+        a2 * FRAC_1_PI / (t * t)
+    };
+    let pdf = 0.25 * g1_over_cos(wo) * d;
+    let pdf = if pdf > 0.0 { pdf.min(f32::MAX) } else { 0.0 };
+    let pdf = if wo_m > 0.0 { pdf } else { 0.0 };
+    // G1(wi, m).
+    let g1_wi = if wi.z > 0.0 {
+        g1_over_cos(wi) * wi.z
+    } else {
+        0.0
+    };
+    let sampled = wo.z > 0.0 && wo_m > 0.0 && wi.z > 0.0 && pdf > 0.0 && g1_wi.is_finite();
+    let weight = (Vec3::ONE * specular_reflectance) * g1_wi;
+    (sampled, wi, weight, pdf)
+}
+
+/// [`RoughConductor::albedo`](super::RoughConductor::albedo) of a rough conductor with
+/// `Fresnel::None` and `specular_reflectance` at `wo`, bit for bit, without a branch:
+/// F·specular_reflectance clamped to [0, 1] above the surface, 0 below.
+#[inline(always)]
+pub fn no_fresnel_albedo_lane(specular_reflectance: Vec3, wo: Vec3) -> Vec3 {
+    let a = (Vec3::ONE * specular_reflectance).clamp(Vec3::ZERO, Vec3::ONE);
+    if wo.z > 0.0 { a } else { Vec3::ZERO }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -123,6 +187,58 @@ mod tests {
             nonzero > 10_000,
             "too few cases above the surface: {nonzero}"
         );
+    }
+
+    #[test]
+    fn the_lane_sample_is_the_scalar_sample_bit_for_bit() {
+        let mut r = numbers(0x0fed_cba9_8765_4321);
+        let spec = Vec3::new(0.8, 0.5, 0.25);
+        let mut sampled = 0;
+        for alpha in [0.0, 1e-4, 0.005, 0.02, 0.1, 0.5, 1.0, f32::NAN] {
+            let bsdf = RoughConductor {
+                distribution: MicrofacetDistribution::Ggx,
+                alpha,
+                fresnel: Fresnel::None,
+                specular_reflectance: spec,
+            };
+            for k in 0..20_000 {
+                let wo = match k {
+                    0 => Vec3::Z,
+                    1 => Vec3::new(1.0, 0.0, 1e-7).normalize(),
+                    2 => -Vec3::Z,
+                    _ => Vec3::new(r(), r(), r()).normalize_or(Vec3::Z),
+                };
+                let u = glam::Vec2::new(0.5 * (r() + 1.0), 0.5 * (r() + 1.0));
+                let (sin, cos) = (core::f32::consts::TAU * u.y).sin_cos();
+                let (ok, wi, weight, pdf) = ggx_sample_lane(alpha, spec, wo, u.x.sqrt(), sin, cos);
+                let want = bsdf.sample(wo, u);
+                assert_eq!(ok, want.is_some(), "α {alpha} {wo} {u}");
+                if let Some(bs) = want {
+                    let got =
+                        [wi.x, wi.y, wi.z, weight.x, weight.y, weight.z, pdf].map(f32::to_bits);
+                    let w = bs.weight;
+                    let want = [bs.wi.x, bs.wi.y, bs.wi.z, w.x, w.y, w.z, bs.pdf].map(f32::to_bits);
+                    assert_eq!(got, want, "α {alpha} {wo} {u}");
+                    sampled += 1;
+                }
+            }
+        }
+        assert!(sampled > 50_000, "too few samples: {sampled}");
+    }
+
+    #[test]
+    fn the_lane_albedo_is_the_scalar_albedo_bit_for_bit() {
+        let mut r = numbers(0x1357_9bdf_2468_ace0);
+        for _ in 0..2_000 {
+            let spec = Vec3::new(2.0 * r(), 2.0 * r(), 2.0 * r());
+            let wo = Vec3::new(r(), r(), r()).normalize_or(Vec3::Z);
+            let bsdf = RoughConductor::new(MicrofacetDistribution::Ggx, 0.1, Fresnel::None, spec);
+            let (a, b) = (no_fresnel_albedo_lane(spec, wo), bsdf.albedo(wo));
+            assert_eq!(
+                a.to_array().map(f32::to_bits),
+                b.to_array().map(f32::to_bits)
+            );
+        }
     }
 
     #[test]

@@ -10,24 +10,33 @@
 //! vertices, with each lane's IEEE operations those of the scalar code in the same order (the
 //! same bits). A scalar pass then draws the roulette number of each vertex whose sample stands,
 //! exactly when the scalar code draws it, and appends the survivors to the next bounce's rows.
+//!
+//! GGX rough conductors without a Fresnel term ([`LightLanes::takes_rough`]) have their own
+//! lanes: the push draws the uniforms and forms the disk angle's sine and cosine with libm (as
+//! `ggx::sample_visible` does), and the kernel runs the rest of the visible-normal sample
+//! ([`ggx_sample_lane`], tested bit for bit against `RoughConductor::sample`).
+//!
+//! [`LightLanes::takes_rough`]: super::light_lanes::LightLanes::takes_rough
 
 use super::lane_columns::{COL, Col3, LANES};
 use super::offset_lanes::offset_lane;
 use super::paths::PathColumns;
 use crate::shading::surface::SurfaceHit;
+use core::f32::consts::TAU;
 use glam::{Vec2, Vec3};
 use radiant_sampling::frame::Frame;
 use radiant_sampling::roulette::{RoulettePolicy, survival_from, survives};
 use radiant_sampling::sampler::Sampler;
 use radiant_sampling::warp::{cosine_hemisphere_pdf, sample_cosine_hemisphere};
-use radiant_scene::bsdf::Diffuse;
+use radiant_scene::bsdf::{Diffuse, RoughConductor, ggx_sample_lane, no_fresnel_albedo_lane};
 
 /// What the kernel reads, one lane per diffuse vertex, `len` of them.
 ///
 /// Invariant: lane `j < len` is path `row[j]` at a diffuse vertex: direction uniforms `u`, the
 /// shading frame `s`, `t`, `n`, the viewer-side geometric normal `g`, the point `p` with its
 /// error bound `e`, the viewer's `wo.z` in the shading frame, the albedo ρ, the throughput β and
-/// the depth of the segment just traced.
+/// the depth of the segment just traced. In GGX lanes `albedo` holds the specular reflectance,
+/// and the lane also holds ωo's x and y, α, and sin φ, cos φ of the disk angle 2π·u.y.
 #[derive(Clone, Debug)]
 struct Inputs {
     len: usize,
@@ -43,6 +52,9 @@ struct Inputs {
     albedo: Col3,
     beta: Col3,
     depth: [u32; COL],
+    wo_xy: [[f32; COL]; 2],
+    alpha: [f32; COL],
+    sin_cos: [[f32; COL]; 2],
 }
 
 /// What the kernel writes, lane for lane.
@@ -67,10 +79,19 @@ struct Outputs {
 pub struct ContinueLanes {
     inputs: Box<Inputs>,
     outputs: Box<Outputs>,
+    /// Whether the lanes hold GGX rough conductors (else Lambertian vertices).
+    ggx: bool,
 }
 
 impl Default for ContinueLanes {
     fn default() -> Self {
+        Self::new(false)
+    }
+}
+
+impl ContinueLanes {
+    /// Empty lanes, for GGX rough conductors if `ggx`, else for Lambertian vertices.
+    pub fn new(ggx: bool) -> Self {
         let z = [[0.0; COL]; 3];
         Self {
             inputs: Box::new(Inputs {
@@ -87,6 +108,9 @@ impl Default for ContinueLanes {
                 albedo: z,
                 beta: z,
                 depth: [0; COL],
+                wo_xy: [[0.0; COL]; 2],
+                alpha: [0.0; COL],
+                sin_cos: [[0.0; COL]; 2],
             }),
             outputs: Box::new(Outputs {
                 stands: [false; COL],
@@ -96,6 +120,7 @@ impl Default for ContinueLanes {
                 beta: z,
                 origin: z,
             }),
+            ggx,
         }
     }
 }
@@ -132,6 +157,26 @@ impl ContinueLanes {
         l.len = k + 1;
     }
 
+    /// [`Self::push_vertex`] for GGX lanes: a rough conductor `m` that
+    /// [`LightLanes::takes_rough`](super::light_lanes::LightLanes::takes_rough); also forms the
+    /// disk angle's sine and cosine (libm, outside the kernel).
+    #[inline(never)]
+    pub fn push_rough_vertex(
+        &mut self,
+        paths: &mut PathColumns,
+        row: usize,
+        s: &SurfaceHit,
+        m: &RoughConductor,
+    ) {
+        let k = self.inputs.len;
+        self.push_vertex(paths, row, s, m.specular_reflectance);
+        let l = &mut *self.inputs;
+        let (sin, cos) = (TAU * l.u[1][k]).sin_cos();
+        (l.sin_cos[0][k], l.sin_cos[1][k]) = (sin, cos);
+        (l.wo_xy[0][k], l.wo_xy[1][k]) = (s.wo_local.x, s.wo_local.y);
+        l.alpha[k] = m.alpha;
+    }
+
     /// Values every lane under `policy`, plays roulette for those whose sample stands (one
     /// number from the path's stream each, in lane order), appends the survivors to `next`
     /// with `dest[row]` set to their new row, and empties the lanes.
@@ -143,7 +188,10 @@ impl ContinueLanes {
         dest: &mut [u32],
     ) {
         let n = self.inputs.len;
-        continue_lanes(&self.inputs, &mut self.outputs, policy);
+        if n == 0 {
+            return;
+        }
+        continue_lanes(&self.inputs, &mut self.outputs, policy, self.ggx);
         let (i, o) = (&*self.inputs, &*self.outputs);
         let mut kept = [0u8; LANES];
         let mut m = 0;
@@ -200,50 +248,67 @@ fn append_survivors(
 
 /// The kernel over the lanes, compiled for AVX2 when the CPU has it (8 f32 lanes per
 /// instruction), else for the baseline SSE2 (4).
-fn continue_lanes(i: &Inputs, o: &mut Outputs, policy: RoulettePolicy) {
+fn continue_lanes(i: &Inputs, o: &mut Outputs, policy: RoulettePolicy, ggx: bool) {
     #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("avx2") {
         // SAFETY: the CPU has AVX2 (checked just above), the only requirement of a
         // `target_feature(enable = "avx2")` function; the function itself is safe code.
-        unsafe { continue_lanes_avx2(i, o, policy) };
+        unsafe { continue_lanes_avx2(i, o, policy, ggx) };
         return;
     }
-    continue_lanes_loop(i, o, policy);
+    continue_lanes_loop(i, o, policy, ggx);
 }
 
 /// [`continue_lanes_loop`] compiled for AVX2; the same operations.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-fn continue_lanes_avx2(i: &Inputs, o: &mut Outputs, policy: RoulettePolicy) {
-    continue_lanes_loop(i, o, policy);
+fn continue_lanes_avx2(i: &Inputs, o: &mut Outputs, policy: RoulettePolicy, ggx: bool) {
+    continue_lanes_loop(i, o, policy, ggx);
 }
 
-/// One loop per roulette policy (a `match` inside the loop keeps it from vectorising).
+/// One loop per roulette policy and BSDF (a `match` inside the loop keeps it from vectorising).
 #[inline(always)]
-fn continue_lanes_loop(i: &Inputs, o: &mut Outputs, policy: RoulettePolicy) {
-    match policy {
-        RoulettePolicy::Off => lanes_loop::<0>(i, o, 0),
-        RoulettePolicy::Reflectance => lanes_loop::<1>(i, o, 0),
-        RoulettePolicy::SampledDirection => lanes_loop::<2>(i, o, 0),
-        RoulettePolicy::Throughput { start_depth } => lanes_loop::<3>(i, o, start_depth),
+fn continue_lanes_loop(i: &Inputs, o: &mut Outputs, policy: RoulettePolicy, ggx: bool) {
+    match (ggx, policy) {
+        (false, RoulettePolicy::Off) => lanes_loop::<0, false>(i, o, 0),
+        (false, RoulettePolicy::Reflectance) => lanes_loop::<1, false>(i, o, 0),
+        (false, RoulettePolicy::SampledDirection) => lanes_loop::<2, false>(i, o, 0),
+        (false, RoulettePolicy::Throughput { start_depth }) => {
+            lanes_loop::<3, false>(i, o, start_depth)
+        }
+        (true, RoulettePolicy::Off) => lanes_loop::<0, true>(i, o, 0),
+        (true, RoulettePolicy::Reflectance) => lanes_loop::<1, true>(i, o, 0),
+        (true, RoulettePolicy::SampledDirection) => lanes_loop::<2, true>(i, o, 0),
+        (true, RoulettePolicy::Throughput { start_depth }) => {
+            lanes_loop::<3, true>(i, o, start_depth)
+        }
     }
 }
 
 /// For each lane, `continue_path` for a Lambertian BSDF sampled by its own (cosine) density up
 /// to the roulette number: the scalar code's early returns are the mask `stands`. `P` is the
 /// roulette policy (0 off, 1 reflectance, 2 sampled direction, 3 throughput from
-/// `start_depth`), with [`RoulettePolicy::survival`]'s operations.
+/// `start_depth`), with [`RoulettePolicy::survival`]'s operations. `GGX`: the lanes are GGX
+/// rough conductors sampled by [`ggx_sample_lane`] (weight F·G1(wi, m)), else Lambertian.
 #[inline(always)]
-fn lanes_loop<const P: u8>(i: &Inputs, o: &mut Outputs, start_depth: u32) {
+fn lanes_loop<const P: u8, const GGX: bool>(i: &Inputs, o: &mut Outputs, start_depth: u32) {
     // Whole vectors only: lanes past `len` hold stale but harmless values (no operation here can
     // fault), and their results are never read; a scalar remainder loop would cost more.
     for j in 0..i.len.next_multiple_of(8).min(LANES) {
         let v = |c: &Col3| Vec3::new(c[0][j], c[1][j], c[2][j]);
-        // Diffuse::sample: Malley's method; None below the horizon or for a zero pdf.
-        let wi_local = sample_cosine_hemisphere(Vec2::new(i.u[0][j], i.u[1][j]));
-        let pdf = cosine_hemisphere_pdf(wi_local);
         let wo_z = i.wo_z[j];
-        let sampled = wo_z > 0.0 && pdf > 0.0;
+        let albedo = v(&i.albedo);
+        let wo = Vec3::new(i.wo_xy[0][j], i.wo_xy[1][j], wo_z);
+        let (sampled, wi_local, weight, pdf) = if GGX {
+            let (sin, cos) = (i.sin_cos[0][j], i.sin_cos[1][j]);
+            ggx_sample_lane(i.alpha[j], albedo, wo, i.u[0][j].sqrt(), sin, cos)
+        } else {
+            // Diffuse::sample: Malley's method; None below the horizon or for a zero pdf; the
+            // weight f·cos/pdf is exactly ρ.
+            let wi_local = sample_cosine_hemisphere(Vec2::new(i.u[0][j], i.u[1][j]));
+            let pdf = cosine_hemisphere_pdf(wi_local);
+            (wo_z > 0.0 && pdf > 0.0, wi_local, albedo, pdf)
+        };
         // exit_side: a reflection (z ≥ 0 here) must leave on the viewer's side of ng.
         let frame = Frame {
             s: v(&i.s),
@@ -253,21 +318,21 @@ fn lanes_loop<const P: u8>(i: &Inputs, o: &mut Outputs, start_depth: u32) {
         let wi = frame.to_world(wi_local);
         let ng = v(&i.g);
         let exits = !(wi_local.z < 0.0) && wi.dot(ng) > 0.0;
-        // The weight f·cos/pdf is exactly ρ; roulette reads ρ, the weight and β·ρ.
-        let albedo = v(&i.albedo);
-        let beta = v(&i.beta) * albedo;
+        // Roulette reads the BSDF's albedo, the weight and β·weight.
+        let beta = v(&i.beta) * weight;
         let q = match P {
             0 => 1.0,
+            1 if GGX => survival_from(no_fresnel_albedo_lane(albedo, wo).max_element()),
             1 => survival_from(
                 Diffuse { albedo }
                     .albedo(Vec3::new(0.0, 0.0, wo_z))
                     .max_element(),
             ),
-            2 => survival_from(albedo.max_element()),
+            2 => survival_from(weight.max_element()),
             _ if i.depth[j] >= start_depth => survival_from(beta.max_element()),
             _ => 1.0,
         };
-        o.stands[j] = sampled & exits & (albedo != Vec3::ZERO);
+        o.stands[j] = sampled & exits & (weight != Vec3::ZERO);
         let origin = offset_lane(v(&i.p).into(), v(&i.e).into(), ng.into());
         let beta_q = beta / q;
         for k in 0..3 {
@@ -309,6 +374,9 @@ mod tests {
             .flatten()
             .for_each(|v| *v = 2.0 * r().abs());
         i.wo_z.iter_mut().for_each(|v| *v = r());
+        i.wo_xy.iter_mut().flatten().for_each(|v| *v = r());
+        i.alpha.iter_mut().for_each(|v| *v = r().abs());
+        i.sin_cos.iter_mut().flatten().for_each(|v| *v = r());
         i.depth
             .iter_mut()
             .enumerate()
@@ -321,21 +389,23 @@ mod tests {
             RoulettePolicy::SampledDirection,
             RoulettePolicy::Throughput { start_depth: 3 },
         ] {
-            continue_lanes(&lanes.inputs, &mut lanes.outputs, policy);
-            continue_lanes_loop(&lanes.inputs, &mut other.outputs, policy);
-            let (a, b) = (&*lanes.outputs, &*other.outputs);
-            for j in 0..LANES - 5 {
-                assert_eq!(a.stands[j], b.stands[j], "lane {j}");
-                assert_eq!(a.pdf[j].to_bits(), b.pdf[j].to_bits(), "lane {j}");
-                assert_eq!(a.q[j].to_bits(), b.q[j].to_bits(), "lane {j}");
-                for k in 0..3 {
-                    let bits = |c: &Col3| c[k][j].to_bits();
-                    assert_eq!(bits(&a.wi), bits(&b.wi), "lane {j}");
-                    assert_eq!(bits(&a.beta), bits(&b.beta), "lane {j}");
-                    assert_eq!(bits(&a.origin), bits(&b.origin), "lane {j}");
+            for ggx in [false, true] {
+                continue_lanes(&lanes.inputs, &mut lanes.outputs, policy, ggx);
+                continue_lanes_loop(&lanes.inputs, &mut other.outputs, policy, ggx);
+                let (a, b) = (&*lanes.outputs, &*other.outputs);
+                for j in 0..LANES - 5 {
+                    assert_eq!(a.stands[j], b.stands[j], "lane {j}");
+                    assert_eq!(a.pdf[j].to_bits(), b.pdf[j].to_bits(), "lane {j}");
+                    assert_eq!(a.q[j].to_bits(), b.q[j].to_bits(), "lane {j}");
+                    for k in 0..3 {
+                        let bits = |c: &Col3| c[k][j].to_bits();
+                        assert_eq!(bits(&a.wi), bits(&b.wi), "lane {j}");
+                        assert_eq!(bits(&a.beta), bits(&b.beta), "lane {j}");
+                        assert_eq!(bits(&a.origin), bits(&b.origin), "lane {j}");
+                    }
                 }
+                assert!(a.stands[..LANES - 5].iter().any(|&v| v), "no lane stands");
             }
-            assert!(a.stands[..LANES - 5].iter().any(|&v| v), "no lane stands");
         }
     }
 }

@@ -301,6 +301,9 @@ impl LightLanes {
     /// lanes.
     pub fn flush(&mut self, weighting: LaneWeighting, queue: &mut ShadowQueue) {
         let n = self.inputs.len;
+        if n == 0 {
+            return;
+        }
         value_lanes(&self.inputs, &mut self.outputs, weighting, self.bsdf);
         let (i, o) = (&*self.inputs, &*self.outputs);
         let mut kept = [0u8; LANES];

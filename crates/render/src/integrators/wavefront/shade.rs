@@ -47,8 +47,10 @@ pub struct DiffuseLanes {
     pub light: LightLanes,
     /// Light samples of rough-conductor vertices that [`LightLanes::takes_rough`].
     pub rough_light: LightLanes,
-    /// Continuations.
+    /// Continuations of diffuse vertices.
     pub next: ContinueLanes,
+    /// Continuations of rough-conductor vertices that [`LightLanes::takes_rough`].
+    pub rough_next: ContinueLanes,
     /// Whether continuations go to `next` (not when directions are sampled uniformly, which is
     /// not the Lambertian BSDF's own sampling).
     pub continue_in_lanes: bool,
@@ -59,7 +61,8 @@ impl Default for DiffuseLanes {
         Self {
             light: LightLanes::new(LaneBsdf::Lambert),
             rough_light: LightLanes::new(LaneBsdf::Ggx),
-            next: ContinueLanes::default(),
+            next: ContinueLanes::new(false),
+            rough_next: ContinueLanes::new(true),
             continue_in_lanes: false,
         }
     }
@@ -119,6 +122,10 @@ pub fn shade_row(
                 let light = &mut lanes.rough_light;
                 make_room(scene, strategy, light, queue);
                 light.push_rough_vertex(scene, strategy, i as u32, s, m, sampler);
+            }
+            if lanes.continue_in_lanes {
+                lanes.rough_next.push_rough_vertex(paths, i, s, m);
+                return None;
             }
         }
         _ => sample_lights(scene, strategy, s, sampler, |ls| {

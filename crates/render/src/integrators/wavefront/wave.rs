@@ -152,6 +152,7 @@ impl Wave {
         lanes.rough_light.flush(weighting, &mut self.shadow);
         let (paths, next) = (&mut self.paths, &mut self.next);
         lanes.next.flush(policy, paths, next, &mut self.dest);
+        lanes.rough_next.flush(policy, paths, next, &mut self.dest);
     }
 
     /// Emission and shading of hit row `i`.

@@ -40,6 +40,16 @@ pub(super) fn g1_over_cos(alpha: f32, v: Vec3) -> f32 {
 /// the visible half, reproject, and unstretch.
 #[inline]
 pub(super) fn sample_visible(alpha: f32, wo: Vec3, u: Vec2) -> Vec3 {
+    let (sin_phi, cos_phi) = (TAU * u.y).sin_cos();
+    sample_visible_at(alpha, wo, u.x.sqrt(), sin_phi, cos_phi)
+}
+
+/// [`sample_visible`] given the disk point's radius r = √u.x and the sine and cosine of its
+/// angle φ = 2π·u.y: the rest of Heitz's listing 1, without branches (its two tests are
+/// selects), so that a lane kernel can take the angle's sine and cosine from libm outside its
+/// loop and run this inside it, with the same bits.
+#[inline(always)]
+pub fn sample_visible_at(alpha: f32, wo: Vec3, r: f32, sin_phi: f32, cos_phi: f32) -> Vec3 {
     // Section 3.2: the view direction in the hemisphere (α = 1) configuration.
     let vh = Vec3::new(alpha * wo.x, alpha * wo.y, wo.z).normalize_or(Vec3::Z);
     // Section 4.1: an orthonormal basis about vh (any tangent at normal incidence).
@@ -51,8 +61,6 @@ pub(super) fn sample_visible(alpha: f32, wo: Vec3, u: Vec2) -> Vec3 {
     };
     let t2 = vh.cross(t1);
     // Section 4.2: a uniform disk point, warped onto the projected visible hemisphere.
-    let r = u.x.sqrt();
-    let (sin_phi, cos_phi) = (TAU * u.y).sin_cos();
     let p1 = r * cos_phi;
     let s = 0.5 * (1.0 + vh.z);
     let p2 = (1.0 - s) * (1.0 - p1 * p1).max(0.0).sqrt() + s * (r * sin_phi);

@@ -8,6 +8,8 @@
 mod beckmann;
 mod ggx;
 
+pub use ggx::sample_visible_at;
+
 #[cfg(test)]
 mod tests;
 
