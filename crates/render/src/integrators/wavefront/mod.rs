@@ -14,10 +14,11 @@
 //! 3. [`shade`]: bucket by bucket, each hit is shaded through the shared scalar dispatch on its
 //!    material kind (so every kind is handled): light samples into the [`shadow`] queue, the
 //!    continuation direction, the throughput update and Russian roulette. Emission and shading
-//!    run fused, row by row, from the surface columns. Diffuse
-//!    vertices only draw their random numbers and pick their light points there: their light
-//!    samples ([`light_lanes`]) and continuations ([`continue_lanes`]) are valued afterwards
-//!    by column kernels, SIMD across vertices, with the scalar code's operations;
+//!    run fused, row by row, from the surface columns. Diffuse and GGX rough-conductor
+//!    vertices (without a Fresnel term, under BSDF sampling) only draw their random numbers and
+//!    pick their light points there: their light samples ([`light_lanes`]) and continuations
+//!    ([`continue_lanes`]) are valued afterwards by column kernels, one set of lanes per BSDF,
+//!    SIMD across vertices, with the scalar code's operations;
 //! 4. [`shadow`]: the shadow queue is traced as an occlusion stream through the batch API, and
 //!    the unoccluded contributions are added;
 //! 5. [`paths`]: the paths that go on were appended by shading to the next bounce's columns

@@ -76,9 +76,9 @@ impl Default for DiffuseLanes {
 /// With `lanes`, a diffuse
 /// vertex's light samples go to the light lanes and (unless directions are sampled uniformly)
 /// its continuation to the continuation lanes, to be valued by their kernels; the function then
-/// returns `None` and the continuation lanes set the path's row later. A GGX rough conductor's
-/// light samples go to the rough light lanes ([`LightLanes::takes_rough`]). Other vertices and
-/// continuations are valued here.
+/// returns `None` and the continuation lanes set the path's row later. A GGX rough conductor
+/// that [`LightLanes::takes_rough`] does the same with the rough light and continuation lanes.
+/// Other vertices are valued here.
 #[allow(clippy::too_many_arguments)]
 #[inline]
 pub fn shade_row(
