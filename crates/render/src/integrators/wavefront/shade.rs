@@ -39,7 +39,7 @@ impl VertexColumns {
     }
 }
 
-/// The lanes diffuse (and, for light samples, GGX rough-conductor) vertices are valued in (see
+/// The lanes diffuse and GGX rough-conductor vertices are valued in (see
 /// [`shade_row`]).
 #[derive(Clone, Debug)]
 pub struct DiffuseLanes {
