@@ -348,18 +348,13 @@ fn lanes_loop<const P: u8, const GGX: bool>(i: &Inputs, o: &mut Outputs, start_d
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::integrators::wavefront::lane_columns::test_numbers;
 
     #[test]
     fn the_avx2_and_baseline_builds_of_the_kernel_agree_bit_for_bit() {
         // The run-time dispatch picks AVX2 here when the CPU has it; `continue_lanes_loop` is
-        // the baseline build. Random lanes (xorshift64) exercise every output.
-        let mut x = 0x9e37_79b9_7f4a_7c15u64;
-        let mut r = move || {
-            x ^= x << 13;
-            x ^= x >> 7;
-            x ^= x << 17;
-            (x >> 40) as f32 / (1u64 << 23) as f32 - 1.0
-        };
+        // the baseline build. Random lanes exercise every output.
+        let mut r = test_numbers(0x9e37_79b9_7f4a_7c15);
         let mut lanes = ContinueLanes::default();
         let i = &mut *lanes.inputs;
         for c in [&mut i.s, &mut i.t, &mut i.n, &mut i.g, &mut i.p, &mut i.e] {

@@ -21,3 +21,12 @@ pub const COL: usize = padded(LANES);
 
 /// Three columns of one vector quantity.
 pub type Col3 = [[f32; COL]; 3];
+
+/// Test data for the lane kernels' bit-for-bit tests: numbers uniform in [−1, 1), from
+/// Xoshiro256++ seeded with `seed`.
+#[cfg(test)]
+pub fn test_numbers(seed: u64) -> impl FnMut() -> f32 {
+    use rand_core::{Rng, SeedableRng};
+    let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(seed);
+    move || (rng.next_u64() >> 40) as f32 / (1u64 << 23) as f32 - 1.0
+}

@@ -541,25 +541,16 @@ fn weight2_lane<const H: u8>(a: f32, b: f32) -> f32 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::integrators::wavefront::lane_columns::test_numbers;
     use crate::strategy::DirectLighting;
     use radiant_sampling::mis::weight2;
-
-    /// xorshift64 numbers in [−1, 1) (test data only).
-    fn numbers(mut x: u64) -> impl FnMut() -> f32 {
-        move || {
-            x ^= x << 13;
-            x ^= x >> 7;
-            x ^= x << 17;
-            (x >> 40) as f32 / (1u64 << 23) as f32 - 1.0
-        }
-    }
 
     #[test]
     fn the_avx2_and_baseline_builds_of_the_kernel_agree_bit_for_bit() {
         // The run-time dispatch picks AVX2 here when the CPU has it; `value_lanes_in` is the
         // baseline build. Random lanes (most invalid) exercise every output.
         let mut lanes = LightLanes::default();
-        let mut r = numbers(0x2545_f491_4f6c_dd1d);
+        let mut r = test_numbers(0x2545_f491_4f6c_dd1d);
         let i = &mut *lanes.inputs;
         let [q0, q1, q2] = &mut i.q;
         for c in [&mut i.p, &mut i.e, &mut i.g, &mut i.n, &mut i.f, q0, q1, q2] {

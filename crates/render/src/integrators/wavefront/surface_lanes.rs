@@ -215,17 +215,12 @@ fn geometry_lanes_loop(i: &Inputs, o: &mut Outputs) {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::integrators::wavefront::lane_columns::test_numbers;
 
     #[test]
     fn the_avx2_and_baseline_builds_of_the_kernel_agree_bit_for_bit() {
-        // Random lanes (xorshift64) exercise both sides and both horizons.
-        let mut x = 0x2545_f491_4f6c_dd1du64;
-        let mut r = move || {
-            x ^= x << 13;
-            x ^= x >> 7;
-            x ^= x << 17;
-            (x >> 40) as f32 / (1u64 << 23) as f32 - 1.0
-        };
+        // Random lanes exercise both sides and both horizons.
+        let mut r = test_numbers(0x2545_f491_4f6c_dd1d);
         let mut lanes = SurfaceLanes::default();
         let i = &mut *lanes.inputs;
         let [q0, q1, q2] = &mut i.q;
