@@ -31,8 +31,9 @@ pub(crate) const MAX_LEAF: usize = 8;
 /// `indices`, whose vertices are all finite.
 ///
 /// Every inner child whose subtree holds at most [`MAX_LEAF`] triangles becomes one leaf with
-/// all of them (obvhs's CWBVH leaves hold at most three). The kept nodes are numbered in
-/// breadth-first order, so children come after parents. A node's leaves take increasing slots:
+/// all of them (obvhs's CWBVH leaves hold at most three). The kept nodes are numbered as a
+/// depth-first walk allocates them (the children of a node in one contiguous run), so children
+/// come after parents. A node's leaves take increasing slots:
 /// in one block when they fit in eight slots (starting a new block if the current one has too
 /// little room), and otherwise with each leaf inside one block (a leaf that would cross a block
 /// boundary starts a new block); the slots skipped are holes.
@@ -67,8 +68,13 @@ pub(crate) fn flatten(
     let mut depth = vec![1usize];
     let mut order: Vec<u32> = Vec::with_capacity(cw.primitive_indices.len() * 5 / 4);
     let mut leaf = Vec::with_capacity(MAX_LEAF);
-    let mut i = 0;
-    while i < nodes.len() {
+    // Nodes are handled depth first (the first child next), each allocating its inner
+    // children as one contiguous run: a subtree's nodes, and the blocks of its leaves (allocated
+    // as its nodes are handled), then lie together in memory, as in a depth-first build.
+    let mut todo: Vec<usize> = vec![0];
+    let mut children = Vec::with_capacity(WIDTH);
+    while let Some(i) = todo.pop() {
+        children.clear();
         let node = &cw.nodes[source[i]];
         // The triangles of every slot that becomes a leaf: the node's own leaves and its
         // collapsed inner children.
@@ -111,15 +117,16 @@ pub(crate) fn flatten(
                     c > source[i] && c < cw.nodes.len(),
                     "child {c} out of order"
                 );
-                let index = nodes.len() as u32;
+                let index = nodes.len();
                 nodes.push(Node8::EMPTY);
                 source.push(c);
                 depth.push(depth[i] + 1);
-                index
+                children.push(index);
+                index as u32
             };
             nodes[i].children[slot] = child;
         }
-        i += 1;
+        todo.extend(children.iter().rev());
     }
     order.resize(order.len().next_multiple_of(BLOCK), HOLE);
     // Children come after parents, so a reverse pass sees every child's box before its parent.
