@@ -1,10 +1,12 @@
 //! Building a [`Bvh`]: validation, the obvhs build, conversion to the traversal layout and
 //! leaf-order gathering.
 
-use std::time::Duration;
-
 use glam::Vec3;
-use obvhs::cwbvh::builder::build_cwbvh_from_tris;
+use obvhs::bvh2::Bvh2;
+use obvhs::bvh2::reinsertion::ReinsertionOptimizer;
+use obvhs::ploc::PlocBuilder;
+use obvhs::splits::split_aabbs_preset;
+use obvhs::BvhBuildParams;
 
 use crate::flatten::flatten;
 use crate::soa::TriangleSoA;
@@ -66,9 +68,9 @@ impl Bvh {
                 obvhs::triangle::Triangle { v0, v1, v2 }
             })
             .collect();
-        let cwbvh = build_cwbvh_from_tris(&obvhs_tris, preset.params(), &mut Duration::default());
-        let flat = flatten(&cwbvh, &kept, positions, indices)?;
-        drop(cwbvh);
+        let bvh2 = build_bvh2(&obvhs_tris, preset.params());
+        let flat = flatten(&bvh2, &kept, positions, indices)?;
+        drop(bvh2);
         if flat.depth > MAX_DEPTH {
             return Err(BuildError::TooDeep {
                 depth: flat.depth,
@@ -83,6 +85,29 @@ impl Bvh {
             dispatch,
         })
     }
+}
+
+/// obvhs's binary tree over `triangles`, as its `build_cwbvh_from_tris` makes it before its
+/// conversion to a compressed wide BVH: optional pre-splitting of large triangles, PLOC
+/// (Meister and Bittner 2018), then reinsertion. Leaves hold one reference each.
+fn build_bvh2(triangles: &[obvhs::triangle::Triangle], config: BvhBuildParams) -> Bvh2 {
+    let mut aabbs: Vec<obvhs::aabb::Aabb> = triangles.iter().map(|t| t.aabb()).collect();
+    let mut refs: Vec<u32> = (0..triangles.len() as u32).collect();
+    if config.pre_split {
+        let largest = aabbs.iter().fold(0f32, |m, b| m.max(b.half_area()));
+        let average = aabbs.iter().map(|b| b.half_area()).sum::<f32>() / aabbs.len() as f32;
+        split_aabbs_preset(&mut aabbs, &mut refs, triangles, average, largest);
+    }
+    let mut bvh2 = PlocBuilder::with_capacity(aabbs.len()).build(
+        config.ploc_search_distance,
+        &aabbs,
+        refs,
+        config.sort_precision,
+        config.search_depth_threshold,
+    );
+    bvh2.uses_spatial_splits = config.pre_split;
+    ReinsertionOptimizer::default().run(&mut bvh2, config.reinsertion_batch_ratio, None);
+    bvh2
 }
 
 fn validate(positions: &[Vec3], indices: &[[u32; 3]]) -> Result<(), BuildError> {

@@ -5,9 +5,8 @@ use crate::soa::TriangleSoA;
 use crate::traverse::{Dispatch, Kernel};
 use crate::{Hit, Ray};
 
-/// An 8-wide BVH over triangles in leaf order: obvhs builds a compressed wide BVH (Ylitie et al.
-/// 2017), which the build converts into nodes of eight uncompressed f32 child boxes for
-/// traversal.
+/// An 8-wide BVH over triangles in leaf order: obvhs builds a binary BVH, which the build
+/// collapses into nodes of eight uncompressed f32 child boxes for traversal.
 ///
 /// Invariants (established by [`Bvh::build`]): every child index and leaf in `nodes` is in
 /// bounds of `nodes` and `triangles` (see `Node8`); the tree is at most

@@ -1,10 +1,10 @@
-//! Conversion of obvhs's compressed wide BVH into Radiant's traversal layout ([`Node8`]): the
-//! same tree (obvhs's SAH-driven collapse of its binary tree, Ylitie et al. 2017), with exact f32
-//! child boxes instead of 8-bit quantised ones and each leaf's triangles inside one block.
+//! Conversion of obvhs's binary BVH into Radiant's traversal layout ([`Node8`]): an 8-wide
+//! collapse that opens the child with the largest surface area until a node has eight children
+//! (as Embree's wide builders do, Wald et al. 2014), leaves of up to eight triangles (one block,
+//! one 8-wide test), exact f32 child boxes and each leaf's triangles inside one block.
 
 use glam::Vec3;
-use obvhs::cwbvh::CwBvh;
-use obvhs::cwbvh::node::CwBvhNode;
+use obvhs::bvh2::Bvh2;
 
 use crate::BuildError;
 use crate::node::{Child, Node8, WIDTH};
@@ -27,46 +27,47 @@ pub(crate) const HOLE: u32 = u32::MAX;
 /// about as much as one node test, and less than a node test plus the tests of its leaves.
 pub(crate) const MAX_LEAF: usize = 8;
 
-/// Converts `cw`, built over the triangles `kept` (caller ids) of the mesh `positions` /
+/// Converts `bvh`, built over the triangles `kept` (caller ids) of the mesh `positions` /
 /// `indices`, whose vertices are all finite.
 ///
-/// Every inner child whose subtree holds at most [`MAX_LEAF`] triangles becomes one leaf with
-/// all of them (obvhs's CWBVH leaves hold at most three). The kept nodes are numbered as a
-/// depth-first walk allocates them (the children of a node in one contiguous run), so children
-/// come after parents. A node's leaves take increasing slots:
-/// in one block when they fit in eight slots (starting a new block if the current one has too
-/// little room), and otherwise with each leaf inside one block (a leaf that would cross a block
-/// boundary starts a new block); the slots skipped are holes.
+/// Every subtree with at most [`MAX_LEAF`] triangle references becomes one leaf with all of
+/// them. Each kept node takes as children the two of its binary node, then repeatedly replaces
+/// the child with the largest surface area that is not a leaf by that child's two children,
+/// until it has eight ([`wide_children`]). The kept nodes are numbered as a depth-first walk
+/// allocates them (the children of a node in one contiguous run), so children come after
+/// parents. A node's leaves take increasing slots: in one block when they fit in eight slots
+/// (starting a new block if the current one has too little room), and otherwise with each leaf
+/// inside one block (a leaf that would cross a block boundary starts a new block); the slots
+/// skipped are holes.
 ///
 /// Child boxes are recomputed bottom-up from the vertices: exact, and never larger than obvhs's
-/// quantised ones except for pre-split presets, whose leaf boxes cover only part of a triangle
-/// (there the whole triangle's box is used, which is conservative). Every box is then widened
-/// by one ulp per side (see below).
+/// except for pre-split presets, whose leaf boxes cover only part of a triangle (there the
+/// whole triangle's box is used, which is conservative). Every box is then widened by one ulp
+/// per side (see below).
 ///
-/// Panics if obvhs's tree refers out of bounds or stores a child before its parent: a bug in
-/// obvhs, not bad input.
+/// Panics if obvhs's tree refers out of bounds or has a leaf of more than [`MAX_LEAF`]
+/// references (its PLOC builder makes leaves of one): a bug in obvhs, not bad input.
 pub(crate) fn flatten(
-    cw: &CwBvh,
+    bvh: &Bvh2,
     kept: &[u32],
     positions: &[Vec3],
     indices: &[[u32; 3]],
 ) -> Result<Flat, BuildError> {
-    if cw.nodes.is_empty() {
+    if bvh.nodes.is_empty() {
         return Ok(Flat {
             nodes: Vec::new(),
             order: Vec::new(),
             depth: 0,
         });
     }
-    let counts = subtree_counts(cw);
-    // The root and every node with more than MAX_LEAF triangles below it are kept.
-    let kept_nodes = 1 + counts[1..].iter().filter(|&&c| c > MAX_LEAF).count();
-    let mut nodes: Vec<Node8> = Vec::with_capacity(kept_nodes);
+    let counts = subtree_counts(bvh);
+    let mut nodes: Vec<Node8> = Vec::with_capacity(counts[0] / 16 + 1);
     crate::hugepage::advise(&mut nodes);
     nodes.push(Node8::EMPTY);
     let mut source: Vec<usize> = vec![0];
     let mut depth = vec![1usize];
-    let mut order: Vec<u32> = Vec::with_capacity(cw.primitive_indices.len() * 5 / 4);
+    let mut used = vec![0usize];
+    let mut order: Vec<u32> = Vec::with_capacity(bvh.primitive_indices.len() * 5 / 4);
     let mut leaf = Vec::with_capacity(MAX_LEAF);
     // Nodes are handled depth first (the first child next), each allocating its inner
     // children as one contiguous run: a subtree's nodes, and the blocks of its leaves (allocated
@@ -75,28 +76,18 @@ pub(crate) fn flatten(
     let mut children = Vec::with_capacity(WIDTH);
     while let Some(i) = todo.pop() {
         children.clear();
-        let node = &cw.nodes[source[i]];
-        // The triangles of every slot that becomes a leaf: the node's own leaves and its
-        // collapsed inner children.
-        let leaf_slots = |slot: usize| {
-            !node.is_child_empty(slot)
-                && (node.is_leaf(slot) || counts[node.child_node_index(slot) as usize] <= MAX_LEAF)
-        };
-        let total: usize = (0..WIDTH)
-            .filter(|&s| leaf_slots(s))
-            .map(|s| slot_count(cw, &counts, s, node))
-            .sum();
+        let lanes = wide_children(bvh, &counts, source[i]);
+        used[i] = lanes.len();
+        let is_leaf = |c: usize| counts[c] <= MAX_LEAF;
+        let total: usize = lanes.iter().filter(|&&c| is_leaf(c)).map(|&c| counts[c]).sum();
         // All of a node's leaves in one block when they fit: they are then tested together.
         if total <= BLOCK && order.len() % BLOCK + total > BLOCK {
             order.resize(order.len().next_multiple_of(BLOCK), HOLE);
         }
-        for slot in 0..WIDTH {
-            if node.is_child_empty(slot) {
-                continue;
-            }
-            let child = if leaf_slots(slot) {
+        for (slot, &c) in lanes.iter().enumerate() {
+            let child = if is_leaf(c) {
                 leaf.clear();
-                gather(cw, node, slot, kept, &mut leaf);
+                gather(bvh, c, kept, &mut leaf);
                 leaf.sort_unstable();
                 leaf.dedup();
                 if order.len() % BLOCK + leaf.len() > BLOCK {
@@ -112,15 +103,11 @@ pub(crate) fn flatten(
                 nodes[i].leaf_lanes |= 1 << slot;
                 Child::leaf(first, leaf.len())
             } else {
-                let c = node.child_node_index(slot) as usize;
-                assert!(
-                    c > source[i] && c < cw.nodes.len(),
-                    "child {c} out of order"
-                );
                 let index = nodes.len();
                 nodes.push(Node8::EMPTY);
                 source.push(c);
                 depth.push(depth[i] + 1);
+                used.push(0);
                 children.push(index);
                 index as u32
             };
@@ -131,10 +118,7 @@ pub(crate) fn flatten(
     order.resize(order.len().next_multiple_of(BLOCK), HOLE);
     // Children come after parents, so a reverse pass sees every child's box before its parent.
     for i in (0..nodes.len()).rev() {
-        for slot in 0..WIDTH {
-            if cw.nodes[source[i]].is_child_empty(slot) {
-                continue;
-            }
+        for slot in 0..used[i] {
             let c = nodes[i].children[slot];
             let (lo, hi) = if Child::is_leaf(c) {
                 let (block, mask) = Child::slots(c);
@@ -156,6 +140,33 @@ pub(crate) fn flatten(
         order,
         depth: depth.into_iter().max().unwrap_or(0),
     })
+}
+
+/// The binary nodes that become the lanes of the wide node made from binary node `n`: `n`
+/// itself if it is a leaf (a tree of one leaf), else its two children, then while there are
+/// fewer than eight, the one with the largest surface area among those with more than
+/// [`MAX_LEAF`] references below them replaced by its two children (in place, so lanes keep
+/// the binary tree's left-to-right order).
+fn wide_children(bvh: &Bvh2, counts: &[usize], n: usize) -> Vec<usize> {
+    let node = &bvh.nodes[n];
+    if node.is_leaf() {
+        return vec![n];
+    }
+    let first = node.first_index as usize;
+    let mut lanes = vec![first, first + 1];
+    while lanes.len() < WIDTH {
+        let open = (0..lanes.len())
+            .filter(|&l| counts[lanes[l]] > MAX_LEAF)
+            .max_by(|&a, &b| {
+                let area = |l: usize| bvh.nodes[lanes[l]].aabb.half_area();
+                area(a).total_cmp(&area(b))
+            });
+        let Some(l) = open else { break };
+        let first = bvh.nodes[lanes[l]].first_index as usize;
+        lanes[l] = first;
+        lanes.insert(l + 1, first + 1);
+    }
+    lanes
 }
 
 /// `x`, or when it is subnormal the next value below it that is not: `-f32::MIN_POSITIVE` or 0.
@@ -181,55 +192,49 @@ fn normal_up(x: f32) -> f32 {
     }
 }
 
-/// Number of triangle references below every node (children come after parents in obvhs's
-/// order, which the assertion checks).
-fn subtree_counts(cw: &CwBvh) -> Vec<usize> {
-    let mut counts = vec![0usize; cw.nodes.len()];
-    for i in (0..cw.nodes.len()).rev() {
-        let node = &cw.nodes[i];
-        counts[i] = (0..WIDTH)
-            .filter(|&s| !node.is_child_empty(s))
-            .map(|s| {
-                if node.is_leaf(s) {
-                    let (start, count) = node.child_primitives(s);
-                    assert!((start + count) as usize <= cw.primitive_indices.len());
-                    count as usize
-                } else {
-                    let c = node.child_node_index(s) as usize;
-                    assert!(
-                        c > i && c < cw.nodes.len(),
-                        "child {c} of node {i} out of order"
-                    );
-                    counts[c]
-                }
-            })
-            .sum();
+/// Number of triangle references below every binary node (iteratively: obvhs's trees can be
+/// hundreds of levels deep for extreme inputs). Panics on a leaf with more than [`MAX_LEAF`]
+/// references or a child out of bounds.
+fn subtree_counts(bvh: &Bvh2) -> Vec<usize> {
+    let mut counts = vec![0usize; bvh.nodes.len()];
+    let mut preorder = Vec::with_capacity(bvh.nodes.len());
+    let mut todo = vec![0usize];
+    while let Some(n) = todo.pop() {
+        preorder.push(n);
+        let node = &bvh.nodes[n];
+        if !node.is_leaf() {
+            let first = node.first_index as usize;
+            assert!(first + 1 < bvh.nodes.len(), "child {first} out of bounds");
+            todo.extend([first, first + 1]);
+        }
+    }
+    for &n in preorder.iter().rev() {
+        let node = &bvh.nodes[n];
+        counts[n] = if node.is_leaf() {
+            let (start, count) = (node.first_index as usize, node.prim_count as usize);
+            assert!(start + count <= bvh.primitive_indices.len());
+            assert!(count <= MAX_LEAF, "a leaf of {count} references");
+            count
+        } else {
+            let first = node.first_index as usize;
+            counts[first] + counts[first + 1]
+        };
     }
     counts
 }
 
-/// Triangle references in child `slot` of `node`.
-fn slot_count(cw: &CwBvh, counts: &[usize], slot: usize, node: &CwBvhNode) -> usize {
-    if node.is_leaf(slot) {
-        node.child_primitives(slot).1 as usize
-    } else {
-        let _ = cw;
-        counts[node.child_node_index(slot) as usize]
-    }
-}
-
-/// Appends the caller ids of every triangle below child `slot` of `node`.
-fn gather(cw: &CwBvh, node: &CwBvhNode, slot: usize, kept: &[u32], out: &mut Vec<u32>) {
-    if node.is_leaf(slot) {
-        let (start, count) = node.child_primitives(slot);
-        let refs = &cw.primitive_indices[start as usize..(start + count) as usize];
-        out.extend(refs.iter().map(|&p| kept[p as usize]));
-    } else {
-        let child = &cw.nodes[node.child_node_index(slot) as usize];
-        for s in 0..WIDTH {
-            if !child.is_child_empty(s) {
-                gather(cw, child, s, kept, out);
-            }
+/// Appends the caller ids of every triangle below binary node `n`.
+fn gather(bvh: &Bvh2, n: usize, kept: &[u32], out: &mut Vec<u32>) {
+    let mut todo = vec![n];
+    while let Some(n) = todo.pop() {
+        let node = &bvh.nodes[n];
+        if node.is_leaf() {
+            let start = node.first_index as usize;
+            let refs = &bvh.primitive_indices[start..start + node.prim_count as usize];
+            out.extend(refs.iter().map(|&p| kept[p as usize]));
+        } else {
+            let first = node.first_index as usize;
+            todo.extend([first + 1, first]);
         }
     }
 }

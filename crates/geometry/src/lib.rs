@@ -1,9 +1,9 @@
 //! radiant-geometry: Radiant's ray engine.
 //!
 //! - [`Bvh::build`] takes positions and triangle indices, validates them ([`BuildError`]),
-//!   builds a compressed wide BVH with obvhs (PLOC and reinsertion, then CWBVH; the
-//!   [`BuildPreset`] is the speed/quality knob), converts it into 8-wide nodes with exact f32
-//!   child boxes, and gathers the triangles into leaf order as f32 columns, cut into blocks of
+//!   builds a binary BVH with obvhs (PLOC and reinsertion; the [`BuildPreset`] is the
+//!   speed/quality knob), collapses it into 8-wide nodes with exact f32 child boxes and leaves
+//!   of up to eight triangles, and gathers the triangles into leaf order as f32 columns, cut into blocks of
 //!   eight slots ([`TriangleSoA`]) with every leaf inside one block.
 //! - Traversal is Radiant's own: a portable kernel and an AVX2 kernel that tests all eight
 //!   children of a node, and the triangles of a leaf, in one step; chosen at run time

@@ -5,12 +5,12 @@ use obvhs::BvhBuildParams;
 /// Which obvhs build preset to use: faster builds give slower traversal.
 ///
 /// Each maps to the obvhs `BvhBuildParams` constructor of the same name (PLOC, Meister and
-/// Bittner 2018, then parallel reinsertion, Meister and Bittner 2018, then conversion to a
-/// compressed wide BVH, Ylitie et al. 2017). `Slow` and `VerySlow` also pre-split large
+/// Bittner 2018, then parallel reinsertion, Meister and Bittner 2018; Radiant then collapses
+/// the binary tree into its 8-wide one). `Slow` and `VerySlow` also pre-split large
 /// triangles, so one triangle may be referenced by several leaves.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub enum BuildPreset {
-    /// `fastest_build`: PLOC radius 1, no reinsertion, one triangle per leaf.
+    /// `fastest_build`: PLOC radius 1, no reinsertion.
     Fastest,
     /// `very_fast_build`.
     VeryFast,
