@@ -154,17 +154,25 @@ fn wide_children(bvh: &Bvh2, counts: &[usize], n: usize) -> Vec<usize> {
     }
     let first = node.first_index as usize;
     let mut lanes = vec![first, first + 1];
-    while lanes.len() < WIDTH {
-        let open = (0..lanes.len())
-            .filter(|&l| counts[lanes[l]] > MAX_LEAF)
-            .max_by(|&a, &b| {
-                let area = |l: usize| bvh.nodes[lanes[l]].aabb.half_area();
-                area(a).total_cmp(&area(b))
-            });
-        let Some(l) = open else { break };
-        let first = bvh.nodes[lanes[l]].first_index as usize;
-        lanes[l] = first;
-        lanes.insert(l + 1, first + 1);
+    // First the subtrees too large for a leaf, then (lanes left over) leaves split in two:
+    // their halves take consecutive slots, usually of one block, so they are still tested in
+    // one step, and each half's box can be missed on its own.
+    for splittable in [
+        |n: &obvhs::bvh2::node::Bvh2Node, count: usize| count > MAX_LEAF && !n.is_leaf(),
+        |n: &obvhs::bvh2::node::Bvh2Node, _: usize| !n.is_leaf(),
+    ] {
+        while lanes.len() < WIDTH {
+            let open = (0..lanes.len())
+                .filter(|&l| splittable(&bvh.nodes[lanes[l]], counts[lanes[l]]))
+                .max_by(|&a, &b| {
+                    let area = |l: usize| bvh.nodes[lanes[l]].aabb.half_area();
+                    area(a).total_cmp(&area(b))
+                });
+            let Some(l) = open else { break };
+            let first = bvh.nodes[lanes[l]].first_index as usize;
+            lanes[l] = first;
+            lanes.insert(l + 1, first + 1);
+        }
     }
     lanes
 }
