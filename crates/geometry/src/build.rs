@@ -2,11 +2,11 @@
 //! leaf-order gathering.
 
 use glam::Vec3;
+use obvhs::BvhBuildParams;
 use obvhs::bvh2::Bvh2;
 use obvhs::bvh2::reinsertion::ReinsertionOptimizer;
 use obvhs::ploc::PlocBuilder;
 use obvhs::splits::split_aabbs_preset;
-use obvhs::BvhBuildParams;
 
 use crate::flatten::flatten;
 use crate::soa::TriangleSoA;

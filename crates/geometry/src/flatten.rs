@@ -79,7 +79,11 @@ pub(crate) fn flatten(
         let lanes = wide_children(bvh, &counts, source[i]);
         used[i] = lanes.len();
         let is_leaf = |c: usize| counts[c] <= MAX_LEAF;
-        let total: usize = lanes.iter().filter(|&&c| is_leaf(c)).map(|&c| counts[c]).sum();
+        let total: usize = lanes
+            .iter()
+            .filter(|&&c| is_leaf(c))
+            .map(|&c| counts[c])
+            .sum();
         // All of a node's leaves in one block when they fit: they are then tested together.
         if total <= BLOCK && order.len() % BLOCK + total > BLOCK {
             order.resize(order.len().next_multiple_of(BLOCK), HOLE);
