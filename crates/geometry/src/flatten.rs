@@ -61,9 +61,7 @@ pub(crate) fn flatten(
         });
     }
     let counts = subtree_counts(bvh);
-    let mut nodes: Vec<Node8> = Vec::with_capacity(counts[0] / 16 + 1);
-    crate::hugepage::advise(&mut nodes);
-    nodes.push(Node8::EMPTY);
+    let mut nodes: Vec<Node8> = vec![Node8::EMPTY];
     let mut source: Vec<usize> = vec![0];
     let mut depth = vec![1usize];
     let mut used = vec![0usize];
@@ -139,8 +137,13 @@ pub(crate) fn flatten(
             }
         }
     }
+    // The node count is known only now: copy into an exactly sized array, advised for huge
+    // pages before it is written.
+    let mut exact = Vec::with_capacity(nodes.len());
+    crate::hugepage::advise(&mut exact);
+    exact.extend_from_slice(&nodes);
     Ok(Flat {
-        nodes,
+        nodes: exact,
         order,
         depth: depth.into_iter().max().unwrap_or(0),
     })
