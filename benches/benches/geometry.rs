@@ -1,5 +1,7 @@
 //! The `geometry` bench: Radiant's traversal against obvhs's stock CWBVH traversal on the same
 //! rays in the same run, at 1 thread and on all rayon threads, plus build time per preset.
+//! `radiant_cwbvh` traces obvhs's own CWBVH tree shape with Radiant's kernel ([`WideCollapse`]),
+//! `radiant_scalar` the default tree with the portable kernel.
 //!
 //! With `--features embree`, Intel Embree 3 (`rtcIntersect1` / `rtcOccluded1`) runs on the same
 //! rays too. Throughput is in rays (criterion's "elem/s" is rays/s). See docs/benchmarks.md.
@@ -16,7 +18,7 @@ use obvhs::triangle::Triangle;
 use radiant_benches::geometry_scenes::{
     RAYS, Scene, cornell, displaced_sphere, incoherent_rays, primary_rays, shadow_rays, terrain,
 };
-use radiant_geometry::{BuildPreset, Bvh, HitBatch, Kernel, RayBatch};
+use radiant_geometry::{BuildPreset, Bvh, HitBatch, Kernel, RayBatch, WideCollapse};
 use rayon::prelude::*;
 
 #[cfg(feature = "embree")]
@@ -84,6 +86,14 @@ fn obvhs_rays(rays: &RayBatch) -> Vec<ObRay> {
 
 fn trace(c: &mut Criterion, scene: &Scene) {
     let bvh = Bvh::build(&scene.positions, &scene.indices, BuildPreset::Medium).unwrap();
+    // The same tree shape as obvhs's own CWBVH (its collapse), traced by Radiant's kernel.
+    let cwbvh = Bvh::build_with(
+        &scene.positions,
+        &scene.indices,
+        BuildPreset::Medium,
+        WideCollapse::ObvhsCwbvh,
+    )
+    .unwrap();
     let ob = Obvhs::build(scene);
     #[cfg(feature = "embree")]
     let embree = EmbreeScene::new(&scene.positions, &scene.indices);
@@ -103,7 +113,12 @@ fn trace(c: &mut Criterion, scene: &Scene) {
         let mut mask = vec![0u64; RAYS.div_ceil(64)];
         let mut scalar = bvh.clone();
         scalar.set_kernel(Kernel::Scalar);
-        for (name, engine) in [("radiant", &bvh), ("radiant_scalar", &scalar)] {
+        let engines = [
+            ("radiant", &bvh),
+            ("radiant_scalar", &scalar),
+            ("radiant_cwbvh", &cwbvh),
+        ];
+        for (name, engine) in engines {
             group.bench_function(BenchmarkId::new(name, "1t"), |b| {
                 b.iter(|| {
                     if *shadow {
@@ -199,15 +214,35 @@ fn build(c: &mut Criterion, scene: &Scene, presets: &[BuildPreset]) {
         b.iter(|| EmbreeScene::new(&scene.positions, &scene.indices))
     });
     group.bench_function("obvhs_medium", |b| b.iter(|| Obvhs::build(scene)));
+    group.bench_function("medium_cwbvh", |b| {
+        b.iter(|| {
+            Bvh::build_with(
+                &scene.positions,
+                &scene.indices,
+                BuildPreset::Medium,
+                WideCollapse::ObvhsCwbvh,
+            )
+            .unwrap()
+        })
+    });
     group.finish();
-    let bvh = Bvh::build(&scene.positions, &scene.indices, BuildPreset::Medium).unwrap();
-    println!(
-        "geometry/memory/{}: {} triangles, {} nodes, {:.1} bytes/triangle (medium)",
-        scene.name,
-        scene.indices.len(),
-        bvh.node_count(),
-        bvh.memory_bytes() as f64 / scene.indices.len() as f64
-    );
+    for collapse in WideCollapse::ALL {
+        let bvh = Bvh::build_with(
+            &scene.positions,
+            &scene.indices,
+            BuildPreset::Medium,
+            collapse,
+        )
+        .unwrap();
+        println!(
+            "geometry/memory/{}: {} triangles, {} nodes, {:.1} bytes/triangle (medium, {})",
+            scene.name,
+            scene.indices.len(),
+            bvh.node_count(),
+            bvh.memory_bytes() as f64 / scene.indices.len() as f64,
+            collapse.name()
+        );
+    }
 }
 
 fn geometry(c: &mut Criterion) {

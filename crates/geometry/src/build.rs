@@ -5,10 +5,11 @@ use glam::Vec3;
 use obvhs::BvhBuildParams;
 use obvhs::bvh2::Bvh2;
 use obvhs::bvh2::reinsertion::ReinsertionOptimizer;
+use obvhs::cwbvh::builder::build_cwbvh_from_tris;
 use obvhs::ploc::PlocBuilder;
 use obvhs::splits::split_aabbs_preset;
 
-use crate::flatten::flatten;
+use crate::flatten::{CwbvhSource, LargestAreaSource, flatten};
 use crate::soa::TriangleSoA;
 use crate::traverse::{Dispatch, Kernel, MAX_DEPTH};
 use crate::triangle::is_degenerate;
@@ -23,7 +24,7 @@ fn normalising_scale(positions: &[Vec3]) -> f32 {
     let exponent = ((largest.to_bits() >> 23) as i32).clamp(1, 253);
     f32::from_bits(((254 - exponent) as u32) << 23)
 }
-use crate::{BuildError, BuildPreset, Bvh};
+use crate::{BuildError, BuildPreset, Bvh, WideCollapse};
 
 impl Bvh {
     /// Builds the tree over an indexed triangle mesh.
@@ -31,11 +32,22 @@ impl Bvh {
     /// Every vertex must be finite (else [`BuildError::NonFiniteVertex`]) and every index in range
     /// (else [`BuildError::IndexOutOfRange`]). Degenerate (zero-area) triangles are accepted and
     /// left out of the tree, so they are never hit. The fastest available traversal kernel is
-    /// chosen ([`Kernel::best`]).
+    /// chosen ([`Kernel::best`]), and the default collapse ([`WideCollapse::LargestArea`]).
     pub fn build(
         positions: &[Vec3],
         indices: &[[u32; 3]],
         preset: BuildPreset,
+    ) -> Result<Self, BuildError> {
+        Self::build_with(positions, indices, preset, WideCollapse::default())
+    }
+
+    /// [`Bvh::build`] with the collapse of obvhs's tree into 8-wide nodes chosen: the same
+    /// hits, a different tree shape.
+    pub fn build_with(
+        positions: &[Vec3],
+        indices: &[[u32; 3]],
+        preset: BuildPreset,
+        collapse: WideCollapse,
     ) -> Result<Self, BuildError> {
         validate(positions, indices)?;
         // Work in coordinates normalised by a power of two: obvhs's builder overflows beyond
@@ -68,9 +80,17 @@ impl Bvh {
                 obvhs::triangle::Triangle { v0, v1, v2 }
             })
             .collect();
-        let bvh2 = build_bvh2(&obvhs_tris, preset.params());
-        let flat = flatten(&bvh2, &kept, positions, indices)?;
-        drop(bvh2);
+        let flat = match collapse {
+            WideCollapse::LargestArea => {
+                let bvh2 = build_bvh2(&obvhs_tris, preset.params());
+                flatten(&LargestAreaSource::new(&bvh2), &kept, positions, indices)?
+            }
+            WideCollapse::ObvhsCwbvh => {
+                let params = preset.params();
+                let cw = build_cwbvh_from_tris(&obvhs_tris, params, &mut Default::default());
+                flatten(&CwbvhSource::new(&cw), &kept, positions, indices)?
+            }
+        };
         if flat.depth > MAX_DEPTH {
             return Err(BuildError::TooDeep {
                 depth: flat.depth,

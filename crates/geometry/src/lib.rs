@@ -1,10 +1,12 @@
 //! radiant-geometry: Radiant's ray engine.
 //!
 //! - [`Bvh::build`] takes positions and triangle indices, validates them ([`BuildError`]),
-//!   builds a binary BVH with obvhs (PLOC and reinsertion; the [`BuildPreset`] is the
+//!   builds the tree with obvhs (PLOC and reinsertion; the [`BuildPreset`] is the
 //!   speed/quality knob), collapses it into 8-wide nodes with exact f32 child boxes and leaves
-//!   of up to eight triangles, and gathers the triangles into leaf order as f32 columns, cut into blocks of
-//!   eight slots ([`TriangleSoA`]) with every leaf inside one block.
+//!   of up to eight triangles (by default Radiant's own largest-area collapse of the binary
+//!   tree; [`Bvh::build_with`] also offers obvhs's CWBVH, [`WideCollapse`]), and gathers the
+//!   triangles into leaf order as f32 columns, cut into blocks of eight slots
+//!   ([`TriangleSoA`]) with every leaf inside one block.
 //! - Traversal is Radiant's own: a portable kernel and an AVX2 kernel that tests all eight
 //!   children of a node, and the triangles of a leaf, in one step; chosen at run time
 //!   ([`Kernel`]) and bit-identical.
@@ -33,6 +35,7 @@
 mod batch;
 mod build;
 mod bvh;
+mod collapse;
 mod error;
 mod flatten;
 mod hugepage;
@@ -50,6 +53,7 @@ mod testing;
 
 pub use batch::{HitBatch, RayBatch};
 pub use bvh::Bvh;
+pub use collapse::WideCollapse;
 pub use error::BuildError;
 pub use offset::{
     SHADOW_EPSILON, assumed_error, barycentric_point, gamma, offset_ray_origin,

@@ -4,7 +4,7 @@ use glam::{Vec3, vec3};
 use proptest::prelude::*;
 
 use crate::testing::{Mesh, Rng, brute_force, brute_force_one, random_mesh};
-use crate::{BuildPreset, Bvh, Hit, Kernel, Ray};
+use crate::{BuildPreset, Bvh, Hit, Kernel, Ray, WideCollapse};
 
 /// Rays of every kind the acceptance criteria name: random, starting on triangles, aimed at
 /// vertices (where triangles share edges and corners), and bounded segments.
@@ -81,6 +81,10 @@ fn preset() -> impl Strategy<Value = BuildPreset> {
     prop::sample::select(BuildPreset::ALL.to_vec())
 }
 
+fn collapse() -> impl Strategy<Value = WideCollapse> {
+    prop::sample::select(WideCollapse::ALL.to_vec())
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(96))]
 
@@ -91,12 +95,13 @@ proptest! {
         scale_exp in -6i32..7,
         far in any::<bool>(),
         preset in preset(),
+        collapse in collapse(),
     ) {
         let mut rng = Rng::new(seed);
         let scale = 10f32.powi(scale_exp);
         let center = if far { rng.vec3(-1.0, 1.0) * 1e3 * scale.max(1.0) } else { Vec3::ZERO };
         let mesh = random_mesh(&mut rng, n, scale, center);
-        let bvh = Bvh::build(&mesh.positions, &mesh.indices, preset).unwrap();
+        let bvh = Bvh::build_with(&mesh.positions, &mesh.indices, preset, collapse).unwrap();
         for ray in test_rays(&mut rng, &mesh, scale, center, 150) {
             check_ray(&bvh, &mesh, &ray)?;
         }
