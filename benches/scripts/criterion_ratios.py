@@ -3,8 +3,10 @@
 prints the ratios docs/benchmarks.md quotes: wavefront/loop paths per second (render), Radiant /
 Embree and Radiant / obvhs rays per second at 1 thread (geometry).
 
-usage: criterion_ratios.py TARGET_DIR render|geometry
-Run it after each bench run (criterion keeps only the last run's estimates per benchmark)."""
+usage: criterion_ratios.py TARGET_DIR render|geometry|geometry-table
+Run it after each bench run (criterion keeps only the last run's estimates per benchmark).
+`geometry-table` prints the markdown table of docs/benchmarks.md from a full `geometry` run:
+Mrays/s per engine and thread count (2^20 rays an iteration), and build Mtris/s per builder."""
 import json
 import os
 import sys
@@ -46,8 +48,44 @@ def geometry(root):
     return out
 
 
+RAYS = 1 << 20
+TRIANGLES = {"sphere100k": 99_372, "terrain1m": 1_002_528}
+ENGINES = ["radiant", "radiant_cwbvh", "radiant_scalar", "obvhs", "embree"]
+
+
+def geometry_table(root):
+    """Markdown rows: mesh, ray set, threads, Mrays/s per engine, Radiant / obvhs, Radiant / Embree."""
+    rows = ["| mesh | ray set | threads | " + " | ".join(ENGINES) + " | Radiant / obvhs | Radiant / Embree |",
+            "|---|---|---|" + "---:|" * (len(ENGINES) + 2)]
+    for mesh in ["cornell", "sphere100k", "terrain1m"]:
+        for rays in ["primary", "incoherent", "shadow"]:
+            group = f"geometry_{mesh}_{rays}"
+            if not os.path.isdir(os.path.join(root, group)):
+                continue
+            threads = sorted({t for e in os.listdir(os.path.join(root, group))
+                              for t in os.listdir(os.path.join(root, group, e))})
+            for t in threads:
+                m = {e: median(root, group, e, t) for e in ENGINES}
+                rate = {e: RAYS / v * 1e3 if v else None for e, v in m.items()}
+                cells = [f"{rate[e]:.2f}" if rate[e] else "" for e in ENGINES]
+                ratio = lambda e: f"{rate['radiant'] / rate[e]:.2f}×" if rate[e] and rate["radiant"] else ""
+                rows.append(f"| {mesh} | {rays} | {t} | " + " | ".join(cells) + f" | {ratio('obvhs')} | {ratio('embree')} |")
+    rows += ["", "| mesh | builder | median | Mtris/s |", "|---|---|---:|---:|"]
+    for mesh, n in TRIANGLES.items():
+        group = os.path.join(root, f"geometry_build_{mesh}")
+        if not os.path.isdir(group):
+            continue
+        for b in sorted(os.listdir(group)):
+            v = median(root, f"geometry_build_{mesh}", b)
+            if v:
+                rows.append(f"| {mesh} | {b} | {v / 1e6:.1f} ms | {n / v * 1e3:.2f} |")
+    return rows
+
+
 if __name__ == "__main__":
-    if len(sys.argv) != 3 or sys.argv[2] not in ("render", "geometry"):
+    modes = {"render": render, "geometry": geometry, "geometry-table": geometry_table}
+    if len(sys.argv) != 3 or sys.argv[2] not in modes:
         sys.exit(__doc__)
     root = os.path.join(sys.argv[1], "criterion")
-    print(" | ".join(render(root) if sys.argv[2] == "render" else geometry(root)))
+    out = modes[sys.argv[2]](root)
+    print("\n".join(out) if sys.argv[2] == "geometry-table" else " | ".join(out))
