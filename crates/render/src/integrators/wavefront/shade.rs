@@ -17,13 +17,12 @@ use radiant_scene::{MaterialKind, Scene};
 
 /// What shading leaves for the direct-light step of one vertex.
 ///
-/// Invariant: for a row shaded this bounce, `beta` is the path's throughput at the vertex
-/// (before the continuation's weight) and `direct` starts at zero; the shadow stage adds the
-/// vertex's unoccluded light samples to `direct`, and the path then gains `beta · direct`.
+/// Invariant: for a row shaded this bounce, `direct` starts at zero; the shadow stage adds the
+/// vertex's unoccluded light samples to `direct`, and the path then gains `β · direct`, β being
+/// the wave's `beta` at the vertex (shading writes only the next bounce's rows, so the wave's
+/// β is the vertex's until the bounce ends).
 #[derive(Clone, Debug, Default)]
 pub struct VertexColumns {
-    /// β at the vertex.
-    pub beta: Vec<Vec3>,
     /// Σ unoccluded light-sample contributions at the vertex.
     pub direct: Vec<Vec3>,
     /// The rows shaded this bounce, in shading order.
@@ -31,10 +30,11 @@ pub struct VertexColumns {
 }
 
 impl VertexColumns {
-    /// Makes room for `n` rows (values are set by shading) and forgets the shaded rows.
+    /// Zeroes `direct` for `n` rows (one fill, not a store per shaded row) and forgets the
+    /// shaded rows.
     pub fn reset(&mut self, n: usize) {
         self.shaded.clear();
-        self.beta.resize(n, Vec3::ZERO);
+        self.direct.clear();
         self.direct.resize(n, Vec3::ZERO);
     }
 }
@@ -93,8 +93,6 @@ pub fn shade_row(
     queue: &mut ShadowQueue,
     lanes: Option<&mut DiffuseLanes>,
 ) -> Option<u32> {
-    vertex.beta[i] = paths.beta[i];
-    vertex.direct[i] = Vec3::ZERO;
     vertex.shaded.push(i as u32);
     let sampler = &mut paths.sampler[i];
     let diffuse = s.material.kind == MaterialKind::Diffuse;

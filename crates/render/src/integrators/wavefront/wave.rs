@@ -190,7 +190,7 @@ impl Wave {
         let (paths, next) = (&mut self.paths, &mut self.next);
         for &row in &self.vertex.shaded {
             let i = row as usize;
-            let direct = self.vertex.beta[i] * self.vertex.direct[i];
+            let direct = paths.beta[i] * self.vertex.direct[i];
             match self.dest[i] {
                 GONE => paths.radiance[i] += direct,
                 d => next.radiance[d as usize] += direct,
