@@ -138,11 +138,19 @@ impl SurfaceLanes {
         self.facts[i].material.kind
     }
 
-    /// The surface hit of hit row `i` (built by [`Self::build`]), bit for bit
-    /// [`crate::shading::surface::surface_hit`]'s.
+    /// The surface hit of hit row `i` on `triangle` (built by [`Self::build`]), bit for bit
+    /// [`crate::shading::surface::surface_hit`]'s. The barycentrics are the lanes' copies of the
+    /// hit's (read with the other columns, under one bound).
     #[inline]
-    pub fn surface(&self, scene: &Scene, i: usize, hit: &Hit) -> SurfaceHit {
+    pub fn surface(&self, scene: &Scene, i: usize, triangle: u32) -> SurfaceHit {
         let (l, o) = (&*self.inputs, &*self.outputs);
+        // `surface_from` reads the hit's triangle and barycentrics, not its distance.
+        let hit = Hit {
+            t: 0.0,
+            triangle,
+            u: l.u[i],
+            v: l.v[i],
+        };
         let v = |c: &Col3| Vec3::new(c[0][i], c[1][i], c[2][i]);
         let g = HitGeometry {
             p: v(&o.p),
@@ -158,7 +166,7 @@ impl SurfaceLanes {
             front: o.front[i] != 0,
             above: o.above[i] != 0,
         };
-        surface_from(scene, &g, hit, &self.facts[i])
+        surface_from(scene, &g, &hit, &self.facts[i])
     }
 }
 

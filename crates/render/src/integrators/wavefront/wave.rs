@@ -123,7 +123,7 @@ impl Wave {
             for i in 0..n {
                 match self.hits.triangle[i] {
                     HitBatch::MISS => add_background(scene, &mut self.paths, i),
-                    _ => self.shade_hit(scene, strategy, policy, i),
+                    t => self.shade_hit(scene, strategy, policy, i, t),
                 }
             }
             self.flush_lanes(strategy, policy);
@@ -138,7 +138,8 @@ impl Wave {
         );
         for k in 0..self.buckets.order.len() {
             let i = self.buckets.order[k] as usize;
-            self.shade_hit(scene, strategy, policy, i);
+            let t = self.hits.triangle[i];
+            self.shade_hit(scene, strategy, policy, i, t);
         }
         self.flush_lanes(strategy, policy);
     }
@@ -155,16 +156,17 @@ impl Wave {
         lanes.rough_next.flush(policy, paths, next, &mut self.dest);
     }
 
-    /// Emission and shading of hit row `i`.
+    /// Emission and shading of hit row `i`, which hit triangle `triangle`.
     #[inline]
-    fn shade_hit(&mut self, scene: &Scene, strategy: &Strategy, policy: RoulettePolicy, i: usize) {
-        let hit = radiant_geometry::Hit {
-            t: self.hits.t[i],
-            triangle: self.hits.triangle[i],
-            u: self.hits.u[i],
-            v: self.hits.v[i],
-        };
-        let s = self.surfaces.surface(scene, i, &hit);
+    fn shade_hit(
+        &mut self,
+        scene: &Scene,
+        strategy: &Strategy,
+        policy: RoulettePolicy,
+        i: usize,
+        triangle: u32,
+    ) {
+        let s = self.surfaces.surface(scene, i, triangle);
         if add_emission(scene, strategy, &mut self.paths, i, &s) {
             let lanes = self.use_lanes.then_some(&mut self.lanes);
             let row = shade_row(
