@@ -219,7 +219,9 @@ fn append_survivors(
     dest: &mut [u32],
 ) {
     let base = next.len();
-    let lanes = || kept.iter().map(|&j| j as usize);
+    // `% LANES` is the identity on the kept lanes (all below `LANES`); it shows LLVM that they
+    // are, so the column reads below carry no bounds check (an `and`, not a compare and branch).
+    let lanes = || kept.iter().map(|&j| j as usize % LANES);
     let rows = || lanes().map(|j| i.row[j] as usize);
     for (k, row) in rows().enumerate() {
         dest[row] = (base + k) as u32;

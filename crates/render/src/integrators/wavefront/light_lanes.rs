@@ -314,7 +314,10 @@ impl LightLanes {
         }
         // One `extend` per queue column (no capacity check per value); the interval is
         // `shadow_ray_with_error`'s.
-        let lanes = || kept[..m].iter().map(|&j| j as usize);
+        // `% LANES` is the identity on the kept lanes (all below `n ≤ LANES`); it shows LLVM
+        // that they are, so the column reads below carry no bounds check (an `and`, not a
+        // compare and branch).
+        let lanes = || kept[..m].iter().map(|&j| j as usize % LANES);
         let r = &mut queue.rays;
         for (column, c) in [&mut r.ox, &mut r.oy, &mut r.oz].into_iter().zip(&o.origin) {
             column.extend(lanes().map(|j| c[j]));
