@@ -181,7 +181,11 @@ impl Wave {
                 &mut self.shadow,
                 lanes,
             );
-            self.dest[i] = row.unwrap_or(GONE);
+            // `dest` starts at GONE for every row (`shade`), and the continuation lanes set
+            // their rows' at their flush.
+            if let Some(row) = row {
+                self.dest[i] = row;
+            }
         }
     }
 
