@@ -136,11 +136,15 @@ impl Wave {
             |i| surfaces.kind(i),
             |i| add_background(scene, paths, i),
         );
-        for k in 0..self.buckets.order.len() {
-            let i = self.buckets.order[k] as usize;
+        // Taken out for the loop, so that shading (which borrows the wave) cannot change it and
+        // its length and rows are not reloaded and checked per row.
+        let order = std::mem::take(&mut self.buckets.order);
+        for &i in &order {
+            let i = i as usize;
             let t = self.hits.triangle[i];
             self.shade_hit(scene, strategy, policy, i, t);
         }
+        self.buckets.order = order;
         self.flush_lanes(strategy, policy);
     }
 
