@@ -206,9 +206,11 @@ impl Wave {
                 d => next.radiance[d as usize] += direct,
             }
         }
-        for (i, &d) in self.dest.iter().enumerate() {
+        // Zipped (all three columns have the wave's `n` rows): no bounds check per row.
+        let rows = self.dest.iter().zip(&paths.slot).zip(&paths.radiance);
+        for ((&d, &slot), &radiance) in rows {
             if d == GONE {
-                self.results[(paths.slot[i] - first) as usize] = paths.radiance[i];
+                self.results[(slot - first) as usize] = radiance;
             }
         }
         std::mem::swap(paths, next);
