@@ -120,12 +120,16 @@ impl Wave {
         self.surfaces
             .build(scene, &mut self.triangles, hits, rays, n);
         if !self.bucketed {
-            for i in 0..n {
-                match self.hits.triangle[i] {
+            // The hits' triangles taken out for the loop, as `order` below (no reload and bounds
+            // check per row).
+            let triangles = std::mem::take(&mut self.hits.triangle);
+            for (i, &t) in triangles[..n].iter().enumerate() {
+                match t {
                     HitBatch::MISS => add_background(scene, &mut self.paths, i),
                     t => self.shade_hit(scene, strategy, policy, i, t),
                 }
             }
+            self.hits.triangle = triangles;
             self.flush_lanes(strategy, policy);
             return;
         }
