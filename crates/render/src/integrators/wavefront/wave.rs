@@ -120,12 +120,16 @@ impl Wave {
         self.surfaces
             .build(scene, &mut self.triangles, hits, rays, n);
         if !self.bucketed {
-            for i in 0..n {
-                match self.hits.triangle[i] {
+            // The hits' triangles taken out for the loop, as `order` below (no reload and bounds
+            // check per row).
+            let triangles = std::mem::take(&mut self.hits.triangle);
+            for (i, &t) in triangles[..n].iter().enumerate() {
+                match t {
                     HitBatch::MISS => add_background(scene, &mut self.paths, i),
-                    _ => self.shade_hit(scene, strategy, policy, i),
+                    t => self.shade_hit(scene, strategy, policy, i, t),
                 }
             }
+            self.hits.triangle = triangles;
             self.flush_lanes(strategy, policy);
             return;
         }
@@ -136,10 +140,15 @@ impl Wave {
             |i| surfaces.kind(i),
             |i| add_background(scene, paths, i),
         );
-        for k in 0..self.buckets.order.len() {
-            let i = self.buckets.order[k] as usize;
-            self.shade_hit(scene, strategy, policy, i);
+        // Taken out for the loop, so that shading (which borrows the wave) cannot change it and
+        // its length and rows are not reloaded and checked per row.
+        let order = std::mem::take(&mut self.buckets.order);
+        for &i in &order {
+            let i = i as usize;
+            let t = self.hits.triangle[i];
+            self.shade_hit(scene, strategy, policy, i, t);
         }
+        self.buckets.order = order;
         self.flush_lanes(strategy, policy);
     }
 
@@ -155,16 +164,17 @@ impl Wave {
         lanes.rough_next.flush(policy, paths, next, &mut self.dest);
     }
 
-    /// Emission and shading of hit row `i`.
+    /// Emission and shading of hit row `i`, which hit triangle `triangle`.
     #[inline]
-    fn shade_hit(&mut self, scene: &Scene, strategy: &Strategy, policy: RoulettePolicy, i: usize) {
-        let hit = radiant_geometry::Hit {
-            t: self.hits.t[i],
-            triangle: self.hits.triangle[i],
-            u: self.hits.u[i],
-            v: self.hits.v[i],
-        };
-        let s = self.surfaces.surface(scene, i, &hit);
+    fn shade_hit(
+        &mut self,
+        scene: &Scene,
+        strategy: &Strategy,
+        policy: RoulettePolicy,
+        i: usize,
+        triangle: u32,
+    ) {
+        let s = self.surfaces.surface(scene, i, triangle);
         if add_emission(scene, strategy, &mut self.paths, i, &s) {
             let lanes = self.use_lanes.then_some(&mut self.lanes);
             let row = shade_row(
@@ -179,7 +189,11 @@ impl Wave {
                 &mut self.shadow,
                 lanes,
             );
-            self.dest[i] = row.unwrap_or(GONE);
+            // `dest` starts at GONE for every row (`shade`), and the continuation lanes set
+            // their rows' at their flush.
+            if let Some(row) = row {
+                self.dest[i] = row;
+            }
         }
     }
 
@@ -190,15 +204,17 @@ impl Wave {
         let (paths, next) = (&mut self.paths, &mut self.next);
         for &row in &self.vertex.shaded {
             let i = row as usize;
-            let direct = self.vertex.beta[i] * self.vertex.direct[i];
+            let direct = paths.beta[i] * self.vertex.direct[i];
             match self.dest[i] {
                 GONE => paths.radiance[i] += direct,
                 d => next.radiance[d as usize] += direct,
             }
         }
-        for (i, &d) in self.dest.iter().enumerate() {
+        // Zipped (all three columns have the wave's `n` rows): no bounds check per row.
+        let rows = self.dest.iter().zip(&paths.slot).zip(&paths.radiance);
+        for ((&d, &slot), &radiance) in rows {
             if d == GONE {
-                self.results[(paths.slot[i] - first) as usize] = paths.radiance[i];
+                self.results[(slot - first) as usize] = radiance;
             }
         }
         std::mem::swap(paths, next);
