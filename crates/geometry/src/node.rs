@@ -29,7 +29,16 @@ pub(crate) struct Node8 {
     pub children: [u32; WIDTH],
     /// Bit `lane` is set when that lane holds a leaf.
     pub leaf_lanes: u32,
+    /// Prefetch hint: the block of an inner child's first leaf is `block_base +
+    /// child_block[lane]`, unless `child_block[lane]` is [`NO_BLOCK`] (a leaf or empty lane, a
+    /// child without leaves, or one too far from `block_base`). Only read for prefetching.
+    pub block_base: u32,
+    /// See `block_base`.
+    pub child_block: [u16; WIDTH],
 }
+
+/// [`Node8::child_block`] of a lane without a prefetch hint.
+pub(crate) const NO_BLOCK: u16 = u16::MAX;
 
 impl Node8 {
     /// A node with eight empty lanes.
@@ -44,6 +53,8 @@ impl Node8 {
         ],
         children: [0; WIDTH],
         leaf_lanes: 0,
+        block_base: 0,
+        child_block: [NO_BLOCK; WIDTH],
     };
 }
 

@@ -14,7 +14,7 @@ pub(crate) use largest_area::LargestAreaSource;
 use glam::Vec3;
 
 use crate::BuildError;
-use crate::node::{Child, Node8, WIDTH};
+use crate::node::{Child, NO_BLOCK, Node8, WIDTH};
 use crate::soa::BLOCK;
 
 /// The converted tree.
@@ -144,6 +144,7 @@ pub(crate) fn flatten<S: WideSource>(
     }
     order.resize(order.len().next_multiple_of(BLOCK), HOLE);
     set_boxes(&mut nodes, &used, &order, positions, indices);
+    set_block_hints(&mut nodes);
     // The node count is known only now: copy into an exactly sized array, advised for huge
     // pages before it is written.
     let mut exact = Vec::with_capacity(nodes.len());
@@ -154,6 +155,33 @@ pub(crate) fn flatten<S: WideSource>(
         order,
         depth: depth.into_iter().max().unwrap_or(0),
     })
+}
+
+/// Writes every node's prefetch hints ([`Node8::child_block`]): for each inner child, the
+/// block of that child's first leaf lane, relative to the smallest such block of the node.
+fn set_block_hints(nodes: &mut [Node8]) {
+    let first_block = |n: &Node8| {
+        (0..WIDTH)
+            .find(|&l| n.leaf_lanes & (1 << l) != 0)
+            .map(|l| Child::slots(n.children[l]).0)
+    };
+    for i in 0..nodes.len() {
+        let mut hints = [None; WIDTH];
+        for (l, hint) in hints.iter_mut().enumerate() {
+            let c = nodes[i].children[l];
+            if nodes[i].leaf_lanes & (1 << l) == 0 && c != 0 && !Child::is_leaf(c) {
+                *hint = first_block(&nodes[c as usize]);
+            }
+        }
+        let base = hints.iter().flatten().copied().min().unwrap_or(0);
+        nodes[i].block_base = base as u32;
+        for (l, hint) in hints.iter().enumerate() {
+            nodes[i].child_block[l] = hint
+                .and_then(|b| u16::try_from(b - base).ok())
+                .filter(|&d| d != NO_BLOCK)
+                .unwrap_or(NO_BLOCK);
+        }
+    }
 }
 
 /// Writes every used lane's box (lanes `0..used[i]` of node `i`), children before parents.

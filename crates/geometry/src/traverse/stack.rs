@@ -3,8 +3,9 @@
 use std::mem::MaybeUninit;
 
 use super::MAX_DEPTH;
-use super::prefetch::prefetch_node;
+use super::prefetch::{prefetch_child_block, prefetch_node};
 use crate::node::Node8;
+use crate::soa::Block;
 
 /// A child reference (`Child` encoding) and its box's entry distance in box-test units.
 #[derive(Clone, Copy)]
@@ -74,6 +75,7 @@ impl Stack {
     pub fn descend(
         &mut self,
         nodes: &[Node8],
+        blocks: &[Block],
         node: &Node8,
         mut mask: u32,
         dist: &[f32; 8],
@@ -82,6 +84,7 @@ impl Stack {
         let first = mask.trailing_zeros() as usize;
         mask &= mask - 1;
         prefetch_node(nodes, node.children[first]);
+        prefetch_child_block(blocks, node, first);
         if mask == 0 {
             return node.children[first];
         }
@@ -103,6 +106,7 @@ impl Stack {
                 dist: dist[i],
             };
             prefetch_node(nodes, e.child);
+            prefetch_child_block(blocks, node, i);
             // Insertion: entries nearer than `e` move up one place. (`len` is a local so that
             // it stays in a register; `self.len` is written once below.)
             let mut j = len;
@@ -128,16 +132,25 @@ impl Stack {
     /// must be visited unless a hit ends the walk, the order only changes how soon a hit is
     /// found. Every hit child's node (in `nodes`) is prefetched.
     #[inline(always)]
-    pub fn descend_unsorted(&mut self, nodes: &[Node8], node: &Node8, mut mask: u32) -> u32 {
+    pub fn descend_unsorted(
+        &mut self,
+        nodes: &[Node8],
+        blocks: &[Block],
+        node: &Node8,
+        mut mask: u32,
+    ) -> u32 {
         debug_assert!(mask != 0);
-        let first = node.children[mask.trailing_zeros() as usize];
+        let lane = mask.trailing_zeros() as usize;
+        let first = node.children[lane];
         mask &= mask - 1;
         prefetch_node(nodes, first);
+        prefetch_child_block(blocks, node, lane);
         let mut len = self.len;
         while mask != 0 {
             let i = mask.trailing_zeros() as usize;
             mask &= mask - 1;
             prefetch_node(nodes, node.children[i]);
+            prefetch_child_block(blocks, node, i);
             self.set(
                 len,
                 Entry {

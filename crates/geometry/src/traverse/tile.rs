@@ -108,9 +108,9 @@ pub(crate) fn closest_tile<N: NodeTest>(
             let (bray, tmax) = (cols.get(j), rays.tmax[j]);
             let query = || tri.query(j, tris, rays.tmin[j]);
             if bray.tmin >= 0.0 {
-                closest_walk::<N, true>(test, nodes, tmax, &bray, query)
+                closest_walk::<N, true>(test, nodes, tris.blocks(), tmax, &bray, query)
             } else {
-                closest_walk::<N, false>(test, nodes, tmax, &bray, query)
+                closest_walk::<N, false>(test, nodes, tris.blocks(), tmax, &bray, query)
             }
         } else {
             None
@@ -135,9 +135,9 @@ pub(crate) fn any_tile<N: NodeTest>(
             let (bray, tmax) = (cols.get(j), rays.tmax[j]);
             let query = || tri.query(j, tris, rays.tmin[j]);
             if bray.tmin >= 0.0 {
-                any_walk::<N, true>(test, nodes, tmax, &bray, query)
+                any_walk::<N, true>(test, nodes, tris.blocks(), tmax, &bray, query)
             } else {
-                any_walk::<N, false>(test, nodes, tmax, &bray, query)
+                any_walk::<N, false>(test, nodes, tris.blocks(), tmax, &bray, query)
             }
         };
         bits |= (hit as u64) << j;

@@ -3,7 +3,7 @@
 use super::stack::Stack;
 use super::{Best, BoxRay, NodeTest, TriQuery};
 use crate::node::{Child, Node8};
-use crate::soa::TriangleSoA;
+use crate::soa::{Block, TriangleSoA};
 use crate::{Hit, Ray};
 
 /// The root node's index.
@@ -60,9 +60,9 @@ pub(crate) fn closest_hit<N: NodeTest>(
     let bray = BoxRay::new(ray);
     let query = || TriQuery::new(tris, ray);
     if bray.tmin >= 0.0 {
-        closest_walk::<N, true>(test, nodes, ray.tmax, &bray, query)
+        closest_walk::<N, true>(test, nodes, tris.blocks(), ray.tmax, &bray, query)
     } else {
-        closest_walk::<N, false>(test, nodes, ray.tmax, &bray, query)
+        closest_walk::<N, false>(test, nodes, tris.blocks(), ray.tmax, &bray, query)
     }
 }
 
@@ -92,6 +92,7 @@ unsafe fn node_at(nodes: &[Node8], cur: u32) -> &Node8 {
 fn to_first_leaf<'n, N: NodeTest, const NONNEG: bool, const SORTED: bool>(
     test: N,
     nodes: &'n [Node8],
+    blocks: &[Block],
     bray: &BoxRay,
     tmax: f32,
     stack: &mut Stack,
@@ -109,9 +110,9 @@ fn to_first_leaf<'n, N: NodeTest, const NONNEG: bool, const SORTED: bool>(
         }
         if mask != 0 {
             cur = if SORTED {
-                stack.descend(nodes, node, mask, dist)
+                stack.descend(nodes, blocks, node, mask, dist)
             } else {
-                stack.descend_unsorted(nodes, node, mask)
+                stack.descend_unsorted(nodes, blocks, node, mask)
             };
             continue;
         }
@@ -130,6 +131,7 @@ fn to_first_leaf<'n, N: NodeTest, const NONNEG: bool, const SORTED: bool>(
 pub(super) fn closest_walk<'t, N: NodeTest, const NONNEG: bool>(
     test: N,
     nodes: &[Node8],
+    blocks: &[Block],
     ray_tmax: f32,
     bray: &BoxRay,
     query: impl FnOnce() -> TriQuery<'t>,
@@ -139,7 +141,7 @@ pub(super) fn closest_walk<'t, N: NodeTest, const NONNEG: bool>(
     let mut stack = Stack::new();
     let mut dist = [0f32; 8];
     let (mut node, mut mask) =
-        to_first_leaf::<N, NONNEG, true>(test, nodes, bray, tmax, &mut stack, &mut dist)?;
+        to_first_leaf::<N, NONNEG, true>(test, nodes, blocks, bray, tmax, &mut stack, &mut dist)?;
     let q = query();
     loop {
         let leaves = mask & node.leaf_lanes;
@@ -151,7 +153,7 @@ pub(super) fn closest_walk<'t, N: NodeTest, const NONNEG: bool>(
         }
         let inner = mask & !node.leaf_lanes;
         let cur = if inner != 0 {
-            stack.descend(nodes, node, inner, &dist)
+            stack.descend(nodes, blocks, node, inner, &dist)
         } else {
             match stack.pop_within(tmax) {
                 Some(next) => next,
@@ -178,9 +180,9 @@ pub(crate) fn any_hit<N: NodeTest>(
     let bray = BoxRay::new(ray);
     let query = || TriQuery::new(tris, ray);
     if bray.tmin >= 0.0 {
-        any_walk::<N, true>(test, nodes, ray.tmax, &bray, query)
+        any_walk::<N, true>(test, nodes, tris.blocks(), ray.tmax, &bray, query)
     } else {
-        any_walk::<N, false>(test, nodes, ray.tmax, &bray, query)
+        any_walk::<N, false>(test, nodes, tris.blocks(), ray.tmax, &bray, query)
     }
 }
 
@@ -190,6 +192,7 @@ pub(crate) fn any_hit<N: NodeTest>(
 pub(super) fn any_walk<'t, N: NodeTest, const NONNEG: bool>(
     test: N,
     nodes: &[Node8],
+    blocks: &[Block],
     ray_tmax: f32,
     bray: &BoxRay,
     query: impl FnOnce() -> TriQuery<'t>,
@@ -198,7 +201,7 @@ pub(super) fn any_walk<'t, N: NodeTest, const NONNEG: bool>(
     let mut stack = Stack::new();
     let mut dist = [0f32; 8];
     let Some((mut node, mut mask)) =
-        to_first_leaf::<N, NONNEG, false>(test, nodes, bray, tmax, &mut stack, &mut dist)
+        to_first_leaf::<N, NONNEG, false>(test, nodes, blocks, bray, tmax, &mut stack, &mut dist)
     else {
         return false;
     };
@@ -212,7 +215,7 @@ pub(super) fn any_walk<'t, N: NodeTest, const NONNEG: bool>(
         }
         let inner = mask & !node.leaf_lanes;
         let cur = if inner != 0 {
-            stack.descend_unsorted(nodes, node, inner)
+            stack.descend_unsorted(nodes, blocks, node, inner)
         } else {
             match stack.pop() {
                 Some(next) => next,
