@@ -21,12 +21,7 @@ pub fn ggx_eval_pdf_lane(
     wo: Vec3,
     wi: Vec3,
 ) -> (Vec3, f32) {
-    // clamp_alpha, as a select.
-    let alpha = if alpha >= MIN_ALPHA {
-        alpha.min(MAX_ALPHA)
-    } else {
-        MIN_ALPHA
-    };
+    let alpha = clamp_alpha_lane(alpha);
     let above = wo.z > 0.0 && wi.z > 0.0;
     // half_vector: m = h/|h|, wo·m = |h|/2.
     let h = wo + wi;
@@ -34,24 +29,8 @@ pub fn ggx_eval_pdf_lane(
     let m = h * len.recip();
     let cos_om = 0.5 * len;
     let defined = above && len > 0.0;
-    // G1/cosθ for GGX, 0 when v is below the surface or sees the back of m.
-    let g1_over_cos = |v: Vec3| {
-        let sin2 = v.x * v.x + v.y * v.y;
-        let g = 2.0 / (v.z + (v.z * v.z + alpha * alpha * sin2).sqrt());
-        if !(v.z > 0.0) || !(v.dot(m) > 0.0) {
-            0.0
-        } else {
-            g
-        }
-    };
-    // GGX D(m), 0 for m.z ≤ 0.
-    let a2 = alpha * alpha;
-    let t = a2 * m.z * m.z + (m.x * m.x + m.y * m.y);
-    let d = if !(m.z > 0.0) {
-        0.0
-    } else {
-        a2 * FRAC_1_PI / (t * t)
-    };
+    let g1_over_cos = |v: Vec3| ggx_g1_over_cos_lane(alpha, v, m);
+    let d = ggx_d_lane(alpha, m);
     let g_wo = g1_over_cos(wo);
     let g_over_cos = g_wo * g1_over_cos(wi);
     let value = d * 0.25 * g_over_cos;
@@ -82,32 +61,13 @@ pub fn ggx_sample_lane(
     sin_phi: f32,
     cos_phi: f32,
 ) -> (bool, Vec3, Vec3, f32) {
-    let alpha = if alpha >= MIN_ALPHA {
-        alpha.min(MAX_ALPHA)
-    } else {
-        MIN_ALPHA
-    };
+    let alpha = clamp_alpha_lane(alpha);
     let m = super::microfacet::sample_visible_at(alpha, wo, r, sin_phi, cos_phi);
     let wo_m = wo.dot(m);
     let wi = super::reflect(wo, m);
-    // G1/cosθ for GGX, 0 when v is below the surface or sees the back of m.
-    let g1_over_cos = |v: Vec3| {
-        let sin2 = v.x * v.x + v.y * v.y;
-        let g = 2.0 / (v.z + (v.z * v.z + alpha * alpha * sin2).sqrt());
-        if !(v.z > 0.0) || !(v.dot(m) > 0.0) {
-            0.0
-        } else {
-            g
-        }
-    };
+    let g1_over_cos = |v: Vec3| ggx_g1_over_cos_lane(alpha, v, m);
     // pdf_of_m for GGX.
-    let a2 = alpha * alpha;
-    let t = a2 * m.z * m.z + (m.x * m.x + m.y * m.y);
-    let d = if !(m.z > 0.0) {
-        0.0
-    } else {
-        a2 * FRAC_1_PI / (t * t)
-    };
+    let d = ggx_d_lane(alpha, m);
     let pdf = 0.25 * g1_over_cos(wo) * d;
     let pdf = if pdf > 0.0 { pdf.min(f32::MAX) } else { 0.0 };
     let pdf = if wo_m > 0.0 { pdf } else { 0.0 };
@@ -131,19 +91,51 @@ pub fn no_fresnel_albedo_lane(specular_reflectance: Vec3, wo: Vec3) -> Vec3 {
     if wo.z > 0.0 { a } else { Vec3::ZERO }
 }
 
+/// `clamp_alpha` (the scalar code's roughness clamp to [MIN_ALPHA, MAX_ALPHA]), as a select.
+#[inline(always)]
+fn clamp_alpha_lane(alpha: f32) -> f32 {
+    if alpha >= MIN_ALPHA {
+        alpha.min(MAX_ALPHA)
+    } else {
+        MIN_ALPHA
+    }
+}
+
+/// G1(v, m)/cosθv for GGX (Walter et al. 2007, eq. 34, over cosθv), 0 when v is below the
+/// surface or sees the back of m; the scalar code's operations, with selects for its branches.
+#[inline(always)]
+fn ggx_g1_over_cos_lane(alpha: f32, v: Vec3, m: Vec3) -> f32 {
+    let sin2 = v.x * v.x + v.y * v.y;
+    let g = 2.0 / (v.z + (v.z * v.z + alpha * alpha * sin2).sqrt());
+    if !(v.z > 0.0) || !(v.dot(m) > 0.0) {
+        0.0
+    } else {
+        g
+    }
+}
+
+/// GGX D(m) = α²/(π (α² cos²θm + sin²θm)²) (Walter et al. 2007, eq. 33), 0 for m.z ≤ 0.
+#[inline(always)]
+fn ggx_d_lane(alpha: f32, m: Vec3) -> f32 {
+    let a2 = alpha * alpha;
+    let t = a2 * m.z * m.z + (m.x * m.x + m.y * m.y);
+    if !(m.z > 0.0) {
+        0.0
+    } else {
+        a2 * FRAC_1_PI / (t * t)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::bsdf::{Fresnel, MicrofacetDistribution, RoughConductor};
 
-    /// xorshift64 numbers in [−1, 1) (test data only).
-    fn numbers(mut x: u64) -> impl FnMut() -> f32 {
-        move || {
-            x ^= x << 13;
-            x ^= x >> 7;
-            x ^= x << 17;
-            (x >> 40) as f32 / (1u64 << 23) as f32 - 1.0
-        }
+    /// Numbers uniform in [−1, 1) from Xoshiro256++ (test data only).
+    fn numbers(seed: u64) -> impl FnMut() -> f32 {
+        use rand_core::{Rng, SeedableRng};
+        let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(seed);
+        move || (rng.next_u64() >> 40) as f32 / (1u64 << 23) as f32 - 1.0
     }
 
     fn bits(f: Vec3, pdf: f32) -> [u32; 4] {
