@@ -165,9 +165,9 @@ impl RoughConductor {
 }
 
 /// α clamped into [MIN_ALPHA, MAX_ALPHA], with NaN mapped to MIN_ALPHA (`f32::clamp` would
-/// keep the NaN).
-#[inline]
-fn clamp_alpha(alpha: f32) -> f32 {
+/// keep the NaN). A select, not a branch: the lane kernels call it too.
+#[inline(always)]
+pub(super) fn clamp_alpha(alpha: f32) -> f32 {
     if alpha >= MIN_ALPHA {
         alpha.min(MAX_ALPHA)
     } else {

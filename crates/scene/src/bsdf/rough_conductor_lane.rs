@@ -1,7 +1,7 @@
 //! The GGX rough conductor without a Fresnel term, f and pdf in one branch-free function, for
 //! SIMD lane kernels (the wavefront integrator's light lanes).
 
-use super::microfacet::{MAX_ALPHA, MIN_ALPHA};
+use super::rough_conductor::clamp_alpha;
 use core::f32::consts::FRAC_1_PI;
 use glam::Vec3;
 
@@ -21,7 +21,7 @@ pub fn ggx_eval_pdf_lane(
     wo: Vec3,
     wi: Vec3,
 ) -> (Vec3, f32) {
-    let alpha = clamp_alpha_lane(alpha);
+    let alpha = clamp_alpha(alpha);
     let above = wo.z > 0.0 && wi.z > 0.0;
     // half_vector: m = h/|h|, wo·m = |h|/2.
     let h = wo + wi;
@@ -61,7 +61,7 @@ pub fn ggx_sample_lane(
     sin_phi: f32,
     cos_phi: f32,
 ) -> (bool, Vec3, Vec3, f32) {
-    let alpha = clamp_alpha_lane(alpha);
+    let alpha = clamp_alpha(alpha);
     let m = super::microfacet::sample_visible_at(alpha, wo, r, sin_phi, cos_phi);
     let wo_m = wo.dot(m);
     let wi = super::reflect(wo, m);
@@ -89,16 +89,6 @@ pub fn ggx_sample_lane(
 pub fn no_fresnel_albedo_lane(specular_reflectance: Vec3, wo: Vec3) -> Vec3 {
     let a = (Vec3::ONE * specular_reflectance).clamp(Vec3::ZERO, Vec3::ONE);
     if wo.z > 0.0 { a } else { Vec3::ZERO }
-}
-
-/// `clamp_alpha` (the scalar code's roughness clamp to [MIN_ALPHA, MAX_ALPHA]), as a select.
-#[inline(always)]
-fn clamp_alpha_lane(alpha: f32) -> f32 {
-    if alpha >= MIN_ALPHA {
-        alpha.min(MAX_ALPHA)
-    } else {
-        MIN_ALPHA
-    }
 }
 
 /// G1(v, m)/cosθv for GGX (Walter et al. 2007, eq. 34, over cosθv), 0 when v is below the
