@@ -11,8 +11,8 @@ use std::hint::black_box;
 use std::path::Path;
 use std::time::Duration;
 
-/// Samples per pixel of every run: a tile's budget is 16 × 16 × 16 = 4096 paths,
-/// traced 64 at a time by the wavefront (its wave size).
+/// Samples per pixel of every run: a tile's budget is 16 × 16 × 16 = 4096 paths, traced
+/// `WAVE_SIZE` (128) at a time by the wavefront.
 const SPP: u32 = 16;
 
 /// A scene from `scenes/` at a small resolution (so an iteration takes tens of milliseconds).

@@ -4,4 +4,6 @@
 pub mod corpus;
 pub mod furnace_mean;
 pub mod fuzz_bodies;
+pub mod sphere_scenes;
+pub mod split_furnace;
 pub mod strategies;

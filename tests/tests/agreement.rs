@@ -48,11 +48,25 @@
 //!   (|z| 5–24 on the smooth plates, where neither of their techniques finds the reflection of
 //!   the large lights often enough), which is why they are tested on the rough plates only.
 //!
-//! The five tests take about 110 s of CPU time (about 60 s on two otherwise idle cores).
+//! # An independent reference
+//! Every reference above is Radiant's own render, so a bug that all strategies share (in a
+//! BSDF, the emission, the geometry) cancels. `every_strategy_agrees_with_mitsuba_on_the_cornell_box`
+//! holds the NEE strategies and BSDF-only sampling against Mitsuba 3.9.1's converged render of
+//! Bitterli's Cornell box (../shared/references/cornell-box/mitsuba-256.exr, 16384 spp),
+//! reproduced by tests/scenes/mitsuba-cornell, at 8 × 8 pixels, each the mean of a 32 × 32
+//! block of the reference (box filter here; the reference's one-pixel tent moves a sliver of
+//! energy across block edges, far inside the noise). Its negative control is a bug every
+//! strategy would share: the light's Le 5% high, which the self-referenced tests cannot see.
+//! The self-referenced Cornell test gets a control too: paths cut at 4 of the 8 segments.
+//!
+//! The tests take about 120 s of CPU time (about 65 s on two otherwise idle cores).
 
 use glam::Vec3;
-use radiant_render::compare::{sidak_level, z_test_films};
+use radiant_render::compare::{sidak_level, z_test_against_reference, z_test_films};
 use radiant_render::film::Film;
+use radiant_render::output::RgbImage;
+use radiant_render::output::exr::read_exr;
+use radiant_render::pixel_filter::PixelFilter;
 use radiant_render::render::{RenderSettings, render};
 use radiant_render::strategy::{DirectLighting, DirectionSampling, Fault, Strategy};
 use radiant_scene::camera::{Camera, FovAxis};
@@ -175,6 +189,90 @@ fn every_strategy_agrees_on_the_cornell_box() {
         }
     });
     assert_all_agree(&failures, strategies.len());
+    // Negative control: paths cut at 4 segments (without compensation) are another image.
+    let truncated = Strategy {
+        max_depth: 4,
+        ..base
+    };
+    let outcome = agrees(
+        &film(&scene, truncated, 4096, 7),
+        &reference,
+        strategies.len(),
+    );
+    eprintln!("negative control (4 segments): {outcome:?}");
+    assert!(outcome.is_err(), "the truncated paths passed");
+}
+
+/// Mitsuba's 256 × 256 reference averaged over `block` × `block` pixels.
+fn mitsuba_cornell_reference(block: u32) -> RgbImage {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../shared/references/cornell-box/mitsuba-256.exr");
+    let full = read_exr(&path).unwrap_or_else(|e| panic!("{e}")).0;
+    let (w, h) = (full.width / block, full.height / block);
+    let mut out = RgbImage::new(w, h);
+    for y in 0..h {
+        for x in 0..w {
+            let mut sum = Vec3::ZERO;
+            for dy in 0..block {
+                for dx in 0..block {
+                    sum += full.pixels[((y * block + dy) * full.width + x * block + dx) as usize];
+                }
+            }
+            out.pixels[(y * w + x) as usize] = sum / (block * block) as f32;
+        }
+    }
+    out
+}
+
+#[test]
+fn every_strategy_agrees_with_mitsuba_on_the_cornell_box() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/mitsuba-cornell/scene.toml");
+    let mut scene = load_scene(path).unwrap_or_else(|e| panic!("{e}"));
+    scene.camera = scene.camera.with_resolution([8, 8]).unwrap();
+    let reference = mitsuba_cornell_reference(32);
+    let base = Strategy {
+        pixel_filter: PixelFilter::Box,
+        ..Strategy::from_scene(&scene.render)
+    };
+    let mut strategies: Vec<Strategy> = [DirectionSampling::Cosine, DirectionSampling::Bsdf]
+        .into_iter()
+        .flat_map(|direction| {
+            LIGHT_SAMPLING_DIRECT.map(|direct| Strategy {
+                direction,
+                direct,
+                ..base
+            })
+        })
+        .collect();
+    strategies.push(Strategy {
+        direct: DirectLighting::None,
+        ..base
+    });
+    let level = sidak_level(ALPHA, strategies.len());
+    let check = |scene: &Scene, strategy: Strategy, seed: u64| {
+        let spp = if strategy.direct == DirectLighting::None {
+            16_384
+        } else {
+            4096
+        };
+        let f = film(scene, strategy, spp, seed);
+        z_test_against_reference(&f, &reference, level).unwrap()
+    };
+    let mut failures = Vec::new();
+    for (i, &strategy) in strategies.iter().enumerate() {
+        let outcome = check(&scene, strategy, 2000 + i as u64);
+        eprintln!("{}: {outcome:?}", strategy.label());
+        if outcome.pass_fraction() < MIN_PASS_FRACTION {
+            failures.push(format!("{}: {outcome:?}", strategy.label()));
+        }
+    }
+    assert_all_agree(&failures, strategies.len());
+    // Negative control: Le 5% high, as a bug every strategy shares would make it.
+    let mut brighter = scene;
+    brighter.lights.radiance[0] *= 1.05;
+    let outcome = check(&brighter, base, 7);
+    eprintln!("negative control (Le × 1.05): {outcome:?}");
+    assert!(outcome.pass_fraction() < MIN_PASS_FRACTION, "{outcome:?}");
 }
 
 #[test]

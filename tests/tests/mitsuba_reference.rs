@@ -87,6 +87,8 @@ fn converges_to_mitsuba_at_the_rate_of_an_unbiased_estimator() {
         last_mean = c.test_mean.element_sum() / c.reference_mean.element_sum();
     }
     let slope = log_log_slope(&points);
+    let biased_slope = log_log_slope(&biased_points);
+    println!("slope {slope:.3}, biased control slope {biased_slope:.3}");
     assert!(
         (-1.15..=-0.85).contains(&slope),
         "slope {slope:.3}: {points:?}"
@@ -94,6 +96,11 @@ fn converges_to_mitsuba_at_the_rate_of_an_unbiased_estimator() {
     assert!(
         (last_mean - 1.0).abs() < 0.01,
         "image mean ratio {last_mean:.4} at 1024 spp"
+    );
+    // The negative control must fail the same slope test.
+    assert!(
+        !(-1.15..=-0.85).contains(&biased_slope),
+        "the 3% biased control kept slope {biased_slope:.3}: {biased_points:?}"
     );
 }
 

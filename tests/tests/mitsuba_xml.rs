@@ -3,19 +3,19 @@
 //! renders to Mitsuba 3.9.1's reference; every plugin scene in tests/scenes/mitsuba-xml renders;
 //! every kind of malformed file gives an error at its line.
 //!
-//! The convergence test renders 1024 spp once, as batches of 16, 48, 192 and 768 samples
-//! (fresh sample indices each), of a quarter of the pixels (every second pixel of every second
-//! row, at the reference's 256 × 256 with its tent filter), and measures relMSE against the
-//! same reference pixels after 16, 64, 256 and 1024 spp: it must fall as 1/spp (log–log slope
-//! in [−1.15, −0.85]) and the mean must end within 1%, per channel too. A 3% bias applied to
-//! the same images must leave the slope band (negative control).
+//! The convergence test renders 256 spp of the whole image once, as passes of 16, 48 and 192
+//! samples (fresh sample indices each), at the reference's 256 × 256 with its tent filter
+//! splatted as Mitsuba's film does (the XML's default reconstruction), and measures relMSE
+//! against the reference after 16, 64 and 256 spp: it must fall as 1/spp (log–log slope in
+//! [−1.15, −0.85]) and the mean must end within 1%, per channel too. A 3% bias applied to the
+//! same images must leave the slope band (negative control).
 
 use radiant_render::compare::compare_images;
-use radiant_render::output::RgbImage;
+use radiant_render::control::RenderControl;
 use radiant_render::output::exr::read_exr;
-use radiant_render::render::sample_pixel;
+use radiant_render::progressive::ProgressiveRender;
+use radiant_render::strategy::{PixelFilter, Reconstruction};
 use radiant_render::{RenderSettings, Strategy, render};
-use radiant_sampling::sampler::IndependentSampler;
 use radiant_scene::load::{LoadOptions, LoadedScene, load_scene_with};
 use radiant_scene::material::MaterialDesc;
 use radiant_scene::{Location, Scene, SceneError, load_scene};
@@ -127,52 +127,6 @@ fn log_log_slope(points: &[(f64, f64)]) -> f64 {
     sxy / sxx
 }
 
-/// The pixels the convergence test renders: every second pixel of every second row (a quarter
-/// of the image, at the reference's own resolution and filter, so no resampling is involved).
-const LATTICE: u32 = 2;
-
-/// Sums of `first .. first + spp` samples of each lattice pixel, row by row, on all cores. The
-/// streams are those a full render would use for these pixels.
-fn render_lattice(scene: &Scene, settings: &RenderSettings, sums: &mut [glam::DVec3]) {
-    let [width, height] = scene.camera.resolution;
-    let (w, h) = (width / LATTICE, height / LATTICE);
-    let threads = std::thread::available_parallelism().map_or(2, |n| n.get());
-    let rows_per_thread = (h as usize).div_ceil(threads);
-    std::thread::scope(|scope| {
-        for (chunk, rows) in sums.chunks_mut(rows_per_thread * w as usize).enumerate() {
-            scope.spawn(move || {
-                for (i, sum) in rows.iter_mut().enumerate() {
-                    let j = chunk * rows_per_thread * w as usize + i;
-                    let (x, y) = (LATTICE * (j as u32 % w), LATTICE * (j as u32 / w));
-                    let pixel = y as u64 * width as u64 + x as u64;
-                    for s in settings.first_sample..settings.first_sample + settings.spp {
-                        let mut sampler = IndependentSampler::new(pixel, s as u64, settings.seed);
-                        let l = sample_pixel(scene, settings, x, y, &mut sampler);
-                        assert!(
-                            l.is_finite() && l.min_element() >= 0.0,
-                            "sample {l} at {x},{y}"
-                        );
-                        *sum += l.as_dvec3();
-                    }
-                }
-            });
-        }
-    });
-}
-
-/// The lattice pixels of `image`.
-fn lattice_of(image: &RgbImage) -> RgbImage {
-    let (w, h) = (image.width / LATTICE, image.height / LATTICE);
-    let mut out = RgbImage::new(w, h);
-    for y in 0..h {
-        for x in 0..w {
-            out.pixels[(y * w + x) as usize] =
-                image.pixels[(LATTICE * y * image.width + LATTICE * x) as usize];
-        }
-    }
-    out
-}
-
 #[test]
 fn cornell_xml_converges_to_mitsuba_at_the_rate_of_an_unbiased_estimator() {
     let scene = cornell_xml().scene;
@@ -180,24 +134,23 @@ fn cornell_xml_converges_to_mitsuba_at_the_rate_of_an_unbiased_estimator() {
         .unwrap_or_else(|e| panic!("{e}"))
         .0;
     assert_eq!([full.width, full.height], scene.camera.resolution);
-    let reference = lattice_of(&full);
+    let reference = full;
     let strategy = Strategy::from_scene(&scene.render);
+    assert_eq!(strategy.reconstruction, Reconstruction::Splat);
+    assert_eq!(strategy.pixel_filter, PixelFilter::TENT);
     let (mut points, mut biased_points) = (Vec::new(), Vec::new());
-    let mut sums = vec![glam::DVec3::ZERO; reference.pixels.len()];
     let mut last = (0.0, [0.0; 3]);
-    for (first, total) in [(0u32, 16u32), (16, 64), (64, 256), (256, 1024)] {
-        let settings = RenderSettings {
-            strategy,
-            spp: total - first,
-            first_sample: first,
-            seed: 11,
-            ..RenderSettings::default()
-        };
-        render_lattice(&scene, &settings, &mut sums);
-        let mut image = RgbImage::new(reference.width, reference.height);
-        for (p, s) in image.pixels.iter_mut().zip(&sums) {
-            *p = (*s / total as f64).as_vec3();
-        }
+    let settings = RenderSettings {
+        strategy,
+        seed: 11,
+        ..RenderSettings::default()
+    };
+    let mut run = ProgressiveRender::new(&scene, &settings).unwrap();
+    let control = RenderControl::new();
+    for pass in [16u32, 48, 192] {
+        assert!(run.run_pass(pass, &control));
+        let total = run.spp_done();
+        let image = run.film().mean_image();
         let c = compare_images(&image, &reference).unwrap();
         let mut biased = image.clone();
         biased.pixels.iter_mut().for_each(|p| *p *= 1.03);

@@ -215,24 +215,35 @@ fn mean_z(test: &Film, reference: &Film) -> f64 {
         .max_element()
 }
 
-/// The film means of every strategy (with `fault`) against a 16× longer reference of BSDF
-/// sampling with balance-heuristic MIS: each |z| against the Šidák threshold of the family
-/// (strategies × 3 channels, family-wise level 0.01). Returns the failures and the largest |z|.
+/// Samples per pixel of the family's films; the reference has 16 times as many.
+const SPP: u32 = 1024;
+
+/// The film means of every strategy (with `fault`, at `spp`) against a reference of BSDF
+/// sampling with balance-heuristic MIS at 16 × [`SPP`]: each |z| against the Šidák threshold of
+/// the family (strategies × 3 channels, family-wise level 0.01). Returns the failures and the
+/// smallest and largest |z|.
 fn disagreements(scene: &Scene, fault: Fault, spp: u32) -> (Vec<String>, f64) {
+    let (failures, _, largest) = disagreements_with_smallest(scene, fault, spp);
+    (failures, largest)
+}
+
+/// [`disagreements`], with the smallest |z| too.
+fn disagreements_with_smallest(scene: &Scene, fault: Fault, spp: u32) -> (Vec<String>, f64, f64) {
     let strategies = strategies(scene);
     let default = Strategy {
         direction: DirectionSampling::Bsdf,
         direct: DirectLighting::MisBalance,
         ..strategies[0]
     };
-    let reference = film(scene, default, 16 * spp, 1, IntegratorKind::Loop);
+    let reference = film(scene, default, 16 * SPP, 1, IntegratorKind::Loop);
     let threshold = sidak_two_sided_z_threshold(0.01, 3 * strategies.len());
-    let (mut failures, mut largest) = (Vec::new(), 0.0f64);
+    let (mut failures, mut smallest, mut largest) = (Vec::new(), f64::INFINITY, 0.0f64);
     for (i, strategy) in strategies.into_iter().enumerate() {
         let strategy = Strategy { fault, ..strategy };
         let f = film(scene, strategy, spp, 100 + i as u64, IntegratorKind::Loop);
         let z = mean_z(&f, &reference);
         largest = largest.max(z);
+        smallest = smallest.min(z);
         if z > threshold {
             failures.push(format!(
                 "{}: |z| = {z:.2} > {threshold:.2}",
@@ -240,7 +251,7 @@ fn disagreements(scene: &Scene, fault: Fault, spp: u32) -> (Vec<String>, f64) {
             ));
         }
     }
-    (failures, largest)
+    (failures, smallest, largest)
 }
 
 /// Scenes with plastics render to the same image mean with every direction strategy and every
@@ -256,7 +267,7 @@ fn every_direction_strategy_renders_the_plastics_to_one_mean() {
     ] {
         let scene = spheres(file);
         assert_eq!(scene.materials.count(kind), 3);
-        let (failures, largest) = disagreements(&scene, Fault::None, 1024);
+        let (failures, largest) = disagreements(&scene, Fault::None, SPP);
         println!("{file}: largest |z| {largest:.2}");
         assert!(failures.is_empty(), "{file}:\n{}", failures.join("\n"));
     }
@@ -264,15 +275,18 @@ fn every_direction_strategy_renders_the_plastics_to_one_mean() {
 
 /// Negative control: diffuse samples of the smooth plastic whose pdf leaves out the lobe
 /// selection probability (`Fault::OmitLobeSelection`: P_d is 0.7 to 0.9 at normal incidence
-/// on these spheres) give another mean, which the same test rejects, for at least three
-/// quarters of the strategies (measured: 11 of 12, |z| 3.7 to 6.0 against a threshold of 3.63;
-/// light-only NEE is the least affected, as the fault reaches it only through indirect light).
+/// on these spheres) give another mean, which the same test (same reference, same threshold)
+/// rejects for every strategy. The faulty films take 4 × [`SPP`]: at [`SPP`] the fault cleared
+/// the threshold narrowly (11 of 12, |z| 3.7 to 6.0 against 3.63; light-only NEE is the least
+/// affected, as the fault reaches it only through indirect light), and the standard error of
+/// the difference falls by 1.84 with them.
 #[test]
 fn a_plastic_pdf_without_the_lobe_selection_is_rejected() {
     let scene = spheres("plastic.xml");
-    let (failures, largest) = disagreements(&scene, Fault::OmitLobeSelection, 1024);
+    let (failures, smallest, largest) =
+        disagreements_with_smallest(&scene, Fault::OmitLobeSelection, 4 * SPP);
     println!(
-        "fault: largest |z| {largest:.2}, {} failures",
+        "fault: |z| {smallest:.2} to {largest:.2}, {} failures",
         failures.len()
     );
     let n = strategies(&scene).len();
@@ -281,6 +295,7 @@ fn a_plastic_pdf_without_the_lobe_selection_is_rejected() {
         "only {} of {n}: {failures:#?}",
         failures.len()
     );
+    assert_eq!(failures.len(), n, "{failures:#?}");
 }
 
 /// The wavefront integrator renders the plastic scenes bit-identically to the loop, for every

@@ -1,11 +1,16 @@
 //! Veach's MIS picture (thesis fig. 9.2) on `scenes/veach-mis`, measured: at equal samples per
 //! pixel, BSDF sampling alone (`direct = none`) is noisier where the small lights reflect in the
 //! rough plates, light sampling alone (`direct = light`) where the large lights reflect in the
-//! smooth plates, and MIS (balance heuristic) stays within 1.5× of the better of the two in
-//! every region and beats both over the whole image.
+//! smooth plates, and MIS (the power heuristic, β = 2, as in Veach's fig. 9.2) stays within
+//! 1.5× of the better of the two in every region and beats both over the whole image.
 //!
 //! Noise is relMSE = mean((a − b)² / (b² + 10⁻²)) per region against a high-spp MIS reference
-//! of the same scene, rendered here (different seed) at a low resolution.
+//! of the same scene, rendered here (different seed) at a low resolution. That reference uses
+//! the technique under test, so an MIS bias would cancel in it:
+//! `the_mis_reference_agrees_with_each_technique_alone` therefore holds the MIS render, region
+//! by region, against the two estimators that use no MIS weight at all (BSDF sampling alone and
+//! light sampling alone), each the independent reference where it is the better technique, with
+//! a negative control (the light pdf without the pick probability) that it rejects.
 //!
 //! Regions come from the scene, not from pixel coordinates: pixel (x, y) belongs to region
 //! (plate i, light j) when the primary ray through its centre hits plate i and the mirror
@@ -28,13 +33,15 @@
 //! `cargo test -p radiant-tests --test veach -- --ignored --nocapture` (the test profile is
 //! optimised).
 
+use glam::DVec3;
 use glam::{Vec2, Vec3};
 use radiant_geometry::Ray;
-use radiant_render::compare::REL_MSE_EPSILON;
+use radiant_render::compare::{REL_MSE_EPSILON, sidak_two_sided_z_threshold};
+use radiant_render::film::Film;
 use radiant_render::output::RgbImage;
 use radiant_render::output::png::write_srgb_png;
 use radiant_render::render::{RenderSettings, render};
-use radiant_render::strategy::{DirectLighting, Strategy};
+use radiant_render::strategy::{DirectLighting, Fault, Strategy};
 use radiant_scene::{Scene, load_scene};
 use std::path::Path;
 
@@ -67,15 +74,7 @@ fn strategy(scene: &Scene, direct: DirectLighting) -> Strategy {
 }
 
 fn mean_image(scene: &Scene, direct: DirectLighting, spp: u32, seed: u64) -> RgbImage {
-    let settings = RenderSettings {
-        strategy: strategy(scene, direct),
-        spp,
-        seed,
-        ..RenderSettings::default()
-    };
-    let film = render(scene, &settings).unwrap();
-    assert_eq!(film.total_rejected(), 0);
-    film.mean_image()
+    film_of(scene, strategy(scene, direct), spp, seed).mean_image()
 }
 
 /// The shape named `name`'s triangles.
@@ -263,6 +262,106 @@ fn mis_combines_the_strengths_of_bsdf_and_light_sampling() {
     // Negative control: neither single technique passes the MIS check in MIS's place.
     assert!(!mis_check(&light, &bsdf, &light).is_empty());
     assert!(!mis_check(&bsdf, &bsdf, &light).is_empty());
+}
+
+/// Per region and, last, the whole image: (mean, variance of the mean), `None` if empty.
+type RegionMeans = Vec<Option<(DVec3, DVec3)>>;
+
+/// (mean, variance of the mean) of a film over each region and, last, the whole image.
+fn region_means(film: &Film, region_of: &[Option<usize>]) -> RegionMeans {
+    let w = film.width();
+    (0..=PLATES * LIGHTS)
+        .map(|r| {
+            let inside: Vec<usize> = (0..region_of.len())
+                .filter(|&i| r == PLATES * LIGHTS || region_of[i] == Some(r))
+                .collect();
+            if inside.is_empty() {
+                return None;
+            }
+            let n = inside.len() as f64;
+            let (mut mean, mut var) = (DVec3::ZERO, DVec3::ZERO);
+            for i in inside {
+                let (x, y) = (i as u32 % w, i as u32 / w);
+                mean += film.mean(x, y);
+                var += film.variance_of_mean(x, y).unwrap();
+            }
+            Some((mean / n, var / (n * n)))
+        })
+        .collect()
+}
+
+fn film_of(scene: &Scene, strategy: Strategy, spp: u32, seed: u64) -> Film {
+    let settings = RenderSettings {
+        strategy,
+        spp,
+        seed,
+        ..RenderSettings::default()
+    };
+    let film = render(scene, &settings).unwrap();
+    assert_eq!(film.total_rejected(), 0);
+    film
+}
+
+/// The largest |z| of `test`'s region means against each region's independent reference:
+/// light sampling alone where the small lights reflect in the rough plates, BSDF sampling alone
+/// where the large lights reflect in the smooth plates, and both elsewhere (and over the whole
+/// image). Returns (largest |z|, where, tests made).
+fn largest_z(test: &RegionMeans, bsdf: &RegionMeans, light: &RegionMeans) -> (f64, String, usize) {
+    let (mut largest, mut at, mut tests) = (0.0f64, String::new(), 0);
+    for r in 0..=PLATES * LIGHTS {
+        let pair = (r / LIGHTS, r % LIGHTS);
+        let references: &[(&str, &RegionMeans)] = if SMALL_LIGHTS_IN_ROUGH_PLATES.contains(&pair) {
+            &[("light", light)]
+        } else if LARGE_LIGHTS_IN_SMOOTH_PLATES.contains(&pair) {
+            &[("bsdf", bsdf)]
+        } else {
+            &[("light", light), ("bsdf", bsdf)]
+        };
+        for (name, reference) in references {
+            let (Some((m, v)), Some((rm, rv))) = (test[r], reference[r]) else {
+                continue;
+            };
+            let z = ((m - rm) / (v + rv).map(f64::sqrt)).abs().max_element();
+            tests += 3;
+            if z > largest {
+                largest = z;
+                at = format!("region {r} against {name}");
+            }
+        }
+    }
+    (largest, at, tests)
+}
+
+/// The MIS render (the relMSE test's reference, 2048 spp) against BSDF sampling alone and light
+/// sampling alone (8192 spp each; neither uses an MIS weight), region mean by region mean at
+/// 32 × 18 pixels, each |z| below the Šidák threshold of all the tests at 1%. Negative control:
+/// the light pdf without its pick probability (`Fault::OmitPickProbability`: four lights, so the
+/// light technique's density is 4× too high in the weights and the estimate) is rejected.
+#[test]
+fn the_mis_reference_agrees_with_each_technique_alone() {
+    let scene = scene([32, 18]);
+    let region_of = regions(&scene);
+    let bsdf = region_means(
+        &film_of(&scene, strategy(&scene, DirectLighting::None), 8192, 3),
+        &region_of,
+    );
+    let light = region_means(
+        &film_of(&scene, strategy(&scene, DirectLighting::Light), 8192, 4),
+        &region_of,
+    );
+    let mis = region_means(&film_of(&scene, strategy(&scene, MIS), 2048, 1), &region_of);
+    let (z, at, tests) = largest_z(&mis, &bsdf, &light);
+    let threshold = sidak_two_sided_z_threshold(0.01, tests);
+    eprintln!("MIS: largest |z| {z:.2} at {at} ({tests} tests, threshold {threshold:.2})");
+    assert!(z <= threshold, "MIS: |z| {z:.2} at {at} > {threshold:.2}");
+    let faulty = Strategy {
+        fault: Fault::OmitPickProbability,
+        ..strategy(&scene, MIS)
+    };
+    let control = region_means(&film_of(&scene, faulty, 2048, 1), &region_of);
+    let (z, at, _) = largest_z(&control, &bsdf, &light);
+    eprintln!("negative control: largest |z| {z:.2} at {at}");
+    assert!(z > threshold, "the faulty light pdf passed: |z| {z:.2}");
 }
 
 /// Renders the triptych (BSDF | light | MIS, equal spp) into docs/images/veach-triptych.png and

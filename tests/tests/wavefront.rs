@@ -18,7 +18,7 @@
 use radiant_render::IntegratorKind;
 use radiant_render::film::Film;
 use radiant_render::render::{RenderSettings, render};
-use radiant_render::strategy::{Fault, PixelFilter, RouletteChoice, Strategy};
+use radiant_render::strategy::{Fault, PixelFilter, Reconstruction, RouletteChoice, Strategy};
 use radiant_scene::{Scene, load_scene};
 use radiant_tests::strategies::{ALL_DIRECT, combinations};
 use std::path::Path;
@@ -49,10 +49,17 @@ fn strategies(scene: &Scene) -> Vec<Strategy> {
     for max_depth in [0, 1, 2, 3, 64] {
         out.push(Strategy { max_depth, ..base });
     }
-    out.push(Strategy {
-        pixel_filter: PixelFilter::Tent,
-        ..base
-    });
+    for (pixel_filter, reconstruction) in [
+        (PixelFilter::TENT, Reconstruction::Importance),
+        (PixelFilter::TENT, Reconstruction::Splat),
+        (PixelFilter::GAUSSIAN, Reconstruction::Splat),
+    ] {
+        out.push(Strategy {
+            pixel_filter,
+            reconstruction,
+            ..base
+        });
+    }
     out.push(Strategy {
         rr: RouletteChoice::Throughput,
         rr_start_depth: 1,
@@ -76,10 +83,11 @@ fn mismatches(scene: &Scene, spp: u32) -> Vec<String> {
         let reference = film(scene, IntegratorKind::Loop, &settings);
         if film(scene, IntegratorKind::Wavefront, &settings) != reference {
             out.push(format!(
-                "{} depth {} {:?}",
+                "{} depth {} {:?} {:?}",
                 strategy.label(),
                 strategy.max_depth,
-                strategy.pixel_filter
+                strategy.pixel_filter,
+                strategy.reconstruction
             ));
         }
     }
@@ -152,4 +160,14 @@ fn the_comparison_can_fail() {
     };
     assert!(film(&scene, IntegratorKind::Wavefront, &reseeded) != reference);
     assert!(film(&scene, IntegratorKind::Wavefront, &settings) == reference);
+}
+
+/// Analytic spheres: a diffuse ball and two sphere lights (cone-sampled NEE, the cone pdf in
+/// the MIS weights of BSDF-sampled hits), every strategy.
+#[test]
+fn wavefront_equals_loop_with_analytic_sphere_lights() {
+    let scene = radiant_tests::sphere_scenes::sphere_light_scene(true, (0, 0));
+    assert_eq!(scene.spheres.len(), 3);
+    let failures = mismatches(&scene, 3);
+    assert!(failures.is_empty(), "differ:\n{}", failures.join("\n"));
 }

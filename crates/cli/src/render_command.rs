@@ -32,7 +32,7 @@ pub struct RenderArgs {
     /// Seed of the random streams (default 0; a resume continues the file's seed).
     #[arg(long)]
     seed: Option<u64>,
-    /// Override the camera's resolution, as WIDTHxHEIGHT (e.g. 64x48).
+    /// Override the camera's resolution, as WIDTHxHEIGHT (e.g. 64x48; a resume takes the file's).
     #[arg(long, value_parser = crate::parse_resolution)]
     resolution: Option<[u32; 2]>,
     /// Linear EXR output (with statistics and exact moments for resume and merge, and the
@@ -48,8 +48,8 @@ pub struct RenderArgs {
     /// Rewrite the outputs (atomically) every SECONDS while rendering.
     #[arg(long, value_parser = crate::positive_seconds)]
     checkpoint: Option<f64>,
-    /// Continue the render in this Radiant EXR (same scene and strategy) up to --spp in total,
-    /// or for --time more seconds.
+    /// Continue the render in this Radiant EXR (same scene) up to --spp in total, or for --time
+    /// more seconds, at the size, integrator, strategy and seed the file records.
     #[arg(long)]
     resume: Option<PathBuf>,
 }
@@ -71,10 +71,29 @@ pub fn run(args: &RenderArgs) -> Result<Finished, String> {
     for path in out.iter().chain(&args.png) {
         check_output_dir(path)?;
     }
-    let scene = args.scene.load_at(args.resolution)?;
+    let mut scene = args.scene.load_at(args.resolution)?;
     let digest = args.scene.digest()?;
-    let strategy = args.strategy.strategy(&scene.render);
-    let integrator = args.strategy.integrator;
+    // A resume takes what the file records (size, integrator, strategy, seed) where no flag
+    // gives it; flags that disagree with the file are refused by `check_resumable`.
+    let stored = match &args.resume {
+        Some(file) => Some(read_film_exr(file).map_err(|e| e.to_string())?),
+        None => None,
+    };
+    let flags = match (&args.resume, &stored) {
+        (Some(file), Some((film, meta))) => {
+            let size = [film.width(), film.height()];
+            if args.resolution.is_none() && scene.camera.resolution != size {
+                scene.camera = scene
+                    .camera
+                    .with_resolution(size)
+                    .map_err(|e| format!("{}: {e}", file.display()))?;
+            }
+            args.strategy.resumed(file, meta)?
+        }
+        _ => args.strategy.clone(),
+    };
+    let strategy = flags.strategy(&scene.render)?;
+    let integrator = flags.integrator();
     let mut metadata = render_metadata(
         &args.scene.path,
         &digest,
@@ -83,12 +102,19 @@ pub fn run(args: &RenderArgs) -> Result<Finished, String> {
         args.seed.unwrap_or(0),
         0,
     );
-    let resumed = match &args.resume {
-        Some(file) => Some(read_resumed(file, args.seed, &mut metadata)?),
-        None => None,
+    let resumed = match (&args.resume, stored) {
+        (Some(file), Some((film, stored))) => Some(check_resumed(
+            file,
+            film,
+            &stored,
+            args.seed,
+            &mut metadata,
+        )?),
+        _ => None,
     };
     let settings = RenderSettings {
         strategy,
+        // A resume without --integrator continues the file's (`StrategyArgs::resumed`).
         integrator,
         spp: 0,
         first_sample: 0,
@@ -157,14 +183,16 @@ pub fn run(args: &RenderArgs) -> Result<Finished, String> {
     })
 }
 
-/// Reads the film to resume, checks it against this run's `metadata`, and sets the seed.
-fn read_resumed(
+/// Checks the film to resume (`stored` its metadata) against this run's `metadata`, and sets
+/// the seed.
+fn check_resumed(
     file: &Path,
+    film: radiant_render::film::Film,
+    stored: &RenderMetadata,
     seed: Option<u64>,
     metadata: &mut RenderMetadata,
 ) -> Result<(radiant_render::film::Film, u32), String> {
-    let (film, stored) = read_film_exr(file).map_err(|e| e.to_string())?;
-    check_resumable(file, &stored, metadata)?;
+    check_resumable(file, stored, metadata)?;
     if let Some(seed) = seed
         && seed != stored.seed
     {

@@ -3,33 +3,39 @@
 
 use clap::builder::{PossibleValuesParser, TypedValueParser};
 use clap::{Args, ValueEnum};
-use radiant_render::strategy::{DirectLighting, DirectionSampling, LightSelection, RouletteChoice};
+use radiant_render::output::exr::RenderMetadata;
+use radiant_render::strategy::{
+    DirectLighting, DirectionSampling, LightSelection, Reconstruction, RouletteChoice,
+};
 use radiant_render::{IntegratorKind, Strategy};
+use std::path::Path;
 
-/// The integrators `--integrator` accepts, by [`IntegratorKind::name`]; the first is the
-/// default. Adding an integrator to the command line is one entry here.
+/// The integrators `--integrator` accepts, by [`IntegratorKind::name`]. Without the flag a
+/// render takes [`IntegratorKind::default`] (the wavefront), or a resumed file's integrator.
+/// Adding an integrator to the command line is one entry here.
 pub const INTEGRATORS: &[IntegratorKind] = &[
-    IntegratorKind::Loop,
     IntegratorKind::Wavefront,
+    IntegratorKind::Loop,
     IntegratorKind::RecursiveV0,
 ];
 
+/// The integrator of [`IntegratorKind::name`] `name`, if the command line knows it.
+pub fn integrator_named(name: &str) -> Option<IntegratorKind> {
+    INTEGRATORS.iter().copied().find(|k| k.name() == name)
+}
+
 /// The `--integrator` value parser: one of the [`INTEGRATORS`] names.
 fn integrator_parser() -> impl TypedValueParser<Value = IntegratorKind> {
-    PossibleValuesParser::new(INTEGRATORS.iter().map(|k| k.name())).map(|name| {
-        *INTEGRATORS
-            .iter()
-            .find(|k| k.name() == name)
-            .expect("the parser accepts only these names")
-    })
+    PossibleValuesParser::new(INTEGRATORS.iter().map(|k| k.name()))
+        .map(|name| integrator_named(&name).expect("the parser accepts only these names"))
 }
 
 /// Strategy and integrator flags; each strategy flag overrides the scene's `[render]` value.
 #[derive(Args, Clone)]
 pub struct StrategyArgs {
-    /// The integrator.
-    #[arg(long, value_parser = integrator_parser(), default_value = INTEGRATORS[0].name())]
-    pub integrator: IntegratorKind,
+    /// The integrator (default: wavefront, the fastest; with --resume, the file's).
+    #[arg(long, value_parser = integrator_parser())]
+    integrator: Option<IntegratorKind>,
     /// Direction sampling.
     #[arg(long, value_enum)]
     direction: Option<Direction>,
@@ -45,6 +51,17 @@ pub struct StrategyArgs {
     /// Maximum path segments (1 = emitters only, 2 = plus direct light).
     #[arg(long)]
     max_depth: Option<u32>,
+    /// Pixel reconstruction with the scene's filter: `splat` each sample into every pixel under
+    /// the filter (default; Mitsuba's film) or `importance`-sample the filter (one pixel per
+    /// sample; tent and box, a Gaussian is splatted).
+    #[arg(long, value_enum)]
+    reconstruction: Option<ReconstructionArg>,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum ReconstructionArg {
+    Splat,
+    Importance,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -78,8 +95,96 @@ enum Roulette {
 }
 
 impl StrategyArgs {
-    /// The strategy: the scene's `[render]` defaults, overridden by the flags given.
-    pub fn strategy(&self, scene_defaults: &radiant_scene::RenderDefaults) -> Strategy {
+    /// The integrator named by `--integrator`, else the default (the wavefront).
+    pub fn integrator(&self) -> IntegratorKind {
+        self.integrator.unwrap_or_default()
+    }
+
+    /// These flags for a resume of `file`, whose metadata is `stored`: each flag not given takes
+    /// the file's value (its integrator, and the choices its strategy text records), so a resume
+    /// needs no flag repeated. A flag given that disagrees with the file is refused afterwards
+    /// by [`crate::identity::check_resumable`], which compares the whole strategy text.
+    pub fn resumed(&self, file: &Path, stored: &RenderMetadata) -> Result<Self, String> {
+        let unreadable = || {
+            format!(
+                "{}: cannot read the integrator {:?} and strategy {:?} it records",
+                file.display(),
+                stored.integrator,
+                stored.strategy
+            )
+        };
+        let integrator = match self.integrator {
+            Some(k) => k,
+            None => integrator_named(&stored.integrator).ok_or_else(unreadable)?,
+        };
+        // `strategy_text`: the label's words (snake case of the same variant names the flags'
+        // values spell in kebab case), then `;max_depth=N;...`.
+        let mut parts = stored.strategy.split(';');
+        let words: Vec<String> = parts
+            .next()
+            .unwrap_or_default()
+            .split('+')
+            .map(|w| w.replace('_', "-"))
+            .collect();
+        let rest: Vec<&str> = parts.collect();
+        let max_depth = rest
+            .iter()
+            .find_map(|p| p.strip_prefix("max_depth="))
+            .and_then(|n| n.parse().ok());
+        // `strategy_text` appends `reconstruction=Importance` only for filter importance sampling.
+        let reconstruction = if rest.contains(&"reconstruction=Importance") {
+            ReconstructionArg::Importance
+        } else {
+            ReconstructionArg::Splat
+        };
+        let [direction, direct, select, rr] = words.as_slice() else {
+            return Err(unreadable());
+        };
+        let (Some(direction), Some(direct), Some(select), Some(rr), Some(max_depth)) = (
+            parse_value(direction),
+            parse_value(direct),
+            parse_value(select),
+            parse_value(rr),
+            max_depth,
+        ) else {
+            return Err(unreadable());
+        };
+        // recursive-v0 implies its direction and direct lighting and takes no flag for them.
+        let implied = integrator == IntegratorKind::RecursiveV0;
+        Ok(Self {
+            integrator: Some(integrator),
+            direction: self.direction.or((!implied).then_some(direction)),
+            direct: self.direct.or((!implied).then_some(direct)),
+            light_select: self.light_select.or((!implied).then_some(select)),
+            rr: self.rr.or(Some(rr)),
+            max_depth: self.max_depth.or(Some(max_depth)),
+            reconstruction: self.reconstruction.or(Some(reconstruction)),
+        })
+    }
+
+    /// The strategy: the scene's `[render]` defaults, overridden by the flags given, as the
+    /// integrator runs it. `recursive-v0` refuses the flags it would ignore.
+    pub fn strategy(
+        &self,
+        scene_defaults: &radiant_scene::RenderDefaults,
+    ) -> Result<Strategy, String> {
+        if self.integrator() == IntegratorKind::RecursiveV0 {
+            let ignored: Vec<&str> = [
+                ("--direction", self.direction.is_some()),
+                ("--direct", self.direct.is_some()),
+                ("--light-select", self.light_select.is_some()),
+            ]
+            .into_iter()
+            .filter_map(|(flag, given)| given.then_some(flag))
+            .collect();
+            if !ignored.is_empty() {
+                return Err(format!(
+                    "--integrator recursive-v0 samples uniform directions without light sampling \
+                     and does not take {}",
+                    ignored.join(", ")
+                ));
+            }
+        }
         let mut s = Strategy::from_scene(scene_defaults);
         if let Some(d) = self.direction {
             s.direction = match d {
@@ -114,21 +219,43 @@ impl StrategyArgs {
         if let Some(d) = self.max_depth {
             s.max_depth = d;
         }
-        s
+        if let Some(r) = self.reconstruction {
+            s.reconstruction = match r {
+                ReconstructionArg::Splat => Reconstruction::Splat,
+                ReconstructionArg::Importance => Reconstruction::Importance,
+            };
+        }
+        Ok(match self.integrator() {
+            IntegratorKind::RecursiveV0 => {
+                radiant_render::integrators::recursive_v0::strategy_run(&s)
+            }
+            IntegratorKind::Loop | IntegratorKind::Wavefront => s,
+        })
     }
 }
 
+/// The flag value `word` names (a value as `--help` lists it).
+fn parse_value<T: ValueEnum>(word: &str) -> Option<T> {
+    T::from_str(word, false).ok()
+}
+
 /// Every choice of the strategy as text, e.g.
-/// `bsdf+mis_balance+power+reflectance;max_depth=64;rr_start_depth=5;pixel_filter=Box`: two
-/// renders may be resumed or merged only if these agree.
+/// `bsdf+mis_balance+power+reflectance;max_depth=64;rr_start_depth=5;pixel_filter=Box`, with
+/// `;reconstruction=Importance` appended when the film filter is not the pixel filter itself
+/// (filter importance sampling of a tent): two renders may be resumed or merged only if these
+/// agree.
 pub fn strategy_text(s: &Strategy) -> String {
-    format!(
+    let mut text = format!(
         "{};max_depth={};rr_start_depth={};pixel_filter={:?}",
         s.label(),
         s.max_depth,
         s.rr_start_depth,
         s.pixel_filter
-    )
+    );
+    if s.film_filter() != s.pixel_filter {
+        text.push_str(";reconstruction=Importance");
+    }
+    text
 }
 
 #[cfg(test)]

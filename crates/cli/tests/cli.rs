@@ -212,6 +212,125 @@ fn a_resume_in_two_halves_is_bit_identical_to_a_straight_render() {
     assert_ne!(read_film_exr(&half).unwrap().0, a);
 }
 
+/// `--resume FILE` alone continues the render the file records: its size, integrator, strategy
+/// and seed (none repeated here), bit-identical to a straight render with those flags; a flag
+/// that disagrees with the file is still refused.
+#[test]
+fn a_resume_takes_size_integrator_strategy_and_seed_from_the_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let (straight, half) = (dir.path().join("straight.exr"), dir.path().join("half.exr"));
+    let flags = [
+        "--seed",
+        "7",
+        "--integrator",
+        "wavefront",
+        "--direct",
+        "light",
+        "--max-depth",
+        "3",
+    ];
+    render_ok("24x20", &straight, &[&["--spp", "8"][..], &flags].concat());
+    render_ok("24x20", &half, &[&["--spp", "4"][..], &flags].concat());
+    let scene = cornell();
+    let resume = |extra: &[&str]| {
+        let mut args = vec![
+            "render",
+            &scene,
+            "--quiet",
+            "--spp",
+            "8",
+            "--resume",
+            half.to_str().unwrap(),
+        ];
+        args.extend_from_slice(extra);
+        radiant(&args)
+    };
+    assert_one_line_error(&resume(&["--resolution", "20x24"]), "half.exr");
+    assert_one_line_error(&resume(&["--integrator", "loop"]), "integrator");
+    assert_one_line_error(&resume(&["--max-depth", "4"]), "strategy");
+    let out = resume(&[]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let (a, meta_a) = read_film_exr(&straight).unwrap();
+    let (b, meta_b) = read_film_exr(&half).unwrap();
+    assert_eq!((b.width(), b.height()), (24, 20));
+    assert_eq!(meta_a, meta_b);
+    assert_eq!(a, b);
+}
+
+#[test]
+fn a_splatted_xml_render_resumes_bit_identically_and_importance_is_a_flag() {
+    let xml = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../tests/scenes/mitsuba-xml/diffuse.xml")
+        .to_str()
+        .unwrap()
+        .to_owned();
+    let dir = tempfile::tempdir().unwrap();
+    let path = |name: &str| dir.path().join(name);
+    let seed = ["--seed", "3"];
+    render_scene_ok(
+        &xml,
+        "20x18",
+        &path("straight.exr"),
+        &[&["--spp", "6"][..], &seed].concat(),
+    );
+    render_scene_ok(
+        &xml,
+        "20x18",
+        &path("half.exr"),
+        &[&["--spp", "3"][..], &seed].concat(),
+    );
+    let half = path("half.exr");
+    render_scene_ok(
+        &xml,
+        "20x18",
+        &path("resumed.exr"),
+        &["--spp", "6", "--resume", half.to_str().unwrap()],
+    );
+    let (a, meta) = read_film_exr(&path("straight.exr")).unwrap();
+    assert_eq!(read_film_exr(&path("resumed.exr")).unwrap().0, a);
+    assert_eq!(
+        std::fs::read(path("straight.exr")).unwrap(),
+        std::fs::read(path("resumed.exr")).unwrap()
+    );
+    // Splatted: the weight sums are not the sample counts.
+    assert!(
+        a.weight_sums()
+            .iter()
+            .zip(a.sample_counts())
+            .any(|(&w, &n)| w != f64::from(n))
+    );
+    render_scene_ok(
+        &xml,
+        "20x18",
+        &path("fis.exr"),
+        &[&["--spp", "6", "--reconstruction", "importance"][..], &seed].concat(),
+    );
+    let (b, fis_meta) = read_film_exr(&path("fis.exr")).unwrap();
+    assert_ne!(b, a);
+    assert_ne!(fis_meta.strategy, meta.strategy);
+    // A resume across reconstructions is refused (another strategy).
+    let out = radiant(&[
+        "render",
+        &xml,
+        "--resolution",
+        "20x18",
+        "--quiet",
+        "--spp",
+        "8",
+        "--reconstruction",
+        "importance",
+        "--resume",
+        half.to_str().unwrap(),
+        "--out",
+        path("mixed.exr").to_str().unwrap(),
+    ]);
+    assert!(!out.status.success());
+}
+
 /// Per-pixel relative squared errors (a − r)² / (r² + 0.01), averaged over channels.
 fn relative_errors(test: &Path, reference: &Path) -> Vec<f64> {
     let (a, _) = read_exr(test).unwrap();
@@ -375,6 +494,43 @@ fn resuming_with_another_strategy_is_one_line() {
         ]),
         "strategy",
     );
+}
+
+/// `recursive-v0` samples uniform directions without light sampling: it refuses the flags it
+/// would ignore, and its EXR records the strategy it ran, not the scene's defaults.
+#[test]
+fn recursive_v0_refuses_the_flags_it_ignores_and_records_what_ran() {
+    let dir = tempfile::tempdir().unwrap();
+    let a = dir.path().join("a.exr");
+    let scene = cornell();
+    for flags in [["--direction", "bsdf"], ["--direct", "mis-power"]] {
+        let mut args = vec![
+            "render",
+            &scene,
+            "--resolution",
+            "8x8",
+            "--spp",
+            "1",
+            "--integrator",
+            "recursive-v0",
+            "--out",
+            a.to_str().unwrap(),
+        ];
+        args.extend_from_slice(&flags);
+        assert_one_line_error(&radiant(&args), flags[0]);
+        assert!(!a.exists(), "{flags:?} wrote {}", a.display());
+    }
+    render_ok("8x8", &a, &["--spp", "1", "--integrator", "recursive-v0"]);
+    let (_, meta) = read_film_exr(&a).unwrap();
+    assert_eq!(meta.integrator, "recursive-v0");
+    assert!(
+        meta.strategy.starts_with("uniform+none+"),
+        "{}",
+        meta.strategy
+    );
+    // The same flags are taken by the loop, and recorded.
+    render_ok("8x8", &a, &["--spp", "1", "--direction", "bsdf"]);
+    assert!(read_film_exr(&a).unwrap().1.strategy.starts_with("bsdf+"));
 }
 
 #[cfg(unix)]

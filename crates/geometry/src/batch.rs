@@ -10,9 +10,8 @@ use crate::{Bvh, Hit, Ray};
 
 thread_local! {
     /// Each thread's tile buffer, reused by every batch call on that thread (the calls are not
-    /// reentrant, so the borrow never fails). A fresh tile per call meant zeroing its ~8 KB of
-    /// columns each time: about 900 instructions a call, 4 % of the wavefront integrator's
-    /// instructions on veach-mis, whose calls trace at most 64 rays.
+    /// reentrant, so the borrow never fails). A fresh tile per call would zero its ~8 KB of
+    /// columns each time, a cost that small batches (the wavefront's) do not amortise.
     static TILE_BUFFER: RefCell<RayTile> = RefCell::new(RayTile::new());
 }
 
@@ -135,7 +134,7 @@ pub struct HitBatch {
 
 impl HitBatch {
     /// The triangle id that marks a miss.
-    pub const MISS: u32 = u32::MAX;
+    pub const MISS: u32 = crate::ray::MISS;
 
     /// Number of entries.
     pub fn len(&self) -> usize {
@@ -208,10 +207,20 @@ impl Bvh {
         let (id, u, v) = (&mut id[..n], &mut u[..n], &mut v[..n]);
         let scale = self.scale;
         let mut found: [Option<Hit>; TILE] = [None; TILE];
+        let mut spheres: [Option<Hit>; TILE] = [None; TILE];
         TILE_BUFFER.with_borrow_mut(|tile| {
             for start in (0..n).step_by(TILE) {
                 let k = TILE.min(n - start);
                 self.load_tile(rays, first + start, k, tile);
+                if !self.spheres.is_empty() {
+                    // As `Bvh::intersect`: spheres first, then the walk up to the nearest.
+                    for (j, sphere) in spheres[..k].iter_mut().enumerate() {
+                        *sphere = self.closest_sphere(&rays.get(first + start + j));
+                        if let Some(s) = sphere {
+                            tile.rays.tmax[j] = s.t * scale;
+                        }
+                    }
+                }
                 self.dispatch
                     .closest_tile(&self.nodes, &self.triangles, tile, &mut found);
                 for (j, hit) in found[..k].iter().enumerate() {
@@ -219,6 +228,7 @@ impl Bvh {
                         t: h.t / scale,
                         ..h
                     });
+                    let hit = hit.or(spheres[j]);
                     let i = start + j;
                     store(hit, &mut t[i], &mut id[i], &mut u[i], &mut v[i]);
                 }
@@ -293,6 +303,13 @@ impl Bvh {
                 *word = self
                     .dispatch
                     .occluded_tile(&self.nodes, &self.triangles, tile);
+                if !self.spheres.is_empty() {
+                    for j in 0..k {
+                        if self.sphere_occludes(&rays.get(start + j)) {
+                            *word |= 1 << j;
+                        }
+                    }
+                }
             }
         });
     }
@@ -389,12 +406,21 @@ mod tests {
         let mut scalar = bvh.clone();
         assert!(scalar.set_kernel(crate::Kernel::Scalar));
         builds.push(scalar);
+        let mut ran = vec![format!("default {:?}", bvh.dispatch), "Scalar".to_string()];
         #[cfg(target_arch = "x86_64")]
         if let Dispatch::Avx2(k) = bvh.dispatch {
-            let mut plain = bvh.clone();
-            plain.dispatch = Dispatch::Avx2(k.without_avx512());
-            builds.push(plain);
+            if k.has_avx512() {
+                let mut plain = bvh.clone();
+                plain.dispatch = Dispatch::Avx2(k.without_avx512());
+                builds.push(plain);
+                ran.push("the AVX2-only build".to_string());
+            } else {
+                println!("the AVX-512 build: SKIPPED, this CPU lacks AVX-512F/VL");
+            }
+        } else {
+            println!("the AVX2 builds: SKIPPED, this CPU lacks AVX2");
         }
+        println!("batch kernels compared: {}", ran.join(", "));
         let bits = |b: &Bvh| {
             let mut hits = HitBatch::default();
             b.intersect_batch(&rays, &mut hits);

@@ -71,6 +71,7 @@ impl Bvh {
                 depth: 0,
                 scale,
                 dispatch,
+                spheres: Vec::new(),
             });
         }
         let obvhs_tris: Vec<obvhs::triangle::Triangle> = kept
@@ -103,6 +104,7 @@ impl Bvh {
             depth: flat.depth,
             scale,
             dispatch,
+            spheres: Vec::new(),
         })
     }
 }
@@ -135,7 +137,8 @@ fn validate(positions: &[Vec3], indices: &[[u32; 3]]) -> Result<(), BuildError> 
         return Err(BuildError::NonFiniteVertex { vertex });
     }
 
-    if u32::try_from(indices.len()).is_err() {
+    // Ids from `SPHERE_ID` up name spheres.
+    if indices.len() >= crate::sphere::SPHERE_ID as usize {
         return Err(BuildError::TooManyTriangles {
             count: indices.len(),
         });

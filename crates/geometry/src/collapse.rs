@@ -8,8 +8,8 @@ pub enum WideCollapse {
     /// Radiant's own collapse of obvhs's binary PLOC tree: each wide node opens the child of
     /// largest surface area until it has eight lanes, as Embree's wide builders do (Wald et al.
     /// 2014), then splits leaves into the lanes left over. Fewer and fuller nodes than
-    /// `ObvhsCwbvh` (terrain1m: 54 k nodes against 76 k) and 5–13 % faster traversal
-    /// (docs/benchmarks.md, "Own 8-wide collapse of the PLOC tree").
+    /// `ObvhsCwbvh`, and the default because it traced faster (docs/benchmarks-history.md,
+    /// "Own 8-wide collapse of the PLOC tree").
     #[default]
     LargestArea,
     /// obvhs's compressed wide BVH (its SAH-driven collapse, Ylitie et al. 2017, whose leaves

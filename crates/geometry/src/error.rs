@@ -19,7 +19,16 @@ pub enum BuildError {
         /// Number of vertices given.
         vertex_count: usize,
     },
-    /// More triangles than a `u32` triangle id can name.
+    /// A sphere whose centre is not finite or whose radius is not finite and positive.
+    InvalidSphere {
+        /// Index of the offending sphere in the caller's slice.
+        sphere: usize,
+        /// Its centre.
+        center: [f32; 3],
+        /// Its radius.
+        radius: f32,
+    },
+    /// More triangles (or spheres) than an id below (or from) `SPHERE_ID` can name.
     TooManyTriangles {
         /// Number of triangles given.
         count: usize,
@@ -47,8 +56,16 @@ impl fmt::Display for BuildError {
                 f,
                 "triangle {triangle} refers to vertex {index}, but there are only {vertex_count} vertices"
             ),
+            Self::InvalidSphere {
+                sphere,
+                center,
+                radius,
+            } => write!(
+                f,
+                "sphere {sphere} (centre {center:?}, radius {radius}) needs a finite centre and a finite radius > 0"
+            ),
             Self::TooManyTriangles { count } => {
-                write!(f, "{count} triangles do not fit in a u32 triangle id")
+                write!(f, "{count} primitives do not fit in a 31-bit id")
             }
             Self::TooDeep { depth, max } => write!(
                 f,

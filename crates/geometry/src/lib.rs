@@ -11,6 +11,9 @@
 //!   children of a node, and the triangles of a leaf, in one step; chosen at run time
 //!   ([`Kernel`]) and bit-identical.
 //! - The triangle test is watertight (Woop, Benthin and Wald 2013, [`triangle`]).
+//! - Analytic [`Sphere`]s ([`Bvh::with_spheres`]): an f64 quadratic without cancellation and
+//!   an error-bounded, re-projected hit point ([`Sphere::hit_point`], pbrt-v4 §6.2, §6.8);
+//!   the same queries find the closest of both kinds, sphere hits tagged with [`SPHERE_ID`].
 //! - Queries: [`Bvh::intersect`], [`Bvh::occluded`], and SoA streams ([`RayBatch`],
 //!   [`HitBatch`]) with sequential and rayon variants.
 //! - [`offset_ray_origin_with_error`] and [`shadow_ray_with_error`] start secondary rays
@@ -44,7 +47,7 @@ mod offset;
 mod preset;
 mod ray;
 mod soa;
-mod stream;
+mod sphere;
 mod traverse;
 pub mod triangle;
 
@@ -60,7 +63,7 @@ pub use offset::{
     offset_ray_origin_with_error, shadow_ray, shadow_ray_with_error, triangle_test_error,
 };
 pub use preset::BuildPreset;
-pub use ray::{Hit, Ray};
+pub use ray::{Hit, Ray, sphere_of};
 pub use soa::TriangleSoA;
-pub use stream::PACKET;
+pub use sphere::{SPHERE_ID, Sphere, SpherePoint};
 pub use traverse::{Kernel, MAX_DEPTH};

@@ -56,18 +56,46 @@ impl Ray {
     }
 }
 
-/// The closest intersection of a ray with the mesh.
+/// The triangle id that marks a miss: [`HitBatch::MISS`](crate::HitBatch::MISS), defined here,
+/// beside [`Hit`], so the traversal's leaf code and the batches both read it from below.
+pub(crate) const MISS: u32 = u32::MAX;
+
+/// Hit ids with this bit set name spheres: `SPHERE_ID | k` is sphere `k` in the order given to
+/// [`Bvh::with_spheres`](crate::Bvh::with_spheres); ids below it are triangles (see
+/// [`Hit::sphere`](crate::Hit::sphere)).
+pub const SPHERE_ID: u32 = 1 << 31;
+
+/// The closest intersection of a ray with the mesh or a sphere.
 ///
-/// The hit point is `(1 - u - v) * p0 + u * p1 + v * p2` for the triangle's vertices `p0, p1, p2`
-/// in the caller's index order.
+/// For a triangle (`triangle < SPHERE_ID`), the hit point is `(1 - u - v) * p0 + u * p1 + v * p2`
+/// for its vertices `p0, p1, p2` in the caller's index order. For sphere `k` the id is
+/// `SPHERE_ID | k` ([`Hit::sphere`]), `u = v = 0`, and the point is
+/// [`Sphere::hit_point`](crate::Sphere::hit_point) of the ray at `t`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Hit {
     /// Distance along the ray, in units of the direction's length.
     pub t: f32,
-    /// The triangle's index in the caller's `indices` slice.
+    /// The triangle's index in the caller's `indices` slice, or `SPHERE_ID | k` for sphere `k`.
     pub triangle: u32,
     /// Barycentric weight of the triangle's second vertex.
     pub u: f32,
     /// Barycentric weight of the triangle's third vertex.
     pub v: f32,
+}
+
+impl Hit {
+    /// The sphere hit (its index in the slice given to
+    /// [`Bvh::with_spheres`](crate::Bvh::with_spheres)), or `None` for a triangle.
+    #[inline(always)]
+    pub fn sphere(&self) -> Option<u32> {
+        sphere_of(self.triangle)
+    }
+}
+
+/// The sphere a hit id names (`SPHERE_ID | k` gives `k`), `None` for a triangle id (and for
+/// [`HitBatch::MISS`](crate::HitBatch::MISS), whose bit pattern is not a sphere's either:
+/// sphere indices stay below `SPHERE_ID − 1`).
+#[inline(always)]
+pub fn sphere_of(id: u32) -> Option<u32> {
+    (id & SPHERE_ID != 0 && id != u32::MAX).then_some(id & !SPHERE_ID)
 }

@@ -2,10 +2,12 @@
 
 use glam::Vec3;
 
-use crate::flatten::HOLE;
-
 /// Slots per block: one AVX2 register of f32 lanes.
 pub const BLOCK: usize = 8;
+
+/// Padding slot marker in the flattened tree's leaf order (`crate::flatten::Flat::order`) and
+/// so in the order [`TriangleSoA`] gathers.
+pub(crate) const HOLE: u32 = u32::MAX;
 
 /// Eight consecutive slots: nine 8-wide f32 columns (`p0.x, p0.y, p0.z, p1.x, …, p2.z`) and the
 /// caller ids. 320 bytes, aligned to a cache line: exactly five lines.

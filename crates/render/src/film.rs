@@ -1,26 +1,29 @@
-//! The film: per-pixel sample statistics of radiance estimates, and tiles of it.
+//! The film: per-pixel weighted sample statistics of radiance estimates.
 //!
 //! Units and conventions (the invariants of every [`Film`]):
-//! - every sample is a radiance estimate in linear RGB (the renderer's working space), one
-//!   path's contribution to one pixel, already weighted by its filter (filter importance
-//!   sampling, see [`crate::pixel_filter`]: every sample has weight 1);
+//! - every sample is a radiance estimate L in linear RGB (the renderer's working space), one
+//!   path's contribution, added to a pixel with a filter weight w ≥ 0 (see
+//!   [`crate::pixel_filter`]: w = 1 to the sample's own pixel for the box filter and for filter
+//!   importance sampling; the filter's value at the offset from the pixel centre when splatting);
 //! - pixel (0, 0) is the top-left pixel; pixels are stored row-major, `index = y · width + x`;
-//! - per pixel the film keeps the f64 sum Σx and the f64 sum of squares Σx² of the accepted
-//!   samples, per channel, and their count n. The pixel estimate is the mean Σx / n; its
-//!   uncertainty is the unbiased sample variance divided by n (see [`Film::variance_of_mean`]);
-//! - a sample with any NaN or infinite channel is *rejected*: it is counted in
-//!   [`Film::total_rejected`] and never added to any sum or to n, so the mean is over the finite
-//!   samples only. A correct integrator rejects none; the count is reported, never hidden;
+//! - per pixel the film keeps, in f64, over the accepted contributions: Σw, Σw², and per
+//!   channel Σw·L, Σ(w·L)² and Σw²·L; and n, the accepted samples *taken in* the pixel (its
+//!   spp, whatever pixels they were splatted into). The pixel estimate is the ratio
+//!   R = Σw·L / Σw; its uncertainty is the delta-method variance of that ratio (see
+//!   [`Film::variance_of_mean`]). With every w = 1 these are the plain mean Σx / n and the
+//!   unbiased sample variance over n;
+//! - a sample with any NaN or infinite channel is *rejected*: it is counted once in
+//!   [`Film::total_rejected`] and never added to any sum or to n. A correct integrator rejects
+//!   none; the count is reported, never hidden;
 //! - sample counts are `u32` per pixel: at most 2³² − 1 samples per pixel (beyond any render).
 //!
-//! # Tiles and determinism
-//! A render is split into fixed tiles ([`tile_grid`], row-major order). Each worker fills a
-//! [`FilmTile`] (a small [`Film`] with an offset) and the caller merges the tiles into the full
-//! film with [`Film::merge_tile`] **in tile order**. For disjoint tiles every pixel receives
-//! exactly one addition `0 + tile value`, so the result is bit-identical whatever the order or
-//! thread count. Merging overlapping contributions (several passes, a resumed render) adds f64
-//! sums, which is deterministic given a fixed merge order (f64 addition is commutative but not
-//! associative: merge passes in a fixed order, e.g. by pass index).
+//! # Order and determinism
+//! f64 addition is not associative, so the bits depend on the order of additions. Every pixel
+//! adds its contributions in one fixed order: by sample index, then by the source pixel the
+//! sample was taken in, row-major ([`crate::splat`]). That order depends neither on the thread
+//! count nor on how the samples are split into passes, so a render in passes, or resumed from
+//! its exact moments, equals a straight render bit for bit. Merging films ([`Film::merge`]) adds
+//! the sums in the order the films are given.
 
 use crate::output::RgbImage;
 use glam::{DVec3, Vec3};
@@ -116,18 +119,157 @@ pub fn tile_grid(width: u32, height: u32, tile_size: u32) -> Vec<TileBounds> {
     tiles
 }
 
+/// The exact per-pixel moments of a film, row-major columns (see the module docs): what an EXR
+/// stores for a lossless resume or merge.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct FilmMoments {
+    /// Σw.
+    pub weight: Vec<f64>,
+    /// Σw².
+    pub weight_sq: Vec<f64>,
+    /// Σw·L per channel.
+    pub sum: Vec<DVec3>,
+    /// Σ(w·L)² per channel.
+    pub sum_of_squares: Vec<DVec3>,
+    /// Σw²·L per channel.
+    pub weight_sq_sum: Vec<DVec3>,
+    /// n: accepted samples taken in the pixel.
+    pub sample_count: Vec<u32>,
+}
+
+impl FilmMoments {
+    /// Zero moments for `pixels` pixels.
+    fn zeros(pixels: usize) -> Self {
+        Self {
+            weight: vec![0.0; pixels],
+            weight_sq: vec![0.0; pixels],
+            sum: vec![DVec3::ZERO; pixels],
+            sum_of_squares: vec![DVec3::ZERO; pixels],
+            weight_sq_sum: vec![DVec3::ZERO; pixels],
+            sample_count: vec![0; pixels],
+        }
+    }
+
+    /// The moments of unit-weight samples given Σx, Σx² and n (w = 1: Σw = Σw² = n and
+    /// Σw²L = Σx), as a film of the box filter or filter importance sampling holds them.
+    pub fn unit_weight(
+        sum: Vec<DVec3>,
+        sum_of_squares: Vec<DVec3>,
+        sample_count: Vec<u32>,
+    ) -> Self {
+        let weight: Vec<f64> = sample_count.iter().map(|&n| f64::from(n)).collect();
+        Self {
+            weight_sq: weight.clone(),
+            weight,
+            weight_sq_sum: sum.clone(),
+            sum,
+            sum_of_squares,
+            sample_count,
+        }
+    }
+
+    fn lengths(&self) -> [usize; 6] {
+        [
+            self.weight.len(),
+            self.weight_sq.len(),
+            self.sum.len(),
+            self.sum_of_squares.len(),
+            self.weight_sq_sum.len(),
+            self.sample_count.len(),
+        ]
+    }
+
+    /// Adds contribution w·`value` to pixel `i`.
+    #[inline(always)]
+    pub(crate) fn add(&mut self, i: usize, w: f64, value: DVec3) {
+        accumulate(
+            [&mut self.weight[i], &mut self.weight_sq[i]],
+            [
+                &mut self.sum[i],
+                &mut self.sum_of_squares[i],
+                &mut self.weight_sq_sum[i],
+            ],
+            w,
+            value,
+        );
+    }
+
+    /// The moments of pixel `i`.
+    #[inline]
+    fn pixel(&self, i: usize) -> PixelMoments {
+        PixelMoments {
+            weight: self.weight[i],
+            weight_sq: self.weight_sq[i],
+            sum: self.sum[i],
+            sum_of_squares: self.sum_of_squares[i],
+            weight_sq_sum: self.weight_sq_sum[i],
+        }
+    }
+}
+
+/// Adds contribution w·`value` to one pixel's moments: Σw, Σw² and Σw·L, Σ(w·L)², Σw²·L.
+#[inline(always)]
+fn accumulate(
+    [weight, weight_sq]: [&mut f64; 2],
+    [sum, squares, weight_sq_sum]: [&mut DVec3; 3],
+    w: f64,
+    value: DVec3,
+) {
+    let wl = w * value;
+    *weight += w;
+    *weight_sq += w * w;
+    *sum += wl;
+    *squares += wl * wl;
+    *weight_sq_sum += w * wl;
+}
+
+/// One pixel's weighted moments (see [`FilmMoments`]).
+#[derive(Debug, Clone, Copy)]
+struct PixelMoments {
+    weight: f64,
+    weight_sq: f64,
+    sum: DVec3,
+    sum_of_squares: DVec3,
+    weight_sq_sum: DVec3,
+}
+
+impl PixelMoments {
+    /// R = Σw·L / Σw, or 0 for Σw = 0.
+    #[inline]
+    fn mean(&self) -> DVec3 {
+        if self.weight == 0.0 {
+            DVec3::ZERO
+        } else {
+            self.sum / self.weight
+        }
+    }
+
+    /// The delta-method variance of the ratio R = Σw·L / Σw (Cochran 1977, *Sampling
+    /// Techniques* §6.3, with Kish's effective sample size n_eff = (Σw)²/Σw² for n):
+    /// V = n_eff/(n_eff − 1) · Σw²(L − R)² / (Σw)² = (Σw²L² − 2R·Σw²L + R²·Σw²) / ((Σw)² − Σw²).
+    /// With every w = 1 it is (Σx² − (Σx)²/n) / (n(n − 1)), the unbiased sample variance over n.
+    /// `None` where (Σw)² ≤ Σw² (one contribution or none: undefined). Rounding below 0 is
+    /// clamped to 0; the one-pass form loses about log10(mean² / s²) digits to cancellation
+    /// (Chan, Golub & LeVeque 1983), harmless for radiance.
+    #[inline]
+    fn variance_of_mean(&self) -> Option<DVec3> {
+        let denominator = self.weight * self.weight - self.weight_sq;
+        if !(denominator > 0.0) {
+            return None;
+        }
+        let r = self.mean();
+        let spread = self.sum_of_squares - 2.0 * r * self.weight_sq_sum + r * r * self.weight_sq;
+        Some(spread.max(DVec3::ZERO) / denominator)
+    }
+}
+
 /// Per-pixel sample statistics of a `width × height` image (see the module docs for units and
-/// invariants). Columns are row-major, one entry per pixel.
+/// invariants).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Film {
     width: u32,
     height: u32,
-    /// Σx per pixel and channel, over accepted samples (radiance, linear RGB).
-    sum: Vec<DVec3>,
-    /// Σx² per pixel and channel, over accepted samples.
-    sum_of_squares: Vec<DVec3>,
-    /// n: accepted samples per pixel.
-    sample_count: Vec<u32>,
+    moments: FilmMoments,
     /// Samples rejected for a NaN or infinite channel, over the whole film.
     rejected: u64,
 }
@@ -139,19 +281,17 @@ impl Film {
         Self {
             width,
             height,
-            sum: vec![DVec3::ZERO; pixels],
-            sum_of_squares: vec![DVec3::ZERO; pixels],
-            sample_count: vec![0; pixels],
+            moments: FilmMoments::zeros(pixels),
             rejected: 0,
         }
     }
 
-    /// A film rebuilt from stored per-pixel statistics (a Radiant EXR, for resume and merge):
+    /// A film rebuilt from stored per-pixel statistics (a Radiant EXR without exact moments):
     /// the mean, the variance of the mean and the sample count of each pixel, and the film's
-    /// rejected total. The moments are recovered as Σx = n·mean and
-    /// Σx² = s²·(n − 1) + (Σx)²/n with s² = n · variance_of_mean (the inverse of
-    /// [`Film::variance_of_mean`]); for n ≤ 1 the variance is ignored (Σx² = (Σx)²/n exactly).
-    /// Non-finite variances of pixels with n ≥ 2 are taken as 0.
+    /// rejected total. Each pixel is taken as n unit-weight samples with that mean and variance:
+    /// Σx = n·mean and Σx² = s²·(n − 1) + (Σx)²/n with s² = n · variance_of_mean (the inverse of
+    /// [`Film::variance_of_mean`] for w = 1); for n ≤ 1 the variance is ignored. A merge of such
+    /// films weights pixels by n rather than by Σw. Non-finite variances are taken as 0.
     pub fn from_pixel_statistics(
         width: u32,
         height: u32,
@@ -166,14 +306,9 @@ impl Film {
                 return Err(FilmError::ColumnLength { expected, got });
             }
         }
-        let mut film = Self::new(width, height);
-        film.rejected = rejected;
-        for (i, ((&m, &v), &n)) in mean
-            .iter()
-            .zip(variance_of_mean)
-            .zip(sample_count)
-            .enumerate()
-        {
+        let mut sums = Vec::with_capacity(expected);
+        let mut squares = Vec::with_capacity(expected);
+        for ((&m, &v), &n) in mean.iter().zip(variance_of_mean).zip(sample_count) {
             let count = f64::from(n);
             let sum = m.as_dvec3() * count;
             let square_of_sum_over_n = if n == 0 {
@@ -188,26 +323,27 @@ impl Film {
             } else {
                 DVec3::ZERO
             };
-            film.sum[i] = sum;
-            film.sum_of_squares[i] = spread + square_of_sum_over_n;
-            film.sample_count[i] = n;
+            sums.push(sum);
+            squares.push(spread + square_of_sum_over_n);
         }
-        Ok(film)
+        Self::from_moments(
+            width,
+            height,
+            FilmMoments::unit_weight(sums, squares, sample_count.to_vec()),
+            rejected,
+        )
     }
 
-    /// A film from its exact per-pixel moments (Σx, Σx², n, as [`Film::sums`],
-    /// [`Film::sums_of_squares`] and [`Film::sample_counts`] give them) and its rejected total:
-    /// the lossless inverse of those accessors, for a resume that continues bit for bit.
+    /// A film from its exact per-pixel moments (as [`Film::moments`] gives them) and its
+    /// rejected total: the lossless inverse, for a resume that continues bit for bit.
     pub fn from_moments(
         width: u32,
         height: u32,
-        sum: Vec<DVec3>,
-        sum_of_squares: Vec<DVec3>,
-        sample_count: Vec<u32>,
+        moments: FilmMoments,
         rejected: u64,
     ) -> Result<Self, FilmError> {
         let expected = width as usize * height as usize;
-        for got in [sum.len(), sum_of_squares.len(), sample_count.len()] {
+        for got in moments.lengths() {
             if got != expected {
                 return Err(FilmError::ColumnLength { expected, got });
             }
@@ -215,42 +351,32 @@ impl Film {
         Ok(Self {
             width,
             height,
-            sum,
-            sum_of_squares,
-            sample_count,
+            moments,
             rejected,
         })
     }
 
-    /// Σx per pixel (row-major, accepted samples only).
+    /// The exact per-pixel moments.
+    pub fn moments(&self) -> &FilmMoments {
+        &self.moments
+    }
+
+    /// Σw·L per pixel (row-major, accepted samples only; Σx for unit weights).
     pub fn sums(&self) -> &[DVec3] {
-        &self.sum
+        &self.moments.sum
     }
 
-    /// Σx² per pixel (row-major, accepted samples only).
+    /// Σ(w·L)² per pixel (row-major, accepted samples only).
     pub fn sums_of_squares(&self) -> &[DVec3] {
-        &self.sum_of_squares
+        &self.moments.sum_of_squares
     }
 
-    /// A tile covering `bounds` that starts from this film's statistics there (its rejected
-    /// count starts at 0: rejections are counted per film, not per pixel). Adding samples to it
-    /// and merging it into an empty film continues this film's sums exactly.
-    pub fn tile_of(&self, bounds: TileBounds) -> Result<FilmTile, FilmError> {
-        let mut tile = self.new_tile(bounds)?;
-        for row in 0..bounds.height {
-            let src = self.index(bounds.x, bounds.y + row);
-            let dst = row as usize * bounds.width as usize;
-            let n = bounds.width as usize;
-            tile.film.sum[dst..dst + n].copy_from_slice(&self.sum[src..src + n]);
-            tile.film.sum_of_squares[dst..dst + n]
-                .copy_from_slice(&self.sum_of_squares[src..src + n]);
-            tile.film.sample_count[dst..dst + n].copy_from_slice(&self.sample_count[src..src + n]);
-        }
-        Ok(tile)
+    /// Σw per pixel (row-major): n for unit weights.
+    pub fn weight_sums(&self) -> &[f64] {
+        &self.moments.weight
     }
 
-    /// Adds `count` to the rejected total (for a film rebuilt from tiles that started from a
-    /// film with rejections, see [`Film::tile_of`]).
+    /// Adds `count` to the rejected total.
     pub fn add_rejected(&mut self, count: u64) {
         self.rejected += count;
     }
@@ -267,7 +393,7 @@ impl Film {
 
     /// Number of pixels, width · height.
     pub fn pixel_count(&self) -> usize {
-        self.sample_count.len()
+        self.moments.sample_count.len()
     }
 
     /// The row-major index of pixel (x, y). Panics if it lies outside the film.
@@ -282,9 +408,10 @@ impl Film {
         y as usize * self.width as usize + x as usize
     }
 
-    /// Adds one radiance sample (linear RGB) to pixel (x, y). A sample with a NaN or infinite
-    /// channel is rejected: counted, not added. Returns whether the sample was accepted.
-    /// Panics if (x, y) lies outside the film (an integrator bug, not a data error).
+    /// Adds one radiance sample (linear RGB) taken in pixel (x, y) to that pixel alone with
+    /// weight 1 (the box filter). A sample with a NaN or infinite channel is rejected: counted,
+    /// not added. Returns whether the sample was accepted. Panics if (x, y) lies outside the
+    /// film (an integrator bug, not a data error).
     #[inline]
     pub fn add_sample(&mut self, x: u32, y: u32, radiance: Vec3) -> bool {
         let i = self.index(x, y);
@@ -292,15 +419,41 @@ impl Film {
             self.rejected += 1;
             return false;
         }
-        let value = radiance.as_dvec3();
-        self.sum[i] += value;
-        self.sum_of_squares[i] += value * value;
-        self.sample_count[i] += 1;
+        self.moments.add(i, 1.0, radiance.as_dvec3());
+        self.moments.sample_count[i] += 1;
         true
     }
 
-    /// Adds every statistic of `other` (same size) pixel by pixel: sums, sums of squares,
-    /// counts and the rejected total. See the module docs on merge order.
+    /// The film's rows split into bands of `rows` rows (the last may be shorter), top to
+    /// bottom, each mutably borrowable on its own thread ([`crate::splat`]).
+    pub(crate) fn bands_mut(&mut self, rows: u32) -> Vec<FilmBand<'_>> {
+        let width = self.width as usize;
+        let chunk = (rows.max(1) as usize * width).max(1);
+        let m = &mut self.moments;
+        m.weight
+            .chunks_mut(chunk)
+            .zip(m.weight_sq.chunks_mut(chunk))
+            .zip(m.sum.chunks_mut(chunk))
+            .zip(m.sum_of_squares.chunks_mut(chunk))
+            .zip(m.weight_sq_sum.chunks_mut(chunk))
+            .zip(m.sample_count.chunks_mut(chunk))
+            .enumerate()
+            .map(|(k, (((((w, w2), s), s2), t), n))| FilmBand {
+                y0: (k * rows.max(1) as usize) as u32,
+                width: self.width,
+                weight: w,
+                weight_sq: w2,
+                sum: s,
+                sum_of_squares: s2,
+                weight_sq_sum: t,
+                sample_count: n,
+                rejected: 0,
+            })
+            .collect()
+    }
+
+    /// Adds every statistic of `other` (same size) pixel by pixel: all moments, counts and the
+    /// rejected total. See the module docs on merge order.
     pub fn merge(&mut self, other: &Film) -> Result<(), FilmError> {
         if (self.width, self.height) != (other.width, other.height) {
             return Err(FilmError::SizeMismatch {
@@ -310,96 +463,52 @@ impl Film {
                 right_height: other.height,
             });
         }
-        for (a, b) in self.sum.iter_mut().zip(&other.sum) {
-            *a += *b;
+        let (a, b) = (&mut self.moments, &other.moments);
+        for (x, y) in a.weight.iter_mut().zip(&b.weight) {
+            *x += *y;
         }
-        for (a, b) in self.sum_of_squares.iter_mut().zip(&other.sum_of_squares) {
-            *a += *b;
+        for (x, y) in a.weight_sq.iter_mut().zip(&b.weight_sq) {
+            *x += *y;
         }
-        for (a, b) in self.sample_count.iter_mut().zip(&other.sample_count) {
-            *a += *b;
+        for (x, y) in a.sum.iter_mut().zip(&b.sum) {
+            *x += *y;
+        }
+        for (x, y) in a.sum_of_squares.iter_mut().zip(&b.sum_of_squares) {
+            *x += *y;
+        }
+        for (x, y) in a.weight_sq_sum.iter_mut().zip(&b.weight_sq_sum) {
+            *x += *y;
+        }
+        for (x, y) in a.sample_count.iter_mut().zip(&b.sample_count) {
+            *x += *y;
         }
         self.rejected += other.rejected;
         Ok(())
     }
 
-    /// An empty tile covering `bounds` of this film (the film itself is not changed).
-    pub fn new_tile(&self, bounds: TileBounds) -> Result<FilmTile, FilmError> {
-        self.check_bounds(bounds)?;
-        Ok(FilmTile {
-            bounds,
-            film: Film::new(bounds.width, bounds.height),
-        })
-    }
-
-    /// Adds a tile's statistics into this film at the tile's offset. Merge the tiles of one
-    /// pass in tile order ([`tile_grid`] order) for bit-identical results across thread counts.
-    pub fn merge_tile(&mut self, tile: &FilmTile) -> Result<(), FilmError> {
-        let bounds = tile.bounds;
-        self.check_bounds(bounds)?;
-        for row in 0..bounds.height {
-            let src = row as usize * bounds.width as usize;
-            let dst = self.index(bounds.x, bounds.y + row);
-            let n = bounds.width as usize;
-            for (a, b) in self.sum[dst..dst + n]
-                .iter_mut()
-                .zip(&tile.film.sum[src..src + n])
-            {
-                *a += *b;
-            }
-            for (a, b) in self.sum_of_squares[dst..dst + n]
-                .iter_mut()
-                .zip(&tile.film.sum_of_squares[src..src + n])
-            {
-                *a += *b;
-            }
-            for (a, b) in self.sample_count[dst..dst + n]
-                .iter_mut()
-                .zip(&tile.film.sample_count[src..src + n])
-            {
-                *a += *b;
-            }
-        }
-        self.rejected += tile.film.rejected;
-        Ok(())
-    }
-
-    fn check_bounds(&self, bounds: TileBounds) -> Result<(), FilmError> {
-        let inside = u64::from(bounds.x) + u64::from(bounds.width) <= u64::from(self.width)
-            && u64::from(bounds.y) + u64::from(bounds.height) <= u64::from(self.height);
-        if inside {
-            Ok(())
-        } else {
-            Err(FilmError::TileOutOfBounds {
-                x: bounds.x,
-                y: bounds.y,
-                width: bounds.width,
-                height: bounds.height,
-                film_width: self.width,
-                film_height: self.height,
-            })
-        }
-    }
-
-    /// Accepted samples at pixel (x, y).
+    /// Accepted samples taken in pixel (x, y).
     pub fn sample_count(&self, x: u32, y: u32) -> u32 {
-        self.sample_count[self.index(x, y)]
+        self.moments.sample_count[self.index(x, y)]
     }
 
     /// The per-pixel accepted sample counts, row-major.
     pub fn sample_counts(&self) -> &[u32] {
-        &self.sample_count
+        &self.moments.sample_count
     }
 
     /// Accepted samples over the whole film.
     pub fn total_samples(&self) -> u64 {
-        self.sample_count.iter().map(|&n| u64::from(n)).sum()
+        self.moments
+            .sample_count
+            .iter()
+            .map(|&n| u64::from(n))
+            .sum()
     }
 
     /// The fewest accepted samples of any pixel (the spp every pixel has reached; 0 for an
     /// empty film).
     pub fn min_samples_per_pixel(&self) -> u32 {
-        self.sample_count.iter().copied().min().unwrap_or(0)
+        self.moments.sample_count.iter().copied().min().unwrap_or(0)
     }
 
     /// Accepted samples per pixel averaged over the film (0 for a film without pixels).
@@ -416,31 +525,25 @@ impl Film {
         self.rejected
     }
 
-    /// The pixel estimate Σx / n (radiance, linear RGB); 0 for a pixel without samples.
+    /// The pixel estimate R = Σw·L / Σw (radiance, linear RGB; Σx / n for unit weights); 0 for
+    /// a pixel without contributions.
     pub fn mean(&self, x: u32, y: u32) -> DVec3 {
-        pixel_mean(
-            self.sum[self.index(x, y)],
-            self.sample_count[self.index(x, y)],
-        )
+        self.moments.pixel(self.index(x, y)).mean()
     }
 
-    /// The variance of the pixel estimate: the unbiased sample variance
-    /// s² = (Σx² − (Σx)²/n) / (n − 1) divided by n, per channel; `None` for n < 2, where it is
-    /// undefined. The one-pass formula from sums loses about log10(mean² / s²) of f64's 16
-    /// digits to cancellation (Chan, Golub & LeVeque 1983), harmless for radiance; rounding
-    /// below 0 is clamped to 0.
+    /// The variance of the pixel estimate: the delta-method variance of the ratio
+    /// Σw·L / Σw, V = (Σw²L² − 2R·Σw²L + R²·Σw²) / ((Σw)² − Σw²) (Cochran 1977 §6.3 with
+    /// Kish's n_eff = (Σw)²/Σw² for n), which for unit weights is the
+    /// unbiased sample variance s² = (Σx² − (Σx)²/n) / (n − 1) divided by n, per channel;
+    /// `None` where it is undefined (fewer than 2 samples for unit weights).
     pub fn variance_of_mean(&self, x: u32, y: u32) -> Option<DVec3> {
-        let i = self.index(x, y);
-        pixel_variance_of_mean(self.sum[i], self.sum_of_squares[i], self.sample_count[i])
+        self.moments.pixel(self.index(x, y)).variance_of_mean()
     }
 
     /// The image of pixel means in f32 (see [`Film::mean`]).
     pub fn mean_image(&self) -> RgbImage {
-        let pixels = self
-            .sum
-            .iter()
-            .zip(&self.sample_count)
-            .map(|(&sum, &n)| pixel_mean(sum, n).as_vec3())
+        let pixels = (0..self.pixel_count())
+            .map(|i| self.moments.pixel(i).mean().as_vec3())
             .collect();
         RgbImage {
             width: self.width,
@@ -450,14 +553,14 @@ impl Film {
     }
 
     /// The per-pixel variance of the mean in f32, row-major; `f32::INFINITY` in every channel of
-    /// pixels with fewer than 2 samples (their estimate is of unknown, unbounded uncertainty).
+    /// pixels where it is undefined (their estimate is of unknown, unbounded uncertainty).
     pub fn variance_of_mean_image(&self) -> Vec<Vec3> {
-        self.sum
-            .iter()
-            .zip(&self.sum_of_squares)
-            .zip(&self.sample_count)
-            .map(|((&sum, &squares), &n)| {
-                pixel_variance_of_mean(sum, squares, n).map_or(Vec3::INFINITY, |v| v.as_vec3())
+        (0..self.pixel_count())
+            .map(|i| {
+                self.moments
+                    .pixel(i)
+                    .variance_of_mean()
+                    .map_or(Vec3::INFINITY, |v| v.as_vec3())
             })
             .collect()
     }
@@ -468,26 +571,31 @@ impl Film {
         if self.pixel_count() == 0 {
             return DVec3::ZERO;
         }
-        let total: DVec3 = self
-            .sum
-            .iter()
-            .zip(&self.sample_count)
-            .map(|(&sum, &n)| pixel_mean(sum, n))
+        let total: DVec3 = (0..self.pixel_count())
+            .map(|i| self.moments.pixel(i).mean())
             .sum();
         total / self.pixel_count() as f64
     }
 
-    /// The standard error of [`Film::image_mean`] per channel, treating pixels as independent:
-    /// sqrt(Σ variance_of_mean) / pixel count. `None` if any pixel has fewer than 2 samples.
+    /// The standard error of [`Film::image_mean`] per channel:
+    /// sqrt(Σ_j variance_of_mean_j · n_eff_j / n_j) / pixel count, with n_eff_j = (Σw)²/Σw²
+    /// and n_j the samples taken in pixel j. For unit weights n_eff = n and this treats pixels
+    /// as independent. A splatted sample adds to several pixels, so their errors are positively
+    /// correlated; to first order the image mean is then the plain mean of all P·n samples,
+    /// whose variance is (1/P²) Σ_j σ_j²/n_j with σ_j² ≈ variance_of_mean_j · n_eff_j: the
+    /// factor n_eff/n ((∫f₁)⁴/(∫f₁²)² in the interior: 2.25 for the unit tent, 3.1 for
+    /// Mitsuba's Gaussian) puts that correlation back. `None` if any pixel's variance is
+    /// undefined or it has no samples.
     pub fn image_mean_standard_error(&self) -> Option<DVec3> {
         let mut total = DVec3::ZERO;
-        for ((&sum, &squares), &n) in self
-            .sum
-            .iter()
-            .zip(&self.sum_of_squares)
-            .zip(&self.sample_count)
-        {
-            total += pixel_variance_of_mean(sum, squares, n)?;
+        for i in 0..self.pixel_count() {
+            let p = self.moments.pixel(i);
+            let n = self.moments.sample_count[i];
+            if n == 0 {
+                return None;
+            }
+            let n_eff = p.weight * p.weight / p.weight_sq;
+            total += p.variance_of_mean()? * (n_eff / f64::from(n));
         }
         if self.pixel_count() == 0 {
             return None;
@@ -496,55 +604,54 @@ impl Film {
     }
 }
 
-/// Σx / n, or 0 for n = 0.
-fn pixel_mean(sum: DVec3, n: u32) -> DVec3 {
-    if n == 0 {
-        DVec3::ZERO
-    } else {
-        sum / f64::from(n)
-    }
+/// A band of consecutive rows of a [`Film`], borrowed mutably (see [`Film::bands_mut`]): the
+/// splatter adds contributions to it from one thread.
+pub(crate) struct FilmBand<'a> {
+    /// First row of the band.
+    pub y0: u32,
+    width: u32,
+    weight: &'a mut [f64],
+    weight_sq: &'a mut [f64],
+    sum: &'a mut [DVec3],
+    sum_of_squares: &'a mut [DVec3],
+    weight_sq_sum: &'a mut [DVec3],
+    sample_count: &'a mut [u32],
+    /// Rejected samples counted in this band.
+    pub rejected: u64,
 }
 
-/// (Σx² − (Σx)²/n) / (n − 1) / n, clamped at 0; `None` for n < 2.
-fn pixel_variance_of_mean(sum: DVec3, sum_of_squares: DVec3, n: u32) -> Option<DVec3> {
-    if n < 2 {
-        return None;
-    }
-    let count = f64::from(n);
-    let sample_variance = (sum_of_squares - sum * sum / count) / (count - 1.0);
-    Some(sample_variance.max(DVec3::ZERO) / count)
-}
-
-/// A rectangle of a film with its own small [`Film`], filled by one worker and merged into the
-/// full film with [`Film::merge_tile`]. Its pixel coordinates are the *full film's*.
-#[derive(Debug, Clone, PartialEq)]
-pub struct FilmTile {
-    bounds: TileBounds,
-    film: Film,
-}
-
-impl FilmTile {
-    /// The rectangle of the full film this tile covers.
-    pub fn bounds(&self) -> TileBounds {
-        self.bounds
+impl FilmBand<'_> {
+    /// Width of the film in pixels.
+    pub fn width(&self) -> u32 {
+        self.width
     }
 
-    /// The tile's statistics, in tile-local pixel coordinates ((0, 0) = the tile's corner).
-    pub fn film(&self) -> &Film {
-        &self.film
+    /// Rows in the band.
+    pub fn rows(&self) -> u32 {
+        (self.sample_count.len() / self.width.max(1) as usize) as u32
     }
 
-    /// Adds one radiance sample to pixel (x, y) given in **full-film** coordinates (see
-    /// [`Film::add_sample`]). Panics if the pixel lies outside the tile.
-    #[inline]
-    pub fn add_sample(&mut self, x: u32, y: u32, radiance: Vec3) -> bool {
-        assert!(
-            self.bounds.contains(x, y),
-            "pixel ({x}, {y}) outside the tile {:?}",
-            self.bounds
+    /// Adds contribution w·`value` to pixel (x, y) (film coordinates, y inside the band): the
+    /// same additions as [`FilmMoments`]'s.
+    #[inline(always)]
+    pub fn add(&mut self, x: u32, y: u32, w: f64, value: DVec3) {
+        let i = (y - self.y0) as usize * self.width as usize + x as usize;
+        accumulate(
+            [&mut self.weight[i], &mut self.weight_sq[i]],
+            [
+                &mut self.sum[i],
+                &mut self.sum_of_squares[i],
+                &mut self.weight_sq_sum[i],
+            ],
+            w,
+            value,
         );
-        self.film
-            .add_sample(x - self.bounds.x, y - self.bounds.y, radiance)
+    }
+
+    /// Counts an accepted sample taken in pixel (x, y).
+    #[inline(always)]
+    pub fn count(&mut self, x: u32, y: u32) {
+        self.sample_count[(y - self.y0) as usize * self.width as usize + x as usize] += 1;
     }
 }
 
@@ -629,51 +736,6 @@ mod tests {
     }
 
     #[test]
-    fn merged_tiles_equal_one_film_fed_the_same_samples_bit_for_bit() {
-        let (width, height) = (37, 23);
-        let stream = samples(width, height, 20_000);
-        let mut direct = Film::new(width, height);
-        for &(x, y, rgb) in &stream {
-            direct.add_sample(x, y, rgb);
-        }
-        direct.add_sample(3, 4, Vec3::NAN);
-
-        let grid = tile_grid(width, height, 8);
-        assert_eq!(grid.len(), 5 * 3);
-        assert_eq!(
-            grid.iter().map(TileBounds::pixel_count).sum::<usize>(),
-            (width * height) as usize
-        );
-        let merged_in = |order: &[usize]| {
-            let mut full = Film::new(width, height);
-            let mut tiles: Vec<FilmTile> =
-                grid.iter().map(|&b| full.new_tile(b).unwrap()).collect();
-            for &(x, y, rgb) in &stream {
-                let tile = tiles
-                    .iter_mut()
-                    .find(|t| t.bounds().contains(x, y))
-                    .unwrap();
-                tile.add_sample(x, y, rgb);
-            }
-            tiles
-                .iter_mut()
-                .find(|t| t.bounds().contains(3, 4))
-                .unwrap()
-                .add_sample(3, 4, Vec3::NAN);
-            for &i in order {
-                full.merge_tile(&tiles[i]).unwrap();
-            }
-            full
-        };
-        let in_order: Vec<usize> = (0..grid.len()).collect();
-        let reversed: Vec<usize> = in_order.iter().rev().copied().collect();
-        let a = merged_in(&in_order);
-        assert_eq!(a, direct);
-        assert_eq!(merged_in(&reversed), direct);
-        assert_eq!(a.total_rejected(), 1);
-    }
-
-    #[test]
     fn merge_of_two_passes_adds_the_statistics() {
         let (width, height) = (5, 4);
         let stream = samples(width, height, 3000);
@@ -708,47 +770,6 @@ mod tests {
             a.merge(&Film::new(4, 5)),
             Err(FilmError::SizeMismatch { .. })
         ));
-    }
-
-    #[test]
-    fn tiles_outside_the_film_are_refused() {
-        let film = Film::new(8, 8);
-        let bad = TileBounds {
-            x: 4,
-            y: 0,
-            width: 5,
-            height: 2,
-        };
-        assert!(matches!(
-            film.new_tile(bad),
-            Err(FilmError::TileOutOfBounds { .. })
-        ));
-        let mut full = Film::new(8, 8);
-        let tile = Film::new(16, 16)
-            .new_tile(TileBounds {
-                x: 8,
-                y: 8,
-                width: 8,
-                height: 8,
-            })
-            .unwrap();
-        assert!(full.merge_tile(&tile).is_err());
-        assert_eq!(full, Film::new(8, 8));
-    }
-
-    #[test]
-    #[should_panic(expected = "outside the tile")]
-    fn tile_rejects_pixels_outside_it() {
-        let film = Film::new(8, 8);
-        let mut tile = film
-            .new_tile(TileBounds {
-                x: 0,
-                y: 0,
-                width: 4,
-                height: 4,
-            })
-            .unwrap();
-        tile.add_sample(4, 0, Vec3::ONE);
     }
 
     #[test]
@@ -816,75 +837,78 @@ mod tests {
     }
 
     #[test]
-    fn tiles_of_a_film_continue_its_sums_exactly() {
-        let (width, height) = (9, 7);
-        let stream = samples(width, height, 3000);
-        let (first, second) = stream.split_at(1200);
-        let mut straight = Film::new(width, height);
-        for &(x, y, rgb) in &stream {
-            straight.add_sample(x, y, rgb);
+    fn moments_round_trip_and_unit_weights_match_plain_sums() {
+        let (width, height) = (6, 5);
+        let mut film = Film::new(width, height);
+        for &(x, y, rgb) in &samples(width, height, 400) {
+            film.add_sample(x, y, rgb);
         }
-        let mut half = Film::new(width, height);
-        for &(x, y, rgb) in first {
-            half.add_sample(x, y, rgb);
-        }
-        half.add_sample(0, 0, Vec3::NAN);
-        let half = Film::from_moments(
-            width,
-            height,
-            half.sums().to_vec(),
-            half.sums_of_squares().to_vec(),
-            half.sample_counts().to_vec(),
-            half.total_rejected(),
-        )
-        .unwrap();
-        let mut tiles: Vec<FilmTile> = tile_grid(width, height, 4)
-            .into_iter()
-            .map(|b| half.tile_of(b).unwrap())
-            .collect();
-        for &(x, y, rgb) in second {
-            let tile = tiles
-                .iter_mut()
-                .find(|t| t.bounds().contains(x, y))
-                .unwrap();
-            tile.add_sample(x, y, rgb);
-        }
-        let mut resumed = Film::new(width, height);
-        for tile in &tiles {
-            resumed.merge_tile(tile).unwrap();
-        }
-        assert_eq!(resumed.total_rejected(), 0);
-        resumed.add_rejected(half.total_rejected());
-        straight.add_sample(0, 0, Vec3::NAN);
-        assert_eq!(resumed, straight);
-        // The lossy route through means and variances is not bit-exact: the control.
-        let lossy = Film::from_pixel_statistics(
-            width,
-            height,
-            &half.mean_image().pixels,
-            &half.variance_of_mean_image(),
-            half.sample_counts(),
-            0,
-        )
-        .unwrap();
-        assert_ne!(lossy.sums(), half.sums());
+        film.add_sample(0, 0, Vec3::NAN);
+        let back = Film::from_moments(width, height, film.moments().clone(), 1).unwrap();
+        assert_eq!(back, film);
+        // Unit weights: Σw = Σw² = n and Σw²L = ΣwL, bit for bit.
+        let m = film.moments();
+        let counts: Vec<f64> = m.sample_count.iter().map(|&n| f64::from(n)).collect();
+        assert_eq!(m.weight, counts);
+        assert_eq!(m.weight_sq, counts);
+        assert_eq!(m.weight_sq_sum, m.sum);
+        let unit = FilmMoments::unit_weight(
+            m.sum.clone(),
+            m.sum_of_squares.clone(),
+            m.sample_count.clone(),
+        );
+        assert_eq!(&unit, m);
         assert!(matches!(
-            Film::from_moments(2, 2, vec![DVec3::ZERO; 3], vec![], vec![], 0),
+            Film::from_moments(2, 2, FilmMoments::zeros(3), 0),
             Err(FilmError::ColumnLength { .. })
         ));
+    }
+
+    #[test]
+    fn weighted_variance_is_the_delta_method_of_the_ratio() {
+        // Weighted samples (w, L) of one pixel: the film's ratio and variance against a direct
+        // two-pass computation of Σw²(L − R)² · n_eff/(n_eff − 1) / (Σw)².
+        let data = [
+            (0.2, 1.0),
+            (0.9, 3.0),
+            (0.5, -2.0),
+            (1.0, 0.5),
+            (0.05, 40.0),
+        ];
+        let mut m = FilmMoments::zeros(1);
+        for &(w, l) in &data {
+            m.add(0, w, DVec3::splat(l));
+        }
+        let film = Film::from_moments(1, 1, m, 0).unwrap();
+        let sw: f64 = data.iter().map(|d| d.0).sum();
+        let sw2: f64 = data.iter().map(|d| d.0 * d.0).sum();
+        let r = data.iter().map(|d| d.0 * d.1).sum::<f64>() / sw;
+        let spread: f64 = data.iter().map(|d| (d.0 * (d.1 - r)).powi(2)).sum();
+        let n_eff = sw * sw / sw2;
+        let expected = spread * n_eff / (n_eff - 1.0) / (sw * sw);
+        assert!((film.mean(0, 0).x - r).abs() < 1e-12);
+        let v = film.variance_of_mean(0, 0).unwrap().x;
+        assert!((v - expected).abs() < 1e-12 * expected, "{v} vs {expected}");
+        // One contribution: undefined.
+        let mut one = FilmMoments::zeros(1);
+        one.add(0, 0.3, DVec3::ONE);
+        assert_eq!(
+            Film::from_moments(1, 1, one, 0)
+                .unwrap()
+                .variance_of_mean(0, 0),
+            None
+        );
     }
 
     proptest::proptest! {
         #![proptest_config(proptest::prelude::ProptestConfig { cases: 64, ..Default::default() })]
 
-        /// Any film size and tile size: the tiles partition the film, and merging them (in
-        /// reverse order, even) reproduces the direct film bit for bit.
+        /// Any film size and tile size: the tiles partition the film.
         #[test]
-        fn tiles_partition_and_merge_exactly(
+        fn tiles_partition_the_film(
             width in 1u32..40,
             height in 1u32..40,
             tile_size in 0u32..17,
-            count in 0usize..2000,
         ) {
             let grid = tile_grid(width, height, tile_size);
             let mut covered = vec![0u8; (width * height) as usize];
@@ -896,19 +920,6 @@ mod tests {
                 }
             }
             proptest::prop_assert!(covered.iter().all(|&c| c == 1));
-
-            let stream = samples(width, height, count);
-            let mut direct = Film::new(width, height);
-            let mut full = Film::new(width, height);
-            let mut tiles: Vec<FilmTile> = grid.iter().map(|&b| full.new_tile(b).unwrap()).collect();
-            for &(x, y, rgb) in &stream {
-                direct.add_sample(x, y, rgb);
-                tiles.iter_mut().find(|t| t.bounds().contains(x, y)).unwrap().add_sample(x, y, rgb);
-            }
-            for tile in tiles.iter().rev() {
-                full.merge_tile(tile).unwrap();
-            }
-            proptest::prop_assert_eq!(full, direct);
         }
     }
 }

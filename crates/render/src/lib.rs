@@ -1,9 +1,10 @@
 //! radiant-render: path tracing estimators over a scene, the film, and image output.
 //!
-//! - [`film`]: per-pixel sample statistics (sum, sum of squares, count, rejected non-finite
-//!   samples) and fixed tiles that merge deterministically;
-//! - [`pixel_filter`]: where camera samples land in a pixel (box, or tent by filter importance
-//!   sampling);
+//! - [`film`]: per-pixel weighted sample statistics (Σw, Σw², Σw·L, Σ(w·L)², Σw²·L, count,
+//!   rejected non-finite samples) and the fixed tile grid;
+//! - [`pixel_filter`]: the reconstruction filters (box, tent, Gaussian), splatted or importance
+//!   sampled, and where camera samples land in a pixel; [`splat`]: adding a batch of samples to
+//!   the film in an order independent of threads and passes;
 //! - [`output`]: atomic writes, linear f32 EXR with render metadata (for resume and merge),
 //!   8-bit sRGB PNG;
 //! - [`compare`]: RMSE, relMSE, mean absolute error, and a Šidák-corrected per-pixel z-test.
@@ -25,7 +26,9 @@ pub mod output;
 pub mod pixel_filter;
 pub mod progressive;
 pub mod render;
+pub mod settings;
 pub mod shading;
+pub mod splat;
 pub mod strategy;
 
 pub use integrators::IntegratorKind;

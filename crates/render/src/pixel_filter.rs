@@ -1,75 +1,195 @@
-//! Where a camera sample lands inside its pixel: the pixel reconstruction filter, by filter
-//! importance sampling (Ernst et al. 2006; pbrt-v4's `FilterSampler`).
+//! The pixel reconstruction filter, and where a camera sample lands inside its pixel.
 //!
-//! Each sample of pixel (px, py) is drawn from the filter's density about the pixel centre
-//! (px + ½, py + ½) and adds to that pixel alone with weight 1. The pixel's expected value is
-//! then the filter-weighted integral of the image, with no ratio estimator and no splatting
-//! between pixels, so tiles stay independent. Film coordinates are in pixels with (0, 0) the
-//! top-left corner of the top-left pixel, x to the right and y down.
+//! Two reconstructions of the same filter f (separable, f(dx, dy) = f₁(dx)·f₁(dy)):
+//! - **splatting** ([`Reconstruction::Splat`], the default; Mitsuba 3's film): a sample of pixel
+//!   p is placed uniformly in p (film position p + u) and added to *every* pixel j whose filter
+//!   support covers it with weight w = f(x − c_j), c_j the centre of j; each pixel's value is
+//!   Σ w·L / Σ w (a ratio estimator, see [`crate::film`]);
+//! - **filter importance sampling** ([`Reconstruction::Importance`]; Ernst et al. 2006,
+//!   pbrt-v4's `FilterSampler`): a sample of pixel p is drawn from f's density about p's centre
+//!   and adds to p alone with weight 1.
+//!
+//! Both estimate the filter-weighted integral of the image about each pixel centre. The box
+//! filter is the same under both (weight 1 to its own pixel). Film coordinates are in pixels
+//! with (0, 0) the top-left corner of the top-left pixel, x to the right and y down; pixel
+//! (i, j) has its centre at (i + ½, j + ½).
 
 use glam::Vec2;
 
-/// The pixel reconstruction filter.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash)]
+/// The widest filter support radius accepted, in pixels: each sample is splatted into up to
+/// (2·radius + 1)² pixels, so a wider filter would cost more than it could be worth.
+pub const MAX_FILTER_RADIUS: f32 = 16.0;
+
+/// The pixel reconstruction filter (Mitsuba 3's `box`, `tent` and `gaussian`). Equality and
+/// hashing compare the parameters' bits.
+#[derive(Debug, Clone, Copy, Default)]
 pub enum PixelFilter {
-    /// Uniform over the pixel square (the lecture's choice): density 1 on [−½, ½)² about the
-    /// centre.
+    /// 1 on [−½, ½)² about the centre: each sample counts for its own pixel only.
     #[default]
     Box,
-    /// The separable tent of radius 1 pixel, as Mitsuba's `tent` filter with its default
-    /// radius: density (1 − |dx|)(1 − |dy|) on [−1, 1]² about the centre.
-    Tent,
+    /// The separable tent f₁(t) = max(0, 1 − |t|/radius) (Mitsuba's `tent`, radius default 1).
+    Tent {
+        /// Support radius in pixels, in (0, [`MAX_FILTER_RADIUS`]].
+        radius: f32,
+    },
+    /// Mitsuba's windowed Gaussian f₁(t) = max(0, exp(−t²/(2σ²)) − exp(−(4σ)²/(2σ²))): cut off
+    /// at 4σ and shifted down so it reaches 0 there (Mitsuba 3 `src/rfilters/gaussian.cpp`).
+    Gaussian {
+        /// σ in pixels (Mitsuba's default 0.5), with 4σ in (0, [`MAX_FILTER_RADIUS`]].
+        stddev: f32,
+    },
 }
 
 impl PixelFilter {
-    /// The name used in scene files and on the command line: `box` or `tent`.
-    pub fn name(self) -> &'static str {
+    /// Mitsuba's `tent` with its default radius of 1 pixel.
+    pub const TENT: PixelFilter = PixelFilter::Tent { radius: 1.0 };
+    /// Mitsuba's `gaussian` with its default σ of 0.5 pixel.
+    pub const GAUSSIAN: PixelFilter = PixelFilter::Gaussian { stddev: 0.5 };
+
+    /// The kind and the parameter's bits, what equality and hashing compare.
+    fn key(self) -> (u8, u32) {
         match self {
-            PixelFilter::Box => "box",
-            PixelFilter::Tent => "tent",
+            PixelFilter::Box => (0, 0),
+            PixelFilter::Tent { radius } => (1, radius.to_bits()),
+            PixelFilter::Gaussian { stddev } => (2, stddev.to_bits()),
         }
     }
 
-    /// The filter of a name given by [`PixelFilter::name`].
+    /// The name used in scene files: `box`, `tent` or `gaussian`.
+    pub fn name(self) -> &'static str {
+        match self {
+            PixelFilter::Box => "box",
+            PixelFilter::Tent { .. } => "tent",
+            PixelFilter::Gaussian { .. } => "gaussian",
+        }
+    }
+
+    /// The filter of a name given by [`PixelFilter::name`], with Mitsuba's default parameters.
     pub fn from_name(name: &str) -> Option<Self> {
         match name {
             "box" => Some(PixelFilter::Box),
-            "tent" => Some(PixelFilter::Tent),
+            "tent" => Some(PixelFilter::TENT),
+            "gaussian" => Some(PixelFilter::GAUSSIAN),
             _ => None,
         }
     }
 
-    /// The filter's support radius in pixels (half the side of its square support).
+    /// The filter's support radius in pixels (half the side of its square support): ½ for the
+    /// box, `radius` for the tent, 4σ for the Gaussian.
     pub fn radius(self) -> f32 {
         match self {
             PixelFilter::Box => 0.5,
-            PixelFilter::Tent => 1.0,
+            PixelFilter::Tent { radius } => radius,
+            PixelFilter::Gaussian { stddev } => 4.0 * stddev,
         }
     }
 
-    /// The sampling density per unit film area (pixels²) of an offset from the pixel centre;
-    /// it integrates to 1.
-    pub fn density(self, offset: Vec2) -> f32 {
+    /// Whether the parameter is finite, positive and the support at most
+    /// [`MAX_FILTER_RADIUS`].
+    pub fn is_valid(self) -> bool {
+        let r = self.radius();
+        r.is_finite() && r > 0.0 && r <= MAX_FILTER_RADIUS
+    }
+
+    /// The 1D filter value f₁(t) at offset `t` (pixels) from a pixel centre; not normalised
+    /// (a splatted pixel divides by its weight sum). 0 outside the support.
+    #[inline(always)]
+    pub fn eval_1d(self, t: f32) -> f32 {
         match self {
-            PixelFilter::Box => box_density_1d(offset.x) * box_density_1d(offset.y),
-            PixelFilter::Tent => tent_density_1d(offset.x) * tent_density_1d(offset.y),
+            PixelFilter::Box => box_density_1d(t),
+            PixelFilter::Tent { radius } => tent_density_1d(t / radius),
+            PixelFilter::Gaussian { stddev } => gaussian_1d(t, stddev),
+        }
+    }
+
+    /// The splatting weight f(offset) = f₁(dx)·f₁(dy) of a sample at `offset` from a pixel
+    /// centre.
+    #[inline]
+    pub fn weight(self, offset: Vec2) -> f32 {
+        self.eval_1d(offset.x) * self.eval_1d(offset.y)
+    }
+
+    /// ∫ f₁ over the real line (the normaliser of f₁ as a density): 1 for the box, `radius` for
+    /// the tent, σ√(2π)·erf(2√2) − 8σ·e⁻⁸ for the Gaussian.
+    pub fn integral_1d(self) -> f64 {
+        match self {
+            PixelFilter::Box => 1.0,
+            PixelFilter::Tent { radius } => f64::from(radius),
+            PixelFilter::Gaussian { stddev } => {
+                let s = f64::from(stddev);
+                // erf(2√2), to f64 precision.
+                let erf = 0.999_936_657_516_334_3;
+                s * (2.0 * std::f64::consts::PI).sqrt() * erf - 8.0 * s * (-8.0f64).exp()
+            }
+        }
+    }
+
+    /// The sampling density per unit film area (pixels²) of an offset from the pixel centre
+    /// under filter importance sampling: f / ∫f, which integrates to 1.
+    pub fn density(self, offset: Vec2) -> f32 {
+        (f64::from(self.weight(offset)) / self.integral_1d().powi(2)) as f32
+    }
+}
+
+impl PartialEq for PixelFilter {
+    fn eq(&self, other: &Self) -> bool {
+        self.key() == other.key()
+    }
+}
+
+impl Eq for PixelFilter {}
+
+impl std::hash::Hash for PixelFilter {
+    fn hash<H: std::hash::Hasher>(&self, state: &mut H) {
+        self.key().hash(state);
+    }
+}
+
+/// How the film reconstructs pixels from samples (see the module docs).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Hash)]
+pub enum Reconstruction {
+    /// Samples uniform in their pixel, splatted with the filter weight into every pixel under
+    /// the filter's support (Mitsuba 3's film).
+    #[default]
+    Splat,
+    /// Samples drawn from the filter's density about their pixel's centre, weight 1 to that
+    /// pixel alone. Supports the box and the tent.
+    Importance,
+}
+
+impl Reconstruction {
+    /// The name used in scene files and on the command line: `splat` or `importance`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Reconstruction::Splat => "splat",
+            Reconstruction::Importance => "importance",
         }
     }
 }
 
+/// Where a camera sample is placed about its pixel: what the camera and the film's splatting
+/// both compute from the sample's first two numbers, through [`sample_film_position`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Placement {
+    /// Uniform in the pixel: `pixel + u` (the box, and every splatted filter).
+    Uniform,
+    /// The tent of this radius about the pixel centre (filter importance sampling).
+    Tent(f32),
+}
+
 /// The film position (in pixels) of a camera sample of pixel (`pixel_x`, `pixel_y`) driven by
-/// the uniform `u` ∈ [0, 1)²: the pixel centre plus an offset drawn from `filter`'s density.
-/// For [`PixelFilter::Box`] that is `pixel + u`, kept inside [pixel, pixel + 1); for [`PixelFilter::Tent`] each axis is
-/// warped independently by the tent's inverse CDF ([`sample_tent`]).
+/// the uniform `u` ∈ [0, 1)². For [`Placement::Uniform`] that is `pixel + u`, kept inside
+/// [pixel, pixel + 1); for [`Placement::Tent`] the pixel centre plus each axis warped
+/// independently by the tent's inverse CDF ([`sample_tent`]) scaled by the radius.
 #[inline]
-pub fn sample_film_position(filter: PixelFilter, pixel_x: u32, pixel_y: u32, u: Vec2) -> Vec2 {
+pub fn sample_film_position(placement: Placement, pixel_x: u32, pixel_y: u32, u: Vec2) -> Vec2 {
     let pixel = Vec2::new(pixel_x as f32, pixel_y as f32);
-    match filter {
+    match placement {
         // pixel + u can round up to pixel + 1 in f32 for u within 2^-24 of 1 (pixel ≥ 1): keep
         // the sample inside its half-open pixel [pixel, pixel + 1).
-        PixelFilter::Box => (pixel + u).min((pixel + Vec2::ONE).map(f32::next_down)),
-        PixelFilter::Tent => {
-            pixel + Vec2::splat(0.5) + Vec2::new(sample_tent(u.x), sample_tent(u.y))
+        Placement::Uniform => (pixel + u).min((pixel + Vec2::ONE).map(f32::next_down)),
+        Placement::Tent(radius) => {
+            pixel + Vec2::splat(0.5) + radius * Vec2::new(sample_tent(u.x), sample_tent(u.y))
         }
     }
 }
@@ -96,6 +216,15 @@ pub fn tent_density_1d(t: f32) -> f32 {
 #[inline]
 fn box_density_1d(t: f32) -> f32 {
     if (-0.5..0.5).contains(&t) { 1.0 } else { 0.0 }
+}
+
+/// Mitsuba 3's windowed Gaussian max(0, exp(α t²) − exp(α (4σ)²)), α = −1/(2σ²).
+#[inline]
+fn gaussian_1d(t: f32, stddev: f32) -> f32 {
+    let alpha = -1.0 / (2.0 * stddev * stddev);
+    let radius = 4.0 * stddev;
+    let bias = (alpha * radius * radius).exp();
+    ((alpha * t * t).exp() - bias).max(0.0)
 }
 
 #[cfg(test)]
@@ -150,7 +279,7 @@ mod tests {
     fn tent_marginals_and_joint_pass_chi_square() {
         let (bins, n) = (40, 400_000);
         let (xs, ys, _) = binned_offsets(
-            |u| sample_film_position(PixelFilter::Tent, 5, 9, u),
+            |u| sample_film_position(Placement::Tent(1.0), 5, 9, u),
             bins,
             n,
         );
@@ -162,7 +291,7 @@ mod tests {
         // Separability: the joint histogram against the product of the marginals.
         let bins2 = 16;
         let (_, _, joint) = binned_offsets(
-            |u| sample_film_position(PixelFilter::Tent, 5, 9, u),
+            |u| sample_film_position(Placement::Tent(1.0), 5, 9, u),
             bins2,
             n,
         );
@@ -177,8 +306,11 @@ mod tests {
     #[test]
     fn box_sampler_fails_the_tent_test_negative_control() {
         let (bins, n) = (40, 400_000);
-        let (xs, _, _) =
-            binned_offsets(|u| sample_film_position(PixelFilter::Box, 5, 9, u), bins, n);
+        let (xs, _, _) = binned_offsets(
+            |u| sample_film_position(Placement::Uniform, 5, 9, u),
+            bins,
+            n,
+        );
         let outcome = chi_square_counts(&xs, &tent_expected(bins, n));
         assert!(
             !outcome.passes(0.01, 1),
@@ -200,18 +332,21 @@ mod tests {
     #[test]
     fn box_is_uniform_in_the_pixel() {
         assert_eq!(
-            sample_film_position(PixelFilter::Box, 3, 4, Vec2::ZERO),
+            sample_film_position(Placement::Uniform, 3, 4, Vec2::ZERO),
             Vec2::new(3.0, 4.0)
         );
-        let p = sample_film_position(PixelFilter::Box, 3, 4, Vec2::new(0.25, 0.75));
+        let p = sample_film_position(Placement::Uniform, 3, 4, Vec2::new(0.25, 0.75));
         assert_eq!(p, Vec2::new(3.25, 4.75));
         // The largest u below 1 would round 5 + u up to 6 in f32: it must stay in pixel 5.
         let last = 1.0 - f32::EPSILON / 2.0;
-        let p = sample_film_position(PixelFilter::Box, 5, 5, Vec2::splat(last));
+        let p = sample_film_position(Placement::Uniform, 5, 5, Vec2::splat(last));
         assert!(p.x < 6.0 && p.y < 6.0 && p.x > 5.99, "{p}");
         let (bins, n) = (20, 100_000);
-        let (xs, _, _) =
-            binned_offsets(|u| sample_film_position(PixelFilter::Box, 5, 9, u), bins, n);
+        let (xs, _, _) = binned_offsets(
+            |u| sample_film_position(Placement::Uniform, 5, 9, u),
+            bins,
+            n,
+        );
         // Over [−1, 1] in 20 bins, the box fills the middle 10 uniformly.
         let expected: Vec<f64> = (0..bins)
             .map(|i| {
@@ -234,28 +369,111 @@ mod tests {
         let values: Vec<f32> = (0..=1000).map(|i| sample_tent(i as f32 / 1001.0)).collect();
         assert!(values.windows(2).all(|w| w[0] <= w[1]));
         assert_eq!(
-            sample_film_position(PixelFilter::Tent, 2, 7, Vec2::splat(0.5)),
+            sample_film_position(Placement::Tent(1.0), 2, 7, Vec2::splat(0.5)),
             Vec2::new(2.5, 7.5)
         );
     }
 
     #[test]
     fn densities_integrate_to_one_and_names_round_trip() {
-        for filter in [PixelFilter::Box, PixelFilter::Tent] {
-            let steps = 400;
-            let h = 2.0 / steps as f32;
+        let filters = [
+            PixelFilter::Box,
+            PixelFilter::TENT,
+            PixelFilter::Tent { radius: 1.5 },
+            PixelFilter::GAUSSIAN,
+            PixelFilter::Gaussian { stddev: 0.3 },
+        ];
+        for filter in filters {
+            let r = filter.radius();
+            let steps = 600;
+            let h = 2.0 * r / steps as f32;
             let mut total = 0.0f64;
             for i in 0..steps {
                 for j in 0..steps {
-                    let p = Vec2::new(-1.0 + (i as f32 + 0.5) * h, -1.0 + (j as f32 + 0.5) * h);
+                    let p = Vec2::new(-r + (i as f32 + 0.5) * h, -r + (j as f32 + 0.5) * h);
                     total += f64::from(filter.density(p) * h * h);
                 }
             }
             assert!((total - 1.0).abs() < 1e-3, "{filter:?}: {total}");
-            assert_eq!(PixelFilter::from_name(filter.name()), Some(filter));
-            assert_eq!(filter.density(Vec2::splat(filter.radius() + 0.01)), 0.0);
+            assert_eq!(
+                PixelFilter::from_name(filter.name()).map(|f| f.name()),
+                Some(filter.name())
+            );
+            assert!(filter.is_valid());
         }
-        assert_eq!(PixelFilter::from_name("gaussian"), None);
+        assert_eq!(PixelFilter::from_name("mitchell"), None);
         assert_eq!(PixelFilter::default(), PixelFilter::Box);
+        assert_ne!(PixelFilter::TENT, PixelFilter::Tent { radius: 1.5 });
+        for bad in [0.0, -1.0, f32::NAN, f32::INFINITY, 16.5] {
+            assert!(!PixelFilter::Tent { radius: bad }.is_valid(), "{bad}");
+            assert!(
+                !PixelFilter::Gaussian { stddev: bad / 4.0 }.is_valid(),
+                "{bad}"
+            );
+        }
+    }
+
+    /// ∫ f₁ by the midpoint rule over [−2r, 2r] in f64 steps of f32 evaluations.
+    fn numeric_integral(filter: PixelFilter) -> f64 {
+        let r = f64::from(filter.radius());
+        let steps = 200_000;
+        let h = 4.0 * r / steps as f64;
+        (0..steps)
+            .map(|i| f64::from(filter.eval_1d((-2.0 * r + (i as f64 + 0.5) * h) as f32)) * h)
+            .sum()
+    }
+
+    #[test]
+    fn filter_weights_integrate_to_their_normalisers_with_the_stated_support() {
+        for filter in [
+            PixelFilter::Box,
+            PixelFilter::TENT,
+            PixelFilter::Tent { radius: 2.5 },
+            PixelFilter::GAUSSIAN,
+            PixelFilter::Gaussian { stddev: 1.25 },
+        ] {
+            let numeric = numeric_integral(filter);
+            let exact = filter.integral_1d();
+            assert!(
+                (numeric - exact).abs() < 2e-5 * exact,
+                "{filter:?}: {numeric} vs {exact}"
+            );
+            // Support: zero at and beyond the radius, positive just inside.
+            let r = filter.radius();
+            for t in [r, r * 1.001, r + 3.0] {
+                assert_eq!(filter.eval_1d(t), 0.0, "{filter:?} at {t}");
+                assert_eq!(filter.eval_1d(-t - 1e-6), 0.0, "{filter:?} at -{t}");
+            }
+            assert!(filter.eval_1d(r * 0.95) > 0.0 && filter.eval_1d(-r * 0.95) > 0.0);
+            assert_eq!(filter.weight(Vec2::new(0.1, r + 0.1)), 0.0);
+        }
+        // Mitsuba's gaussian (σ = 0.5): exp(−2t²) − exp(−8), e.g. at t = 0.5.
+        let g = PixelFilter::GAUSSIAN.eval_1d(0.5);
+        let expected = (-0.5f64).exp() - (-8.0f64).exp();
+        assert!((f64::from(g) - expected).abs() < 1e-6, "{g}");
+        assert_eq!(PixelFilter::GAUSSIAN.radius(), 2.0);
+        // Tent of radius 2: 1 − |t|/2.
+        assert_eq!(PixelFilter::Tent { radius: 2.0 }.eval_1d(0.5), 0.75);
+        // Negative control: the unshifted Gaussian's integral is not the shifted one's.
+        let unshifted = 0.5 * (2.0 * std::f64::consts::PI).sqrt();
+        let shifted = PixelFilter::GAUSSIAN.integral_1d();
+        assert!(
+            (numeric_integral(PixelFilter::GAUSSIAN) - unshifted).abs() > 10.0 * 2e-5 * shifted
+        );
+    }
+
+    #[test]
+    fn tent_importance_sampling_scales_with_the_radius() {
+        let (bins, n) = (40, 200_000);
+        let (xs, _, _) = binned_offsets(
+            |u| {
+                let p = sample_film_position(Placement::Tent(2.0), 5, 9, u);
+                Vec2::new(5.5, 9.5) + (p - Vec2::new(5.5, 9.5)) / 2.0
+            },
+            bins,
+            n,
+        );
+        let outcome = chi_square_counts(&xs, &tent_expected(bins, n));
+        assert!(outcome.passes(0.01, 3), "{outcome:?}");
     }
 }

@@ -1,23 +1,20 @@
-//! A render in passes: each pass adds a whole number of samples per pixel to every tile, so a
+//! A render in passes: each pass adds a whole number of samples per pixel to the film, so a
 //! render can be watched, cancelled, checkpointed and resumed, and still equal, bit for bit,
 //! one straight [`render`](crate::render()) of the same total.
 //!
-//! Why the bits are equal: the tiles persist between passes, and each pixel's samples are added
-//! in sample order onto the same f64 accumulators ([`add_tile_samples`]); sample `s` of pixel
-//! `p` always uses the stream keyed by (p, s, seed). The full film is assembled from the tiles
-//! by adding each once onto zeros, as [`render`](crate::render()) does. A resumed render starts
-//! its tiles from the stored film's exact moments ([`Film::tile_of`]), so it continues the same
-//! sums.
+//! Why the bits are equal: sample `s` of pixel `p` always uses the stream keyed by
+//! (p, s, seed), and every pixel adds its contributions in the order (sample index, source
+//! pixel) whatever the passes and threads ([`crate::splat`]). A resumed render starts from the
+//! stored film's exact moments, so it continues the same sums.
 //!
 //! Cancellation: a pass checks the [`RenderControl`] flag before each tile. If any tile of a pass
 //! was skipped, the whole pass is discarded, so the film always holds exactly
 //! [`ProgressiveRender::spp_done`] samples per pixel (less rejected non-finite samples).
 
-use crate::control::{RenderControl, thread_ray_count};
-use crate::film::{Film, FilmError, FilmTile, tile_grid};
-use crate::render::{RenderError, RenderSettings, TILE_SIZE, add_tile_samples};
+use crate::control::RenderControl;
+use crate::film::{Film, FilmError};
+use crate::render::{RenderError, RenderSettings, add_samples};
 use radiant_scene::Scene;
-use rayon::prelude::*;
 
 /// A render of one scene and settings that grows pass by pass (see the module docs).
 pub struct ProgressiveRender<'s> {
@@ -25,12 +22,10 @@ pub struct ProgressiveRender<'s> {
     /// The strategy, integrator, seed and threads; `spp` and `first_sample` are set per pass.
     settings: RenderSettings,
     pool: rayon::ThreadPool,
-    /// The tiles in [`tile_grid`] order, holding every sample taken so far.
-    tiles: Vec<FilmTile>,
+    /// Every sample taken so far.
+    film: Film,
     /// Samples per pixel taken: sample indices `0 .. spp_done`.
     spp_done: u32,
-    /// Rejected samples of the film resumed from (tiles start from its moments only).
-    resumed_rejected: u64,
 }
 
 impl<'s> ProgressiveRender<'s> {
@@ -38,18 +33,12 @@ impl<'s> ProgressiveRender<'s> {
     pub fn new(scene: &'s Scene, settings: &RenderSettings) -> Result<Self, RenderError> {
         let [width, height] = scene.camera.resolution;
         let pool = crate::render::thread_pool(settings.threads)?;
-        let film = Film::new(width, height);
-        let tiles = tile_grid(width, height, TILE_SIZE)
-            .into_iter()
-            .map(|b| film.new_tile(b).expect("the grid lies in the film"))
-            .collect();
         Ok(Self {
             scene,
             settings: *settings,
             pool,
-            tiles,
+            film: Film::new(width, height),
             spp_done: 0,
-            resumed_rejected: 0,
         })
     }
 
@@ -65,12 +54,8 @@ impl<'s> ProgressiveRender<'s> {
                 right_height: film.height(),
             });
         }
-        self.tiles = tile_grid(width, height, TILE_SIZE)
-            .into_iter()
-            .map(|b| film.tile_of(b))
-            .collect::<Result<_, _>>()?;
+        self.film = film.clone();
         self.spp_done = spp_done;
-        self.resumed_rejected = film.total_rejected();
         Ok(())
     }
 
@@ -93,7 +78,7 @@ impl<'s> ProgressiveRender<'s> {
         }
     }
 
-    /// Add `spp` samples per pixel (indices `spp_done .. spp_done + spp`) to every tile.
+    /// Add `spp` samples per pixel (indices `spp_done .. spp_done + spp`) to the film.
     /// Returns `false`, leaving the render as it was, if `control` was cancelled before every
     /// tile had started; tiles in flight finish first. Progress goes to `control`.
     pub fn run_pass(&mut self, spp: u32, control: &RenderControl) -> bool {
@@ -103,42 +88,18 @@ impl<'s> ProgressiveRender<'s> {
             first_sample: self.spp_done,
             ..self.settings
         };
-        let scene = self.scene;
-        let tiles = &self.tiles;
-        let done: Vec<Option<FilmTile>> = self.pool.install(|| {
-            tiles
-                .par_iter()
-                .map(|tile| {
-                    if control.is_cancelled() {
-                        return None;
-                    }
-                    let mut tile = tile.clone();
-                    let before = thread_ray_count();
-                    add_tile_samples(scene, &settings, &mut tile);
-                    let rays = thread_ray_count().wrapping_sub(before);
-                    control.add_tile(tile.bounds().pixel_count() as u64 * u64::from(spp), rays);
-                    Some(tile)
-                })
-                .collect()
-        });
-        let Some(done) = done.into_iter().collect::<Option<Vec<FilmTile>>>() else {
+        let mut film = self.film.clone();
+        if !add_samples(self.scene, &settings, &self.pool, &mut film, Some(control)) {
             return false;
-        };
-        self.tiles = done;
+        }
+        self.film = film;
         self.spp_done += spp;
         true
     }
 
     /// The film of every sample taken so far.
     pub fn film(&self) -> Film {
-        let [width, height] = self.scene.camera.resolution;
-        let mut film = Film::new(width, height);
-        for tile in &self.tiles {
-            film.merge_tile(tile)
-                .expect("tiles come from this film's grid");
-        }
-        film.add_rejected(self.resumed_rejected);
-        film
+        self.film.clone()
     }
 }
 

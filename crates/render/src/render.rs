@@ -1,49 +1,28 @@
 //! The render driver: fixed tiles rendered in parallel, each pixel sample with its own random
-//! stream, merged in tile order, so the image is identical for any thread count.
+//! stream, then splatted into the film in a fixed order ([`crate::splat`]), so the image is
+//! identical for any thread count and pass structure.
 
-use crate::film::{Film, FilmTile, TileBounds, tile_grid};
+use crate::control::{RenderControl, thread_ray_count};
+use crate::film::{Film, tile_grid};
 use crate::integrators::{IntegratorKind, path_loop, recursive_v0, wavefront};
 use crate::pixel_filter::sample_film_position;
-use crate::shading::triangle_facts::TriangleTable;
-use crate::strategy::Strategy;
+use crate::shading::triangle_table::TriangleTable;
+use crate::splat::{FilmTile, Splatter};
 use radiant_geometry::Ray;
 use radiant_sampling::sampler::{IndependentSampler, Sampler};
 use radiant_scene::Scene;
 use rayon::prelude::*;
 
+/// Everything that, with the scene, determines an image (defined in [`crate::settings`]).
+pub use crate::settings::RenderSettings;
+
 /// Side of the square tiles the image is split into (pixels).
 pub const TILE_SIZE: u32 = 16;
 
-/// Everything that, with the scene, determines an image.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct RenderSettings {
-    /// The estimator's sampling choices.
-    pub strategy: Strategy,
-    /// Which integrator.
-    pub integrator: IntegratorKind,
-    /// Samples per pixel to take.
-    pub spp: u32,
-    /// Index of the first sample (samples `first_sample .. first_sample + spp` are taken), so a
-    /// render can be continued with fresh streams.
-    pub first_sample: u32,
-    /// Seed of every random stream.
-    pub seed: u64,
-    /// Worker threads; 0 means all cores.
-    pub threads: usize,
-}
-
-impl Default for RenderSettings {
-    fn default() -> Self {
-        Self {
-            strategy: Strategy::default(),
-            integrator: IntegratorKind::Loop,
-            spp: 16,
-            first_sample: 0,
-            seed: 0,
-            threads: 0,
-        }
-    }
-}
+/// Most samples one batch holds in memory (12 bytes each) before it is splatted into the film:
+/// a pass of more samples than this is rendered in batches of whole spp. Batching does not
+/// change the image ([`crate::splat`]).
+pub const BATCH_SAMPLES: usize = 1 << 22;
 
 /// Why a render could not run.
 #[derive(Debug)]
@@ -74,39 +53,69 @@ pub(crate) fn thread_pool(threads: usize) -> Result<rayon::ThreadPool, RenderErr
 pub fn render(scene: &Scene, settings: &RenderSettings) -> Result<Film, RenderError> {
     let [width, height] = scene.camera.resolution;
     let pool = thread_pool(settings.threads)?;
-    let film = Film::new(width, height);
-    let tiles = tile_grid(width, height, TILE_SIZE);
-    let rendered: Vec<FilmTile> = pool.install(|| {
-        tiles
-            .par_iter()
-            .map(|&bounds| render_tile(scene, settings, &film, bounds))
-            .collect()
-    });
-    let mut film = film;
-    for tile in &rendered {
-        film.merge_tile(tile)
-            .expect("tiles come from this film's grid");
-    }
+    let mut film = Film::new(width, height);
+    add_samples(scene, settings, &pool, &mut film, None);
     Ok(film)
 }
 
-/// Render the samples of every pixel of one tile.
-pub fn render_tile(
+/// Adds samples `first_sample .. first_sample + spp` of every pixel to `film` (of the camera's
+/// resolution), in batches of at most [`BATCH_SAMPLES`] samples: each batch's tiles rendered in
+/// parallel on `pool`, then splatted. With a `control`, returns `false` as soon as it is
+/// cancelled before a tile starts (the film then holds a part of the samples: discard it);
+/// progress goes to it per tile.
+pub fn add_samples(
     scene: &Scene,
     settings: &RenderSettings,
-    film: &Film,
-    bounds: TileBounds,
-) -> FilmTile {
-    let mut tile = film
-        .new_tile(bounds)
-        .expect("bounds come from the film's grid");
-    add_tile_samples(scene, settings, &mut tile);
-    tile
+    pool: &rayon::ThreadPool,
+    film: &mut Film,
+    control: Option<&RenderControl>,
+) -> bool {
+    let [width, height] = scene.camera.resolution;
+    let tiles = tile_grid(width, height, TILE_SIZE);
+    let pixels = (width as usize * height as usize).max(1);
+    let batch = (BATCH_SAMPLES / pixels).clamp(1, u32::MAX as usize) as u32;
+    let splatter = Splatter {
+        filter: settings.strategy.film_filter(),
+        seed: settings.seed,
+    };
+    let end = settings.first_sample.saturating_add(settings.spp);
+    let mut first = settings.first_sample;
+    while first < end {
+        let spp = batch.min(end - first);
+        let batch_settings = RenderSettings {
+            first_sample: first,
+            spp,
+            ..*settings
+        };
+        let done: Option<Vec<FilmTile>> = pool.install(|| {
+            tiles
+                .par_iter()
+                .map(|&bounds| {
+                    if control.is_some_and(RenderControl::is_cancelled) {
+                        return None;
+                    }
+                    let mut tile = FilmTile::new(bounds, first, spp);
+                    let before = thread_ray_count();
+                    add_tile_samples(scene, &batch_settings, &mut tile);
+                    if let Some(c) = control {
+                        let rays = thread_ray_count().wrapping_sub(before);
+                        c.add_tile(bounds.pixel_count() as u64 * u64::from(spp), rays);
+                    }
+                    Some(tile)
+                })
+                .collect()
+        });
+        let Some(done) = done else {
+            return false;
+        };
+        pool.install(|| splatter.splat_tiles(film, &done, TILE_SIZE));
+        first += spp;
+    }
+    true
 }
 
-/// Add samples `first_sample .. first_sample + spp` of every pixel of `tile` to its statistics.
-/// Each pixel's samples are added in sample order onto what the tile holds, so a tile rendered in
-/// passes (0..a, then a..b) holds the same bits as one rendered 0..b at once.
+/// Renders samples `first_sample .. first_sample + spp` of every pixel of `tile` into it, in slot
+/// order (rows, pixels, samples).
 ///
 /// Kept out of line (one call per tile) so that profilers can scope the rendering of tiles to
 /// it (`callgrind --toggle-collect`, `docs/benchmarks.md`).
@@ -162,7 +171,7 @@ pub fn sample_pixel_in(
     triangles: &mut TriangleTable,
 ) -> glam::Vec3 {
     let film_position =
-        sample_film_position(settings.strategy.pixel_filter, x, y, sampler.next_2d());
+        sample_film_position(settings.strategy.placement(), x, y, sampler.next_2d());
     let ray = Ray::new(scene.camera.position, scene.camera.direction(film_position));
     match settings.integrator {
         IntegratorKind::Loop | IntegratorKind::Wavefront => {

@@ -1,6 +1,6 @@
 //! One value that describes how a render estimates light transport.
 
-pub use crate::pixel_filter::PixelFilter;
+pub use crate::pixel_filter::{PixelFilter, Placement, Reconstruction};
 use radiant_sampling::roulette::RoulettePolicy;
 use radiant_scene::RenderDefaults;
 use radiant_scene::render_defaults as scene_file;
@@ -26,8 +26,10 @@ pub struct Strategy {
     pub rr_start_depth: u32,
     /// Maximum path segments.
     pub max_depth: u32,
-    /// Camera sample placement in the pixel.
+    /// The pixel reconstruction filter.
     pub pixel_filter: PixelFilter,
+    /// How the film reconstructs pixels with it: splatting or filter importance sampling.
+    pub reconstruction: Reconstruction,
     /// A deliberate fault, for negative-control tests only; `Fault::None` otherwise.
     pub fault: Fault,
 }
@@ -45,6 +47,10 @@ pub enum Fault {
     /// plastic) take the diffuse lobe's own density cosθi/π, leaving out the probability of
     /// choosing that lobe (in the continuation's weight and the MIS pdf it carries).
     OmitLobeSelection,
+    /// The MIS weight of emission found by direction sampling takes the light technique's pick
+    /// probability as uniform (1/n) while NEE picks by `light_select`: two selection modes
+    /// mixed up, whose weights no longer sum to 1 unless the picks are uniform.
+    UniformPickPmfInMis,
 }
 
 impl Default for Strategy {
@@ -59,6 +65,7 @@ impl Default for Strategy {
             rr_start_depth: 5,
             max_depth: 64,
             pixel_filter: PixelFilter::Box,
+            reconstruction: Reconstruction::Splat,
             fault: Fault::None,
         }
     }
@@ -78,9 +85,39 @@ impl Strategy {
             pixel_filter: match defaults.pixel_filter {
                 None => d.pixel_filter,
                 Some(scene_file::PixelFilter::Box) => PixelFilter::Box,
-                Some(scene_file::PixelFilter::Tent) => PixelFilter::Tent,
+                Some(scene_file::PixelFilter::Tent) => PixelFilter::Tent {
+                    radius: defaults.filter_radius.unwrap_or(1.0),
+                },
+                Some(scene_file::PixelFilter::Gaussian) => PixelFilter::Gaussian {
+                    stddev: defaults.filter_stddev.unwrap_or(0.5),
+                },
+            },
+            reconstruction: match defaults.reconstruction {
+                None => d.reconstruction,
+                Some(scene_file::Reconstruction::Splat) => Reconstruction::Splat,
+                Some(scene_file::Reconstruction::Importance) => Reconstruction::Importance,
             },
             fault: Fault::None,
+        }
+    }
+
+    /// Where the camera places a sample about its pixel: the tent's density under filter
+    /// importance sampling, uniform in the pixel otherwise (box, or any splatted filter). The
+    /// Gaussian has no importance sampler: under [`Reconstruction::Importance`] it is splatted
+    /// ([`Strategy::film_filter`]), which estimates the same image.
+    pub fn placement(&self) -> Placement {
+        match (self.reconstruction, self.pixel_filter) {
+            (Reconstruction::Importance, PixelFilter::Tent { radius }) => Placement::Tent(radius),
+            _ => Placement::Uniform,
+        }
+    }
+
+    /// The filter the film weights samples with: the box (weight 1 to the sample's own pixel)
+    /// under filter importance sampling of a tent, the pixel filter otherwise.
+    pub fn film_filter(&self) -> PixelFilter {
+        match self.placement() {
+            Placement::Tent(_) => PixelFilter::Box,
+            Placement::Uniform => self.pixel_filter,
         }
     }
 

@@ -3,6 +3,8 @@
 //! Each technique i draws `count` samples with density `pdf` (all pdfs in the same measure).
 //! The weights are computed in f64 after scaling by the largest n·p, so zeros, subnormals,
 //! values up to f32::MAX and +inf give finite weights in [0, 1]:
+//! - a technique with n = 0 takes no samples, so its n·p is 0 whatever its pdf (even +inf:
+//!   the product is taken as 0, not as IEEE inf·0 = NaN);
 //! - if some n·p is +inf, those techniques share the weight equally and the others get 0;
 //! - if every n·p is 0 (or NaN, or negative), every weight is 0: no technique could have
 //!   produced the sample, so it carries no estimate;
@@ -81,10 +83,15 @@ enum Scale {
     Empty,
 }
 
-/// n·p in f64, with non-positive and NaN densities as 0.
+/// n·p in f64, with non-positive and NaN densities as 0, and 0 for n = 0 whatever p is
+/// (so n = 0, p = +inf is 0, not inf·0 = NaN).
 fn raw(t: Technique) -> f64 {
     let p = t.pdf as f64;
-    if p > 0.0 { p * t.count as f64 } else { 0.0 }
+    if p > 0.0 && t.count > 0 {
+        p * t.count as f64
+    } else {
+        0.0
+    }
 }
 
 fn scale_of(techniques: &[Technique]) -> Scale {
@@ -121,12 +128,19 @@ mod tests {
             Just(f32::MIN_POSITIVE / 4.0),
             Just(f32::from_bits(1)),
             (-30.0f32..30.0).prop_map(|e| 10f32.powf(e)),
+            Just(f32::MAX),
             Just(f32::INFINITY),
         ]
     }
 
+    /// Counts include 0 (a technique that takes no samples) so zero counts meet inf, huge and
+    /// subnormal pdfs.
+    fn count() -> impl Strategy<Value = u32> {
+        prop_oneof![Just(0u32), 1u32..8]
+    }
+
     fn techniques() -> impl Strategy<Value = Vec<Technique>> {
-        proptest::collection::vec((1u32..8, pdf()), 2..=4).prop_map(|v| {
+        proptest::collection::vec((count(), pdf()), 2..=4).prop_map(|v| {
             v.into_iter()
                 .map(|(count, pdf)| Technique { count, pdf })
                 .collect()
@@ -143,7 +157,7 @@ mod tests {
                     prop_assert!(wi.is_finite() && (0.0..=1.0).contains(&wi), "{ts:?} {w:?}");
                 }
                 let sum: f64 = w.iter().map(|&x| x as f64).sum();
-                if ts.iter().any(|t| t.pdf > 0.0) {
+                if ts.iter().any(|t| t.count > 0 && t.pdf > 0.0) {
                     prop_assert!((sum - 1.0).abs() < 1e-6, "{ts:?} {w:?}");
                 } else {
                     prop_assert_eq!(sum, 0.0);
@@ -186,5 +200,18 @@ mod tests {
         ];
         assert_eq!(balance_heuristic(0, &ts), 0.5);
         assert_eq!(balance_heuristic(1, &ts), 0.0);
+    }
+
+    /// A technique that takes no samples gets weight 0 even at pdf = +inf (inf·0 must not
+    /// become NaN and zero every weight), and the others still sum to 1.
+    #[test]
+    fn zero_count_techniques_get_no_weight_at_any_pdf() {
+        for pdf in [f32::INFINITY, f32::MAX, f32::from_bits(1), 1.0] {
+            let ts = [Technique { count: 0, pdf }, Technique::one(1.0)];
+            for heuristic in [Heuristic::Balance, Heuristic::Power] {
+                assert_eq!(mis_weight(heuristic, 0, &ts), 0.0, "{ts:?} {heuristic:?}");
+                assert_eq!(mis_weight(heuristic, 1, &ts), 1.0, "{ts:?} {heuristic:?}");
+            }
+        }
     }
 }

@@ -34,7 +34,8 @@ pub struct RouletteInput {
     pub albedo: f32,
     /// f·cos/pdf of the sampled continuation direction (its largest RGB component).
     pub sampled_weight: f32,
-    /// Largest RGB component of the path throughput before this bounce.
+    /// Largest RGB component of the path throughput after this bounce: β·f·cos/pdf, the
+    /// sampled direction's weight included, before roulette's division by q (pbrt-v4 §13.4).
     pub throughput: f32,
     /// Path segments traced so far.
     pub depth: u32,

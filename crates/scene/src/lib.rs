@@ -17,6 +17,8 @@ pub mod mesh;
 pub mod render_defaults;
 pub mod scene;
 pub mod shape;
+pub mod sphere_light;
+pub mod spheres;
 pub mod texture;
 
 pub use camera::{Camera, FovAxis};
@@ -28,3 +30,4 @@ pub use mesh::TriangleMesh;
 pub use render_defaults::RenderDefaults;
 pub use scene::{Scene, SceneBuilder};
 pub use shape::Shapes;
+pub use spheres::SphereShapes;

@@ -5,15 +5,18 @@ use crate::mesh::TriangleMesh;
 use crate::render_defaults::LightSelection;
 use core::f32::consts::PI;
 use glam::{Vec2, Vec3};
+use radiant_geometry::Sphere;
 use radiant_sampling::discrete::DiscreteDistribution;
 use radiant_sampling::warp::sample_triangle_point;
 
-/// Diffuse area lights, one row per emissive shape.
+/// Diffuse area lights, one row per emissive shape: a triangle shape, or an analytic sphere.
 ///
 /// Invariants: every column has one entry per light; `radiance` Le is RGB radiance
 /// (W·sr⁻¹·m⁻²), finite, non-negative and not all zero; `area` (world units²) is positive;
-/// `power` Φ = π·A·mean(Le), doubled when two-sided (W); `triangles[l]` is a distribution over
-/// the shape's triangles (offsets from its first triangle) proportional to area.
+/// `power` Φ = π·A·mean(Le), doubled when two-sided (W; A = 4πr² for a sphere);
+/// `triangles[l]` is a distribution over the shape's triangles (offsets from its first
+/// triangle) proportional to area (a single entry for a sphere); `sphere[l]` is the sphere of a
+/// sphere light (its row in [`crate::SphereShapes`] in `sphere_row[l]`), `None` for triangles.
 #[derive(Clone, Debug, Default)]
 pub struct LightTable {
     /// The emissive shape.
@@ -28,6 +31,10 @@ pub struct LightTable {
     pub area: Vec<f32>,
     /// Emitted power Φ.
     pub power: Vec<f32>,
+    /// The sphere of a sphere light (sampled by [`crate::sphere_light`]), else `None`.
+    pub sphere: Vec<Option<Sphere>>,
+    /// The sphere light's row in the scene's [`crate::SphereShapes`] (0 for triangle lights).
+    pub sphere_row: Vec<u32>,
     triangles: Vec<DiscreteDistribution>,
     by_power: Option<DiscreteDistribution>,
 }
@@ -94,7 +101,42 @@ impl LightTable {
         self.two_sided.push(two_sided);
         self.area.push(area as f32);
         self.power.push(power);
+        self.sphere.push(None);
+        self.sphere_row.push(0);
         self.triangles.push(triangles);
+        self.by_power = None;
+        Ok((self.shape.len() - 1) as u32)
+    }
+
+    /// Add emissive `shape`, the analytic `sphere` (row `row` of the scene's spheres), with
+    /// area A = 4πr² and power Φ = π·A·mean(Le) (×2 two-sided).
+    pub fn push_sphere(
+        &mut self,
+        shape: u32,
+        row: u32,
+        sphere: Sphere,
+        radiance: Vec3,
+        two_sided: bool,
+    ) -> Result<u32, LightError> {
+        let area = 4.0 * PI * sphere.radius * sphere.radius;
+        if !(area > 0.0) {
+            return Err(LightError::ZeroArea);
+        }
+        let sides = if two_sided { 2.0 } else { 1.0 };
+        let power = sides * PI * area * radiance.element_sum() / 3.0;
+        if !area.is_finite() || !power.is_finite() {
+            return Err(LightError::NonFinite);
+        }
+        let one = DiscreteDistribution::new(&[1.0]).map_err(|_| LightError::ZeroArea)?;
+        self.shape.push(shape);
+        self.first_triangle.push(0);
+        self.radiance.push(radiance);
+        self.two_sided.push(two_sided);
+        self.area.push(area);
+        self.power.push(power);
+        self.sphere.push(Some(sphere));
+        self.sphere_row.push(row);
+        self.triangles.push(one);
         self.by_power = None;
         Ok((self.shape.len() - 1) as u32)
     }
@@ -126,8 +168,7 @@ impl LightTable {
     }
 
     /// [`Self::select`], always inlined: for the wavefront's light lanes, whose large shading
-    /// function LLVM otherwise called it from (1.7 M instructions more on the Cornell box at
-    /// 48 × 48 × 8 spp).
+    /// function LLVM otherwise called it from out of line, at a cost per light sample.
     #[inline(always)]
     pub fn select_inlined(&self, mode: LightSelection, u: f64) -> Option<(u32, f64)> {
         let n = self.len();
@@ -194,5 +235,164 @@ impl LightTable {
         } else {
             Vec3::ZERO
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use radiant_sampling::sampler::{IndependentSampler, Sampler};
+    use radiant_sampling::testing::chi_square_counts;
+
+    /// The tests' χ² family (pick by power, pick by area, and their two controls) at 1%
+    /// Šidák-corrected: each passes at p ≥ 1 − 0.99^(1/4) ≈ 2.5e-3.
+    const FAMILY: usize = 4;
+    const DRAWS: usize = 400_000;
+
+    /// Right triangles with legs (a, b) in the z = 0 plane at x offset `x`: area a·b/2.
+    fn right_triangle(mesh: &mut TriangleMesh, shape: u32, x: f32, (a, b): (f32, f32)) {
+        let base = mesh.positions.len() as u32;
+        mesh.positions.extend([
+            Vec3::new(x, 0.0, 0.0),
+            Vec3::new(x + a, 0.0, 0.0),
+            Vec3::new(x, b, 0.0),
+        ]);
+        mesh.normals.extend([Vec3::ZERO; 3]);
+        mesh.indices.push([base, base + 1, base + 2]);
+        mesh.shape.push(shape);
+    }
+
+    /// Three lights: shape 0 of three triangles with areas 1, 2 and 3 (legs chosen so), Le
+    /// (1, 2, 3), one-sided; shape 1, one triangle of area 2, Le (0.5, 0.5, 0.5), two-sided;
+    /// shape 2, area 0.5, Le (0, 0, 6), one-sided. Returned with each light's Φ and its
+    /// triangles' areas computed here, by hand: Φ = π·A·mean(Le) × (2 if two-sided).
+    fn table() -> (TriangleMesh, LightTable, Vec<f64>, Vec<f64>) {
+        let mut mesh = TriangleMesh::default();
+        let legs = [(1.0, 2.0), (2.0, 2.0), (2.0, 3.0), (4.0, 1.0), (1.0, 1.0)];
+        let shapes = [0, 0, 0, 1, 2];
+        for (i, (&leg, &shape)) in legs.iter().zip(&shapes).enumerate() {
+            right_triangle(&mut mesh, shape, 10.0 * i as f32, leg);
+        }
+        let mut lights = LightTable::default();
+        let rows = [
+            ((0, 3), Vec3::new(1.0, 2.0, 3.0), false),
+            ((3, 1), Vec3::splat(0.5), true),
+            ((4, 1), Vec3::new(0.0, 0.0, 6.0), false),
+        ];
+        for (shape, &(range, le, two_sided)) in rows.iter().enumerate() {
+            assert_eq!(
+                lights.push(&mesh, shape as u32, range, le, two_sided),
+                Ok(shape as u32)
+            );
+        }
+        lights.finish();
+        let pi = core::f64::consts::PI;
+        // Areas 1 + 2 + 3 = 6, 2 and 0.5; mean(Le) 2, 0.5 and 2.
+        let power = vec![pi * 6.0 * 2.0, 2.0 * pi * 2.0 * 0.5, pi * 0.5 * 2.0];
+        let areas_of_shape_0 = vec![1.0, 2.0, 3.0];
+        (mesh, lights, power, areas_of_shape_0)
+    }
+
+    fn counts(n: usize, mut draw: impl FnMut(f64) -> usize) -> Vec<f64> {
+        let mut sampler = IndependentSampler::new(0, 0, 0x4C_4947_4854);
+        let mut observed = vec![0.0; n];
+        for _ in 0..DRAWS {
+            observed[draw(sampler.next_f64())] += 1.0;
+        }
+        observed
+    }
+
+    fn expected(weights: &[f64]) -> Vec<f64> {
+        let total: f64 = weights.iter().sum();
+        weights.iter().map(|w| w / total * DRAWS as f64).collect()
+    }
+
+    #[test]
+    fn power_area_and_radiance_are_the_hand_computed_values() {
+        let (_, lights, power, _) = table();
+        for (l, &phi) in power.iter().enumerate() {
+            let rel = (lights.power[l] as f64 - phi).abs() / phi;
+            assert!(rel < 1e-6, "light {l}: Φ = {} vs {phi}", lights.power[l]);
+        }
+        assert_eq!(lights.area, [6.0, 2.0, 0.5]);
+        assert_eq!(lights.first_triangle, [0, 3, 4]);
+        assert_eq!(lights.two_sided, [false, true, false]);
+    }
+
+    #[test]
+    fn power_pick_pmf_is_proportional_to_power() {
+        let (_, lights, power, _) = table();
+        let total: f64 = power.iter().sum();
+        for (l, &phi) in power.iter().enumerate() {
+            let pmf = lights.selection_pmf(LightSelection::Power, l as u32);
+            assert!((pmf - phi / total).abs() < 1e-6, "light {l}: {pmf}");
+            assert_eq!(
+                lights.selection_pmf(LightSelection::Uniform, l as u32),
+                1.0 / 3.0
+            );
+            assert_eq!(lights.selection_pmf(LightSelection::All, l as u32), 1.0);
+        }
+        assert_eq!(lights.select(LightSelection::All, 0.5), None);
+        let observed = counts(3, |u| {
+            let (l, pmf) = lights.select(LightSelection::Power, u).unwrap();
+            assert_eq!(pmf, lights.selection_pmf(LightSelection::Power, l));
+            l as usize
+        });
+        let outcome = chi_square_counts(&observed, &expected(&power));
+        assert!(outcome.passes(0.01, FAMILY), "{outcome} {observed:?}");
+        // Negative control: the same picks tested against picking by area (6 : 2 : 0.5), the
+        // pmf a table that forgot Le (or the two-sided factor) would have.
+        let control = chi_square_counts(&observed, &expected(&[6.0, 2.0, 0.5]));
+        println!("power: {outcome}; control by area: {control}");
+        assert!(!control.passes(0.01, FAMILY), "{control}");
+    }
+
+    #[test]
+    fn triangles_are_picked_by_area_and_points_lie_on_them() {
+        let (mesh, lights, _, areas) = table();
+        let observed = counts(3, |u| lights.sample_triangle(0, u) as usize);
+        let outcome = chi_square_counts(&observed, &expected(&areas));
+        assert!(outcome.passes(0.01, FAMILY), "{outcome} {observed:?}");
+        // Negative control: the same picks against one-in-three (triangles picked uniformly).
+        let control = chi_square_counts(&observed, &expected(&[1.0; 3]));
+        println!("by area: {outcome}; control uniform: {control}");
+        assert!(!control.passes(0.01, FAMILY), "{control}");
+        // Points: on the picked triangle (z = 0, inside its x range), its normal +z, 1/A.
+        for (light, triangle) in [(0, 2), (1, 3), (2, 4)] {
+            let point = lights.sample_point(&mesh, light, 0.999, Vec2::new(0.3, 0.6));
+            assert_eq!(point.triangle, triangle);
+            assert_eq!(point.pdf_area, 1.0 / lights.area[light as usize]);
+            assert_eq!(point.n, Vec3::Z);
+            let x0 = 10.0 * triangle as f32;
+            assert!(point.p.z == 0.0 && point.p.x >= x0 && point.p.x <= x0 + 4.0);
+        }
+    }
+
+    #[test]
+    fn one_sided_lights_are_dark_behind() {
+        let (_, lights, _, _) = table();
+        assert_eq!(
+            lights.emitted(0, Vec3::Z, Vec3::Z),
+            Vec3::new(1.0, 2.0, 3.0)
+        );
+        assert_eq!(lights.emitted(0, Vec3::Z, -Vec3::Z), Vec3::ZERO);
+        assert_eq!(lights.emitted(1, Vec3::Z, -Vec3::Z), Vec3::splat(0.5));
+    }
+
+    #[test]
+    fn zero_area_and_non_finite_power_are_refused() {
+        let mut mesh = TriangleMesh::default();
+        right_triangle(&mut mesh, 0, 0.0, (0.0, 1.0));
+        right_triangle(&mut mesh, 1, 0.0, (1.0, 1.0));
+        let mut lights = LightTable::default();
+        assert_eq!(
+            lights.push(&mesh, 0, (0, 1), Vec3::ONE, false),
+            Err(LightError::ZeroArea)
+        );
+        assert_eq!(
+            lights.push(&mesh, 1, (1, 1), Vec3::splat(f32::MAX), true),
+            Err(LightError::NonFinite)
+        );
+        assert!(lights.is_empty());
     }
 }

@@ -58,20 +58,39 @@ pub enum RouletteChoice {
     Throughput,
 }
 
-/// How camera samples are placed in a pixel.
+/// The pixel reconstruction filter (Mitsuba 3's `box`, `tent`, `gaussian`); its parameter is
+/// [`RenderDefaults::filter_radius`] or [`RenderDefaults::filter_stddev`].
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum PixelFilter {
-    /// Uniform in the pixel square.
+    /// Weight 1 over the pixel square.
     #[default]
     Box,
-    /// Tent-distributed over two pixels' width (filter importance sampling, as Mitsuba's `tent`).
+    /// The separable tent 1 − |t|/radius.
     Tent,
+    /// Mitsuba's windowed Gaussian, cut off at 4σ.
+    Gaussian,
 }
+
+/// How the film reconstructs pixels from samples with the filter.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Reconstruction {
+    /// Each sample, uniform in its pixel, is splatted into every pixel under the filter with the
+    /// filter's weight; each pixel is normalised by its weight sum (Mitsuba 3's film).
+    #[default]
+    Splat,
+    /// Filter importance sampling: each sample drawn from the filter's density about its pixel
+    /// centre, weight 1 to that pixel alone (tent and box; a Gaussian is splatted).
+    Importance,
+}
+
+/// The widest filter support accepted (pixels), the renderer's `MAX_FILTER_RADIUS`.
+pub const MAX_FILTER_RADIUS: f32 = 16.0;
 
 /// Render settings a scene suggests; command-line flags override them. `None` leaves the
 /// renderer's default.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RenderDefaults {
     /// Samples per pixel.
@@ -90,4 +109,64 @@ pub struct RenderDefaults {
     pub rr_start_depth: Option<u32>,
     /// Pixel filter.
     pub pixel_filter: Option<PixelFilter>,
+    /// The tent's support radius in pixels (default 1, Mitsuba's `radius`).
+    pub filter_radius: Option<f32>,
+    /// The Gaussian's σ in pixels (default 0.5, Mitsuba's `stddev`; support 4σ).
+    pub filter_stddev: Option<f32>,
+    /// Splatting (default) or filter importance sampling.
+    pub reconstruction: Option<Reconstruction>,
+}
+
+impl RenderDefaults {
+    /// Checks the filter parameters: each finite and positive with a support of at most
+    /// [`MAX_FILTER_RADIUS`] pixels. The error names the key and says what is wrong.
+    pub fn check_filter(&self) -> Result<(), (&'static str, String)> {
+        for (key, value, support) in [
+            ("filter_radius", self.filter_radius, 1.0),
+            ("filter_stddev", self.filter_stddev, 4.0),
+        ] {
+            if let Some(v) = value
+                && !(v.is_finite() && v > 0.0 && v * support <= MAX_FILTER_RADIUS)
+            {
+                return Err((
+                    key,
+                    format!(
+                        "must be a positive number with a support of at most \
+                         {MAX_FILTER_RADIUS} pixels, got {v}"
+                    ),
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn filter_parameters_are_checked_by_key() {
+        let parsed: RenderDefaults = toml::from_str(
+            "pixel_filter = \"gaussian\"\nfilter_stddev = 0.7\nreconstruction = \"importance\"",
+        )
+        .unwrap();
+        assert_eq!(parsed.pixel_filter, Some(PixelFilter::Gaussian));
+        assert_eq!(parsed.reconstruction, Some(Reconstruction::Importance));
+        assert_eq!(parsed.check_filter(), Ok(()));
+        for (text, key) in [
+            ("filter_radius = 0.0", "filter_radius"),
+            ("filter_radius = -2.0", "filter_radius"),
+            ("filter_radius = 17.0", "filter_radius"),
+            ("filter_radius = nan", "filter_radius"),
+            ("filter_stddev = 4.5", "filter_stddev"),
+            ("filter_stddev = inf", "filter_stddev"),
+        ] {
+            let parsed: RenderDefaults = toml::from_str(text).unwrap();
+            let (k, message) = parsed.check_filter().unwrap_err();
+            assert_eq!(k, key, "{text}");
+            assert!(message.contains("positive"), "{text}: {message}");
+        }
+        assert!(toml::from_str::<RenderDefaults>("reconstruction = \"blur\"").is_err());
+    }
 }

@@ -6,14 +6,16 @@ use crate::material::MaterialTable;
 use crate::mesh::{BARYCENTRIC_UVS, TriangleMesh};
 use crate::render_defaults::RenderDefaults;
 use crate::shape::Shapes;
+use crate::spheres::SphereShapes;
 use glam::{Vec2, Vec3};
-use radiant_geometry::{BuildError, BuildPreset, Bvh};
+use radiant_geometry::{BuildError, BuildPreset, Bvh, Sphere};
 use std::path::PathBuf;
 
 /// A scene ready to render: component columns plus the BVH over its triangles.
 ///
 /// Invariants: the BVH's triangle ids are the indices of `mesh.indices`; `mesh.shape` maps them to
-/// `shapes`, whose `material_ref` column maps them to a row of a material table.
+/// `shapes`, whose `material_ref` column maps them to a row of a material table. Its sphere `k`
+/// is `spheres` row `k`, whose `shape` column maps it to `shapes` likewise.
 pub struct Scene {
     /// The file the scene came from (for messages).
     pub source: PathBuf,
@@ -21,6 +23,8 @@ pub struct Scene {
     pub camera: Camera,
     /// All triangles, in world space.
     pub mesh: TriangleMesh,
+    /// The analytic spheres.
+    pub spheres: SphereShapes,
     /// The entities.
     pub shapes: Shapes,
     /// Materials by kind.
@@ -42,6 +46,8 @@ pub struct SceneBuilder {
     pub mesh: TriangleMesh,
     /// The shapes so far.
     pub shapes: Shapes,
+    /// The analytic spheres so far.
+    pub spheres: SphereShapes,
     /// The materials.
     pub materials: MaterialTable,
     /// The lights so far.
@@ -51,7 +57,7 @@ pub struct SceneBuilder {
 /// Why a set of parts is not a scene.
 #[derive(Debug)]
 pub enum BuildSceneError {
-    /// No triangles at all.
+    /// No triangles or spheres at all.
     Empty,
     /// The BVH could not be built.
     Geometry(BuildError),
@@ -97,14 +103,53 @@ impl SceneBuilder {
             }
             None => None,
         };
+        self.push_shape_row(name, (first, count), material, light);
+        Ok(shape)
+    }
+
+    /// The shape columns' row of a new shape: its name, triangle range (first, count), material
+    /// and light. One place for every primitive kind, so the columns stay the same length.
+    fn push_shape_row(
+        &mut self,
+        name: &str,
+        triangles: (u32, u32),
+        material: u32,
+        light: Option<u32>,
+    ) {
         self.shapes.name.push(name.to_owned());
-        self.shapes.first_triangle.push(first);
-        self.shapes.triangle_count.push(count);
+        self.shapes.first_triangle.push(triangles.0);
+        self.shapes.triangle_count.push(triangles.1);
         self.shapes.material.push(material);
         self.shapes
             .material_ref
             .push(self.materials.refs[material as usize]);
         self.shapes.light.push(light);
+    }
+
+    /// Append an analytic sphere shape (`sphere` must satisfy [`Sphere`]'s invariant: loaders
+    /// check it and name the key), its front facing `inward` or out, with material `material` and
+    /// optional `emission` = (Le, two-sided).
+    pub fn add_sphere(
+        &mut self,
+        name: &str,
+        sphere: Sphere,
+        inward: bool,
+        material: u32,
+        emission: Option<(Vec3, bool)>,
+    ) -> Result<u32, LightError> {
+        let shape = self.shapes.len() as u32;
+        let row = self.spheres.len() as u32;
+        let light = match emission {
+            Some((le, two_sided)) => {
+                Some(self.lights.push_sphere(shape, row, sphere, le, two_sided)?)
+            }
+            None => None,
+        };
+        self.spheres.geometry.push(sphere);
+        self.spheres.shape.push(shape);
+        self.spheres.inward.push(inward);
+        let first = self.mesh.indices.len() as u32;
+        self.push_shape_row(name, (first, 0), material, light);
         Ok(shape)
     }
 
@@ -131,7 +176,7 @@ impl SceneBuilder {
         render: RenderDefaults,
         preset: BuildPreset,
     ) -> Result<Scene, BuildSceneError> {
-        if self.mesh.indices.is_empty() {
+        if self.mesh.indices.is_empty() && self.spheres.is_empty() {
             return Err(BuildSceneError::Empty);
         }
         self.lights.finish();
@@ -141,11 +186,13 @@ impl SceneBuilder {
                 .resize(self.mesh.indices.len(), BARYCENTRIC_UVS);
         }
         let bvh = Bvh::build(&self.mesh.positions, &self.mesh.indices, preset)
+            .and_then(|bvh| bvh.with_spheres(&self.spheres.geometry))
             .map_err(BuildSceneError::Geometry)?;
         Ok(Scene {
             source,
             camera,
             mesh: self.mesh,
+            spheres: self.spheres,
             shapes: self.shapes,
             materials: self.materials,
             lights: self.lights,

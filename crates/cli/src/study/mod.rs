@@ -98,10 +98,10 @@ pub fn run(args: &StudyArgs) -> Result<(), String> {
     std::fs::create_dir_all(&args.out)
         .map_err(|e| format!("cannot create {}: {e}", args.out.display()))?;
     let digest = args.scene.digest()?;
-    let base = args.base.strategy(&scene.render);
+    let base = args.base.strategy(&scene.render)?;
     let settings = RenderSettings {
         strategy: base,
-        integrator: args.base.integrator,
+        integrator: args.base.integrator(),
         spp: 0,
         first_sample: 0,
         seed: args.seed,

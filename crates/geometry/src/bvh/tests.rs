@@ -4,7 +4,9 @@ use glam::{Vec3, vec3};
 use proptest::prelude::*;
 
 use crate::testing::{Mesh, Rng, brute_force, brute_force_one, random_mesh};
-use crate::{BuildPreset, Bvh, Hit, Kernel, Ray, WideCollapse};
+use crate::{
+    BuildPreset, Bvh, Hit, HitBatch, Kernel, Ray, RayBatch, SPHERE_ID, Sphere, WideCollapse,
+};
 
 /// Rays of every kind the acceptance criteria name: random, starting on triangles, aimed at
 /// vertices (where triangles share edges and corners), and bounded segments.
@@ -107,22 +109,34 @@ proptest! {
         }
     }
 
-    #[test]
-    fn kernels_agree_exactly(seed in any::<u64>(), n in 1usize..2000, scale_exp in -6i32..7) {
+    /// Run by [`kernels_agree_exactly`] only where the CPU has AVX2.
+    fn scalar_and_avx2_agree(seed in any::<u64>(), n in 1usize..2000, scale_exp in -6i32..7) {
         let mut rng = Rng::new(seed);
         let scale = 10f32.powi(scale_exp);
         let mesh = random_mesh(&mut rng, n, scale, Vec3::ZERO);
         let mut scalar = Bvh::build(&mesh.positions, &mesh.indices, BuildPreset::Medium).unwrap();
         let mut avx2 = scalar.clone();
         prop_assert!(scalar.set_kernel(Kernel::Scalar));
-        if !avx2.set_kernel(Kernel::Avx2) {
-            return Ok(()); // Nothing to compare on this CPU.
-        }
+        prop_assert!(avx2.set_kernel(Kernel::Avx2));
         for ray in test_rays(&mut rng, &mesh, scale, Vec3::ZERO, 300) {
             prop_assert!(same_hit(scalar.intersect(&ray), avx2.intersect(&ray)), "{:?}", ray);
             prop_assert_eq!(scalar.occluded(&ray), avx2.occluded(&ray), "{:?}", ray);
         }
     }
+}
+
+/// The single-ray scalar and AVX2 kernels give the same hits. The single-ray AVX2 kernel has
+/// no AVX-512 build (only the tile loops do; `batch::tests::batch_kernels_agree_exactly`
+/// compares those), so this compares two kernels where the CPU has AVX2 and says it skipped
+/// where it has not.
+#[test]
+fn kernels_agree_exactly() {
+    if !Kernel::Avx2.is_supported() {
+        println!("kernels_agree_exactly: SKIPPED, this CPU lacks AVX2; only Scalar exists here");
+        return;
+    }
+    println!("kernels_agree_exactly: comparing the single-ray Scalar and Avx2 kernels");
+    scalar_and_avx2_agree();
 }
 
 fn unit_quad() -> Mesh {
@@ -144,6 +158,7 @@ fn invalid_rays_never_hit_and_never_panic() {
     let good = Ray::new(vec3(0.5, 0.25, 1.0), vec3(0.0, 0.0, -1.0));
     for kernel in [Kernel::Scalar, Kernel::Avx2] {
         if !bvh.set_kernel(kernel) {
+            println!("{kernel:?}: SKIPPED, this CPU lacks it");
             continue;
         }
         assert!(
@@ -384,4 +399,203 @@ fn far_origins_with_tiny_direction_components_agree_and_terminate() {
         hits += got.is_some() as usize;
     }
     assert!(hits > 500, "only {hits} hits: the aimed rays must hit");
+}
+
+/// Random spheres around `center`, radii from 1e-3 to 0.5 of `scale` but at least 1e-4 of
+/// the distance from the origin (many ulps across: smaller ones are not spheres in f32).
+fn random_spheres(rng: &mut Rng, n: usize, scale: f32, center: Vec3) -> Vec<Sphere> {
+    let least = 1e-4 * center.abs().max_element();
+    (0..n)
+        .map(|_| Sphere {
+            center: center + scale * rng.vec3(-1.0, 1.0),
+            radius: (scale * 10f32.powf(rng.range(-3.0, -0.3))).max(least),
+        })
+        .collect()
+}
+
+/// The reference with spheres: the brute-force triangle hit, then every sphere in order, a
+/// sphere kept only when strictly nearer (so triangles win ties, then smaller sphere indices).
+fn brute_force_with_spheres(mesh: &Mesh, spheres: &[Sphere], ray: &Ray) -> Option<Hit> {
+    if !ray.is_valid() {
+        return None;
+    }
+    let mut best = brute_force(mesh, ray);
+    for (k, s) in spheres.iter().enumerate() {
+        if let Some(t) = s.intersect(ray, ray.tmax)
+            && best.is_none_or(|b| t < b.t)
+        {
+            best = Some(Hit {
+                t,
+                triangle: SPHERE_ID | k as u32,
+                u: 0.0,
+                v: 0.0,
+            });
+        }
+    }
+    best
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(48))]
+
+    /// Triangles and spheres in one scene: the single-ray queries and both batch queries
+    /// against the brute-force reference; sphere hits must be reported with their tagged id.
+    #[test]
+    fn matches_brute_force_with_spheres(
+        seed in any::<u64>(),
+        n in 1usize..600,
+        spheres in 1usize..12,
+        scale_exp in -4i32..5,
+        far in any::<bool>(),
+    ) {
+        let mut rng = Rng::new(seed);
+        let scale = 10f32.powi(scale_exp);
+        let center = if far { rng.vec3(-1.0, 1.0) * 1e3 * scale.max(1.0) } else { Vec3::ZERO };
+        let mesh = random_mesh(&mut rng, n, scale, center);
+        let spheres = random_spheres(&mut rng, spheres, scale, center);
+        let bvh = Bvh::build(&mesh.positions, &mesh.indices, BuildPreset::Medium)
+            .unwrap()
+            .with_spheres(&spheres)
+            .unwrap();
+        let mut rays = test_rays(&mut rng, &mesh, scale, center, 150);
+        // Rays aimed at the spheres too, from afar and from just outside them.
+        for k in 0..50 {
+            let s = spheres[k % spheres.len()];
+            let origin = if k % 2 == 0 {
+                center + 2.0 * scale * rng.vec3(-1.0, 1.0)
+            } else {
+                s.center + 1.5 * s.radius * rng.direction()
+            };
+            let target = s.center + s.radius * rng.vec3(-1.0, 1.0);
+            rays.push(Ray::new(origin, target - origin));
+        }
+        let batch: RayBatch = rays.iter().copied().collect();
+        let mut hits = HitBatch::default();
+        bvh.intersect_batch(&batch, &mut hits);
+        let mut mask = vec![0u64; rays.len().div_ceil(64)];
+        bvh.occluded_batch(&batch, &mut mask);
+        let mut sphere_hits = 0;
+        for (i, ray) in rays.iter().enumerate() {
+            let want = brute_force_with_spheres(&mesh, &spheres, ray);
+            let got = bvh.intersect(ray);
+            match (want, got) {
+                (None, None) => {}
+                (Some(w), Some(g)) => {
+                    let tol = 1e-5 * w.t.abs().max(f32::MIN_POSITIVE);
+                    prop_assert!((g.t - w.t).abs() <= tol, "t {} vs {} for {ray:?}", g.t, w.t);
+                    // A different primitive only in a tie of a triangle with another one.
+                    if g.triangle != w.triangle {
+                        prop_assert!(g.sphere().is_none() && w.sphere().is_none(),
+                            "{g:?} vs reference {w:?} for {ray:?}");
+                    }
+                }
+                (w, g) => prop_assert!(false, "reference {w:?} but BVH {g:?} for {ray:?}"),
+            }
+            sphere_hits += got.is_some_and(|h| h.sphere().is_some()) as usize;
+            prop_assert!(same_hit(hits.get(i), got), "batch {:?} vs {got:?}", hits.get(i));
+            let bit = mask[i / 64] >> (i % 64) & 1 == 1;
+            prop_assert_eq!(bvh.occluded(ray), want.is_some(), "occlusion of {:?}", ray);
+            prop_assert_eq!(bit, want.is_some(), "batch occlusion of {:?}", ray);
+        }
+        prop_assert!(sphere_hits > 0, "no sphere was hit");
+    }
+
+    /// The f64 quadratic against a textbook f64 solution on well-conditioned cases (the origin
+    /// well outside, the ray well inside the silhouette or well outside it).
+    #[test]
+    fn sphere_test_matches_the_textbook_quadratic(seed in any::<u64>()) {
+        let mut rng = Rng::new(seed);
+        for _ in 0..200 {
+            let s = Sphere { center: rng.vec3(-10.0, 10.0), radius: rng.range(0.1, 3.0) };
+            let origin = rng.vec3(-30.0, 30.0);
+            let direction = rng.direction() * rng.range(0.5, 2.0);
+            let ray = Ray::new(origin, direction);
+            let (o, d, c, r) = (origin.as_dvec3(), direction.as_dvec3(),
+                s.center.as_dvec3(), s.radius as f64);
+            let f = o - c;
+            let (a, b, cc) = (d.dot(d), 2.0 * f.dot(d), f.dot(f) - r * r);
+            let disc = b * b - 4.0 * a * cc;
+            if disc.abs() < 1e-3 * b * b || cc.abs() < 1e-2 {
+                continue; // Grazing or starting on the surface: ill-conditioned for the textbook.
+            }
+            let want = (disc >= 0.0).then(|| {
+                let (t0, t1) = ((-b - disc.sqrt()) / (2.0 * a), (-b + disc.sqrt()) / (2.0 * a));
+                if t0 >= 0.0 { Some(t0) } else if t1 >= 0.0 { Some(t1) } else { None }
+            }).flatten();
+            let got = s.intersect(&ray, f32::INFINITY);
+            match (want, got) {
+                (None, None) => {}
+                (Some(w), Some(g)) => prop_assert!((g as f64 - w).abs() <= 1e-6 * w.max(1.0),
+                    "{g} vs {w}"),
+                _ => prop_assert!(false, "{want:?} vs {got:?} for {s:?}, {ray:?}"),
+            }
+        }
+    }
+}
+
+#[test]
+fn non_finite_or_non_positive_spheres_are_rejected_by_index() {
+    let bvh = Bvh::build(&[], &[], BuildPreset::Fast).unwrap();
+    let good = Sphere {
+        center: Vec3::ZERO,
+        radius: 1.0,
+    };
+    for bad in [
+        Sphere {
+            center: vec3(0.0, f32::NAN, 0.0),
+            radius: 1.0,
+        },
+        Sphere {
+            center: vec3(f32::INFINITY, 0.0, 0.0),
+            radius: 1.0,
+        },
+        Sphere {
+            center: Vec3::ZERO,
+            radius: f32::NAN,
+        },
+        Sphere {
+            center: Vec3::ZERO,
+            radius: 0.0,
+        },
+        Sphere {
+            center: Vec3::ZERO,
+            radius: -2.0,
+        },
+    ] {
+        let err = bvh.clone().with_spheres(&[good, bad]).unwrap_err();
+        assert!(
+            matches!(err, crate::BuildError::InvalidSphere { sphere: 1, .. }),
+            "{err:?}"
+        );
+        assert!(err.to_string().contains("sphere 1"), "{err}");
+    }
+    let only = bvh.with_spheres(&[good]).unwrap();
+    let hit = only
+        .intersect(&Ray::new(vec3(0.0, 0.0, -5.0), Vec3::Z))
+        .unwrap();
+    assert_eq!((hit.t, hit.sphere()), (4.0, Some(0)));
+    assert!(only.occluded(&Ray::new(vec3(0.0, 0.0, -5.0), Vec3::Z)));
+    let nan = Ray::new(vec3(f32::NAN, 0.0, -5.0), Vec3::Z);
+    assert!(only.intersect(&nan).is_none() && !only.occluded(&nan));
+}
+
+#[test]
+fn a_triangle_in_front_of_a_sphere_hides_it_and_one_behind_does_not() {
+    let sphere = Sphere {
+        center: vec3(0.0, 0.0, 5.0),
+        radius: 1.0,
+    };
+    let quad = |z: f32| [vec3(-2.0, -2.0, z), vec3(2.0, -2.0, z), vec3(0.0, 2.0, z)];
+    let ray = Ray::new(vec3(0.0, 0.0, 0.0), Vec3::Z);
+    let front = Bvh::build(&quad(2.0), &[[0, 1, 2]], BuildPreset::Fast)
+        .unwrap()
+        .with_spheres(&[sphere])
+        .unwrap();
+    assert_eq!(front.intersect(&ray).unwrap().triangle, 0);
+    let behind = Bvh::build(&quad(8.0), &[[0, 1, 2]], BuildPreset::Fast)
+        .unwrap()
+        .with_spheres(&[sphere])
+        .unwrap();
+    let hit = behind.intersect(&ray).unwrap();
+    assert_eq!((hit.t, hit.sphere()), (4.0, Some(0)));
 }

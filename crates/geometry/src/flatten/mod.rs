@@ -15,7 +15,7 @@ use glam::Vec3;
 
 use crate::BuildError;
 use crate::node::{Child, NO_BLOCK, Node8, WIDTH};
-use crate::soa::BLOCK;
+use crate::soa::{BLOCK, HOLE};
 
 /// The converted tree.
 pub(crate) struct Flat {
@@ -26,9 +26,6 @@ pub(crate) struct Flat {
     /// Depth in nodes.
     pub depth: usize,
 }
-
-/// Padding slot marker in [`Flat::order`].
-pub(crate) const HOLE: u32 = u32::MAX;
 
 /// Subtrees with at most this many triangles become one leaf: one 8-wide triangle test costs
 /// about as much as one node test, and less than a node test plus the tests of its leaves.
@@ -215,9 +212,9 @@ fn set_boxes(
 
 /// `x`, or when it is subnormal the next value below it that is not: `-f32::MIN_POSITIVE` or 0.
 /// (One ulp below a coordinate of exactly 0 is the smallest subnormal; box planes there made
-/// every node test that read them take the CPU's slow subnormal path: on an Intel Xeon the
-/// 1M-triangle terrain's primary rays, whose grid has vertices at 0, traced at half speed
-/// unless subnormals were flushed to zero.)
+/// every node test that read them take the CPU's slow subnormal path, which scenes with
+/// vertices at 0, such as the bench's terrain grid, hit on most rays; the measured cost is in
+/// docs/benchmarks-history.md.)
 fn normal_down(x: f32) -> f32 {
     if x.is_subnormal() {
         if x < 0.0 { -f32::MIN_POSITIVE } else { 0.0 }

@@ -47,6 +47,12 @@ impl Avx2 {
         Self { avx512: false }
     }
 
+    /// Whether the tile loops run the AVX-512 build (tests report which builds they compared).
+    #[cfg(test)]
+    pub fn has_avx512(self) -> bool {
+        self.avx512
+    }
+
     /// Closest hit with the AVX2 kernel.
     pub fn closest(self, nodes: &[Node8], tris: &TriangleSoA, ray: &Ray) -> Option<Hit> {
         // SAFETY: `self` exists only if the CPU supports AVX2 and FMA (see `detect`).
@@ -95,8 +101,8 @@ impl Avx2 {
 /// cannot be combined), free of closures, called only from `Avx2`'s `NodeTest` methods (which
 /// hold the detection token) and so always inlined into this function or [`any_hit_avx2`]:
 /// their intrinsics are compiled with AVX2 enabled. With `#[target_feature] #[inline]` kernels
-/// LLVM's inlining was seen to change between builds, costing up to 30 % more instructions per
-/// ray. Safety contract of every kernel: the CPU has the features [`Avx2::detect`] checks.
+/// LLVM's inlining was seen to change between builds, and with it the cost per ray. Safety
+/// contract of every kernel: the CPU has the features [`Avx2::detect`] checks.
 #[target_feature(enable = "avx2,fma,popcnt,lzcnt,bmi1,bmi2")]
 fn closest_avx2(k: Avx2, nodes: &[Node8], tris: &TriangleSoA, ray: &Ray) -> Option<Hit> {
     closest_hit(k, nodes, tris, ray)
@@ -278,10 +284,9 @@ unsafe fn hits_avx2<const NONNEG: bool>(
 /// The f32 vector operations the triangle test needs, implemented for 8 lanes (`__m256`):
 /// the test then reads like the scalar one. Every operation is the lane-wise IEEE operation
 /// (or comparison, with the same predicate), so each lane gives the scalar test's bits.
-/// (A 4-lane SSE instantiation for leaves in one half of a block was measured: it halves the
+/// (A 4-lane SSE instantiation for leaves in one half of a block was tried: it halves the
 /// vector micro-operations of such a test on CPUs that split 256-bit operations (AMD Zen 1),
-/// but the dispatch cost about 45 more instructions and two more mispredicted branches per ray
-/// than it saved, so it was not kept.)
+/// but its dispatch cost more than it saved, so it was not kept; docs/benchmarks-history.md.)
 ///
 /// # Safety
 /// Every method needs the CPU features of [`Avx2::detect`]; `load` needs 8 readable

@@ -3,7 +3,7 @@
 
 use glam::Vec3A;
 
-use super::tile::{RayColumns, TILE, filled_slots};
+use super::ray_columns::{RayColumns, TILE, filled_slots};
 use crate::Ray;
 
 /// After the direction is scaled so its largest component is in `[1, 2)`, components smaller
@@ -91,8 +91,8 @@ impl BoxRay {
 
     /// [`BoxRay::sign`]'s row of [`OFFSETS`]: the byte offsets in `Node8` of the near-plane
     /// rows (x, y, z) then the far-plane rows. Read from the static table rather than copied
-    /// into every ray's constants (a tile's rays are set up from columns; the copy of six
-    /// words was about 15 instructions per ray).
+    /// into every ray's constants (a tile's rays are set up from columns, and the copy of six
+    /// words per ray is work the table avoids).
     #[inline(always)]
     pub fn offsets(&self) -> &'static [usize; 6] {
         &OFFSETS[self.sign & 7]
@@ -161,8 +161,8 @@ pub(crate) struct BoxColumns {
 }
 
 impl BoxColumns {
-    /// Zeroed columns, to be [`BoxColumns::fill`]ed (a buffer reused from tile to tile:
-    /// zeroing 3 KiB per tile cost about 50 instructions per ray).
+    /// Zeroed columns, to be [`BoxColumns::fill`]ed (a buffer reused from tile to tile, so
+    /// its 3 KiB are zeroed once, not per tile).
     pub fn new() -> Self {
         Self {
             inv: [[0.0; TILE]; 3],

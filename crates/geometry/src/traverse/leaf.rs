@@ -1,10 +1,11 @@
 //! Triangle groups: the triangles of a node's hit leaves, tested one slot at a time (the
 //! portable path, also the AVX2 kernel's fallback for single lanes).
 
-use super::tile::{RayColumns, TILE, filled_slots};
+use super::ray_columns::{RayColumns, TILE, filled_slots};
+use crate::ray::MISS;
 use crate::soa::{BLOCK, Block, TriangleSoA, permuted_rows};
 use crate::triangle::{TriangleHit, WatertightRay, intersect_permuted};
-use crate::{Hit, HitBatch, Ray};
+use crate::{Hit, Ray};
 
 /// What a triangle test needs of a ray: the watertight constants, the rows of each block that
 /// hold the ray's permuted coordinates, and the blocks.
@@ -49,7 +50,7 @@ impl<'a> TriQuery<'a> {
 }
 
 /// The best hit so far. Invariant: `t` is the current `tmax` (the ray's until a hit is found);
-/// `id == HitBatch::MISS` until then.
+/// `id == MISS` (`HitBatch::MISS`) until then.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Best {
     pub t: f32,
@@ -64,7 +65,7 @@ impl Best {
     pub fn new(tmax: f32) -> Self {
         Self {
             t: tmax,
-            id: HitBatch::MISS,
+            id: MISS,
             u: 0.0,
             v: 0.0,
         }
@@ -87,7 +88,7 @@ impl Best {
     /// The hit, if any.
     #[inline(always)]
     pub fn hit(self) -> Option<Hit> {
-        (self.id != HitBatch::MISS).then_some(Hit {
+        (self.id != MISS).then_some(Hit {
             t: self.t,
             triangle: self.id,
             u: self.u,

@@ -17,6 +17,7 @@
 mod boxray;
 mod leaf;
 mod prefetch;
+mod ray_columns;
 mod scalar;
 mod stack;
 mod tile;
@@ -27,8 +28,9 @@ pub(crate) mod avx2;
 
 pub(crate) use boxray::BoxRay;
 pub(crate) use leaf::{Best, TriQuery};
+pub(crate) use ray_columns::TILE;
 pub(crate) use scalar::Scalar;
-pub(crate) use tile::{RayTile, TILE, any_tile, closest_tile};
+pub(crate) use tile::{RayTile, any_tile, closest_tile};
 pub(crate) use walk::{any_hit, closest_hit};
 
 use crate::node::Node8;

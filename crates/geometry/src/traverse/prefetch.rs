@@ -6,10 +6,8 @@ use crate::soa::Block;
 /// Asks the CPU to fetch the four cache lines of node `child` while the current node's
 /// leaves are tested and its children sorted: the nearest child is read right after, the others
 /// when popped. Called by the stack for every hit inner child as it is handled (a separate loop
-/// over the hit children mispredicted its exit about three times per ray). Measured on the
-/// bench machine: about +30 % on the sphere's primary rays and +10 % on the terrain's
-/// incoherent rays, nothing lost elsewhere. Prefetching does not change any result. A no-op off
-/// x86-64.
+/// over the hit children mispredicts its exit). Prefetching does not change any result; what it
+/// gained is in docs/benchmarks-history.md. A no-op off x86-64.
 #[inline(always)]
 pub(crate) fn prefetch_node(nodes: &[Node8], child: u32) {
     #[cfg(target_arch = "x86_64")]

@@ -6,10 +6,9 @@
 use super::NodeTest;
 use super::boxray::BoxColumns;
 use super::leaf::TriColumns;
+use super::ray_columns::{RayColumns, TILE};
 use super::walk::{any_walk, closest_walk};
 use crate::Hit;
-#[cfg(test)]
-use crate::Ray;
 use crate::node::Node8;
 use crate::soa::TriangleSoA;
 
@@ -39,54 +38,6 @@ impl RayTile {
     pub fn fill_columns(&mut self) {
         self.cols.fill(&self.rays, self.len);
         self.tri.fill(&self.rays, self.len);
-    }
-}
-
-/// Rays per tile. A tile's rays are copied out of the batch's columns first, and its closest
-/// hits are written to the hit columns only after the whole tile is traced: the eight ray and
-/// four hit columns are separate allocations, usually at the same offset within a page (so in
-/// the same L1 cache sets); read and written one ray at a time between traversals, their cache
-/// lines were evicted by the traversal's node and triangle lines over and over (callgrind:
-/// about 5 of the 18 L1 misses per primary ray of the 1M-triangle terrain). One occlusion mask
-/// word per tile.
-pub(crate) const TILE: usize = 64;
-
-/// The slots the column kernels fill for a tile of `len` rays: `len` rounded up to whole
-/// 8-lane vectors, at most [`TILE`]. The slots past it keep what an earlier tile left there;
-/// no walk reads them (only slots below `len` are traced).
-#[inline(always)]
-pub(crate) fn filled_slots(len: usize) -> usize {
-    len.next_multiple_of(8).min(TILE)
-}
-
-/// [`TILE`] rays as columns.
-pub(crate) struct RayColumns {
-    pub origin: [[f32; TILE]; 3],
-    pub direction: [[f32; TILE]; 3],
-    pub tmin: [f32; TILE],
-    pub tmax: [f32; TILE],
-}
-
-impl RayColumns {
-    /// All slots zero.
-    pub fn new() -> Self {
-        Self {
-            origin: [[0.0; TILE]; 3],
-            direction: [[0.0; TILE]; 3],
-            tmin: [0.0; TILE],
-            tmax: [0.0; TILE],
-        }
-    }
-
-    /// Writes `ray` into slot `j` (tests; the batches fill the columns directly).
-    #[cfg(test)]
-    pub fn set(&mut self, j: usize, ray: &Ray) {
-        for k in 0..3 {
-            self.origin[k][j] = ray.origin[k];
-            self.direction[k][j] = ray.direction[k];
-        }
-        self.tmin[j] = ray.tmin;
-        self.tmax[j] = ray.tmax;
     }
 }
 

@@ -5,16 +5,19 @@ pub mod path_loop;
 pub mod recursive_v0;
 pub mod wavefront;
 
-/// Which integrator renders.
+/// Which integrator renders. The default is the fastest correct one, the wavefront: it gives
+/// the loop's image bit for bit under every [`Strategy`](crate::Strategy) (every direction,
+/// direct-lighting, light-selection and roulette choice, both pixel filters), 1.3–1.9× faster
+/// (the `render` bench, `docs/benchmarks.md`), so no strategy needs the loop.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub enum IntegratorKind {
     /// The lecture's recursive form with uniform hemisphere sampling.
     RecursiveV0,
     /// The lecture's loop form with throughput, NEE and MIS: the reference implementation.
-    #[default]
     Loop,
     /// The same estimator as `Loop`, run a bounce at a time over a wave of paths in SoA
-    /// columns ([`wavefront`]); bit-identical images.
+    /// columns ([`wavefront`]); bit-identical images. The default.
+    #[default]
     Wavefront,
 }
 

@@ -10,8 +10,9 @@
 
 use crate::shading::continuation::continue_path;
 use crate::shading::light_sampling::{emission_weight, estimate_direct};
+use crate::shading::sphere_surface::sphere_surface_hit;
 use crate::shading::surface::emitted;
-use crate::shading::triangle_facts::TriangleTable;
+use crate::shading::triangle_table::TriangleTable;
 use crate::strategy::Strategy;
 use glam::Vec3;
 use radiant_geometry::Ray;
@@ -79,9 +80,9 @@ fn trace_path(
     let policy = strategy.roulette();
     let (mut l, mut beta) = (Vec3::ZERO, Vec3::ONE);
     let (mut prev_pdf, mut prev_delta) = (1.0f32, true);
-    // The previous vertex: the light pdf of an emitter hit is measured from it, not from the
-    // offset ray origin (pbrt-v4 §13.4.3 uses the previous interaction's point too); at 1e5 from
-    // the origin the offset is ~0.05 and would skew the MIS weights.
+    // The previous vertex's ray origin: the light pdf of an emitter hit is measured from it, as
+    // light sampling at that vertex measured its own (see `sample_light`), so that the two MIS
+    // weights of one light point sum to 1.
     let mut prev_p = ray.origin;
     for depth in 1..=strategy.max_depth {
         crate::control::count_rays(1);
@@ -91,15 +92,14 @@ fn trace_path(
             }
             break;
         };
-        let s = triangles.surface_hit(scene, ray.direction, &hit);
+        let s = match hit.sphere() {
+            None => triangles.surface_hit(scene, ray.direction, &hit),
+            Some(k) => sphere_surface_hit(scene, ray.origin, ray.direction, k, &hit),
+        };
         if let Some(light) = s.light {
             let le = emitted(scene, &s);
             if le != Vec3::ZERO {
-                let cos_light = s.ng.dot(s.wo);
-                let distance = (s.p - prev_p).length();
-                let w = emission_weight(
-                    scene, strategy, light, prev_pdf, prev_delta, distance, cos_light,
-                );
+                let w = emission_weight(scene, strategy, light, prev_pdf, prev_delta, prev_p, &s);
                 l += beta * le * w;
             }
         }
@@ -112,7 +112,7 @@ fn trace_path(
         };
         beta = next.beta;
         observe(depth, beta);
-        (prev_pdf, prev_delta, prev_p) = (next.pdf, next.is_delta, s.p);
+        (prev_pdf, prev_delta, prev_p) = (next.pdf, next.is_delta, next.ray.origin);
         ray = next.ray;
     }
     l

@@ -8,13 +8,25 @@
 use crate::shading::bsdf_dispatch;
 use crate::shading::continuation::spawn_ray;
 use crate::shading::direction::sample_direction;
+use crate::shading::sphere_surface::sphere_surface_hit;
 use crate::shading::surface::{emitted, surface_hit};
-use crate::strategy::{DirectionSampling, Strategy};
+use crate::strategy::{DirectLighting, DirectionSampling, Strategy};
 use glam::Vec3;
 use radiant_geometry::Ray;
 use radiant_sampling::roulette::{RouletteInput, survives};
 use radiant_sampling::sampler::Sampler;
 use radiant_scene::Scene;
+
+/// The strategy this estimator runs when asked for `strategy`: uniform hemisphere directions and
+/// no direct-light estimate (so light selection is unused); roulette, depth and pixel filter
+/// as given. Outputs record this, not what was asked for.
+pub fn strategy_run(strategy: &Strategy) -> Strategy {
+    Strategy {
+        direction: DirectionSampling::Uniform,
+        direct: DirectLighting::None,
+        ..*strategy
+    }
+}
 
 /// The radiance arriving along `ray`, by the recursive form (`depth` segments traced so far,
 /// throughput `beta` for the roulette policy).
@@ -34,7 +46,10 @@ fn li(
     let Some(hit) = scene.bvh.intersect(&ray) else {
         return scene.background.unwrap_or(Vec3::ZERO);
     };
-    let s = surface_hit(scene, ray.direction, &hit);
+    let s = match hit.sphere() {
+        None => surface_hit(scene, ray.direction, &hit),
+        Some(k) => sphere_surface_hit(scene, ray.origin, ray.direction, k, &hit),
+    };
     let le = emitted(scene, &s);
     if depth >= strategy.max_depth || !s.reflects {
         return le;

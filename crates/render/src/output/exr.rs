@@ -4,19 +4,26 @@
 //! - `R`, `G`, `B`: f32, the pixel estimate (radiance, linear RGB, the renderer's primaries);
 //! - optional statistics, written together by [`write_film_exr`] with
 //!   [`FilmChannels::MeanAndStatistics`]:
-//!   - `variance.R`, `variance.G`, `variance.B`: f32, the **variance of the pixel mean**
-//!     (unbiased sample variance / n, see [`Film::variance_of_mean`]); `+inf` where n < 2.
-//!     The `layer.channel` naming is OpenEXR's layer convention, so viewers show a `variance`
-//!     layer;
-//!   - `sample_count`: u32, n, the accepted samples of the pixel.
+//!   - `variance.R`, `variance.G`, `variance.B`: f32, the **variance of the pixel estimate**
+//!     R = Σw·L / Σw: the delta-method variance of that ratio,
+//!     (Σw²L² − 2R·Σw²L + R²·Σw²) / ((Σw)² − Σw²) (see [`Film::variance_of_mean`]). For unit
+//!     weights (box filter, filter importance sampling) it is the unbiased sample variance / n;
+//!     `+inf` where undefined (n < 2 for unit weights). Splatted pixels share samples with
+//!     their neighbours, so neighbouring pixels' errors are correlated; each pixel's variance
+//!     is still its own. The `layer.channel` naming is OpenEXR's layer convention, so viewers
+//!     show a `variance` layer;
+//!   - `sample_count`: u32, n, the accepted samples taken in the pixel (its spp, whichever
+//!     pixels they were splatted into).
 //!
-//!   With these three a [`Film`] is rebuilt exactly enough to resume or merge
-//!   ([`read_film_exr`]);
-//! - optional exact moments, written with [`FilmChannels::Exact`] on top of the statistics:
-//!   `moments.sum.R.hi`, `moments.sum.R.lo`, … and `moments.sum2.R.hi`, … (u32): the f64 bits of
-//!   Σx and Σx² per channel, high and low 32 bits. With them [`read_film_exr`] rebuilds the film
-//!   losslessly, so a resumed render equals a straight one bit for bit. They are bit patterns,
-//!   not images.
+//!   With these three a [`Film`] is rebuilt closely enough to resume or merge
+//!   ([`read_film_exr`], each pixel taken as n unit-weight samples);
+//! - optional exact moments, written with [`FilmChannels::Exact`] on top of the statistics, as
+//!   the f64 bits in two u32 channels, high and low 32 bits (bit patterns, not images):
+//!   `moments.sum.R.hi`, `moments.sum.R.lo`, … (Σw·L per channel), `moments.sum2.*` (Σ(w·L)²),
+//!   `moments.w2l.*` (Σw²·L), `moments.w.hi/lo` (Σw) and `moments.w2.hi/lo` (Σw²). With them
+//!   [`read_film_exr`] rebuilds the film losslessly, so a resumed render equals a straight one
+//!   bit for bit. A file with `sum` and `sum2` but no weight moments (written before splatting)
+//!   is read as unit weights (Σw = Σw² = n, Σw²L = Σw·L).
 //!
 //! # Metadata (custom header attributes, all of EXR type `string` unless noted)
 //! | attribute | content |
@@ -39,7 +46,7 @@
 //!   [`RenderMetadata::is_same_render_as`] against the new run, render sample indices
 //!   `spp ..` with the *same* seed into a new film, [`Film::merge`] it into the old one, and
 //!   write with `spp` = the new total. From a file written with [`FilmChannels::Exact`] the
-//!   film is rebuilt losslessly and a resume that continues each tile's sums
+//!   film is rebuilt losslessly and a resume that continues its sums
 //!   ([`crate::progressive`]) equals a straight render bit for bit; from statistics alone it
 //!   equals one up to the f32 rounding of the stored means and variances.
 //! - Merge (different seeds): read each part's film, merge them in argument order (a fixed
@@ -56,7 +63,7 @@
 
 use super::atomic::write_atomically;
 use super::{OutputError, RgbImage};
-use crate::film::Film;
+use crate::film::{Film, FilmMoments};
 use ::exr::meta::attribute::AttributeValue;
 use ::exr::prelude::{
     AnyChannel, AnyChannels, Encoding, FlatSamples, Image, Layer, LayerAttributes, MetaData,
@@ -270,6 +277,22 @@ fn moment_channels(
     })
 }
 
+/// The names (high, low bits) of the exact-moment channels of the scalar `moment`.
+fn scalar_moment_channel_names(moment: &str) -> [String; 2] {
+    ["hi", "lo"].map(|half| format!("moments.{moment}.{half}"))
+}
+
+/// The two u32 channels (high, low bits) of a scalar f64 moment.
+fn scalar_moment_channels(values: &[f64], moment: &str) -> [AnyChannel<FlatSamples>; 2] {
+    let [high_name, low_name] = scalar_moment_channel_names(moment);
+    let high = values.iter().map(|v| (v.to_bits() >> 32) as u32).collect();
+    let low = values.iter().map(|v| v.to_bits() as u32).collect();
+    [
+        AnyChannel::new(high_name.as_str(), FlatSamples::U32(high)),
+        AnyChannel::new(low_name.as_str(), FlatSamples::U32(low)),
+    ]
+}
+
 /// Everything [`read_exr_contents`] finds in a file.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ExrContents {
@@ -283,8 +306,11 @@ pub struct ExrContents {
     pub rejected: Option<u64>,
     /// Radiant's metadata, if the file has `radiant.format`.
     pub metadata: Option<RenderMetadata>,
-    /// The exact moments (Σx, Σx²) per pixel if all `moments.*` channels are present.
+    /// The exact moments (Σw·L, Σ(w·L)²) per pixel if all their `moments.*` channels are
+    /// present.
     pub moments: Option<(Vec<glam::DVec3>, Vec<glam::DVec3>)>,
+    /// The exact weight moments (Σw, Σw², Σw²·L) if all their `moments.*` channels are present.
+    pub weight_moments: Option<(Vec<f64>, Vec<f64>, Vec<glam::DVec3>)>,
 }
 
 /// Writes `image` as a linear RGB f32 EXR, atomically, with `metadata` in the header if given.
@@ -322,8 +348,12 @@ pub fn write_film_exr(
         ));
     }
     if channels == FilmChannels::Exact {
-        list.extend(moment_channels(film.sums(), "sum"));
-        list.extend(moment_channels(film.sums_of_squares(), "sum2"));
+        let m = film.moments();
+        list.extend(moment_channels(&m.sum, "sum"));
+        list.extend(moment_channels(&m.sum_of_squares, "sum2"));
+        list.extend(moment_channels(&m.weight_sq_sum, "w2l"));
+        list.extend(scalar_moment_channels(&m.weight, "w"));
+        list.extend(scalar_moment_channels(&m.weight_sq, "w2"));
     }
     let attributes = layer_attributes(Some(metadata), Some(film.total_rejected()));
     write_layer(path, image.width, image.height, list, attributes)
@@ -353,12 +383,21 @@ pub fn read_film_exr(path: &Path) -> Result<(Film, RenderMetadata), OutputError>
     };
     let image = contents.image;
     if let Some((sum, sum_of_squares)) = contents.moments {
+        let moments = match contents.weight_moments {
+            Some((weight, weight_sq, weight_sq_sum)) => FilmMoments {
+                weight,
+                weight_sq,
+                sum,
+                sum_of_squares,
+                weight_sq_sum,
+                sample_count: count,
+            },
+            None => FilmMoments::unit_weight(sum, sum_of_squares, count),
+        };
         let film = Film::from_moments(
             image.width,
             image.height,
-            sum,
-            sum_of_squares,
-            count,
+            moments,
             contents.rejected.unwrap_or(0),
         )
         .map_err(|e| invalid(&e.to_string()))?;
@@ -718,6 +757,20 @@ fn decode(mut reader: impl Read + Seek, path: &Path) -> Result<ExrContents, Outp
         Some(out)
     };
     let moments = moment("sum").zip(moment("sum2"));
+    let scalar = |moment: &str| -> Option<Vec<f64>> {
+        let [high, low] = scalar_moment_channel_names(moment);
+        let (high, low) = (u32_channel(&high)?, u32_channel(&low)?);
+        Some(
+            high.iter()
+                .zip(low)
+                .map(|(&h, &l)| f64::from_bits(u64::from(h) << 32 | u64::from(l)))
+                .collect(),
+        )
+    };
+    let weight_moments = match (scalar("w"), scalar("w2"), moment("w2l")) {
+        (Some(w), Some(w2), Some(w2l)) => Some((w, w2, w2l)),
+        _ => None,
+    };
 
     let mut attributes: HashMap<String, &AttributeValue> = HashMap::new();
     for (name, value) in image.attributes.other.iter().chain(&layer.attributes.other) {
@@ -744,6 +797,7 @@ fn decode(mut reader: impl Read + Seek, path: &Path) -> Result<ExrContents, Outp
         rejected,
         metadata,
         moments,
+        weight_moments,
     })
 }
 

@@ -9,8 +9,8 @@ use radiant_scene::{MaterialKind, MaterialTable};
 
 /// f(wo, wi) of material `m` (per sr, local frame): the non-delta lobes only (a delta lobe has
 /// no value at any pair of directions). Always inlined: left to LLVM, whether `sample_light`
-/// called it out of line changed with unrelated code elsewhere in the crate (0.3–0.8 M
-/// instructions of the loop integrator at 48 × 48 × 8 spp).
+/// called it out of line changed with unrelated code elsewhere in the crate, and the speed of
+/// the loop integrator with it.
 #[inline(always)]
 pub fn eval(table: &MaterialTable, m: HitMaterial, wo: Vec3, wi: Vec3) -> Vec3 {
     let i = m.index as usize;

@@ -1,14 +1,14 @@
 //! The material a shading kernel sees at a hit: the shape's [`MaterialRef`] plus what the hit
 //! resolved of it (the texel of a textured material), so that BSDF dispatch needs no mesh.
 
-use glam::Vec3;
+use glam::{Vec2, Vec3};
 use radiant_scene::{MaterialKind, MaterialRef, Scene};
 
 /// A material's kind and row, and the texel the hit read for kinds that have one.
 ///
 /// 12 bytes, so that it is passed in two registers like the 8-byte [`MaterialRef`] it extends
-/// (a 20-byte form with an f32 texel cost about 1% more instructions on a scene without
-/// textures, in the copies of every dispatch call).
+/// (a 20-byte form with an f32 texel is copied through memory at every dispatch call, even on
+/// scenes without textures).
 ///
 /// Invariant: for [`MaterialKind::TexturedDiffuse`], `texel` is the linear albedo at the hit's
 /// uv, each channel c in [0, 1] stored as round(√c · 65535) (relative error below
@@ -53,7 +53,22 @@ impl HitMaterial {
     /// [`Self::at`] for a textured kind: the texel at the hit's uv.
     #[inline(never)]
     fn textured_at(scene: &Scene, m: MaterialRef, t: usize, u: f32, v: f32) -> Self {
-        let uv = scene.mesh.uv(t, u, v);
+        Self::textured_at_uv(scene, m, scene.mesh.uv(t, u, v))
+    }
+
+    /// Material `m` at texture coordinates `uv` (a sphere hit's, which has no mesh uvs).
+    #[inline]
+    pub fn at_uv(scene: &Scene, m: MaterialRef, uv: Vec2) -> Self {
+        if m.kind == MaterialKind::TexturedDiffuse {
+            Self::textured_at_uv(scene, m, uv)
+        } else {
+            Self::from(m)
+        }
+    }
+
+    /// The texel of textured `m` at `uv`.
+    #[inline(never)]
+    fn textured_at_uv(scene: &Scene, m: MaterialRef, uv: Vec2) -> Self {
         let table = &scene.materials;
         let albedo = table.textured_diffuse[m.index as usize]
             .at(&table.textures, uv)

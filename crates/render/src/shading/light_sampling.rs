@@ -2,7 +2,9 @@
 //! direction sampling (Veach 1997, ch. 9; pbrt-v4 §13.4).
 //!
 //! The light technique's density in solid angle at the shading point is
-//! `p_light(ωi) = P(pick light) · (1/A) · dist² / |cos θ_light|`: the pick probability is part
+//! `p_light(ωi) = P(pick light) · (1/A) · dist² / |cos θ_light|` for a triangle light and
+//! `P(pick light) / (2π(1 − cosθmax))` for a sphere light seen from outside (the cone it
+//! subtends, `radiant_scene::sphere_light`): the pick probability is part
 //! of the light pdf, in the NEE weight and in the weight of direction-sampled emitter hits
 //! alike. With `LightSelection::All` every light is sampled once, so its pick probability is 1.
 
@@ -11,11 +13,14 @@ use super::direction::direction_pdf;
 use super::surface::SurfaceHit;
 use crate::strategy::{DirectLighting, Fault, LightSelection, Strategy};
 use glam::{Vec2, Vec3};
-use radiant_geometry::{Ray, assumed_error, shadow_ray_with_error};
+use radiant_geometry::{
+    Ray, Sphere, assumed_error, offset_ray_origin_with_error, shadow_ray_with_error,
+};
 use radiant_sampling::measure::area_to_solid_angle;
 use radiant_sampling::mis::{Heuristic, weight2};
 use radiant_sampling::sampler::Sampler;
 use radiant_scene::Scene;
+use radiant_scene::sphere_light::{sample_sphere_light, sphere_light_pdf};
 
 /// The uniform numbers one light sample uses.
 #[derive(Clone, Copy, Debug)]
@@ -80,10 +85,19 @@ pub fn sample_light(
     pick_pmf: f64,
     u: &LightSampleUniforms,
 ) -> Option<LightSample> {
+    if let Some(sphere) = scene.lights.sphere[light as usize] {
+        return sample_sphere_light_at(scene, strategy, s, light, &sphere, pick_pmf, u);
+    }
     let lp = scene
         .lights
         .sample_point(&scene.mesh, light, u.triangle, u.point);
-    let d = lp.p - s.p;
+    // Measured from the origin o that the vertex's rays leave from (the hit point moved off its
+    // surface by its error bound, as the continuation ray's): the light technique then
+    // estimates the same integral as the direction technique, whose rays start at o, and their
+    // MIS weights, both taken at o, sum to 1. (From the hit point itself the two differed by
+    // O(offset / distance) for nearby light points: −0.7%, 2.9σ, in the furnace at 1e5.)
+    let o = offset_ray_origin_with_error(s.p, s.p_error, s.ng);
+    let d = lp.p - o;
     let dist_sq = d.length_squared();
     let wi = d / dist_sq.sqrt();
     if !(wi.dot(s.ng) > 0.0) {
@@ -99,6 +113,60 @@ pub fn sample_light(
     if le == Vec3::ZERO || !(pdf_light > 0.0 && pdf_light.is_finite()) {
         return None;
     }
+    value_light_sample(scene, strategy, s, wi, le, pdf_light, lp.p, lp.n)
+}
+
+/// [`sample_light`] for a sphere light: a point uniform over the cone the sphere subtends at
+/// `s.p` (by area from inside), its solid-angle density times the pick probability.
+#[inline(never)]
+fn sample_sphere_light_at(
+    scene: &Scene,
+    strategy: &Strategy,
+    s: &SurfaceHit,
+    light: u32,
+    sphere: &Sphere,
+    pick_pmf: f64,
+    u: &LightSampleUniforms,
+) -> Option<LightSample> {
+    // From the offset origin, as for a triangle light (see `sample_light`).
+    let o = offset_ray_origin_with_error(s.p, s.p_error, s.ng);
+    let sp = sample_sphere_light(sphere, o, u.point)?;
+    let d = sp.p - o;
+    let dist_sq = d.length_squared();
+    let wi = d / dist_sq.sqrt();
+    if !(wi.dot(s.ng) > 0.0) {
+        return None;
+    }
+    let row = scene.lights.sphere_row[light as usize] as usize;
+    let n = scene.spheres.front_normal(row, sp.n);
+    let le = scene.lights.emitted(light, n, -wi);
+    let pick = if strategy.fault == Fault::OmitPickProbability {
+        1.0
+    } else {
+        pick_pmf as f32
+    };
+    let pdf_light = pick * sp.pdf;
+    if le == Vec3::ZERO || !(pdf_light > 0.0 && pdf_light.is_finite()) {
+        return None;
+    }
+    value_light_sample(scene, strategy, s, wi, le, pdf_light, sp.p, n)
+}
+
+/// The value of a light sample in unit direction `wi` from `s` towards the light point `p`
+/// (normal `n`), emitting `le` towards `s`, with density `pdf_light` per sr (pick included):
+/// f·cosθi·Le·w / p_light, `None` below the shading horizon or for a black BSDF.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn value_light_sample(
+    scene: &Scene,
+    strategy: &Strategy,
+    s: &SurfaceHit,
+    wi: Vec3,
+    le: Vec3,
+    pdf_light: f32,
+    p: Vec3,
+    n: Vec3,
+) -> Option<LightSample> {
     let wi_local = s.frame.to_local(wi);
     let cos = wi_local.z;
     let f = bsdf_dispatch::eval(&scene.materials, s.material, s.wo_local, wi_local);
@@ -119,11 +187,9 @@ pub fn sample_light(
         None => 1.0,
     };
     let contribution = f * le * (cos * w / pdf_light);
-    contribution.is_finite().then_some(LightSample {
-        p: lp.p,
-        n: lp.n,
-        contribution,
-    })
+    contribution
+        .is_finite()
+        .then_some(LightSample { p, n, contribution })
 }
 
 /// The light(s) NEE samples at a vertex: one picked light with its pmf, or every light.
@@ -194,8 +260,8 @@ pub fn sample_lights(
 }
 
 /// The lights one NEE vertex samples and their uniforms, drawn as [`sample_lights`] draws them
-/// (the same control flow, kept separate because routing `sample_lights` through it cost the
-/// loop integrator 0.6 M instructions in 98 M on the Cornell box, in callgrind):
+/// (the same control flow, kept separate because routing `sample_lights` through it made the
+/// loop integrator slower):
 /// `each(light, pick_pmf, uniforms)` is called per sampled light, lights in increasing order for
 /// `LightSelection::All` (the caller has checked [`uses_light_sampling`]).
 #[inline]
@@ -240,10 +306,11 @@ pub fn estimate_direct(
     total
 }
 
-/// The MIS weight of emission found by a direction-sampled ray: the previous vertex chose the
-/// direction with solid-angle density `prev_pdf` (`prev_delta` if by a delta BSDF or from the
-/// camera), and the ray travelled `distance` to hit `light` where its unit normal `n` makes
-/// `cos_light` with the ray.
+/// The MIS weight of emission found by a direction-sampled ray: the previous vertex, at
+/// `prev_p`, chose the direction with solid-angle density `prev_pdf` (`prev_delta` if by a
+/// delta BSDF or from the camera), and the ray hit `light` at `s`. The light technique's
+/// density is the area density converted to solid angle for a triangle light, the cone's (or
+/// the converted area density from inside) for a sphere light, times the pick probability.
 #[inline]
 pub fn emission_weight(
     scene: &Scene,
@@ -251,8 +318,8 @@ pub fn emission_weight(
     light: u32,
     prev_pdf: f32,
     prev_delta: bool,
-    distance: f32,
-    cos_light: f32,
+    prev_p: Vec3,
+    s: &SurfaceHit,
 ) -> f32 {
     if prev_delta {
         return 1.0;
@@ -264,12 +331,29 @@ pub fn emission_weight(
             let l = light as usize;
             let pick = match strategy.fault {
                 Fault::OmitPickProbability => 1.0,
+                Fault::UniformPickPmfInMis => {
+                    scene.lights.selection_pmf(LightSelection::Uniform, light)
+                }
                 Fault::None | Fault::OmitLobeSelection => {
                     scene.lights.selection_pmf(strategy.light_select, light)
                 }
             };
-            let pdf_area = pick as f32 / scene.lights.area[l];
-            let pdf_light = area_to_solid_angle(pdf_area, distance * distance, cos_light);
+            let pdf_light = match scene.lights.sphere[l] {
+                Some(sphere) => {
+                    // The outward normal: `s.ng` is on the viewer's side, which is the front
+                    // (outwards unless the shape flips it) when `s.front`.
+                    let n_front = if s.front { s.ng } else { -s.ng };
+                    let row = scene.lights.sphere_row[l] as usize;
+                    let n = scene.spheres.front_normal(row, n_front);
+                    pick as f32 * sphere_light_pdf(&sphere, prev_p, n)
+                }
+                None => {
+                    let cos_light = s.ng.dot(s.wo);
+                    let distance = (s.p - prev_p).length();
+                    let pdf_area = pick as f32 / scene.lights.area[l];
+                    area_to_solid_angle(pdf_area, distance * distance, cos_light)
+                }
+            };
             let h = heuristic(direct).unwrap_or(Heuristic::Balance);
             weight2(h, prev_pdf, pdf_light)
         }

@@ -6,5 +6,7 @@ pub mod continuation;
 pub mod direction;
 pub mod hit_material;
 pub mod light_sampling;
+pub mod sphere_surface;
 pub mod surface;
 pub mod triangle_facts;
+pub mod triangle_table;

@@ -16,7 +16,7 @@ use radiant_scene::Scene;
 /// ([`radiant_scene::MaterialRef::seen_from`]).
 #[derive(Clone, Copy, Debug)]
 pub struct SurfaceHit {
-    /// Position (world), interpolated from the triangle's corners.
+    /// Position (world), interpolated from the triangle's corners (or on the sphere).
     pub p: Vec3,
     /// Absolute error bound of `p` per coordinate, which spawned rays must clear
     /// ([`radiant_geometry::barycentric_point`], pbrt-v4 §6.8.5).
@@ -39,7 +39,7 @@ pub struct SurfaceHit {
     pub light: Option<u32>,
     /// Whether the viewer is on the triangle's front (counter-clockwise) side.
     pub front: bool,
-    /// The triangle hit.
+    /// The triangle hit, or the sphere's tagged id (`radiant_geometry::SPHERE_ID | k`).
     pub triangle: u32,
 }
 
@@ -50,7 +50,7 @@ pub fn surface_hit(scene: &Scene, d: Vec3, hit: &Hit) -> SurfaceHit {
     surface_hit_on(scene, d, hit, &facts)
 }
 
-/// [`surface_hit`] with the hit triangle's `facts` given (from a [`super::triangle_facts::
+/// [`surface_hit`] with the hit triangle's `facts` given (from a [`super::triangle_table::
 /// TriangleTable`]); the same result bit for bit.
 #[inline]
 pub fn surface_hit_on(scene: &Scene, d: Vec3, hit: &Hit, facts: &TriangleFacts) -> SurfaceHit {
@@ -109,6 +109,14 @@ pub fn hit_geometry(
     ns: Vec3,
 ) -> HitGeometry {
     let (p, p_error) = barycentric_point_with(corners, u, v, test_error);
+    hit_geometry_at(p, p_error, d, ng_front, ns)
+}
+
+/// The hit geometry at the point `p` (error bound `p_error`) of a surface with front normal
+/// `ng_front` and shading normal `ns`, seen along unit direction `d`: [`hit_geometry`]'s second
+/// half, shared with sphere hits.
+#[inline(always)]
+pub fn hit_geometry_at(p: Vec3, p_error: Vec3, d: Vec3, ng_front: Vec3, ns: Vec3) -> HitGeometry {
     let wo = -d;
     let front = ng_front.dot(wo) >= 0.0;
     let ng = if front { ng_front } else { -ng_front };
@@ -142,6 +150,20 @@ pub fn surface_from(
     facts: &TriangleFacts,
 ) -> SurfaceHit {
     let t = hit.triangle as usize;
+    let material = HitMaterial::at(scene, facts.material.seen_from(g.front), t, hit.u, hit.v);
+    surface_with(g, hit, facts, material)
+}
+
+/// The surface hit with geometry `g` of `hit` on a primitive (triangle or sphere) with `facts`,
+/// `material` being its material for the side seen: whether it reflects there, and its light.
+/// The one assembly of a [`SurfaceHit`], for every primitive kind.
+#[inline(always)]
+pub fn surface_with(
+    g: &HitGeometry,
+    hit: &Hit,
+    facts: &TriangleFacts,
+    material: HitMaterial,
+) -> SurfaceHit {
     SurfaceHit {
         p: g.p,
         p_error: g.p_error,
@@ -149,7 +171,7 @@ pub fn surface_from(
         frame: g.frame,
         wo_local: g.wo_local,
         wo: g.wo,
-        material: HitMaterial::at(scene, facts.material.seen_from(g.front), t, hit.u, hit.v),
+        material,
         reflects: g.above && (g.front || !facts.one_sided),
         light: facts.light,
         front: g.front,

@@ -1,14 +1,14 @@
 //! What a surface hit needs of its triangle that does not depend on where the triangle is hit:
 //! the geometric normal, the watertight test's error term, whether the corners carry shading
 //! normals, and the shape's material and light. [`TriangleFacts::of`] derives them from the
-//! scene each time; a [`TriangleTable`] memoises them per triangle, so a wave that hits the
+//! scene each time; a [`TriangleTable`](super::triangle_table::TriangleTable) memoises them
+//! per triangle, so a wave that hits the
 //! same few triangles thousands of times reads them instead of recomputing them (a cross
 //! product, a normalisation, four square roots and a division per hit, and a second
 //! normalisation where a flat triangle's shading normal falls back to the geometric one).
 
-use super::surface::{SurfaceHit, surface_hit, surface_hit_on};
 use glam::Vec3;
-use radiant_geometry::{Hit, gamma, triangle_test_error};
+use radiant_geometry::{gamma, triangle_test_error};
 use radiant_scene::{MaterialKind, MaterialRef, Scene};
 
 /// The hit-independent facts of one triangle.
@@ -79,102 +79,6 @@ impl TriangleFacts {
     }
 }
 
-/// Meshes up to this many triangles have their triangle facts memoised (under 3 MB a worker);
-/// larger ones build every surface from the scene.
-pub const MAX_TABLE_TRIANGLES: usize = 1 << 16;
-
-/// A memo of [`TriangleFacts`], one row per triangle id, filled on first use in each
-/// *generation* ([`TriangleTable::begin`]): a tile that hits a few triangles thousands of times
-/// derives each one's facts once. The loop and the wavefront integrators both build their
-/// surfaces through one ([`TriangleTable::surface_hit`]), so their speed ratio measures their
-/// designs, not a memo only one of them has.
-///
-/// Invariant: when `enabled`, `rows[t]` holds triangle `t`'s facts for the current scene
-/// exactly when `stamp[t] == generation`; a new generation (a new run, perhaps of another
-/// scene) therefore never sees an older one's rows. A table that is not `enabled` (the default,
-/// or a mesh over [`MAX_TABLE_TRIANGLES`]) stores nothing and derives facts from the scene.
-#[derive(Clone, Debug, Default)]
-pub struct TriangleTable {
-    rows: Vec<TriangleFacts>,
-    stamp: Vec<u32>,
-    generation: u32,
-    enabled: bool,
-}
-
-impl TriangleTable {
-    /// Starts a generation for `scene`: every row is stale until used. The memo is enabled
-    /// for meshes of at most [`MAX_TABLE_TRIANGLES`] triangles.
-    pub fn begin(&mut self, scene: &Scene) {
-        self.enabled = scene.mesh.triangle_count() <= MAX_TABLE_TRIANGLES;
-        if !self.enabled {
-            return;
-        }
-        self.generation = self.generation.wrapping_add(1);
-        if self.generation == 0 {
-            self.stamp.fill(0);
-            self.generation = 1;
-        }
-        let n = scene.mesh.triangle_count();
-        if self.rows.len() < n {
-            self.rows.resize(n, TriangleFacts::PLACEHOLDER);
-            self.stamp.resize(n, 0);
-        }
-    }
-
-    /// The surface hit of a ray along unit direction `d` that hit `hit`: [`surface_hit`],
-    /// bit for bit, from the memoised facts when the table is enabled.
-    #[inline]
-    pub fn surface_hit(&mut self, scene: &Scene, d: Vec3, hit: &Hit) -> SurfaceHit {
-        if self.enabled {
-            let facts = self.get(scene, hit.triangle as usize);
-            surface_hit_on(scene, d, hit, facts)
-        } else {
-            surface_hit(scene, d, hit)
-        }
-    }
-
-    /// The facts of triangle `t`: memoised when the table is enabled, else derived from the
-    /// scene ([`TriangleFacts::of`], `flat` unset), as [`Self::surface_hit`] uses them.
-    #[inline]
-    pub fn facts(&mut self, scene: &Scene, t: usize) -> TriangleFacts {
-        if self.enabled {
-            *self.get(scene, t)
-        } else {
-            TriangleFacts::of(scene, t)
-        }
-    }
-
-    /// [`Self::facts`] with the table-less derivation kept out of line: for the wavefront's
-    /// surface stage, whose row loop the memo serves (inlined there, `TriangleFacts::of` cost
-    /// the loop 0.5–1.2 M instructions in register spills at 48 × 48 × 8 spp).
-    #[inline]
-    pub fn facts_memoised(&mut self, scene: &Scene, t: usize) -> TriangleFacts {
-        if self.enabled {
-            *self.get(scene, t)
-        } else {
-            derive_out_of_line(scene, t)
-        }
-    }
-
-    /// The facts of triangle `t` of the generation's `scene`, derived on first use. Only for
-    /// an enabled table (after a [`TriangleTable::begin`] of a scene within
-    /// [`MAX_TABLE_TRIANGLES`]).
-    #[inline]
-    pub fn get(&mut self, scene: &Scene, t: usize) -> &TriangleFacts {
-        if self.stamp[t] != self.generation {
-            self.rows[t] = TriangleFacts::of_with_flat(scene, t);
-            self.stamp[t] = self.generation;
-        }
-        &self.rows[t]
-    }
-}
-
-/// [`TriangleFacts::of`], never inlined.
-#[inline(never)]
-fn derive_out_of_line(scene: &Scene, t: usize) -> TriangleFacts {
-    TriangleFacts::of(scene, t)
-}
-
 /// [`radiant_geometry::barycentric_point`] with the triangle's `test_error`
 /// ([`triangle_test_error`]) given: the point b0·p0 + u·p1 + v·p2 (b0 = 1 − u − v) and its
 /// per-coordinate error bound γ(7)·(|b0·p0| + |u·p1| + |v·p2|) + test_error (pbrt-v4 §6.8.5),
@@ -192,44 +96,6 @@ pub fn barycentric_point_with(corners: [Vec3; 3], u: f32, v: f32, test_error: f3
 mod tests {
     use super::*;
     use radiant_geometry::barycentric_point;
-
-    fn scene(name: &str) -> Scene {
-        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join(format!("../../scenes/{name}/scene.toml"));
-        radiant_scene::load_scene(path).unwrap()
-    }
-
-    /// The facts as comparable bits.
-    fn bits(f: &TriangleFacts) -> String {
-        let n = f.ng_front.to_array().map(f32::to_bits);
-        let e = f.test_error.to_bits();
-        format!(
-            "{n:?} {e} {} {:?} {} {:?}",
-            f.flat, f.material, f.one_sided, f.light
-        )
-    }
-
-    #[test]
-    fn the_table_gives_each_generations_scene_its_own_facts() {
-        let (cornell, veach) = (scene("cornell-box"), scene("veach-mis"));
-        let mut table = TriangleTable::default();
-        for scene in [&cornell, &veach, &cornell] {
-            table.begin(scene);
-            // Twice: derived on first use, then read back.
-            for _ in 0..2 {
-                for t in (0..scene.mesh.triangle_count()).rev() {
-                    let expected = TriangleFacts::of_with_flat(scene, t);
-                    assert_eq!(bits(table.get(scene, t)), bits(&expected), "triangle {t}");
-                }
-            }
-        }
-        // The control: the scenes' first triangles differ, so a row kept from the previous
-        // generation would have been caught.
-        assert_ne!(
-            bits(&TriangleFacts::of_with_flat(&cornell, 0)),
-            bits(&TriangleFacts::of_with_flat(&veach, 0))
-        );
-    }
 
     /// A small deterministic generator of awkward floats (no external RNG needed).
     fn values(mut state: u64) -> impl FnMut() -> f32 {

@@ -25,8 +25,8 @@ use crate::scene::{BuildSceneError, Scene, SceneBuilder};
 use crate::texture::{Bitmap, BitmapOptions, TexturedDiffuse};
 use glam::{Mat3, Mat4, Vec2, Vec3};
 use obj::{ObjFile, ObjShape, read_obj};
-use radiant_geometry::BuildPreset;
-use scene_file::{CameraSection, FovAxisName, MeshEntry, SceneFile};
+use radiant_geometry::{BuildPreset, Sphere};
+use scene_file::{CameraSection, FovAxisName, MeshEntry, SceneFile, SphereEntry};
 use std::collections::HashMap;
 use std::path::Path;
 use validate::check_radiance;
@@ -103,6 +103,10 @@ fn load_toml(path: &Path, files: &dyn FileSource) -> Result<Scene, SceneError> {
         .map_err(|e| SceneError::file(path, format!("is not UTF-8 text: {e}")))?;
     let parsed: SceneFile = toml::from_str(text).map_err(|e| toml_error(path, text, &e))?;
     let camera = camera_of(path, &parsed.camera)?;
+    parsed
+        .render
+        .check_filter()
+        .map_err(|(key, m)| SceneError::key(path, format!("render.{key}"), m))?;
     let background = match parsed.background {
         Some(b) => {
             let b = Vec3::from(b);
@@ -138,6 +142,9 @@ fn load_toml(path: &Path, files: &dyn FileSource) -> Result<Scene, SceneError> {
             )?;
         }
     }
+    for (i, entry) in parsed.sphere.iter().enumerate() {
+        add_sphere(path, i, entry, &catalogue, &mut builder, &mut ids, files)?;
+    }
     builder
         .build(
             path.to_path_buf(),
@@ -147,7 +154,9 @@ fn load_toml(path: &Path, files: &dyn FileSource) -> Result<Scene, SceneError> {
             BuildPreset::Medium,
         )
         .map_err(|e| match e {
-            BuildSceneError::Empty => SceneError::key(path, "mesh", "the scene has no triangles"),
+            BuildSceneError::Empty => {
+                SceneError::key(path, "mesh", "the scene has no triangles or spheres")
+            }
             BuildSceneError::Geometry(g) => {
                 SceneError::file(path, format!("cannot build the BVH: {g}"))
             }
@@ -285,6 +294,66 @@ impl Catalogue {
         ids.insert(name.to_owned(), id);
         Ok(id)
     }
+}
+
+/// `[[sphere]]` entry `i`: its centre and radius checked (naming the key), its material filed.
+fn add_sphere(
+    path: &Path,
+    i: usize,
+    entry: &SphereEntry,
+    catalogue: &Catalogue,
+    builder: &mut SceneBuilder,
+    ids: &mut HashMap<String, u32>,
+    files: &dyn FileSource,
+) -> Result<(), SceneError> {
+    let key = |k: &str| format!("sphere[{i}].{k}");
+    let center = Vec3::from(entry.center);
+    if !center.is_finite() {
+        return Err(SceneError::key(
+            path,
+            key("center"),
+            format!("must be finite, got {center}"),
+        ));
+    }
+    let radius = entry.radius;
+    if !(radius.is_finite() && radius > 0.0) {
+        return Err(SceneError::key(
+            path,
+            key("radius"),
+            format!("must be finite and > 0, got {radius}"),
+        ));
+    }
+    let sphere = Sphere { center, radius };
+    if !sphere.is_valid() {
+        return Err(SceneError::key(
+            path,
+            key("radius"),
+            "the sphere's bounds overflow f32",
+        ));
+    }
+    let name = entry
+        .material
+        .clone()
+        .unwrap_or_else(|| DEFAULT_MATERIAL.to_owned());
+    if !catalogue.desc.contains_key(&name) {
+        return Err(SceneError::key(
+            path,
+            key("material"),
+            format!("no material named `{name}`"),
+        ));
+    }
+    let material = catalogue.id(&name, builder, ids, files)?;
+    let emission = catalogue.emission[&name];
+    builder
+        .add_sphere(
+            &format!("sphere[{i}]"),
+            sphere,
+            entry.flip_normals,
+            material,
+            emission,
+        )
+        .map_err(|e| SceneError::key(path, key(""), format!("the sphere light {}", e.reason())))?;
+    Ok(())
 }
 
 fn material_name(

@@ -16,6 +16,9 @@ pub struct SceneFile {
     /// `[[mesh]]`, in order.
     #[serde(default)]
     pub mesh: Vec<MeshEntry>,
+    /// `[[sphere]]`, in order.
+    #[serde(default)]
+    pub sphere: Vec<SphereEntry>,
     /// `[materials.NAME]`, by name.
     #[serde(default)]
     pub materials: BTreeMap<String, MaterialEntry>,
@@ -69,6 +72,22 @@ pub struct MeshEntry {
     pub material: Option<String>,
     /// Placement in the world.
     pub transform: Option<TransformEntry>,
+}
+
+/// `[[sphere]]`: an analytic sphere.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SphereEntry {
+    /// Centre (world units).
+    pub center: [f32; 3],
+    /// Radius (world units), finite and > 0.
+    pub radius: f32,
+    /// A material name (default `default`); an emitting material makes it a sphere light.
+    pub material: Option<String>,
+    /// Whether the front (emitting side, outside of a one-sided material) faces inwards
+    /// (default false).
+    #[serde(default)]
+    pub flip_normals: bool,
 }
 
 /// `transform = { ... }`: either `matrix`, or any of `scale`, `rotate`, `translate` applied in

@@ -562,3 +562,64 @@ fn bad_plastic_entries_name_their_key() {
         );
     }
 }
+
+#[test]
+fn spheres_are_analytic_and_can_emit() {
+    let f = files(&scene_with(
+        "[[sphere]]\ncenter = [0, 2, 0]\nradius = 0.25\nmaterial = \"light\"\n\
+         [[sphere]]\ncenter = [1, 0.5, 0]\nradius = 0.5\nflip_normals = true\n",
+    ));
+    let scene = load(&f).unwrap();
+    assert_eq!(scene.spheres.len(), 2);
+    assert_eq!(scene.spheres.inward, vec![false, true]);
+    assert_eq!(
+        scene.lights.len(),
+        2,
+        "the quad's light and the first sphere"
+    );
+    let l = scene
+        .lights
+        .sphere
+        .iter()
+        .position(|s| s.is_some())
+        .unwrap();
+    let area = 4.0 * core::f32::consts::PI * 0.0625;
+    assert!((scene.lights.area[l] / area - 1.0).abs() < 1e-6);
+    let shape = scene.spheres.shape[0] as usize;
+    assert_eq!(scene.shapes.light[shape], Some(l as u32));
+    assert_eq!(scene.shapes.triangle_count[shape], 0);
+    let hit = scene
+        .bvh
+        .intersect(&radiant_geometry::Ray::new(
+            Vec3::new(0.0, 3.0, 0.0),
+            -Vec3::Y,
+        ))
+        .unwrap();
+    assert_eq!((hit.sphere(), hit.t), (Some(0), 0.75));
+}
+
+#[test]
+fn bad_sphere_keys_are_errors_naming_the_key() {
+    let cases = [
+        ("radius = 0", "sphere[0].radius"),
+        ("radius = -1", "sphere[0].radius"),
+        ("radius = nan", "sphere[0].radius"),
+        ("radius = inf", "sphere[0].radius"),
+        ("radius = 1\nmaterial = \"nope\"", "sphere[0].material"),
+    ];
+    for (body, want) in cases {
+        let f = files(&scene_with(&format!(
+            "[[sphere]]\ncenter = [0, 0, 0]\n{body}\n"
+        )));
+        let e = load_err(&f);
+        assert_eq!(e.location, Location::Key(want.into()), "{body}: {e}");
+    }
+    let f = files(&scene_with(
+        "[[sphere]]\ncenter = [nan, 0, 0]\nradius = 1\n",
+    ));
+    let e = load_err(&f);
+    assert_eq!(e.location, Location::Key("sphere[0].center".into()), "{e}");
+    let f = files(&scene_with("[[sphere]]\nradius = 1\n"));
+    let e = load_err(&f);
+    assert!(e.to_string().contains("center"), "{e}");
+}

@@ -1,8 +1,8 @@
 //! Stage 5b: refill the wave with camera paths, in slot order, until the budget is spent.
 
 use super::budget::{Budget, SlotCursor};
+use super::lane_columns::WAVE_SIZE;
 use super::paths::PathColumns;
-use super::wave::WAVE_SIZE;
 use crate::pixel_filter::sample_film_position;
 use crate::strategy::Strategy;
 use glam::Vec2;
@@ -43,7 +43,7 @@ pub fn refill(
         let (x, y) = cursor.pixel;
         let mut sampler =
             IndependentSampler::new(budget.pixel_index(x, y), cursor.sample as u64, seed);
-        *f = sample_film_position(strategy.pixel_filter, x, y, sampler.next_2d());
+        *f = sample_film_position(strategy.placement(), x, y, sampler.next_2d());
         cursor.advance(budget);
         sampler
     }));

@@ -208,7 +208,7 @@ impl ContinueLanes {
 
 /// Appends the paths of lanes `kept` to `next`, column by column (one `extend` per column: no
 /// capacity check per value), as [`PathColumns::push_continued`] would row by row: the ray from
-/// the offset origin along ωi, β·ρ/q, the density of ωi (not a delta), the vertex; slot,
+/// the offset origin along ωi, β·ρ/q, the density of ωi (not a delta), its origin; slot,
 /// radiance and stream carried over, depth + 1. Sets `dest[row]` to each path's new row.
 fn append_survivors(
     i: &Inputs,
@@ -243,7 +243,7 @@ fn append_survivors(
     next.depth.extend(rows().map(|row| paths.depth[row] + 1));
     next.prev_pdf.extend(lanes().map(|j| o.pdf[j]));
     next.prev_delta.extend(lanes().map(|_| false));
-    next.prev_p.extend(lanes().map(|j| v(&i.p, j)));
+    next.prev_p.extend(lanes().map(|j| v(&o.origin, j)));
     next.sampler
         .extend(rows().map(|row| paths.sampler[row].clone()));
 }

@@ -33,16 +33,14 @@ pub fn add_emission(
     if let Some(light) = s.light {
         let le = emitted(scene, s);
         if le != Vec3::ZERO {
-            let cos_light = s.ng.dot(s.wo);
-            let distance = (s.p - paths.prev_p[i]).length();
             let w = emission_weight(
                 scene,
                 strategy,
                 light,
                 paths.prev_pdf[i],
                 paths.prev_delta[i],
-                distance,
-                cos_light,
+                paths.prev_p[i],
+                s,
             );
             paths.radiance[i] += paths.beta[i] * le * w;
         }

@@ -1,7 +1,13 @@
-//! The shape of the lane kernels' columns: how many lanes the per-wave kernels have and how
-//! long a column is.
+//! The shape of the wave's columns: how many paths a wave holds, how many lanes the per-wave
+//! kernels have and how long a column is. The bottom layer of the wavefront: it imports nothing
+//! from it, and every stage file and `wave.rs` size their columns from it.
 
-use super::wave::WAVE_SIZE;
+/// Paths in flight per wave. Small, so that a wave's columns (a few hundred bytes a path with
+/// its hit, surface, lane, vertex and shadow rows) mostly stay in the core's L1 and L2 caches
+/// from stage to stage; large enough that the geometry batches, which set up whole tiles of
+/// rays per call, get few and full calls, as do the lane flushes. (The measurements behind 128:
+/// `docs/benchmarks-history.md`.)
+pub const WAVE_SIZE: usize = 128;
 
 /// Lanes of the per-wave kernels (surface reconstruction, continuations): one per path of a
 /// wave, so a bounce never overflows them (a multiple of 8: whole vectors).
@@ -10,8 +16,7 @@ const _: () = assert!(LANES.is_multiple_of(8));
 
 /// Length of a column of `lanes` entries: `lanes` plus one cache line of padding, so that the
 /// columns are not a power of two apart (at 1 KB or 256 B apart, the column entries one vertex
-/// writes fell into the same few L1 sets and evicted each other: callgrind's L1 write misses of
-/// the wave went from 0.32 M to 1.08 M when the lanes grew to 33 columns).
+/// writes fall into the same few L1 sets and evict each other).
 pub const fn padded(lanes: usize) -> usize {
     lanes + 16
 }

@@ -169,9 +169,11 @@ impl LaneWeighting {
 }
 
 impl LightLanes {
-    /// Whether the lanes can take the samples of any vertex of `scene` (one per light at most).
+    /// Whether the lanes can take the samples of any vertex of `scene` (one per light at most):
+    /// at most [`LANES`] lights, all triangle lights (the kernel places points on triangles;
+    /// a scene with a sphere light values its samples by the scalar code).
     pub fn fit(scene: &Scene) -> bool {
-        scene.lights.len() <= LANES
+        scene.lights.len() <= LANES && scene.lights.sphere.iter().all(Option::is_none)
     }
 
     /// The rough conductor of vertex `s` if [`LaneBsdf::Ggx`] lanes value it exactly as the
@@ -422,8 +424,10 @@ fn lanes_loop<const H: u8, const UNIFORM: bool, const GGX: bool>(
         let l: [f32; 3] = sample_triangle_point(uv, q[0], q[1], q[2]).into();
         let m: [f32; 3] = triangle_normal(q).into();
         let pick_area = i.pick[j] * (1.0 / i.area[j]);
-        // d = l − p, dist² = d·d, ωi = d / |d| (glam's operation order).
-        let d = [l[0] - sp[0], l[1] - sp[1], l[2] - sp[2]];
+        // d = l − o from the offset origin o (sample_light's), dist² = d·d, ωi = d / |d|
+        // (glam's operation order).
+        let so = offset_lane(sp, se, sg);
+        let d = [l[0] - so[0], l[1] - so[1], l[2] - so[2]];
         let dist_sq = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
         let r = dist_sq.sqrt();
         let wi = [d[0] / r, d[1] / r, d[2] / r];
@@ -493,7 +497,8 @@ fn lanes_loop<const H: u8, const UNIFORM: bool, const GGX: bool>(
         o.valid[j] = above & !le_zero & pdf_ok & (cos > 0.0) & !f_zero & finite;
         // shadow_ray_with_error(p, e, g, l, γ7·|l|, m): each normal turned towards the other
         // end, the origin moved off the surface, then the target off the light towards it.
-        let origin = offset_lane(sp, se, facing_lane(sg, d));
+        let d_sp = [l[0] - sp[0], l[1] - sp[1], l[2] - sp[2]];
+        let origin = offset_lane(sp, se, facing_lane(sg, d_sp));
         let gamma7 = gamma(7);
         let le_err = [
             gamma7 * l[0].abs(),

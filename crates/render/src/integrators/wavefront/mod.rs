@@ -27,7 +27,7 @@
 //!
 //! The design's ray sorts (rays by direction octant and origin Morton code, shadow rays by target
 //! cell) and 8-ray packets were measured and removed: on the bench scenes (tiny trees) they cost
-//! more than they saved (`docs/benchmarks.md`, "render").
+//! more than they saved (`docs/benchmarks-history.md`, "render").
 //!
 //! It is the same estimator as the [loop integrator](super::path_loop), path for path: every
 //! sample keeps its own `IndependentSampler::new(pixel, sample, seed)` stream and draws the same
@@ -53,8 +53,8 @@ pub mod surface_lanes;
 pub mod trace;
 pub mod wave;
 
-use crate::film::FilmTile;
-use crate::render::RenderSettings;
+use crate::settings::RenderSettings;
+use crate::splat::FilmTile;
 use budget::Budget;
 use radiant_scene::Scene;
 use std::cell::RefCell;
@@ -71,8 +71,7 @@ thread_local! {
 }
 
 /// Renders samples `first_sample .. first_sample + spp` of every pixel of `tile` with this
-/// thread's wave, adding the results onto what the tile holds in
-/// the loop integrator's order.
+/// thread's wave, storing the results in the tile in slot order (the loop integrator's).
 pub fn add_tile_samples(scene: &Scene, settings: &RenderSettings, tile: &mut FilmTile) {
     let bounds = tile.bounds();
     let budget = Budget {

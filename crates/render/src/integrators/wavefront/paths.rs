@@ -33,8 +33,9 @@ pub struct PathColumns {
     pub prev_pdf: Vec<f32>,
     /// Whether the previous direction had no density (camera or delta BSDF).
     pub prev_delta: Vec<bool>,
-    /// The previous vertex (world; the camera for camera rays): emission found by `direction`
-    /// has its light pdf measured from here, not from the offset `origin`.
+    /// The origin of the previous vertex's ray (world; the camera for camera rays): emission
+    /// found by `direction` has its light pdf measured from here, where light sampling at that
+    /// vertex measured its own.
     pub prev_p: Vec<Vec3>,
     /// The sample's random stream.
     pub sampler: Vec<IndependentSampler>,
@@ -122,7 +123,7 @@ impl PathColumns {
     }
 
     /// Appends path `i` of `from` as it goes on from its vertex: its next `ray`, throughput
-    /// `beta`, the density `pdf` (`is_delta`) of the ray's direction and the vertex `p`; its
+    /// `beta`, the density `pdf` (`is_delta`) of the ray's direction and its origin `p`; its
     /// slot, radiance and stream are carried over and its depth steps by one. Returns the new
     /// row. This is how the wave's rows are compacted: shading appends every path that goes on
     /// to the next bounce's columns, so nothing is moved afterwards.

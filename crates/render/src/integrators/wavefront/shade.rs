@@ -133,7 +133,7 @@ pub fn shade_row(
     let sampler = &mut paths.sampler[i];
     let depth = paths.depth[i];
     let c = continue_path(scene, strategy, policy, s, paths.beta[i], depth, sampler)?;
-    Some(next.push_continued(paths, i, &c.ray, c.beta, c.pdf, c.is_delta, s.p))
+    Some(next.push_continued(paths, i, &c.ray, c.beta, c.pdf, c.is_delta, c.ray.origin))
 }
 
 /// Flushes `light` into `queue` if one more vertex's samples might not fit.

@@ -9,10 +9,12 @@
 //! [`SurfaceHit`] from the columns ([`surface_from`]: the material and its texel, scalar).
 
 use super::lane_columns::{COL, Col3, LANES};
+use crate::shading::sphere_surface::sphere_facts;
 use crate::shading::surface::{HitGeometry, SurfaceHit, hit_geometry, surface_from};
-use crate::shading::triangle_facts::{TriangleFacts, TriangleTable};
+use crate::shading::triangle_facts::TriangleFacts;
+use crate::shading::triangle_table::TriangleTable;
 use glam::Vec3;
-use radiant_geometry::{Hit, HitBatch, RayBatch};
+use radiant_geometry::{Hit, HitBatch, RayBatch, sphere_of};
 use radiant_sampling::frame::Frame;
 use radiant_scene::{MaterialKind, Scene};
 
@@ -111,6 +113,11 @@ impl SurfaceLanes {
         let facts_out = &mut self.facts[..n];
         for (j, &t) in hits.triangle[..n].iter().enumerate() {
             if t == HitBatch::MISS {
+                continue;
+            }
+            if let Some(k) = sphere_of(t) {
+                // Built by `sphere_surface_hit` at shading; its facts give the kind now.
+                facts_out[j] = sphere_facts(scene, k as usize);
                 continue;
             }
             let t = t as usize;

@@ -5,7 +5,7 @@
 //! paths that go on (row order on a one-kind scene, kind by kind otherwise), so consecutive rays
 //! mostly belong to the samples of one pixel and its neighbours: camera rays, and the first
 //! bounces, are as coherent as a sort would make them, without the sort's keys and passes (which cost more than they saved on the
-//! bench scenes: `docs/benchmarks.md`, "render").
+//! bench scenes: `docs/benchmarks-history.md`, "render").
 
 use super::paths::PathColumns;
 use radiant_geometry::HitBatch;

@@ -12,23 +12,18 @@ use super::shade::{VertexColumns, shade_row};
 use super::shadow::ShadowQueue;
 use super::surface_lanes::SurfaceLanes;
 use super::trace::trace_closest;
-use crate::shading::triangle_facts::TriangleTable;
+use crate::shading::sphere_surface::sphere_surface_hit;
+use crate::shading::triangle_table::TriangleTable;
 use crate::strategy::DirectionSampling;
 use crate::strategy::Strategy;
 use glam::Vec3;
-use radiant_geometry::HitBatch;
+use radiant_geometry::{Hit, HitBatch, sphere_of};
 use radiant_sampling::roulette::RoulettePolicy;
 use radiant_scene::Scene;
 use std::ops::Range;
 
-/// Paths in flight per wave. Small, so that a wave's columns (a few hundred bytes a path with
-/// its hit, surface, lane, vertex and shadow rows) mostly stay in the core's L1 and L2 caches
-/// from stage to stage: 256 paths had three times the L1 misses of 64 on the Cornell box. Since
-/// the geometry batches set up whole tiles of rays per call, 128 paths take 1.5 % fewer
-/// instructions than 64 (fewer, fuller batch calls and lane flushes) and were 5–10 % faster in
-/// an interleaved criterion A/B on both bench scenes (callgrind and criterion in
-/// `docs/benchmarks.md`).
-pub const WAVE_SIZE: usize = 128;
+/// Paths in flight per wave (defined with the column sizes, the bottom layer of the wavefront).
+pub use super::lane_columns::WAVE_SIZE;
 
 /// [`Wave::dest`] of a path that ends.
 const GONE: u32 = u32::MAX;
@@ -174,7 +169,20 @@ impl Wave {
         i: usize,
         triangle: u32,
     ) {
-        let s = self.surfaces.surface(scene, i, triangle);
+        let s = match sphere_of(triangle) {
+            None => self.surfaces.surface(scene, i, triangle),
+            Some(k) => {
+                // Sphere hits take the scalar path (the surface kernel is the triangles').
+                let ray = self.paths.rays.get(i);
+                let hit = Hit {
+                    t: self.hits.t[i],
+                    triangle,
+                    u: 0.0,
+                    v: 0.0,
+                };
+                sphere_surface_hit(scene, ray.origin, ray.direction, k, &hit)
+            }
+        };
         if add_emission(scene, strategy, &mut self.paths, i, &s) {
             let lanes = self.use_lanes.then_some(&mut self.lanes);
             let row = shade_row(

@@ -7,7 +7,9 @@ use glam::Vec3;
 use proptest::prelude::*;
 use radiant_sampling::testing::{ChiSquareOutcome, ChiSquareTest, SphereDomain, sidak_cases};
 
-/// Family-wise significance level of every χ² family (design.md §3).
+/// Family-wise significance level of every χ² family: α = 0.01 with a Šidák correction over
+/// its cases (`radiant_sampling::testing::sidak_cases`; ../shared/design.md §3, "Testing
+/// method", beside the repository).
 const ALPHA_FW: f64 = 0.01;
 /// Samples per χ² case.
 const SAMPLES: usize = 500_000;
@@ -170,7 +172,8 @@ fn diffuse_sampling_matches_pdf() {
     }
 }
 
-/// Negative control: Beckmann's sampler against GGX's pdf (the same α and wo) is rejected.
+/// Negative control: Beckmann's sampler against GGX's pdf (the same α and wo) is rejected, at
+/// the Šidák level of the family it controls (the fixed cases, the largest rough family).
 #[test]
 fn beckmann_sampler_with_ggx_pdf_is_rejected() {
     let cases = [(0.0, 1e-3), (30.0, 0.05), (60.0, 0.3), (45.0, 1.0)];
@@ -181,13 +184,14 @@ fn beckmann_sampler_with_ggx_pdf_is_rejected() {
         let outcome = chi2_rough(&sampler, wo, alpha, |wi| ggx.pdf(wo, wi) as f64);
         eprintln!("χ² negative control (Beckmann vs GGX pdf) α={alpha}: {outcome}");
         assert!(
-            !outcome.passes(ALPHA_FW, 1),
+            !outcome.passes(ALPHA_FW, FIXED_CASES.len()),
             "not rejected: θo={theta} α={alpha}: {outcome}"
         );
     }
 }
 
-/// Negative control: each distribution's pdf scaled by 1.05 is rejected.
+/// Negative control: each distribution's pdf scaled by 1.05 is rejected (at the fixed cases'
+/// level).
 #[test]
 fn scaled_pdf_is_rejected() {
     for dist in DISTRIBUTIONS {
@@ -195,7 +199,7 @@ fn scaled_pdf_is_rejected() {
         let bsdf = rough(dist, alpha, Fresnel::None);
         let outcome = chi2_rough(&bsdf, wo, alpha, |wi| 1.05 * bsdf.pdf(wo, wi) as f64);
         assert!(
-            !outcome.passes(ALPHA_FW, 1),
+            !outcome.passes(ALPHA_FW, FIXED_CASES.len()),
             "not rejected: {dist:?}: {outcome}"
         );
     }
@@ -236,7 +240,8 @@ fn chi2_plastic(
 fn plastic_sampling_matches_its_lobe_probabilities_and_pdf() {
     let wos = [Vec3::Z, direction(60.0, 10.0), direction(85.0, 200.0)];
     let plastics = super::smooth_plastics();
-    let cases = wos.len() * 2;
+    let cases = PLASTIC_CASES;
+    assert_eq!(cases, wos.len() * 2);
     // |z| of a binomial count beyond the Šidák-corrected two-sided normal quantile fails.
     let z_limit = 4.0;
     for bsdf in &plastics[..2] {
@@ -255,8 +260,11 @@ fn plastic_sampling_matches_its_lobe_probabilities_and_pdf() {
     }
 }
 
+/// Cases of the smooth plastic's χ² family (three wo on two plastics).
+const PLASTIC_CASES: usize = 6;
+
 /// Negative control: the diffuse pdf without the lobe-selection probability (cosθi/π alone)
-/// is rejected.
+/// is rejected, at the level of the family it controls.
 #[test]
 fn plastic_pdf_without_the_selection_probability_is_rejected() {
     let bsdf = super::smooth_plastics()[0];
@@ -264,7 +272,10 @@ fn plastic_pdf_without_the_selection_probability_is_rejected() {
         let (outcome, _) = chi2_plastic(&bsdf, wo, |wi| {
             (wi.z.max(0.0) * core::f32::consts::FRAC_1_PI) as f64
         });
-        assert!(!outcome.passes(ALPHA_FW, 1), "not rejected: {outcome}");
+        assert!(
+            !outcome.passes(ALPHA_FW, PLASTIC_CASES),
+            "not rejected: {outcome}"
+        );
     }
 }
 
@@ -287,7 +298,7 @@ fn chi2_rough_plastic(
 fn rough_plastic_sampling_matches_pdf() {
     let plastics = super::rough_plastics();
     // (plastic, θo): GGX and Beckmann at α = 0.05, 0.3 and 1, from normal to 80°.
-    let cases = [
+    let cases: [(usize, f64); ROUGH_PLASTIC_CASES] = [
         (2, 0.0),
         (3, 45.0),
         (4, 80.0),
@@ -310,8 +321,11 @@ fn rough_plastic_sampling_matches_pdf() {
     }
 }
 
+/// Cases of the rough plastic's χ² family.
+const ROUGH_PLASTIC_CASES: usize = 6;
+
 /// Negative control: the mixture pdf with the diffuse lobe's selection probability left out
-/// (P_s·p_s + cosθi/π) is rejected.
+/// (P_s·p_s + cosθi/π) is rejected, at the level of the family it controls.
 #[test]
 fn rough_plastic_pdf_without_the_selection_probability_is_rejected() {
     let plastics = super::rough_plastics();
@@ -324,6 +338,9 @@ fn rough_plastic_pdf_without_the_selection_probability_is_rejected() {
             let cosine = (wi.z.max(0.0) * core::f32::consts::FRAC_1_PI) as f64;
             full + (1.0 - p_d as f64) * cosine * (p_s > 0.0) as u8 as f64
         });
-        assert!(!outcome.passes(ALPHA_FW, 1), "not rejected: {outcome}");
+        assert!(
+            !outcome.passes(ALPHA_FW, ROUGH_PLASTIC_CASES),
+            "not rejected: {outcome}"
+        );
     }
 }

@@ -6,6 +6,79 @@ use crate::bsdf::{Diffuse, RoughConductor};
 use glam::{Vec2, Vec3};
 use proptest::prelude::*;
 use radiant_sampling::testing::sidak_cases;
+use std::sync::atomic::{AtomicUsize, Ordering::Relaxed};
+
+/// Counts the cases a property ran and those it could not check (no sample drawn, or a pair f32
+/// cannot resolve), so a property that checked nothing fails instead of passing vacuously.
+struct Tally {
+    cases: AtomicUsize,
+    no_sample: AtomicUsize,
+    unresolved: AtomicUsize,
+}
+
+impl Tally {
+    const fn new() -> Self {
+        Self {
+            cases: AtomicUsize::new(0),
+            no_sample: AtomicUsize::new(0),
+            unresolved: AtomicUsize::new(0),
+        }
+    }
+
+    fn case(&self) {
+        self.cases.fetch_add(1, Relaxed);
+    }
+
+    /// Counts a case without a sample and returns `Ok(())` to end it.
+    fn no_sample(&self) -> Result<(), TestCaseError> {
+        self.no_sample.fetch_add(1, Relaxed);
+        Ok(())
+    }
+
+    /// Counts a case f32 cannot resolve and returns `Ok(())` to end it.
+    fn unresolved(&self) -> Result<(), TestCaseError> {
+        self.unresolved.fetch_add(1, Relaxed);
+        Ok(())
+    }
+
+    /// Runs `property`, prints how many cases it checked and skipped, and fails if it checked none.
+    fn run(&self, name: &str, property: impl FnOnce()) {
+        property();
+        let cases = self.cases.load(Relaxed);
+        let (none, unresolved) = (self.no_sample.load(Relaxed), self.unresolved.load(Relaxed));
+        let checked = cases - none - unresolved;
+        println!(
+            "{name}: {checked} of {cases} cases checked; skipped {none} without a sample, \
+             {unresolved} beyond f32 resolution"
+        );
+        assert!(checked > 0, "{name}: every case was skipped");
+    }
+}
+
+static ROUGH_CONDUCTOR: Tally = Tally::new();
+static DIFFUSE: Tally = Tally::new();
+static ROUGH_PLASTIC: Tally = Tally::new();
+static PLASTIC: Tally = Tally::new();
+
+#[test]
+fn rough_conductor_sample_agrees_with_eval_and_pdf() {
+    ROUGH_CONDUCTOR.run("rough conductor", rough_conductor_sample_property);
+}
+
+#[test]
+fn diffuse_sample_agrees_with_eval_and_pdf() {
+    DIFFUSE.run("diffuse", diffuse_sample_property);
+}
+
+#[test]
+fn rough_plastic_sample_agrees_with_eval_and_pdf() {
+    ROUGH_PLASTIC.run("rough plastic", rough_plastic_sample_property);
+}
+
+#[test]
+fn plastic_sample_agrees_with_eval_and_pdf() {
+    PLASTIC.run("smooth plastic", plastic_sample_property);
+}
 
 /// Relative tolerance for values recomputed from the half vector of a sampled wi, or `None`
 /// where f32 cannot resolve it. m = (wo + wi)/|wo + wi| carries an absolute error of ~2 ulp(1)
@@ -19,25 +92,27 @@ fn tolerance(alpha: f32, wo: Vec3, wi: Vec3) -> Option<f32> {
 proptest! {
     #![proptest_config(sidak_cases(20_000))]
 
-    #[test]
-    fn rough_conductor_sample_agrees_with_eval_and_pdf(
+    /// Run (and its skips counted) by [`rough_conductor_sample_agrees_with_eval_and_pdf`].
+    fn rough_conductor_sample_property(
         (dist, fresnel) in model(), alpha in log_alpha(-4.0, 0.0),
         wo in upper_direction(), u in proptest::array::uniform2(0.0f32..1.0)
     ) {
+        ROUGH_CONDUCTOR.case();
         let bsdf = RoughConductor::new(dist, alpha, fresnel, Vec3::new(0.9, 0.7, 0.4));
-        if let Some(s) = bsdf.sample(wo, Vec2::from(u)) {
-            // Pairs f32 cannot resolve are skipped (they are finite: see finite.rs).
-            let Some(tol) = tolerance(alpha, wo, s.wi) else {
-                return Ok(());
-            };
-            let pdf = bsdf.pdf(wo, s.wi);
-            prop_assert!((s.pdf - pdf).abs() <= tol * pdf, "pdf {} vs {pdf}", s.pdf);
-            let expected = bsdf.eval(wo, s.wi) * s.wi.z / pdf;
-            let err = (s.weight - expected).abs().max_element();
-            let weight = s.weight;
-            prop_assert!(err <= tol * expected.max_element() + 1e-6, "{weight} vs {expected}");
-            prop_assert!(!s.is_delta);
-        }
+        let Some(s) = bsdf.sample(wo, Vec2::from(u)) else {
+            return ROUGH_CONDUCTOR.no_sample();
+        };
+        // Pairs f32 cannot resolve are skipped (they are finite: see finite.rs).
+        let Some(tol) = tolerance(alpha, wo, s.wi) else {
+            return ROUGH_CONDUCTOR.unresolved();
+        };
+        let pdf = bsdf.pdf(wo, s.wi);
+        prop_assert!((s.pdf - pdf).abs() <= tol * pdf, "pdf {} vs {pdf}", s.pdf);
+        let expected = bsdf.eval(wo, s.wi) * s.wi.z / pdf;
+        let err = (s.weight - expected).abs().max_element();
+        let weight = s.weight;
+        prop_assert!(err <= tol * expected.max_element() + 1e-6, "{weight} vs {expected}");
+        prop_assert!(!s.is_delta);
     }
 
     /// Wherever f > 0 the pdf is > 0, so BSDF sampling alone misses no light.
@@ -51,17 +126,19 @@ proptest! {
         prop_assert!(!(f.max_element() > 0.0) || pdf > 0.0, "f = {f}, pdf = {pdf}");
     }
 
-    #[test]
-    fn diffuse_sample_agrees_with_eval_and_pdf(
+    /// Run (and its skips counted) by [`diffuse_sample_agrees_with_eval_and_pdf`].
+    fn diffuse_sample_property(
         wo in upper_direction(), u in proptest::array::uniform2(0.0f32..1.0)
     ) {
+        DIFFUSE.case();
         let bsdf = Diffuse { albedo: Vec3::new(0.9, 0.7, 0.4) };
-        if let Some(s) = bsdf.sample(wo, Vec2::from(u)) {
-            let pdf = bsdf.pdf(wo, s.wi);
-            prop_assert!((s.pdf - pdf).abs() <= 1e-6 * pdf);
-            let expected = bsdf.eval(wo, s.wi) * s.wi.z / pdf;
-            prop_assert!((s.weight - expected).abs().max_element() <= 1e-5);
-        }
+        let Some(s) = bsdf.sample(wo, Vec2::from(u)) else {
+            return DIFFUSE.no_sample();
+        };
+        let pdf = bsdf.pdf(wo, s.wi);
+        prop_assert!((s.pdf - pdf).abs() <= 1e-6 * pdf);
+        let expected = bsdf.eval(wo, s.wi) * s.wi.z / pdf;
+        prop_assert!((s.weight - expected).abs().max_element() <= 1e-5);
     }
 }
 
@@ -69,19 +146,21 @@ proptest! {
     #![proptest_config(sidak_cases(20_000))]
 
     /// A rough plastic's sample has pdf = pdf(wo, wi) and weight f·cosθi/pdf (the mixture).
-    #[test]
-    fn rough_plastic_sample_agrees_with_eval_and_pdf(
+    /// Run (and its skips counted) by [`rough_plastic_sample_agrees_with_eval_and_pdf`].
+    fn rough_plastic_sample_property(
         i in 0usize..10, wo in upper_direction(), u in proptest::array::uniform2(0.0f32..1.0)
     ) {
+        ROUGH_PLASTIC.case();
         let bsdf = &super::rough_plastics()[i];
-        if let Some(s) = bsdf.sample(wo, Vec2::from(u)) {
-            let pdf = bsdf.pdf(wo, s.wi);
-            prop_assert!((s.pdf - pdf).abs() <= 1e-5 * pdf, "pdf {} vs {pdf}", s.pdf);
-            let expected = bsdf.eval(wo, s.wi) * s.wi.z / pdf;
-            let err = (s.weight - expected).abs().max_element();
-            prop_assert!(err <= 1e-5 * expected.max_element() + 1e-7, "{} vs {expected}", s.weight);
-            prop_assert!(!s.is_delta);
-        }
+        let Some(s) = bsdf.sample(wo, Vec2::from(u)) else {
+            return ROUGH_PLASTIC.no_sample();
+        };
+        let pdf = bsdf.pdf(wo, s.wi);
+        prop_assert!((s.pdf - pdf).abs() <= 1e-5 * pdf, "pdf {} vs {pdf}", s.pdf);
+        let expected = bsdf.eval(wo, s.wi) * s.wi.z / pdf;
+        let err = (s.weight - expected).abs().max_element();
+        prop_assert!(err <= 1e-5 * expected.max_element() + 1e-7, "{} vs {expected}", s.weight);
+        prop_assert!(!s.is_delta);
     }
 
     /// Wherever a rough plastic's f > 0 its pdf is > 0.
@@ -96,14 +175,15 @@ proptest! {
 
     /// A smooth plastic's diffuse sample has pdf = pdf(wo, wi) (which includes P_d) and weight
     /// f·cosθi/pdf; its mirror sample is the mirror direction with weight
-    /// F·specular_reflectance/P_s.
-    #[test]
-    fn plastic_sample_agrees_with_eval_and_pdf(
+    /// F·specular_reflectance/P_s. Run (and its skips counted) by
+    /// [`plastic_sample_agrees_with_eval_and_pdf`].
+    fn plastic_sample_property(
         j in 0usize..3, wo in upper_direction(), u in proptest::array::uniform2(0.0f32..1.0)
     ) {
+        PLASTIC.case();
         let bsdf = super::smooth_plastics()[j];
         let Some(s) = bsdf.sample(wo, Vec2::from(u)) else {
-            return Ok(());
+            return PLASTIC.no_sample();
         };
         let f_o = crate::bsdf::coating::fresnel_dielectric(wo.z, bsdf.params().eta);
         let (p_s, p_d) = bsdf.lobe_probabilities(f_o);

@@ -1,4 +1,5 @@
-//! White furnace: ∫ f cosθi dωi ≤ 1 for energy-conserving BSDFs (design.md §3), by quadrature,
+//! White furnace: ∫ f cosθi dωi ≤ 1 for energy-conserving BSDFs (the normalisation check of
+//! ../shared/design.md §3, "Testing method", beside the repository), by quadrature,
 //! cross-checked against the mean sample weight.
 
 use super::half_vector_domain::HalfVectorDomain;

@@ -23,15 +23,17 @@ mod refs;
 mod sensor;
 mod shapes;
 mod transform;
+mod values;
 mod xml;
 
 pub use primitives::{SPHERE_RINGS, SPHERE_SEGMENTS};
 
 use super::{LoadOptions, LoadedScene};
 use crate::error::SceneError;
+use crate::light::LightError;
 use crate::load::files::FileSource;
 use crate::material::MaterialKind;
-use crate::render_defaults::{RenderDefaults, RouletteChoice};
+use crate::render_defaults::{Reconstruction, RenderDefaults, RouletteChoice};
 use crate::scene::{BuildSceneError, SceneBuilder};
 use bitmap::TextureSink;
 use bsdfs::{DEFAULT_EMITTER_MATERIAL, DEFAULT_MATERIAL, Material, material_of};
@@ -91,7 +93,10 @@ pub fn load_mitsuba(
         max_depth: Some(parts.path.max_depth),
         rr: Some(RouletteChoice::Throughput),
         rr_start_depth: Some(parts.path.rr_depth),
-        pixel_filter: Some(sensor.pixel_filter),
+        pixel_filter: Some(sensor.pixel_filter.kind),
+        filter_radius: sensor.pixel_filter.radius,
+        filter_stddev: sensor.pixel_filter.stddev,
+        reconstruction: Some(Reconstruction::Splat),
         ..RenderDefaults::default()
     };
     let scene = builder
@@ -226,6 +231,18 @@ fn add_shape(
         .emission
         .filter(|le| le.max_element() > 0.0)
         .map(|le| (le, false));
+    let emitter_error = |e: LightError| {
+        let reason = e.reason();
+        shape
+            .el
+            .error(format!("shape `{}` is an emitter but {reason}", shape.name))
+    };
+    if let Some((sphere, inward)) = shape.sphere {
+        builder
+            .add_sphere(&shape.name, sphere, inward, material, emission)
+            .map_err(emitter_error)?;
+        return Ok(());
+    }
     let id = builder
         .add_shape(
             &shape.name,
@@ -235,12 +252,7 @@ fn add_shape(
             material,
             emission,
         )
-        .map_err(|e| {
-            let reason = e.reason();
-            shape
-                .el
-                .error(format!("shape `{}` is an emitter but {reason}", shape.name))
-        })?;
+        .map_err(emitter_error)?;
     // Only textured shapes store uvs: other scenes keep the mesh's uv column empty.
     if builder.materials.refs[material as usize].kind == MaterialKind::TexturedDiffuse {
         builder.set_uvs(id, &shape.corner_uvs());

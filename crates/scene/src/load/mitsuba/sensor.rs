@@ -6,7 +6,7 @@ use super::props::{PROPERTY_TAGS, Plugin, parse_f32};
 use super::xml::Element;
 use crate::camera::{Camera, FovAxis};
 use crate::error::SceneError;
-use crate::render_defaults::PixelFilter;
+use crate::render_defaults::{MAX_FILTER_RADIUS, PixelFilter};
 use glam::{Mat4, Vec3};
 
 /// Mitsuba's `hdrfilm` default size.
@@ -22,8 +22,28 @@ pub struct SensorSetup {
     pub camera: Camera,
     /// The sampler's samples per pixel.
     pub spp: u32,
-    /// The film's reconstruction filter, as a pixel filter.
-    pub pixel_filter: PixelFilter,
+    /// The film's reconstruction filter (splatted, as in Mitsuba).
+    pub pixel_filter: FilterSetup,
+}
+
+/// A film's `rfilter`: the kind and its parameter (`None`: Mitsuba's default).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FilterSetup {
+    /// `box`, `tent` or `gaussian`.
+    pub kind: PixelFilter,
+    /// The tent's `radius` in pixels.
+    pub radius: Option<f32>,
+    /// The Gaussian's `stddev` in pixels.
+    pub stddev: Option<f32>,
+}
+
+impl FilterSetup {
+    /// Mitsuba's default filter when a film names none: `gaussian` with σ = 0.5.
+    pub const DEFAULT: FilterSetup = FilterSetup {
+        kind: PixelFilter::Gaussian,
+        radius: None,
+        stddev: None,
+    };
 }
 
 /// The setup of the `<sensor>` element `el`.
@@ -69,7 +89,7 @@ pub fn sensor_of(el: &Element, notes: &mut Diagnostics) -> Result<SensorSetup, S
     }
     let (resolution, pixel_filter) = match film {
         Some(f) => f,
-        None => (DEFAULT_RESOLUTION, approximate_gaussian(el, notes)),
+        None => (DEFAULT_RESOLUTION, FilterSetup::DEFAULT),
     };
     for name in ["near_clip", "far_clip"] {
         if let Some(v) = plugin.float(name)? {
@@ -97,16 +117,6 @@ pub fn sensor_of(el: &Element, notes: &mut Diagnostics) -> Result<SensorSetup, S
         spp,
         pixel_filter,
     })
-}
-
-/// Mitsuba's default filter, gaussian (σ = 0.5 pixel), approximated by the tent of radius 1
-/// pixel (both fall to near zero one pixel out), with a warning at `el`.
-fn approximate_gaussian(el: &Element, notes: &mut Diagnostics) -> PixelFilter {
-    notes.approximated(
-        el,
-        "the default rfilter `gaussian` is approximated by `tent` (radius 1 pixel)",
-    );
-    PixelFilter::Tent
 }
 
 /// The film's 35 mm-equivalent diagonal, √(36² + 24²) mm, against which Mitsuba reads
@@ -182,7 +192,7 @@ fn camera_of(plugin: Plugin, resolution: [u32; 2]) -> Result<Camera, SceneError>
     Ok(camera)
 }
 
-fn film_of(el: &Element, notes: &mut Diagnostics) -> Result<([u32; 2], PixelFilter), SceneError> {
+fn film_of(el: &Element, notes: &mut Diagnostics) -> Result<([u32; 2], FilterSetup), SceneError> {
     let plugin = Plugin::new(el)?;
     if plugin.kind != "hdrfilm" {
         notes.unsupported(
@@ -244,27 +254,59 @@ fn film_of(el: &Element, notes: &mut Diagnostics) -> Result<([u32; 2], PixelFilt
     }
     let filters: Vec<&Element> = plugin.children("rfilter").collect();
     let filter = match filters.as_slice() {
-        [] => approximate_gaussian(el, notes),
+        [] => FilterSetup::DEFAULT,
         [f] => filter_of(f, notes)?,
         [_, second, ..] => return Err(plugin.error(second, "has more than one <rfilter>")),
     };
     Ok((resolution, filter))
 }
 
-fn filter_of(el: &Element, notes: &mut Diagnostics) -> Result<PixelFilter, SceneError> {
+/// A positive, finite filter parameter whose support (`support` · value) is at most
+/// [`MAX_FILTER_RADIUS`] pixels; the error names the property.
+fn filter_parameter(
+    plugin: &Plugin,
+    el: &Element,
+    name: &str,
+    support: f32,
+) -> Result<Option<f32>, SceneError> {
+    let Some(v) = plugin.float(name)? else {
+        return Ok(None);
+    };
+    if v.is_finite() && v > 0.0 && v * support <= MAX_FILTER_RADIUS {
+        Ok(Some(v))
+    } else {
+        Err(plugin.error(
+            plugin.property(name).unwrap_or(el),
+            format!(
+                "`{name}` must be a positive number with a support of at most \
+                 {MAX_FILTER_RADIUS} pixels, got {v}"
+            ),
+        ))
+    }
+}
+
+fn filter_of(el: &Element, notes: &mut Diagnostics) -> Result<FilterSetup, SceneError> {
     let plugin = Plugin::new(el)?;
     plugin.check_names(&["radius", "stddev"], notes)?;
-    let radius = plugin.float("radius")?;
-    let (filter, default_radius) = match plugin.kind {
-        "box" => (PixelFilter::Box, 0.5),
-        "tent" => (PixelFilter::Tent, 1.0),
+    let mut setup = FilterSetup {
+        kind: PixelFilter::Box,
+        radius: None,
+        stddev: None,
+    };
+    let ignored = match plugin.kind {
+        "box" => {
+            setup.kind = PixelFilter::Box;
+            ["radius", "stddev"].as_slice()
+        }
+        "tent" => {
+            setup.kind = PixelFilter::Tent;
+            setup.radius = filter_parameter(&plugin, el, "radius", 1.0)?;
+            ["stddev"].as_slice()
+        }
         "gaussian" => {
-            notes.approximated(
-                el,
-                "rfilter `gaussian` is approximated by `tent` (radius 1 pixel); the mean image \
-                 is the same, edges differ slightly",
-            );
-            return Ok(PixelFilter::Tent);
+            setup.kind = PixelFilter::Gaussian;
+            setup.stddev = filter_parameter(&plugin, el, "stddev", 4.0)?;
+            ["radius"].as_slice()
         }
         kind => {
             notes.unsupported(
@@ -274,22 +316,26 @@ fn filter_of(el: &Element, notes: &mut Diagnostics) -> Result<PixelFilter, Scene
                     supported("rfilter"),
                     nearest("rfilter", kind)
                 ),
-                "`tent` (radius 1 pixel) instead",
+                "`gaussian` (Mitsuba's default) instead",
             )?;
-            return Ok(PixelFilter::Tent);
+            return Ok(FilterSetup::DEFAULT);
         }
     };
-    if let Some(r) = radius.filter(|&r| r != default_radius) {
-        notes.unsupported(
-            plugin.property("radius").unwrap_or(el),
-            &format!(
-                "{}: radius {r} is not supported (only Mitsuba's default {default_radius})",
-                plugin.label()
-            ),
-            &format!("radius {default_radius} instead"),
-        )?;
+    for &name in ignored {
+        if let Some(v) = plugin.float(name)?
+            && !(plugin.kind == "box" && name == "radius" && v == 0.5)
+        {
+            notes.unsupported(
+                plugin.property(name).unwrap_or(el),
+                &format!(
+                    "{}: `{name}` {v} is not a parameter of this filter",
+                    plugin.label()
+                ),
+                "ignored",
+            )?;
+        }
     }
-    Ok(filter)
+    Ok(setup)
 }
 
 fn sampler_of(el: &Element, notes: &mut Diagnostics) -> Result<u32, SceneError> {

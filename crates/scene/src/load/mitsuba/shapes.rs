@@ -13,6 +13,7 @@ use crate::load::files::FileSource;
 use crate::load::obj::{ObjShape, read_obj};
 use crate::mesh::BARYCENTRIC_UVS;
 use glam::{Mat3, Mat4, Vec2, Vec3};
+use radiant_geometry::Sphere;
 use std::io;
 use std::path::{Path, PathBuf};
 
@@ -37,6 +38,9 @@ pub struct WorldShape<'a> {
     pub bsdf: Option<&'a Element>,
     /// Area-light radiance Le, if the shape emits.
     pub emission: Option<Vec3>,
+    /// An analytic sphere (then the triangle columns are empty) and whether its front faces
+    /// inwards (`flip_normals`).
+    pub sphere: Option<(Sphere, bool)>,
 }
 
 /// The shape `el`.
@@ -64,7 +68,11 @@ pub fn shape_of<'a>(
         ),
         "rectangle" => (rectangle(), &["flip_normals", "to_world"]),
         "cube" => (cube(), &["flip_normals", "to_world"]),
-        "sphere" => (sphere(), &["center", "radius", "flip_normals", "to_world"]),
+        // Tessellated below only if `to_world` is not a similarity.
+        "sphere" => (
+            LocalMesh::default(),
+            &["center", "radius", "flip_normals", "to_world"],
+        ),
         kind => {
             return Err(el.error(format!(
                 "shape `{kind}` is not supported (supported: {}; nearest: {})",
@@ -82,8 +90,27 @@ pub fn shape_of<'a>(
             let at = plugin.property("radius").unwrap_or(el);
             return Err(plugin.error(at, format!("`radius` must be > 0, got {radius}")));
         }
+        if !centre.is_finite() || !radius.is_finite() {
+            let key = if centre.is_finite() {
+                "radius"
+            } else {
+                "center"
+            };
+            let at = plugin.property(key).unwrap_or(el);
+            return Err(plugin.error(at, format!("`{key}` must be finite")));
+        }
         to_world =
             to_world * Mat4::from_translation(centre) * Mat4::from_scale(Vec3::splat(radius));
+        match similarity(to_world) {
+            Some(sphere) => return analytic_sphere(plugin, objects, notes, sphere),
+            None => {
+                notes.approximated(
+                    el,
+                    "`sphere` with a non-uniform scale in `to_world` (an ellipsoid): tessellated",
+                );
+                local = sphere();
+            }
+        }
     }
     let flip = plugin.boolean("flip_normals")?.unwrap_or(false);
     if flip {
@@ -99,6 +126,53 @@ pub fn shape_of<'a>(
     let mut shape = place(el, &name, local, to_world, bsdf, emission)?;
     shape.corners_swapped ^= flip;
     Ok(shape)
+}
+
+/// The sphere `to_world` maps the unit sphere to, if its linear part is a rotation (or
+/// mirror) times a uniform scale (columns orthogonal and of equal length within 10⁻⁴): the
+/// centre is the image of the origin, the radius the columns' length. `None` for an ellipsoid.
+fn similarity(to_world: Mat4) -> Option<Sphere> {
+    let m = Mat3::from_mat4(to_world);
+    let (x, y, z) = (m.x_axis, m.y_axis, m.z_axis);
+    let r = (x.length() + y.length() + z.length()) / 3.0;
+    let tol = 1e-4 * r * r;
+    let equal = [x, y, z]
+        .iter()
+        .all(|c| (c.length_squared() - r * r).abs() <= 2.0 * tol);
+    let orthogonal = x.dot(y).abs() <= tol && y.dot(z).abs() <= tol && z.dot(x).abs() <= tol;
+    let sphere = Sphere {
+        center: to_world.transform_point3(Vec3::ZERO),
+        radius: r,
+    };
+    (equal && orthogonal && sphere.is_valid()).then_some(sphere)
+}
+
+/// The analytic sphere shape of `plugin`, its front outwards unless `flip_normals`.
+fn analytic_sphere<'a>(
+    plugin: Plugin<'a>,
+    objects: &Objects<'a>,
+    notes: &mut Diagnostics,
+    sphere: Sphere,
+) -> Result<WorldShape<'a>, SceneError> {
+    let el = plugin.el;
+    let inward = plugin.boolean("flip_normals")?.unwrap_or(false);
+    let (bsdf, emission) = nested_objects(plugin, objects, notes)?;
+    let name = el.attr("id").map_or_else(
+        || format!("{} (line {})", plugin.kind, el.line),
+        str::to_owned,
+    );
+    Ok(WorldShape {
+        el,
+        name,
+        positions: Vec::new(),
+        normals: Vec::new(),
+        indices: Vec::new(),
+        uvs: Vec::new(),
+        corners_swapped: false,
+        bsdf,
+        emission,
+        sphere: Some((sphere, inward)),
+    })
 }
 
 impl WorldShape<'_> {
@@ -164,6 +238,7 @@ fn place<'a>(
         corners_swapped: mirrored,
         bsdf,
         emission,
+        sphere: None,
     })
 }
 

@@ -299,6 +299,7 @@ fn approximations_are_reported_as_warnings_whatever_the_mode() {
     let text = r#"<scene version="3.0.0">
     <sensor type="perspective">
         <float name="fov" value="30"/>
+        <float name="near_clip" value="0.5"/>
         <film type="hdrfilm"><integer name="width" value="8"/><integer name="height" value="8"/></film>
     </sensor>
     <shape type="cube"/>
@@ -306,14 +307,69 @@ fn approximations_are_reported_as_warnings_whatever_the_mode() {
     let loaded = load(text);
     assert_eq!(loaded.warnings.len(), 1, "{:?}", loaded.warnings);
     assert!(
-        loaded.warnings[0].message.contains("gaussian"),
+        loaded.warnings[0].message.contains("near_clip"),
         "{}",
         loaded.warnings[0]
     );
+    // A film without an rfilter has Mitsuba's default, the real gaussian (σ = 0.5), splatted,
+    // with no warning.
+    let render = loaded.scene.render;
     assert_eq!(
-        loaded.scene.render.pixel_filter,
-        Some(crate::render_defaults::PixelFilter::Tent)
+        render.pixel_filter,
+        Some(crate::render_defaults::PixelFilter::Gaussian)
     );
+    assert_eq!((render.filter_radius, render.filter_stddev), (None, None));
+    assert_eq!(
+        render.reconstruction,
+        Some(crate::render_defaults::Reconstruction::Splat)
+    );
+}
+
+#[test]
+fn filter_parameters_are_read_and_bad_ones_are_errors_naming_them() {
+    let film = |filter: &str| {
+        format!(
+            r#"<scene version="3.0.0">
+    <sensor type="perspective">
+        <float name="fov" value="30"/>
+        <film type="hdrfilm"><integer name="width" value="8"/><integer name="height" value="8"/>
+            {filter}
+        </film>
+    </sensor>
+    <shape type="cube"/>
+</scene>"#
+        )
+    };
+    let tent = load(&film(
+        r#"<rfilter type="tent"><float name="radius" value="1.5"/></rfilter>"#,
+    ));
+    assert_eq!(tent.scene.render.filter_radius, Some(1.5));
+    assert!(tent.warnings.is_empty(), "{:?}", tent.warnings);
+    let gaussian = load(&film(
+        r#"<rfilter type="gaussian"><float name="stddev" value="0.3"/></rfilter>"#,
+    ));
+    assert_eq!(gaussian.scene.render.filter_stddev, Some(0.3));
+    assert_eq!(
+        gaussian.scene.render.pixel_filter,
+        Some(crate::render_defaults::PixelFilter::Gaussian)
+    );
+    for bad in [
+        r#"<rfilter type="tent"><float name="radius" value="0"/></rfilter>"#,
+        r#"<rfilter type="tent"><float name="radius" value="-1"/></rfilter>"#,
+        r#"<rfilter type="tent"><float name="radius" value="1e9"/></rfilter>"#,
+        r#"<rfilter type="gaussian"><float name="stddev" value="nan"/></rfilter>"#,
+        r#"<rfilter type="gaussian"><float name="stddev" value="5"/></rfilter>"#,
+    ] {
+        let text = film(bad);
+        let e = load_err(&text);
+        let named = e.message.contains("`radius`") || e.message.contains("`stddev`");
+        assert!(named && e.message.contains("number"), "{bad}: {e}");
+        assert_eq!(
+            e.location,
+            Location::Line(line_of(&text, "rfilter")),
+            "{bad}"
+        );
+    }
 }
 
 #[test]
@@ -545,5 +601,63 @@ fn bad_plastic_parameters_are_errors_at_their_line() {
         let e = load_err(&text);
         assert!(e.message.contains(message), "{body}: {e}");
         assert_eq!(e.location, Location::Line(line_of(&text, "bsdf")), "{e}");
+    }
+}
+
+#[test]
+fn spheres_become_analytic_under_a_similarity_and_stay_triangles_under_a_stretch() {
+    let text = scene(
+        r#"<shape type="sphere">
+        <point name="center" x="1" y="0" z="0"/><float name="radius" value="0.5"/>
+        <transform name="to_world"><rotate y="1" angle="90"/><scale value="2"/><translate x="0" y="3" z="0"/></transform>
+        <emitter type="area"><rgb name="radiance" value="1, 2, 3"/></emitter>
+    </shape>
+    <shape type="sphere"><boolean name="flip_normals" value="true"/></shape>
+    <shape type="sphere"><transform name="to_world"><scale x="1" y="2" z="1"/></transform></shape>"#,
+    );
+    let loaded = load(&text);
+    let s = &loaded.scene;
+    assert_eq!(s.spheres.len(), 2, "two analytic spheres, one tessellated");
+    let g = s.spheres.geometry[0];
+    // Centre (1, 0, 0) scaled by 2, rotated 90° about +y (x → −z), then moved up 3.
+    assert!(
+        (g.center - Vec3::new(0.0, 3.0, -2.0)).length() < 1e-5,
+        "{g:?}"
+    );
+    assert!((g.radius - 1.0).abs() < 1e-6, "{g:?}");
+    assert_eq!(s.spheres.inward, vec![false, true]);
+    assert_eq!(s.lights.len(), 1);
+    assert_eq!(s.lights.sphere[0], Some(g));
+    let power = core::f32::consts::PI * 4.0 * core::f32::consts::PI * 2.0;
+    assert!((s.lights.power[0] / power - 1.0).abs() < 1e-5);
+    assert!(
+        s.mesh.triangle_count() > 10_000,
+        "the ellipsoid is tessellated"
+    );
+    assert!(
+        loaded
+            .warnings
+            .iter()
+            .any(|w| w.message.contains("non-uniform")),
+        "{:?}",
+        loaded.warnings
+    );
+}
+
+#[test]
+fn a_sphere_radius_of_zero_nan_or_below_is_an_error_at_its_line() {
+    for value in ["0", "-1", "nan", "inf"] {
+        let text = scene(&format!(
+            r#"<shape type="sphere">
+        <float name="radius" value="{value}"/>
+    </shape>"#
+        ));
+        let e = load_err(&text);
+        assert_eq!(
+            e.location,
+            Location::Line(line_of(&text, "name=\"radius\"")),
+            "{value}: {e}"
+        );
+        assert!(e.message.contains("radius"), "{value}: {e}");
     }
 }

@@ -1,7 +1,7 @@
 //! `<transform>`: `translate`, `rotate`, `scale`, `matrix` and `lookat` children composed in
 //! Mitsuba's order — each one applies after the ones above it, M = op · M.
 
-use super::props::{parse_f32, parse_list, xyz};
+use super::values::{parse_f32, parse_list, xyz};
 use super::xml::Element;
 use crate::error::SceneError;
 use glam::{Mat3, Mat4, Quat, Vec3, Vec4};
