@@ -24,12 +24,13 @@ use crate::shading::surface::SurfaceHit;
 use crate::strategy::{DirectionSampling, Fault, Strategy};
 use core::f32::consts::FRAC_1_PI;
 use glam::{Vec2, Vec3};
-use radiant_geometry::{SHADOW_EPSILON, gamma};
+use radiant_geometry::{SHADOW_EPSILON, Sphere, gamma, offset_ray_origin_with_error};
 use radiant_sampling::mis::Heuristic;
 use radiant_sampling::sampler::Sampler;
 use radiant_sampling::warp::sample_triangle_point;
 use radiant_scene::bsdf::{Fresnel, MicrofacetDistribution, RoughConductor, ggx_eval_pdf_lane};
 use radiant_scene::mesh::triangle_normal;
+use radiant_scene::sphere_light::sample_sphere_light;
 use radiant_scene::{MaterialKind, Scene};
 
 /// Lanes per kernel call (a multiple of 8); shading flushes the lanes before a vertex could
@@ -72,6 +73,16 @@ pub struct LaneInputs {
     le: [[f32; COL]; 3],
     two_sided: [bool; COL],
     alpha: [f32; COL],
+    /// Sphere-light lanes ([`LightLanes::spheres`]): whether the lane's light point `l`, its
+    /// front normal `m` and its solid-angle density are given (a sphere light's cone sample,
+    /// drawn by the push), rather than placed by the kernel on the triangle `q`.
+    given: [bool; COL],
+    /// The given light point.
+    l: [[f32; COL]; 3],
+    /// The given light point's front normal (unit).
+    m: [[f32; COL]; 3],
+    /// The given sample's density per steradian at the offset origin, pick probability included.
+    pdf: [f32; COL],
 }
 
 /// What [`value_lanes`] writes, lane for lane.
@@ -106,6 +117,9 @@ pub struct LightLanes {
     outputs: Box<LaneOutputs>,
     /// The BSDF of every lane.
     pub bsdf: LaneBsdf,
+    /// Whether the scene has sphere lights, whose lanes carry a given light point
+    /// ([`LaneInputs`]`::given`); without them the kernel has no select for it.
+    spheres: bool,
 }
 
 impl Default for LightLanes {
@@ -137,6 +151,10 @@ impl LightLanes {
                 le: z,
                 two_sided: [false; COL],
                 alpha: [0.0; COL],
+                given: [false; COL],
+                l: z,
+                m: z,
+                pdf: [0.0; COL],
             }),
             outputs: Box::new(LaneOutputs {
                 contribution: z,
@@ -145,6 +163,7 @@ impl LightLanes {
                 direction: z,
             }),
             bsdf,
+            spheres: false,
         }
     }
 }
@@ -170,10 +189,14 @@ impl LaneWeighting {
 
 impl LightLanes {
     /// Whether the lanes can take the samples of any vertex of `scene` (one per light at most):
-    /// at most [`LANES`] lights, all triangle lights (the kernel places points on triangles;
-    /// a scene with a sphere light values its samples by the scalar code).
+    /// at most [`LANES`] lights.
     pub fn fit(scene: &Scene) -> bool {
-        scene.lights.len() <= LANES && scene.lights.sphere.iter().all(Option::is_none)
+        scene.lights.len() <= LANES
+    }
+
+    /// Prepares the lanes for a render of `scene`: whether its lights include spheres.
+    pub fn begin(&mut self, scene: &Scene) {
+        self.spheres = scene.lights.sphere.iter().any(Option::is_some);
     }
 
     /// The rough conductor of vertex `s` if [`LaneBsdf::Ggx`] lanes value it exactly as the
@@ -257,10 +280,6 @@ impl LightLanes {
             // Inlined at both of `pick_lights`' call sites (out of line it spilled its state).
             #[inline(always)]
             |light, pmf, u: &LightSampleUniforms| {
-                // `sample_point`'s scalar half: the triangle and its corners (the kernel places
-                // the point and takes the normal).
-                let triangle = scene.lights.sample_triangle(light, u.triangle);
-                let corners = scene.mesh.corners(triangle as usize);
                 let pick = if strategy.fault == Fault::OmitPickProbability {
                     1.0
                 } else {
@@ -269,27 +288,38 @@ impl LightLanes {
                 let k = lanes.len;
                 assert!(k < LANES);
                 let li = light as usize;
-                lanes.row[k] = row;
-                let put = |c: &mut [[f32; COL]; 3], v: Vec3| {
-                    (c[0][k], c[1][k], c[2][k]) = (v.x, v.y, v.z);
-                };
-                put(&mut lanes.p, s.p);
-                put(&mut lanes.e, s.p_error);
-                put(&mut lanes.g, s.ng);
-                put(&mut lanes.n, s.frame.n);
-                put(&mut lanes.f, f);
-                for (c, q) in lanes.q.iter_mut().zip(corners) {
-                    put(c, q);
+                match &scene.lights.sphere[li] {
+                    None => {
+                        // `sample_point`'s scalar half: the triangle and its corners (the kernel
+                        // places the point and takes the normal).
+                        let triangle = scene.lights.sample_triangle(light, u.triangle);
+                        let corners = scene.mesh.corners(triangle as usize);
+                        for (c, q) in lanes.q.iter_mut().zip(corners) {
+                            put(c, k, q);
+                        }
+                        (lanes.uv[0][k], lanes.uv[1][k]) = (u.point.x, u.point.y);
+                        lanes.given[k] = false;
+                    }
+                    Some(sphere) => {
+                        if !push_sphere_point(lanes, k, scene, li, sphere, pick, s, u.point) {
+                            return;
+                        }
+                    }
                 }
-                (lanes.uv[0][k], lanes.uv[1][k]) = (u.point.x, u.point.y);
-                put(&mut lanes.le, scene.lights.radiance[li]);
+                lanes.row[k] = row;
+                put(&mut lanes.p, k, s.p);
+                put(&mut lanes.e, k, s.p_error);
+                put(&mut lanes.g, k, s.ng);
+                put(&mut lanes.n, k, s.frame.n);
+                put(&mut lanes.f, k, f);
+                put(&mut lanes.le, k, scene.lights.radiance[li]);
                 lanes.wo[2][k] = s.wo_local.z;
                 lanes.pick[k] = pick;
                 lanes.area[k] = scene.lights.area[li];
                 lanes.two_sided[k] = scene.lights.two_sided[li];
                 if GGX {
-                    put(&mut lanes.s, s.frame.s);
-                    put(&mut lanes.t, s.frame.t);
+                    put(&mut lanes.s, k, s.frame.s);
+                    put(&mut lanes.t, k, s.frame.t);
                     (lanes.wo[0][k], lanes.wo[1][k]) = (s.wo_local.x, s.wo_local.y);
                     lanes.alpha[k] = alpha;
                 }
@@ -306,7 +336,13 @@ impl LightLanes {
         if n == 0 {
             return;
         }
-        value_lanes(&self.inputs, &mut self.outputs, weighting, self.bsdf);
+        value_lanes(
+            &self.inputs,
+            &mut self.outputs,
+            weighting,
+            self.bsdf,
+            self.spheres,
+        );
         let (i, o) = (&*self.inputs, &*self.outputs);
         let mut kept = [0u8; LANES];
         let mut m = 0;
@@ -340,22 +376,59 @@ impl LightLanes {
     }
 }
 
-/// Values the lanes of `inputs` (vertices of `bsdf`) into `outputs` under `weighting`,
-/// choosing the widest SIMD the CPU has for the one loop (`value_lanes_in`).
+/// Writes `v` into lane `k` of column `c`.
+#[inline(always)]
+fn put(c: &mut [[f32; COL]; 3], k: usize, v: Vec3) {
+    (c[0][k], c[1][k], c[2][k]) = (v.x, v.y, v.z);
+}
+
+/// The scalar half of [`crate::shading::light_sampling::sample_light`] for sphere light `li`
+/// (pick probability `pick`) at vertex `s`: a point from the cone the sphere subtends at the
+/// offset origin (by area from inside), written to lane `k` as a given point with its front
+/// normal and density `pick · pdf` per sr. False, writing nothing the kernel reads, when the
+/// sampler returns no point (as the scalar code's `None`).
+#[allow(clippy::too_many_arguments)]
+#[inline(never)]
+fn push_sphere_point(
+    lanes: &mut LaneInputs,
+    k: usize,
+    scene: &Scene,
+    li: usize,
+    sphere: &Sphere,
+    pick: f32,
+    s: &SurfaceHit,
+    u: Vec2,
+) -> bool {
+    let o = offset_ray_origin_with_error(s.p, s.p_error, s.ng);
+    let Some(sp) = sample_sphere_light(sphere, o, u) else {
+        return false;
+    };
+    let row = scene.lights.sphere_row[li] as usize;
+    put(&mut lanes.l, k, sp.p);
+    put(&mut lanes.m, k, scene.spheres.front_normal(row, sp.n));
+    lanes.pdf[k] = pick * sp.pdf;
+    lanes.given[k] = true;
+    true
+}
+
+/// Values the lanes of `inputs` (vertices of `bsdf`; with given sphere-light points if
+/// `spheres`) into `outputs` under `weighting`, choosing the widest SIMD the CPU has for the one
+/// loop (`value_lanes_in`).
 pub fn value_lanes(
     inputs: &LaneInputs,
     outputs: &mut LaneOutputs,
     weighting: LaneWeighting,
     bsdf: LaneBsdf,
+    spheres: bool,
 ) {
     #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("avx2") {
         // SAFETY: the CPU has AVX2 (checked just above), the only requirement of a
         // `target_feature(enable = "avx2")` function; the function itself is safe code.
-        unsafe { value_lanes_avx2(inputs, outputs, weighting, bsdf) };
+        unsafe { value_lanes_avx2(inputs, outputs, weighting, bsdf, spheres) };
         return;
     }
-    value_lanes_in(inputs, outputs, weighting, bsdf);
+    value_lanes_in(inputs, outputs, weighting, bsdf, spheres);
 }
 
 /// [`value_lanes_in`] compiled for AVX2 (8 f32 lanes per instruction); the same operations.
@@ -366,16 +439,34 @@ fn value_lanes_avx2(
     outputs: &mut LaneOutputs,
     weighting: LaneWeighting,
     bsdf: LaneBsdf,
+    spheres: bool,
 ) {
-    value_lanes_in(inputs, outputs, weighting, bsdf);
+    value_lanes_in(inputs, outputs, weighting, bsdf, spheres);
 }
 
 /// The kernel: for each lane, [`sample_light`](crate::shading::light_sampling::sample_light)'s
 /// arithmetic for the lanes' BSDF, each early return turned into a lane mask. The strategy's
-/// choices and the BSDF are constant over the loop, so each combination is its own loop (GGX
-/// lanes only exist under BSDF direction sampling, [`LightLanes::takes_rough`]).
+/// choices, the BSDF and whether points may be given are constant over the loop, so each
+/// combination is its own loop (GGX lanes only exist under BSDF direction sampling,
+/// [`LightLanes::takes_rough`]).
 #[inline(always)]
 fn value_lanes_in(
+    inputs: &LaneInputs,
+    outputs: &mut LaneOutputs,
+    weighting: LaneWeighting,
+    bsdf: LaneBsdf,
+    spheres: bool,
+) {
+    if spheres {
+        value_lanes_of::<true>(inputs, outputs, weighting, bsdf);
+    } else {
+        value_lanes_of::<false>(inputs, outputs, weighting, bsdf);
+    }
+}
+
+/// [`value_lanes_in`] for lanes that may (`SPHERES`) or may not carry given points.
+#[inline(always)]
+fn value_lanes_of<const SPHERES: bool>(
     inputs: &LaneInputs,
     outputs: &mut LaneOutputs,
     weighting: LaneWeighting,
@@ -384,28 +475,35 @@ fn value_lanes_in(
     let n = inputs.len;
     let (i, o) = (inputs, outputs);
     match (bsdf, weighting.heuristic, weighting.uniform_directions) {
-        (LaneBsdf::Lambert, None, _) => lanes_loop::<0, false, false>(i, o, n),
+        (LaneBsdf::Lambert, None, _) => lanes_loop::<0, false, false, SPHERES>(i, o, n),
         (LaneBsdf::Lambert, Some(Heuristic::Balance), false) => {
-            lanes_loop::<1, false, false>(i, o, n)
+            lanes_loop::<1, false, false, SPHERES>(i, o, n)
         }
         (LaneBsdf::Lambert, Some(Heuristic::Balance), true) => {
-            lanes_loop::<1, true, false>(i, o, n)
+            lanes_loop::<1, true, false, SPHERES>(i, o, n)
         }
         (LaneBsdf::Lambert, Some(Heuristic::Power), false) => {
-            lanes_loop::<2, false, false>(i, o, n)
+            lanes_loop::<2, false, false, SPHERES>(i, o, n)
         }
-        (LaneBsdf::Lambert, Some(Heuristic::Power), true) => lanes_loop::<2, true, false>(i, o, n),
-        (LaneBsdf::Ggx, None, _) => lanes_loop::<0, false, true>(i, o, n),
-        (LaneBsdf::Ggx, Some(Heuristic::Balance), _) => lanes_loop::<1, false, true>(i, o, n),
-        (LaneBsdf::Ggx, Some(Heuristic::Power), _) => lanes_loop::<2, false, true>(i, o, n),
+        (LaneBsdf::Lambert, Some(Heuristic::Power), true) => {
+            lanes_loop::<2, true, false, SPHERES>(i, o, n)
+        }
+        (LaneBsdf::Ggx, None, _) => lanes_loop::<0, false, true, SPHERES>(i, o, n),
+        (LaneBsdf::Ggx, Some(Heuristic::Balance), _) => {
+            lanes_loop::<1, false, true, SPHERES>(i, o, n)
+        }
+        (LaneBsdf::Ggx, Some(Heuristic::Power), _) => {
+            lanes_loop::<2, false, true, SPHERES>(i, o, n)
+        }
     }
 }
 
 /// The loop over lanes `0..n`: `H` is 0 (no MIS), 1 (balance) or 2 (power); `UNIFORM` says the
 /// direction technique's density is 1/2π; `GGX` that the lanes' BSDF is [`LaneBsdf::Ggx`]
-/// (else Lambertian).
+/// (else Lambertian); `SPHERES` that a lane may carry a given point (a sphere light's), taken
+/// instead of the triangle's.
 #[inline(always)]
-fn lanes_loop<const H: u8, const UNIFORM: bool, const GGX: bool>(
+fn lanes_loop<const H: u8, const UNIFORM: bool, const GGX: bool, const SPHERES: bool>(
     i: &LaneInputs,
     o: &mut LaneOutputs,
     n: usize,
@@ -421,8 +519,15 @@ fn lanes_loop<const H: u8, const UNIFORM: bool, const GGX: bool>(
         let corner = |c: &[[f32; COL]; 3]| Vec3::new(c[0][j], c[1][j], c[2][j]);
         let q = [corner(&i.q[0]), corner(&i.q[1]), corner(&i.q[2])];
         let uv = Vec2::new(i.uv[0][j], i.uv[1][j]);
-        let l: [f32; 3] = sample_triangle_point(uv, q[0], q[1], q[2]).into();
-        let m: [f32; 3] = triangle_normal(q).into();
+        let mut l: [f32; 3] = sample_triangle_point(uv, q[0], q[1], q[2]).into();
+        let mut m: [f32; 3] = triangle_normal(q).into();
+        let given = SPHERES && i.given[j];
+        if SPHERES {
+            let select =
+                |a: [f32; 3], b: [f32; 3]| [0, 1, 2].map(|k| if given { a[k] } else { b[k] });
+            l = select(at(&i.l), l);
+            m = select(at(&i.m), m);
+        }
         let pick_area = i.pick[j] * (1.0 / i.area[j]);
         // d = l − o from the offset origin o (sample_light's), dist² = d·d, ωi = d / |d|
         // (glam's operation order).
@@ -446,13 +551,15 @@ fn lanes_loop<const H: u8, const UNIFORM: bool, const GGX: bool>(
         let cos_light = dot3(m, wi);
         let cos_abs = cos_light.abs();
         let to_solid = pick_area * dist_sq / cos_abs;
-        let pdf_light = if !(pick_area > 0.0) | !(dist_sq > 0.0) | cos_light.is_nan() {
+        let converted = if !(pick_area > 0.0) | !(dist_sq > 0.0) | cos_light.is_nan() {
             0.0
         } else if cos_abs == 0.0 {
             f32::INFINITY
         } else {
             to_solid
         };
+        // A given point's density is per sr already (the cone's, pick included).
+        let pdf_light = if given { i.pdf[j] } else { converted };
         let pdf_ok = pdf_light > 0.0 && pdf_light.is_finite();
         // cosθi = ωi·n in the shading frame; f = ρ/π above both horizons, or the rough
         // conductor's f and pdf at (ωo, ωi) in the shading frame (Frame::to_local's dots).
@@ -564,9 +671,11 @@ mod tests {
         for c in [&mut i.p, &mut i.e, &mut i.g, &mut i.n, &mut i.f, q0, q1, q2] {
             c.iter_mut().flatten().for_each(|v| *v = r());
         }
-        for c in [&mut i.s, &mut i.t, &mut i.wo] {
+        for c in [&mut i.s, &mut i.t, &mut i.wo, &mut i.l, &mut i.m] {
             c.iter_mut().flatten().for_each(|v| *v = r());
         }
+        i.pdf.iter_mut().for_each(|v| *v = r().abs() * 10.0);
+        i.given.iter_mut().for_each(|v| *v = r() > 0.0);
         i.alpha.iter_mut().for_each(|v| *v = r().abs());
         i.uv.iter_mut()
             .flatten()
@@ -587,15 +696,17 @@ mod tests {
             DirectLighting::MisBalance,
             DirectLighting::MisPower,
         ] {
-            for (bsdf, direction) in kinds {
+            for ((bsdf, direction), spheres) in
+                kinds.into_iter().flat_map(|k| [(k, false), (k, true)])
+            {
                 let strategy = Strategy {
                     direct,
                     direction,
                     ..Strategy::default()
                 };
                 let w = LaneWeighting::of(&strategy);
-                value_lanes(&lanes.inputs, &mut lanes.outputs, w, bsdf);
-                value_lanes_in(&lanes.inputs, &mut other.outputs, w, bsdf);
+                value_lanes(&lanes.inputs, &mut lanes.outputs, w, bsdf, spheres);
+                value_lanes_in(&lanes.inputs, &mut other.outputs, w, bsdf, spheres);
                 let (a, b) = (&*lanes.outputs, &*other.outputs);
                 for j in 0..LANES - 3 {
                     assert_eq!(a.valid[j], b.valid[j], "lane {j}");
@@ -608,7 +719,7 @@ mod tests {
                 }
                 assert!(
                     a.valid[..LANES - 3].iter().any(|&v| v),
-                    "no valid lane {bsdf:?}"
+                    "no valid lane {bsdf:?} {spheres}"
                 );
             }
         }
