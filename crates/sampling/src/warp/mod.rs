@@ -11,6 +11,7 @@ mod concentric_disk;
 mod cosine_hemisphere;
 mod quarter_sin_cos;
 mod spherical;
+mod spherical_triangle;
 mod uniform_cone;
 mod uniform_hemisphere;
 mod uniform_sphere;
@@ -22,6 +23,11 @@ pub use cosine_hemisphere::{
 };
 pub use quarter_sin_cos::quarter_sin_cos;
 pub use spherical::{phi_to_unit, spherical_direction};
+pub use spherical_triangle::{
+    MAX_SPHERICAL_SAMPLE_AREA, MIN_SPHERICAL_SAMPLE_AREA, prefers_solid_angle,
+    sample_spherical_triangle, spherical_triangle_barycentrics, spherical_triangle_pdf,
+    spherical_triangle_solid_angle,
+};
 pub use uniform_cone::{invert_uniform_cone, sample_uniform_cone, uniform_cone_pdf};
 pub use uniform_hemisphere::{
     invert_uniform_hemisphere, sample_uniform_hemisphere, uniform_hemisphere_pdf,
