@@ -6,7 +6,6 @@
 //! lengths then neither overflow nor underflow for any finite f32 vertex, and the nearly parallel
 //! vectors of small or distant triangles keep ~8 more digits than in f32.
 
-use core::f64::consts::PI;
 use glam::{DVec3, Vec2, Vec3};
 
 /// Solid angles below this (steradians) are better served by area sampling (pbrt-v4's
@@ -69,10 +68,14 @@ fn pdf_of(omega: f32) -> f32 {
 /// [[`MIN_SPHERICAL_SAMPLE_AREA`], [`MAX_SPHERICAL_SAMPLE_AREA`]].
 ///
 /// Below 3e-4 sr the triangle is small against its distance, so cos θ_light / r² barely varies
-/// over it and area sampling is already nearly uniform in solid angle, while Arvo's steps (the
-/// angle sum α + β + γ − π and the arc ratios) cancel catastrophically in f32. Above 6.22 sr the
-/// triangle nearly fills the hemisphere: all three angles approach π, sin α → 0 in the
-/// denominator of cos b′, and the sampler degrades.
+/// over it and area sampling is already nearly uniform in solid angle, at a fraction of the cost;
+/// pbrt-v4's f32 sampler also cancels there (α + β + γ − π, and cos b′ ≈ 1 before a square
+/// root). Above 6.22 sr the triangle nearly fills the hemisphere: all three angles approach π,
+/// the denominator (v′s + u′t) sin α of Arvo's cos b′ vanishes, and pbrt-v4's sampler breaks
+/// down. [`sample_spherical_triangle`] stays accurate past both bounds (its tests measure C′
+/// against bisection down to Ω = 3.5e-15 sr and up to 2π − 4.8e-6 sr), so the lower bound is
+/// now a matter of cost alone, and the upper one could be lifted (area sampling matches a
+/// near-hemisphere triangle poorly); both are kept at pbrt-v4's values until measured.
 #[inline]
 pub fn prefers_solid_angle(omega: f32) -> bool {
     (MIN_SPHERICAL_SAMPLE_AREA..=MAX_SPHERICAL_SAMPLE_AREA).contains(&omega)
@@ -88,11 +91,12 @@ pub fn prefers_solid_angle(omega: f32) -> bool {
 /// [`spherical_triangle_barycentrics`]`(a, b, c, wi)`.
 #[inline]
 pub fn sample_spherical_triangle(a: Vec3, b: Vec3, c: Vec3, u: Vec2) -> Option<(Vec3, f32)> {
-    let pdf = spherical_triangle_pdf(a, b, c);
+    let tri = SphericalTriangle::new(a, b, c)?;
+    // The same bits as spherical_triangle_pdf(a, b, c), without evaluating Ω twice.
+    let pdf = pdf_of(tri.omega as f32);
     if pdf == 0.0 {
         return None;
     }
-    let tri = SphericalTriangle::new(a, b, c)?;
     let c_prime = tri.c_prime(u.x as f64);
     let wi = arc_point(tri.b, c_prime, u.y as f64);
     finite_unit(wi).map(|wi| (wi, pdf))
@@ -111,6 +115,7 @@ pub(crate) struct SphericalTriangle {
     pub(crate) a: DVec3,
     pub(crate) b: DVec3,
     alpha: f64,
+    sin_alpha: f64,
     one_minus_cos_c: f64,
     c_perp: DVec3,
     omega: f64,
@@ -130,10 +135,14 @@ impl SphericalTriangle {
         let n_ab = a.cross(b).try_normalize()?;
         let n_ac = a.cross(c).try_normalize()?;
         let c_perp = (c - a * c.dot(a)).try_normalize()?;
+        // The angle at A between the planes (A, B) and (A, C), from its sine and cosine: atan2
+        // keeps it accurate near 0 and π, and sin α is needed anyway.
+        let sin_alpha = n_ab.cross(n_ac).length();
         (omega > 0.0).then_some(Self {
             a,
             b,
-            alpha: angle_between(n_ab, n_ac),
+            alpha: sin_alpha.atan2(n_ab.dot(n_ac)),
+            sin_alpha,
             one_minus_cos_c: 0.5 * (b - a).length_squared(),
             c_perp,
             omega,
@@ -151,16 +160,17 @@ impl SphericalTriangle {
     /// to a square root of 1 − cos² b′ where C′ is near A (Â → 0, slivers seen edge-on).
     pub(crate) fn c_prime(&self, u: f64) -> DVec3 {
         let area = u * self.omega;
-        let half = 0.5 * area;
-        let sin_alpha = self.alpha.sin();
-        // u′ and v′ as sums of products that vanish with Â and with c, instead of differences of
-        // terms near cos α and sin α: u′ = 2 sin(Â/2) sin(α − Â/2),
+        let (sin_h, cos_h) = (0.5 * area).sin_cos();
+        let (sin_d, cos_d) = (0.5 * area - self.alpha).sin_cos();
+        // u′ and v′ as products that vanish with Â and with c, instead of differences of terms
+        // near cos α and sin α: u′ = −2 sin(Â/2) sin(Â/2 − α),
         // v′ = 2 sin(Â/2) cos(Â/2 − α) − sin α (1 − cos c).
-        let u_ = 2.0 * half.sin() * (self.alpha - half).sin();
-        let v_ = 2.0 * half.sin() * (half - self.alpha).cos() - sin_alpha * self.one_minus_cos_c;
-        let minus = 2.0 * v_ * half.sin().powi(2) + u_ * area.sin();
-        let plus =
-            u_ * (2.0 * self.alpha - area).sin() - 2.0 * v_ * (half - self.alpha).sin().powi(2);
+        let u_ = -2.0 * sin_h * sin_d;
+        let v_ = 2.0 * sin_h * cos_d - self.sin_alpha * self.one_minus_cos_c;
+        // 1 − cos Â = 2 sin²(Â/2), sin Â = 2 sin(Â/2) cos(Â/2), 1 − cos(Â − 2α) = 2 sin²(Â/2 − α),
+        // sin(2α − Â) = −2 sin(Â/2 − α) cos(Â/2 − α).
+        let minus = 2.0 * sin_h * (v_ * sin_h + u_ * cos_h);
+        let plus = -2.0 * sin_d * (u_ * cos_d + v_ * sin_d);
         let cos_b = 0.5 * (plus - minus) * (plus + minus).signum();
         let sin_b = (plus * minus).max(0.0).sqrt();
         (cos_b * self.a + sin_b * self.c_perp)
@@ -178,16 +188,6 @@ pub(crate) fn arc_point(b: DVec3, c_prime: DVec3, u: f64) -> DVec3 {
     let sin_theta = (one_minus_cos * (2.0 - one_minus_cos)).max(0.0).sqrt();
     let tangent = (c_prime - b * c_prime.dot(b)).normalize_or_zero();
     cos_theta * b + sin_theta * tangent
-}
-
-/// The angle between unit vectors, accurate near 0 and π (pbrt-v4 `AngleBetween`): 2·asin of
-/// half the chord to `v` or to −`v`.
-fn angle_between(u: DVec3, v: DVec3) -> f64 {
-    if u.dot(v) < 0.0 {
-        PI - 2.0 * (0.5 * (u + v).length()).min(1.0).asin()
-    } else {
-        2.0 * (0.5 * (v - u).length()).min(1.0).asin()
-    }
 }
 
 /// Barycentrics (b0, b1, b2) of the point where the ray from the origin along `wi` meets the

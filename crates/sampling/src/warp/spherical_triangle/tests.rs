@@ -318,6 +318,31 @@ fn c_prime_matches_bisection() {
         assert!(error < 1e-10, "Ω = {omega}: {error}");
     }
 }
+
+/// The same past pbrt-v4's 6.22 sr, where all three angles approach π: a triangle 10^6 wide
+/// 0.5 above the origin's plane (2π − Ω ≈ 4.8e-6 sr) keeps C′ within 1e-9 rad (the bound of the
+/// other triangles, 1e-10, is 3× below what this one measures: D ± N are formed from angles near
+/// π).
+#[test]
+fn c_prime_is_accurate_near_the_hemisphere() {
+    let l = 1e6f32;
+    let tri @ [a, b, c] = [
+        Vec3::new(-0.8 * l, -0.6 * l, 0.5),
+        Vec3::new(l, -0.6 * l, 0.5),
+        Vec3::new(0.0, 1.2 * l, 0.5),
+    ];
+    let omega = spherical_triangle_solid_angle(a, b, c);
+    let error = c_prime_error(tri);
+    println!(
+        "2π − Ω = {:.2e}: |C′ − C′*| ≤ {error:.2e} rad",
+        core::f32::consts::TAU - omega
+    );
+    assert!(
+        omega > MAX_SPHERICAL_SAMPLE_AREA && error < 1e-9,
+        "Ω = {omega}: {error}"
+    );
+}
+
 /// The direction tolerance of the proptests: f32 rounding of a unit `wi` moves it by at most
 /// √3·2⁻²⁴ ≈ 1.03e-7 rad; twice that leaves room for the f64 steps.
 const DIRECTION_TOL: f64 = 2.1e-7;
