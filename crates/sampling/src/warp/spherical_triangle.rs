@@ -109,7 +109,8 @@ fn finite_unit(w: DVec3) -> Option<Vec3> {
 }
 
 /// The spherical triangle (A, B, C) with what Arvo's sampler needs: the angle α at A, the side
-/// c = arc AB (as 1 − cos c, half the squared chord), the unit tangent at A towards C, and the area Ω.
+/// c = arc AB (as 1 − cos c, half the squared chord), the unit tangent C⊥ at A towards C, and
+/// the area Ω (steradians).
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct SphericalTriangle {
     pub(crate) a: DVec3,
@@ -190,10 +191,14 @@ pub(crate) fn arc_point(b: DVec3, c_prime: DVec3, u: f64) -> DVec3 {
     cos_theta * b + sin_theta * tangent
 }
 
-/// Barycentrics (b0, b1, b2) of the point where the ray from the origin along `wi` meets the
+/// Barycentrics (b0, b1, b2) of the point where the line from the origin along `wi` meets the
 /// plane of the triangle (a, b, c), by Möller & Trumbore 1997 in f64, clamped onto the triangle
 /// (b ≥ 0, Σ b = 1) so that b0·a + b1·b + b2·c always lies on it; the light point of a
-/// [`sample_spherical_triangle`] sample.
+/// [`sample_spherical_triangle`] sample (whose `wi` meets the plane in front of the origin; the
+/// sign of the distance along `wi` is not checked).
+///
+/// Interpolate world-space vertices with these, not the relative ones: the point then lies on
+/// the stored triangle, and its f32 rounding is that of the vertices.
 ///
 /// `None` when `wi` is parallel to the plane or the triangle is degenerate.
 #[inline]
