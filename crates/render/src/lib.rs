@@ -9,7 +9,8 @@
 //!   8-bit sRGB PNG;
 //! - [`compare`]: RMSE, relMSE, mean absolute error, and a Šidák-corrected per-pixel z-test.
 //!
-//! - [`strategy`]: the sampling choices of a run; [`integrators`]: recursive v0 and the loop;
+//! - [`strategy`]: the sampling choices of a run (with the feature `fault-injection`, also the
+//!   deliberate faults of negative-control tests); [`integrators`]: recursive v0 and the loop;
 //!   [`shading`]: surface hits, BSDF dispatch by kind, direction and light sampling with MIS;
 //! - [`render`](mod@render): the tiled, deterministic driver; [`progressive`]: the same render in
 //!   passes of whole spp (cancel, checkpoint, resume), with [`control`]'s cancel flag and
@@ -19,6 +20,7 @@
 
 pub mod compare;
 pub mod control;
+mod fault;
 pub mod film;
 pub mod integrators;
 pub mod merge;

@@ -1,5 +1,7 @@
 //! One value that describes how a render estimates light transport.
 
+#[cfg(feature = "fault-injection")]
+pub use crate::fault::Fault;
 pub use crate::pixel_filter::{PixelFilter, Placement, Reconstruction};
 use radiant_sampling::roulette::RoulettePolicy;
 use radiant_scene::RenderDefaults;
@@ -30,27 +32,10 @@ pub struct Strategy {
     pub pixel_filter: PixelFilter,
     /// How the film reconstructs pixels with it: splatting or filter importance sampling.
     pub reconstruction: Reconstruction,
-    /// A deliberate fault, for negative-control tests only; `Fault::None` otherwise.
+    /// A deliberate fault, for negative-control tests only; `Fault::None` otherwise. Only with
+    /// the feature `fault-injection` (the test package's): shipped builds have no faults.
+    #[cfg(feature = "fault-injection")]
     pub fault: Fault,
-}
-
-/// Deliberate estimator bugs that negative-control tests inject to show that the statistical
-/// tests catch them. Renders never set these.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
-pub enum Fault {
-    /// The correct estimator.
-    #[default]
-    None,
-    /// The light pdf leaves out the light's pick probability (in NEE and in MIS weights).
-    OmitPickProbability,
-    /// The non-delta samples of a material with a delta lobe beside a diffuse one (the smooth
-    /// plastic) take the diffuse lobe's own density cosθi/π, leaving out the probability of
-    /// choosing that lobe (in the continuation's weight and the MIS pdf it carries).
-    OmitLobeSelection,
-    /// The MIS weight of emission found by direction sampling takes the light technique's pick
-    /// probability as uniform (1/n) while NEE picks by `light_select`: two selection modes
-    /// mixed up, whose weights no longer sum to 1 unless the picks are uniform.
-    UniformPickPmfInMis,
 }
 
 impl Default for Strategy {
@@ -66,6 +51,7 @@ impl Default for Strategy {
             max_depth: 64,
             pixel_filter: PixelFilter::Box,
             reconstruction: Reconstruction::Splat,
+            #[cfg(feature = "fault-injection")]
             fault: Fault::None,
         }
     }
@@ -97,6 +83,7 @@ impl Strategy {
                 Some(scene_file::Reconstruction::Splat) => Reconstruction::Splat,
                 Some(scene_file::Reconstruction::Importance) => Reconstruction::Importance,
             },
+            #[cfg(feature = "fault-injection")]
             fault: Fault::None,
         }
     }

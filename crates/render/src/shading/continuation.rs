@@ -5,14 +5,12 @@
 use super::bsdf_dispatch;
 use super::direction::sample_direction;
 use super::surface::SurfaceHit;
-use crate::strategy::{Fault, Strategy};
+use crate::strategy::Strategy;
 use glam::Vec3;
 use radiant_geometry::{Ray, offset_ray_origin_with_error};
 use radiant_sampling::roulette::{RouletteInput, RoulettePolicy, survives};
 use radiant_sampling::sampler::Sampler;
-use radiant_sampling::warp::cosine_hemisphere_pdf;
 use radiant_scene::Scene;
-use radiant_scene::bsdf::BsdfSample;
 
 /// A path that goes on from a vertex.
 #[derive(Clone, Copy, Debug)]
@@ -42,16 +40,14 @@ pub fn continue_path(
     sampler: &mut impl Sampler,
 ) -> Option<Continuation> {
     let u = sampler.next_2d();
-    let mut bs = sample_direction(
+    let bs = sample_direction(
         strategy.direction,
         &scene.materials,
         s.material,
         s.wo_local,
         u,
     )?;
-    if strategy.fault == Fault::OmitLobeSelection {
-        bs = omit_lobe_selection(s, bs);
-    }
+    let bs = crate::fault::direction_sample(strategy, s, bs);
     let (wi, n) = exit_side(s, bs.wi)?;
     if bs.weight == Vec3::ZERO {
         return None;
@@ -103,16 +99,4 @@ pub fn exit_side(s: &SurfaceHit, wi_local: Vec3) -> Option<(Vec3, Vec3)> {
     } else {
         (cos_g < 0.0 && bsdf_dispatch::transmits(s.material)).then_some((wi, -s.ng))
     }
-}
-
-/// [`Fault::OmitLobeSelection`]: a non-delta sample of a material with a delta lobe beside
-/// others gets the cosine density of its diffuse lobe alone, as if that lobe were always chosen.
-fn omit_lobe_selection(s: &SurfaceHit, mut bs: BsdfSample) -> BsdfSample {
-    let mixed = bsdf_dispatch::has_delta_lobe(s.material) && !bsdf_dispatch::is_delta(s.material);
-    let p = cosine_hemisphere_pdf(bs.wi);
-    if mixed && !bs.is_delta && p > 0.0 {
-        bs.weight *= bs.pdf / p;
-        bs.pdf = p;
-    }
-    bs
 }

@@ -11,7 +11,7 @@
 use super::bsdf_dispatch;
 use super::direction::direction_pdf;
 use super::surface::SurfaceHit;
-use crate::strategy::{DirectLighting, Fault, LightSelection, Strategy};
+use crate::strategy::{DirectLighting, LightSelection, Strategy};
 use glam::{Vec2, Vec3};
 use radiant_geometry::{
     Ray, Sphere, assumed_error, offset_ray_origin_with_error, shadow_ray_with_error,
@@ -104,11 +104,7 @@ pub fn sample_light(
         return None;
     }
     let le = scene.lights.emitted(light, lp.n, -wi);
-    let pick = if strategy.fault == Fault::OmitPickProbability {
-        1.0
-    } else {
-        pick_pmf as f32
-    };
+    let pick = crate::fault::nee_pick_pmf(strategy, pick_pmf);
     let pdf_light = area_to_solid_angle(pick * lp.pdf_area, dist_sq, lp.n.dot(wi));
     if le == Vec3::ZERO || !(pdf_light > 0.0 && pdf_light.is_finite()) {
         return None;
@@ -140,11 +136,7 @@ fn sample_sphere_light_at(
     let row = scene.lights.sphere_row[light as usize] as usize;
     let n = scene.spheres.front_normal(row, sp.n);
     let le = scene.lights.emitted(light, n, -wi);
-    let pick = if strategy.fault == Fault::OmitPickProbability {
-        1.0
-    } else {
-        pick_pmf as f32
-    };
+    let pick = crate::fault::nee_pick_pmf(strategy, pick_pmf);
     let pdf_light = pick * sp.pdf;
     if le == Vec3::ZERO || !(pdf_light > 0.0 && pdf_light.is_finite()) {
         return None;
@@ -329,15 +321,7 @@ pub fn emission_weight(
         DirectLighting::Light => 0.0,
         direct => {
             let l = light as usize;
-            let pick = match strategy.fault {
-                Fault::OmitPickProbability => 1.0,
-                Fault::UniformPickPmfInMis => {
-                    scene.lights.selection_pmf(LightSelection::Uniform, light)
-                }
-                Fault::None | Fault::OmitLobeSelection => {
-                    scene.lights.selection_pmf(strategy.light_select, light)
-                }
-            };
+            let pick = crate::fault::emission_pick_pmf(&scene.lights, strategy, light);
             let pdf_light = match scene.lights.sphere[l] {
                 Some(sphere) => {
                     // The outward normal: `s.ng` is on the viewer's side, which is the front

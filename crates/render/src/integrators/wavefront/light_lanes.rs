@@ -21,7 +21,7 @@ use super::offset_lanes::{facing_lane, offset_lane};
 use super::shadow::ShadowQueue;
 use crate::shading::light_sampling::{LightSampleUniforms, heuristic, pick_lights};
 use crate::shading::surface::SurfaceHit;
-use crate::strategy::{DirectionSampling, Fault, Strategy};
+use crate::strategy::{DirectionSampling, Strategy};
 use core::f32::consts::FRAC_1_PI;
 use glam::{Vec2, Vec3};
 use radiant_geometry::{SHADOW_EPSILON, gamma};
@@ -261,11 +261,7 @@ impl LightLanes {
                 // the point and takes the normal).
                 let triangle = scene.lights.sample_triangle(light, u.triangle);
                 let corners = scene.mesh.corners(triangle as usize);
-                let pick = if strategy.fault == Fault::OmitPickProbability {
-                    1.0
-                } else {
-                    pmf as f32
-                };
+                let pick = crate::fault::nee_pick_pmf(strategy, pmf);
                 let k = lanes.len;
                 assert!(k < LANES);
                 let li = light as usize;
