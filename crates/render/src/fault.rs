@@ -65,7 +65,7 @@ pub(crate) fn emission_pick_pmf(lights: &LightTable, strategy: &Strategy, light:
 }
 
 /// The continuation's direction sample `bs` at `s` as the estimator uses it: `bs` itself
-/// (rewritten by `Fault::OmitLobeSelection`, see [`omit_lobe_selection`]).
+/// (rewritten by `Fault::OmitLobeSelection`, see `omit_lobe_selection`).
 #[inline(always)]
 #[cfg_attr(not(feature = "fault-injection"), allow(unused_variables))]
 pub(crate) fn direction_sample(strategy: &Strategy, s: &SurfaceHit, bs: BsdfSample) -> BsdfSample {
