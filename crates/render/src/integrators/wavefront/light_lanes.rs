@@ -21,7 +21,7 @@ use super::offset_lanes::{facing_lane, offset_lane};
 use super::shadow::ShadowQueue;
 use crate::shading::light_sampling::{LightSampleUniforms, heuristic, pick_lights};
 use crate::shading::surface::SurfaceHit;
-use crate::strategy::{DirectionSampling, Fault, Strategy};
+use crate::strategy::{DirectionSampling, Strategy};
 use core::f32::consts::FRAC_1_PI;
 use glam::{Vec2, Vec3};
 use radiant_geometry::{SHADOW_EPSILON, Sphere, gamma, offset_ray_origin_with_error};
@@ -280,11 +280,7 @@ impl LightLanes {
             // Inlined at both of `pick_lights`' call sites (out of line it spilled its state).
             #[inline(always)]
             |light, pmf, u: &LightSampleUniforms| {
-                let pick = if strategy.fault == Fault::OmitPickProbability {
-                    1.0
-                } else {
-                    pmf as f32
-                };
+                let pick = crate::fault::nee_pick_pmf(strategy, pmf);
                 let k = lanes.len;
                 assert!(k < LANES);
                 let li = light as usize;
