@@ -7,6 +7,8 @@
 //!   the film in an order independent of threads and passes;
 //! - [`output`]: atomic writes, linear f32 EXR with render metadata (for resume and merge),
 //!   8-bit sRGB PNG;
+//! - [`guiding`]: the SD-tree of path guiding (Müller et al. 2017), not yet used by the
+//!   integrators;
 //! - [`compare`]: RMSE, relMSE, mean absolute error, and a Šidák-corrected per-pixel z-test.
 //!
 //! - [`strategy`]: the sampling choices of a run; [`integrators`]: recursive v0 and the loop;
@@ -20,6 +22,7 @@
 pub mod compare;
 pub mod control;
 pub mod film;
+pub mod guiding;
 pub mod integrators;
 pub mod merge;
 pub mod output;

@@ -2,6 +2,7 @@
 //!
 //! - [`warp`]: square-to-domain warps with their densities and inverses;
 //! - [`frame`]: an orthonormal basis about a normal;
+//! - [`guiding`]: the directional quadtree of path guiding (Müller et al. 2017) and its sampler;
 //! - [`measure`]: area ↔ solid-angle pdf conversion;
 //! - [`mis`]: balance and power heuristics for multiple importance sampling;
 //! - [`discrete`]: a Walker–Vose alias table over non-negative weights;
@@ -14,6 +15,7 @@
 
 pub mod discrete;
 pub mod frame;
+pub mod guiding;
 pub mod measure;
 pub mod mis;
 pub mod roulette;
