@@ -241,20 +241,25 @@ impl SdTree {
         self.guide_at(p).pdf(wi)
     }
 
-    /// Empty records for the current iteration (one per thread or tile).
-    pub fn new_records(&self) -> GuideRecords {
+    /// The lengths of this generation's records: (building quadtree nodes over all leaves,
+    /// leaves).
+    fn record_lengths(&self) -> (usize, usize) {
         let nodes = self
             .leaves
             .last()
             .map_or(0, |l| l.offset + l.building.node_count());
-        GuideRecords::new(self.generation, nodes, self.leaves.len())
+        (nodes, self.leaves.len())
+    }
+
+    /// Empty records for the current iteration (one per thread or tile).
+    pub fn new_records(&self) -> GuideRecords {
+        let (nodes, leaves) = self.record_lengths();
+        GuideRecords::new(self.generation, nodes, leaves)
     }
 
     fn check(&self, records: &GuideRecords) -> Result<(), GuidingError> {
-        let fresh = self.new_records();
         if records.generation != self.generation
-            || records.sums.len() != fresh.sums.len()
-            || records.samples.len() != fresh.samples.len()
+            || (records.sums.len(), records.samples.len()) != self.record_lengths()
         {
             return Err(GuidingError::StaleRecords {
                 records: records.generation,
