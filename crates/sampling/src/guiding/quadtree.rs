@@ -97,8 +97,10 @@ impl std::error::Error for QuadtreeError {}
 pub struct GuideSample {
     /// The unit direction (in the frame the tree was trained in: world space for guiding).
     pub wi: Vec3,
-    /// Its density per steradian, the product along the sampled path (equal to
-    /// [`Quadtree::pdf`] of `wi` but where rounding moves `wi` across a leaf edge).
+    /// Its density per steradian: that of the leaf it was drawn in. [`Quadtree::pdf`] of `wi`
+    /// is that of the leaf `wi` maps back to, the same except in a band of f32 rounding of the
+    /// direction map (~1e-7 of the square) along leaf edges, which matters only for leaves
+    /// near the depth limit (side 2⁻²⁰ ≈ 1e-6).
     pub pdf: f32,
 }
 
@@ -297,7 +299,12 @@ impl Quadtree {
             origin += size * Vec2::new(ix as f32, iy as f32);
             n = first + q;
         }
-        (origin + size * u, pdf)
+        // origin + size is exact (dyadic); the sum with size·u rounds to f32's resolution at
+        // origin's magnitude, which at depth 20 is a few bits of the leaf: keep the point
+        // inside the chosen leaf, below its upper edge.
+        let end = origin + Vec2::splat(size);
+        let p = (origin + size * u).min(Vec2::new(end.x.next_down(), end.y.next_down()));
+        (p, pdf)
     }
 
     /// A direction drawn with density [`Self::pdf`] from `u` ∈ [0,1)².

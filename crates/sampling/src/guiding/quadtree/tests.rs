@@ -2,7 +2,7 @@
 //! the structure refinement builds, and the order independence of training.
 
 use super::*;
-use crate::testing::{ChiSquareOutcome, ChiSquareTest, SphereDomain};
+use crate::testing::{ChiSquareOutcome, ChiSquareTest, SphereDomain, chi_square_counts};
 use crate::warp::sample_uniform_sphere;
 use rand_core::{Rng, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
@@ -52,10 +52,12 @@ fn trained_tree(
 
 /// Half the flux in one direction, half spread uniformly: the spike's path is refined to the
 /// depth limit.
+/// Each round refines the spike's path about three levels deeper (a fraction ½ splits while
+/// ½·4⁻ʲ > ρ), from depth 4 untrained: seven rounds reach the paper's limit of 20.
 fn spike_tree(max_depth: u32) -> (Quadtree, Vec3) {
     let spike = Vec3::new(0.3, -0.5, 0.2).normalize();
     let tree = trained_tree(
-        6,
+        7,
         max_depth,
         |rng| {
             if rng.next_u64() & 1 == 0 {
@@ -140,10 +142,10 @@ fn pdf_without_area_factor(tree: &Quadtree, w: Vec3) -> f32 {
     pdf / CYLINDRICAL_JACOBIAN
 }
 
-/// The negative control for the quadrant order: the pdf with the children's roles in x and y
-/// swapped (normalised, but the density of another tree).
-fn pdf_with_transposed_quadrants(tree: &Quadtree, w: Vec3) -> f32 {
-    let (mut n, mut p, mut pdf) = (0, direction_to_square(w), 1.0);
+/// The negative control for the quadrant order: the density per unit square area with the
+/// children's roles in x and y swapped (normalised, but the density of another tree).
+fn square_pdf_with_transposed_quadrants(tree: &Quadtree, p: Vec2) -> f32 {
+    let (mut n, mut p, mut pdf) = (0, p, 1.0);
     while let Some(first) = tree.first_child(n) {
         let ix = usize::from(p.x >= 0.5);
         let iy = usize::from(p.y >= 0.5);
@@ -157,7 +159,11 @@ fn pdf_with_transposed_quadrants(tree: &Quadtree, w: Vec3) -> f32 {
         };
         n = first + ix + 2 * iy;
     }
-    pdf / CYLINDRICAL_JACOBIAN
+    pdf
+}
+
+fn pdf_with_transposed_quadrants(tree: &Quadtree, w: Vec3) -> f32 {
+    square_pdf_with_transposed_quadrants(tree, direction_to_square(w)) / CYLINDRICAL_JACOBIAN
 }
 
 fn true_pdf(tree: &Quadtree, w: Vec3) -> f32 {
@@ -209,6 +215,54 @@ fn deep_spike_matches_its_pdf_and_omitted_factors_are_rejected() {
         !no_area.passes(0.01, 1),
         "omitting the child's area factor: {no_area}"
     );
+}
+
+/// χ² over the leaves of `tree` of its square sampler against `square_pdf`, integrated
+/// exactly per leaf (a piecewise-constant density: its value at the leaf's centre times the
+/// leaf's area).
+fn chi2_over_leaves(tree: &Quadtree, square_pdf: impl Fn(Vec2) -> f32) -> ChiSquareOutcome {
+    let leaves = tree.leaves();
+    let mut slot = vec![usize::MAX; tree.node_count()];
+    for (i, &(node, _, _)) in leaves.iter().enumerate() {
+        slot[node] = i;
+    }
+    let n = 1_000_000;
+    let mut observed = vec![0.0; leaves.len()];
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(21);
+    for _ in 0..n {
+        let (p, _) = tree.sample_square(unit2(&mut rng));
+        observed[slot[tree.leaf_at(p)]] += 1.0;
+    }
+    let expected: Vec<f64> = leaves
+        .iter()
+        .map(|&(_, origin, side)| {
+            let centre = origin + Vec2::splat(0.5 * side);
+            n as f64 * square_pdf(centre) as f64 * (side as f64).powi(2)
+        })
+        .collect();
+    chi_square_counts(&observed, &expected)
+}
+
+/// At the paper's depth limit the spike's leaf (side 2⁻²⁰) is far below what quadrature over
+/// the sphere resolves: the χ² runs over the tree's own leaves in the square, where each
+/// level's choice has consumed about one bit of each f32 uniform.
+#[test]
+fn spike_at_the_depth_limit_matches_its_square_pdf() {
+    let (tree, spike) = spike_tree(DEFAULT_MAX_DEPTH);
+    assert_eq!(tree.depth(), DEFAULT_MAX_DEPTH);
+    let side = tree
+        .leaves()
+        .iter()
+        .find(|l| l.0 == tree.leaf_of(spike))
+        .unwrap()
+        .2;
+    assert_eq!(side, 0.5f32.powi(DEFAULT_MAX_DEPTH as i32));
+    assert!((square_integral(&tree) - 1.0).abs() < 1e-5);
+    let outcome = chi2_over_leaves(&tree, |p| tree.pdf_square(p));
+    assert!(outcome.passes(0.01, 1), "{outcome}");
+    assert!((outcome.pdf_integral - 1.0).abs() < 1e-5, "{outcome}");
+    let control = chi2_over_leaves(&tree, |p| square_pdf_with_transposed_quadrants(&tree, p));
+    assert!(!control.passes(0.01, 1), "transposed quadrants: {control}");
 }
 
 #[test]
