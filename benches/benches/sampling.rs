@@ -1,10 +1,11 @@
-//! Throughput of every warp and of alias-table sampling.
+//! Throughput of every warp, of alias-table sampling and of the path-guiding quadtree.
 //!
 //! `cargo bench -p radiant-benches --bench sampling`
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use glam::{Vec2, Vec3};
 use radiant_sampling::discrete::DiscreteDistribution;
+use radiant_sampling::guiding::{FluxSum, Quadtree, RefineParams};
 use radiant_sampling::sampler::{IndependentSampler, Sampler};
 use radiant_sampling::warp;
 use std::hint::black_box;
@@ -82,5 +83,48 @@ fn alias_table(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, warps, alias_table);
+/// A quadtree trained for four rounds on flux from a narrow lobe plus a uniform background,
+/// refined with the paper's ρ = 0.01 and depth limit 20.
+fn trained_quadtree() -> Quadtree {
+    let mut sampler = IndependentSampler::new(0, 0, 3);
+    let axis = Vec3::new(0.3, -0.4, 0.8).normalize();
+    let mut tree = Quadtree::uniform();
+    for _ in 0..4 {
+        let structure = tree
+            .refined(RefineParams::default())
+            .expect("within the cap");
+        let mut sums = vec![FluxSum::ZERO; structure.node_count()];
+        for _ in 0..100_000 {
+            let w = warp::sample_uniform_sphere(sampler.next_2d());
+            let lobe = (axis + 0.1 * w).normalize();
+            structure.record(&mut sums, lobe, 1.0);
+            structure.record(&mut sums, w, 0.2);
+        }
+        tree = structure.trained(&sums).expect("sums of this structure");
+    }
+    tree
+}
+
+fn guiding_quadtree(c: &mut Criterion) {
+    let tree = trained_quadtree();
+    let us = unit_square_batch();
+    let ws: Vec<Vec3> = us.iter().map(|&u| tree.sample(u).wi).collect();
+    let mut group = c.benchmark_group("guiding_quadtree");
+    group.throughput(Throughput::Elements(BATCH as u64));
+    let name = format!("sample/{}_nodes_depth_{}", tree.node_count(), tree.depth());
+    group.bench_function(name, |b| {
+        b.iter(|| {
+            us.iter().fold(Vec3::ZERO, |acc, &u| {
+                let s = tree.sample(black_box(u));
+                acc + s.wi * s.pdf
+            })
+        })
+    });
+    group.bench_function("pdf", |b| {
+        b.iter(|| ws.iter().map(|&w| tree.pdf(black_box(w))).sum::<f32>())
+    });
+    group.finish();
+}
+
+criterion_group!(benches, warps, alias_table, guiding_quadtree);
 criterion_main!(benches);
