@@ -1,6 +1,6 @@
 //! Linear RGB f32 OpenEXR files with Radiant's render metadata.
 //!
-//! # Channels (one scan-line layer, ZIP16 lossless compression)
+//! # Channels (one scan-line layer: ZIP16 lossless compression for `R`, `G`, `B` alone, none with statistics)
 //! - `R`, `G`, `B`: f32, the pixel estimate (radiance, linear RGB, the renderer's primaries);
 //! - optional statistics, written together by [`write_film_exr`] with
 //!   [`FilmChannels::MeanAndStatistics`]:
@@ -509,11 +509,18 @@ fn write_layer(
     channels: Vec<AnyChannel<FlatSamples>>,
     attributes: LayerAttributes,
 ) -> Result<(), OutputError> {
+    // ZIP shrinks the exact-moment channels (the f64 bits of sums) by a few percent at a cost
+    // of many times the render's own time at high resolution: write them uncompressed.
+    let encoding = if channels.len() > 3 {
+        Encoding::UNCOMPRESSED
+    } else {
+        Encoding::SMALL_LOSSLESS
+    };
     let list = SmallVec::from_vec(channels);
     let layer = Layer::new(
         (width as usize, height as usize),
         attributes,
-        Encoding::SMALL_LOSSLESS,
+        encoding,
         AnyChannels::sort(list),
     );
     let image = Image::from_layer(layer);
