@@ -246,7 +246,7 @@ fn every_plugin_scene_loads_and_renders() {
 /// since the renderer, like Mitsuba, shows black where the viewer is below the shading normal's
 /// horizon (before, it shaded those points with the geometric normal and came out 1.8% and 1.5%
 /// brighter, z ≈ 20–34).
-const MITSUBA_RENDERED: [&str; 16] = [
+const MITSUBA_RENDERED: [&str; 18] = [
     "obj",
     "ply",
     "rectangle",
@@ -263,6 +263,8 @@ const MITSUBA_RENDERED: [&str; 16] = [
     "bitmap",
     "dielectric",
     "thindielectric",
+    "thinlens",
+    "orthographic",
 ];
 
 /// Radiant's samples per pixel for a plugin scene of [`MITSUBA_RENDERED`]: 1024, and 4096 for
@@ -521,4 +523,93 @@ fn an_unsupported_plugin_names_the_nearest_alternative() {
         4,
         &["pplastic", "lenient: grey diffuse"],
     );
+}
+
+/// The largest |z| of `film` against Mitsuba's `reference` (16384 spp) over the pixel-channels,
+/// each z = (radiant − mitsuba) / √(σ²·(1 + spp/16384)) with Radiant's variance of the mean σ²
+/// (the reference's from its 16384/spp times more samples of the same estimator), and the
+/// count of pixel-channels tested. Channels both renderers leave exactly 0 agree without a z.
+fn largest_pixel_z(
+    film: &radiant_render::film::Film,
+    reference: &[glam::Vec3],
+    spp: u32,
+) -> (f64, usize) {
+    let mean = film.mean_image();
+    let variance = film.variance_of_mean_image();
+    let scale = 1.0 + f64::from(spp) / 16384.0;
+    let mut largest = 0.0f64;
+    for ((m, v), r) in mean.pixels.iter().zip(&variance).zip(reference) {
+        for c in 0..3 {
+            let d = f64::from(m[c]) - f64::from(r[c]);
+            if d == 0.0 {
+                continue;
+            }
+            let z = d / (f64::from(v[c]) * scale).sqrt();
+            largest = largest.max(if z.is_finite() {
+                z.abs()
+            } else {
+                f64::INFINITY
+            });
+        }
+    }
+    (largest, 3 * mean.pixels.len())
+}
+
+/// `thinlens` and `orthographic` pixel by pixel: an image mean cannot tell a plane of focus or
+/// an extent (blur and framing move light between pixels, not in or out of the image), so each
+/// pixel-channel is z-tested against Mitsuba's render at the Šidák-corrected 1% level. Negative
+/// controls, the same test on the same scenes with the plane of focus 30% farther and the
+/// orthographic image plane 5% wider, are rejected.
+#[test]
+fn lens_and_orthographic_images_match_mitsubas_pixel_by_pixel() {
+    use radiant_scene::camera::Projection;
+    let spp = 1024;
+    for name in ["thinlens", "orthographic"] {
+        let load = || {
+            load_scene_with(
+                scenes(&format!("{name}.xml")),
+                &defines(&[("rfilter", "box")]),
+            )
+            .unwrap_or_else(|e| panic!("{name}: {e}"))
+            .scene
+        };
+        let scene = load();
+        let reference = read_exr(&scenes(&format!("references/{name}.exr")))
+            .unwrap_or_else(|e| panic!("{e}"))
+            .0
+            .pixels;
+        let wrong = match scene.camera.projection {
+            Projection::ThinLens {
+                aperture_radius,
+                focus_distance,
+            } => Projection::ThinLens {
+                aperture_radius,
+                focus_distance: 1.3 * focus_distance,
+            },
+            Projection::Orthographic { half_extent } => Projection::Orthographic {
+                half_extent: 1.05 * half_extent,
+            },
+            Projection::Pinhole => panic!("{name}: a pinhole camera"),
+        };
+        let mut control = load();
+        control.camera = scene.camera.with_projection(wrong).unwrap();
+        let z_of = |scene: &Scene| {
+            let settings = RenderSettings {
+                strategy: Strategy::from_scene(&scene.render),
+                spp,
+                seed: 7,
+                ..RenderSettings::default()
+            };
+            largest_pixel_z(&render(scene, &settings).unwrap(), &reference, spp)
+        };
+        let (z, tests) = z_of(&scene);
+        let (z_control, _) = z_of(&control);
+        let threshold = radiant_render::compare::sidak_two_sided_z_threshold(0.01, tests);
+        println!("{name}: largest |z| {z:.2}, control {z_control:.2} (threshold {threshold:.2})");
+        assert!(z <= threshold, "{name}: |z| = {z} > {threshold}");
+        assert!(
+            z_control > threshold,
+            "{name}: the control passed, |z| = {z_control}"
+        );
+    }
 }

@@ -172,7 +172,8 @@ pub fn sample_pixel_in(
 ) -> glam::Vec3 {
     let film_position =
         sample_film_position(settings.strategy.placement(), x, y, sampler.next_2d());
-    let ray = Ray::new(scene.camera.position, scene.camera.direction(film_position));
+    let (origin, direction) = scene.camera.sample_ray(film_position, sampler);
+    let ray = Ray::new(origin, direction);
     match settings.integrator {
         IntegratorKind::Loop | IntegratorKind::Wavefront => {
             path_loop::radiance_in(scene, &settings.strategy, ray, sampler, triangles)

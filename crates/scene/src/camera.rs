@@ -1,6 +1,8 @@
-//! The pinhole perspective camera.
+//! The camera: a pinhole or thin-lens perspective projection, or an orthographic one.
 
 use glam::{Vec2, Vec3};
+use radiant_sampling::sampler::Sampler;
+use radiant_sampling::warp::sample_concentric_disk;
 
 /// The largest accepted image side, in pixels (2^15).
 pub const MAX_RESOLUTION: u32 = 1 << 15;
@@ -15,11 +17,37 @@ pub enum FovAxis {
     Y,
 }
 
-/// A pinhole camera.
+/// How film points become rays. Invariants (checked by [`Camera::with_projection`]): every
+/// length finite, `aperture_radius` ≥ 0, `focus_distance` > 0, `half_extent` > 0.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub enum Projection {
+    /// Pinhole perspective: every ray leaves `position` through the film point.
+    #[default]
+    Pinhole,
+    /// Thin lens (Mitsuba 3's `thinlens`; Pharr, Jakob, Humphreys, pbrt-v4 §5.2.3): a ray
+    /// leaves a point drawn uniformly on the aperture disk about `position` (in the
+    /// right/up plane) towards the point where the pinhole ray through the film point meets the
+    /// plane of focus, `focus_distance` (world units) ahead along `forward`.
+    ThinLens {
+        /// Aperture radius in world units (0: a pinhole).
+        aperture_radius: f32,
+        /// Distance from the lens to the plane in focus, along `forward`, in world units.
+        focus_distance: f32,
+    },
+    /// Orthographic (Mitsuba 3's `orthographic`): rays parallel to `forward` from the film
+    /// point's place on the image plane through `position`, which spans ±`half_extent` (world
+    /// units) along right and up; `tan_half` is unused.
+    Orthographic {
+        /// Half the image plane's width and height, in world units.
+        half_extent: Vec2,
+    },
+}
+
+/// A camera.
 ///
 /// Invariants: `forward`, `right` and `up` form an orthonormal, right-handed basis with
 /// right = forward × up; `tan_half` holds tan(fov/2) along the image x and y axes; resolution
-/// sides lie in 1..=[`MAX_RESOLUTION`].
+/// sides lie in 1..=[`MAX_RESOLUTION`]; `projection` holds [`Projection`]'s invariants.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Camera {
     /// Centre of projection (world units).
@@ -34,6 +62,8 @@ pub struct Camera {
     pub tan_half: Vec2,
     /// Image width and height in pixels.
     pub resolution: [u32; 2],
+    /// How film points become rays.
+    pub projection: Projection,
 }
 
 /// Why a camera cannot be made.
@@ -46,6 +76,8 @@ pub enum CameraError {
     FieldOfView(f32),
     /// A side is 0 or larger than [`MAX_RESOLUTION`].
     Resolution([u32; 2]),
+    /// A projection's length is not finite or out of range (see [`Projection`]).
+    Projection(String),
 }
 
 impl std::fmt::Display for CameraError {
@@ -64,6 +96,7 @@ impl std::fmt::Display for CameraError {
                 f,
                 "resolution must be 1..={MAX_RESOLUTION} pixels per side, got {w} x {h}"
             ),
+            Self::Projection(reason) => f.write_str(reason),
         }
     }
 }
@@ -102,25 +135,122 @@ impl Camera {
             up: right.cross(forward),
             tan_half,
             resolution,
+            projection: Projection::Pinhole,
         })
+    }
+
+    /// The same camera with `projection`, if its lengths hold [`Projection`]'s invariants.
+    pub fn with_projection(mut self, projection: Projection) -> Result<Self, CameraError> {
+        let bad = |what: &str| Err(CameraError::Projection(what.to_owned()));
+        match projection {
+            Projection::Pinhole => {}
+            Projection::ThinLens {
+                aperture_radius,
+                focus_distance,
+            } => {
+                if !(aperture_radius.is_finite() && aperture_radius >= 0.0) {
+                    return bad(&format!(
+                        "the aperture radius must be finite and >= 0, got {aperture_radius}"
+                    ));
+                }
+                if !(focus_distance.is_finite() && focus_distance > 0.0) {
+                    return bad(&format!(
+                        "the focus distance must be finite and > 0, got {focus_distance}"
+                    ));
+                }
+            }
+            Projection::Orthographic { half_extent } => {
+                if !(half_extent.is_finite() && half_extent.min_element() > 0.0) {
+                    return bad(&format!(
+                        "the orthographic extent must be finite and > 0, got {half_extent}"
+                    ));
+                }
+            }
+        }
+        self.projection = projection;
+        Ok(self)
+    }
+
+    /// Whether a ray needs the two lens numbers of [`Camera::ray`] (a thin lens): the
+    /// integrators draw them from the sample's stream right after the film position, and only
+    /// then, so pinhole and orthographic streams are unchanged.
+    #[inline]
+    pub fn needs_lens_sample(&self) -> bool {
+        matches!(self.projection, Projection::ThinLens { .. })
+    }
+
+    /// [`Camera::ray`] with the lens numbers drawn from `sampler` (right after the film position)
+    /// only when the camera has a lens: the first ray of a path in both integrators.
+    #[inline]
+    pub fn sample_ray(&self, film: Vec2, sampler: &mut impl Sampler) -> (Vec3, Vec3) {
+        let lens = if self.needs_lens_sample() {
+            sampler.next_2d()
+        } else {
+            Vec2::ZERO
+        };
+        self.ray(film, lens)
+    }
+
+    /// The film point in normalised device coordinates: x from −1 (left) to 1 (right), y from
+    /// 1 (top) to −1 (bottom).
+    #[inline(always)]
+    fn ndc(&self, film: Vec2) -> Vec2 {
+        let size = Vec2::new(self.resolution[0] as f32, self.resolution[1] as f32);
+        Vec2::new(2.0 * film.x / size.x - 1.0, 1.0 - 2.0 * film.y / size.y)
+    }
+
+    /// The ray (origin, unit direction) through film point `film` (pixel units, as
+    /// [`Camera::direction`]); `lens` ∈ [0, 1)² places a thin lens's aperture sample (see
+    /// [`Camera::needs_lens_sample`]) and is ignored otherwise. Each ray has importance 1, as in
+    /// Mitsuba.
+    #[inline]
+    pub fn ray(&self, film: Vec2, lens: Vec2) -> (Vec3, Vec3) {
+        match self.projection {
+            Projection::Pinhole => (self.position, self.direction(film)),
+            Projection::ThinLens {
+                aperture_radius,
+                focus_distance,
+            } => {
+                // The pinhole ray's forward component is 1: at `focus_distance` along it lies
+                // the point of the plane of focus.
+                let focus = self.position + focus_distance * self.pinhole_vector(film);
+                let disk = aperture_radius * sample_concentric_disk(lens);
+                let origin = self.position + disk.x * self.right + disk.y * self.up;
+                (origin, (focus - origin).normalize())
+            }
+            Projection::Orthographic { half_extent } => {
+                let p = self.ndc(film) * half_extent;
+                (
+                    self.position + p.x * self.right + p.y * self.up,
+                    self.forward,
+                )
+            }
+        }
     }
 
     /// The unit direction through the film point `film` in pixel units, with (0, 0) the top-left
     /// corner of the image and (width, height) the bottom-right.
     #[inline]
     pub fn direction(&self, film: Vec2) -> Vec3 {
-        let size = Vec2::new(self.resolution[0] as f32, self.resolution[1] as f32);
-        let ndc = Vec2::new(2.0 * film.x / size.x - 1.0, 1.0 - 2.0 * film.y / size.y);
-        let d =
-            self.forward + ndc.x * self.tan_half.x * self.right + ndc.y * self.tan_half.y * self.up;
-        d.normalize()
+        self.pinhole_vector(film).normalize()
+    }
+
+    /// The pinhole ray's direction through film point `film`, scaled so that its component
+    /// along `forward` is 1 (the image plane at distance 1).
+    #[inline(always)]
+    fn pinhole_vector(&self, film: Vec2) -> Vec3 {
+        let ndc = self.ndc(film);
+        self.forward + ndc.x * self.tan_half.x * self.right + ndc.y * self.tan_half.y * self.up
     }
 
     /// The same camera with another resolution, keeping the horizontal field of view (the
-    /// vertical one follows the new aspect ratio).
+    /// vertical one follows the new aspect ratio; so does an orthographic camera's height).
     pub fn with_resolution(mut self, resolution: [u32; 2]) -> Result<Self, CameraError> {
         let [w, h] = check_resolution(resolution)?;
         self.tan_half.y = self.tan_half.x * h as f32 / w as f32;
+        if let Projection::Orthographic { half_extent } = &mut self.projection {
+            half_extent.y = half_extent.x * h as f32 / w as f32;
+        }
         self.resolution = resolution;
         Ok(self)
     }
@@ -194,5 +324,112 @@ mod tests {
             new([10, 10], 45.0, Vec3::Z),
             Err(CameraError::DegenerateBasis)
         );
+    }
+
+    #[test]
+    fn a_pinhole_ray_is_the_position_and_the_direction_bit_for_bit() {
+        let c = camera(FovAxis::X);
+        for film in [Vec2::new(3.25, 7.5), Vec2::new(199.9, 0.1)] {
+            let (o, d) = c.ray(film, Vec2::new(0.3, 0.8));
+            assert_eq!(o, c.position);
+            assert_eq!(
+                d.to_array().map(f32::to_bits),
+                c.direction(film).to_array().map(f32::to_bits)
+            );
+        }
+        assert!(!c.needs_lens_sample());
+    }
+
+    #[test]
+    fn thin_lens_rays_meet_on_the_plane_of_focus_and_leave_the_aperture() {
+        let (radius, focus) = (0.25, 4.0);
+        let c = camera(FovAxis::X)
+            .with_projection(Projection::ThinLens {
+                aperture_radius: radius,
+                focus_distance: focus,
+            })
+            .unwrap();
+        assert!(c.needs_lens_sample());
+        for film in [
+            Vec2::new(100.0, 50.0),
+            Vec2::new(20.5, 80.25),
+            Vec2::new(199.0, 1.0),
+        ] {
+            // Where the pinhole ray meets the plane of focus.
+            let d = c.direction(film);
+            let target = c.position + d * (focus / d.dot(c.forward));
+            let mut spread = 0.0f32;
+            for lens in [[0.5, 0.5], [0.0, 0.0], [0.99, 0.1], [0.3, 0.9], [0.7, 0.6]] {
+                let (o, w) = c.ray(film, Vec2::from(lens));
+                let offset = o - c.position;
+                assert!(offset.dot(c.forward).abs() < 1e-6, "{offset}");
+                assert!(offset.length() <= radius * (1.0 + 1e-6), "{offset}");
+                assert!((w.length() - 1.0).abs() < 1e-6);
+                let t = (focus - offset.dot(c.forward)) / w.dot(c.forward);
+                let hit = o + t * w;
+                assert!(
+                    (hit - target).length() < 1e-5,
+                    "{film} {lens:?}: {hit} vs {target}"
+                );
+                spread = spread.max(offset.length());
+            }
+            // The origins do spread over the aperture (a pinhole would pass the checks above).
+            assert!(spread > 0.5 * radius, "{spread}");
+        }
+    }
+
+    #[test]
+    fn orthographic_rays_are_parallel_and_span_the_extent() {
+        let half = Vec2::new(2.0, 1.0);
+        let c = camera(FovAxis::X)
+            .with_projection(Projection::Orthographic { half_extent: half })
+            .unwrap();
+        assert!(!c.needs_lens_sample());
+        let (o, d) = c.ray(Vec2::ZERO, Vec2::ZERO);
+        assert_eq!(d, c.forward);
+        assert!(
+            (o - (c.position - 2.0 * c.right + c.up)).length() < 1e-6,
+            "{o}"
+        );
+        let (o, _) = c.ray(Vec2::new(200.0, 100.0), Vec2::ZERO);
+        assert!(
+            (o - (c.position + 2.0 * c.right - c.up)).length() < 1e-6,
+            "{o}"
+        );
+        // A new resolution keeps the width and follows the aspect ratio.
+        let c = c.with_resolution([100, 100]).unwrap();
+        assert_eq!(
+            c.projection,
+            Projection::Orthographic {
+                half_extent: Vec2::new(2.0, 2.0)
+            }
+        );
+    }
+
+    #[test]
+    fn rejects_bad_projections() {
+        let c = camera(FovAxis::X);
+        let lens = |aperture_radius, focus_distance| {
+            c.with_projection(Projection::ThinLens {
+                aperture_radius,
+                focus_distance,
+            })
+        };
+        assert!(lens(0.0, 1.0).is_ok());
+        for (r, f) in [
+            (-0.1, 1.0),
+            (f32::NAN, 1.0),
+            (0.1, 0.0),
+            (0.1, f32::INFINITY),
+        ] {
+            assert!(
+                matches!(lens(r, f), Err(CameraError::Projection(_))),
+                "{r} {f}"
+            );
+        }
+        for half in [Vec2::new(0.0, 1.0), Vec2::new(1.0, f32::NAN)] {
+            let e = c.with_projection(Projection::Orthographic { half_extent: half });
+            assert!(matches!(e, Err(CameraError::Projection(_))), "{half}");
+        }
     }
 }

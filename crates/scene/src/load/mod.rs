@@ -185,7 +185,7 @@ fn camera_of(path: &Path, c: &CameraSection) -> Result<Camera, SceneError> {
         let key = match e {
             CameraError::Resolution(_) => "camera.resolution",
             CameraError::FieldOfView(_) => "camera.fov",
-            CameraError::DegenerateBasis => "camera",
+            CameraError::DegenerateBasis | CameraError::Projection(_) => "camera",
         };
         SceneError::key(path, key, e.to_string())
     })

@@ -20,7 +20,7 @@ HERE = pathlib.Path(__file__).resolve().parent
 # Scene names given on the command line render only those (e.g. `generate.py plastic`).
 SCENES = ["obj", "ply", "rectangle", "cube", "sphere", "twosided", "diffuse",
           "conductor", "roughconductor", "area", "constant", "bitmap", "dielectric",
-          "thindielectric", "plastic", "roughplastic"]
+          "thindielectric", "plastic", "roughplastic", "thinlens", "orthographic"]
 SPP = 16384
 
 for name in sys.argv[1:] or SCENES:

@@ -2,12 +2,13 @@
 
 use super::budget::{Budget, SlotCursor};
 use super::lane_columns::WAVE_SIZE;
-use super::paths::PathColumns;
+use super::paths::{CameraOrigins, PathColumns};
 use crate::pixel_filter::sample_film_position;
 use crate::strategy::Strategy;
 use glam::Vec2;
 use radiant_sampling::sampler::{IndependentSampler, Sampler};
 use radiant_scene::Scene;
+use radiant_scene::camera::Projection;
 use std::ops::Range;
 
 /// Appends camera paths for the slots of `pending`, first to last, until `paths` holds
@@ -37,23 +38,53 @@ pub fn refill(
     if n == 0 {
         return;
     }
-    let mut film = [Vec2::ZERO; WAVE_SIZE];
+    let camera = &scene.camera;
+    if camera.projection == Projection::Pinhole {
+        let mut film = [Vec2::ZERO; WAVE_SIZE];
+        let mut cursor = SlotCursor::at(budget, pending.start);
+        paths.sampler.extend(film[..n].iter_mut().map(|f| {
+            let (x, y) = cursor.pixel;
+            let mut sampler =
+                IndependentSampler::new(budget.pixel_index(x, y), cursor.sample as u64, seed);
+            *f = sample_film_position(strategy.placement(), x, y, sampler.next_2d());
+            cursor.advance(budget);
+            sampler
+        }));
+        let mut d = [[0.0f32; WAVE_SIZE]; 3];
+        for (k, &f) in film[..n].iter().enumerate() {
+            let v = camera.direction(f);
+            (d[0][k], d[1][k], d[2][k]) = (v.x, v.y, v.z);
+        }
+        let directions = [&d[0][..n], &d[1][..n], &d[2][..n]];
+        paths.extend_camera(
+            pending.start,
+            CameraOrigins::Shared(camera.position),
+            directions,
+        );
+        pending.start = cursor.slot;
+        return;
+    }
+    // A lens or an orthographic camera: each ray its own origin, as the loop draws it.
+    let (mut o, mut d) = ([[0.0f32; WAVE_SIZE]; 3], [[0.0f32; WAVE_SIZE]; 3]);
     let mut cursor = SlotCursor::at(budget, pending.start);
-    paths.sampler.extend(film[..n].iter_mut().map(|f| {
+    let mut k = 0;
+    paths.sampler.extend(std::iter::from_fn(|| {
+        if k == n {
+            return None;
+        }
         let (x, y) = cursor.pixel;
         let mut sampler =
             IndependentSampler::new(budget.pixel_index(x, y), cursor.sample as u64, seed);
-        *f = sample_film_position(strategy.placement(), x, y, sampler.next_2d());
+        let f = sample_film_position(strategy.placement(), x, y, sampler.next_2d());
+        let (origin, direction) = camera.sample_ray(f, &mut sampler);
+        (o[0][k], o[1][k], o[2][k]) = (origin.x, origin.y, origin.z);
+        (d[0][k], d[1][k], d[2][k]) = (direction.x, direction.y, direction.z);
         cursor.advance(budget);
-        sampler
+        k += 1;
+        Some(sampler)
     }));
-    let camera = &scene.camera;
-    let mut d = [[0.0f32; WAVE_SIZE]; 3];
-    for (k, &f) in film[..n].iter().enumerate() {
-        let v = camera.direction(f);
-        (d[0][k], d[1][k], d[2][k]) = (v.x, v.y, v.z);
-    }
+    let origins = [&o[0][..n], &o[1][..n], &o[2][..n]];
     let directions = [&d[0][..n], &d[1][..n], &d[2][..n]];
-    paths.extend_camera(pending.start, camera.position, directions);
+    paths.extend_camera(pending.start, CameraOrigins::PerPath(origins), directions);
     pending.start = cursor.slot;
 }

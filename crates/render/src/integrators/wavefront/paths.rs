@@ -4,6 +4,15 @@ use glam::Vec3;
 use radiant_geometry::{Ray, RayBatch};
 use radiant_sampling::sampler::IndependentSampler;
 
+/// Where a batch of camera rays starts: one point for all (a pinhole) or one per ray (a lens
+/// or an orthographic camera), as x, y, z columns.
+pub enum CameraOrigins<'a> {
+    /// Every ray leaves this point.
+    Shared(Vec3),
+    /// Ray k leaves (x[k], y[k], z[k]).
+    PerPath([&'a [f32]; 3]),
+}
+
 /// The state a path carries from bounce to bounce (pbrt-v4 §15.1's `RayQueue` and
 /// `PixelSampleState`, merged): the ray to trace next, the throughput β, the radiance gathered
 /// so far, where the sample goes, and what MIS needs of the previous bounce.
@@ -97,16 +106,33 @@ impl PathColumns {
 
     /// Appends `directions[0].len()` camera paths whose streams the caller has just appended to
     /// `sampler` (the one column already longer): slots `first_slot, first_slot + 1, …`, rays
-    /// from `origin` along `directions` (unit, per axis), and the state [`Self::push_camera`]
+    /// from `origins` along `directions` (unit, per axis), and the state [`Self::push_camera`]
     /// gives. Each column grows in one piece (no capacity check per value).
-    pub fn extend_camera(&mut self, first_slot: u32, origin: Vec3, directions: [&[f32]; 3]) {
+    pub fn extend_camera(
+        &mut self,
+        first_slot: u32,
+        origins: CameraOrigins,
+        directions: [&[f32]; 3],
+    ) {
         let n = directions[0].len();
         let len = self.len() + n;
         debug_assert_eq!(self.sampler.len(), len);
         let r = &mut self.rays;
-        r.ox.resize(len, origin.x);
-        r.oy.resize(len, origin.y);
-        r.oz.resize(len, origin.z);
+        match origins {
+            CameraOrigins::Shared(origin) => {
+                r.ox.resize(len, origin.x);
+                r.oy.resize(len, origin.y);
+                r.oz.resize(len, origin.z);
+                self.prev_p.resize(len, origin);
+            }
+            CameraOrigins::PerPath([x, y, z]) => {
+                r.ox.extend_from_slice(x);
+                r.oy.extend_from_slice(y);
+                r.oz.extend_from_slice(z);
+                self.prev_p
+                    .extend((0..n).map(|k| Vec3::new(x[k], y[k], z[k])));
+            }
+        }
         r.dx.extend_from_slice(directions[0]);
         r.dy.extend_from_slice(directions[1]);
         r.dz.extend_from_slice(directions[2]);
@@ -119,7 +145,6 @@ impl PathColumns {
         self.depth.resize(len, 1);
         self.prev_pdf.resize(len, 1.0);
         self.prev_delta.resize(len, true);
-        self.prev_p.resize(len, origin);
     }
 
     /// Appends path `i` of `from` as it goes on from its vertex: its next `ray`, throughput
@@ -190,12 +215,12 @@ mod tests {
             .extend((0..3).map(|k| IndependentSampler::new(1, k, 2)));
         let axis = |a: usize| d.map(|v| v[a]);
         let (x, y, z) = (axis(0), axis(1), axis(2));
-        extended.extend_camera(5, o, [&x, &y, &z]);
+        extended.extend_camera(5, CameraOrigins::Shared(o), [&x, &y, &z]);
         assert_eq!(format!("{extended:?}"), format!("{pushed:?}"));
         // Negative control: another first slot gives other rows.
         let mut other = PathColumns::default();
         other.sampler.push(IndependentSampler::new(0, 9, 0));
-        other.extend_camera(3, o, [&[0.0], &[0.0], &[1.0]]);
+        other.extend_camera(3, CameraOrigins::Shared(o), [&[0.0], &[0.0], &[1.0]]);
         assert_ne!(
             format!("{other:?}"),
             format!("{:?}", {

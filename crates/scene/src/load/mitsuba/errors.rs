@@ -47,7 +47,7 @@ pub fn supported(class: &str) -> &'static str {
              roughplastic"
         }
         "emitter" => "area (inside a shape), constant",
-        "sensor" => "perspective",
+        "sensor" => "perspective, thinlens, orthographic",
         "film" => "hdrfilm",
         "rfilter" => "box, tent, gaussian",
         "sampler" => "independent",

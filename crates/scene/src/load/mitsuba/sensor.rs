@@ -1,10 +1,11 @@
-//! The `perspective` sensor with its `hdrfilm` film, the film's `rfilter` and the `sampler`:
-//! the camera, the resolution, the pixel filter and the samples per pixel.
+//! The `perspective`, `thinlens` and `orthographic` sensors with their `hdrfilm` film, the
+//! film's `rfilter` and the `sampler`: the camera, the resolution, the pixel filter and the
+//! samples per pixel.
 
 use super::errors::{Diagnostics, nearest, supported};
 use super::props::{PROPERTY_TAGS, Plugin, parse_f32};
 use super::xml::Element;
-use crate::camera::{Camera, FovAxis};
+use crate::camera::{Camera, FovAxis, Projection};
 use crate::error::SceneError;
 use crate::render_defaults::{MAX_FILTER_RADIUS, PixelFilter};
 use glam::{Mat4, Vec3};
@@ -49,16 +50,8 @@ impl FilterSetup {
 /// The setup of the `<sensor>` element `el`.
 pub fn sensor_of(el: &Element, notes: &mut Diagnostics) -> Result<SensorSetup, SceneError> {
     let plugin = Plugin::new(el)?;
-    if plugin.kind != "perspective" {
-        return Err(el.error(format!(
-            "sensor `{}` is not supported (supported: {}; nearest: {})",
-            plugin.kind,
-            supported("sensor"),
-            nearest("sensor", plugin.kind)
-        )));
-    }
-    plugin.check_names(
-        &[
+    let names: &[&str] = match plugin.kind {
+        "perspective" => &[
             "fov",
             "fov_axis",
             "focal_length",
@@ -68,8 +61,27 @@ pub fn sensor_of(el: &Element, notes: &mut Diagnostics) -> Result<SensorSetup, S
             "principal_point_offset_x",
             "principal_point_offset_y",
         ],
-        notes,
-    )?;
+        "thinlens" => &[
+            "fov",
+            "fov_axis",
+            "focal_length",
+            "to_world",
+            "near_clip",
+            "far_clip",
+            "aperture_radius",
+            "focus_distance",
+        ],
+        "orthographic" => &["to_world", "near_clip", "far_clip"],
+        _ => {
+            return Err(el.error(format!(
+                "sensor `{}` is not supported (supported: {}; nearest: {})",
+                plugin.kind,
+                supported("sensor"),
+                nearest("sensor", plugin.kind)
+            )));
+        }
+    };
+    plugin.check_names(names, notes)?;
     let (mut film, mut spp) = (None, DEFAULT_SAMPLE_COUNT);
     for child in el
         .children
@@ -103,7 +115,7 @@ pub fn sensor_of(el: &Element, notes: &mut Diagnostics) -> Result<SensorSetup, S
         }
     }
     for name in ["principal_point_offset_x", "principal_point_offset_y"] {
-        if plugin.float(name)?.is_some_and(|v| v != 0.0) {
+        if plugin.kind == "perspective" && plugin.float(name)?.is_some_and(|v| v != 0.0) {
             notes.unsupported(
                 plugin.property(name).unwrap_or(el),
                 &format!("{}: `{name}` is not supported (nearest: 0)", plugin.label()),
@@ -150,12 +162,65 @@ fn field_of_view<'a>(plugin: Plugin<'a>) -> Result<(f32, &'a str), SceneError> {
     }
 }
 
-/// The camera of a `perspective` sensor: `to_world` maps +z to the view direction, +y to up and
-/// +x to the image's left (Mitsuba's convention).
+/// The camera of a sensor: `to_world` maps +z to the view direction, +y to up and +x to the
+/// image's left (Mitsuba's convention); then the projection of its kind ([`projection_of`]).
 fn camera_of(plugin: Plugin, resolution: [u32; 2]) -> Result<Camera, SceneError> {
     let el = plugin.el;
     let to_world = plugin.transform("to_world")?.unwrap_or(Mat4::IDENTITY);
-    let (fov, axis_name) = field_of_view(plugin)?;
+    let camera = perspective_of(plugin, to_world, resolution)?;
+    let projection = projection_of(plugin, to_world, resolution)?;
+    camera
+        .with_projection(projection)
+        .map_err(|e| plugin.error(el, e.to_string()))
+}
+
+/// The projection of the sensor's kind:
+/// - `thinlens`: `aperture_radius` (required, as in Mitsuba 3.9.1) and `focus_distance`
+///   (default: `far_clip`, itself 10⁴ by default, as Mitsuba 3.9.1 reports) in world units;
+/// - `orthographic`: the image plane spans camera-space x ∈ [−1, 1] and y ∈ [−1/a, 1/a]
+///   (a = width / height), mapped by `to_world`: half extents |to_world·x̂| and |to_world·ŷ|/a;
+/// - `perspective`: the pinhole.
+fn projection_of(
+    plugin: Plugin,
+    to_world: Mat4,
+    resolution: [u32; 2],
+) -> Result<Projection, SceneError> {
+    Ok(match plugin.kind {
+        "thinlens" => Projection::ThinLens {
+            aperture_radius: plugin
+                .float("aperture_radius")?
+                .ok_or_else(|| plugin.error(plugin.el, "`thinlens` needs an `aperture_radius`"))?,
+            focus_distance: match plugin.float("focus_distance")? {
+                Some(d) => d,
+                None => plugin.float("far_clip")?.unwrap_or(1e4),
+            },
+        },
+        "orthographic" => {
+            let aspect = resolution[0] as f32 / resolution[1] as f32;
+            Projection::Orthographic {
+                half_extent: glam::Vec2::new(
+                    to_world.transform_vector3(Vec3::X).length(),
+                    to_world.transform_vector3(Vec3::Y).length() / aspect,
+                ),
+            }
+        }
+        _ => Projection::Pinhole,
+    })
+}
+
+/// The pinhole camera of `to_world` and the sensor's field of view (an `orthographic` sensor,
+/// which has none, gets a placeholder 90° that its projection never reads).
+fn perspective_of(
+    plugin: Plugin,
+    to_world: Mat4,
+    resolution: [u32; 2],
+) -> Result<Camera, SceneError> {
+    let el = plugin.el;
+    let (fov, axis_name) = if plugin.kind == "orthographic" {
+        (90.0, "x")
+    } else {
+        field_of_view(plugin)?
+    };
     let [w, h] = resolution.map(|v| v as f32);
     let (fov, axis) = match axis_name {
         "x" => (fov, FovAxis::X),

@@ -661,3 +661,80 @@ fn a_sphere_radius_of_zero_nan_or_below_is_an_error_at_its_line() {
         assert!(e.message.contains("radius"), "{value}: {e}");
     }
 }
+
+/// A scene with `sensor` (its camera at z = 5 looking at the origin, 16 × 8 pixels) and one
+/// rectangle.
+fn with_sensor(kind: &str, inner: &str, scale: &str) -> String {
+    format!(
+        r#"<scene version="3.0.0">
+    <sensor type="{kind}">
+        {inner}
+        <transform name="to_world">{scale}<lookat origin="0, 0, 5" target="0, 0, 0" up="0, 1, 0"/></transform>
+        <film type="hdrfilm"><integer name="width" value="16"/><integer name="height" value="8"/></film>
+    </sensor>
+    <shape type="rectangle"/>
+</scene>
+"#
+    )
+}
+
+#[test]
+fn thinlens_takes_its_aperture_and_focus_and_needs_the_aperture() {
+    use crate::camera::Projection;
+    let text = with_sensor(
+        "thinlens",
+        r#"<float name="fov" value="30"/><float name="aperture_radius" value="0.1"/><float name="focus_distance" value="2.5"/>"#,
+        "",
+    );
+    let camera = load(&text).scene.camera;
+    assert_eq!(
+        camera.projection,
+        Projection::ThinLens {
+            aperture_radius: 0.1,
+            focus_distance: 2.5
+        }
+    );
+    // The fov is read as for `perspective`.
+    assert!((camera.tan_half.x - 15f32.to_radians().tan()).abs() < 1e-6);
+    // No focus_distance: Mitsuba 3.9.1's default, far_clip (10⁴).
+    let text = with_sensor(
+        "thinlens",
+        r#"<float name="aperture_radius" value="0.1"/>"#,
+        "",
+    );
+    assert_eq!(
+        load(&text).scene.camera.projection,
+        Projection::ThinLens {
+            aperture_radius: 0.1,
+            focus_distance: 1e4
+        }
+    );
+    let text = with_sensor("thinlens", r#"<float name="fov" value="30"/>"#, "");
+    let e = load_err(&text).to_string();
+    assert!(e.contains("aperture_radius") && e.contains(":2"), "{e}");
+    let text = with_sensor(
+        "thinlens",
+        r#"<float name="aperture_radius" value="-1"/>"#,
+        "",
+    );
+    let e = load_err(&text).to_string();
+    assert!(e.contains("aperture radius"), "{e}");
+}
+
+#[test]
+fn orthographic_extent_is_the_to_world_scale() {
+    use crate::camera::Projection;
+    let text = with_sensor("orthographic", "", r#"<scale x="3" y="3"/>"#);
+    let camera = load(&text).scene.camera;
+    // Camera-space x spans [−1, 1] and y [−1/a, 1/a] (a = 16/8), times the scale.
+    assert_eq!(
+        camera.projection,
+        Projection::Orthographic {
+            half_extent: glam::Vec2::new(3.0, 1.5)
+        }
+    );
+    assert!((camera.forward - glam::Vec3::NEG_Z).length() < 1e-6);
+    // A field of view has no meaning here.
+    let text = with_sensor("orthographic", r#"<float name="fov" value="30"/>"#, "");
+    assert!(load_err(&text).to_string().contains("fov"));
+}
