@@ -613,3 +613,45 @@ fn lens_and_orthographic_images_match_mitsubas_pixel_by_pixel() {
         );
     }
 }
+
+/// The splatted filters with negative lobes, pixel by pixel: `cube.xml` with `mitchell`,
+/// `catmullrom` and `lanczos` against Mitsuba's renders of the same file with the same filter
+/// (references/cube-FILTER.exr), each pixel-channel z-tested at the Šidák-corrected 1% level.
+/// Negative control: each reference against the render with the next filter of the three (as
+/// negative-lobed and as smooth, so the test is not rejecting a zero-variance pixel), rejected.
+#[test]
+fn negative_lobed_filters_match_mitsubas_pixel_by_pixel() {
+    let spp = 1024;
+    let filters = ["mitchell", "catmullrom", "lanczos"];
+    for (k, name) in filters.into_iter().enumerate() {
+        let film_with = |rfilter: &str| {
+            let scene = load_scene_with(scenes("cube.xml"), &defines(&[("rfilter", rfilter)]))
+                .unwrap_or_else(|e| panic!("{rfilter}: {e}"))
+                .scene;
+            let settings = RenderSettings {
+                strategy: Strategy::from_scene(&scene.render),
+                spp,
+                seed: 11,
+                ..RenderSettings::default()
+            };
+            assert_eq!(settings.strategy.pixel_filter.name(), rfilter);
+            render(&scene, &settings).unwrap()
+        };
+        let reference = read_exr(&scenes(&format!("references/cube-{name}.exr")))
+            .unwrap_or_else(|e| panic!("{e}"))
+            .0
+            .pixels;
+        let (z, tests) = largest_pixel_z(&film_with(name), &reference, spp);
+        let other = filters[(k + 1) % filters.len()];
+        let (z_control, _) = largest_pixel_z(&film_with(other), &reference, spp);
+        let threshold = radiant_render::compare::sidak_two_sided_z_threshold(0.01, tests);
+        println!(
+            "{name}: largest |z| {z:.2}, control ({other}) {z_control:.2} (threshold {threshold:.2})"
+        );
+        assert!(z <= threshold, "{name}: |z| = {z} > {threshold}");
+        assert!(
+            z_control > threshold,
+            "{name}: the control passed, |z| = {z_control}"
+        );
+    }
+}

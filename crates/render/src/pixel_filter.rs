@@ -20,8 +20,10 @@ use glam::Vec2;
 /// (2·radius + 1)² pixels, so a wider filter would cost more than it could be worth.
 pub const MAX_FILTER_RADIUS: f32 = 16.0;
 
-/// The pixel reconstruction filter (Mitsuba 3's `box`, `tent` and `gaussian`). Equality and
-/// hashing compare the parameters' bits.
+/// The pixel reconstruction filter (Mitsuba 3's `box`, `tent`, `gaussian`, `mitchell`,
+/// `catmullrom` and `lanczos`). Equality and hashing compare the parameters' bits. The last
+/// three have negative lobes: they are always splatted (a pixel's weight sum can then be small
+/// or negative with few samples, as in Mitsuba).
 #[derive(Debug, Clone, Copy, Default)]
 pub enum PixelFilter {
     /// 1 on [−½, ½)² about the centre: each sample counts for its own pixel only.
@@ -38,6 +40,23 @@ pub enum PixelFilter {
         /// σ in pixels (Mitsuba's default 0.5), with 4σ in (0, [`MAX_FILTER_RADIUS`]].
         stddev: f32,
     },
+    /// The Mitchell–Netravali cubic of radius 2 ([`mitchell_netravali_1d`]; Mitsuba's
+    /// `mitchell`, B = C = ⅓ by default).
+    Mitchell {
+        /// B, finite.
+        b: f32,
+        /// C, finite.
+        c: f32,
+    },
+    /// The Catmull–Rom spline: the Mitchell–Netravali cubic with B = 0, C = ½ (Mitsuba's
+    /// `catmullrom`).
+    CatmullRom,
+    /// The Lanczos-windowed sinc ([`lanczos_1d`]; Mitsuba's `lanczos`) of support radius
+    /// `lobes` pixels.
+    Lanczos {
+        /// Lobes, 1..=[`MAX_FILTER_RADIUS`] (Mitsuba's default 3).
+        lobes: u32,
+    },
 }
 
 impl PixelFilter {
@@ -45,22 +64,38 @@ impl PixelFilter {
     pub const TENT: PixelFilter = PixelFilter::Tent { radius: 1.0 };
     /// Mitsuba's `gaussian` with its default σ of 0.5 pixel.
     pub const GAUSSIAN: PixelFilter = PixelFilter::Gaussian { stddev: 0.5 };
+    /// Mitsuba's `mitchell` with its default B = C = ⅓.
+    pub const MITCHELL: PixelFilter = PixelFilter::Mitchell {
+        b: 1.0 / 3.0,
+        c: 1.0 / 3.0,
+    };
+    /// Mitsuba's `lanczos` with its default 3 lobes.
+    pub const LANCZOS: PixelFilter = PixelFilter::Lanczos { lobes: 3 };
 
     /// The kind and the parameter's bits, what equality and hashing compare.
-    fn key(self) -> (u8, u32) {
+    fn key(self) -> (u8, u64) {
         match self {
             PixelFilter::Box => (0, 0),
-            PixelFilter::Tent { radius } => (1, radius.to_bits()),
-            PixelFilter::Gaussian { stddev } => (2, stddev.to_bits()),
+            PixelFilter::Tent { radius } => (1, radius.to_bits().into()),
+            PixelFilter::Gaussian { stddev } => (2, stddev.to_bits().into()),
+            PixelFilter::Mitchell { b, c } => {
+                (3, (u64::from(b.to_bits()) << 32) | u64::from(c.to_bits()))
+            }
+            PixelFilter::CatmullRom => (4, 0),
+            PixelFilter::Lanczos { lobes } => (5, lobes.into()),
         }
     }
 
-    /// The name used in scene files: `box`, `tent` or `gaussian`.
+    /// The name used in scene files: `box`, `tent`, `gaussian`, `mitchell`, `catmullrom` or
+    /// `lanczos`.
     pub fn name(self) -> &'static str {
         match self {
             PixelFilter::Box => "box",
             PixelFilter::Tent { .. } => "tent",
             PixelFilter::Gaussian { .. } => "gaussian",
+            PixelFilter::Mitchell { .. } => "mitchell",
+            PixelFilter::CatmullRom => "catmullrom",
+            PixelFilter::Lanczos { .. } => "lanczos",
         }
     }
 
@@ -70,6 +105,9 @@ impl PixelFilter {
             "box" => Some(PixelFilter::Box),
             "tent" => Some(PixelFilter::TENT),
             "gaussian" => Some(PixelFilter::GAUSSIAN),
+            "mitchell" => Some(PixelFilter::MITCHELL),
+            "catmullrom" => Some(PixelFilter::CatmullRom),
+            "lanczos" => Some(PixelFilter::LANCZOS),
             _ => None,
         }
     }
@@ -81,14 +119,29 @@ impl PixelFilter {
             PixelFilter::Box => 0.5,
             PixelFilter::Tent { radius } => radius,
             PixelFilter::Gaussian { stddev } => 4.0 * stddev,
+            PixelFilter::Mitchell { .. } | PixelFilter::CatmullRom => 2.0,
+            PixelFilter::Lanczos { lobes } => lobes as f32,
         }
     }
 
-    /// Whether the parameter is finite, positive and the support at most
+    /// Whether the parameters are finite, the support positive and at most
     /// [`MAX_FILTER_RADIUS`].
     pub fn is_valid(self) -> bool {
         let r = self.radius();
-        r.is_finite() && r > 0.0 && r <= MAX_FILTER_RADIUS
+        let finite = match self {
+            PixelFilter::Mitchell { b, c } => b.is_finite() && c.is_finite(),
+            _ => true,
+        };
+        finite && r.is_finite() && r > 0.0 && r <= MAX_FILTER_RADIUS
+    }
+
+    /// Whether the filter is negative somewhere (Mitchell with most B and C, Catmull–Rom,
+    /// Lanczos): it cannot be a sampling density, so it is always splatted.
+    pub fn has_negative_lobes(self) -> bool {
+        matches!(
+            self,
+            PixelFilter::Mitchell { .. } | PixelFilter::CatmullRom | PixelFilter::Lanczos { .. }
+        )
     }
 
     /// The 1D filter value f₁(t) at offset `t` (pixels) from a pixel centre; not normalised
@@ -99,6 +152,16 @@ impl PixelFilter {
             PixelFilter::Box => box_density_1d(t),
             PixelFilter::Tent { radius } => tent_density_1d(t / radius),
             PixelFilter::Gaussian { stddev } => gaussian_1d(t, stddev),
+            PixelFilter::Mitchell { b, c } => {
+                mitsuba_table_1d(t, 2.0, |x| mitchell_netravali_1d(x, b, c))
+            }
+            PixelFilter::CatmullRom => {
+                mitsuba_table_1d(t, 2.0, |x| mitchell_netravali_1d(x, 0.0, 0.5))
+            }
+            PixelFilter::Lanczos { lobes } => {
+                let r = lobes as f32;
+                mitsuba_table_1d(t, r, |x| lanczos_1d(x, r))
+            }
         }
     }
 
@@ -110,7 +173,8 @@ impl PixelFilter {
     }
 
     /// ∫ f₁ over the real line (the normaliser of f₁ as a density): 1 for the box, `radius` for
-    /// the tent, σ√(2π)·erf(2√2) − 8σ·e⁻⁸ for the Gaussian.
+    /// the tent, σ√(2π)·erf(2√2) − 8σ·e⁻⁸ for the Gaussian, and Simpson's rule for the tabled
+    /// filters with negative lobes (never sampled; for tests).
     pub fn integral_1d(self) -> f64 {
         match self {
             PixelFilter::Box => 1.0,
@@ -121,6 +185,9 @@ impl PixelFilter {
                 let erf = 0.999_936_657_516_334_3;
                 s * (2.0 * std::f64::consts::PI).sqrt() * erf - 8.0 * s * (-8.0f64).exp()
             }
+            PixelFilter::Mitchell { .. }
+            | PixelFilter::CatmullRom
+            | PixelFilter::Lanczos { .. } => simpson_1d(self),
         }
     }
 
@@ -225,6 +292,74 @@ fn gaussian_1d(t: f32, stddev: f32) -> f32 {
     let radius = 4.0 * stddev;
     let bias = (alpha * radius * radius).exp();
     ((alpha * t * t).exp() - bias).max(0.0)
+}
+
+/// Bins of [`mitsuba_table_1d`] over a filter's radius (Mitsuba 3's `MI_FILTER_RESOLUTION`).
+pub const MITSUBA_FILTER_BINS: f32 = 31.0;
+
+/// `f` as Mitsuba 3's film evaluates a filter (`ReconstructionFilter::eval_discretized`): a
+/// table of [`MITSUBA_FILTER_BINS`] values over [0, `radius`), each `f` at its bin's start, so
+/// f₁(t) = f(⌊|t|·n/r⌋·r/n) and 0 from `radius` on. Used for the filters with negative lobes,
+/// whose Mitsuba images it reproduces (tests/tests/mitsuba_xml.rs: exact evaluation left
+/// |z| = 77 at the silhouettes, where the table's larger near-centre weights matter).
+#[inline]
+fn mitsuba_table_1d(t: f32, radius: f32, f: impl Fn(f32) -> f32) -> f32 {
+    let bin = (t.abs() * (MITSUBA_FILTER_BINS / radius)).floor();
+    if bin < MITSUBA_FILTER_BINS {
+        f(bin * (radius / MITSUBA_FILTER_BINS))
+    } else {
+        0.0
+    }
+}
+
+/// ∫ f₁ over its support by Simpson's rule on 4096 intervals.
+fn simpson_1d(filter: PixelFilter) -> f64 {
+    let r = f64::from(filter.radius());
+    let n = 4096;
+    let h = 2.0 * r / n as f64;
+    let f = |i: usize| f64::from(filter.eval_1d((-r + i as f64 * h) as f32));
+    let inner: f64 = (1..n)
+        .map(|i| f(i) * if i % 2 == 1 { 4.0 } else { 2.0 })
+        .sum();
+    (f(0) + inner + f(n)) * h / 3.0
+}
+
+/// The Mitchell–Netravali cubic of radius 2 (Mitchell and Netravali 1988, "Reconstruction
+/// Filters in Computer Graphics", eq. 8; as Mitsuba 3's `mitchell`): with x = |t|,
+/// ((12 − 9B − 6C)x³ + (−18 + 12B + 6C)x² + (6 − 2B)) / 6 for x < 1,
+/// ((−B − 6C)x³ + (6B + 30C)x² + (−12B − 48C)x + (8B + 24C)) / 6 for 1 ≤ x < 2, 0 beyond.
+#[inline]
+fn mitchell_netravali_1d(t: f32, b: f32, c: f32) -> f32 {
+    let x = t.abs();
+    let near =
+        ((12.0 - 9.0 * b - 6.0 * c) * x + (-18.0 + 12.0 * b + 6.0 * c)) * x * x + (6.0 - 2.0 * b);
+    let far = (((-b - 6.0 * c) * x + (6.0 * b + 30.0 * c)) * x + (-12.0 * b - 48.0 * c)) * x
+        + (8.0 * b + 24.0 * c);
+    let v = if x < 1.0 {
+        near
+    } else if x < 2.0 {
+        far
+    } else {
+        0.0
+    };
+    v * (1.0 / 6.0)
+}
+
+/// The Lanczos-windowed sinc of `lobes` lobes (Duchon 1979; as Mitsuba 3's `lanczos`):
+/// sinc(πt)·sinc(πt/lobes) = lobes·sin(πt)·sin(πt/lobes) / (π²t²) for |t| ≤ lobes, 1 at 0,
+/// 0 beyond.
+#[inline]
+fn lanczos_1d(t: f32, lobes: f32) -> f32 {
+    let x = t.abs();
+    if x < 1e-5 {
+        return 1.0;
+    }
+    if x > lobes {
+        return 0.0;
+    }
+    let a = core::f32::consts::PI * x;
+    let b = a / lobes;
+    a.sin() * b.sin() / (a * b)
 }
 
 #[cfg(test)]
@@ -401,7 +536,7 @@ mod tests {
             );
             assert!(filter.is_valid());
         }
-        assert_eq!(PixelFilter::from_name("mitchell"), None);
+        assert_eq!(PixelFilter::from_name("sinc"), None);
         assert_eq!(PixelFilter::default(), PixelFilter::Box);
         assert_ne!(PixelFilter::TENT, PixelFilter::Tent { radius: 1.5 });
         for bad in [0.0, -1.0, f32::NAN, f32::INFINITY, 16.5] {
@@ -475,5 +610,49 @@ mod tests {
         );
         let outcome = chi_square_counts(&xs, &tent_expected(bins, n));
         assert!(outcome.passes(0.01, 3), "{outcome:?}");
+    }
+
+    /// Mitsuba 3.9.1's `eval_discretized` of its `mitchell`, `catmullrom` and `lanczos` at
+    /// 0, 0.25, 0.5, 1 and 1.5 pixels (read from the Python bindings), which its film splats with.
+    #[test]
+    fn negative_lobed_filters_are_mitsubas_tables() {
+        let mitsuba = [
+            (
+                PixelFilter::MITCHELL,
+                [0.888_889, 0.822_426, 0.588_440, 0.073_206, -0.035_328],
+            ),
+            (
+                PixelFilter::CatmullRom,
+                [1.0, 0.917_223, 0.628_277, 0.018_160, -0.064_449],
+            ),
+            (
+                PixelFilter::LANCZOS,
+                [1.0, 0.933_089, 0.629_241, 0.027_866, -0.142_405],
+            ),
+        ];
+        for (filter, values) in mitsuba {
+            for (t, want) in [0.0, 0.25, 0.5, 1.0, 1.5].into_iter().zip(values) {
+                for t in [t, -t] {
+                    let got = filter.eval_1d(t);
+                    assert!(
+                        (got - want).abs() < 2e-6,
+                        "{filter:?} at {t}: {got} vs {want}"
+                    );
+                }
+            }
+            assert_eq!(filter.eval_1d(filter.radius()), 0.0);
+            assert!(filter.has_negative_lobes() && filter.is_valid());
+            assert_eq!(PixelFilter::from_name(filter.name()), Some(filter));
+        }
+        assert!(
+            !PixelFilter::Mitchell {
+                b: f32::NAN,
+                c: 0.0
+            }
+            .is_valid()
+        );
+        assert!(!PixelFilter::Lanczos { lobes: 0 }.is_valid());
+        assert!(!PixelFilter::Lanczos { lobes: 17 }.is_valid());
+        assert!(!PixelFilter::TENT.has_negative_lobes());
     }
 }

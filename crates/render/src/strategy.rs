@@ -77,6 +77,14 @@ impl Strategy {
                 Some(scene_file::PixelFilter::Gaussian) => PixelFilter::Gaussian {
                     stddev: defaults.filter_stddev.unwrap_or(0.5),
                 },
+                Some(scene_file::PixelFilter::Mitchell) => PixelFilter::Mitchell {
+                    b: defaults.filter_b.unwrap_or(1.0 / 3.0),
+                    c: defaults.filter_c.unwrap_or(1.0 / 3.0),
+                },
+                Some(scene_file::PixelFilter::CatmullRom) => PixelFilter::CatmullRom,
+                Some(scene_file::PixelFilter::Lanczos) => PixelFilter::Lanczos {
+                    lobes: defaults.filter_lobes.unwrap_or(3),
+                },
             },
             reconstruction: match defaults.reconstruction {
                 None => d.reconstruction,

@@ -58,8 +58,10 @@ pub enum RouletteChoice {
     Throughput,
 }
 
-/// The pixel reconstruction filter (Mitsuba 3's `box`, `tent`, `gaussian`); its parameter is
-/// [`RenderDefaults::filter_radius`] or [`RenderDefaults::filter_stddev`].
+/// The pixel reconstruction filter (Mitsuba 3's `box`, `tent`, `gaussian`, `mitchell`,
+/// `catmullrom`, `lanczos`); its parameters are [`RenderDefaults::filter_radius`],
+/// [`RenderDefaults::filter_stddev`], [`RenderDefaults::filter_b`] and
+/// [`RenderDefaults::filter_c`], or [`RenderDefaults::filter_lobes`].
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum PixelFilter {
@@ -70,6 +72,13 @@ pub enum PixelFilter {
     Tent,
     /// Mitsuba's windowed Gaussian, cut off at 4σ.
     Gaussian,
+    /// The Mitchell–Netravali cubic of radius 2 (B = C = ⅓ by default).
+    Mitchell,
+    /// The Catmull–Rom spline (the cubic with B = 0, C = ½).
+    #[serde(rename = "catmullrom")]
+    CatmullRom,
+    /// The Lanczos-windowed sinc (3 lobes by default).
+    Lanczos,
 }
 
 /// How the film reconstructs pixels from samples with the filter.
@@ -113,6 +122,12 @@ pub struct RenderDefaults {
     pub filter_radius: Option<f32>,
     /// The Gaussian's σ in pixels (default 0.5, Mitsuba's `stddev`; support 4σ).
     pub filter_stddev: Option<f32>,
+    /// The Mitchell filter's B (default ⅓, Mitsuba's `B`).
+    pub filter_b: Option<f32>,
+    /// The Mitchell filter's C (default ⅓, Mitsuba's `C`).
+    pub filter_c: Option<f32>,
+    /// The Lanczos filter's lobes, its support radius in pixels (default 3, Mitsuba's `lobes`).
+    pub filter_lobes: Option<u32>,
     /// Splatting (default) or filter importance sampling.
     pub reconstruction: Option<Reconstruction>,
 }
@@ -136,6 +151,21 @@ impl RenderDefaults {
                     ),
                 ));
             }
+        }
+        for (key, value) in [("filter_b", self.filter_b), ("filter_c", self.filter_c)] {
+            if let Some(v) = value
+                && !v.is_finite()
+            {
+                return Err((key, format!("must be a finite number, got {v}")));
+            }
+        }
+        if let Some(lobes) = self.filter_lobes
+            && !(1..=MAX_FILTER_RADIUS as u32).contains(&lobes)
+        {
+            return Err((
+                "filter_lobes",
+                format!("must be 1 to {MAX_FILTER_RADIUS} lobes, got {lobes}"),
+            ));
         }
         Ok(())
     }
@@ -167,6 +197,19 @@ mod tests {
             assert_eq!(k, key, "{text}");
             assert!(message.contains("positive"), "{text}: {message}");
         }
+        for (text, key) in [
+            ("filter_b = nan", "filter_b"),
+            ("filter_c = -inf", "filter_c"),
+            ("filter_lobes = 0", "filter_lobes"),
+            ("filter_lobes = 17", "filter_lobes"),
+        ] {
+            let parsed: RenderDefaults = toml::from_str(text).unwrap();
+            assert_eq!(parsed.check_filter().unwrap_err().0, key, "{text}");
+        }
+        let parsed: RenderDefaults =
+            toml::from_str("pixel_filter = \"catmullrom\"\nfilter_lobes = 16").unwrap();
+        assert_eq!(parsed.pixel_filter, Some(PixelFilter::CatmullRom));
+        assert_eq!(parsed.check_filter(), Ok(()));
         assert!(toml::from_str::<RenderDefaults>("reconstruction = \"blur\"").is_err());
     }
 }

@@ -23,8 +23,19 @@ SCENES = ["obj", "ply", "rectangle", "cube", "sphere", "twosided", "diffuse",
           "thindielectric", "plastic", "roughplastic", "thinlens", "orthographic"]
 SPP = 16384
 
-for name in sys.argv[1:] or SCENES:
+for name in [] if sys.argv[1:] == ["filters"] else sys.argv[1:] or SCENES:
     scene = mi.load_file(str(HERE.parent / f"{name}.xml"), spp=SPP, rfilter="box")
     image = mi.render(scene, spp=SPP, seed=0)
     mi.util.write_bitmap(str(HERE / f"{name}.exr"), image)
     print(name)
+
+# The pixel filters (tests/tests/mitsuba_xml.rs, pixel by pixel): `cube` with each filter that
+# has negative lobes, splatted by both renderers, into references/cube-FILTER.exr (run with
+# `generate.py filters`).
+FILTERS = ["mitchell", "catmullrom", "lanczos"]
+if sys.argv[1:] == ["filters"]:
+    for rfilter in FILTERS:
+        scene = mi.load_file(str(HERE.parent / "cube.xml"), spp=SPP, rfilter=rfilter)
+        image = mi.render(scene, spp=SPP, seed=0)
+        mi.util.write_bitmap(str(HERE / f"cube-{rfilter}.exr"), image)
+        print(rfilter)

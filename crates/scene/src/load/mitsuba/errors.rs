@@ -49,7 +49,7 @@ pub fn supported(class: &str) -> &'static str {
         "emitter" => "area (inside a shape), constant",
         "sensor" => "perspective, thinlens, orthographic",
         "film" => "hdrfilm",
-        "rfilter" => "box, tent, gaussian",
+        "rfilter" => "box, tent, gaussian, mitchell, catmullrom, lanczos",
         "sampler" => "independent",
         "integrator" => "path",
         _ => "none",

@@ -96,6 +96,9 @@ pub fn load_mitsuba(
         pixel_filter: Some(sensor.pixel_filter.kind),
         filter_radius: sensor.pixel_filter.radius,
         filter_stddev: sensor.pixel_filter.stddev,
+        filter_b: sensor.pixel_filter.b,
+        filter_c: sensor.pixel_filter.c,
+        filter_lobes: sensor.pixel_filter.lobes,
         reconstruction: Some(Reconstruction::Splat),
         ..RenderDefaults::default()
     };

@@ -36,6 +36,12 @@ pub struct FilterSetup {
     pub radius: Option<f32>,
     /// The Gaussian's `stddev` in pixels.
     pub stddev: Option<f32>,
+    /// The Mitchell filter's `B` and `C`.
+    pub b: Option<f32>,
+    /// See `b`.
+    pub c: Option<f32>,
+    /// The Lanczos filter's `lobes`.
+    pub lobes: Option<u32>,
 }
 
 impl FilterSetup {
@@ -44,6 +50,9 @@ impl FilterSetup {
         kind: PixelFilter::Gaussian,
         radius: None,
         stddev: None,
+        b: None,
+        c: None,
+        lobes: None,
     };
 }
 
@@ -352,11 +361,10 @@ fn filter_parameter(
 
 fn filter_of(el: &Element, notes: &mut Diagnostics) -> Result<FilterSetup, SceneError> {
     let plugin = Plugin::new(el)?;
-    plugin.check_names(&["radius", "stddev"], notes)?;
+    plugin.check_names(&["radius", "stddev", "B", "C", "lobes"], notes)?;
     let mut setup = FilterSetup {
         kind: PixelFilter::Box,
-        radius: None,
-        stddev: None,
+        ..FilterSetup::DEFAULT
     };
     let ignored = match plugin.kind {
         "box" => {
@@ -372,6 +380,43 @@ fn filter_of(el: &Element, notes: &mut Diagnostics) -> Result<FilterSetup, Scene
             setup.kind = PixelFilter::Gaussian;
             setup.stddev = filter_parameter(&plugin, el, "stddev", 4.0)?;
             ["radius"].as_slice()
+        }
+        "mitchell" => {
+            setup.kind = PixelFilter::Mitchell;
+            for (name, slot) in [("B", &mut setup.b), ("C", &mut setup.c)] {
+                *slot = plugin.float(name)?;
+                if slot.is_some_and(|v| !v.is_finite()) {
+                    return Err(plugin.error(
+                        plugin.property(name).unwrap_or(el),
+                        format!("`{name}` must be a finite number"),
+                    ));
+                }
+            }
+            ["radius", "stddev"].as_slice()
+        }
+        "catmullrom" => {
+            setup.kind = PixelFilter::CatmullRom;
+            ["radius", "stddev"].as_slice()
+        }
+        "lanczos" => {
+            setup.kind = PixelFilter::Lanczos;
+            if let Some(lobes) = plugin.integer("lobes")? {
+                setup.lobes = Some(
+                    u32::try_from(lobes)
+                        .ok()
+                        .filter(|l| (1..=MAX_FILTER_RADIUS as u32).contains(l))
+                        .ok_or_else(|| {
+                            plugin.error(
+                                plugin.property("lobes").unwrap_or(el),
+                                format!(
+                                    "`lobes` must be 1 to {MAX_FILTER_RADIUS} (its support \
+                                     radius in pixels), got {lobes}"
+                                ),
+                            )
+                        })?,
+                );
+            }
+            ["radius", "stddev"].as_slice()
         }
         kind => {
             notes.unsupported(
