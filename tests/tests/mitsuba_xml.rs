@@ -655,3 +655,42 @@ fn negative_lobed_filters_match_mitsubas_pixel_by_pixel() {
         );
     }
 }
+
+/// A film crop window, pixel by pixel: `crop.xml` is `cube.xml` rendering only the 14 × 12
+/// window at (9, 11) of its 32 × 24 film (below the floor's far edge, whose rare hits a
+/// 1024-spp render may miss); with the box filter each of its pixels is the
+/// uncropped film's pixel, so it is z-tested against that window of Mitsuba's render of the
+/// whole film (references/cube.exr). Negative control: the window read one pixel to the right.
+#[test]
+fn a_crop_window_matches_that_window_of_mitsubas_whole_film() {
+    let spp = 1024;
+    let scene = load_scene_with(scenes("crop.xml"), &defines(&[("rfilter", "box")]))
+        .unwrap_or_else(|e| panic!("{e}"))
+        .scene;
+    assert_eq!(scene.camera.resolution, [14, 12]);
+    let whole = read_exr(&scenes("references/cube.exr"))
+        .unwrap_or_else(|e| panic!("{e}"))
+        .0;
+    let window = |dx: u32| -> Vec<glam::Vec3> {
+        (0..12)
+            .flat_map(|y| (0..14).map(move |x| (x, y)))
+            .map(|(x, y)| whole.pixels[((y + 11) * whole.width + x + 9 + dx) as usize])
+            .collect()
+    };
+    let settings = RenderSettings {
+        strategy: Strategy::from_scene(&scene.render),
+        spp,
+        seed: 3,
+        ..RenderSettings::default()
+    };
+    let film = render(&scene, &settings).unwrap();
+    let (z, tests) = largest_pixel_z(&film, &window(0), spp);
+    let (z_control, _) = largest_pixel_z(&film, &window(1), spp);
+    let threshold = radiant_render::compare::sidak_two_sided_z_threshold(0.01, tests);
+    println!("crop: largest |z| {z:.2}, shifted control {z_control:.2} (threshold {threshold:.2})");
+    assert!(z <= threshold, "|z| = {z} > {threshold}");
+    assert!(
+        z_control > threshold,
+        "the control passed, |z| = {z_control}"
+    );
+}

@@ -172,18 +172,17 @@ fn wavefront_equals_loop_with_analytic_sphere_lights() {
     assert!(failures.is_empty(), "differ:\n{}", failures.join("\n"));
 }
 
-/// A thin lens (two more numbers per camera sample, each ray its own origin) and an
-/// orthographic camera (parallel rays from the image plane): the same films, every strategy.
+/// A thin lens (two more numbers per camera sample, each ray its own origin), an orthographic
+/// camera (parallel rays from the image plane) and a film crop window: the same films, every
+/// strategy.
 #[test]
-fn wavefront_equals_loop_with_lens_and_orthographic_cameras() {
-    for name in ["thinlens", "orthographic"] {
+fn wavefront_equals_loop_with_lens_and_orthographic_cameras_and_a_crop() {
+    for name in ["thinlens", "orthographic", "crop"] {
         let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
             .join(format!("scenes/mitsuba-xml/{name}.xml"));
         let scene = radiant_scene::load_scene(&path).unwrap_or_else(|e| panic!("{e}"));
-        assert_ne!(
-            scene.camera.projection,
-            radiant_scene::camera::Projection::Pinhole
-        );
+        let pinhole = scene.camera.projection == radiant_scene::camera::Projection::Pinhole;
+        assert_eq!(pinhole, name == "crop", "{name}");
         let failures = mismatches(&scene, 2);
         assert!(
             failures.is_empty(),

@@ -60,10 +60,16 @@ pub struct Camera {
     pub up: Vec3,
     /// tan(fov/2) along image x and y.
     pub tan_half: Vec2,
-    /// Image width and height in pixels.
+    /// Width and height in pixels of the image rendered: the crop window of the film.
     pub resolution: [u32; 2],
     /// How film points become rays.
     pub projection: Projection,
+    /// Width and height in pixels of the whole film the projection spans (`resolution` unless
+    /// cropped, [`Camera::with_crop`]).
+    pub film_resolution: [u32; 2],
+    /// Top-left pixel of the crop window in the film: image pixel (x, y) is film pixel
+    /// (x + offset[0], y + offset[1]). Invariant: offset + resolution ≤ film_resolution.
+    pub crop_offset: [u32; 2],
 }
 
 /// Why a camera cannot be made.
@@ -76,6 +82,8 @@ pub enum CameraError {
     FieldOfView(f32),
     /// A side is 0 or larger than [`MAX_RESOLUTION`].
     Resolution([u32; 2]),
+    /// A crop window (offset, size) empty or not inside the film.
+    Crop([u32; 2], [u32; 2]),
     /// A projection's length is not finite or out of range (see [`Projection`]).
     Projection(String),
 }
@@ -97,6 +105,10 @@ impl std::fmt::Display for CameraError {
                 "resolution must be 1..={MAX_RESOLUTION} pixels per side, got {w} x {h}"
             ),
             Self::Projection(reason) => f.write_str(reason),
+            Self::Crop([x, y], [w, h]) => write!(
+                f,
+                "the crop window {w} x {h} at ({x}, {y}) must be non-empty and inside the film"
+            ),
         }
     }
 }
@@ -136,7 +148,25 @@ impl Camera {
             tan_half,
             resolution,
             projection: Projection::Pinhole,
+            film_resolution: resolution,
+            crop_offset: [0, 0],
         })
+    }
+
+    /// The same camera rendering only the window of `size` pixels at `offset` of its film
+    /// (Mitsuba's `crop_offset_x/y`, `crop_width/height`); the projection still spans the whole
+    /// film, so each pixel sees what it sees in the uncropped image.
+    pub fn with_crop(mut self, offset: [u32; 2], size: [u32; 2]) -> Result<Self, CameraError> {
+        let inside = (0..2).all(|k| {
+            size[k] > 0
+                && u64::from(offset[k]) + u64::from(size[k]) <= u64::from(self.film_resolution[k])
+        });
+        if !inside {
+            return Err(CameraError::Crop(offset, size));
+        }
+        self.resolution = size;
+        self.crop_offset = offset;
+        Ok(self)
     }
 
     /// The same camera with `projection`, if its lengths hold [`Projection`]'s invariants.
@@ -191,11 +221,15 @@ impl Camera {
         self.ray(film, lens)
     }
 
-    /// The film point in normalised device coordinates: x from −1 (left) to 1 (right), y from
-    /// 1 (top) to −1 (bottom).
+    /// The image point `film` (pixels of the rendered image) in normalised device coordinates
+    /// of the whole film: x from −1 (left) to 1 (right), y from 1 (top) to −1 (bottom).
     #[inline(always)]
     fn ndc(&self, film: Vec2) -> Vec2 {
-        let size = Vec2::new(self.resolution[0] as f32, self.resolution[1] as f32);
+        let size = Vec2::new(
+            self.film_resolution[0] as f32,
+            self.film_resolution[1] as f32,
+        );
+        let film = film + Vec2::new(self.crop_offset[0] as f32, self.crop_offset[1] as f32);
         Vec2::new(2.0 * film.x / size.x - 1.0, 1.0 - 2.0 * film.y / size.y)
     }
 
@@ -244,9 +278,12 @@ impl Camera {
     }
 
     /// The same camera with another resolution, keeping the horizontal field of view (the
-    /// vertical one follows the new aspect ratio; so does an orthographic camera's height).
+    /// vertical one follows the new aspect ratio; so does an orthographic camera's height). A
+    /// crop window is dropped: the whole film is rendered at the new size.
     pub fn with_resolution(mut self, resolution: [u32; 2]) -> Result<Self, CameraError> {
         let [w, h] = check_resolution(resolution)?;
+        self.film_resolution = resolution;
+        self.crop_offset = [0, 0];
         self.tan_half.y = self.tan_half.x * h as f32 / w as f32;
         if let Projection::Orthographic { half_extent } = &mut self.projection {
             half_extent.y = half_extent.x * h as f32 / w as f32;

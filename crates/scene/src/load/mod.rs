@@ -185,7 +185,9 @@ fn camera_of(path: &Path, c: &CameraSection) -> Result<Camera, SceneError> {
         let key = match e {
             CameraError::Resolution(_) => "camera.resolution",
             CameraError::FieldOfView(_) => "camera.fov",
-            CameraError::DegenerateBasis | CameraError::Projection(_) => "camera",
+            CameraError::DegenerateBasis | CameraError::Projection(_) | CameraError::Crop(..) => {
+                "camera"
+            }
         };
         SceneError::key(path, key, e.to_string())
     })

@@ -108,9 +108,9 @@ pub fn sensor_of(el: &Element, notes: &mut Diagnostics) -> Result<SensorSetup, S
             )?,
         }
     }
-    let (resolution, pixel_filter) = match film {
+    let (resolution, crop, pixel_filter) = match film {
         Some(f) => f,
-        None => (DEFAULT_RESOLUTION, FilterSetup::DEFAULT),
+        None => (DEFAULT_RESOLUTION, None, FilterSetup::DEFAULT),
     };
     for name in ["near_clip", "far_clip"] {
         if let Some(v) = plugin.float(name)? {
@@ -132,7 +132,12 @@ pub fn sensor_of(el: &Element, notes: &mut Diagnostics) -> Result<SensorSetup, S
             )?;
         }
     }
-    let camera = camera_of(plugin, resolution)?;
+    let mut camera = camera_of(plugin, resolution)?;
+    if let Some((offset, size)) = crop {
+        camera = camera
+            .with_crop(offset, size)
+            .map_err(|e| plugin.error(el, e.to_string()))?;
+    }
     Ok(SensorSetup {
         camera,
         spp,
@@ -266,7 +271,52 @@ fn perspective_of(
     Ok(camera)
 }
 
-fn film_of(el: &Element, notes: &mut Diagnostics) -> Result<([u32; 2], FilterSetup), SceneError> {
+/// The film's crop window (offset, size) if it sets any of `crop_offset_x/y`,
+/// `crop_width/height` (Mitsuba 3's defaults: offset 0, the film's width and height); it must
+/// be non-empty and inside the film, as Mitsuba requires.
+fn crop_of(plugin: &Plugin, film: [u32; 2]) -> Result<Option<([u32; 2], [u32; 2])>, SceneError> {
+    let names = [
+        "crop_offset_x",
+        "crop_offset_y",
+        "crop_width",
+        "crop_height",
+    ];
+    if names.iter().all(|n| plugin.property(n).is_none()) {
+        return Ok(None);
+    }
+    let mut v = [0u32; 4];
+    for (k, name) in names.into_iter().enumerate() {
+        v[k] = match plugin.integer(name)? {
+            None if k < 2 => 0,
+            None => film[k - 2],
+            Some(x) => u32::try_from(x).map_err(|_| {
+                plugin.error(
+                    plugin.property(name).unwrap_or(plugin.el),
+                    format!("`{name}` must be a number of pixels >= 0, got {x}"),
+                )
+            })?,
+        };
+    }
+    let (offset, size) = ([v[0], v[1]], [v[2], v[3]]);
+    let inside = (0..2)
+        .all(|k| size[k] > 0 && u64::from(offset[k]) + u64::from(size[k]) <= u64::from(film[k]));
+    if !inside {
+        return Err(plugin.error(
+            plugin.el,
+            format!(
+                "the crop window {} x {} at ({}, {}) must be non-empty and inside the {} x {} \
+                 film",
+                size[0], size[1], offset[0], offset[1], film[0], film[1]
+            ),
+        ));
+    }
+    Ok(Some((offset, size)))
+}
+
+/// The film's resolution, crop window and filter.
+type FilmSetup = ([u32; 2], Option<([u32; 2], [u32; 2])>, FilterSetup);
+
+fn film_of(el: &Element, notes: &mut Diagnostics) -> Result<FilmSetup, SceneError> {
     let plugin = Plugin::new(el)?;
     if plugin.kind != "hdrfilm" {
         notes.unsupported(
@@ -309,30 +359,14 @@ fn film_of(el: &Element, notes: &mut Diagnostics) -> Result<([u32; 2], FilterSet
         side("width", DEFAULT_RESOLUTION[0])?,
         side("height", DEFAULT_RESOLUTION[1])?,
     ];
-    for name in [
-        "crop_offset_x",
-        "crop_offset_y",
-        "crop_width",
-        "crop_height",
-    ] {
-        if plugin.property(name).is_some() {
-            notes.unsupported(
-                plugin.property(name).unwrap_or(el),
-                &format!(
-                    "{}: `{name}` (crop windows) is not supported",
-                    plugin.label()
-                ),
-                "the full film instead",
-            )?;
-        }
-    }
+    let crop = crop_of(&plugin, resolution)?;
     let filters: Vec<&Element> = plugin.children("rfilter").collect();
     let filter = match filters.as_slice() {
         [] => FilterSetup::DEFAULT,
         [f] => filter_of(f, notes)?,
         [_, second, ..] => return Err(plugin.error(second, "has more than one <rfilter>")),
     };
-    Ok((resolution, filter))
+    Ok((resolution, crop, filter))
 }
 
 /// A positive, finite filter parameter whose support (`support` · value) is at most

@@ -738,3 +738,49 @@ fn orthographic_extent_is_the_to_world_scale() {
     let text = with_sensor("orthographic", r#"<float name="fov" value="30"/>"#, "");
     assert!(load_err(&text).to_string().contains("fov"));
 }
+
+#[test]
+fn a_crop_window_renders_part_of_the_film_and_must_fit() {
+    let film = |crop: &str| {
+        format!(
+            r#"<scene version="3.0.0">
+    <sensor type="perspective">
+        <float name="fov" value="45"/>
+        <film type="hdrfilm"><integer name="width" value="16"/><integer name="height" value="8"/>{crop}</film>
+    </sensor>
+    <shape type="rectangle"/>
+</scene>
+"#
+        )
+    };
+    let camera = load(&film(
+        r#"<integer name="crop_offset_x" value="4"/><integer name="crop_offset_y" value="2"/><integer name="crop_width" value="6"/><integer name="crop_height" value="5"/>"#,
+    ))
+    .scene
+    .camera;
+    assert_eq!(
+        (
+            camera.resolution,
+            camera.film_resolution,
+            camera.crop_offset
+        ),
+        ([6, 5], [16, 8], [4, 2])
+    );
+    // The window's pixel (0, 0) looks where the film's pixel (4, 2) does.
+    let full = load(&film("")).scene.camera;
+    let d = camera.direction(glam::Vec2::new(0.5, 0.5));
+    assert!((d - full.direction(glam::Vec2::new(4.5, 2.5))).length() < 1e-6);
+    // An offset alone leaves the full width, so the window does not fit (as in Mitsuba).
+    for bad in [
+        r#"<integer name="crop_offset_x" value="4"/>"#,
+        r#"<integer name="crop_width" value="0"/>"#,
+        r#"<integer name="crop_height" value="9"/>"#,
+        r#"<integer name="crop_offset_y" value="-1"/>"#,
+    ] {
+        let e = load_err(&film(bad)).to_string();
+        assert!(
+            e.contains("crop") && e.contains("scene.xml:4"),
+            "{bad}: {e}"
+        );
+    }
+}

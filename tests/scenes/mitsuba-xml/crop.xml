@@ -1,0 +1,60 @@
+<!-- film crop: cube.xml rendering the 14 x 12 window at (9, 11) of its 32 x 24 film; with the box
+     filter each pixel is the uncropped render's pixel (references/cube.exr). -->
+<scene version="3.0.0">
+    <default name="fov_axis" value="x"/>
+    <default name="rfilter" value="tent"/>
+    <default name="spp" value="4"/>
+    <integrator type="path">
+        <integer name="max_depth" value="8"/>
+        <integer name="rr_depth" value="3"/>
+    </integrator>
+    <sensor type="perspective">
+        <float name="fov" value="40"/>
+        <string name="fov_axis" value="$fov_axis"/>
+        <transform name="to_world">
+            <lookat origin="0, 1.5, 5" target="0, 0.5, 0" up="0, 1, 0"/>
+        </transform>
+        <sampler type="independent">
+            <integer name="sample_count" value="$spp"/>
+        </sampler>
+        <film type="hdrfilm">
+            <integer name="width" value="32"/>
+            <integer name="height" value="24"/>
+            <integer name="crop_offset_x" value="9"/>
+            <integer name="crop_offset_y" value="11"/>
+            <integer name="crop_width" value="14"/>
+            <integer name="crop_height" value="12"/>
+            <rfilter type="$rfilter"/>
+        </film>
+    </sensor>
+    <bsdf type="twosided" id="floor">
+        <bsdf type="diffuse">
+            <rgb name="reflectance" value="0.6, 0.6, 0.55"/>
+        </bsdf>
+    </bsdf>
+    <shape type="rectangle" id="Floor">
+        <transform name="to_world">
+            <rotate x="1" angle="-90"/>
+            <scale value="3"/>
+        </transform>
+        <ref id="floor"/>
+    </shape>
+    <shape type="rectangle" id="Light">
+        <transform name="to_world">
+            <rotate x="1" angle="90"/>
+            <scale x="0.5" y="0.5"/>
+            <translate y="3"/>
+        </transform>
+        <emitter type="area">
+            <rgb name="radiance" value="10, 9, 8"/>
+        </emitter>
+    </shape>
+
+    <shape type="cube" id="Box">
+        <transform name="to_world">
+            <scale value="0.4"/>
+            <rotate y="1" angle="30"/>
+            <matrix value="1 0 0 0  0 1 0 0.4  0 0 1 0  0 0 0 1"/>
+        </transform>
+    </shape>
+</scene>
