@@ -274,7 +274,7 @@ fn perspective_of(
 /// The film's crop window (offset, size) if it sets any of `crop_offset_x/y`,
 /// `crop_width/height` (Mitsuba 3's defaults: offset 0, the film's width and height); it must
 /// be non-empty and inside the film, as Mitsuba requires.
-fn crop_of(plugin: &Plugin, film: [u32; 2]) -> Result<Option<([u32; 2], [u32; 2])>, SceneError> {
+fn crop_of(plugin: &Plugin, film: [u32; 2]) -> Result<Option<CropWindow>, SceneError> {
     let names = [
         "crop_offset_x",
         "crop_offset_y",
@@ -313,8 +313,11 @@ fn crop_of(plugin: &Plugin, film: [u32; 2]) -> Result<Option<([u32; 2], [u32; 2]
     Ok(Some((offset, size)))
 }
 
+/// A crop window: (offset, size) in pixels.
+type CropWindow = ([u32; 2], [u32; 2]);
+
 /// The film's resolution, crop window and filter.
-type FilmSetup = ([u32; 2], Option<([u32; 2], [u32; 2])>, FilterSetup);
+type FilmSetup = ([u32; 2], Option<CropWindow>, FilterSetup);
 
 fn film_of(el: &Element, notes: &mut Diagnostics) -> Result<FilmSetup, SceneError> {
     let plugin = Plugin::new(el)?;
