@@ -5,7 +5,8 @@ use clap::builder::{PossibleValuesParser, TypedValueParser};
 use clap::{Args, ValueEnum};
 use radiant_render::output::exr::RenderMetadata;
 use radiant_render::strategy::{
-    DirectLighting, DirectionSampling, LightSelection, Reconstruction, RouletteChoice,
+    DirectLighting, DirectionSampling, LightMeasure, LightSelection, Reconstruction,
+    RouletteChoice,
 };
 use radiant_render::{IntegratorKind, Strategy};
 use std::path::Path;
@@ -45,6 +46,11 @@ pub struct StrategyArgs {
     /// Light selection for next-event estimation.
     #[arg(long, value_enum)]
     light_select: Option<Select>,
+    /// The measure a triangle light's point is sampled in: `solid-angle` (default: uniform in
+    /// the solid angle of its triangle where that pays, by pbrt-v4's rule, else by area) or
+    /// `area`.
+    #[arg(long, value_enum)]
+    light_measure: Option<Measure>,
     /// Russian roulette.
     #[arg(long, value_enum)]
     rr: Option<Roulette>,
@@ -84,6 +90,12 @@ enum Select {
     Uniform,
     Power,
     All,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum Measure {
+    Area,
+    SolidAngle,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -137,6 +149,12 @@ impl StrategyArgs {
         } else {
             ReconstructionArg::Splat
         };
+        // ... and `light_measure=Area` only for area sampling of triangle lights.
+        let light_measure = if rest.contains(&"light_measure=Area") {
+            Measure::Area
+        } else {
+            Measure::SolidAngle
+        };
         let [direction, direct, select, rr] = words.as_slice() else {
             return Err(unreadable());
         };
@@ -156,6 +174,7 @@ impl StrategyArgs {
             direction: self.direction.or((!implied).then_some(direction)),
             direct: self.direct.or((!implied).then_some(direct)),
             light_select: self.light_select.or((!implied).then_some(select)),
+            light_measure: self.light_measure.or((!implied).then_some(light_measure)),
             rr: self.rr.or(Some(rr)),
             max_depth: self.max_depth.or(Some(max_depth)),
             reconstruction: self.reconstruction.or(Some(reconstruction)),
@@ -173,6 +192,7 @@ impl StrategyArgs {
                 ("--direction", self.direction.is_some()),
                 ("--direct", self.direct.is_some()),
                 ("--light-select", self.light_select.is_some()),
+                ("--light-measure", self.light_measure.is_some()),
             ]
             .into_iter()
             .filter_map(|(flag, given)| given.then_some(flag))
@@ -206,6 +226,12 @@ impl StrategyArgs {
                 Select::Uniform => LightSelection::Uniform,
                 Select::Power => LightSelection::Power,
                 Select::All => LightSelection::All,
+            };
+        }
+        if let Some(m) = self.light_measure {
+            s.light_measure = match m {
+                Measure::Area => LightMeasure::Area,
+                Measure::SolidAngle => LightMeasure::SolidAngle,
             };
         }
         if let Some(r) = self.rr {
@@ -242,8 +268,8 @@ fn parse_value<T: ValueEnum>(word: &str) -> Option<T> {
 /// Every choice of the strategy as text, e.g.
 /// `bsdf+mis_balance+power+reflectance;max_depth=64;rr_start_depth=5;pixel_filter=Box`, with
 /// `;reconstruction=Importance` appended when the film filter is not the pixel filter itself
-/// (filter importance sampling of a tent): two renders may be resumed or merged only if these
-/// agree.
+/// (filter importance sampling of a tent) and `;light_measure=Area` when triangle lights are
+/// sampled by area alone: two renders may be resumed or merged only if these agree.
 pub fn strategy_text(s: &Strategy) -> String {
     let mut text = format!(
         "{};max_depth={};rr_start_depth={};pixel_filter={:?}",
@@ -254,6 +280,9 @@ pub fn strategy_text(s: &Strategy) -> String {
     );
     if s.film_filter() != s.pixel_filter {
         text.push_str(";reconstruction=Importance");
+    }
+    if s.light_measure == LightMeasure::Area {
+        text.push_str(";light_measure=Area");
     }
     text
 }
@@ -268,5 +297,11 @@ mod tests {
         let b = Strategy { max_depth: 3, ..a };
         assert_eq!(a.label(), b.label());
         assert_ne!(strategy_text(&a), strategy_text(&b));
+        let c = Strategy {
+            light_measure: LightMeasure::Area,
+            ..a
+        };
+        assert_eq!(a.label(), c.label());
+        assert_ne!(strategy_text(&a), strategy_text(&c));
     }
 }

@@ -34,6 +34,10 @@ pub enum Fault {
     /// probability as uniform (1/n) while NEE picks by `light_select`: two selection modes
     /// mixed up, whose weights no longer sum to 1 unless the picks are uniform.
     UniformPickPmfInMis,
+    /// A triangle light's density leaves out the probability A_t/A of picking the triangle
+    /// within its light, where the triangle is sampled by solid angle (in NEE and in MIS
+    /// weights): the density 1/Ω of the spherical triangle taken as the light's.
+    OmitTrianglePick,
 }
 
 /// The pick probability a next-event light sample's density carries: `pick_pmf`, the
@@ -59,9 +63,21 @@ pub(crate) fn emission_pick_pmf(lights: &LightTable, strategy: &Strategy, light:
         Fault::UniformPickPmfInMis => {
             return lights.selection_pmf(crate::strategy::LightSelection::Uniform, light);
         }
-        Fault::None | Fault::OmitLobeSelection => {}
+        Fault::None | Fault::OmitLobeSelection | Fault::OmitTrianglePick => {}
     }
     lights.selection_pmf(strategy.light_select, light)
+}
+
+/// The probability `pmf` of the triangle picked within a triangle light, as the density of a
+/// point sampled on it by solid angle carries it (1 under `Fault::OmitTrianglePick`).
+#[inline(always)]
+#[cfg_attr(not(feature = "fault-injection"), allow(unused_variables))]
+pub(crate) fn triangle_pick_pmf(strategy: &Strategy, pmf: f64) -> f32 {
+    #[cfg(feature = "fault-injection")]
+    if strategy.fault == Fault::OmitTrianglePick {
+        return 1.0;
+    }
+    pmf as f32
 }
 
 /// The continuation's direction sample `bs` at `s` as the estimator uses it: `bs` itself

@@ -7,7 +7,7 @@ use radiant_sampling::roulette::RoulettePolicy;
 use radiant_scene::RenderDefaults;
 use radiant_scene::render_defaults as scene_file;
 pub use radiant_scene::render_defaults::{
-    DirectLighting, DirectionSampling, LightSelection, RouletteChoice,
+    DirectLighting, DirectionSampling, LightMeasure, LightSelection, RouletteChoice,
 };
 
 /// How paths are sampled. Every combination is an unbiased estimator of the same image.
@@ -22,6 +22,9 @@ pub struct Strategy {
     pub direct: DirectLighting,
     /// How a light is chosen for next-event estimation.
     pub light_select: LightSelection,
+    /// The measure a triangle light's point is sampled in: by area, or by the solid angle its
+    /// triangle subtends where that pays (the default).
+    pub light_measure: LightMeasure,
     /// Which Russian-roulette policy ends paths.
     pub rr: RouletteChoice,
     /// First depth (segments traced) at which `Throughput` roulette applies.
@@ -39,13 +42,15 @@ pub struct Strategy {
 }
 
 impl Default for Strategy {
-    /// BSDF sampling, MIS with the balance heuristic, lights by power, reflectance roulette;
+    /// BSDF sampling, MIS with the balance heuristic, lights by power, triangle lights by solid
+    /// angle where it pays, reflectance roulette;
     /// Mitsuba's rr_depth 5 and a max depth of 64 segments.
     fn default() -> Self {
         Self {
             direction: DirectionSampling::Bsdf,
             direct: DirectLighting::MisBalance,
             light_select: LightSelection::Power,
+            light_measure: LightMeasure::SolidAngle,
             rr: RouletteChoice::Reflectance,
             rr_start_depth: 5,
             max_depth: 64,
@@ -65,6 +70,7 @@ impl Strategy {
             direction: defaults.direction.unwrap_or(d.direction),
             direct: defaults.direct.unwrap_or(d.direct),
             light_select: defaults.light_select.unwrap_or(d.light_select),
+            light_measure: defaults.light_measure.unwrap_or(d.light_measure),
             rr: defaults.rr.unwrap_or(d.rr),
             rr_start_depth: defaults.rr_start_depth.unwrap_or(d.rr_start_depth),
             max_depth: defaults.max_depth.unwrap_or(d.max_depth),

@@ -220,9 +220,27 @@ impl LightTable {
     /// [`Self::sample_point`].
     #[inline(always)]
     pub fn sample_triangle(&self, light: u32, u_tri: f64) -> u32 {
+        self.sample_triangle_with_pmf(light, u_tri).0
+    }
+
+    /// [`Self::sample_triangle`] with the probability of the pick, A_t/A (exactly
+    /// [`Self::triangle_pmf`] of the triangle returned).
+    #[inline(always)]
+    pub fn sample_triangle_with_pmf(&self, light: u32, u_tri: f64) -> (u32, f64) {
         let l = light as usize;
-        let (offset, _) = self.triangles[l].sample(u_tri);
-        self.first_triangle[l] + offset as u32
+        let (offset, pmf) = self.triangles[l].sample(u_tri);
+        (self.first_triangle[l] + offset as u32, pmf)
+    }
+
+    /// The probability A_t/A with which [`Self::sample_triangle`] picks `triangle` (in the scene
+    /// mesh) within `light`; 0 for a triangle that is not the light's.
+    #[inline]
+    pub fn triangle_pmf(&self, light: u32, triangle: u32) -> f64 {
+        let l = light as usize;
+        match triangle.checked_sub(self.first_triangle[l]) {
+            Some(offset) => self.triangles[l].pmf(offset as usize),
+            None => 0.0,
+        }
     }
 
     /// Radiance leaving `light` towards unit direction `w` from a point with front normal `n`:
@@ -357,6 +375,15 @@ mod tests {
         let control = chi_square_counts(&observed, &expected(&[1.0; 3]));
         println!("by area: {outcome}; control uniform: {control}");
         assert!(!control.passes(0.01, FAMILY), "{control}");
+        // The pick's pmf is the triangle's share of the light's area, the same from both ends.
+        for u in [0.0, 0.2, 0.5, 0.9, 0.999] {
+            let (t, pmf) = lights.sample_triangle_with_pmf(0, u);
+            assert_eq!(t, lights.sample_triangle(0, u));
+            assert_eq!(pmf, lights.triangle_pmf(0, t));
+            assert!((pmf - areas[t as usize] / 6.0).abs() < 1e-12, "{t}: {pmf}");
+        }
+        assert_eq!(lights.triangle_pmf(1, 0), 0.0);
+        assert_eq!(lights.triangle_pmf(1, 3), 1.0);
         // Points: on the picked triangle (z = 0, inside its x range), its normal +z, 1/A.
         for (light, triangle) in [(0, 2), (1, 3), (2, 4)] {
             let point = lights.sample_point(&mesh, light, 0.999, Vec2::new(0.3, 0.6));

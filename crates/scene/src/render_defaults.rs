@@ -43,6 +43,21 @@ pub enum LightSelection {
     All,
 }
 
+/// The measure in which next-event estimation samples the point on a triangle light's picked
+/// triangle (the triangle itself is picked by area within its light either way).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum LightMeasure {
+    /// Uniform by area on the triangle: density 1/A_t per unit area, d²/(A_t·|cosθ_light|) per
+    /// steradian at the shading point.
+    Area,
+    /// Uniform in the solid angle Ω the triangle subtends at the shading point (Arvo 1995,
+    /// density 1/Ω per steradian) where that pays by pbrt-v4's rule (Ω within
+    /// [3·10⁻⁴, 6.22] sr, `radiant_sampling::warp::prefers_solid_angle`), by area elsewhere.
+    #[default]
+    SolidAngle,
+}
+
 /// Which Russian-roulette policy ends paths.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -103,6 +118,8 @@ pub struct RenderDefaults {
     pub direct: Option<DirectLighting>,
     /// Light selection.
     pub light_select: Option<LightSelection>,
+    /// The measure triangle lights' points are sampled in.
+    pub light_measure: Option<LightMeasure>,
     /// Russian roulette.
     pub rr: Option<RouletteChoice>,
     /// First depth at which throughput roulette applies.

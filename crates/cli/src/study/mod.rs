@@ -39,7 +39,9 @@ pub struct StudyArgs {
     #[arg(long, default_value_t = 10.0, value_parser = crate::positive_seconds)]
     time: f64,
     /// Strategies to compare: a comma-separated list of mis-balance, mis-power, bsdf-only,
-    /// light-only, cosine-mis, uniform-mis, or `all`.
+    /// light-only, cosine-mis, uniform-mis, mis-area, mis-solid-angle, light-area,
+    /// light-solid-angle (the last four set the light measure; the others keep the base's), or
+    /// `all`.
     #[arg(long, default_value = "mis-balance,mis-power,bsdf-only,light-only")]
     strategies: String,
     /// Output directory (created if missing).

@@ -1,10 +1,10 @@
 //! The strategies `radiant study` compares, by name.
 
 use radiant_render::Strategy;
-use radiant_render::strategy::{DirectLighting, DirectionSampling};
+use radiant_render::strategy::{DirectLighting, DirectionSampling, LightMeasure};
 
 /// A named strategy of `radiant study`: a base strategy with direction sampling and direct
-/// lighting set.
+/// lighting set, and the light measure if the name says it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct NamedStrategy {
     /// The name used on the command line and in reports.
@@ -13,40 +13,72 @@ pub struct NamedStrategy {
     pub direction: DirectionSampling,
     /// Direct light.
     pub direct: DirectLighting,
+    /// The measure triangle lights are sampled in (`None`: the base strategy's).
+    pub light_measure: Option<LightMeasure>,
 }
 
 /// The strategies `radiant study --strategies` knows; `all` selects every one, the default
 /// the first four.
-pub const NAMED_STRATEGIES: [NamedStrategy; 6] = [
+pub const NAMED_STRATEGIES: [NamedStrategy; 10] = [
     NamedStrategy {
         name: "mis-balance",
         direction: DirectionSampling::Bsdf,
         direct: DirectLighting::MisBalance,
+        light_measure: None,
     },
     NamedStrategy {
         name: "mis-power",
         direction: DirectionSampling::Bsdf,
         direct: DirectLighting::MisPower,
+        light_measure: None,
     },
     NamedStrategy {
         name: "bsdf-only",
         direction: DirectionSampling::Bsdf,
         direct: DirectLighting::None,
+        light_measure: None,
     },
     NamedStrategy {
         name: "light-only",
         direction: DirectionSampling::Bsdf,
         direct: DirectLighting::Light,
+        light_measure: None,
     },
     NamedStrategy {
         name: "cosine-mis",
         direction: DirectionSampling::Cosine,
         direct: DirectLighting::MisBalance,
+        light_measure: None,
     },
     NamedStrategy {
         name: "uniform-mis",
         direction: DirectionSampling::Uniform,
         direct: DirectLighting::MisBalance,
+        light_measure: None,
+    },
+    NamedStrategy {
+        name: "mis-area",
+        direction: DirectionSampling::Bsdf,
+        direct: DirectLighting::MisBalance,
+        light_measure: Some(LightMeasure::Area),
+    },
+    NamedStrategy {
+        name: "mis-solid-angle",
+        direction: DirectionSampling::Bsdf,
+        direct: DirectLighting::MisBalance,
+        light_measure: Some(LightMeasure::SolidAngle),
+    },
+    NamedStrategy {
+        name: "light-area",
+        direction: DirectionSampling::Bsdf,
+        direct: DirectLighting::Light,
+        light_measure: Some(LightMeasure::Area),
+    },
+    NamedStrategy {
+        name: "light-solid-angle",
+        direction: DirectionSampling::Bsdf,
+        direct: DirectLighting::Light,
+        light_measure: Some(LightMeasure::SolidAngle),
     },
 ];
 
@@ -56,6 +88,7 @@ impl NamedStrategy {
         Strategy {
             direction: self.direction,
             direct: self.direct,
+            light_measure: self.light_measure.unwrap_or(base.light_measure),
             ..base
         }
     }

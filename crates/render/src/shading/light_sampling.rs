@@ -1,17 +1,23 @@
 //! Next-event estimation: sampling points on lights, and the MIS weights that combine it with
 //! direction sampling (Veach 1997, ch. 9; pbrt-v4 §13.4).
 //!
-//! The light technique's density in solid angle at the shading point is
-//! `p_light(ωi) = P(pick light) · (1/A) · dist² / |cos θ_light|` for a triangle light and
-//! `P(pick light) / (2π(1 − cosθmax))` for a sphere light seen from outside (the cone it
-//! subtends, `radiant_scene::sphere_light`): the pick probability is part
-//! of the light pdf, in the NEE weight and in the weight of direction-sampled emitter hits
-//! alike. With `LightSelection::All` every light is sampled once, so its pick probability is 1.
+//! The light technique's density in solid angle at the shading point is, for a point on triangle
+//! t of a triangle light of area A (t picked within the light with probability A_t/A):
+//! `p_light(ωi) = P(pick light) · (A_t/A) · (1/A_t) · dist² / |cos θ_light|
+//!              = P(pick light) · (1/A) · dist² / |cos θ_light|` when the point is sampled by
+//! area, and `P(pick light) · (A_t/A) / Ω_t` when it is sampled uniformly in the solid angle
+//! Ω_t that t subtends (Arvo 1995; [`LightMeasure::SolidAngle`], where pbrt-v4's rule says it
+//! pays, [`triangle_solid_angle`]). The light's triangles are disjoint, so a point's density
+//! is that of the triangle it lies on (the mixture over triangles has one term per point).
+//! For a sphere light seen from outside it is `P(pick light) / (2π(1 − cosθmax))` (the cone it
+//! subtends, `radiant_scene::sphere_light`). The pick probability is part of the light pdf, in
+//! the NEE weight and in the weight of direction-sampled emitter hits alike. With
+//! `LightSelection::All` every light is sampled once, so its pick probability is 1.
 
 use super::bsdf_dispatch;
 use super::direction::direction_pdf;
 use super::surface::SurfaceHit;
-use crate::strategy::{DirectLighting, LightSelection, Strategy};
+use crate::strategy::{DirectLighting, LightMeasure, LightSelection, Strategy};
 use glam::{Vec2, Vec3};
 use radiant_geometry::{
     Ray, Sphere, assumed_error, offset_ray_origin_with_error, shadow_ray_with_error,
@@ -19,7 +25,12 @@ use radiant_geometry::{
 use radiant_sampling::measure::area_to_solid_angle;
 use radiant_sampling::mis::{Heuristic, weight2};
 use radiant_sampling::sampler::Sampler;
+use radiant_sampling::warp::{
+    prefers_solid_angle, sample_spherical_triangle, sample_triangle_point,
+    spherical_triangle_barycentrics, spherical_triangle_solid_angle,
+};
 use radiant_scene::Scene;
+use radiant_scene::mesh::triangle_normal;
 use radiant_scene::sphere_light::{sample_sphere_light, sphere_light_pdf};
 
 /// The uniform numbers one light sample uses.
@@ -88,28 +99,133 @@ pub fn sample_light(
     if let Some(sphere) = scene.lights.sphere[light as usize] {
         return sample_sphere_light_at(scene, strategy, s, light, &sphere, pick_pmf, u);
     }
-    let lp = scene
-        .lights
-        .sample_point(&scene.mesh, light, u.triangle, u.point);
     // Measured from the origin o that the vertex's rays leave from (the hit point moved off its
     // surface by its error bound, as the continuation ray's): the light technique then
     // estimates the same integral as the direction technique, whose rays start at o, and their
     // MIS weights, both taken at o, sum to 1. (From the hit point itself the two differed by
     // O(offset / distance) for nearby light points: −0.7%, 2.9σ, in the furnace at 1e5.)
     let o = offset_ray_origin_with_error(s.p, s.p_error, s.ng);
-    let d = lp.p - o;
+    let pick = crate::fault::nee_pick_pmf(strategy, pick_pmf);
+    let (triangle, tri_pmf) = scene.lights.sample_triangle_with_pmf(light, u.triangle);
+    let corners = scene.mesh.corners(triangle as usize);
+    let (p, n, given_pdf) =
+        match sample_triangle_light(strategy, corners, o, pick, tri_pmf, u.point) {
+            TriangleLightSample::SolidAngle(Some(g)) => (g.p, g.n, Some(g.pdf)),
+            TriangleLightSample::SolidAngle(None) => return None,
+            TriangleLightSample::Area => (
+                sample_triangle_point(u.point, corners[0], corners[1], corners[2]),
+                triangle_normal(corners),
+                None,
+            ),
+        };
+    let d = p - o;
     let dist_sq = d.length_squared();
     let wi = d / dist_sq.sqrt();
     if !(wi.dot(s.ng) > 0.0) {
         return None;
     }
-    let le = scene.lights.emitted(light, lp.n, -wi);
-    let pick = crate::fault::nee_pick_pmf(strategy, pick_pmf);
-    let pdf_light = area_to_solid_angle(pick * lp.pdf_area, dist_sq, lp.n.dot(wi));
+    let le = scene.lights.emitted(light, n, -wi);
+    // By area: pick·(A_t/A)·(1/A_t) = pick·(1/A) per unit area, converted at the point.
+    let pdf_light = given_pdf.unwrap_or_else(|| {
+        area_to_solid_angle(
+            pick * (1.0 / scene.lights.area[light as usize]),
+            dist_sq,
+            n.dot(wi),
+        )
+    });
     if le == Vec3::ZERO || !(pdf_light > 0.0 && pdf_light.is_finite()) {
         return None;
     }
-    value_light_sample(scene, strategy, s, wi, le, pdf_light, lp.p, lp.n)
+    value_light_sample(scene, strategy, s, wi, le, pdf_light, p, n)
+}
+
+/// How a triangle light's point is sampled on its picked triangle ([`sample_triangle_light`]).
+#[derive(Clone, Copy, Debug)]
+pub enum TriangleLightSample {
+    /// By area: the caller places the point at `sample_triangle_point(u, corners)`, density
+    /// pick·(1/A) per unit area.
+    Area,
+    /// By solid angle: the point and its density, or `None` when the sampler found no
+    /// direction (the sample carries no estimate).
+    SolidAngle(Option<SolidAngleSample>),
+}
+
+/// A point on a triangle light sampled uniformly in the solid angle its triangle subtends.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SolidAngleSample {
+    /// The point (world): the barycentrics of the sampled direction applied to the world-space
+    /// corners, so that it lies on the stored triangle.
+    pub p: Vec3,
+    /// The triangle's unit front normal ([`triangle_normal`]).
+    pub n: Vec3,
+    /// Density of the direction per steradian at the origin: pick·(A_t/A)/Ω
+    /// ([`solid_angle_pdf`]).
+    pub pdf: f32,
+}
+
+/// The solid angle Ω (sr) that the triangle `corners` subtends at `o`, if `strategy` samples it
+/// by solid angle there: [`LightMeasure::SolidAngle`] and Ω within pbrt-v4's bounds
+/// ([`prefers_solid_angle`]). The one place of the rule, for the light sample and the MIS
+/// weight of a direction-sampled hit alike.
+#[inline(always)]
+pub fn triangle_solid_angle(strategy: &Strategy, corners: [Vec3; 3], o: Vec3) -> Option<f32> {
+    if strategy.light_measure == LightMeasure::Area {
+        return None;
+    }
+    let [a, b, c] = corners.map(|q| q - o);
+    let omega = spherical_triangle_solid_angle(a, b, c);
+    prefers_solid_angle(omega).then_some(omega)
+}
+
+/// The light density per steradian of a point sampled by solid angle on a triangle:
+/// `pick`·(A_t/A)·(1/Ω), from the light's pick probability, the triangle's pick probability
+/// `tri_pmf` = A_t/A and the spherical triangle's density `per_sr` = 1/Ω. One expression for
+/// [`sample_light`] and [`emission_weight`], so that they agree bit for bit.
+#[inline(always)]
+fn solid_angle_pdf(strategy: &Strategy, pick: f32, tri_pmf: f64, per_sr: f32) -> f32 {
+    pick * (crate::fault::triangle_pick_pmf(strategy, tri_pmf) * per_sr)
+}
+
+/// The point on the triangle `corners` (picked with probability `tri_pmf` within a light picked
+/// with probability `pick`) that next-event estimation from origin `o` samples with the uniform
+/// pair `u`: by solid angle if [`triangle_solid_angle`] says so (Arvo 1995,
+/// `radiant_sampling::warp::sample_spherical_triangle`), else by area (left to the caller).
+/// Shared by [`sample_light`] and the wavefront's light lanes.
+#[inline(always)]
+pub fn sample_triangle_light(
+    strategy: &Strategy,
+    corners: [Vec3; 3],
+    o: Vec3,
+    pick: f32,
+    tri_pmf: f64,
+    u: Vec2,
+) -> TriangleLightSample {
+    if triangle_solid_angle(strategy, corners, o).is_none() {
+        return TriangleLightSample::Area;
+    }
+    TriangleLightSample::SolidAngle(solid_angle_point(strategy, corners, o, pick, tri_pmf, u))
+}
+
+/// [`sample_triangle_light`]'s solid-angle branch, out of line (its f64 trigonometry is large
+/// and the area branch is the common one of many scenes).
+#[inline(never)]
+fn solid_angle_point(
+    strategy: &Strategy,
+    corners: [Vec3; 3],
+    o: Vec3,
+    pick: f32,
+    tri_pmf: f64,
+    u: Vec2,
+) -> Option<SolidAngleSample> {
+    let [a, b, c] = corners.map(|q| q - o);
+    let (wi, per_sr) = sample_spherical_triangle(a, b, c, u)?;
+    let bary = spherical_triangle_barycentrics(a, b, c, wi)?;
+    let [q0, q1, q2] = corners;
+    Some(SolidAngleSample {
+        p: bary.x * q0 + bary.y * q1 + bary.z * q2,
+        n: triangle_normal(corners),
+        pdf: solid_angle_pdf(strategy, pick, tri_pmf, per_sr),
+    })
 }
 
 /// [`sample_light`] for a sphere light: a point uniform over the cone the sphere subtends at
@@ -301,8 +417,8 @@ pub fn estimate_direct(
 /// The MIS weight of emission found by a direction-sampled ray: the previous vertex, at
 /// `prev_p`, chose the direction with solid-angle density `prev_pdf` (`prev_delta` if by a
 /// delta BSDF or from the camera), and the ray hit `light` at `s`. The light technique's
-/// density is the area density converted to solid angle for a triangle light, the cone's (or
-/// the converted area density from inside) for a sphere light, times the pick probability.
+/// density is [`triangle_light_pdf`] for a triangle light, the cone's (or the converted area
+/// density from inside) for a sphere light, times the pick probability.
 #[inline]
 pub fn emission_weight(
     scene: &Scene,
@@ -331,17 +447,39 @@ pub fn emission_weight(
                     let n = scene.spheres.front_normal(row, n_front);
                     pick as f32 * sphere_light_pdf(&sphere, prev_p, n)
                 }
-                None => {
-                    let cos_light = s.ng.dot(s.wo);
-                    let distance = (s.p - prev_p).length();
-                    let pdf_area = pick as f32 / scene.lights.area[l];
-                    area_to_solid_angle(pdf_area, distance * distance, cos_light)
-                }
+                None => triangle_light_pdf(scene, strategy, light, pick as f32, prev_p, s),
             };
             let h = heuristic(direct).unwrap_or(Heuristic::Balance);
             weight2(h, prev_pdf, pdf_light)
         }
     }
+}
+
+/// The density per steradian at `prev_p` with which [`sample_light`] from there samples the
+/// point `s` on triangle `s.triangle` of triangle light `light` (picked with probability
+/// `pick`): pick·(A_t/A)/Ω_t where the triangle is sampled by solid angle from `prev_p`
+/// ([`triangle_solid_angle`], the same rule on the same numbers when `prev_p` is the origin the
+/// light sample was measured from), else the area density pick·(1/A) converted to solid angle.
+#[inline]
+pub fn triangle_light_pdf(
+    scene: &Scene,
+    strategy: &Strategy,
+    light: u32,
+    pick: f32,
+    prev_p: Vec3,
+    s: &SurfaceHit,
+) -> f32 {
+    let corners = scene.mesh.corners(s.triangle as usize);
+    if let Some(omega) = triangle_solid_angle(strategy, corners, prev_p) {
+        // 1/Ω: the bits of `spherical_triangle_pdf` (and of the sampler's density), Ω being
+        // within the rule's bounds, where 1/Ω is finite.
+        let tri_pmf = scene.lights.triangle_pmf(light, s.triangle);
+        return solid_angle_pdf(strategy, pick, tri_pmf, 1.0 / omega);
+    }
+    let cos_light = s.ng.dot(s.wo);
+    let distance = (s.p - prev_p).length();
+    let pdf_area = pick / scene.lights.area[light as usize];
+    area_to_solid_angle(pdf_area, distance * distance, cos_light)
 }
 
 /// The shadow ray of light sample `ls` at `s`: from `s` offset by its hit point's error bound to

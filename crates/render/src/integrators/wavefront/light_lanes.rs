@@ -19,9 +19,11 @@
 use super::lane_columns::padded;
 use super::offset_lanes::{facing_lane, offset_lane};
 use super::shadow::ShadowQueue;
-use crate::shading::light_sampling::{LightSampleUniforms, heuristic, pick_lights};
+use crate::shading::light_sampling::{
+    LightSampleUniforms, TriangleLightSample, heuristic, pick_lights, sample_triangle_light,
+};
 use crate::shading::surface::SurfaceHit;
-use crate::strategy::{DirectionSampling, Strategy};
+use crate::strategy::{DirectionSampling, LightMeasure, Strategy};
 use core::f32::consts::FRAC_1_PI;
 use glam::{Vec2, Vec3};
 use radiant_geometry::{SHADOW_EPSILON, Sphere, gamma, offset_ray_origin_with_error};
@@ -73,9 +75,10 @@ pub struct LaneInputs {
     le: [[f32; COL]; 3],
     two_sided: [bool; COL],
     alpha: [f32; COL],
-    /// Sphere-light lanes ([`LightLanes::spheres`]): whether the lane's light point `l`, its
-    /// front normal `m` and its solid-angle density are given (a sphere light's cone sample,
-    /// drawn by the push), rather than placed by the kernel on the triangle `q`.
+    /// Lanes with given points ([`LightLanes::spheres`]): whether the lane's light point `l`, its
+    /// front normal `m` and its solid-angle density are given (a sphere light's cone sample, or
+    /// a triangle's solid-angle sample, drawn by the push), rather than placed by the kernel on
+    /// the triangle `q` by area.
     given: [bool; COL],
     /// The given light point.
     l: [[f32; COL]; 3],
@@ -117,8 +120,8 @@ pub struct LightLanes {
     outputs: Box<LaneOutputs>,
     /// The BSDF of every lane.
     pub bsdf: LaneBsdf,
-    /// Whether the scene has sphere lights, whose lanes carry a given light point
-    /// ([`LaneInputs`]`::given`); without them the kernel has no select for it.
+    /// Whether lanes may carry a given light point ([`LaneInputs`]`::given`: sphere lights, and
+    /// triangles sampled by solid angle); without them the kernel has no select for it.
     spheres: bool,
 }
 
@@ -194,9 +197,13 @@ impl LightLanes {
         scene.lights.len() <= LANES
     }
 
-    /// Prepares the lanes for a render of `scene`: whether its lights include spheres.
-    pub fn begin(&mut self, scene: &Scene) {
-        self.spheres = scene.lights.sphere.iter().any(Option::is_some);
+    /// Prepares the lanes for a render of `scene` under `strategy`: whether lanes may carry
+    /// given points (its lights include spheres, or triangles that `strategy` may sample by
+    /// solid angle).
+    pub fn begin(&mut self, scene: &Scene, strategy: &Strategy) {
+        let solid_angle = strategy.light_measure == LightMeasure::SolidAngle
+            && scene.lights.sphere.iter().any(Option::is_none);
+        self.spheres = solid_angle || scene.lights.sphere.iter().any(Option::is_some);
     }
 
     /// The rough conductor of vertex `s` if [`LaneBsdf::Ggx`] lanes value it exactly as the
@@ -286,15 +293,9 @@ impl LightLanes {
                 let li = light as usize;
                 match &scene.lights.sphere[li] {
                     None => {
-                        // `sample_point`'s scalar half: the triangle and its corners (the kernel
-                        // places the point and takes the normal).
-                        let triangle = scene.lights.sample_triangle(light, u.triangle);
-                        let corners = scene.mesh.corners(triangle as usize);
-                        for (c, q) in lanes.q.iter_mut().zip(corners) {
-                            put(c, k, q);
+                        if !push_triangle_point(lanes, k, scene, strategy, light, pick, s, u) {
+                            return;
                         }
-                        (lanes.uv[0][k], lanes.uv[1][k]) = (u.point.x, u.point.y);
-                        lanes.given[k] = false;
                     }
                     Some(sphere) => {
                         if !push_sphere_point(lanes, k, scene, li, sphere, pick, s, u.point) {
@@ -405,6 +406,47 @@ fn push_sphere_point(
     lanes.pdf[k] = pick * sp.pdf;
     lanes.given[k] = true;
     true
+}
+
+/// The scalar half of [`crate::shading::light_sampling::sample_light`] for triangle light
+/// `light` (pick probability `pick`) at vertex `s`, into lane `k`: the triangle picked by area
+/// and, as [`sample_triangle_light`] decides, either its corners and the uniforms that place the
+/// point by area (the kernel places it and takes the normal) or the point sampled by solid angle
+/// with its normal and density per sr (a given point, as a sphere light's). `false` when the
+/// solid-angle sampler returns no point (as the scalar code's `None`).
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn push_triangle_point(
+    lanes: &mut LaneInputs,
+    k: usize,
+    scene: &Scene,
+    strategy: &Strategy,
+    light: u32,
+    pick: f32,
+    s: &SurfaceHit,
+    u: &LightSampleUniforms,
+) -> bool {
+    let (triangle, tri_pmf) = scene.lights.sample_triangle_with_pmf(light, u.triangle);
+    let corners = scene.mesh.corners(triangle as usize);
+    let o = offset_ray_origin_with_error(s.p, s.p_error, s.ng);
+    match sample_triangle_light(strategy, corners, o, pick, tri_pmf, u.point) {
+        TriangleLightSample::Area => {
+            for (c, q) in lanes.q.iter_mut().zip(corners) {
+                put(c, k, q);
+            }
+            (lanes.uv[0][k], lanes.uv[1][k]) = (u.point.x, u.point.y);
+            lanes.given[k] = false;
+            true
+        }
+        TriangleLightSample::SolidAngle(Some(g)) => {
+            put(&mut lanes.l, k, g.p);
+            put(&mut lanes.m, k, g.n);
+            lanes.pdf[k] = g.pdf;
+            lanes.given[k] = true;
+            true
+        }
+        TriangleLightSample::SolidAngle(None) => false,
+    }
 }
 
 /// Values the lanes of `inputs` (vertices of `bsdf`; with given sphere-light points if

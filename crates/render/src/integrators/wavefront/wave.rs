@@ -74,8 +74,8 @@ impl Wave {
         self.triangles.begin(scene);
         self.bucketed = scene.materials.kinds_present().len() > 1;
         self.use_lanes = LightLanes::fit(scene);
-        self.lanes.light.begin(scene);
-        self.lanes.rough_light.begin(scene);
+        self.lanes.light.begin(scene, strategy);
+        self.lanes.rough_light.begin(scene, strategy);
         self.lanes.continue_in_lanes = strategy.direction != DirectionSampling::Uniform;
         let first = slots.start;
         let mut pending = slots;
