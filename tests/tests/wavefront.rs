@@ -2,7 +2,8 @@
 //! wave of paths, with the same random numbers drawn for the same decisions, the same
 //! floating-point operations in the same order, and the film filled in the same (pixel, sample)
 //! order. So it must give a **bit-identical** film (sums, sums of squares, counts, rejections)
-//! for every strategy: every direction × direct × light_select × rr combination, both pixel
+//! for every strategy: every direction × direct × light_select × rr combination (triangle
+//! lights by solid angle where it pays, and by area alone), both pixel
 //! filters, depths from 0 (nothing traced) through 1 (emitters only) and 2 (direct light) to
 //! full, roulette from the first bounce, a continued render (`first_sample` > 0), and image
 //! sizes that are not multiples of the 16-pixel tile, on `cornell-box` (diffuse, one light)
@@ -18,7 +19,9 @@
 use radiant_render::IntegratorKind;
 use radiant_render::film::Film;
 use radiant_render::render::{RenderSettings, render};
-use radiant_render::strategy::{Fault, PixelFilter, Reconstruction, RouletteChoice, Strategy};
+use radiant_render::strategy::{
+    DirectLighting, Fault, LightMeasure, PixelFilter, Reconstruction, RouletteChoice, Strategy,
+};
 use radiant_scene::{Scene, load_scene};
 use radiant_tests::strategies::{ALL_DIRECT, combinations};
 use std::path::Path;
@@ -65,6 +68,15 @@ fn strategies(scene: &Scene) -> Vec<Strategy> {
         rr_start_depth: 1,
         ..base
     });
+    // Triangle lights by area alone (the combinations above sample them by solid angle where
+    // it pays, the default): the lanes' own point placement instead of given points.
+    for direct in [DirectLighting::Light, DirectLighting::MisPower] {
+        out.push(Strategy {
+            direct,
+            light_measure: LightMeasure::Area,
+            ..base
+        });
+    }
     out
 }
 
@@ -83,8 +95,9 @@ fn mismatches(scene: &Scene, spp: u32) -> Vec<String> {
         let reference = film(scene, IntegratorKind::Loop, &settings);
         if film(scene, IntegratorKind::Wavefront, &settings) != reference {
             out.push(format!(
-                "{} depth {} {:?} {:?}",
+                "{} {:?} depth {} {:?} {:?}",
                 strategy.label(),
+                strategy.light_measure,
                 strategy.max_depth,
                 strategy.pixel_filter,
                 strategy.reconstruction

@@ -5,8 +5,7 @@ use clap::builder::{PossibleValuesParser, TypedValueParser};
 use clap::{Args, ValueEnum};
 use radiant_render::output::exr::RenderMetadata;
 use radiant_render::strategy::{
-    DirectLighting, DirectionSampling, LightMeasure, LightSelection, Reconstruction,
-    RouletteChoice,
+    DirectLighting, DirectionSampling, LightMeasure, LightSelection, Reconstruction, RouletteChoice,
 };
 use radiant_render::{IntegratorKind, Strategy};
 use std::path::Path;

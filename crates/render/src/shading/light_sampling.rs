@@ -65,6 +65,9 @@ pub struct LightSample {
     pub n: Vec3,
     /// f · cos θi · Le · w / p_light: the contribution if the segment is unoccluded.
     pub contribution: Vec3,
+    /// p_light: the density of the sample's direction per steradian at the offset origin,
+    /// pick probabilities included (what [`emission_weight`] takes for the same direction).
+    pub pdf: f32,
 }
 
 /// Whether next-event estimation runs at `s` under `strategy`.
@@ -295,9 +298,12 @@ fn value_light_sample(
         None => 1.0,
     };
     let contribution = f * le * (cos * w / pdf_light);
-    contribution
-        .is_finite()
-        .then_some(LightSample { p, n, contribution })
+    contribution.is_finite().then_some(LightSample {
+        p,
+        n,
+        contribution,
+        pdf: pdf_light,
+    })
 }
 
 /// The light(s) NEE samples at a vertex: one picked light with its pmf, or every light.
