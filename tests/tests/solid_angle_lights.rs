@@ -198,7 +198,7 @@ fn direction_chi2(
     let s = hit_from(&scene, Vec3::new(0.9, 0.1, 0.9), -Vec3::Y);
     let o = origin(&s);
     let st = strategy(DirectLighting::Light, measure);
-    let mut triangle_u = IndependentSampler::new(0, 0, 0x7472_69);
+    let mut triangle_u = IndependentSampler::new(0, 0, 0x0074_7269);
     ChiSquareTest::new(SphereDomain).with_samples(400_000).run(
         |point: Vec2| {
             let u = LightSampleUniforms {

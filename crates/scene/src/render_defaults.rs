@@ -21,7 +21,7 @@ pub enum DirectionSampling {
 pub enum DirectLighting {
     /// Only by hitting emitters with sampled directions.
     None,
-    /// Only by sampling points on lights (area sampling).
+    /// Only by sampling points on lights (in the measure of [`LightMeasure`]).
     Light,
     /// Both, combined by the balance heuristic.
     #[default]

@@ -162,7 +162,7 @@ pub struct SolidAngleSample {
     /// The triangle's unit front normal ([`triangle_normal`]).
     pub n: Vec3,
     /// Density of the direction per steradian at the origin: pick·(A_t/A)/Ω
-    /// ([`solid_angle_pdf`]).
+    /// (`solid_angle_pdf`).
     pub pdf: f32,
 }
 
