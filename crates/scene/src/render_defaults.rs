@@ -21,7 +21,7 @@ pub enum DirectionSampling {
 pub enum DirectLighting {
     /// Only by hitting emitters with sampled directions.
     None,
-    /// Only by sampling points on lights (area sampling).
+    /// Only by sampling points on lights (in the measure of [`LightMeasure`]).
     Light,
     /// Both, combined by the balance heuristic.
     #[default]
@@ -41,6 +41,21 @@ pub enum LightSelection {
     Power,
     /// Every light, one shadow ray each.
     All,
+}
+
+/// The measure in which next-event estimation samples the point on a triangle light's picked
+/// triangle (the triangle itself is picked by area within its light either way).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum LightMeasure {
+    /// Uniform by area on the triangle: density 1/A_t per unit area, d²/(A_t·|cosθ_light|) per
+    /// steradian at the shading point.
+    Area,
+    /// Uniform in the solid angle Ω the triangle subtends at the shading point (Arvo 1995,
+    /// density 1/Ω per steradian) where that pays by pbrt-v4's rule (Ω within
+    /// [3·10⁻⁴, 6.22] sr, `radiant_sampling::warp::prefers_solid_angle`), by area elsewhere.
+    #[default]
+    SolidAngle,
 }
 
 /// Which Russian-roulette policy ends paths.
@@ -112,6 +127,8 @@ pub struct RenderDefaults {
     pub direct: Option<DirectLighting>,
     /// Light selection.
     pub light_select: Option<LightSelection>,
+    /// The measure triangle lights' points are sampled in.
+    pub light_measure: Option<LightMeasure>,
     /// Russian roulette.
     pub rr: Option<RouletteChoice>,
     /// First depth at which throughput roulette applies.
