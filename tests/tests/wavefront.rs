@@ -68,12 +68,12 @@ fn strategies(scene: &Scene) -> Vec<Strategy> {
         rr_start_depth: 1,
         ..base
     });
-    // Triangle lights by area alone (the combinations above sample them by solid angle where
-    // it pays, the default): the lanes' own point placement instead of given points.
+    // Triangle lights by solid angle where it pays (the combinations above sample them by area,
+    // the default): given points in the lanes instead of their own point placement.
     for direct in [DirectLighting::Light, DirectLighting::MisPower] {
         out.push(Strategy {
             direct,
-            light_measure: LightMeasure::Area,
+            light_measure: LightMeasure::SolidAngle,
             ..base
         });
     }

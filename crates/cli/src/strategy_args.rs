@@ -148,11 +148,11 @@ impl StrategyArgs {
         } else {
             ReconstructionArg::Splat
         };
-        // ... and `light_measure=Area` only for area sampling of triangle lights.
-        let light_measure = if rest.contains(&"light_measure=Area") {
-            Measure::Area
-        } else {
+        // ... and `light_measure=SolidAngle` only for solid-angle sampling of triangle lights.
+        let light_measure = if rest.contains(&"light_measure=SolidAngle") {
             Measure::SolidAngle
+        } else {
+            Measure::Area
         };
         let [direction, direct, select, rr] = words.as_slice() else {
             return Err(unreadable());
@@ -267,8 +267,9 @@ fn parse_value<T: ValueEnum>(word: &str) -> Option<T> {
 /// Every choice of the strategy as text, e.g.
 /// `bsdf+mis_balance+power+reflectance;max_depth=64;rr_start_depth=5;pixel_filter=Box`, with
 /// `;reconstruction=Importance` appended when the film filter is not the pixel filter itself
-/// (filter importance sampling of a tent) and `;light_measure=Area` when triangle lights are
-/// sampled by area alone: two renders may be resumed or merged only if these agree.
+/// (filter importance sampling of a tent) and `;light_measure=SolidAngle` when triangle lights
+/// are sampled by solid angle where it pays: two renders may be resumed or merged only if these
+/// agree.
 pub fn strategy_text(s: &Strategy) -> String {
     let mut text = format!(
         "{};max_depth={};rr_start_depth={};pixel_filter={:?}",
@@ -280,8 +281,8 @@ pub fn strategy_text(s: &Strategy) -> String {
     if s.film_filter() != s.pixel_filter {
         text.push_str(";reconstruction=Importance");
     }
-    if s.light_measure == LightMeasure::Area {
-        text.push_str(";light_measure=Area");
+    if s.light_measure == LightMeasure::SolidAngle {
+        text.push_str(";light_measure=SolidAngle");
     }
     text
 }
@@ -297,7 +298,7 @@ mod tests {
         assert_eq!(a.label(), b.label());
         assert_ne!(strategy_text(&a), strategy_text(&b));
         let c = Strategy {
-            light_measure: LightMeasure::Area,
+            light_measure: LightMeasure::SolidAngle,
             ..a
         };
         assert_eq!(a.label(), c.label());

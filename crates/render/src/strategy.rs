@@ -42,15 +42,15 @@ pub struct Strategy {
 }
 
 impl Default for Strategy {
-    /// BSDF sampling, MIS with the balance heuristic, lights by power, triangle lights by solid
-    /// angle where it pays, reflectance roulette;
+    /// BSDF sampling, MIS with the balance heuristic, lights by power, triangle lights by area,
+    /// reflectance roulette;
     /// Mitsuba's rr_depth 5 and a max depth of 64 segments.
     fn default() -> Self {
         Self {
             direction: DirectionSampling::Bsdf,
             direct: DirectLighting::MisBalance,
             light_select: LightSelection::Power,
-            light_measure: LightMeasure::SolidAngle,
+            light_measure: LightMeasure::Area,
             rr: RouletteChoice::Reflectance,
             rr_start_depth: 5,
             max_depth: 64,
