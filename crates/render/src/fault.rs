@@ -34,6 +34,10 @@ pub enum Fault {
     /// probability as uniform (1/n) while NEE picks by `light_select`: two selection modes
     /// mixed up, whose weights no longer sum to 1 unless the picks are uniform.
     UniformPickPmfInMis,
+    /// A guided continuation draws its direction from the one-sample mixture of guide and
+    /// BSDF but divides by the guide's density alone (in the weight and in the MIS pdf it
+    /// carries), as if the guide had always been chosen.
+    GuidePdfOnly,
 }
 
 /// The pick probability a next-event light sample's density carries: `pick_pmf`, the
@@ -59,7 +63,7 @@ pub(crate) fn emission_pick_pmf(lights: &LightTable, strategy: &Strategy, light:
         Fault::UniformPickPmfInMis => {
             return lights.selection_pmf(crate::strategy::LightSelection::Uniform, light);
         }
-        Fault::None | Fault::OmitLobeSelection => {}
+        Fault::None | Fault::OmitLobeSelection | Fault::GuidePdfOnly => {}
     }
     lights.selection_pmf(strategy.light_select, light)
 }
@@ -89,4 +93,16 @@ fn omit_lobe_selection(s: &SurfaceHit, mut bs: BsdfSample) -> BsdfSample {
         bs.pdf = p;
     }
     bs
+}
+
+/// The density a guided continuation divides by: `p_mixture`, the one-sample mixture's
+/// (`p_guide`, the guide's alone, under `Fault::GuidePdfOnly`).
+#[inline(always)]
+#[cfg_attr(not(feature = "fault-injection"), allow(unused_variables))]
+pub(crate) fn guided_pdf(strategy: &Strategy, p_guide: f32, p_mixture: f32) -> f32 {
+    #[cfg(feature = "fault-injection")]
+    if strategy.fault == Fault::GuidePdfOnly {
+        return p_guide;
+    }
+    p_mixture
 }

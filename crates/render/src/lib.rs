@@ -7,8 +7,9 @@
 //!   the film in an order independent of threads and passes;
 //! - [`output`]: atomic writes, linear f32 EXR with render metadata (for resume and merge),
 //!   8-bit sRGB PNG;
-//! - [`guiding`]: the SD-tree of path guiding (Müller et al. 2017), not yet used by the
-//!   integrators;
+//! - [`guiding`]: the SD-tree of path guiding (Müller et al. 2017) and what a path records
+//!   into it; [`training`]: its doubling training iterations before a guided render (loop
+//!   integrator; the guide mixture is [`shading::guided`]);
 //! - [`compare`]: RMSE, relMSE, mean absolute error, and a Šidák-corrected per-pixel z-test.
 //!
 //! - [`strategy`]: the sampling choices of a run (with the feature `fault-injection`, also the
@@ -35,6 +36,7 @@ pub mod settings;
 pub mod shading;
 pub mod splat;
 pub mod strategy;
+pub mod training;
 
 pub use integrators::IntegratorKind;
 pub use render::{RenderSettings, render};

@@ -13,7 +13,9 @@
 
 use crate::control::RenderControl;
 use crate::film::{Film, FilmError};
-use crate::render::{RenderError, RenderSettings, add_samples};
+use crate::guiding::GuidingConfig;
+use crate::render::{RenderError, RenderSettings, add_samples_guided, guiding_active};
+use crate::training::{TrainedGuide, training_passes};
 use radiant_scene::Scene;
 
 /// A render of one scene and settings that grows pass by pass (see the module docs).
@@ -26,6 +28,8 @@ pub struct ProgressiveRender<'s> {
     film: Film,
     /// Samples per pixel taken: sample indices `0 .. spp_done`.
     spp_done: u32,
+    /// With guiding on ([`guiding_active`]): the tree guiding the passes, once training began.
+    guide: Option<TrainedGuide>,
 }
 
 impl<'s> ProgressiveRender<'s> {
@@ -39,7 +43,57 @@ impl<'s> ProgressiveRender<'s> {
             pool,
             film: Film::new(width, height),
             spp_done: 0,
+            guide: None,
         })
+    }
+
+    /// The guide, once training began (guiding on only).
+    pub fn guide(&self) -> Option<&TrainedGuide> {
+        self.guide.as_ref()
+    }
+
+    /// With guiding on, one training iteration of `spp` spp ([`TrainedGuide::iterate`]), the
+    /// untrained tree of `config` made first if there is none yet (`config` is then unused).
+    /// `Ok(false)` when guiding is off, training was cancelled, or the node cap stopped it
+    /// (see [`TrainedGuide::stopped`]). Call before the first pass: passes already in the film
+    /// were guided by the tree as it was.
+    pub fn train_iteration(
+        &mut self,
+        spp: u32,
+        config: GuidingConfig,
+        control: &RenderControl,
+    ) -> Result<bool, RenderError> {
+        if !guiding_active(&self.settings) {
+            return Ok(false);
+        }
+        let guide = match &mut self.guide {
+            Some(g) => g,
+            None => self
+                .guide
+                .insert(TrainedGuide::untrained(self.scene, config).map_err(RenderError::Guiding)?),
+        };
+        if guide.stopped.is_some() {
+            return Ok(false);
+        }
+        guide
+            .iterate(self.scene, &self.settings, spp, &self.pool, Some(control))
+            .map_err(RenderError::Guiding)
+    }
+
+    /// With guiding on, the training iterations of [`training_passes`]`(budget)`, stopping at a
+    /// cancel or the node cap.
+    pub fn train_guide(
+        &mut self,
+        budget: u32,
+        config: GuidingConfig,
+        control: &RenderControl,
+    ) -> Result<(), RenderError> {
+        for spp in training_passes(budget) {
+            if !self.train_iteration(spp, config, control)? {
+                break;
+            }
+        }
+        Ok(())
     }
 
     /// Continue from `film`, a render of the same scene and settings that took sample indices
@@ -80,7 +134,9 @@ impl<'s> ProgressiveRender<'s> {
 
     /// Add `spp` samples per pixel (indices `spp_done .. spp_done + spp`) to the film.
     /// Returns `false`, leaving the render as it was, if `control` was cancelled before every
-    /// tile had started; tiles in flight finish first. Progress goes to `control`.
+    /// tile had started; tiles in flight finish first. Progress goes to `control`. With guiding
+    /// on, the samples are guided by the tree trained so far (the untrained, uniform guide if
+    /// [`Self::train_guide`] was not called).
     pub fn run_pass(&mut self, spp: u32, control: &RenderControl) -> bool {
         let spp = spp.min(u32::MAX - self.spp_done);
         let settings = RenderSettings {
@@ -89,7 +145,21 @@ impl<'s> ProgressiveRender<'s> {
             ..self.settings
         };
         let mut film = self.film.clone();
-        if !add_samples(self.scene, &settings, &self.pool, &mut film, Some(control)) {
+        if guiding_active(&self.settings) && self.guide.is_none() {
+            match TrainedGuide::untrained(self.scene, GuidingConfig::default()) {
+                Ok(g) => self.guide = Some(g),
+                Err(_) => return false,
+            }
+        }
+        let tree = self.guide.as_ref().map(|g| &g.tree);
+        if !add_samples_guided(
+            self.scene,
+            &settings,
+            &self.pool,
+            &mut film,
+            Some(control),
+            tree,
+        ) {
             return false;
         }
         self.film = film;

@@ -4,11 +4,13 @@
 
 use crate::control::{RenderControl, thread_ray_count};
 use crate::film::{Film, tile_grid};
-use crate::integrators::{IntegratorKind, path_loop, recursive_v0, wavefront};
-use crate::pixel_filter::sample_film_position;
+use crate::guiding::path::Guided;
+use crate::guiding::{GuidingConfig, GuidingError, SdTree};
+use crate::integrators::{IntegratorKind, camera_ray, path_loop, recursive_v0, wavefront};
 use crate::shading::triangle_table::TriangleTable;
 use crate::splat::{FilmTile, Splatter};
-use radiant_geometry::Ray;
+use crate::strategy::Guiding;
+use crate::training::TrainedGuide;
 use radiant_sampling::sampler::{IndependentSampler, Sampler};
 use radiant_scene::Scene;
 use rayon::prelude::*;
@@ -29,12 +31,15 @@ pub const BATCH_SAMPLES: usize = 1 << 22;
 pub enum RenderError {
     /// The thread pool could not be created.
     ThreadPool(rayon::ThreadPoolBuildError),
+    /// The guiding tree could not be built or trained.
+    Guiding(GuidingError),
 }
 
 impl std::fmt::Display for RenderError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
             Self::ThreadPool(e) => write!(f, "cannot start the render threads: {e}"),
+            Self::Guiding(e) => write!(f, "path guiding: {e}"),
         }
     }
 }
@@ -49,13 +54,44 @@ pub(crate) fn thread_pool(threads: usize) -> Result<rayon::ThreadPool, RenderErr
         .map_err(RenderError::ThreadPool)
 }
 
-/// Render `scene` with `settings` into a film of the camera's resolution.
+/// Render `scene` with `settings` into a film of the camera's resolution. With guiding on
+/// ([`guiding_active`]) an SD-tree is first trained with a budget of `settings.spp` spp
+/// ([`crate::training`]); the film holds only the `spp` guided samples after it.
 pub fn render(scene: &Scene, settings: &RenderSettings) -> Result<Film, RenderError> {
+    Ok(render_guided(scene, settings, settings.spp, GuidingConfig::default())?.0)
+}
+
+/// [`render`] with a guiding training budget of `training_spp` spp and tree configuration
+/// `config`; also returns the trained guide (`None` when guiding is off).
+pub fn render_guided(
+    scene: &Scene,
+    settings: &RenderSettings,
+    training_spp: u32,
+    config: GuidingConfig,
+) -> Result<(Film, Option<TrainedGuide>), RenderError> {
     let [width, height] = scene.camera.resolution;
     let pool = thread_pool(settings.threads)?;
     let mut film = Film::new(width, height);
-    add_samples(scene, settings, &pool, &mut film, None);
-    Ok(film)
+    let guide = if guiding_active(settings) {
+        let mut guide = TrainedGuide::untrained(scene, config).map_err(RenderError::Guiding)?;
+        guide
+            .train(scene, settings, training_spp, &pool, None)
+            .map_err(RenderError::Guiding)?;
+        Some(guide)
+    } else {
+        None
+    };
+    let tree = guide.as_ref().map(|g| &g.tree);
+    add_samples_guided(scene, settings, &pool, &mut film, None, tree);
+    Ok((film, guide))
+}
+
+/// Whether `settings` render guided: [`Guiding::SdTree`] with the loop or the wavefront
+/// integrator (which then renders by the loop: guiding is the loop's alone). The recursive v0
+/// estimator ignores guiding (its strategy records it off).
+pub fn guiding_active(settings: &RenderSettings) -> bool {
+    settings.strategy.guiding == Guiding::SdTree
+        && settings.integrator != IntegratorKind::RecursiveV0
 }
 
 /// Adds samples `first_sample .. first_sample + spp` of every pixel to `film` (of the camera's
@@ -69,6 +105,18 @@ pub fn add_samples(
     pool: &rayon::ThreadPool,
     film: &mut Film,
     control: Option<&RenderControl>,
+) -> bool {
+    add_samples_guided(scene, settings, pool, film, control, None)
+}
+
+/// [`add_samples`], guided by `tree` when given ([`add_tile_samples_guided`]).
+pub fn add_samples_guided(
+    scene: &Scene,
+    settings: &RenderSettings,
+    pool: &rayon::ThreadPool,
+    film: &mut Film,
+    control: Option<&RenderControl>,
+    tree: Option<&SdTree>,
 ) -> bool {
     let [width, height] = scene.camera.resolution;
     let tiles = tile_grid(width, height, TILE_SIZE);
@@ -96,7 +144,7 @@ pub fn add_samples(
                     }
                     let mut tile = FilmTile::new(bounds, first, spp);
                     let before = thread_ray_count();
-                    add_tile_samples(scene, &batch_settings, &mut tile);
+                    add_tile_samples_guided(scene, &batch_settings, tree, &mut tile);
                     if let Some(c) = control {
                         let rays = thread_ray_count().wrapping_sub(before);
                         c.add_tile(bounds.pixel_count() as u64 * u64::from(spp), rays);
@@ -121,7 +169,21 @@ pub fn add_samples(
 /// it (`callgrind --toggle-collect`, `docs/benchmarks.md`).
 #[inline(never)]
 pub fn add_tile_samples(scene: &Scene, settings: &RenderSettings, tile: &mut FilmTile) {
-    if settings.integrator == IntegratorKind::Wavefront {
+    add_tile_samples_guided(scene, settings, None, tile)
+}
+
+/// [`add_tile_samples`], guided by `tree` when given: then every integrator but recursive v0
+/// renders by the loop ([`path_loop::radiance_guided`]), the wavefront included (it has no
+/// guided form; [`guiding_active`]).
+#[inline(never)]
+pub fn add_tile_samples_guided(
+    scene: &Scene,
+    settings: &RenderSettings,
+    tree: Option<&SdTree>,
+    tile: &mut FilmTile,
+) {
+    let guided = tree.filter(|_| settings.integrator != IntegratorKind::RecursiveV0);
+    if settings.integrator == IntegratorKind::Wavefront && guided.is_none() {
         return wavefront::add_tile_samples(scene, settings, tile);
     }
     let bounds = tile.bounds();
@@ -132,7 +194,24 @@ pub fn add_tile_samples(scene: &Scene, settings: &RenderSettings, tile: &mut Fil
                 let pixel = y as u64 * width as u64 + x as u64;
                 for s in settings.first_sample..settings.first_sample + settings.spp {
                     let mut sampler = IndependentSampler::new(pixel, s as u64, settings.seed);
-                    let radiance = sample_pixel_in(scene, settings, x, y, &mut sampler, triangles);
+                    let radiance = match guided {
+                        None => sample_pixel_in(scene, settings, x, y, &mut sampler, triangles),
+                        Some(tree) => {
+                            let ray = camera_ray(scene, &settings.strategy, x, y, &mut sampler);
+                            let mut guidance = Guided {
+                                tree,
+                                recorder: None,
+                            };
+                            path_loop::radiance_guided(
+                                scene,
+                                &settings.strategy,
+                                ray,
+                                &mut sampler,
+                                triangles,
+                                &mut guidance,
+                            )
+                        }
+                    };
                     tile.add_sample(x, y, radiance);
                 }
             }
@@ -170,9 +249,7 @@ pub fn sample_pixel_in(
     sampler: &mut impl Sampler,
     triangles: &mut TriangleTable,
 ) -> glam::Vec3 {
-    let film_position =
-        sample_film_position(settings.strategy.placement(), x, y, sampler.next_2d());
-    let ray = Ray::new(scene.camera.position, scene.camera.direction(film_position));
+    let ray = camera_ray(scene, &settings.strategy, x, y, sampler);
     match settings.integrator {
         IntegratorKind::Loop | IntegratorKind::Wavefront => {
             path_loop::radiance_in(scene, &settings.strategy, ray, sampler, triangles)

@@ -7,7 +7,7 @@ use radiant_sampling::roulette::RoulettePolicy;
 use radiant_scene::RenderDefaults;
 use radiant_scene::render_defaults as scene_file;
 pub use radiant_scene::render_defaults::{
-    DirectLighting, DirectionSampling, LightSelection, RouletteChoice,
+    DirectLighting, DirectionSampling, Guiding, LightSelection, RouletteChoice,
 };
 
 /// How paths are sampled. Every combination is an unbiased estimator of the same image.
@@ -32,6 +32,10 @@ pub struct Strategy {
     pub pixel_filter: PixelFilter,
     /// How the film reconstructs pixels with it: splatting or filter importance sampling.
     pub reconstruction: Reconstruction,
+    /// Path guiding: with [`Guiding::SdTree`] a render first trains an SD-tree
+    /// ([`crate::guiding`]) and the loop integrator samples directions from its mixture with
+    /// `direction` ([`crate::shading::guided`]).
+    pub guiding: Guiding,
     /// A deliberate fault, for negative-control tests only; `Fault::None` otherwise. Only with
     /// the feature `fault-injection` (the test package's): shipped builds have no faults.
     #[cfg(feature = "fault-injection")]
@@ -51,6 +55,7 @@ impl Default for Strategy {
             max_depth: 64,
             pixel_filter: PixelFilter::Box,
             reconstruction: Reconstruction::Splat,
+            guiding: Guiding::Off,
             #[cfg(feature = "fault-injection")]
             fault: Fault::None,
         }
@@ -83,6 +88,7 @@ impl Strategy {
                 Some(scene_file::Reconstruction::Splat) => Reconstruction::Splat,
                 Some(scene_file::Reconstruction::Importance) => Reconstruction::Importance,
             },
+            guiding: defaults.guiding.unwrap_or(d.guiding),
             #[cfg(feature = "fault-injection")]
             fault: Fault::None,
         }
@@ -120,10 +126,15 @@ impl Strategy {
         }
     }
 
-    /// A short label such as `bsdf+mis_balance+power+reflectance`, for reports.
+    /// A short label such as `bsdf+mis_balance+power+reflectance`, for reports; `+sd_tree`
+    /// is appended when guiding is on (labels of unguided strategies are unchanged).
     pub fn label(&self) -> String {
+        let guided = match self.guiding {
+            Guiding::Off => String::new(),
+            g => format!("+{}", word(&g)),
+        };
         format!(
-            "{}+{}+{}+{}",
+            "{}+{}+{}+{}{guided}",
             word(&self.direction),
             word(&self.direct),
             word(&self.light_select),

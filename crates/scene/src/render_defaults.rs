@@ -85,6 +85,19 @@ pub enum Reconstruction {
     Importance,
 }
 
+/// Path guiding (Müller, Gross and Novák 2017, "Practical Path Guiding"): off, or an SD-tree
+/// trained in doubling iterations before the image's samples.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Guiding {
+    /// No guiding: directions from the direction strategy alone.
+    #[default]
+    Off,
+    /// Directions from the one-sample mixture of the trained SD-tree's quadtree and the
+    /// direction strategy, half each.
+    SdTree,
+}
+
 /// The widest filter support accepted (pixels), the renderer's `MAX_FILTER_RADIUS`.
 pub const MAX_FILTER_RADIUS: f32 = 16.0;
 
@@ -115,6 +128,8 @@ pub struct RenderDefaults {
     pub filter_stddev: Option<f32>,
     /// Splatting (default) or filter importance sampling.
     pub reconstruction: Option<Reconstruction>,
+    /// Path guiding (`"off"` or `"sd-tree"`).
+    pub guiding: Option<Guiding>,
 }
 
 impl RenderDefaults {
@@ -168,5 +183,20 @@ mod tests {
             assert!(message.contains("positive"), "{text}: {message}");
         }
         assert!(toml::from_str::<RenderDefaults>("reconstruction = \"blur\"").is_err());
+    }
+}
+
+#[cfg(test)]
+mod guiding_tests {
+    use super::*;
+
+    #[test]
+    fn the_guiding_key_takes_off_or_sd_tree() {
+        let on: RenderDefaults = toml::from_str("guiding = \"sd-tree\"").unwrap();
+        assert_eq!(on.guiding, Some(Guiding::SdTree));
+        let off: RenderDefaults = toml::from_str("guiding = \"off\"").unwrap();
+        assert_eq!(off.guiding, Some(Guiding::Off));
+        assert_eq!(RenderDefaults::default().guiding, None);
+        assert!(toml::from_str::<RenderDefaults>("guiding = \"sd_tree\"").is_err());
     }
 }

@@ -7,12 +7,17 @@
 //!   caps);
 //! - [`records`]: a thread's or tile's flux records for one iteration, merged exactly;
 //! - [`sd_tree`]: the tree, its lookup and sampling, and the end-of-iteration training;
-//! - [`error`]: why the tree refuses a configuration, records or a refinement.
+//! - [`error`]: why the tree refuses a configuration, records or a refinement;
+//! - [`path`]: what the loop integrator asks of guiding along a path, and the per-vertex
+//!   incident-radiance records of training.
 //!
-//! This first slice is the data structure only; the integrators do not use it yet.
+//! The doubling training iterations before a guided render are [`crate::training`].
+//!
+//! The integrators' side (the guide mixture and its MIS) is [`crate::shading::guided`].
 
 pub mod config;
 pub mod error;
+pub mod path;
 pub mod records;
 pub mod sd_tree;
 

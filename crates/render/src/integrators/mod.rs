@@ -1,6 +1,12 @@
 //! The estimators. Each maps one camera ray and a sampler to a radiance sample, and all are
 //! unbiased for the same image under every [`Strategy`](crate::Strategy).
 
+use crate::pixel_filter::sample_film_position;
+use crate::strategy::Strategy;
+use radiant_geometry::Ray;
+use radiant_sampling::sampler::Sampler;
+use radiant_scene::Scene;
+
 pub mod path_loop;
 pub mod recursive_v0;
 pub mod wavefront;
@@ -30,4 +36,18 @@ impl IntegratorKind {
             Self::Wavefront => "wavefront",
         }
     }
+}
+
+/// The camera ray of one sample of pixel (x, y): the film position placed by `strategy`'s
+/// reconstruction from the sampler's first two uniforms.
+#[inline]
+pub fn camera_ray(
+    scene: &Scene,
+    strategy: &Strategy,
+    x: u32,
+    y: u32,
+    sampler: &mut impl Sampler,
+) -> Ray {
+    let film_position = sample_film_position(strategy.placement(), x, y, sampler.next_2d());
+    Ray::new(scene.camera.position, scene.camera.direction(film_position))
 }

@@ -5,11 +5,17 @@
 //! emission it finds is weighted by MIS (the direct term only), and the light technique's sample
 //! at each vertex carries the complementary weight.
 //!
+//! With guiding ([`radiance_guided`]) the continuation at a vertex without a delta lobe samples
+//! the one-sample mixture of the SD-tree's guide and the direction strategy, and that mixture's
+//! density is the BSDF-side density of both MIS weights ([`crate::shading::guided`]).
+//!
 //! Surfaces are built through the worker's [`TriangleTable`] ([`with_triangles`]), the memo of
 //! per-triangle facts the wavefront integrator uses too.
 
-use crate::shading::continuation::continue_path;
-use crate::shading::light_sampling::{emission_weight, estimate_direct};
+use crate::guiding::path::{Guidance, NoGuidance};
+use crate::shading::continuation::{continue_path, continue_path_guided};
+use crate::shading::guided::is_guided;
+use crate::shading::light_sampling::{emission_weight, estimate_direct_guided};
 use crate::shading::sphere_surface::sphere_surface_hit;
 use crate::shading::surface::emitted;
 use crate::shading::triangle_table::TriangleTable;
@@ -50,7 +56,40 @@ pub fn radiance_in(
     sampler: &mut impl Sampler,
     triangles: &mut TriangleTable,
 ) -> Vec3 {
-    trace_path(scene, strategy, ray, sampler, triangles, &mut |_, _| {})
+    trace_path(
+        scene,
+        strategy,
+        ray,
+        sampler,
+        triangles,
+        &mut NoGuidance,
+        &mut |_, _| {},
+    )
+}
+
+/// [`radiance_in`] guided by `guidance` ([`crate::guiding::path`]): at a guided vertex
+/// ([`crate::shading::guided::is_guided`]) with a quadtree from it, the continuation samples
+/// the guide mixture and next-event estimation weights by the mixture density; while training,
+/// `guidance` is told every contribution and vertex. With [`NoGuidance`] this is
+/// [`radiance_in`], the same bits.
+#[inline]
+pub fn radiance_guided<'t>(
+    scene: &Scene,
+    strategy: &Strategy,
+    ray: Ray,
+    sampler: &mut impl Sampler,
+    triangles: &mut TriangleTable,
+    guidance: &mut impl Guidance<'t>,
+) -> Vec3 {
+    trace_path(
+        scene,
+        strategy,
+        ray,
+        sampler,
+        triangles,
+        guidance,
+        &mut |_, _| {},
+    )
 }
 
 /// [`radiance`], calling `observe(depth, β)` with the throughput of every path that survives a
@@ -63,18 +102,27 @@ pub fn radiance_observed(
     observe: &mut impl FnMut(u32, Vec3),
 ) -> Vec3 {
     let mut triangles = TriangleTable::default();
-    trace_path(scene, strategy, ray, sampler, &mut triangles, observe)
+    trace_path(
+        scene,
+        strategy,
+        ray,
+        sampler,
+        &mut triangles,
+        &mut NoGuidance,
+        observe,
+    )
 }
 
 /// The path of camera ray `ray`, its surfaces built through `triangles`; `observe` as in
-/// [`radiance_observed`].
+/// [`radiance_observed`], `guidance` as in [`radiance_guided`].
 #[inline]
-fn trace_path(
+fn trace_path<'t>(
     scene: &Scene,
     strategy: &Strategy,
     mut ray: Ray,
     sampler: &mut impl Sampler,
     triangles: &mut TriangleTable,
+    guidance: &mut impl Guidance<'t>,
     observe: &mut impl FnMut(u32, Vec3),
 ) -> Vec3 {
     let policy = strategy.roulette();
@@ -89,6 +137,7 @@ fn trace_path(
         let Some(hit) = scene.bvh.intersect(&ray) else {
             if let Some(background) = scene.background {
                 l += beta * background;
+                guidance.add(beta * background);
             }
             break;
         };
@@ -101,19 +150,33 @@ fn trace_path(
             if le != Vec3::ZERO {
                 let w = emission_weight(scene, strategy, light, prev_pdf, prev_delta, prev_p, &s);
                 l += beta * le * w;
+                guidance.add(beta * le * w);
             }
         }
         if depth == strategy.max_depth || !s.reflects {
             break;
         }
-        l += beta * estimate_direct(scene, strategy, &s, sampler);
-        let Some(next) = continue_path(scene, strategy, policy, &s, beta, depth, sampler) else {
+        let guide = if is_guided(s.material) {
+            guidance.guide_at(s.p)
+        } else {
+            None
+        };
+        let direct = beta * estimate_direct_guided(scene, strategy, &s, guide, sampler);
+        l += direct;
+        guidance.add(direct);
+        let next = match guide {
+            None => continue_path(scene, strategy, policy, &s, beta, depth, sampler),
+            Some(q) => continue_path_guided(scene, strategy, policy, &s, q, beta, depth, sampler),
+        };
+        let Some(next) = next else {
             break;
         };
         beta = next.beta;
+        guidance.leave(s.p, next.ray.direction, next.pdf, next.is_delta, beta);
         observe(depth, beta);
         (prev_pdf, prev_delta, prev_p) = (next.pdf, next.is_delta, next.ray.origin);
         ray = next.ray;
     }
+    guidance.end_path();
     l
 }

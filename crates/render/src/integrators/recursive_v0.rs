@@ -18,12 +18,13 @@ use radiant_sampling::sampler::Sampler;
 use radiant_scene::Scene;
 
 /// The strategy this estimator runs when asked for `strategy`: uniform hemisphere directions and
-/// no direct-light estimate (so light selection is unused); roulette, depth and pixel filter
+/// no direct-light estimate (so light selection is unused), no guiding; roulette, depth and pixel filter
 /// as given. Outputs record this, not what was asked for.
 pub fn strategy_run(strategy: &Strategy) -> Strategy {
     Strategy {
         direction: DirectionSampling::Uniform,
         direct: DirectLighting::None,
+        guiding: crate::strategy::Guiding::Off,
         ..*strategy
     }
 }

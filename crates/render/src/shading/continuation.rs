@@ -4,13 +4,16 @@
 
 use super::bsdf_dispatch;
 use super::direction::sample_direction;
+use super::guided;
 use super::surface::SurfaceHit;
 use crate::strategy::Strategy;
 use glam::Vec3;
 use radiant_geometry::{Ray, offset_ray_origin_with_error};
+use radiant_sampling::guiding::Quadtree;
 use radiant_sampling::roulette::{RouletteInput, RoulettePolicy, survives};
 use radiant_sampling::sampler::Sampler;
 use radiant_scene::Scene;
+use radiant_scene::bsdf::BsdfSample;
 
 /// A path that goes on from a vertex.
 #[derive(Clone, Copy, Debug)]
@@ -48,6 +51,52 @@ pub fn continue_path(
         u,
     )?;
     let bs = crate::fault::direction_sample(strategy, s, bs);
+    continue_with(scene, policy, s, beta, depth, sampler, bs)
+}
+
+/// [`continue_path`] at a guided vertex ([`guided::is_guided`]): the direction from the
+/// mixture of `guide` and the direction strategy ([`guided::sample_guided`]), from one uniform
+/// for the choice, two for the direction, then one for roulette. The continuation's `pdf` is
+/// the mixture density, the BSDF-side density of the emission MIS weight at the next hit.
+#[allow(clippy::too_many_arguments)]
+#[inline]
+pub fn continue_path_guided(
+    scene: &Scene,
+    strategy: &Strategy,
+    policy: RoulettePolicy,
+    s: &SurfaceHit,
+    guide: &Quadtree,
+    beta: Vec3,
+    depth: u32,
+    sampler: &mut impl Sampler,
+) -> Option<Continuation> {
+    let u_choice = sampler.next_1d();
+    let u = sampler.next_2d();
+    let bs = guided::sample_guided(
+        strategy,
+        &scene.materials,
+        s.material,
+        &s.frame,
+        s.wo_local,
+        guide,
+        u_choice,
+        u,
+    )?;
+    continue_with(scene, policy, s, beta, depth, sampler, bs)
+}
+
+/// The rest of a continuation once its direction sample `bs` is drawn: the exit side, β, and
+/// roulette (one uniform). The one tail of [`continue_path`] and [`continue_path_guided`].
+#[inline(always)]
+fn continue_with(
+    scene: &Scene,
+    policy: RoulettePolicy,
+    s: &SurfaceHit,
+    beta: Vec3,
+    depth: u32,
+    sampler: &mut impl Sampler,
+    bs: BsdfSample,
+) -> Option<Continuation> {
     let (wi, n) = exit_side(s, bs.wi)?;
     if bs.weight == Vec3::ZERO {
         return None;

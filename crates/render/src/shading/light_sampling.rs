@@ -9,13 +9,14 @@
 //! alike. With `LightSelection::All` every light is sampled once, so its pick probability is 1.
 
 use super::bsdf_dispatch;
-use super::direction::direction_pdf;
+use super::guided;
 use super::surface::SurfaceHit;
 use crate::strategy::{DirectLighting, LightSelection, Strategy};
 use glam::{Vec2, Vec3};
 use radiant_geometry::{
     Ray, Sphere, assumed_error, offset_ray_origin_with_error, shadow_ray_with_error,
 };
+use radiant_sampling::guiding::Quadtree;
 use radiant_sampling::measure::area_to_solid_angle;
 use radiant_sampling::mis::{Heuristic, weight2};
 use radiant_sampling::sampler::Sampler;
@@ -85,8 +86,23 @@ pub fn sample_light(
     pick_pmf: f64,
     u: &LightSampleUniforms,
 ) -> Option<LightSample> {
+    sample_light_guided(scene, strategy, s, None, light, pick_pmf, u)
+}
+
+/// [`sample_light`] at a vertex guided by `guide` (`None`: unguided): the BSDF-side density of
+/// its MIS weight is then the guide mixture's ([`guided::bsdf_side_pdf`]).
+#[inline(always)]
+fn sample_light_guided(
+    scene: &Scene,
+    strategy: &Strategy,
+    s: &SurfaceHit,
+    guide: Option<&Quadtree>,
+    light: u32,
+    pick_pmf: f64,
+    u: &LightSampleUniforms,
+) -> Option<LightSample> {
     if let Some(sphere) = scene.lights.sphere[light as usize] {
-        return sample_sphere_light_at(scene, strategy, s, light, &sphere, pick_pmf, u);
+        return sample_sphere_light_at(scene, strategy, s, guide, light, &sphere, pick_pmf, u);
     }
     let lp = scene
         .lights
@@ -109,16 +125,18 @@ pub fn sample_light(
     if le == Vec3::ZERO || !(pdf_light > 0.0 && pdf_light.is_finite()) {
         return None;
     }
-    value_light_sample(scene, strategy, s, wi, le, pdf_light, lp.p, lp.n)
+    value_light_sample(scene, strategy, s, guide, wi, le, pdf_light, lp.p, lp.n)
 }
 
 /// [`sample_light`] for a sphere light: a point uniform over the cone the sphere subtends at
 /// `s.p` (by area from inside), its solid-angle density times the pick probability.
+#[allow(clippy::too_many_arguments)]
 #[inline(never)]
 fn sample_sphere_light_at(
     scene: &Scene,
     strategy: &Strategy,
     s: &SurfaceHit,
+    guide: Option<&Quadtree>,
     light: u32,
     sphere: &Sphere,
     pick_pmf: f64,
@@ -141,18 +159,20 @@ fn sample_sphere_light_at(
     if le == Vec3::ZERO || !(pdf_light > 0.0 && pdf_light.is_finite()) {
         return None;
     }
-    value_light_sample(scene, strategy, s, wi, le, pdf_light, sp.p, n)
+    value_light_sample(scene, strategy, s, guide, wi, le, pdf_light, sp.p, n)
 }
 
 /// The value of a light sample in unit direction `wi` from `s` towards the light point `p`
 /// (normal `n`), emitting `le` towards `s`, with density `pdf_light` per sr (pick included):
-/// f·cosθi·Le·w / p_light, `None` below the shading horizon or for a black BSDF.
+/// f·cosθi·Le·w / p_light, `None` below the shading horizon or for a black BSDF. At a vertex
+/// guided by `guide` the MIS weight's BSDF-side density is the guide mixture's.
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
 fn value_light_sample(
     scene: &Scene,
     strategy: &Strategy,
     s: &SurfaceHit,
+    guide: Option<&Quadtree>,
     wi: Vec3,
     le: Vec3,
     pdf_light: f32,
@@ -167,12 +187,14 @@ fn value_light_sample(
     }
     let w = match heuristic(strategy.direct) {
         Some(h) => {
-            let pdf_dir = direction_pdf(
-                strategy.direction,
+            let pdf_dir = guided::bsdf_side_pdf(
+                strategy,
                 &scene.materials,
                 s.material,
                 s.wo_local,
                 wi_local,
+                wi,
+                guide,
             );
             weight2(h, pdf_light, pdf_dir)
         }
@@ -225,13 +247,26 @@ pub fn sample_lights(
     strategy: &Strategy,
     s: &SurfaceHit,
     sampler: &mut impl Sampler,
+    emit: impl FnMut(LightSample),
+) {
+    sample_lights_guided(scene, strategy, s, None, sampler, emit)
+}
+
+/// [`sample_lights`] at a vertex guided by `guide` (`None`: unguided).
+#[inline(always)]
+fn sample_lights_guided(
+    scene: &Scene,
+    strategy: &Strategy,
+    s: &SurfaceHit,
+    guide: Option<&Quadtree>,
+    sampler: &mut impl Sampler,
     mut emit: impl FnMut(LightSample),
 ) {
     if !uses_light_sampling(scene, strategy, s) {
         return;
     }
     let mut one = |light: u32, pmf: f64, u: &LightSampleUniforms| {
-        if let Some(ls) = sample_light(scene, strategy, s, light, pmf, u) {
+        if let Some(ls) = sample_light_guided(scene, strategy, s, guide, light, pmf, u) {
             emit(ls);
         }
     };
@@ -288,8 +323,22 @@ pub fn estimate_direct(
     s: &SurfaceHit,
     sampler: &mut impl Sampler,
 ) -> Vec3 {
+    estimate_direct_guided(scene, strategy, s, None, sampler)
+}
+
+/// [`estimate_direct`] at a vertex guided by `guide` (`None`: unguided, the same bits as
+/// [`estimate_direct`]): each light sample's MIS weight takes the guide mixture as the
+/// BSDF-side density ([`guided::bsdf_side_pdf`]).
+#[inline]
+pub fn estimate_direct_guided(
+    scene: &Scene,
+    strategy: &Strategy,
+    s: &SurfaceHit,
+    guide: Option<&Quadtree>,
+    sampler: &mut impl Sampler,
+) -> Vec3 {
     let mut total = Vec3::ZERO;
-    sample_lights(scene, strategy, s, sampler, |ls| {
+    sample_lights_guided(scene, strategy, s, guide, sampler, |ls| {
         crate::control::count_rays(1);
         if !scene.bvh.occluded(&light_shadow_ray(s, &ls)) {
             total += ls.contribution;
@@ -299,7 +348,8 @@ pub fn estimate_direct(
 }
 
 /// The MIS weight of emission found by a direction-sampled ray: the previous vertex, at
-/// `prev_p`, chose the direction with solid-angle density `prev_pdf` (`prev_delta` if by a
+/// `prev_p`, chose the direction with solid-angle density `prev_pdf` (at a guided vertex the
+/// guide mixture's, [`guided::mixture_pdf`]; `prev_delta` if by a
 /// delta BSDF or from the camera), and the ray hit `light` at `s`. The light technique's
 /// density is the area density converted to solid angle for a triangle light, the cone's (or
 /// the converted area density from inside) for a sphere light, times the pick probability.

@@ -1,9 +1,10 @@
 //! Shading: the local frame at a hit, BSDF dispatch by material kind, direction sampling
-//! strategies, and light sampling (next-event estimation) with MIS.
+//! strategies, guided direction sampling, and light sampling (next-event estimation) with MIS.
 
 pub mod bsdf_dispatch;
 pub mod continuation;
 pub mod direction;
+pub mod guided;
 pub mod hit_material;
 pub mod light_sampling;
 pub mod sphere_surface;
