@@ -20,6 +20,7 @@
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use radiant_render::control::RenderControl;
+use radiant_render::guiding::GuidingConfig;
 use radiant_render::progressive::ProgressiveRender;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
@@ -203,6 +204,55 @@ fn progress_bar(
         bar.set_style(style.progress_chars("=> "));
     }
     bar
+}
+
+/// Trains `render`'s guide (guiding on) before its passes, for `budget`: with a spp budget the
+/// doubling iterations of [`radiant_render::training::training_passes`] (at most as many spp as
+/// the image), with a time budget doubling iterations while the next one, estimated at twice
+/// the last, ends within half the time. Returns the seconds spent.
+pub fn train_guide(
+    render: &mut ProgressiveRender,
+    control: &RenderControl,
+    budget: Budget,
+    config: GuidingConfig,
+) -> Result<f64, String> {
+    let start = Instant::now();
+    match budget {
+        Budget::Spp(spp) => render
+            .train_guide(spp, config, control)
+            .map_err(|e| e.to_string())?,
+        Budget::Seconds(seconds) => {
+            let (mut spp, mut last) = (1u32, None::<f64>);
+            loop {
+                let elapsed = start.elapsed().as_secs_f64();
+                let next = last.map_or(0.0, |s| 2.0 * s);
+                if elapsed + next > seconds / 2.0 {
+                    break;
+                }
+                let iteration = Instant::now();
+                if !render
+                    .train_iteration(spp, config, control)
+                    .map_err(|e| e.to_string())?
+                {
+                    break;
+                }
+                last = Some(iteration.elapsed().as_secs_f64());
+                spp = match spp.checked_mul(2) {
+                    Some(s) => s,
+                    None => break,
+                };
+            }
+        }
+    }
+    Ok(start.elapsed().as_secs_f64())
+}
+
+/// The worker threads `threads` means (0: all cores).
+pub fn thread_count(threads: usize) -> usize {
+    match threads {
+        0 => std::thread::available_parallelism().map_or(1, |n| n.get()),
+        n => n,
+    }
 }
 
 #[cfg(test)]

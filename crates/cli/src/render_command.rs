@@ -9,6 +9,8 @@ use radiant_render::RenderSettings;
 use radiant_render::control::RenderControl;
 use radiant_render::output::exr::{RenderMetadata, read_film_exr};
 use radiant_render::progressive::ProgressiveRender;
+use radiant_render::render::guiding_active;
+use radiant_render::strategy::Guiding;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::time::Duration;
@@ -93,7 +95,14 @@ pub fn run(args: &RenderArgs) -> Result<Finished, String> {
         _ => args.strategy.clone(),
     };
     let strategy = flags.strategy(&scene.render)?;
-    let integrator = flags.integrator();
+    if strategy.guiding != Guiding::Off && args.resume.is_some() {
+        return Err(
+            "--resume with --guiding sd-tree: a guided render cannot be resumed (its SD-tree is \
+             not stored)"
+                .into(),
+        );
+    }
+    let integrator = flags.integrator_for(&strategy);
     let mut metadata = render_metadata(
         &args.scene.path,
         &digest,
@@ -127,13 +136,23 @@ pub fn run(args: &RenderArgs) -> Result<Finished, String> {
             .resume_from(film, *spp)
             .map_err(|e| format!("{}: cannot resume at this resolution: {e}", file.display()))?;
     }
-    let budget = match args.time {
+    let mut budget = match args.time {
         Some(seconds) => Budget::Seconds(seconds),
         None => Budget::Spp(args.spp.or(scene.render.spp).unwrap_or(16)),
     };
 
     let control = RenderControl::new();
     catch_interrupts(&control)?;
+    if guiding_active(&settings) {
+        let seconds = passes::train_guide(&mut render, &control, budget, flags.guiding_config())?;
+        if let Some(guide) = render.guide() {
+            println!("{}", guide.summary(passes::thread_count(args.threads)));
+            println!("guiding training took {seconds:.2} s");
+        }
+        if let Budget::Seconds(total) = budget {
+            budget = Budget::Seconds((total - seconds).max(1e-3));
+        }
+    }
     let show_progress = !args.quiet && std::io::stderr().is_terminal();
     let write = |render: &ProgressiveRender| {
         let meta = RenderMetadata {

@@ -3,9 +3,10 @@
 
 use clap::builder::{PossibleValuesParser, TypedValueParser};
 use clap::{Args, ValueEnum};
+use radiant_render::guiding::GuidingConfig;
 use radiant_render::output::exr::RenderMetadata;
 use radiant_render::strategy::{
-    DirectLighting, DirectionSampling, LightSelection, Reconstruction, RouletteChoice,
+    DirectLighting, DirectionSampling, Guiding, LightSelection, Reconstruction, RouletteChoice,
 };
 use radiant_render::{IntegratorKind, Strategy};
 use std::path::Path;
@@ -56,6 +57,21 @@ pub struct StrategyArgs {
     /// sample; tent and box, a Gaussian is splatted).
     #[arg(long, value_enum)]
     reconstruction: Option<ReconstructionArg>,
+    /// Path guiding: `off` (default) or `sd-tree` (Müller et al. 2017: an SD-tree trained in
+    /// doubling iterations, 1, 2, 4, … spp, up to as many spp as the image, or half the
+    /// `--time`; the image is the samples after training). Runs in the loop integrator.
+    #[arg(long, value_enum)]
+    guiding: Option<GuidingArg>,
+    /// Cap on the guiding tree's nodes (8 bytes each in the tree, 16 in each thread's records;
+    /// default 4194304). Training stops, with a message, at the iteration that would pass it.
+    #[arg(long, value_parser = clap::value_parser!(u64).range(16..))]
+    guiding_max_nodes: Option<u64>,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum GuidingArg {
+    Off,
+    SdTree,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -100,6 +116,31 @@ impl StrategyArgs {
         self.integrator.unwrap_or_default()
     }
 
+    /// The integrator that runs `strategy`: [`Self::integrator`], except that a guided
+    /// strategy runs in the loop (the wavefront has no guided form; a note on stderr says so).
+    pub fn integrator_for(&self, strategy: &Strategy) -> IntegratorKind {
+        let asked = self.integrator();
+        if strategy.guiding != Guiding::Off && asked == IntegratorKind::Wavefront {
+            eprintln!(
+                "radiant: note: --guiding sd-tree runs in the loop integrator (the wavefront \
+                 has no guided form); rendering with --integrator loop"
+            );
+            return IntegratorKind::Loop;
+        }
+        asked
+    }
+
+    /// The guiding tree's configuration: the defaults with `--guiding-max-nodes`.
+    pub fn guiding_config(&self) -> GuidingConfig {
+        let d = GuidingConfig::default();
+        GuidingConfig {
+            max_nodes: self
+                .guiding_max_nodes
+                .map_or(d.max_nodes, |n| usize::try_from(n).unwrap_or(usize::MAX)),
+            ..d
+        }
+    }
+
     /// These flags for a resume of `file`, whose metadata is `stored`: each flag not given takes
     /// the file's value (its integrator, and the choices its strategy text records), so a resume
     /// needs no flag repeated. A flag given that disagrees with the file is refused afterwards
@@ -126,6 +167,14 @@ impl StrategyArgs {
             .split('+')
             .map(|w| w.replace('_', "-"))
             .collect();
+        if words.iter().any(|w| w == "sd-tree") {
+            return Err(format!(
+                "{} is a guided render (strategy {:?}) and cannot be resumed: its SD-tree is not \
+                 stored; render again with more samples instead",
+                file.display(),
+                stored.strategy
+            ));
+        }
         let rest: Vec<&str> = parts.collect();
         let max_depth = rest
             .iter()
@@ -159,6 +208,8 @@ impl StrategyArgs {
             rr: self.rr.or(Some(rr)),
             max_depth: self.max_depth.or(Some(max_depth)),
             reconstruction: self.reconstruction.or(Some(reconstruction)),
+            guiding: self.guiding,
+            guiding_max_nodes: self.guiding_max_nodes,
         })
     }
 
@@ -173,6 +224,10 @@ impl StrategyArgs {
                 ("--direction", self.direction.is_some()),
                 ("--direct", self.direct.is_some()),
                 ("--light-select", self.light_select.is_some()),
+                (
+                    "--guiding sd-tree",
+                    matches!(self.guiding, Some(GuidingArg::SdTree)),
+                ),
             ]
             .into_iter()
             .filter_map(|(flag, given)| given.then_some(flag))
@@ -225,6 +280,12 @@ impl StrategyArgs {
                 ReconstructionArg::Importance => Reconstruction::Importance,
             };
         }
+        if let Some(g) = self.guiding {
+            s.guiding = match g {
+                GuidingArg::Off => Guiding::Off,
+                GuidingArg::SdTree => Guiding::SdTree,
+            };
+        }
         Ok(match self.integrator() {
             IntegratorKind::RecursiveV0 => {
                 radiant_render::integrators::recursive_v0::strategy_run(&s)
@@ -242,8 +303,8 @@ fn parse_value<T: ValueEnum>(word: &str) -> Option<T> {
 /// Every choice of the strategy as text, e.g.
 /// `bsdf+mis_balance+power+reflectance;max_depth=64;rr_start_depth=5;pixel_filter=Box`, with
 /// `;reconstruction=Importance` appended when the film filter is not the pixel filter itself
-/// (filter importance sampling of a tent): two renders may be resumed or merged only if these
-/// agree.
+/// (filter importance sampling of a tent), and `+sd_tree` after the label words when guided:
+/// two renders may be resumed or merged only if these agree.
 pub fn strategy_text(s: &Strategy) -> String {
     let mut text = format!(
         "{};max_depth={};rr_start_depth={};pixel_filter={:?}",

@@ -148,7 +148,7 @@ impl TrainedGuide {
             }) => {
                 out += &format!(
                     "\nguiding: training stopped at iteration {iteration}: the tree would need \
-                     more than its cap of {max_nodes} nodes ({:.0} MiB); the image is guided \
+                     more than its cap of {max_nodes} nodes ({:.2} MiB); the image is guided \
                      by the tree of the iteration before",
                     mib(max_nodes * TREE_BYTES_PER_NODE)
                 );

@@ -39,13 +39,15 @@ pub struct StudyArgs {
     #[arg(long, default_value_t = 10.0, value_parser = crate::positive_seconds)]
     time: f64,
     /// Strategies to compare: a comma-separated list of mis-balance, mis-power, bsdf-only,
-    /// light-only, cosine-mis, uniform-mis, or `all`.
+    /// light-only, cosine-mis, uniform-mis, guided-mis (MIS with SD-tree guiding, its training
+    /// inside its time), or `all`.
     #[arg(long, default_value = "mis-balance,mis-power,bsdf-only,light-only")]
     strategies: String,
     /// Output directory (created if missing).
     #[arg(long, default_value = "study")]
     out: PathBuf,
-    /// Base strategy and integrator; each named strategy sets direction and direct lighting.
+    /// Base strategy and integrator; each named strategy sets direction, direct lighting and
+    /// guiding.
     #[command(flatten)]
     base: StrategyArgs,
     /// Override the camera's resolution, as WIDTHxHEIGHT.
@@ -168,8 +170,10 @@ pub fn run(args: &StudyArgs) -> Result<(), String> {
     let mut rows: Vec<Measurement> = Vec::new();
     let mut equal_time: Vec<(String, RgbImage)> = Vec::new();
     for strategy in &named {
+        let applied = strategy.apply(base);
         let strategy_settings = RenderSettings {
-            strategy: strategy.apply(base),
+            strategy: applied,
+            integrator: args.base.integrator_for(&applied),
             ..settings
         };
         let (ladder, last, image) = measure_strategy(
@@ -179,13 +183,14 @@ pub fn run(args: &StudyArgs) -> Result<(), String> {
             &reference,
             args.time,
             show,
+            args.base.guiding_config(),
         )?;
         let file = format!("equal-time-{}.exr", strategy.name);
         let metadata = render_metadata(
             &args.scene.path,
             &digest,
             &strategy_settings.strategy,
-            settings.integrator,
+            strategy_settings.integrator,
             settings.seed,
             u64::from(last.spp),
         );
@@ -232,7 +237,9 @@ fn speed(seconds: f64, render: &ProgressiveRender) -> Option<f64> {
 }
 
 /// Renders one strategy for `time` seconds: the ladder measurements at 1, 4, 16, … spp while
-/// they fit in the budget, the equal-time measurement at the end, and the final film.
+/// they fit in the budget, the equal-time measurement at the end, and the final film. A guided
+/// strategy first trains its tree for up to half the time ([`passes::train_guide`]); those
+/// seconds count in every measurement's time.
 fn measure_strategy(
     scene: &Scene,
     settings: &RenderSettings,
@@ -240,10 +247,20 @@ fn measure_strategy(
     reference: &RgbImage,
     time: f64,
     show: bool,
+    guiding: radiant_render::guiding::GuidingConfig,
 ) -> Result<(Vec<Measurement>, Measurement, radiant_render::film::Film), String> {
     let mut render = ProgressiveRender::new(scene, settings).map_err(|e| e.to_string())?;
     let control = RenderControl::new();
     let mut seconds = 0.0;
+    if radiant_render::render::guiding_active(settings) {
+        seconds = passes::train_guide(&mut render, &control, Budget::Seconds(time), guiding)?;
+        if let Some(guide) = render.guide() {
+            eprintln!(
+                "{name}: {}",
+                guide.summary(passes::thread_count(settings.threads))
+            );
+        }
+    }
     let mut ladder = Vec::new();
     let mut target = 1u32;
     let measure = |render: &ProgressiveRender, seconds: f64, kind| -> Result<Measurement, String> {

@@ -1,10 +1,10 @@
 //! The strategies `radiant study` compares, by name.
 
 use radiant_render::Strategy;
-use radiant_render::strategy::{DirectLighting, DirectionSampling};
+use radiant_render::strategy::{DirectLighting, DirectionSampling, Guiding};
 
-/// A named strategy of `radiant study`: a base strategy with direction sampling and direct
-/// lighting set.
+/// A named strategy of `radiant study`: a base strategy with direction sampling, direct
+/// lighting and guiding set.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct NamedStrategy {
     /// The name used on the command line and in reports.
@@ -13,40 +13,56 @@ pub struct NamedStrategy {
     pub direction: DirectionSampling,
     /// Direct light.
     pub direct: DirectLighting,
+    /// Path guiding.
+    pub guiding: Guiding,
 }
 
 /// The strategies `radiant study --strategies` knows; `all` selects every one, the default
 /// the first four.
-pub const NAMED_STRATEGIES: [NamedStrategy; 6] = [
+pub const NAMED_STRATEGIES: [NamedStrategy; 7] = [
     NamedStrategy {
         name: "mis-balance",
         direction: DirectionSampling::Bsdf,
         direct: DirectLighting::MisBalance,
+        guiding: Guiding::Off,
     },
     NamedStrategy {
         name: "mis-power",
         direction: DirectionSampling::Bsdf,
         direct: DirectLighting::MisPower,
+        guiding: Guiding::Off,
     },
     NamedStrategy {
         name: "bsdf-only",
         direction: DirectionSampling::Bsdf,
         direct: DirectLighting::None,
+        guiding: Guiding::Off,
     },
     NamedStrategy {
         name: "light-only",
         direction: DirectionSampling::Bsdf,
         direct: DirectLighting::Light,
+        guiding: Guiding::Off,
     },
     NamedStrategy {
         name: "cosine-mis",
         direction: DirectionSampling::Cosine,
         direct: DirectLighting::MisBalance,
+        guiding: Guiding::Off,
     },
     NamedStrategy {
         name: "uniform-mis",
         direction: DirectionSampling::Uniform,
         direct: DirectLighting::MisBalance,
+        guiding: Guiding::Off,
+    },
+    // MIS with the BSDF side guided by an SD-tree (Müller et al. 2017); its training time
+    // counts in its equal-time budget.
+    NamedStrategy {
+        name: "guided-mis",
+        direction: DirectionSampling::Bsdf,
+        direct: DirectLighting::MisBalance,
+        guiding: Guiding::SdTree,
     },
 ];
 
@@ -56,6 +72,7 @@ impl NamedStrategy {
         Strategy {
             direction: self.direction,
             direct: self.direct,
+            guiding: self.guiding,
             ..base
         }
     }
