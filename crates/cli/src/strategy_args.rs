@@ -62,8 +62,8 @@ pub struct StrategyArgs {
     /// `--time`; the image is the samples after training). Runs in the loop integrator.
     #[arg(long, value_enum)]
     guiding: Option<GuidingArg>,
-    /// Cap on the guiding tree's nodes (8 bytes each in the tree, 16 in each thread's records;
-    /// default 4194304). Training stops, with a message, at the iteration that would pass it.
+    /// Cap on the guiding tree's nodes (8 bytes each in the tree, 16 in each of at most 4
+    /// record sets per thread; default 4194304). Training stops, with a message, at the iteration that would pass it.
     #[arg(long, value_parser = clap::value_parser!(u64).range(16..))]
     guiding_max_nodes: Option<u64>,
 }

@@ -35,6 +35,9 @@ use rayon::prelude::*;
 pub const TREE_BYTES_PER_NODE: usize = 8;
 /// See [`TREE_BYTES_PER_NODE`].
 pub const RECORD_BYTES_PER_NODE: usize = 16;
+/// The most record sets a training iteration keeps per thread (the tiles are split into at
+/// most this many runs per thread, each recording into its own set).
+pub const RECORD_SETS_PER_THREAD: usize = 4;
 
 /// The spp of the training iterations for a budget of `budget` spp: 1, 2, 4, … doubling
 /// while their sum stays within the budget (none for a budget of 0).
@@ -124,7 +127,8 @@ impl TrainedGuide {
         let mut out = format!(
             "guiding: sd-tree, {} training iterations, {} spp\n\
              guiding tree: {} spatial nodes, {} leaves, {} nodes in all (cap {})\n\
-             guiding memory: {:.2} MiB tree, {:.2} MiB records per thread ({} threads)",
+             guiding memory: {:.2} MiB tree, {:.2} MiB per record set (at most {} sets \
+             per thread, {} threads)",
             self.iterations.len(),
             self.spp,
             self.tree.spatial_node_count(),
@@ -133,6 +137,7 @@ impl TrainedGuide {
             self.tree.config().max_nodes,
             mib(nodes * TREE_BYTES_PER_NODE),
             mib(nodes * RECORD_BYTES_PER_NODE),
+            RECORD_SETS_PER_THREAD,
             threads,
         );
         if let Some(last) = self.iterations.last() {
@@ -228,9 +233,15 @@ fn record_iteration(
     let tiles = tile_grid(width, height, TILE_SIZE);
     let seed = training_seed(settings.seed, tree.iteration());
     let strategy = &settings.strategy;
+    // At most RECORD_SETS_PER_THREAD record sets per thread: each is as large as the tree's
+    // building quadtrees (RECORD_BYTES_PER_NODE a node).
+    let min_len = tiles
+        .len()
+        .div_ceil(RECORD_SETS_PER_THREAD * pool.current_num_threads().max(1));
     pool.install(|| {
         tiles
             .par_iter()
+            .with_min_len(min_len.max(1))
             .try_fold(
                 || PathRecorder::new(tree),
                 |mut recorder, bounds| {

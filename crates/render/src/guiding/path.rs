@@ -154,3 +154,36 @@ impl<'t> Guidance<'t> for Guided<'t, '_> {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::guiding::GuidingConfig;
+
+    /// Two vertices and a delta one: each records the contributions after it over its
+    /// throughput, over its pdf (7 + 3 = 10 in all); the delta vertex and the contribution
+    /// made before the first vertex record nothing.
+    #[test]
+    fn vertices_record_what_came_after_them_over_throughput_and_pdf() {
+        let mut tree = SdTree::new(Vec3::ZERO, Vec3::ONE, GuidingConfig::default()).unwrap();
+        let mut recorder = PathRecorder::new(&tree);
+        let mut g = Guided {
+            tree: &tree,
+            recorder: Some(&mut recorder),
+        };
+        g.add(Vec3::splat(100.0));
+        g.leave(Vec3::splat(0.5), Vec3::Z, 0.5, false, Vec3::splat(2.0));
+        g.add(Vec3::new(4.0, 2.0, 6.0));
+        g.leave(Vec3::splat(0.5), Vec3::X, 1.0, true, Vec3::splat(1.5));
+        g.leave(Vec3::splat(0.5), -Vec3::Z, 1.0, false, Vec3::ONE);
+        g.add(Vec3::splat(3.0));
+        g.end_path();
+        let records = recorder.into_records().unwrap();
+        assert_eq!(records.accepted(), 2);
+        tree.finish_iteration(&[records]).unwrap();
+        // Vertex 1: channel mean of (4, 2, 6) + (3, 3, 3) = 7, / β 2 / pdf 0.5 = 7; vertex 3:
+        // 3 / β 1 / pdf 1 = 3.
+        let total = tree.leaf_sampling(0).total_flux();
+        assert!((total - 10.0).abs() < 1e-4, "{total}");
+    }
+}
