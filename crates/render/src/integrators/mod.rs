@@ -1,5 +1,5 @@
 //! The estimators. Each maps one camera ray and a sampler to a radiance sample, and all are
-//! unbiased for the same image under every [`Strategy`](crate::Strategy).
+//! unbiased for the same image under every [`Strategy`].
 
 use crate::pixel_filter::sample_film_position;
 use crate::strategy::Strategy;
@@ -12,7 +12,7 @@ pub mod recursive_v0;
 pub mod wavefront;
 
 /// Which integrator renders. The default is the fastest correct one, the wavefront: it gives
-/// the loop's image bit for bit under every [`Strategy`](crate::Strategy) (every direction,
+/// the loop's image bit for bit under every [`Strategy`] (every direction,
 /// direct-lighting, light-selection and roulette choice, both pixel filters), 1.3–1.9× faster
 /// (the `render` bench, `docs/benchmarks.md`), so no strategy needs the loop.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
