@@ -1,10 +1,10 @@
 //! The strategies `radiant study` compares, by name.
 
 use radiant_render::Strategy;
-use radiant_render::strategy::{DirectLighting, DirectionSampling, LightMeasure};
+use radiant_render::strategy::{DirectLighting, DirectionSampling, Guiding, LightMeasure};
 
-/// A named strategy of `radiant study`: a base strategy with direction sampling and direct
-/// lighting set, and the light measure if the name says it.
+/// A named strategy of `radiant study`: a base strategy with direction sampling, direct
+/// lighting and guiding set, and the light measure if the name says it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct NamedStrategy {
     /// The name used on the command line and in reports.
@@ -15,70 +15,91 @@ pub struct NamedStrategy {
     pub direct: DirectLighting,
     /// The measure triangle lights are sampled in (`None`: the base strategy's).
     pub light_measure: Option<LightMeasure>,
+    /// Path guiding.
+    pub guiding: Guiding,
 }
 
 /// The strategies `radiant study --strategies` knows; `all` selects every one, the default
 /// the first four.
-pub const NAMED_STRATEGIES: [NamedStrategy; 10] = [
+pub const NAMED_STRATEGIES: [NamedStrategy; 11] = [
     NamedStrategy {
         name: "mis-balance",
         direction: DirectionSampling::Bsdf,
         direct: DirectLighting::MisBalance,
         light_measure: None,
+        guiding: Guiding::Off,
     },
     NamedStrategy {
         name: "mis-power",
         direction: DirectionSampling::Bsdf,
         direct: DirectLighting::MisPower,
         light_measure: None,
+        guiding: Guiding::Off,
     },
     NamedStrategy {
         name: "bsdf-only",
         direction: DirectionSampling::Bsdf,
         direct: DirectLighting::None,
         light_measure: None,
+        guiding: Guiding::Off,
     },
     NamedStrategy {
         name: "light-only",
         direction: DirectionSampling::Bsdf,
         direct: DirectLighting::Light,
         light_measure: None,
+        guiding: Guiding::Off,
     },
     NamedStrategy {
         name: "cosine-mis",
         direction: DirectionSampling::Cosine,
         direct: DirectLighting::MisBalance,
         light_measure: None,
+        guiding: Guiding::Off,
     },
     NamedStrategy {
         name: "uniform-mis",
         direction: DirectionSampling::Uniform,
         direct: DirectLighting::MisBalance,
         light_measure: None,
+        guiding: Guiding::Off,
     },
     NamedStrategy {
         name: "mis-area",
         direction: DirectionSampling::Bsdf,
         direct: DirectLighting::MisBalance,
         light_measure: Some(LightMeasure::Area),
+        guiding: Guiding::Off,
     },
     NamedStrategy {
         name: "mis-solid-angle",
         direction: DirectionSampling::Bsdf,
         direct: DirectLighting::MisBalance,
         light_measure: Some(LightMeasure::SolidAngle),
+        guiding: Guiding::Off,
     },
     NamedStrategy {
         name: "light-area",
         direction: DirectionSampling::Bsdf,
         direct: DirectLighting::Light,
         light_measure: Some(LightMeasure::Area),
+        guiding: Guiding::Off,
     },
     NamedStrategy {
         name: "light-solid-angle",
         direction: DirectionSampling::Bsdf,
         direct: DirectLighting::Light,
         light_measure: Some(LightMeasure::SolidAngle),
+        guiding: Guiding::Off,
+    },
+    // MIS with the BSDF side guided by an SD-tree (Müller et al. 2017); its training time
+    // counts in its equal-time budget.
+    NamedStrategy {
+        name: "guided-mis",
+        direction: DirectionSampling::Bsdf,
+        direct: DirectLighting::MisBalance,
+        light_measure: None,
+        guiding: Guiding::SdTree,
     },
 ];
 
@@ -89,6 +110,7 @@ impl NamedStrategy {
             direction: self.direction,
             direct: self.direct,
             light_measure: self.light_measure.unwrap_or(base.light_measure),
+            guiding: self.guiding,
             ..base
         }
     }
