@@ -59,8 +59,9 @@ pub use bvh::Bvh;
 pub use collapse::WideCollapse;
 pub use error::BuildError;
 pub use offset::{
-    SHADOW_EPSILON, assumed_error, barycentric_point, gamma, offset_ray_origin,
-    offset_ray_origin_with_error, shadow_ray, shadow_ray_with_error, triangle_test_error,
+    SHADOW_EPSILON, assumed_error, barycentric_point, facing, gamma, next_float_down,
+    next_float_up, offset_ray_origin, offset_ray_origin_with_error, shadow_ray,
+    shadow_ray_with_error, triangle_test_error,
 };
 pub use preset::BuildPreset;
 pub use ray::{Hit, Ray, sphere_of};

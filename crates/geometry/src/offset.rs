@@ -86,21 +86,72 @@ pub fn assumed_error(p: Vec3) -> Vec3 {
 ///
 /// `n` is the unit geometric normal on the side the new ray leaves through (flip it for rays
 /// going below the surface). `p`, `p_error` and `n` must be finite.
-#[inline]
+///
+/// Selects, no branches, and always inlined: the wavefront integrator's lane kernels call it
+/// inside loops the compiler vectorises.
+#[inline(always)]
 pub fn offset_ray_origin_with_error(p: Vec3, p_error: Vec3, n: Vec3) -> Vec3 {
     let d = n.abs().dot(p_error);
     let offset = d * n;
     let moved = p + offset;
     let away = |q: f32, direction: f32| {
         if direction > 0.0 {
-            q.next_up()
+            next_float_up(q)
         } else if direction < 0.0 {
-            q.next_down()
+            next_float_down(q)
         } else {
             q
         }
     };
     Vec3::new(away(moved.x, n.x), away(moved.y, n.y), away(moved.z, n.z))
+}
+
+/// The next float towards +∞: [`f32::next_up`] (IEEE 754 `nextUp`) on the bits, with selects
+/// instead of branches so that a loop calling it vectorises. NaN and +∞ are kept, ±0 steps to
+/// the smallest positive subnormal, −(smallest subnormal) to −0, f32::MAX to +∞.
+#[inline(always)]
+pub fn next_float_up(x: f32) -> f32 {
+    let bits = x.to_bits();
+    let abs = bits & 0x7fff_ffff;
+    let stepped = if abs == 0 {
+        1
+    } else if bits == abs {
+        bits.wrapping_add(1)
+    } else {
+        bits.wrapping_sub(1)
+    };
+    let keep = x.is_nan() | (bits == f32::INFINITY.to_bits());
+    f32::from_bits(if keep { bits } else { stepped })
+}
+
+/// The next float towards −∞: [`f32::next_down`] (IEEE 754 `nextDown`), branch-free as
+/// [`next_float_up`]. NaN and −∞ are kept, ±0 steps to minus the smallest subnormal.
+#[inline(always)]
+pub fn next_float_down(x: f32) -> f32 {
+    let bits = x.to_bits();
+    let abs = bits & 0x7fff_ffff;
+    let stepped = if abs == 0 {
+        0x8000_0001
+    } else if bits == abs {
+        bits.wrapping_sub(1)
+    } else {
+        bits.wrapping_add(1)
+    };
+    let keep = x.is_nan() | (bits == f32::NEG_INFINITY.to_bits());
+    f32::from_bits(if keep { bits } else { stepped })
+}
+
+/// `n`, or `−n` when it faces away from `towards` (n·towards < 0; a zero or NaN dot product
+/// keeps `n`): a normal turned to the side a ray towards `towards` leaves through. A select,
+/// always inlined (the lane kernels call it).
+#[inline(always)]
+pub fn facing(n: Vec3, towards: Vec3) -> Vec3 {
+    let away = n.dot(towards) < 0.0;
+    Vec3::new(
+        if away { -n.x } else { n.x },
+        if away { -n.y } else { n.y },
+        if away { -n.z } else { n.z },
+    )
 }
 
 /// [`offset_ray_origin_with_error`] with the error bound [`assumed_error`] of `p`, for points
@@ -140,7 +191,6 @@ pub fn shadow_ray_with_error(
     n_to: Vec3,
 ) -> Ray {
     let d = to - from;
-    let facing = |n: Vec3, towards: Vec3| if n.dot(towards) < 0.0 { -n } else { n };
     let origin = offset_ray_origin_with_error(from, from_error, facing(n_from, d));
     // The side is taken towards the *offset* origin: when both points lie in one plane, `d . n`
     // is only rounding noise and the offset decides, so both ends move to the same side.

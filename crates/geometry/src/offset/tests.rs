@@ -153,3 +153,72 @@ fn shadow_rays_are_blocked_by_an_occluder_and_stop_short() {
     );
     assert!(to_surface.tmax < 1.0);
 }
+
+/// Edge values of the float steps: signed zeros, the subnormal range, the largest finite, the
+/// infinities and NaN.
+const STEP_EDGES: [f32; 15] = [
+    0.0,
+    -0.0,
+    f32::from_bits(1),
+    -f32::from_bits(1),
+    f32::from_bits(0x007f_ffff),
+    f32::MIN_POSITIVE,
+    -f32::MIN_POSITIVE,
+    1.0,
+    -1.0,
+    3.5e7,
+    f32::MAX,
+    f32::MIN,
+    f32::INFINITY,
+    f32::NEG_INFINITY,
+    f32::NAN,
+];
+
+#[test]
+fn the_float_steps_are_ieee_next_up_and_next_down() {
+    for x in STEP_EDGES {
+        assert_eq!(next_float_up(x).to_bits(), x.next_up().to_bits(), "{x}");
+        assert_eq!(next_float_down(x).to_bits(), x.next_down().to_bits(), "{x}");
+    }
+    // The values the standard defines, spelled out.
+    assert_eq!(next_float_up(0.0).to_bits(), 1);
+    assert_eq!(next_float_up(-0.0).to_bits(), 1);
+    assert_eq!(next_float_down(0.0).to_bits(), 0x8000_0001);
+    assert_eq!(
+        next_float_up(-f32::from_bits(1)).to_bits(),
+        (-0.0f32).to_bits()
+    );
+    assert_eq!(next_float_up(f32::MAX), f32::INFINITY);
+    assert_eq!(next_float_down(f32::MIN), f32::NEG_INFINITY);
+    assert_eq!(next_float_up(f32::INFINITY), f32::INFINITY);
+    assert_eq!(next_float_down(f32::NEG_INFINITY), f32::NEG_INFINITY);
+    assert_eq!(next_float_down(f32::INFINITY), f32::MAX);
+    assert!(next_float_up(f32::NAN).is_nan() && next_float_down(f32::NAN).is_nan());
+    // Negative control: a step up is not a step down.
+    assert_ne!(next_float_up(1.0), 1.0f32.next_down());
+}
+
+#[test]
+fn the_offset_steps_by_the_normals_sign_and_not_along_zero_components() {
+    // Zero error: only the one-float step, up where n > 0, down where n < 0, none where n is ±0.
+    let p = vec3(1.0, -2.0, 0.5);
+    let q = offset_ray_origin_with_error(p, Vec3::ZERO, vec3(0.6, -0.8, -0.0));
+    assert_eq!(q, vec3(1.0f32.next_up(), (-2.0f32).next_down(), 0.5));
+    // At the origin the step lands on the smallest subnormals, of n's sign.
+    let q = offset_ray_origin_with_error(Vec3::ZERO, Vec3::ZERO, vec3(0.0, 1.0, -1.0));
+    assert_eq!(q.to_array().map(f32::to_bits), [0, 1, 0x8000_0001]);
+    // −0 moved by the (zero) offset d·n = +0 is +0 (IEEE: −0 + +0 = +0), then y steps up.
+    let q = offset_ray_origin_with_error(Vec3::splat(-0.0), Vec3::ZERO, Vec3::Y);
+    assert_eq!(q.to_array().map(f32::to_bits), [0, 1, 0]);
+}
+
+#[test]
+fn facing_flips_only_a_normal_facing_away() {
+    let n = vec3(0.0, 0.6, 0.8);
+    assert_eq!(facing(n, vec3(1.0, 1.0, 0.0)), n);
+    assert_eq!(facing(n, vec3(0.0, -1.0, 0.0)), -n);
+    // A zero or NaN dot product keeps n (the `< 0` test is false).
+    assert_eq!(facing(n, vec3(1.0, 0.0, 0.0)), n);
+    assert_eq!(facing(n, vec3(f32::NAN, 0.0, 0.0)), n);
+    assert_eq!(facing(n, vec3(0.0, -f32::INFINITY, 0.0)), -n);
+}

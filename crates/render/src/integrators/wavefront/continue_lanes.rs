@@ -19,11 +19,11 @@
 //! [`LightLanes::takes_rough`]: super::light_lanes::LightLanes::takes_rough
 
 use super::lane_columns::{COL, Col3, LANES};
-use super::offset_lanes::offset_lane;
 use super::paths::PathColumns;
 use crate::shading::surface::SurfaceHit;
 use core::f32::consts::TAU;
 use glam::{Vec2, Vec3};
+use radiant_geometry::offset_ray_origin_with_error;
 use radiant_sampling::frame::Frame;
 use radiant_sampling::roulette::{RoulettePolicy, survival_from, survives};
 use radiant_sampling::sampler::Sampler;
@@ -335,7 +335,7 @@ fn lanes_loop<const P: u8, const GGX: bool>(i: &Inputs, o: &mut Outputs, start_d
             _ => 1.0,
         };
         o.stands[j] = sampled & exits & (weight != Vec3::ZERO);
-        let origin = offset_lane(v(&i.p).into(), v(&i.e).into(), ng.into());
+        let origin = offset_ray_origin_with_error(v(&i.p), v(&i.e), ng).to_array();
         let beta_q = beta / q;
         for k in 0..3 {
             o.wi[k][j] = wi[k];

@@ -17,14 +17,13 @@
 //! shadow ray.
 
 use super::lane_columns::padded;
-use super::offset_lanes::{facing_lane, offset_lane};
 use super::shadow::ShadowQueue;
 use crate::shading::light_sampling::{LightSampleUniforms, heuristic, pick_lights};
 use crate::shading::surface::SurfaceHit;
 use crate::strategy::{DirectionSampling, Fault, Strategy};
 use core::f32::consts::FRAC_1_PI;
 use glam::{Vec2, Vec3};
-use radiant_geometry::{SHADOW_EPSILON, gamma};
+use radiant_geometry::{SHADOW_EPSILON, facing, gamma, offset_ray_origin_with_error};
 use radiant_sampling::mis::Heuristic;
 use radiant_sampling::sampler::Sampler;
 use radiant_sampling::warp::sample_triangle_point;
@@ -426,7 +425,7 @@ fn lanes_loop<const H: u8, const UNIFORM: bool, const GGX: bool>(
         let pick_area = i.pick[j] * (1.0 / i.area[j]);
         // d = l − o from the offset origin o (sample_light's), dist² = d·d, ωi = d / |d|
         // (glam's operation order).
-        let so = offset_lane(sp, se, sg);
+        let so: [f32; 3] = offset_ray_origin_with_error(sp.into(), se.into(), sg.into()).into();
         let d = [l[0] - so[0], l[1] - so[1], l[2] - so[2]];
         let dist_sq = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
         let r = dist_sq.sqrt();
@@ -498,7 +497,9 @@ fn lanes_loop<const H: u8, const UNIFORM: bool, const GGX: bool>(
         // shadow_ray_with_error(p, e, g, l, γ7·|l|, m): each normal turned towards the other
         // end, the origin moved off the surface, then the target off the light towards it.
         let d_sp = [l[0] - sp[0], l[1] - sp[1], l[2] - sp[2]];
-        let origin = offset_lane(sp, se, facing_lane(sg, d_sp));
+        let origin: [f32; 3] =
+            offset_ray_origin_with_error(sp.into(), se.into(), facing(sg.into(), d_sp.into()))
+                .into();
         let gamma7 = gamma(7);
         let le_err = [
             gamma7 * l[0].abs(),
@@ -506,7 +507,9 @@ fn lanes_loop<const H: u8, const UNIFORM: bool, const GGX: bool>(
             gamma7 * l[2].abs(),
         ];
         let back = [origin[0] - l[0], origin[1] - l[1], origin[2] - l[2]];
-        let target = offset_lane(l, le_err, facing_lane(m, back));
+        let target: [f32; 3] =
+            offset_ray_origin_with_error(l.into(), le_err.into(), facing(m.into(), back.into()))
+                .into();
         for k in 0..3 {
             o.origin[k][j] = origin[k];
             o.direction[k][j] = target[k] - origin[k];

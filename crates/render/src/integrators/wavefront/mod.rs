@@ -45,7 +45,6 @@ pub mod continue_lanes;
 pub mod emission;
 pub mod lane_columns;
 pub mod light_lanes;
-pub mod offset_lanes;
 pub mod paths;
 pub mod shade;
 pub mod shadow;
