@@ -38,11 +38,18 @@ pub enum Heuristic {
 
 /// The MIS weight of technique `i` among `techniques` under `heuristic`.
 ///
+/// Selects, no branches, and always inlined (a fixed-size `techniques` unrolls), so that a lane
+/// kernel calling [`weight2`] vectorises.
+///
 /// Panics if `i` is out of range.
+#[inline(always)]
 pub fn mis_weight(heuristic: Heuristic, i: usize, techniques: &[Technique]) -> f32 {
-    let scale = scale_of(techniques);
-    let own = term(heuristic, techniques[i], &scale);
-    let total: f64 = techniques.iter().map(|t| term(heuristic, *t, &scale)).sum();
+    let max = techniques.iter().map(|t| raw(*t)).fold(0.0, f64::max);
+    let own = term(heuristic, raw(techniques[i]), max);
+    let total: f64 = techniques
+        .iter()
+        .map(|t| term(heuristic, raw(*t), max))
+        .sum();
     if total > 0.0 {
         (own / total) as f32
     } else {
@@ -63,8 +70,9 @@ pub fn power_heuristic(i: usize, techniques: &[Technique]) -> f32 {
 }
 
 /// The weight of a one-sample technique with density `pdf_a` against one other with `pdf_b`:
-/// the common two-strategy case of BSDF sampling against light sampling.
-#[inline]
+/// the common two-strategy case of BSDF sampling against light sampling. Branch-free and
+/// always inlined, as [`mis_weight`]: the wavefront's light-sample kernel calls it per lane.
+#[inline(always)]
 pub fn weight2(heuristic: Heuristic, pdf_a: f32, pdf_b: f32) -> f32 {
     mis_weight(
         heuristic,
@@ -73,47 +81,34 @@ pub fn weight2(heuristic: Heuristic, pdf_a: f32, pdf_b: f32) -> f32 {
     )
 }
 
-/// The scale that brings the largest n·p to 1, or a marker that some n·p is infinite.
-enum Scale {
-    /// Divide every finite n·p by this positive value.
-    Finite(f64),
-    /// Some n·p is +inf: only infinite terms count, each as 1.
-    Infinite,
-    /// No technique has positive density.
-    Empty,
-}
-
 /// n·p in f64, with non-positive and NaN densities as 0, and 0 for n = 0 whatever p is
 /// (so n = 0, p = +inf is 0, not inf·0 = NaN).
+#[inline(always)]
 fn raw(t: Technique) -> f64 {
     let p = t.pdf as f64;
-    if p > 0.0 && t.count > 0 {
+    if (p > 0.0) & (t.count > 0) {
         p * t.count as f64
     } else {
         0.0
     }
 }
 
-fn scale_of(techniques: &[Technique]) -> Scale {
-    let max = techniques.iter().map(|t| raw(*t)).fold(0.0, f64::max);
-    if max == f64::INFINITY {
-        Scale::Infinite
+/// The term of a technique with n·p = `r` when the largest n·p is `max`: r / max scaled so the
+/// largest is 1; if some n·p is +inf (`max` = +inf), 1 for the infinite ones and 0 for the
+/// others; 0 when no technique has positive density (`max` = 0). Squared for the power
+/// heuristic.
+#[inline(always)]
+fn term(heuristic: Heuristic, r: f64, max: f64) -> f64 {
+    let x = if max == f64::INFINITY {
+        f64::from(r == f64::INFINITY)
     } else if max > 0.0 {
-        Scale::Finite(max)
+        r / max
     } else {
-        Scale::Empty
-    }
-}
-
-fn term(heuristic: Heuristic, t: Technique, scale: &Scale) -> f64 {
-    let r = match *scale {
-        Scale::Finite(max) => raw(t) / max,
-        Scale::Infinite => f64::from(raw(t) == f64::INFINITY),
-        Scale::Empty => 0.0,
+        0.0
     };
     match heuristic {
-        Heuristic::Balance => r,
-        Heuristic::Power => r * r,
+        Heuristic::Balance => x,
+        Heuristic::Power => x * x,
     }
 }
 
@@ -213,5 +208,59 @@ mod tests {
                 assert_eq!(mis_weight(heuristic, 1, &ts), 1.0, "{ts:?} {heuristic:?}");
             }
         }
+    }
+
+    /// Edge values of a density: signed zeros, a negative, the subnormal range, the largest
+    /// finite, +inf and NaN.
+    const EDGES: [f32; 10] = [
+        0.0,
+        -0.0,
+        -1.0,
+        f32::from_bits(1),
+        f32::MIN_POSITIVE,
+        0.3,
+        f32::MAX,
+        f32::INFINITY,
+        f32::NEG_INFINITY,
+        f32::NAN,
+    ];
+
+    #[test]
+    fn weight2_at_edge_densities() {
+        for heuristic in [Heuristic::Balance, Heuristic::Power] {
+            let w = |a, b| weight2(heuristic, a, b);
+            for &a in &EDGES {
+                for &b in &EDGES {
+                    let (wa, wb) = (w(a, b), w(b, a));
+                    assert!((0.0..=1.0).contains(&wa), "{heuristic:?} {a} {b}: {wa}");
+                    let positive = |p: f32| p > 0.0;
+                    let sum = wa + wb;
+                    if positive(a) || positive(b) {
+                        assert!((sum - 1.0).abs() < 1e-6, "{heuristic:?} {a} {b}: {sum}");
+                    } else {
+                        assert_eq!((wa, wb), (0.0, 0.0), "{heuristic:?} {a} {b}");
+                    }
+                }
+                // A positive density against none (0, −0, negative, −inf, NaN) takes it all.
+                for none in [0.0, -0.0, -1.0, f32::NEG_INFINITY, f32::NAN] {
+                    if a > 0.0 {
+                        assert_eq!(w(a, none), 1.0, "{heuristic:?} {a} {none}");
+                        assert_eq!(w(none, a), 0.0, "{heuristic:?} {none} {a}");
+                    }
+                }
+            }
+            // Equal densities share equally, even at the subnormal and largest ends and +inf.
+            for p in [f32::from_bits(1), f32::MAX, f32::INFINITY] {
+                assert_eq!(w(p, p), 0.5, "{heuristic:?} {p}");
+            }
+            // +inf takes everything from any finite density; a subnormal nearly nothing from 1.
+            assert_eq!(w(f32::INFINITY, f32::MAX), 1.0);
+            assert!(w(f32::from_bits(1), 1.0) <= f32::from_bits(1));
+        }
+        // Negative control: the two heuristics differ.
+        assert_ne!(
+            weight2(Heuristic::Balance, 0.3, 1.0),
+            weight2(Heuristic::Power, 0.3, 1.0)
+        );
     }
 }

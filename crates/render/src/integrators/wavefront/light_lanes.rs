@@ -24,7 +24,7 @@ use crate::strategy::{DirectionSampling, Fault, Strategy};
 use core::f32::consts::FRAC_1_PI;
 use glam::{Vec2, Vec3};
 use radiant_geometry::{SHADOW_EPSILON, facing, gamma, offset_ray_origin_with_error};
-use radiant_sampling::mis::Heuristic;
+use radiant_sampling::mis::{Heuristic, weight2};
 use radiant_sampling::sampler::Sampler;
 use radiant_sampling::warp::sample_triangle_point;
 use radiant_scene::bsdf::{Fresnel, MicrofacetDistribution, RoughConductor, ggx_eval_pdf_lane};
@@ -480,7 +480,12 @@ fn lanes_loop<const H: u8, const UNIFORM: bool, const GGX: bool>(
                 } else {
                     pdf_bsdf
                 };
-                weight2_lane::<H>(pdf_light, pdf_dir)
+                let h = if H == 2 {
+                    Heuristic::Power
+                } else {
+                    Heuristic::Balance
+                };
+                weight2(h, pdf_light, pdf_dir)
             }
         };
         let scale = cos * w / pdf_light;
@@ -517,44 +522,11 @@ fn lanes_loop<const H: u8, const UNIFORM: bool, const GGX: bool>(
     }
 }
 
-/// [`radiant_sampling::mis::weight2`] of `a` against `b` without branches: `H` = 1 balance,
-/// 2 power. The same f64 operations as the general `mis_weight` on two one-sample techniques
-/// (Veach 1997, eqs. 9.4 and 9.8): each density scaled by the larger, infinite densities sharing
-/// the weight, and 0 when neither is positive.
-#[inline(always)]
-fn weight2_lane<const H: u8>(a: f32, b: f32) -> f32 {
-    let raw = |p: f32| {
-        let p = p as f64;
-        if p > 0.0 { p * 1.0 } else { 0.0 }
-    };
-    let (ra, rb) = (raw(a), raw(b));
-    let max = f64::max(f64::max(0.0, ra), rb);
-    let infinite = max == f64::INFINITY;
-    let term = |r: f64| {
-        let x = if infinite {
-            f64::from(u8::from(r == f64::INFINITY))
-        } else if max > 0.0 {
-            r / max
-        } else {
-            0.0
-        };
-        if H == 2 { x * x } else { x }
-    };
-    let (ta, tb) = (term(ra), term(rb));
-    let total = -0.0 + ta + tb;
-    if total > 0.0 {
-        (ta / total) as f32
-    } else {
-        0.0
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::integrators::wavefront::lane_columns::test_numbers;
     use crate::strategy::DirectLighting;
-    use radiant_sampling::mis::weight2;
 
     #[test]
     fn the_avx2_and_baseline_builds_of_the_kernel_agree_bit_for_bit() {
@@ -615,44 +587,5 @@ mod tests {
                 );
             }
         }
-    }
-
-    #[test]
-    fn the_lane_weight_is_the_general_weight_bit_for_bit() {
-        let values = [
-            0.0,
-            -1.0,
-            f32::NAN,
-            f32::from_bits(1),
-            f32::MIN_POSITIVE,
-            1e-30,
-            0.3,
-            1.0,
-            7.5,
-            1e30,
-            f32::MAX,
-            f32::INFINITY,
-        ];
-        for &a in &values {
-            for &b in &values {
-                let balance = weight2(Heuristic::Balance, a, b);
-                let power = weight2(Heuristic::Power, a, b);
-                assert_eq!(
-                    weight2_lane::<1>(a, b).to_bits(),
-                    balance.to_bits(),
-                    "{a} {b}"
-                );
-                assert_eq!(
-                    weight2_lane::<2>(a, b).to_bits(),
-                    power.to_bits(),
-                    "{a} {b}"
-                );
-            }
-        }
-        // Negative control: the two heuristics differ, so the comparison can fail.
-        assert_ne!(
-            weight2_lane::<1>(0.3, 1.0),
-            weight2(Heuristic::Power, 0.3, 1.0)
-        );
     }
 }
