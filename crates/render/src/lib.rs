@@ -7,9 +7,12 @@
 //!   the film in an order independent of threads and passes;
 //! - [`output`]: atomic writes, linear f32 EXR with render metadata (for resume and merge),
 //!   8-bit sRGB PNG;
+//! - [`guiding`]: the SD-tree of path guiding (Müller et al. 2017), not yet used by the
+//!   integrators;
 //! - [`compare`]: RMSE, relMSE, mean absolute error, and a Šidák-corrected per-pixel z-test.
 //!
-//! - [`strategy`]: the sampling choices of a run; [`integrators`]: recursive v0 and the loop;
+//! - [`strategy`]: the sampling choices of a run (with the feature `fault-injection`, also the
+//!   deliberate faults of negative-control tests); [`integrators`]: recursive v0 and the loop;
 //!   [`shading`]: surface hits, BSDF dispatch by kind, direction and light sampling with MIS;
 //! - [`render`](mod@render): the tiled, deterministic driver; [`progressive`]: the same render in
 //!   passes of whole spp (cancel, checkpoint, resume), with [`control`]'s cancel flag and
@@ -19,7 +22,9 @@
 
 pub mod compare;
 pub mod control;
+mod fault;
 pub mod film;
+pub mod guiding;
 pub mod integrators;
 pub mod merge;
 pub mod output;
