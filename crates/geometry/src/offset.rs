@@ -72,7 +72,7 @@ pub fn triangle_test_error(corners: [Vec3; 3]) -> f32 {
 /// [`barycentric_point`]'s bound whenever the three corners share the sign of each coordinate
 /// (then Σ|bi·pi| = |Σ bi·pi|), and underestimates it for a large triangle whose coordinate
 /// changes sign near p; use [`offset_ray_origin_with_error`] where the bound is known.
-#[inline]
+#[inline(always)]
 pub fn assumed_error(p: Vec3) -> Vec3 {
     gamma(7) * p.abs()
 }
@@ -182,6 +182,9 @@ pub fn shadow_ray(from: Vec3, n_from: Vec3, to: Vec3, n_to: Vec3) -> Ray {
 /// normal flipped to face the other end (the target's towards the already offset origin); the
 /// ray's direction is the unnormalised segment and it stops at `t = 1 - SHADOW_EPSILON`, just
 /// short of the target. Normals need not be oriented.
+///
+/// Branch-free and always inlined: the wavefront's light-sample kernel calls it per lane.
+#[inline(always)]
 pub fn shadow_ray_with_error(
     from: Vec3,
     from_error: Vec3,

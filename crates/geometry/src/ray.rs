@@ -31,6 +31,7 @@ impl Ray {
     }
 
     /// A ray with an explicit `[tmin, tmax]` interval.
+    #[inline(always)]
     pub fn with_interval(origin: Vec3, direction: Vec3, tmin: f32, tmax: f32) -> Self {
         Self {
             origin,

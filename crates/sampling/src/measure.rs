@@ -13,16 +13,20 @@
 /// - `pdf_area` of 0, negative or NaN, or NaN inputs: returns 0.
 ///
 /// Callers treat 0 and +inf alike as "this sample carries no estimate" and skip it.
-#[inline]
+///
+/// Selects on values computed regardless (no branch) and always inlined: the wavefront's
+/// light-sample kernel calls it per lane.
+#[inline(always)]
 pub fn area_to_solid_angle(pdf_area: f32, dist_sq: f32, cos_light: f32) -> f32 {
-    if !(pdf_area > 0.0) || !(dist_sq > 0.0) || cos_light.is_nan() {
-        return 0.0;
-    }
     let cos = cos_light.abs();
-    if cos == 0.0 {
-        return f32::INFINITY;
+    let pdf = pdf_area * dist_sq / cos;
+    if !(pdf_area > 0.0) | !(dist_sq > 0.0) | cos_light.is_nan() {
+        0.0
+    } else if cos == 0.0 {
+        f32::INFINITY
+    } else {
+        pdf
     }
-    pdf_area * dist_sq / cos
 }
 
 /// A pdf per steradian at a shading point, converted to per unit area on the surface it hit:

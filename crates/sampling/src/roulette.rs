@@ -43,22 +43,25 @@ pub struct RouletteInput {
 
 impl RoulettePolicy {
     /// The survival probability q ∈ [MIN_SURVIVAL, 1] at this vertex.
-    #[inline]
+    ///
+    /// Always inlined, and branch-free but for the `match` on the policy: a lane kernel that
+    /// calls it with a policy constant over its loop keeps one arm, a select per lane.
+    #[inline(always)]
     pub fn survival(&self, input: &RouletteInput) -> f32 {
         match *self {
             Self::Off => 1.0,
             Self::Reflectance => survival_from(input.albedo),
             Self::SampledDirection => survival_from(input.sampled_weight),
-            Self::Throughput { start_depth } if input.depth >= start_depth => {
-                survival_from(input.throughput)
+            Self::Throughput { start_depth } => {
+                let q = survival_from(input.throughput);
+                if input.depth >= start_depth { q } else { 1.0 }
             }
-            Self::Throughput { .. } => 1.0,
         }
     }
 }
 
-/// q = clamp(value, MIN_SURVIVAL, 1), with NaN as MIN_SURVIVAL.
-#[inline]
+/// q = clamp(value, MIN_SURVIVAL, 1), with NaN as MIN_SURVIVAL. Selects only.
+#[inline(always)]
 pub fn survival_from(value: f32) -> f32 {
     if value >= 1.0 {
         1.0

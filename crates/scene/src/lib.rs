@@ -23,7 +23,7 @@ pub mod texture;
 
 pub use camera::{Camera, FovAxis};
 pub use error::{Location, SceneError};
-pub use light::{LightPoint, LightTable};
+pub use light::{LightPoint, LightTable, emitted_towards, point_on_triangle};
 pub use load::{load_scene, load_scene_from};
 pub use material::{MaterialDesc, MaterialKind, MaterialRef, MaterialTable};
 pub use mesh::TriangleMesh;

@@ -1,7 +1,7 @@
 //! The light table: one entry per emissive shape, with power for selection and area for
 //! choosing triangles inside it.
 
-use crate::mesh::TriangleMesh;
+use crate::mesh::{TriangleMesh, triangle_normal};
 use crate::render_defaults::LightSelection;
 use core::f32::consts::PI;
 use glam::{Vec2, Vec3};
@@ -207,12 +207,13 @@ impl LightTable {
     #[inline]
     pub fn sample_point(&self, mesh: &TriangleMesh, light: u32, u_tri: f64, u: Vec2) -> LightPoint {
         let triangle = self.sample_triangle(light, u_tri);
-        let [p0, p1, p2] = mesh.corners(triangle as usize);
+        let corners = mesh.corners(triangle as usize);
+        let (p, n, pdf_area) = point_on_triangle(corners, u, self.area[light as usize]);
         LightPoint {
-            p: sample_triangle_point(u, p0, p1, p2),
-            n: mesh.geometric_normal(triangle as usize),
+            p,
+            n,
             triangle,
-            pdf_area: 1.0 / self.area[light as usize],
+            pdf_area,
         }
     }
 
@@ -230,11 +231,34 @@ impl LightTable {
     #[inline]
     pub fn emitted(&self, light: u32, n: Vec3, w: Vec3) -> Vec3 {
         let l = light as usize;
-        if self.two_sided[l] || n.dot(w) > 0.0 {
-            self.radiance[l]
-        } else {
-            Vec3::ZERO
-        }
+        emitted_towards(self.radiance[l], self.two_sided[l], n, w)
+    }
+}
+
+/// The second half of [`LightTable::sample_point`] once the triangle is picked: the point at `u`
+/// on the triangle with `corners` ([`sample_triangle_point`]), its unit front normal
+/// ([`triangle_normal`]: the corners' winding) and the density 1/A per unit area of a light of
+/// total area `area`. Always inlined, no branches: the wavefront's light-sample kernel calls it
+/// per lane.
+#[inline(always)]
+pub fn point_on_triangle(corners: [Vec3; 3], u: Vec2, area: f32) -> (Vec3, Vec3, f32) {
+    let [p0, p1, p2] = corners;
+    (
+        sample_triangle_point(u, p0, p1, p2),
+        triangle_normal(corners),
+        1.0 / area,
+    )
+}
+
+/// Radiance `radiance` of a light (emitting on both sides if `two_sided`) leaving a point with
+/// front normal `n` towards unit direction `w`: Le on an emitting side, 0 on the back of a
+/// one-sided light. A select ([`LightTable::emitted`]; the light-sample kernel calls it per lane).
+#[inline(always)]
+pub fn emitted_towards(radiance: Vec3, two_sided: bool, n: Vec3, w: Vec3) -> Vec3 {
+    if two_sided | (n.dot(w) > 0.0) {
+        radiance
+    } else {
+        Vec3::ZERO
     }
 }
 

@@ -8,6 +8,7 @@ use super::surface::SurfaceHit;
 use crate::strategy::Strategy;
 use glam::Vec3;
 use radiant_geometry::{Ray, offset_ray_origin_with_error};
+use radiant_sampling::frame::Frame;
 use radiant_sampling::roulette::{RouletteInput, RoulettePolicy, survives};
 use radiant_sampling::sampler::Sampler;
 use radiant_scene::Scene;
@@ -52,23 +53,41 @@ pub fn continue_path(
     if bs.weight == Vec3::ZERO {
         return None;
     }
-    let beta = beta * bs.weight;
-    let input = RouletteInput {
-        albedo: bsdf_dispatch::albedo(&scene.materials, s.material, s.wo_local).max_element(),
-        sampled_weight: bs.weight.max_element(),
-        throughput: beta.max_element(),
-        depth,
-    };
-    let q = policy.survival(&input);
+    let albedo = bsdf_dispatch::albedo(&scene.materials, s.material, s.wo_local);
+    let (q, beta) = roulette_step(policy, beta, bs.weight, albedo, depth);
     if !survives(q, sampler.next_1d()) {
         return None;
     }
     Some(Continuation {
         ray: Ray::new(offset_ray_origin_with_error(s.p, s.p_error, n), wi),
-        beta: beta / q,
+        beta,
         pdf: bs.pdf,
         is_delta: bs.is_delta,
     })
+}
+
+/// The throughput update and roulette of a continuation (pbrt-v4 §13.4.3): a path of
+/// throughput `beta` at a vertex of directional albedo `albedo` (segment `depth` just traced)
+/// sampled a direction of weight f·cos/pdf = `weight`; returns roulette's survival probability
+/// q under `policy` and β·weight/q, the throughput if the path survives. Always inlined, and
+/// selects only once `policy` is constant (the continuation kernel calls it per lane).
+#[inline(always)]
+pub fn roulette_step(
+    policy: RoulettePolicy,
+    beta: Vec3,
+    weight: Vec3,
+    albedo: Vec3,
+    depth: u32,
+) -> (f32, Vec3) {
+    let beta = beta * weight;
+    let input = RouletteInput {
+        albedo: albedo.max_element(),
+        sampled_weight: weight.max_element(),
+        throughput: beta.max_element(),
+        depth,
+    };
+    let q = policy.survival(&input);
+    (q, beta / q)
 }
 
 /// The ray leaving `s` along the sampled local direction `wi_local`, its origin offset past the
@@ -92,11 +111,28 @@ pub fn spawn_ray(s: &SurfaceHit, wi_local: Vec3) -> Option<Ray> {
 /// other kinds this costs the one sign test on wi_local.z beyond the old `wi·ng > 0`.
 #[inline]
 pub fn exit_side(s: &SurfaceHit, wi_local: Vec3) -> Option<(Vec3, Vec3)> {
-    let wi = s.frame.to_world(wi_local);
-    let cos_g = wi.dot(s.ng);
-    if !(wi_local.z < 0.0) {
-        (cos_g > 0.0).then_some((wi, s.ng))
+    let transmits = bsdf_dispatch::transmits(s.material);
+    let (exits, wi, n) = exit_side_parts(&s.frame, s.ng, wi_local, transmits);
+    exits.then_some((wi, n))
+}
+
+/// [`exit_side`] without a branch, for shading frame `frame`, viewer-side geometric normal `ng`
+/// and whether the BSDF `transmits`: `(exits, wi, n)`, `exits` being its `Some`. Always inlined
+/// (the continuation kernel calls it per lane).
+#[inline(always)]
+pub fn exit_side_parts(
+    frame: &Frame,
+    ng: Vec3,
+    wi_local: Vec3,
+    transmits: bool,
+) -> (bool, Vec3, Vec3) {
+    let wi = frame.to_world(wi_local);
+    let cos_g = wi.dot(ng);
+    let reflects = !(wi_local.z < 0.0);
+    let exits = if reflects {
+        cos_g > 0.0
     } else {
-        (cos_g < 0.0 && bsdf_dispatch::transmits(s.material)).then_some((wi, -s.ng))
-    }
+        (cos_g < 0.0) & transmits
+    };
+    (exits, wi, if reflects { ng } else { -ng })
 }

@@ -97,16 +97,14 @@ pub fn sample_light(
     // MIS weights, both taken at o, sum to 1. (From the hit point itself the two differed by
     // O(offset / distance) for nearby light points: −0.7%, 2.9σ, in the furnace at 1e5.)
     let o = offset_ray_origin_with_error(s.p, s.p_error, s.ng);
-    let d = lp.p - o;
-    let dist_sq = d.length_squared();
-    let wi = d / dist_sq.sqrt();
+    let (wi, dist_sq) = direction_to(o, lp.p);
     if !(wi.dot(s.ng) > 0.0) {
         return None;
     }
     let le = scene.lights.emitted(light, lp.n, -wi);
     let pick = crate::fault::nee_pick_pmf(strategy, pick_pmf);
     let pdf_light = area_to_solid_angle(pick * lp.pdf_area, dist_sq, lp.n.dot(wi));
-    if le == Vec3::ZERO || !(pdf_light > 0.0 && pdf_light.is_finite()) {
+    if le == Vec3::ZERO || !usable_pdf(pdf_light) {
         return None;
     }
     value_light_sample(scene, strategy, s, wi, le, pdf_light, lp.p, lp.n)
@@ -127,9 +125,7 @@ fn sample_sphere_light_at(
     // From the offset origin, as for a triangle light (see `sample_light`).
     let o = offset_ray_origin_with_error(s.p, s.p_error, s.ng);
     let sp = sample_sphere_light(sphere, o, u.point)?;
-    let d = sp.p - o;
-    let dist_sq = d.length_squared();
-    let wi = d / dist_sq.sqrt();
+    let (wi, _) = direction_to(o, sp.p);
     if !(wi.dot(s.ng) > 0.0) {
         return None;
     }
@@ -138,7 +134,7 @@ fn sample_sphere_light_at(
     let le = scene.lights.emitted(light, n, -wi);
     let pick = crate::fault::nee_pick_pmf(strategy, pick_pmf);
     let pdf_light = pick * sp.pdf;
-    if le == Vec3::ZERO || !(pdf_light > 0.0 && pdf_light.is_finite()) {
+    if le == Vec3::ZERO || !usable_pdf(pdf_light) {
         return None;
     }
     value_light_sample(scene, strategy, s, wi, le, pdf_light, sp.p, n)
@@ -165,8 +161,9 @@ fn value_light_sample(
     if !(cos > 0.0) || f == Vec3::ZERO {
         return None;
     }
-    let w = match heuristic(strategy.direct) {
-        Some(h) => {
+    let h = heuristic(strategy.direct);
+    let w = match h {
+        Some(_) => {
             let pdf_dir = direction_pdf(
                 strategy.direction,
                 &scene.materials,
@@ -174,14 +171,50 @@ fn value_light_sample(
                 s.wo_local,
                 wi_local,
             );
-            weight2(h, pdf_light, pdf_dir)
+            nee_weight(h, pdf_light, pdf_dir)
         }
         None => 1.0,
     };
-    let contribution = f * le * (cos * w / pdf_light);
+    let contribution = light_contribution(f, le, cos, w, pdf_light);
     contribution
         .is_finite()
         .then_some(LightSample { p, n, contribution })
+}
+
+/// The unit direction from `o` to `l` and their squared distance: d = l − o, ωi = d/|d|.
+/// Always inlined (the light-sample kernel calls it per lane).
+#[inline(always)]
+pub fn direction_to(o: Vec3, l: Vec3) -> (Vec3, f32) {
+    let d = l - o;
+    let dist_sq = d.length_squared();
+    (d / dist_sq.sqrt(), dist_sq)
+}
+
+/// Whether a light sample's density per sr can carry an estimate: positive and finite (0 and
+/// +inf, the edge cases of [`area_to_solid_angle`], cannot).
+#[inline(always)]
+pub fn usable_pdf(pdf_light: f32) -> bool {
+    pdf_light > 0.0 && pdf_light.is_finite()
+}
+
+/// The MIS weight of a light sample of density `pdf_light` against the direction technique's
+/// `pdf_dir` (both per sr) under `heuristic`; 1 without one (light sampling alone). Always
+/// inlined: a lane kernel with a constant heuristic keeps one case.
+#[inline(always)]
+pub fn nee_weight(heuristic: Option<Heuristic>, pdf_light: f32, pdf_dir: f32) -> f32 {
+    match heuristic {
+        Some(h) => weight2(h, pdf_light, pdf_dir),
+        None => 1.0,
+    }
+}
+
+/// A light sample's contribution f·cosθi·Le·w / p_light (Veach 1997, eq. 9.13, one sample of
+/// the light technique): `f` the BSDF per sr, `cos` = cosθi at the shading normal, `le` the
+/// radiance arriving from the light point, `w` its MIS weight and `pdf_light` its density per
+/// sr. Always inlined (the light-sample kernel calls it per lane).
+#[inline(always)]
+pub fn light_contribution(f: Vec3, le: Vec3, cos: f32, w: f32, pdf_light: f32) -> Vec3 {
+    f * le * (cos * w / pdf_light)
 }
 
 /// The light(s) NEE samples at a vertex: one picked light with its pmf, or every light.

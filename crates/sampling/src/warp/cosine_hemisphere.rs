@@ -15,7 +15,7 @@ pub fn sample_cosine_hemisphere(u: Vec2) -> Vec3 {
 
 /// Density of [`sample_cosine_hemisphere`] per steradian (solid angle): cosθ/π above the
 /// horizon, 0 below it.
-#[inline]
+#[inline(always)]
 pub fn cosine_hemisphere_pdf(w: Vec3) -> f32 {
     w.z.max(0.0) * FRAC_1_PI
 }

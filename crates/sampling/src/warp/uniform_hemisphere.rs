@@ -13,7 +13,7 @@ pub fn sample_uniform_hemisphere(u: Vec2) -> Vec3 {
 
 /// Density of [`sample_uniform_hemisphere`] per steradian (solid angle): 1/(2π) for z ≥ 0,
 /// and 0 below the horizon.
-#[inline]
+#[inline(always)]
 pub fn uniform_hemisphere_pdf(w: Vec3) -> f32 {
     if w.z >= 0.0 { 0.5 * FRAC_1_PI } else { 0.0 }
 }

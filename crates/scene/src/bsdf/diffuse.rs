@@ -17,10 +17,12 @@ pub struct Diffuse {
 
 impl Diffuse {
     /// f(wo, wi) = ρ/π per steradian (Lambert), for wo and wi above the surface; 0 otherwise.
-    #[inline]
+    /// A select, always inlined: the wavefront's light-sample kernel calls it per lane.
+    #[inline(always)]
     pub fn eval(&self, wo: Vec3, wi: Vec3) -> Vec3 {
+        let f = self.albedo * FRAC_1_PI;
         if wo.z > 0.0 && wi.z > 0.0 {
-            self.albedo * FRAC_1_PI
+            f
         } else {
             Vec3::ZERO
         }
@@ -31,37 +33,39 @@ impl Diffuse {
     /// horizon (u on the disk's rim), where the pdf is 0.
     #[inline]
     pub fn sample(&self, wo: Vec3, u: Vec2) -> Option<BsdfSample> {
-        if !(wo.z > 0.0) {
-            return None;
-        }
+        let (sampled, bs) = self.sample_parts(wo, u);
+        sampled.then_some(bs)
+    }
+
+    /// [`Self::sample`] without a branch: `(sampled, sample)`, `sampled` being its `Some`.
+    /// Always inlined: the wavefront's continuation kernel calls it per lane.
+    #[inline(always)]
+    pub fn sample_parts(&self, wo: Vec3, u: Vec2) -> (bool, BsdfSample) {
         let wi = sample_cosine_hemisphere(u);
         let pdf = cosine_hemisphere_pdf(wi);
-        (pdf > 0.0).then_some(BsdfSample {
+        let bs = BsdfSample {
             wi,
             weight: self.albedo,
             pdf,
             is_delta: false,
-        })
+        };
+        (wo.z > 0.0 && pdf > 0.0, bs)
     }
 
     /// The density of [`Self::sample`]: cosθi/π per steradian for wo, wi above the surface.
-    #[inline]
+    /// A select, always inlined, as [`Self::eval`].
+    #[inline(always)]
     pub fn pdf(&self, wo: Vec3, wi: Vec3) -> f32 {
-        if wo.z > 0.0 && wi.z > 0.0 {
-            cosine_hemisphere_pdf(wi)
-        } else {
-            0.0
-        }
+        let pdf = cosine_hemisphere_pdf(wi);
+        if wo.z > 0.0 && wi.z > 0.0 { pdf } else { 0.0 }
     }
 
-    /// The directional albedo ∫ f cosθi dωi = ρ (exact), clamped to [0, 1].
-    #[inline]
+    /// The directional albedo ∫ f cosθi dωi = ρ (exact), clamped to [0, 1]. A select, always
+    /// inlined (the continuation kernel's roulette calls it).
+    #[inline(always)]
     pub fn albedo(&self, wo: Vec3) -> Vec3 {
-        if wo.z > 0.0 {
-            self.albedo.clamp(Vec3::ZERO, Vec3::ONE)
-        } else {
-            Vec3::ZERO
-        }
+        let a = self.albedo.clamp(Vec3::ZERO, Vec3::ONE);
+        if wo.z > 0.0 { a } else { Vec3::ZERO }
     }
 }
 

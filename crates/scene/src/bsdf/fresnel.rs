@@ -21,7 +21,7 @@ pub enum Fresnel {
 impl Fresnel {
     /// Unpolarised reflectance per channel at the cosine `cos_theta_i` between the direction and
     /// the (micro)surface normal; the cosine is clamped to [0, 1]. Each channel lies in [0, 1].
-    #[inline]
+    #[inline(always)]
     pub fn eval(&self, cos_theta_i: f32) -> Vec3 {
         match *self {
             Self::None => Vec3::ONE,

@@ -4,7 +4,7 @@ use glam::Vec3;
 
 /// The mirror reflection of `w` about the unit normal `m`: 2(w·m)m − w. Both point away from
 /// the surface.
-#[inline]
+#[inline(always)]
 pub fn reflect(w: Vec3, m: Vec3) -> Vec3 {
     2.0 * w.dot(m) * m - w
 }
@@ -24,7 +24,15 @@ pub fn mirror(wo: Vec3) -> Vec3 {
 /// their size, and F(wo·m) would break reciprocity.
 #[inline]
 pub fn half_vector(wo: Vec3, wi: Vec3) -> Option<(Vec3, f32)> {
+    let (m, cos, defined) = half_vector_parts(wo, wi);
+    defined.then_some((m, cos))
+}
+
+/// [`half_vector`] without a branch: `(m, wo·m, defined)`, where m and wo·m are meaningless
+/// (NaN or infinite, never a trap) unless `defined`, for callers that select on `defined`.
+#[inline(always)]
+pub fn half_vector_parts(wo: Vec3, wi: Vec3) -> (Vec3, f32, bool) {
     let h = wo + wi;
     let len = h.length();
-    (len > 0.0).then(|| (h * len.recip(), 0.5 * len))
+    (h * len.recip(), 0.5 * len, len > 0.0)
 }

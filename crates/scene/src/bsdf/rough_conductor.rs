@@ -1,8 +1,8 @@
 //! The rough conductor: a microfacet BRDF with Smith masking-shadowing, as Mitsuba 3's
 //! `roughconductor`.
 
-use super::local::{half_vector, reflect};
-use super::microfacet::{MAX_ALPHA, MIN_ALPHA};
+use super::local::{half_vector_parts, reflect};
+use super::microfacet::{MAX_ALPHA, MIN_ALPHA, sample_visible_at};
 use super::{BsdfSample, Fresnel, MicrofacetDistribution};
 use glam::{Vec2, Vec3};
 
@@ -53,7 +53,7 @@ impl RoughConductor {
     }
 
     /// α clamped into the supported range, whatever the public field holds.
-    #[inline]
+    #[inline(always)]
     fn alpha(&self) -> f32 {
         clamp_alpha(self.alpha)
     }
@@ -61,21 +61,23 @@ impl RoughConductor {
     /// f(wo, wi) per steradian (not multiplied by cosθi) for wo, wi above the surface; 0
     /// otherwise. Formed as F·D·(G1/cosθ)(wo)·(G1/cosθ)(wi)/4, so it stays finite at grazing
     /// angles (≤ ~1/(πα⁴) ≈ 3e15 at α = 1e-4).
-    #[inline]
+    ///
+    /// Branch-free (every case a select on values computed regardless, none of which can trap)
+    /// and always inlined: the wavefront's light-sample kernel calls it per lane with a constant
+    /// distribution and Fresnel term, which fold away.
+    #[inline(always)]
     pub fn eval(&self, wo: Vec3, wi: Vec3) -> Vec3 {
-        if !(wo.z > 0.0 && wi.z > 0.0) {
-            return Vec3::ZERO;
-        }
-        let Some((m, cos_om)) = half_vector(wo, wi) else {
-            return Vec3::ZERO;
-        };
+        let above = wo.z > 0.0 && wi.z > 0.0;
+        let (m, cos_om, defined) = half_vector_parts(wo, wi);
         let (dist, alpha) = (self.distribution, self.alpha());
         let g_over_cos = dist.g1_over_cos(alpha, wo, m) * dist.g1_over_cos(alpha, wi, m);
         let value = dist.d(alpha, m) * 0.25 * g_over_cos;
-        if !(value > 0.0) {
-            return Vec3::ZERO;
+        let f = self.reflectance(cos_om) * value;
+        if above && defined && value > 0.0 {
+            f
+        } else {
+            Vec3::ZERO
         }
-        self.reflectance(cos_om) * value
     }
 
     /// wi = reflect(wo, m) for a microfacet normal m from
@@ -88,79 +90,91 @@ impl RoughConductor {
     /// horizon.
     #[inline]
     pub fn sample(&self, wo: Vec3, u: Vec2) -> Option<BsdfSample> {
-        if !(wo.z > 0.0) {
-            return None;
-        }
+        let m = self.distribution.sample_m(self.alpha(), wo, u);
+        let (sampled, bs) = self.sample_with_normal(wo, m);
+        sampled.then_some(bs)
+    }
+
+    /// [`Self::sample`] of a GGX conductor with the visible normal drawn from the disk point's
+    /// radius r = √u.x and the sine and cosine of its angle 2π·u.y (as
+    /// [`sample_visible_at`] takes them): `(sampled, sample)`, where `sampled` is
+    /// [`Self::sample`]'s `Some`. Branch-free and always inlined, for lane kernels that form the
+    /// sine and cosine outside their loop.
+    #[inline(always)]
+    pub fn sample_ggx_at(
+        &self,
+        wo: Vec3,
+        r: f32,
+        sin_phi: f32,
+        cos_phi: f32,
+    ) -> (bool, BsdfSample) {
+        let m = sample_visible_at(self.alpha(), wo, r, sin_phi, cos_phi);
+        self.sample_with_normal(wo, m)
+    }
+
+    /// The rest of [`Self::sample`] once the microfacet normal m is drawn: `(sampled, sample)`,
+    /// the sample meaningless unless `sampled`. Selects only.
+    #[inline(always)]
+    fn sample_with_normal(&self, wo: Vec3, m: Vec3) -> (bool, BsdfSample) {
         let (dist, alpha) = (self.distribution, self.alpha());
-        let m = dist.sample_m(alpha, wo, u);
         let wo_m = wo.dot(m);
-        if !(wo_m > 0.0) {
-            return None;
-        }
         let wi = reflect(wo, m);
-        if !(wi.z > 0.0) {
-            return None;
-        }
         let pdf = self.pdf_of_m(wo, m, wo_m);
         let g1_wi = dist.g1(alpha, wi, m);
         let weight = match dist {
             MicrofacetDistribution::Ggx => g1_wi,
             MicrofacetDistribution::Beckmann => g1_wi * dist.g1_over_cos(alpha, wo, m) * wo_m / m.z,
         };
-        (pdf > 0.0 && weight.is_finite()).then(|| BsdfSample {
+        let sampled = wo.z > 0.0 && wo_m > 0.0 && wi.z > 0.0 && pdf > 0.0 && weight.is_finite();
+        let bs = BsdfSample {
             wi,
             weight: self.reflectance(wo_m) * weight,
             pdf,
             is_delta: false,
-        })
+        };
+        (sampled, bs)
     }
 
     /// The density of [`Self::sample`] per steradian of wi: pdf_m(m)/(4 |wo·m|) with m the
     /// half vector (the reflection jacobian, Walter et al. 2007, eq. 14). For GGX this is
     /// D_wo(m)/(4 wo·m) = G1(wo, m)·D(m)/(4 cosθo) (Heitz 2018; the wo·m cancels).
-    /// 0 unless wo and wi are both above the surface.
-    #[inline]
+    /// 0 unless wo and wi are both above the surface. Branch-free and always inlined, as
+    /// [`Self::eval`].
+    #[inline(always)]
     pub fn pdf(&self, wo: Vec3, wi: Vec3) -> f32 {
-        if !(wo.z > 0.0 && wi.z > 0.0) {
-            return 0.0;
-        }
-        match half_vector(wo, wi) {
-            Some((m, cos_om)) => self.pdf_of_m(wo, m, cos_om),
-            None => 0.0,
-        }
+        let above = wo.z > 0.0 && wi.z > 0.0;
+        let (m, cos_om, defined) = half_vector_parts(wo, wi);
+        let pdf = self.pdf_of_m(wo, m, cos_om);
+        if above && defined { pdf } else { 0.0 }
     }
 
     /// A cheap estimate of the directional albedo for Russian roulette:
     /// F(cosθo)·specular_reflectance, the smooth surface's reflectance (it ignores the
     /// masking loss of rough surfaces, so it errs towards survival), clamped to [0, 1].
-    #[inline]
+    /// A select, always inlined (the continuation kernel's roulette calls it).
+    #[inline(always)]
     pub fn albedo(&self, wo: Vec3) -> Vec3 {
-        if wo.z > 0.0 {
-            self.reflectance(wo.z).clamp(Vec3::ZERO, Vec3::ONE)
-        } else {
-            Vec3::ZERO
-        }
+        let a = self.reflectance(wo.z).clamp(Vec3::ZERO, Vec3::ONE);
+        if wo.z > 0.0 { a } else { Vec3::ZERO }
     }
 
     /// F(cosθ)·specular_reflectance.
-    #[inline]
+    #[inline(always)]
     fn reflectance(&self, cos_theta: f32) -> Vec3 {
         self.fresnel.eval(cos_theta) * self.specular_reflectance
     }
 
     /// pdf of wi = reflect(wo, m) per steradian, given wo·m; finite (in [0, f32::MAX]).
-    #[inline]
+    #[inline(always)]
     fn pdf_of_m(&self, wo: Vec3, m: Vec3, wo_m: f32) -> f32 {
-        if !(wo_m > 0.0) {
-            return 0.0;
-        }
         let (dist, alpha) = (self.distribution, self.alpha());
         let pdf = match dist {
             MicrofacetDistribution::Ggx => 0.25 * dist.g1_over_cos(alpha, wo, m) * dist.d(alpha, m),
             MicrofacetDistribution::Beckmann => dist.pdf_m(alpha, wo, m) / (4.0 * wo_m),
         };
         // NaN cannot arise from valid inputs; map it (and underflow) to 0, and +inf to MAX.
-        if pdf > 0.0 { pdf.min(f32::MAX) } else { 0.0 }
+        let pdf = if pdf > 0.0 { pdf.min(f32::MAX) } else { 0.0 };
+        if wo_m > 0.0 { pdf } else { 0.0 }
     }
 }
 

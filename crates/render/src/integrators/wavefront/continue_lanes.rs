@@ -2,33 +2,34 @@
 //!
 //! Shading draws each diffuse vertex's two direction uniforms (after its light samples, as the
 //! loop integrator draws them) and writes one lane per vertex into [`ContinueLanes`]. One loop
-//! over the lanes then does [`crate::shading::continuation::continue_path`]'s arithmetic for a
-//! Lambertian BSDF (pbrt-v4 §13.4.2–13.4.3): Malley's cosine-weighted direction through the
-//! concentric disk (whose sin and cos are polynomials, [`radiant_sampling::warp::quarter_sin_cos`],
-//! so the loop has no call), the frame to world, the side test, β·ρ, the roulette survival
-//! probability and the offset origin. It has no branches, so the compiler runs it SIMD across
-//! vertices, with each lane's IEEE operations those of the scalar code in the same order (the
-//! same bits). A scalar pass then draws the roulette number of each vertex whose sample stands,
+//! over the lanes then gathers each lane's columns, calls the functions that
+//! [`crate::shading::continuation::continue_path`] calls for a Lambertian BSDF (pbrt-v4
+//! §13.4.2–13.4.3: Malley's cosine-weighted direction through the concentric disk, whose sin and
+//! cos are polynomials, [`radiant_sampling::warp::quarter_sin_cos`], so the loop has no call; the
+//! frame to world and side test; β·ρ and the roulette survival probability; the offset origin)
+//! and scatters their results. Those functions are always inlined and branch-free, so the
+//! compiler runs the loop SIMD across vertices, with each lane's IEEE operations those of the
+//! scalar code (the same functions: the same bits). A scalar pass then draws the roulette number of each vertex whose sample stands,
 //! exactly when the scalar code draws it, and appends the survivors to the next bounce's rows.
 //!
 //! GGX rough conductors without a Fresnel term ([`LightLanes::takes_rough`]) have their own
 //! lanes: the push draws the uniforms and forms the disk angle's sine and cosine with libm (as
 //! `ggx::sample_visible` does), and the kernel runs the rest of the visible-normal sample
-//! ([`ggx_sample_lane`], tested bit for bit against `RoughConductor::sample`).
+//! ([`RoughConductor::sample_ggx_at`], the rest of `RoughConductor::sample` itself).
 //!
 //! [`LightLanes::takes_rough`]: super::light_lanes::LightLanes::takes_rough
 
 use super::lane_columns::{COL, Col3, LANES};
 use super::paths::PathColumns;
+use crate::shading::continuation::{exit_side_parts, roulette_step};
 use crate::shading::surface::SurfaceHit;
 use core::f32::consts::TAU;
 use glam::{Vec2, Vec3};
 use radiant_geometry::offset_ray_origin_with_error;
 use radiant_sampling::frame::Frame;
-use radiant_sampling::roulette::{RoulettePolicy, survival_from, survives};
+use radiant_sampling::roulette::{RoulettePolicy, survives};
 use radiant_sampling::sampler::Sampler;
-use radiant_sampling::warp::{cosine_hemisphere_pdf, sample_cosine_hemisphere};
-use radiant_scene::bsdf::{Diffuse, RoughConductor, ggx_sample_lane, no_fresnel_albedo_lane};
+use radiant_scene::bsdf::{Diffuse, Fresnel, MicrofacetDistribution, RoughConductor};
 
 /// What the kernel reads, one lane per diffuse vertex, `len` of them.
 ///
@@ -287,62 +288,62 @@ fn continue_lanes_loop(i: &Inputs, o: &mut Outputs, policy: RoulettePolicy, ggx:
     }
 }
 
-/// For each lane, `continue_path` for a Lambertian BSDF sampled by its own (cosine) density up
-/// to the roulette number: the scalar code's early returns are the mask `stands`. `P` is the
-/// roulette policy (0 off, 1 reflectance, 2 sampled direction, 3 throughput from
-/// `start_depth`), with [`RoulettePolicy::survival`]'s operations. `GGX`: the lanes are GGX
-/// rough conductors sampled by [`ggx_sample_lane`] (weight F·G1(wi, m)), else Lambertian.
+/// For each lane, `continue_path` for a Lambertian BSDF sampled by its own (cosine) density, or
+/// (`GGX`) a GGX rough conductor sampled by visible normals, up to the roulette number: the
+/// lane's columns gathered, the scalar code's functions called ([`Diffuse::sample_parts`],
+/// [`RoughConductor::sample_ggx_at`], [`exit_side_parts`], [`roulette_step`],
+/// [`offset_ray_origin_with_error`]; all inlined, selects only) and their results scattered,
+/// the scalar code's early returns becoming the mask `stands`. `P` is the roulette policy (0
+/// off, 1 reflectance, 2 sampled direction, 3 throughput from `start_depth`), constant over the
+/// loop so that one case of [`RoulettePolicy::survival`] remains.
 #[inline(always)]
 fn lanes_loop<const P: u8, const GGX: bool>(i: &Inputs, o: &mut Outputs, start_depth: u32) {
+    let policy = match P {
+        0 => RoulettePolicy::Off,
+        1 => RoulettePolicy::Reflectance,
+        2 => RoulettePolicy::SampledDirection,
+        _ => RoulettePolicy::Throughput { start_depth },
+    };
     // Whole vectors only: lanes past `len` hold stale but harmless values (no operation here can
     // fault), and their results are never read; a scalar remainder loop would cost more.
     for j in 0..i.len.next_multiple_of(8).min(LANES) {
         let v = |c: &Col3| Vec3::new(c[0][j], c[1][j], c[2][j]);
-        let wo_z = i.wo_z[j];
         let albedo = v(&i.albedo);
-        let wo = Vec3::new(i.wo_xy[0][j], i.wo_xy[1][j], wo_z);
-        let (sampled, wi_local, weight, pdf) = if GGX {
+        let wo = Vec3::new(i.wo_xy[0][j], i.wo_xy[1][j], i.wo_z[j]);
+        let ((sampled, bs), rho) = if GGX {
+            let m = RoughConductor {
+                distribution: MicrofacetDistribution::Ggx,
+                alpha: i.alpha[j],
+                fresnel: Fresnel::None,
+                specular_reflectance: albedo,
+            };
             let (sin, cos) = (i.sin_cos[0][j], i.sin_cos[1][j]);
-            ggx_sample_lane(i.alpha[j], albedo, wo, i.u[0][j].sqrt(), sin, cos)
+            (
+                m.sample_ggx_at(wo, i.u[0][j].sqrt(), sin, cos),
+                m.albedo(wo),
+            )
         } else {
-            // Diffuse::sample: Malley's method; None below the horizon or for a zero pdf; the
-            // weight f·cos/pdf is exactly ρ.
-            let wi_local = sample_cosine_hemisphere(Vec2::new(i.u[0][j], i.u[1][j]));
-            let pdf = cosine_hemisphere_pdf(wi_local);
-            (wo_z > 0.0 && pdf > 0.0, wi_local, albedo, pdf)
+            // Only wo.z is read: Lambertian lanes leave wo's x and y unset.
+            let wo = Vec3::new(0.0, 0.0, wo.z);
+            let d = Diffuse { albedo };
+            let u = Vec2::new(i.u[0][j], i.u[1][j]);
+            (d.sample_parts(wo, u), d.albedo(wo))
         };
-        // exit_side: a reflection (z ≥ 0 here) must leave on the viewer's side of ng.
         let frame = Frame {
             s: v(&i.s),
             t: v(&i.t),
             n: v(&i.n),
         };
-        let wi = frame.to_world(wi_local);
-        let ng = v(&i.g);
-        let exits = !(wi_local.z < 0.0) && wi.dot(ng) > 0.0;
-        // Roulette reads the BSDF's albedo, the weight and β·weight.
-        let beta = v(&i.beta) * weight;
-        let q = match P {
-            0 => 1.0,
-            1 if GGX => survival_from(no_fresnel_albedo_lane(albedo, wo).max_element()),
-            1 => survival_from(
-                Diffuse { albedo }
-                    .albedo(Vec3::new(0.0, 0.0, wo_z))
-                    .max_element(),
-            ),
-            2 => survival_from(weight.max_element()),
-            _ if i.depth[j] >= start_depth => survival_from(beta.max_element()),
-            _ => 1.0,
-        };
-        o.stands[j] = sampled & exits & (weight != Vec3::ZERO);
+        let (exits, wi, ng) = exit_side_parts(&frame, v(&i.g), bs.wi, false);
+        let (q, beta_q) = roulette_step(policy, v(&i.beta), bs.weight, rho, i.depth[j]);
+        o.stands[j] = sampled & exits & (bs.weight != Vec3::ZERO);
         let origin = offset_ray_origin_with_error(v(&i.p), v(&i.e), ng).to_array();
-        let beta_q = beta / q;
         for k in 0..3 {
             o.wi[k][j] = wi[k];
             o.beta[k][j] = beta_q[k];
             o.origin[k][j] = origin[k];
         }
-        o.pdf[j] = pdf;
+        o.pdf[j] = bs.pdf;
         o.q[j] = q;
     }
 }

@@ -3,34 +3,39 @@
 //!
 //! Shading picks each such vertex's lights and points on them (scalar: random numbers, alias
 //! tables, mesh reads) and writes one lane per light sample into [`LightLanes`]. The value of a
-//! sample — direction, light pdf, Lambertian f, the MIS weight and f·cosθi·Le·w / p_light
+//! sample — direction, light pdf, the BSDF's f and pdf, the MIS weight and f·cosθi·Le·w / p_light
 //! (Veach 1997, eq. 9.13 with the balance or power heuristic) — is then computed for all lanes at
-//! once by [`value_lanes`], a loop over plain f32 and f64 columns without branches or calls that
-//! the compiler turns into SIMD across samples (8 lanes with AVX2, 4 with SSE2). Its operations
-//! are those of [`crate::shading::light_sampling::sample_light`] for a diffuse BSDF, in the same
-//! order, so each lane's result is bit for bit the scalar one (IEEE operations are exact per lane
-//! whatever the vector width; Rust never contracts them into FMAs). For a rough conductor
-//! ([`LaneBsdf::Ggx`]: GGX without a Fresnel term, as veach-mis's plates) the kernel applies the
-//! [`RoughConductor::eval`] and [`RoughConductor::pdf`] lane by lane (their branch-free form
-//! [`ggx_eval_pdf_lane`], tested bit for bit against them) instead of ρ/π and cosθi/π (Walter
-//! et al. 2007, eqs. 20 and 14). Lanes that carry an estimate then queue their
-//! shadow ray.
+//! once by [`value_lanes`], a loop over plain f32 and f64 columns that gathers each lane, calls
+//! the functions [`crate::shading::light_sampling::sample_light`] calls and scatters their
+//! results. Those functions are always inlined and branch-free (selects), so the compiler turns
+//! the loop into SIMD across samples (8 lanes with AVX2, 4 with SSE2), and each lane's result is
+//! bit for bit the scalar one (the same functions; IEEE operations are exact per lane whatever
+//! the vector width, and Rust never contracts them into FMAs). For a rough conductor
+//! ([`LaneBsdf::Ggx`]: GGX without a Fresnel term, as veach-mis's plates) the kernel calls
+//! [`RoughConductor::eval`] and [`RoughConductor::pdf`] (Walter et al. 2007, eqs. 20 and 14),
+//! for a diffuse vertex [`Diffuse::eval`] and [`Diffuse::pdf`]. Lanes that carry an estimate
+//! then queue their shadow ray.
 
 use super::lane_columns::padded;
 use super::shadow::ShadowQueue;
-use crate::shading::light_sampling::{LightSampleUniforms, heuristic, pick_lights};
+use crate::shading::light_sampling::{
+    LightSampleUniforms, direction_to, heuristic, light_contribution, nee_weight, pick_lights,
+    usable_pdf,
+};
 use crate::shading::surface::SurfaceHit;
 use crate::strategy::{DirectionSampling, Strategy};
-use core::f32::consts::FRAC_1_PI;
-use glam::{Vec2, Vec3};
-use radiant_geometry::{SHADOW_EPSILON, Sphere, facing, gamma, offset_ray_origin_with_error};
-use radiant_sampling::mis::{Heuristic, weight2};
+use glam::{BVec3, Vec2, Vec3};
+use radiant_geometry::{
+    SHADOW_EPSILON, Sphere, assumed_error, offset_ray_origin_with_error, shadow_ray_with_error,
+};
+use radiant_sampling::frame::Frame;
+use radiant_sampling::measure::area_to_solid_angle;
+use radiant_sampling::mis::Heuristic;
 use radiant_sampling::sampler::Sampler;
-use radiant_sampling::warp::sample_triangle_point;
-use radiant_scene::bsdf::{Fresnel, MicrofacetDistribution, RoughConductor, ggx_eval_pdf_lane};
-use radiant_scene::mesh::triangle_normal;
+use radiant_sampling::warp::uniform_hemisphere_pdf;
+use radiant_scene::bsdf::{Diffuse, Fresnel, MicrofacetDistribution, RoughConductor};
 use radiant_scene::sphere_light::sample_sphere_light;
-use radiant_scene::{MaterialKind, Scene};
+use radiant_scene::{MaterialKind, Scene, emitted_towards, point_on_triangle};
 
 /// Lanes per kernel call (a multiple of 8); shading flushes the lanes before a vertex could
 /// overflow them.
@@ -45,7 +50,7 @@ const COL: usize = padded(LANES);
 /// Invariant: lane `j < len` holds a sample of a vertex at wave row `row[j]` at which
 /// next-event estimation runs: its shading point `p` (with error bound `e`), viewer-side
 /// geometric normal `g`, shading normal `n`, the viewer's `wo.z` in the shading frame, the
-/// Lambertian `f = ρ/π`, the corners
+/// Lambertian albedo ρ in `f`, the corners
 /// `q` of the light triangle picked and the uniforms `uv` that place the light point on it, the
 /// light's pick probability `pick` and total area `area`, its radiance `le` and whether it is
 /// two-sided. For [`LaneBsdf::Ggx`] lanes, `f` holds the specular reflectance instead, and
@@ -226,7 +231,7 @@ impl LightLanes {
     /// Picks the lights of diffuse vertex `s` (path row `row`) and a point on each, drawing from
     /// `sampler` exactly what [`crate::shading::light_sampling::sample_lights`] draws, and writes
     /// one lane per sample. The caller has checked that NEE runs at `s`, that `s` is diffuse with
-    /// `f = ρ/π`, that these are [`LaneBsdf::Lambert`] lanes and that the vertex fits
+    /// albedo `rho`, that these are [`LaneBsdf::Lambert`] lanes and that the vertex fits
     /// ([`Self::nearly_full`]).
     #[inline]
     pub fn push_vertex(
@@ -235,10 +240,10 @@ impl LightLanes {
         strategy: &Strategy,
         row: u32,
         s: &SurfaceHit,
-        f: Vec3,
+        rho: Vec3,
         sampler: &mut impl Sampler,
     ) {
-        self.push::<false>(scene, strategy, row, s, f, 0.0, sampler);
+        self.push::<false>(scene, strategy, row, s, rho, 0.0, sampler);
     }
 
     /// [`Self::push_vertex`] for a rough conductor `m` that [`Self::takes_rough`], into
@@ -497,130 +502,84 @@ fn value_lanes_of<const SPHERES: bool>(
 /// direction technique's density is 1/2π; `GGX` that the lanes' BSDF is [`LaneBsdf::Ggx`]
 /// (else Lambertian); `SPHERES` that a lane may carry a given point (a sphere light's), taken
 /// instead of the triangle's.
+///
+/// Each lane gathers its columns, calls the functions `sample_light` and `value_light_sample`
+/// call (all inlined, selects only; the BSDF's own `eval` and `pdf` with a constant
+/// distribution and Fresnel term) and scatters the results; the scalar code's early returns
+/// are the mask `valid`.
 #[inline(always)]
 fn lanes_loop<const H: u8, const UNIFORM: bool, const GGX: bool, const SPHERES: bool>(
     i: &LaneInputs,
     o: &mut LaneOutputs,
     n: usize,
 ) {
+    let heuristic = match H {
+        0 => None,
+        1 => Some(Heuristic::Balance),
+        _ => Some(Heuristic::Power),
+    };
     // Whole vectors only: lanes past `n` hold stale but harmless values (no operation here can
     // fault), and their results are never read; a scalar remainder loop would cost more.
     for j in 0..n.next_multiple_of(8).min(LANES) {
-        let at = |c: &[[f32; COL]; 3]| [c[0][j], c[1][j], c[2][j]];
-        let (sp, se, sg, sn) = (at(&i.p), at(&i.e), at(&i.g), at(&i.n));
-        let wo_z = i.wo[2][j];
+        let v = |c: &[[f32; COL]; 3]| Vec3::new(c[0][j], c[1][j], c[2][j]);
+        let (sp, se, sg) = (v(&i.p), v(&i.e), v(&i.g));
         // sample_point's second half: the point at `uv` on the light triangle, its front
-        // normal, and pick·(1/A).
-        let corner = |c: &[[f32; COL]; 3]| Vec3::new(c[0][j], c[1][j], c[2][j]);
-        let q = [corner(&i.q[0]), corner(&i.q[1]), corner(&i.q[2])];
+        // normal, and 1/A; or the given point of a sphere light.
+        let q = [v(&i.q[0]), v(&i.q[1]), v(&i.q[2])];
         let uv = Vec2::new(i.uv[0][j], i.uv[1][j]);
-        let mut l: [f32; 3] = sample_triangle_point(uv, q[0], q[1], q[2]).into();
-        let mut m: [f32; 3] = triangle_normal(q).into();
+        let (mut l, mut m, pdf_area) = point_on_triangle(q, uv, i.area[j]);
         let given = SPHERES && i.given[j];
         if SPHERES {
-            let select =
-                |a: [f32; 3], b: [f32; 3]| [0, 1, 2].map(|k| if given { a[k] } else { b[k] });
-            l = select(at(&i.l), l);
-            m = select(at(&i.m), m);
+            let select = |a: Vec3, b: Vec3| Vec3::select(BVec3::splat(given), a, b);
+            l = select(v(&i.l), l);
+            m = select(v(&i.m), m);
         }
-        let pick_area = i.pick[j] * (1.0 / i.area[j]);
-        // d = l − o from the offset origin o (sample_light's), dist² = d·d, ωi = d / |d|
-        // (glam's operation order).
-        let so: [f32; 3] = offset_ray_origin_with_error(sp.into(), se.into(), sg.into()).into();
-        let d = [l[0] - so[0], l[1] - so[1], l[2] - so[2]];
-        let dist_sq = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-        let r = dist_sq.sqrt();
-        let wi = [d[0] / r, d[1] / r, d[2] / r];
-        let dot3 = |a: [f32; 3], v: [f32; 3]| a[0] * v[0] + a[1] * v[1] + a[2] * v[2];
-        let above = dot3(sg, wi) > 0.0;
-        // Le towards −ωi: two-sided, or the light's front faces the point.
-        let neg = [-wi[0], -wi[1], -wi[2]];
-        let emits = i.two_sided[j] | (dot3(m, neg) > 0.0);
-        let le = [
-            if emits { i.le[0][j] } else { 0.0 },
-            if emits { i.le[1][j] } else { 0.0 },
-            if emits { i.le[2][j] } else { 0.0 },
-        ];
-        let le_zero = le[0] == 0.0 && le[1] == 0.0 && le[2] == 0.0;
-        // area_to_solid_angle(pick·(1/A), dist², m·ωi).
-        let cos_light = dot3(m, wi);
-        let cos_abs = cos_light.abs();
-        let to_solid = pick_area * dist_sq / cos_abs;
-        let converted = if !(pick_area > 0.0) | !(dist_sq > 0.0) | cos_light.is_nan() {
-            0.0
-        } else if cos_abs == 0.0 {
-            f32::INFINITY
-        } else {
-            to_solid
-        };
+        // From the offset origin (sample_light's).
+        let so = offset_ray_origin_with_error(sp, se, sg);
+        let (wi, dist_sq) = direction_to(so, l);
+        let above = sg.dot(wi) > 0.0;
+        let le = emitted_towards(v(&i.le), i.two_sided[j], m, -wi);
         // A given point's density is per sr already (the cone's, pick included).
+        let converted = area_to_solid_angle(i.pick[j] * pdf_area, dist_sq, m.dot(wi));
         let pdf_light = if given { i.pdf[j] } else { converted };
-        let pdf_ok = pdf_light > 0.0 && pdf_light.is_finite();
-        // cosθi = ωi·n in the shading frame; f = ρ/π above both horizons, or the rough
-        // conductor's f and pdf at (ωo, ωi) in the shading frame (Frame::to_local's dots).
-        let cos = dot3(sn, wi);
-        let (f, pdf_bsdf) = if GGX {
-            let wi_local = Vec3::new(dot3(at(&i.s), wi), dot3(at(&i.t), wi), cos);
-            let wo = Vec3::from(at(&i.wo));
-            let spec = Vec3::new(i.f[0][j], i.f[1][j], i.f[2][j]);
-            let (f, pdf) = ggx_eval_pdf_lane(i.alpha[j], spec, wo, wi_local);
-            (f.into(), pdf)
+        // The BSDF at (ωo, ωi) in the shading frame: the rough conductor's f and pdf, or ρ/π
+        // and cosθi/π (whose only coordinates read are the z's).
+        let (f, pdf_bsdf, cos) = if GGX {
+            let frame = Frame {
+                s: v(&i.s),
+                t: v(&i.t),
+                n: v(&i.n),
+            };
+            let wi_local = frame.to_local(wi);
+            let bsdf = RoughConductor {
+                distribution: MicrofacetDistribution::Ggx,
+                alpha: i.alpha[j],
+                fresnel: Fresnel::None,
+                specular_reflectance: v(&i.f),
+            };
+            let wo = v(&i.wo);
+            (bsdf.eval(wo, wi_local), bsdf.pdf(wo, wi_local), wi_local.z)
         } else {
-            let f_on = wo_z > 0.0 && cos > 0.0;
-            let f = [
-                if f_on { i.f[0][j] } else { 0.0 },
-                if f_on { i.f[1][j] } else { 0.0 },
-                if f_on { i.f[2][j] } else { 0.0 },
-            ];
-            (f, cos.max(0.0) * FRAC_1_PI)
+            let cos = v(&i.n).dot(wi);
+            let (wo, wi_local) = (Vec3::new(0.0, 0.0, i.wo[2][j]), Vec3::new(0.0, 0.0, cos));
+            let bsdf = Diffuse { albedo: v(&i.f) };
+            (bsdf.eval(wo, wi_local), bsdf.pdf(wo, wi_local), cos)
         };
-        let f_zero = f[0] == 0.0 && f[1] == 0.0 && f[2] == 0.0;
-        let w = match H {
-            0 => 1.0,
-            _ => {
-                let pdf_dir = if UNIFORM {
-                    if cos >= 0.0 { 0.5 * FRAC_1_PI } else { 0.0 }
-                } else {
-                    pdf_bsdf
-                };
-                let h = if H == 2 {
-                    Heuristic::Power
-                } else {
-                    Heuristic::Balance
-                };
-                weight2(h, pdf_light, pdf_dir)
-            }
+        let pdf_dir = if UNIFORM {
+            uniform_hemisphere_pdf(Vec3::new(0.0, 0.0, cos))
+        } else {
+            pdf_bsdf
         };
-        let scale = cos * w / pdf_light;
-        let c = [
-            f[0] * le[0] * scale,
-            f[1] * le[1] * scale,
-            f[2] * le[2] * scale,
-        ];
-        let finite = c[0].is_finite() && c[1].is_finite() && c[2].is_finite();
-        o.contribution[0][j] = c[0];
-        o.contribution[1][j] = c[1];
-        o.contribution[2][j] = c[2];
-        o.valid[j] = above & !le_zero & pdf_ok & (cos > 0.0) & !f_zero & finite;
-        // shadow_ray_with_error(p, e, g, l, γ7·|l|, m): each normal turned towards the other
-        // end, the origin moved off the surface, then the target off the light towards it.
-        let d_sp = [l[0] - sp[0], l[1] - sp[1], l[2] - sp[2]];
-        let origin: [f32; 3] =
-            offset_ray_origin_with_error(sp.into(), se.into(), facing(sg.into(), d_sp.into()))
-                .into();
-        let gamma7 = gamma(7);
-        let le_err = [
-            gamma7 * l[0].abs(),
-            gamma7 * l[1].abs(),
-            gamma7 * l[2].abs(),
-        ];
-        let back = [origin[0] - l[0], origin[1] - l[1], origin[2] - l[2]];
-        let target: [f32; 3] =
-            offset_ray_origin_with_error(l.into(), le_err.into(), facing(m.into(), back.into()))
-                .into();
+        let w = nee_weight(heuristic, pdf_light, pdf_dir);
+        let c = light_contribution(f, le, cos, w, pdf_light);
+        let stands = above & (le != Vec3::ZERO) & usable_pdf(pdf_light);
+        o.valid[j] = stands & (cos > 0.0) & (f != Vec3::ZERO) & c.is_finite();
+        // light_shadow_ray: the light point's error bound assumed from its magnitude.
+        let ray = shadow_ray_with_error(sp, se, sg, l, assumed_error(l), m);
         for k in 0..3 {
-            o.origin[k][j] = origin[k];
-            o.direction[k][j] = target[k] - origin[k];
+            o.contribution[k][j] = c[k];
+            o.origin[k][j] = ray.origin[k];
+            o.direction[k][j] = ray.direction[k];
         }
     }
 }

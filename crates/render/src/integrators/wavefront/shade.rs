@@ -10,7 +10,6 @@ use crate::shading::continuation::continue_path;
 use crate::shading::light_sampling::{light_shadow_ray, sample_lights, uses_light_sampling};
 use crate::shading::surface::SurfaceHit;
 use crate::strategy::Strategy;
-use core::f32::consts::FRAC_1_PI;
 use glam::Vec3;
 use radiant_sampling::roulette::RoulettePolicy;
 use radiant_scene::{MaterialKind, Scene};
@@ -104,11 +103,10 @@ pub fn shade_row(
         (Some(lanes), _) if diffuse => {
             let rho = scene.materials.diffuse[s.material.index as usize].albedo;
             if uses_light_sampling(scene, strategy, s) {
-                let f = rho * FRAC_1_PI;
                 make_room(scene, strategy, &mut lanes.light, queue);
                 lanes
                     .light
-                    .push_vertex(scene, strategy, i as u32, s, f, sampler);
+                    .push_vertex(scene, strategy, i as u32, s, rho, sampler);
             }
             if lanes.continue_in_lanes {
                 lanes.next.push_vertex(paths, i, s, rho);

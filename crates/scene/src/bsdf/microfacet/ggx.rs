@@ -6,14 +6,13 @@ use glam::{Vec2, Vec3};
 /// GGX D(m) = α² / (π cos⁴θm (α² + tan²θm)²) (Walter et al. 2007, eq. 33), written as
 /// α² / (π (α² cos²θm + sin²θm)²) with sin²θm = m_x² + m_y², so no tangent is formed: at
 /// α = 1e-4 the peak is 1/(πα²) ≈ 3.2e7 and the denominator ≥ α⁴ = 1e-16 stays a normal f32.
-#[inline]
+/// A select, not a branch, so that lane kernels inline it.
+#[inline(always)]
 pub(super) fn d(alpha: f32, m: Vec3) -> f32 {
-    if !(m.z > 0.0) {
-        return 0.0;
-    }
     let a2 = alpha * alpha;
     let t = a2 * m.z * m.z + (m.x * m.x + m.y * m.y);
-    a2 * FRAC_1_PI / (t * t)
+    let d = a2 * FRAC_1_PI / (t * t);
+    if m.z > 0.0 { d } else { 0.0 }
 }
 
 /// Smith Λ for GGX, Λ(v) = (−1 + √(1 + α² tan²θv))/2 (Walter et al. 2007, eq. 34 with
@@ -28,7 +27,7 @@ pub(super) fn lambda(alpha: f32, v: Vec3) -> f32 {
 /// G1(v)/cosθv for GGX, v.z > 0: G1 = 2/(1 + √(1 + α² tan²θv)) (Walter et al. 2007, eq. 34)
 /// multiplied through by cosθv, i.e. 2/(cosθv + √(cos²θv + α² sin²θv)). Bounded by 2/α·…,
 /// finite at grazing, and 1 at normal incidence.
-#[inline]
+#[inline(always)]
 pub(super) fn g1_over_cos(alpha: f32, v: Vec3) -> f32 {
     let sin2 = v.x * v.x + v.y * v.y;
     2.0 / (v.z + (v.z * v.z + alpha * alpha * sin2).sqrt())

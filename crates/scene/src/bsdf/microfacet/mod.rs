@@ -35,7 +35,7 @@ pub enum MicrofacetDistribution {
 
 impl MicrofacetDistribution {
     /// D(m): the distribution of normals, per steradian of m; 0 for m.z ≤ 0.
-    #[inline]
+    #[inline(always)]
     pub fn d(self, alpha: f32, m: Vec3) -> f32 {
         match self {
             Self::Ggx => ggx::d(alpha, m),
@@ -45,26 +45,26 @@ impl MicrofacetDistribution {
 
     /// Smith's masking function G1(v, m) ∈ [0, 1], 0 when v sees the back of m, i.e.
     /// (v·m)·(v·n) ≤ 0 (the χ⁺ factor of Walter et al. 2007, eqs. 27 and 34).
-    #[inline]
+    #[inline(always)]
     pub fn g1(self, alpha: f32, v: Vec3, m: Vec3) -> f32 {
-        if v.z > 0.0 {
-            self.g1_over_cos(alpha, v, m) * v.z
-        } else {
-            0.0
-        }
+        let g = self.g1_over_cos(alpha, v, m) * v.z;
+        if v.z > 0.0 { g } else { 0.0 }
     }
 
     /// G1(v, m)/cosθv, for v.z > 0: finite down to v.z → 0, where G1 and cosθv vanish together
     /// (GGX: → 2/(α sinθv)), so that f = F·D·(G1/cos)(wo)·(G1/cos)(wi)/4 never forms 0/0.
-    /// Returns 0 when v.z ≤ 0 or v sees the back of m.
-    #[inline]
+    /// Returns 0 when v.z ≤ 0 or v sees the back of m (a select on the value computed
+    /// regardless, so that lane kernels inline it without a branch).
+    #[inline(always)]
     pub(crate) fn g1_over_cos(self, alpha: f32, v: Vec3, m: Vec3) -> f32 {
-        if !(v.z > 0.0) || !(v.dot(m) > 0.0) {
-            return 0.0;
-        }
-        match self {
+        let g = match self {
             Self::Ggx => ggx::g1_over_cos(alpha, v),
             Self::Beckmann => beckmann::g1_over_cos(alpha, v),
+        };
+        if !(v.z > 0.0) || !(v.dot(m) > 0.0) {
+            0.0
+        } else {
+            g
         }
     }
 
