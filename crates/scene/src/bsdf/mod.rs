@@ -45,7 +45,9 @@ pub use dielectric::{Dielectric, refract};
 pub use diffuse::Diffuse;
 pub use fresnel::{Fresnel, fresnel_conductor, fresnel_dielectric};
 pub use local::{half_vector, reflect};
-pub use microfacet::{MAX_ALPHA, MIN_ALPHA, MicrofacetDistribution, sample_visible_at};
+pub use microfacet::{
+    MAX_ALPHA, MIN_ALPHA, MicrofacetDistribution, sample_visible_at, visible_disk_angle,
+};
 pub use plastic::{Plastic, PlasticParams};
 pub use rough_conductor::{RoughConductor, validate_alpha};
 pub use rough_plastic::RoughPlastic;

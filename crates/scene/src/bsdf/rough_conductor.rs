@@ -2,6 +2,8 @@
 //! `roughconductor`.
 
 use super::local::{half_vector_parts, reflect};
+#[cfg(doc)]
+use super::microfacet::visible_disk_angle;
 use super::microfacet::{MAX_ALPHA, MIN_ALPHA, sample_visible_at};
 use super::{BsdfSample, Fresnel, MicrofacetDistribution};
 use glam::{Vec2, Vec3};
@@ -95,20 +97,19 @@ impl RoughConductor {
         sampled.then_some(bs)
     }
 
-    /// [`Self::sample`] of a GGX conductor with the visible normal drawn from the disk point's
-    /// radius r = √u.x and the sine and cosine of its angle 2π·u.y (as
-    /// [`sample_visible_at`] takes them): `(sampled, sample)`, where `sampled` is
-    /// [`Self::sample`]'s `Some`. Branch-free and always inlined, for lane kernels that form the
-    /// sine and cosine outside their loop.
+    /// [`Self::sample`] of a GGX conductor given u.x and the sine and cosine of the disk
+    /// angle 2π·u.y ([`visible_disk_angle`]), as [`sample_visible_at`] takes them:
+    /// `(sampled, sample)`, where `sampled` is [`Self::sample`]'s `Some`. Branch-free and always
+    /// inlined, for lane kernels that form the sine and cosine outside their loop.
     #[inline(always)]
     pub fn sample_ggx_at(
         &self,
         wo: Vec3,
-        r: f32,
+        u_x: f32,
         sin_phi: f32,
         cos_phi: f32,
     ) -> (bool, BsdfSample) {
-        let m = sample_visible_at(self.alpha(), wo, r, sin_phi, cos_phi);
+        let m = sample_visible_at(self.alpha(), wo, u_x, sin_phi, cos_phi);
         self.sample_with_normal(wo, m)
     }
 

@@ -13,23 +13,24 @@
 //! exactly when the scalar code draws it, and appends the survivors to the next bounce's rows.
 //!
 //! GGX rough conductors without a Fresnel term ([`LightLanes::takes_rough`]) have their own
-//! lanes: the push draws the uniforms and forms the disk angle's sine and cosine with libm (as
-//! `ggx::sample_visible` does), and the kernel runs the rest of the visible-normal sample
+//! lanes: the push draws the uniforms and forms the disk angle's sine and cosine with libm
+//! ([`visible_disk_angle`], as `ggx::sample_visible` does), and the kernel runs the rest of the visible-normal sample
 //! ([`RoughConductor::sample_ggx_at`], the rest of `RoughConductor::sample` itself).
 //!
 //! [`LightLanes::takes_rough`]: super::light_lanes::LightLanes::takes_rough
 
-use super::lane_columns::{COL, Col3, LANES};
+use super::lane_columns::{COL, Col3, LANES, LaneIsa, VECTOR, run_on};
 use super::paths::PathColumns;
 use crate::shading::continuation::{exit_side_parts, roulette_step};
 use crate::shading::surface::SurfaceHit;
-use core::f32::consts::TAU;
 use glam::{Vec2, Vec3};
 use radiant_geometry::offset_ray_origin_with_error;
 use radiant_sampling::frame::Frame;
 use radiant_sampling::roulette::{RoulettePolicy, survives};
 use radiant_sampling::sampler::Sampler;
-use radiant_scene::bsdf::{Diffuse, Fresnel, MicrofacetDistribution, RoughConductor};
+use radiant_scene::bsdf::{
+    Diffuse, Fresnel, MicrofacetDistribution, RoughConductor, visible_disk_angle,
+};
 
 /// What the kernel reads, one lane per diffuse vertex, `len` of them.
 ///
@@ -172,7 +173,7 @@ impl ContinueLanes {
         let k = self.inputs.len;
         self.push_vertex(paths, row, s, m.specular_reflectance);
         let l = &mut *self.inputs;
-        let (sin, cos) = (TAU * l.u[1][k]).sin_cos();
+        let (sin, cos) = visible_disk_angle(l.u[1][k]);
         (l.sin_cos[0][k], l.sin_cos[1][k]) = (sin, cos);
         (l.wo_xy[0][k], l.wo_xy[1][k]) = (s.wo_local.x, s.wo_local.y);
         l.alpha[k] = m.alpha;
@@ -249,24 +250,18 @@ fn append_survivors(
         .extend(rows().map(|row| paths.sampler[row].clone()));
 }
 
-/// The kernel over the lanes, compiled for AVX2 when the CPU has it (8 f32 lanes per
-/// instruction), else for the baseline SSE2 (4).
+/// The kernel over the lanes, compiled for the widest SIMD the CPU has ([`LaneIsa::best`]).
 fn continue_lanes(i: &Inputs, o: &mut Outputs, policy: RoulettePolicy, ggx: bool) {
-    #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") {
-        // SAFETY: the CPU has AVX2 (checked just above), the only requirement of a
-        // `target_feature(enable = "avx2")` function; the function itself is safe code.
-        unsafe { continue_lanes_avx2(i, o, policy, ggx) };
-        return;
-    }
-    continue_lanes_loop(i, o, policy, ggx);
+    continue_lanes_on(LaneIsa::best(), i, o, policy, ggx);
 }
 
-/// [`continue_lanes_loop`] compiled for AVX2; the same operations.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-fn continue_lanes_avx2(i: &Inputs, o: &mut Outputs, policy: RoulettePolicy, ggx: bool) {
-    continue_lanes_loop(i, o, policy, ggx);
+/// [`continue_lanes`] with the loop compiled for `isa` (the baseline if the CPU lacks it).
+fn continue_lanes_on(isa: LaneIsa, i: &Inputs, o: &mut Outputs, policy: RoulettePolicy, ggx: bool) {
+    run_on(
+        isa,
+        #[inline(always)]
+        || continue_lanes_loop(i, o, policy, ggx),
+    );
 }
 
 /// One loop per roulette policy and BSDF (a `match` inside the loop keeps it from vectorising).
@@ -306,7 +301,7 @@ fn lanes_loop<const P: u8, const GGX: bool>(i: &Inputs, o: &mut Outputs, start_d
     };
     // Whole vectors only: lanes past `len` hold stale but harmless values (no operation here can
     // fault), and their results are never read; a scalar remainder loop would cost more.
-    for j in 0..i.len.next_multiple_of(8).min(LANES) {
+    for j in 0..i.len.next_multiple_of(VECTOR).min(LANES) {
         let v = |c: &Col3| Vec3::new(c[0][j], c[1][j], c[2][j]);
         let albedo = v(&i.albedo);
         let wo = Vec3::new(i.wo_xy[0][j], i.wo_xy[1][j], i.wo_z[j]);
@@ -318,10 +313,7 @@ fn lanes_loop<const P: u8, const GGX: bool>(i: &Inputs, o: &mut Outputs, start_d
                 specular_reflectance: albedo,
             };
             let (sin, cos) = (i.sin_cos[0][j], i.sin_cos[1][j]);
-            (
-                m.sample_ggx_at(wo, i.u[0][j].sqrt(), sin, cos),
-                m.albedo(wo),
-            )
+            (m.sample_ggx_at(wo, i.u[0][j], sin, cos), m.albedo(wo))
         } else {
             // Only wo.z is read: Lambertian lanes leave wo's x and y unset.
             let wo = Vec3::new(0.0, 0.0, wo.z);
@@ -355,8 +347,22 @@ mod tests {
 
     #[test]
     fn the_avx2_and_baseline_builds_of_the_kernel_agree_bit_for_bit() {
-        // The run-time dispatch picks AVX2 here when the CPU has it; `continue_lanes_loop` is
-        // the baseline build. Random lanes exercise every output.
+        builds_agree(LaneIsa::Avx2);
+    }
+
+    #[test]
+    fn the_avx512_and_baseline_builds_of_the_kernel_agree_bit_for_bit() {
+        builds_agree(LaneIsa::Avx512);
+    }
+
+    /// The kernel compiled for `isa` against its baseline build, lane for lane; skipped, with a
+    /// notice, where the CPU lacks `isa`.
+    fn builds_agree(isa: LaneIsa) {
+        if !isa.available() {
+            println!("skipped: this CPU lacks {isa:?}; its build of the kernel is not tested");
+            return;
+        }
+        // `continue_lanes_loop` is the baseline build. Random lanes exercise every output.
         let mut r = test_numbers(0x9e37_79b9_7f4a_7c15);
         let mut lanes = ContinueLanes::default();
         let i = &mut *lanes.inputs;
@@ -388,7 +394,7 @@ mod tests {
             RoulettePolicy::Throughput { start_depth: 3 },
         ] {
             for ggx in [false, true] {
-                continue_lanes(&lanes.inputs, &mut lanes.outputs, policy, ggx);
+                continue_lanes_on(isa, &lanes.inputs, &mut lanes.outputs, policy, ggx);
                 continue_lanes_loop(&lanes.inputs, &mut other.outputs, policy, ggx);
                 let (a, b) = (&*lanes.outputs, &*other.outputs);
                 for j in 0..LANES - 5 {

@@ -10,9 +10,89 @@
 pub const WAVE_SIZE: usize = 128;
 
 /// Lanes of the per-wave kernels (surface reconstruction, continuations): one per path of a
-/// wave, so a bounce never overflows them (a multiple of 8: whole vectors).
+/// wave, so a bounce never overflows them (a multiple of [`VECTOR`]: whole vectors).
 pub const LANES: usize = WAVE_SIZE;
-const _: () = assert!(LANES.is_multiple_of(8));
+const _: () = assert!(LANES.is_multiple_of(VECTOR));
+
+/// The lanes a kernel's loop runs in whole vectors of: 16 f32, one AVX-512 register (two AVX2
+/// registers, four SSE2 ones). The loops run `len.next_multiple_of(VECTOR)` lanes, so every
+/// build's vector loop covers them without a scalar remainder.
+pub const VECTOR: usize = 16;
+
+/// The instruction sets the lane kernels are compiled for; [`run_on`] runs a kernel in one.
+/// Each build does the same IEEE operations on each lane (no FMA contraction, no approximate
+/// reciprocals: Rust never licenses either), so all give the same bits; they differ in how
+/// many lanes one instruction takes (4 with the baseline SSE2, 8 with AVX2, 16 with AVX-512).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LaneIsa {
+    /// The target's baseline (SSE2 on x86-64).
+    Baseline,
+    /// AVX2.
+    Avx2,
+    /// AVX-512 F, BW, DQ and VL (512-bit vectors, mask registers, byte and word lanes).
+    Avx512,
+}
+
+impl LaneIsa {
+    /// Whether this CPU can run kernels compiled for `self` (run-time detection, cached by the
+    /// standard library).
+    #[inline]
+    pub fn available(self) -> bool {
+        match self {
+            Self::Baseline => true,
+            #[cfg(target_arch = "x86_64")]
+            Self::Avx2 => std::arch::is_x86_feature_detected!("avx2"),
+            #[cfg(target_arch = "x86_64")]
+            Self::Avx512 => {
+                std::arch::is_x86_feature_detected!("avx512f")
+                    && std::arch::is_x86_feature_detected!("avx512bw")
+                    && std::arch::is_x86_feature_detected!("avx512dq")
+                    && std::arch::is_x86_feature_detected!("avx512vl")
+            }
+            #[cfg(not(target_arch = "x86_64"))]
+            _ => false,
+        }
+    }
+
+    /// The widest instruction set this CPU has: AVX-512, else AVX2, else the baseline.
+    #[inline]
+    pub fn best() -> Self {
+        [Self::Avx512, Self::Avx2]
+            .into_iter()
+            .find(|isa| isa.available())
+            .unwrap_or(Self::Baseline)
+    }
+}
+
+/// Runs `kernel` compiled for `isa`, or for the baseline if the CPU lacks `isa`. `kernel`
+/// should be an `#[inline(always)]` closure around an `#[inline(always)]` loop, so that it is
+/// compiled into the `target_feature` function that calls it.
+#[inline(always)]
+pub fn run_on<R>(isa: LaneIsa, kernel: impl FnOnce() -> R) -> R {
+    #[cfg(target_arch = "x86_64")]
+    {
+        /// `kernel` compiled with AVX2.
+        #[target_feature(enable = "avx2")]
+        fn avx2<R>(kernel: impl FnOnce() -> R) -> R {
+            kernel()
+        }
+        /// `kernel` compiled with AVX-512 F/BW/DQ/VL (which imply AVX2).
+        #[target_feature(enable = "avx2,avx512f,avx512bw,avx512dq,avx512vl")]
+        fn avx512<R>(kernel: impl FnOnce() -> R) -> R {
+            kernel()
+        }
+        match isa {
+            // SAFETY: the CPU has the features `avx2` enables (`available`, just checked), the
+            // only requirement of a `target_feature` function; the kernel is safe code.
+            LaneIsa::Avx2 if isa.available() => return unsafe { avx2(kernel) },
+            // SAFETY: as above, for the features `avx512` enables.
+            LaneIsa::Avx512 if isa.available() => return unsafe { avx512(kernel) },
+            _ => {}
+        }
+    }
+    let _ = isa;
+    kernel()
+}
 
 /// Length of a column of `lanes` entries: `lanes` plus one cache line of padding, so that the
 /// columns are not a power of two apart (at 1 KB or 256 B apart, the column entries one vertex

@@ -8,7 +8,7 @@
 //! once by [`value_lanes`], a loop over plain f32 and f64 columns that gathers each lane, calls
 //! the functions [`crate::shading::light_sampling::sample_light`] calls and scatters their
 //! results. Those functions are always inlined and branch-free (selects), so the compiler turns
-//! the loop into SIMD across samples (8 lanes with AVX2, 4 with SSE2), and each lane's result is
+//! the loop into SIMD across samples (16 lanes with AVX-512, 8 with AVX2, 4 with SSE2), and each lane's result is
 //! bit for bit the scalar one (the same functions; IEEE operations are exact per lane whatever
 //! the vector width, and Rust never contracts them into FMAs). For a rough conductor
 //! ([`LaneBsdf::Ggx`]: GGX without a Fresnel term, as veach-mis's plates) the kernel calls
@@ -16,7 +16,7 @@
 //! for a diffuse vertex [`Diffuse::eval`] and [`Diffuse::pdf`]. Lanes that carry an estimate
 //! then queue their shadow ray.
 
-use super::lane_columns::padded;
+use super::lane_columns::{LaneIsa, VECTOR, padded, run_on};
 use super::shadow::ShadowQueue;
 use crate::shading::light_sampling::{
     LightSampleUniforms, direction_to, heuristic, light_contribution, nee_weight, pick_lights,
@@ -37,10 +37,10 @@ use radiant_scene::bsdf::{Diffuse, Fresnel, MicrofacetDistribution, RoughConduct
 use radiant_scene::sphere_light::sample_sphere_light;
 use radiant_scene::{MaterialKind, Scene, emitted_towards, point_on_triangle};
 
-/// Lanes per kernel call (a multiple of 8); shading flushes the lanes before a vertex could
+/// Lanes per kernel call (a multiple of [`VECTOR`]); shading flushes the lanes before a vertex could
 /// overflow them.
 pub const LANES: usize = 256;
-const _: () = assert!(LANES.is_multiple_of(8));
+const _: () = assert!(LANES.is_multiple_of(VECTOR));
 
 /// Length of each lane column ([`padded`]: not a power of two apart).
 const COL: usize = padded(LANES);
@@ -412,8 +412,8 @@ fn push_sphere_point(
 }
 
 /// Values the lanes of `inputs` (vertices of `bsdf`; with given sphere-light points if
-/// `spheres`) into `outputs` under `weighting`, choosing the widest SIMD the CPU has for the one
-/// loop (`value_lanes_in`).
+/// `spheres`) into `outputs` under `weighting`, with the widest SIMD the CPU has
+/// ([`LaneIsa::best`]) for the one loop (`value_lanes_in`).
 pub fn value_lanes(
     inputs: &LaneInputs,
     outputs: &mut LaneOutputs,
@@ -421,27 +421,23 @@ pub fn value_lanes(
     bsdf: LaneBsdf,
     spheres: bool,
 ) {
-    #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") {
-        // SAFETY: the CPU has AVX2 (checked just above), the only requirement of a
-        // `target_feature(enable = "avx2")` function; the function itself is safe code.
-        unsafe { value_lanes_avx2(inputs, outputs, weighting, bsdf, spheres) };
-        return;
-    }
-    value_lanes_in(inputs, outputs, weighting, bsdf, spheres);
+    value_lanes_on(LaneIsa::best(), inputs, outputs, weighting, bsdf, spheres);
 }
 
-/// [`value_lanes_in`] compiled for AVX2 (8 f32 lanes per instruction); the same operations.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-fn value_lanes_avx2(
+/// [`value_lanes`] with the loop compiled for `isa` (the baseline if the CPU lacks it).
+fn value_lanes_on(
+    isa: LaneIsa,
     inputs: &LaneInputs,
     outputs: &mut LaneOutputs,
     weighting: LaneWeighting,
     bsdf: LaneBsdf,
     spheres: bool,
 ) {
-    value_lanes_in(inputs, outputs, weighting, bsdf, spheres);
+    run_on(
+        isa,
+        #[inline(always)]
+        || value_lanes_in(inputs, outputs, weighting, bsdf, spheres),
+    );
 }
 
 /// The kernel: for each lane, [`sample_light`](crate::shading::light_sampling::sample_light)'s
@@ -520,7 +516,7 @@ fn lanes_loop<const H: u8, const UNIFORM: bool, const GGX: bool, const SPHERES: 
     };
     // Whole vectors only: lanes past `n` hold stale but harmless values (no operation here can
     // fault), and their results are never read; a scalar remainder loop would cost more.
-    for j in 0..n.next_multiple_of(8).min(LANES) {
+    for j in 0..n.next_multiple_of(VECTOR).min(LANES) {
         let v = |c: &[[f32; COL]; 3]| Vec3::new(c[0][j], c[1][j], c[2][j]);
         let (sp, se, sg) = (v(&i.p), v(&i.e), v(&i.g));
         // sample_point's second half: the point at `uv` on the light triangle, its front
@@ -592,8 +588,23 @@ mod tests {
 
     #[test]
     fn the_avx2_and_baseline_builds_of_the_kernel_agree_bit_for_bit() {
-        // The run-time dispatch picks AVX2 here when the CPU has it; `value_lanes_in` is the
-        // baseline build. Random lanes (most invalid) exercise every output.
+        builds_agree(LaneIsa::Avx2);
+    }
+
+    #[test]
+    fn the_avx512_and_baseline_builds_of_the_kernel_agree_bit_for_bit() {
+        builds_agree(LaneIsa::Avx512);
+    }
+
+    /// The kernel compiled for `isa` against its baseline build, lane for lane; skipped, with a
+    /// notice, where the CPU lacks `isa`.
+    fn builds_agree(isa: LaneIsa) {
+        if !isa.available() {
+            println!("skipped: this CPU lacks {isa:?}; its build of the kernel is not tested");
+            return;
+        }
+        // `value_lanes_in` is the baseline build. Random lanes (most invalid) exercise every
+        // output.
         let mut lanes = LightLanes::default();
         let mut r = test_numbers(0x2545_f491_4f6c_dd1d);
         let i = &mut *lanes.inputs;
@@ -635,7 +646,7 @@ mod tests {
                     ..Strategy::default()
                 };
                 let w = LaneWeighting::of(&strategy);
-                value_lanes(&lanes.inputs, &mut lanes.outputs, w, bsdf, spheres);
+                value_lanes_on(isa, &lanes.inputs, &mut lanes.outputs, w, bsdf, spheres);
                 value_lanes_in(&lanes.inputs, &mut other.outputs, w, bsdf, spheres);
                 let (a, b) = (&*lanes.outputs, &*other.outputs);
                 for j in 0..LANES - 3 {

@@ -8,7 +8,7 @@
 //! lane, so each row gets the loop integrator's bits. Shading then builds each row's
 //! [`SurfaceHit`] from the columns ([`surface_from`]: the material and its texel, scalar).
 
-use super::lane_columns::{COL, Col3, LANES};
+use super::lane_columns::{COL, Col3, LANES, LaneIsa, VECTOR, run_on};
 use crate::shading::sphere_surface::sphere_facts;
 use crate::shading::surface::{HitGeometry, SurfaceHit, hit_geometry, surface_from};
 use crate::shading::triangle_facts::TriangleFacts;
@@ -177,24 +177,18 @@ impl SurfaceLanes {
     }
 }
 
-/// The kernel, compiled for AVX2 when the CPU has it (8 f32 lanes per instruction), else for
-/// the baseline SSE2 (4).
+/// The kernel, compiled for the widest SIMD the CPU has ([`LaneIsa::best`]).
 fn geometry_lanes(i: &Inputs, o: &mut Outputs) {
-    #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") {
-        // SAFETY: the CPU has AVX2 (checked just above), the only requirement of a
-        // `target_feature(enable = "avx2")` function; the function itself is safe code.
-        unsafe { geometry_lanes_avx2(i, o) };
-        return;
-    }
-    geometry_lanes_loop(i, o);
+    geometry_lanes_on(LaneIsa::best(), i, o);
 }
 
-/// [`geometry_lanes_loop`] compiled for AVX2; the same operations.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-fn geometry_lanes_avx2(i: &Inputs, o: &mut Outputs) {
-    geometry_lanes_loop(i, o);
+/// [`geometry_lanes`] with the loop compiled for `isa` (the baseline if the CPU lacks it).
+fn geometry_lanes_on(isa: LaneIsa, i: &Inputs, o: &mut Outputs) {
+    run_on(
+        isa,
+        #[inline(always)]
+        || geometry_lanes_loop(i, o),
+    );
 }
 
 /// For each lane, [`hit_geometry`] of its inputs, stored by columns.
@@ -202,7 +196,7 @@ fn geometry_lanes_avx2(i: &Inputs, o: &mut Outputs) {
 fn geometry_lanes_loop(i: &Inputs, o: &mut Outputs) {
     // Whole vectors only: lanes past `len` (and miss rows) hold stale but harmless values (no
     // operation here can fault), and their results are never read.
-    for j in 0..i.len.next_multiple_of(8).min(LANES) {
+    for j in 0..i.len.next_multiple_of(VECTOR).min(LANES) {
         let v = |c: &Col3| Vec3::new(c[0][j], c[1][j], c[2][j]);
         let corners = [v(&i.q[0]), v(&i.q[1]), v(&i.q[2])];
         let g = hit_geometry(
@@ -234,6 +228,21 @@ mod tests {
 
     #[test]
     fn the_avx2_and_baseline_builds_of_the_kernel_agree_bit_for_bit() {
+        builds_agree(LaneIsa::Avx2);
+    }
+
+    #[test]
+    fn the_avx512_and_baseline_builds_of_the_kernel_agree_bit_for_bit() {
+        builds_agree(LaneIsa::Avx512);
+    }
+
+    /// The kernel compiled for `isa` against its baseline build, lane for lane; skipped, with a
+    /// notice, where the CPU lacks `isa`.
+    fn builds_agree(isa: LaneIsa) {
+        if !isa.available() {
+            println!("skipped: this CPU lacks {isa:?}; its build of the kernel is not tested");
+            return;
+        }
         // Random lanes exercise both sides and both horizons.
         let mut r = test_numbers(0x2545_f491_4f6c_dd1d);
         let mut lanes = SurfaceLanes::default();
@@ -247,7 +256,7 @@ mod tests {
         }
         i.len = LANES - 3;
         let mut other = SurfaceLanes::default();
-        geometry_lanes(&lanes.inputs, &mut lanes.outputs);
+        geometry_lanes_on(isa, &lanes.inputs, &mut lanes.outputs);
         geometry_lanes_loop(&lanes.inputs, &mut other.outputs);
         let (a, b) = (&*lanes.outputs, &*other.outputs);
         for j in 0..LANES - 3 {

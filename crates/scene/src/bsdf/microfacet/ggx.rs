@@ -39,16 +39,24 @@ pub(super) fn g1_over_cos(alpha: f32, v: Vec3) -> f32 {
 /// the visible half, reproject, and unstretch.
 #[inline]
 pub(super) fn sample_visible(alpha: f32, wo: Vec3, u: Vec2) -> Vec3 {
-    let (sin_phi, cos_phi) = (TAU * u.y).sin_cos();
-    sample_visible_at(alpha, wo, u.x.sqrt(), sin_phi, cos_phi)
+    let (sin_phi, cos_phi) = visible_disk_angle(u.y);
+    sample_visible_at(alpha, wo, u.x, sin_phi, cos_phi)
 }
 
-/// [`sample_visible`] given the disk point's radius r = √u.x and the sine and cosine of its
-/// angle φ = 2π·u.y: the rest of Heitz's listing 1, without branches (its two tests are
-/// selects), so that a lane kernel can take the angle's sine and cosine from libm outside its
-/// loop and run this inside it, with the same bits.
+/// The sine and cosine of `sample_visible`'s disk angle φ = 2π·u.y (libm: a lane kernel
+/// forms them outside its loop and passes them to [`sample_visible_at`]).
+#[inline]
+pub fn visible_disk_angle(u_y: f32) -> (f32, f32) {
+    (TAU * u_y).sin_cos()
+}
+
+/// `sample_visible` (GGX's [`sample_m`](super::MicrofacetDistribution::sample_m)) given u.x
+/// and the sine and cosine of the disk angle ([`visible_disk_angle`]): the rest of Heitz's listing 1, without branches (its two tests
+/// are selects), so that a lane kernel can run it inside its loop, with the same bits.
 #[inline(always)]
-pub fn sample_visible_at(alpha: f32, wo: Vec3, r: f32, sin_phi: f32, cos_phi: f32) -> Vec3 {
+pub fn sample_visible_at(alpha: f32, wo: Vec3, u_x: f32, sin_phi: f32, cos_phi: f32) -> Vec3 {
+    // The disk point's radius.
+    let r = u_x.sqrt();
     // Section 3.2: the view direction in the hemisphere (α = 1) configuration.
     let vh = Vec3::new(alpha * wo.x, alpha * wo.y, wo.z).normalize_or(Vec3::Z);
     // Section 4.1: an orthonormal basis about vh (any tangent at normal incidence).

@@ -8,7 +8,7 @@
 mod beckmann;
 mod ggx;
 
-pub use ggx::sample_visible_at;
+pub use ggx::{sample_visible_at, visible_disk_angle};
 
 #[cfg(test)]
 mod tests;
