@@ -19,7 +19,7 @@
 //!
 //! [`LightLanes::takes_rough`]: super::light_lanes::LightLanes::takes_rough
 
-use super::lane_columns::{COL, Col3, LANES, LaneIsa, VECTOR, run_on};
+use super::lane_columns::{COL, Col3, LANES, LaneIsa, run_on};
 use super::paths::PathColumns;
 use crate::shading::continuation::{exit_side_parts, roulette_step};
 use crate::shading::surface::SurfaceHit;
@@ -260,25 +260,31 @@ fn continue_lanes_on(isa: LaneIsa, i: &Inputs, o: &mut Outputs, policy: Roulette
     run_on(
         isa,
         #[inline(always)]
-        || continue_lanes_loop(i, o, policy, ggx),
+        |step| continue_lanes_loop(i, o, policy, ggx, step),
     );
 }
 
 /// One loop per roulette policy and BSDF (a `match` inside the loop keeps it from vectorising).
 #[inline(always)]
-fn continue_lanes_loop(i: &Inputs, o: &mut Outputs, policy: RoulettePolicy, ggx: bool) {
+fn continue_lanes_loop(
+    i: &Inputs,
+    o: &mut Outputs,
+    policy: RoulettePolicy,
+    ggx: bool,
+    step: usize,
+) {
     match (ggx, policy) {
-        (false, RoulettePolicy::Off) => lanes_loop::<0, false>(i, o, 0),
-        (false, RoulettePolicy::Reflectance) => lanes_loop::<1, false>(i, o, 0),
-        (false, RoulettePolicy::SampledDirection) => lanes_loop::<2, false>(i, o, 0),
+        (false, RoulettePolicy::Off) => lanes_loop::<0, false>(i, o, 0, step),
+        (false, RoulettePolicy::Reflectance) => lanes_loop::<1, false>(i, o, 0, step),
+        (false, RoulettePolicy::SampledDirection) => lanes_loop::<2, false>(i, o, 0, step),
         (false, RoulettePolicy::Throughput { start_depth }) => {
-            lanes_loop::<3, false>(i, o, start_depth)
+            lanes_loop::<3, false>(i, o, start_depth, step)
         }
-        (true, RoulettePolicy::Off) => lanes_loop::<0, true>(i, o, 0),
-        (true, RoulettePolicy::Reflectance) => lanes_loop::<1, true>(i, o, 0),
-        (true, RoulettePolicy::SampledDirection) => lanes_loop::<2, true>(i, o, 0),
+        (true, RoulettePolicy::Off) => lanes_loop::<0, true>(i, o, 0, step),
+        (true, RoulettePolicy::Reflectance) => lanes_loop::<1, true>(i, o, 0, step),
+        (true, RoulettePolicy::SampledDirection) => lanes_loop::<2, true>(i, o, 0, step),
         (true, RoulettePolicy::Throughput { start_depth }) => {
-            lanes_loop::<3, true>(i, o, start_depth)
+            lanes_loop::<3, true>(i, o, start_depth, step)
         }
     }
 }
@@ -292,7 +298,12 @@ fn continue_lanes_loop(i: &Inputs, o: &mut Outputs, policy: RoulettePolicy, ggx:
 /// off, 1 reflectance, 2 sampled direction, 3 throughput from `start_depth`), constant over the
 /// loop so that one case of [`RoulettePolicy::survival`] remains.
 #[inline(always)]
-fn lanes_loop<const P: u8, const GGX: bool>(i: &Inputs, o: &mut Outputs, start_depth: u32) {
+fn lanes_loop<const P: u8, const GGX: bool>(
+    i: &Inputs,
+    o: &mut Outputs,
+    start_depth: u32,
+    step: usize,
+) {
     let policy = match P {
         0 => RoulettePolicy::Off,
         1 => RoulettePolicy::Reflectance,
@@ -301,7 +312,7 @@ fn lanes_loop<const P: u8, const GGX: bool>(i: &Inputs, o: &mut Outputs, start_d
     };
     // Whole vectors only: lanes past `len` hold stale but harmless values (no operation here can
     // fault), and their results are never read; a scalar remainder loop would cost more.
-    for j in 0..i.len.next_multiple_of(VECTOR).min(LANES) {
+    for j in 0..i.len.next_multiple_of(step).min(LANES) {
         let v = |c: &Col3| Vec3::new(c[0][j], c[1][j], c[2][j]);
         let albedo = v(&i.albedo);
         let wo = Vec3::new(i.wo_xy[0][j], i.wo_xy[1][j], i.wo_z[j]);
@@ -395,7 +406,7 @@ mod tests {
         ] {
             for ggx in [false, true] {
                 continue_lanes_on(isa, &lanes.inputs, &mut lanes.outputs, policy, ggx);
-                continue_lanes_loop(&lanes.inputs, &mut other.outputs, policy, ggx);
+                continue_lanes_loop(&lanes.inputs, &mut other.outputs, policy, ggx, 8);
                 let (a, b) = (&*lanes.outputs, &*other.outputs);
                 for j in 0..LANES - 5 {
                     assert_eq!(a.stands[j], b.stands[j], "lane {j}");

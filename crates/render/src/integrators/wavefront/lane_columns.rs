@@ -14,9 +14,10 @@ pub const WAVE_SIZE: usize = 128;
 pub const LANES: usize = WAVE_SIZE;
 const _: () = assert!(LANES.is_multiple_of(VECTOR));
 
-/// The lanes a kernel's loop runs in whole vectors of: 16 f32, one AVX-512 register (two AVX2
-/// registers, four SSE2 ones). The loops run `len.next_multiple_of(VECTOR)` lanes, so every
-/// build's vector loop covers them without a scalar remainder.
+/// The most lanes a kernel's loop runs in one step of whole vectors: 16 f32, one AVX-512
+/// register. [`run_on`] passes each build its step (16 with AVX-512, 8 with AVX2 and the
+/// baseline), and the loops run `len.next_multiple_of(step)` lanes, so the vector loop covers
+/// them without a scalar remainder and computes few stale lanes past `len`.
 pub const VECTOR: usize = 16;
 
 /// The instruction sets the lane kernels are compiled for; [`run_on`] runs a kernel in one.
@@ -64,22 +65,23 @@ impl LaneIsa {
     }
 }
 
-/// Runs `kernel` compiled for `isa`, or for the baseline if the CPU lacks `isa`. `kernel`
-/// should be an `#[inline(always)]` closure around an `#[inline(always)]` loop, so that it is
-/// compiled into the `target_feature` function that calls it.
+/// Runs `kernel(step)` compiled for `isa`, or for the baseline if the CPU lacks `isa`; `step`
+/// is the build's lanes per loop step (a constant in each build, a divisor of [`VECTOR`]).
+/// `kernel` should be an `#[inline(always)]` closure around an `#[inline(always)]` loop, so
+/// that it is compiled into the `target_feature` function that calls it.
 #[inline(always)]
-pub fn run_on<R>(isa: LaneIsa, kernel: impl FnOnce() -> R) -> R {
+pub fn run_on<R>(isa: LaneIsa, kernel: impl FnOnce(usize) -> R) -> R {
     #[cfg(target_arch = "x86_64")]
     {
         /// `kernel` compiled with AVX2.
         #[target_feature(enable = "avx2")]
-        fn avx2<R>(kernel: impl FnOnce() -> R) -> R {
-            kernel()
+        fn avx2<R>(kernel: impl FnOnce(usize) -> R) -> R {
+            kernel(8)
         }
         /// `kernel` compiled with AVX-512 F/BW/DQ/VL (which imply AVX2).
         #[target_feature(enable = "avx2,avx512f,avx512bw,avx512dq,avx512vl")]
-        fn avx512<R>(kernel: impl FnOnce() -> R) -> R {
-            kernel()
+        fn avx512<R>(kernel: impl FnOnce(usize) -> R) -> R {
+            kernel(VECTOR)
         }
         match isa {
             // SAFETY: the CPU has the features `avx2` enables (`available`, just checked), the
@@ -91,7 +93,7 @@ pub fn run_on<R>(isa: LaneIsa, kernel: impl FnOnce() -> R) -> R {
         }
     }
     let _ = isa;
-    kernel()
+    kernel(8)
 }
 
 /// Length of a column of `lanes` entries: `lanes` plus one cache line of padding, so that the

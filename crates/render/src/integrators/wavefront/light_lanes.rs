@@ -436,7 +436,7 @@ fn value_lanes_on(
     run_on(
         isa,
         #[inline(always)]
-        || value_lanes_in(inputs, outputs, weighting, bsdf, spheres),
+        |step| value_lanes_in(inputs, outputs, weighting, bsdf, spheres, step),
     );
 }
 
@@ -452,11 +452,16 @@ fn value_lanes_in(
     weighting: LaneWeighting,
     bsdf: LaneBsdf,
     spheres: bool,
+    step: usize,
 ) {
+    // Whole steps only: lanes past `len` hold stale but harmless values (no operation in the
+    // loop can fault), and their results are never read; a scalar remainder loop would cost
+    // more.
+    let n = inputs.len.next_multiple_of(step).min(LANES);
     if spheres {
-        value_lanes_of::<true>(inputs, outputs, weighting, bsdf);
+        value_lanes_of::<true>(inputs, outputs, weighting, bsdf, n);
     } else {
-        value_lanes_of::<false>(inputs, outputs, weighting, bsdf);
+        value_lanes_of::<false>(inputs, outputs, weighting, bsdf, n);
     }
 }
 
@@ -467,8 +472,8 @@ fn value_lanes_of<const SPHERES: bool>(
     outputs: &mut LaneOutputs,
     weighting: LaneWeighting,
     bsdf: LaneBsdf,
+    n: usize,
 ) {
-    let n = inputs.len;
     let (i, o) = (inputs, outputs);
     match (bsdf, weighting.heuristic, weighting.uniform_directions) {
         (LaneBsdf::Lambert, None, _) => lanes_loop::<0, false, false, SPHERES>(i, o, n),
@@ -514,9 +519,7 @@ fn lanes_loop<const H: u8, const UNIFORM: bool, const GGX: bool, const SPHERES: 
         1 => Some(Heuristic::Balance),
         _ => Some(Heuristic::Power),
     };
-    // Whole vectors only: lanes past `n` hold stale but harmless values (no operation here can
-    // fault), and their results are never read; a scalar remainder loop would cost more.
-    for j in 0..n.next_multiple_of(VECTOR).min(LANES) {
+    for j in 0..n.min(LANES) {
         let v = |c: &[[f32; COL]; 3]| Vec3::new(c[0][j], c[1][j], c[2][j]);
         let (sp, se, sg) = (v(&i.p), v(&i.e), v(&i.g));
         // sample_point's second half: the point at `uv` on the light triangle, its front
@@ -647,7 +650,7 @@ mod tests {
                 };
                 let w = LaneWeighting::of(&strategy);
                 value_lanes_on(isa, &lanes.inputs, &mut lanes.outputs, w, bsdf, spheres);
-                value_lanes_in(&lanes.inputs, &mut other.outputs, w, bsdf, spheres);
+                value_lanes_in(&lanes.inputs, &mut other.outputs, w, bsdf, spheres, 8);
                 let (a, b) = (&*lanes.outputs, &*other.outputs);
                 for j in 0..LANES - 3 {
                     assert_eq!(a.valid[j], b.valid[j], "lane {j}");

@@ -8,7 +8,7 @@
 //! lane, so each row gets the loop integrator's bits. Shading then builds each row's
 //! [`SurfaceHit`] from the columns ([`surface_from`]: the material and its texel, scalar).
 
-use super::lane_columns::{COL, Col3, LANES, LaneIsa, VECTOR, run_on};
+use super::lane_columns::{COL, Col3, LANES, LaneIsa, run_on};
 use crate::shading::sphere_surface::sphere_facts;
 use crate::shading::surface::{HitGeometry, SurfaceHit, hit_geometry, surface_from};
 use crate::shading::triangle_facts::TriangleFacts;
@@ -187,16 +187,16 @@ fn geometry_lanes_on(isa: LaneIsa, i: &Inputs, o: &mut Outputs) {
     run_on(
         isa,
         #[inline(always)]
-        || geometry_lanes_loop(i, o),
+        |step| geometry_lanes_loop(i, o, step),
     );
 }
 
 /// For each lane, [`hit_geometry`] of its inputs, stored by columns.
 #[inline(always)]
-fn geometry_lanes_loop(i: &Inputs, o: &mut Outputs) {
+fn geometry_lanes_loop(i: &Inputs, o: &mut Outputs, step: usize) {
     // Whole vectors only: lanes past `len` (and miss rows) hold stale but harmless values (no
     // operation here can fault), and their results are never read.
-    for j in 0..i.len.next_multiple_of(VECTOR).min(LANES) {
+    for j in 0..i.len.next_multiple_of(step).min(LANES) {
         let v = |c: &Col3| Vec3::new(c[0][j], c[1][j], c[2][j]);
         let corners = [v(&i.q[0]), v(&i.q[1]), v(&i.q[2])];
         let g = hit_geometry(
@@ -257,7 +257,7 @@ mod tests {
         i.len = LANES - 3;
         let mut other = SurfaceLanes::default();
         geometry_lanes_on(isa, &lanes.inputs, &mut lanes.outputs);
-        geometry_lanes_loop(&lanes.inputs, &mut other.outputs);
+        geometry_lanes_loop(&lanes.inputs, &mut other.outputs, 8);
         let (a, b) = (&*lanes.outputs, &*other.outputs);
         for j in 0..LANES - 3 {
             assert_eq!(
