@@ -137,9 +137,7 @@ fn sample_light_guided(
                 None,
             ),
         };
-    let d = p - o;
-    let dist_sq = d.length_squared();
-    let wi = d / dist_sq.sqrt();
+    let (wi, dist_sq) = direction_to(o, p);
     if !(wi.dot(s.ng) > 0.0) {
         return None;
     }
@@ -152,7 +150,7 @@ fn sample_light_guided(
             n.dot(wi),
         )
     });
-    if le == Vec3::ZERO || !(pdf_light > 0.0 && pdf_light.is_finite()) {
+    if le == Vec3::ZERO || !usable_pdf(pdf_light) {
         return None;
     }
     value_light_sample(scene, strategy, s, guide, wi, le, pdf_light, p, n)
@@ -264,9 +262,7 @@ fn sample_sphere_light_at(
     // From the offset origin, as for a triangle light (see `sample_light`).
     let o = offset_ray_origin_with_error(s.p, s.p_error, s.ng);
     let sp = sample_sphere_light(sphere, o, u.point)?;
-    let d = sp.p - o;
-    let dist_sq = d.length_squared();
-    let wi = d / dist_sq.sqrt();
+    let (wi, _) = direction_to(o, sp.p);
     if !(wi.dot(s.ng) > 0.0) {
         return None;
     }
@@ -275,7 +271,7 @@ fn sample_sphere_light_at(
     let le = scene.lights.emitted(light, n, -wi);
     let pick = crate::fault::nee_pick_pmf(strategy, pick_pmf);
     let pdf_light = pick * sp.pdf;
-    if le == Vec3::ZERO || !(pdf_light > 0.0 && pdf_light.is_finite()) {
+    if le == Vec3::ZERO || !usable_pdf(pdf_light) {
         return None;
     }
     value_light_sample(scene, strategy, s, guide, wi, le, pdf_light, sp.p, n)
@@ -304,8 +300,9 @@ fn value_light_sample(
     if !(cos > 0.0) || f == Vec3::ZERO {
         return None;
     }
-    let w = match heuristic(strategy.direct) {
-        Some(h) => {
+    let h = heuristic(strategy.direct);
+    let w = match h {
+        Some(_) => {
             let pdf_dir = guided::bsdf_side_pdf(
                 strategy,
                 &scene.materials,
@@ -315,17 +312,53 @@ fn value_light_sample(
                 wi,
                 guide,
             );
-            weight2(h, pdf_light, pdf_dir)
+            nee_weight(h, pdf_light, pdf_dir)
         }
         None => 1.0,
     };
-    let contribution = f * le * (cos * w / pdf_light);
+    let contribution = light_contribution(f, le, cos, w, pdf_light);
     contribution.is_finite().then_some(LightSample {
         p,
         n,
         contribution,
         pdf: pdf_light,
     })
+}
+
+/// The unit direction from `o` to `l` and their squared distance: d = l − o, ωi = d/|d|.
+/// Always inlined (the light-sample kernel calls it per lane).
+#[inline(always)]
+pub fn direction_to(o: Vec3, l: Vec3) -> (Vec3, f32) {
+    let d = l - o;
+    let dist_sq = d.length_squared();
+    (d / dist_sq.sqrt(), dist_sq)
+}
+
+/// Whether a light sample's density per sr can carry an estimate: positive and finite (0 and
+/// +inf, the edge cases of [`area_to_solid_angle`], cannot).
+#[inline(always)]
+pub fn usable_pdf(pdf_light: f32) -> bool {
+    pdf_light > 0.0 && pdf_light.is_finite()
+}
+
+/// The MIS weight of a light sample of density `pdf_light` against the direction technique's
+/// `pdf_dir` (both per sr) under `heuristic`; 1 without one (light sampling alone). Always
+/// inlined: a lane kernel with a constant heuristic keeps one case.
+#[inline(always)]
+pub fn nee_weight(heuristic: Option<Heuristic>, pdf_light: f32, pdf_dir: f32) -> f32 {
+    match heuristic {
+        Some(h) => weight2(h, pdf_light, pdf_dir),
+        None => 1.0,
+    }
+}
+
+/// A light sample's contribution f·cosθi·Le·w / p_light (Veach 1997, eq. 9.13, one sample of
+/// the light technique): `f` the BSDF per sr, `cos` = cosθi at the shading normal, `le` the
+/// radiance arriving from the light point, `w` its MIS weight and `pdf_light` its density per
+/// sr. Always inlined (the light-sample kernel calls it per lane).
+#[inline(always)]
+pub fn light_contribution(f: Vec3, le: Vec3, cos: f32, w: f32, pdf_light: f32) -> Vec3 {
+    f * le * (cos * w / pdf_light)
 }
 
 /// The light(s) NEE samples at a vertex: one picked light with its pmf, or every light.

@@ -30,7 +30,6 @@ mod local;
 mod microfacet;
 mod plastic;
 mod rough_conductor;
-mod rough_conductor_lane;
 mod rough_plastic;
 mod sample;
 mod thin_dielectric;
@@ -46,10 +45,11 @@ pub use dielectric::{Dielectric, refract};
 pub use diffuse::Diffuse;
 pub use fresnel::{Fresnel, fresnel_conductor, fresnel_dielectric};
 pub use local::{half_vector, reflect};
-pub use microfacet::{MAX_ALPHA, MIN_ALPHA, MicrofacetDistribution};
+pub use microfacet::{
+    MAX_ALPHA, MIN_ALPHA, MicrofacetDistribution, sample_visible_at, visible_disk_angle,
+};
 pub use plastic::{Plastic, PlasticParams};
 pub use rough_conductor::{RoughConductor, validate_alpha};
-pub use rough_conductor_lane::{ggx_eval_pdf_lane, ggx_sample_lane, no_fresnel_albedo_lane};
 pub use rough_plastic::RoughPlastic;
 pub use sample::BsdfSample;
 pub use thin_dielectric::{ThinDielectric, thin_sheet_reflectance};

@@ -2,33 +2,35 @@
 //!
 //! Shading draws each diffuse vertex's two direction uniforms (after its light samples, as the
 //! loop integrator draws them) and writes one lane per vertex into [`ContinueLanes`]. One loop
-//! over the lanes then does [`crate::shading::continuation::continue_path`]'s arithmetic for a
-//! Lambertian BSDF (pbrt-v4 §13.4.2–13.4.3): Malley's cosine-weighted direction through the
-//! concentric disk (whose sin and cos are polynomials, [`radiant_sampling::warp::quarter_sin_cos`],
-//! so the loop has no call), the frame to world, the side test, β·ρ, the roulette survival
-//! probability and the offset origin. It has no branches, so the compiler runs it SIMD across
-//! vertices, with each lane's IEEE operations those of the scalar code in the same order (the
-//! same bits). A scalar pass then draws the roulette number of each vertex whose sample stands,
+//! over the lanes then gathers each lane's columns, calls the functions that
+//! [`crate::shading::continuation::continue_path`] calls for a Lambertian BSDF (pbrt-v4
+//! §13.4.2–13.4.3: Malley's cosine-weighted direction through the concentric disk, whose sin and
+//! cos are polynomials, [`radiant_sampling::warp::quarter_sin_cos`], so the loop has no call; the
+//! frame to world and side test; β·ρ and the roulette survival probability; the offset origin)
+//! and scatters their results. Those functions are always inlined and branch-free, so the
+//! compiler runs the loop SIMD across vertices, with each lane's IEEE operations those of the
+//! scalar code (the same functions: the same bits). A scalar pass then draws the roulette number of each vertex whose sample stands,
 //! exactly when the scalar code draws it, and appends the survivors to the next bounce's rows.
 //!
 //! GGX rough conductors without a Fresnel term ([`LightLanes::takes_rough`]) have their own
-//! lanes: the push draws the uniforms and forms the disk angle's sine and cosine with libm (as
-//! `ggx::sample_visible` does), and the kernel runs the rest of the visible-normal sample
-//! ([`ggx_sample_lane`], tested bit for bit against `RoughConductor::sample`).
+//! lanes: the push draws the uniforms and forms the disk angle's sine and cosine with libm
+//! ([`visible_disk_angle`], as `ggx::sample_visible` does), and the kernel runs the rest of the visible-normal sample
+//! ([`RoughConductor::sample_ggx_at`], the rest of `RoughConductor::sample` itself).
 //!
 //! [`LightLanes::takes_rough`]: super::light_lanes::LightLanes::takes_rough
 
-use super::lane_columns::{COL, Col3, LANES};
-use super::offset_lanes::offset_lane;
+use super::lane_columns::{COL, Col3, LANES, LaneIsa, run_on};
 use super::paths::PathColumns;
+use crate::shading::continuation::{exit_side_parts, roulette_step};
 use crate::shading::surface::SurfaceHit;
-use core::f32::consts::TAU;
 use glam::{Vec2, Vec3};
+use radiant_geometry::offset_ray_origin_with_error;
 use radiant_sampling::frame::Frame;
-use radiant_sampling::roulette::{RoulettePolicy, survival_from, survives};
+use radiant_sampling::roulette::{RoulettePolicy, survives};
 use radiant_sampling::sampler::Sampler;
-use radiant_sampling::warp::{cosine_hemisphere_pdf, sample_cosine_hemisphere};
-use radiant_scene::bsdf::{Diffuse, RoughConductor, ggx_sample_lane, no_fresnel_albedo_lane};
+use radiant_scene::bsdf::{
+    Diffuse, Fresnel, MicrofacetDistribution, RoughConductor, visible_disk_angle,
+};
 
 /// What the kernel reads, one lane per diffuse vertex, `len` of them.
 ///
@@ -171,7 +173,7 @@ impl ContinueLanes {
         let k = self.inputs.len;
         self.push_vertex(paths, row, s, m.specular_reflectance);
         let l = &mut *self.inputs;
-        let (sin, cos) = (TAU * l.u[1][k]).sin_cos();
+        let (sin, cos) = visible_disk_angle(l.u[1][k]);
         (l.sin_cos[0][k], l.sin_cos[1][k]) = (sin, cos);
         (l.wo_xy[0][k], l.wo_xy[1][k]) = (s.wo_local.x, s.wo_local.y);
         l.alpha[k] = m.alpha;
@@ -248,101 +250,103 @@ fn append_survivors(
         .extend(rows().map(|row| paths.sampler[row].clone()));
 }
 
-/// The kernel over the lanes, compiled for AVX2 when the CPU has it (8 f32 lanes per
-/// instruction), else for the baseline SSE2 (4).
+/// The kernel over the lanes, compiled for the widest SIMD the CPU has ([`LaneIsa::best`]).
 fn continue_lanes(i: &Inputs, o: &mut Outputs, policy: RoulettePolicy, ggx: bool) {
-    #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") {
-        // SAFETY: the CPU has AVX2 (checked just above), the only requirement of a
-        // `target_feature(enable = "avx2")` function; the function itself is safe code.
-        unsafe { continue_lanes_avx2(i, o, policy, ggx) };
-        return;
-    }
-    continue_lanes_loop(i, o, policy, ggx);
+    continue_lanes_on(LaneIsa::best(), i, o, policy, ggx);
 }
 
-/// [`continue_lanes_loop`] compiled for AVX2; the same operations.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-fn continue_lanes_avx2(i: &Inputs, o: &mut Outputs, policy: RoulettePolicy, ggx: bool) {
-    continue_lanes_loop(i, o, policy, ggx);
+/// [`continue_lanes`] with the loop compiled for `isa` (the baseline if the CPU lacks it).
+fn continue_lanes_on(isa: LaneIsa, i: &Inputs, o: &mut Outputs, policy: RoulettePolicy, ggx: bool) {
+    run_on(
+        isa,
+        #[inline(always)]
+        |step| continue_lanes_loop(i, o, policy, ggx, step),
+    );
 }
 
 /// One loop per roulette policy and BSDF (a `match` inside the loop keeps it from vectorising).
 #[inline(always)]
-fn continue_lanes_loop(i: &Inputs, o: &mut Outputs, policy: RoulettePolicy, ggx: bool) {
+fn continue_lanes_loop(
+    i: &Inputs,
+    o: &mut Outputs,
+    policy: RoulettePolicy,
+    ggx: bool,
+    step: usize,
+) {
     match (ggx, policy) {
-        (false, RoulettePolicy::Off) => lanes_loop::<0, false>(i, o, 0),
-        (false, RoulettePolicy::Reflectance) => lanes_loop::<1, false>(i, o, 0),
-        (false, RoulettePolicy::SampledDirection) => lanes_loop::<2, false>(i, o, 0),
+        (false, RoulettePolicy::Off) => lanes_loop::<0, false>(i, o, 0, step),
+        (false, RoulettePolicy::Reflectance) => lanes_loop::<1, false>(i, o, 0, step),
+        (false, RoulettePolicy::SampledDirection) => lanes_loop::<2, false>(i, o, 0, step),
         (false, RoulettePolicy::Throughput { start_depth }) => {
-            lanes_loop::<3, false>(i, o, start_depth)
+            lanes_loop::<3, false>(i, o, start_depth, step)
         }
-        (true, RoulettePolicy::Off) => lanes_loop::<0, true>(i, o, 0),
-        (true, RoulettePolicy::Reflectance) => lanes_loop::<1, true>(i, o, 0),
-        (true, RoulettePolicy::SampledDirection) => lanes_loop::<2, true>(i, o, 0),
+        (true, RoulettePolicy::Off) => lanes_loop::<0, true>(i, o, 0, step),
+        (true, RoulettePolicy::Reflectance) => lanes_loop::<1, true>(i, o, 0, step),
+        (true, RoulettePolicy::SampledDirection) => lanes_loop::<2, true>(i, o, 0, step),
         (true, RoulettePolicy::Throughput { start_depth }) => {
-            lanes_loop::<3, true>(i, o, start_depth)
+            lanes_loop::<3, true>(i, o, start_depth, step)
         }
     }
 }
 
-/// For each lane, `continue_path` for a Lambertian BSDF sampled by its own (cosine) density up
-/// to the roulette number: the scalar code's early returns are the mask `stands`. `P` is the
-/// roulette policy (0 off, 1 reflectance, 2 sampled direction, 3 throughput from
-/// `start_depth`), with [`RoulettePolicy::survival`]'s operations. `GGX`: the lanes are GGX
-/// rough conductors sampled by [`ggx_sample_lane`] (weight F·G1(wi, m)), else Lambertian.
+/// For each lane, `continue_path` for a Lambertian BSDF sampled by its own (cosine) density, or
+/// (`GGX`) a GGX rough conductor sampled by visible normals, up to the roulette number: the
+/// lane's columns gathered, the scalar code's functions called ([`Diffuse::sample_parts`],
+/// [`RoughConductor::sample_ggx_at`], [`exit_side_parts`], [`roulette_step`],
+/// [`offset_ray_origin_with_error`]; all inlined, selects only) and their results scattered,
+/// the scalar code's early returns becoming the mask `stands`. `P` is the roulette policy (0
+/// off, 1 reflectance, 2 sampled direction, 3 throughput from `start_depth`), constant over the
+/// loop so that one case of [`RoulettePolicy::survival`] remains.
 #[inline(always)]
-fn lanes_loop<const P: u8, const GGX: bool>(i: &Inputs, o: &mut Outputs, start_depth: u32) {
+fn lanes_loop<const P: u8, const GGX: bool>(
+    i: &Inputs,
+    o: &mut Outputs,
+    start_depth: u32,
+    step: usize,
+) {
+    let policy = match P {
+        0 => RoulettePolicy::Off,
+        1 => RoulettePolicy::Reflectance,
+        2 => RoulettePolicy::SampledDirection,
+        _ => RoulettePolicy::Throughput { start_depth },
+    };
     // Whole vectors only: lanes past `len` hold stale but harmless values (no operation here can
     // fault), and their results are never read; a scalar remainder loop would cost more.
-    for j in 0..i.len.next_multiple_of(8).min(LANES) {
+    for j in 0..i.len.next_multiple_of(step).min(LANES) {
         let v = |c: &Col3| Vec3::new(c[0][j], c[1][j], c[2][j]);
-        let wo_z = i.wo_z[j];
         let albedo = v(&i.albedo);
-        let wo = Vec3::new(i.wo_xy[0][j], i.wo_xy[1][j], wo_z);
-        let (sampled, wi_local, weight, pdf) = if GGX {
+        let wo = Vec3::new(i.wo_xy[0][j], i.wo_xy[1][j], i.wo_z[j]);
+        let ((sampled, bs), rho) = if GGX {
+            let m = RoughConductor {
+                distribution: MicrofacetDistribution::Ggx,
+                alpha: i.alpha[j],
+                fresnel: Fresnel::None,
+                specular_reflectance: albedo,
+            };
             let (sin, cos) = (i.sin_cos[0][j], i.sin_cos[1][j]);
-            ggx_sample_lane(i.alpha[j], albedo, wo, i.u[0][j].sqrt(), sin, cos)
+            (m.sample_ggx_at(wo, i.u[0][j], sin, cos), m.albedo(wo))
         } else {
-            // Diffuse::sample: Malley's method; None below the horizon or for a zero pdf; the
-            // weight f·cos/pdf is exactly ρ.
-            let wi_local = sample_cosine_hemisphere(Vec2::new(i.u[0][j], i.u[1][j]));
-            let pdf = cosine_hemisphere_pdf(wi_local);
-            (wo_z > 0.0 && pdf > 0.0, wi_local, albedo, pdf)
+            // Only wo.z is read: Lambertian lanes leave wo's x and y unset.
+            let wo = Vec3::new(0.0, 0.0, wo.z);
+            let d = Diffuse { albedo };
+            let u = Vec2::new(i.u[0][j], i.u[1][j]);
+            (d.sample_parts(wo, u), d.albedo(wo))
         };
-        // exit_side: a reflection (z ≥ 0 here) must leave on the viewer's side of ng.
         let frame = Frame {
             s: v(&i.s),
             t: v(&i.t),
             n: v(&i.n),
         };
-        let wi = frame.to_world(wi_local);
-        let ng = v(&i.g);
-        let exits = !(wi_local.z < 0.0) && wi.dot(ng) > 0.0;
-        // Roulette reads the BSDF's albedo, the weight and β·weight.
-        let beta = v(&i.beta) * weight;
-        let q = match P {
-            0 => 1.0,
-            1 if GGX => survival_from(no_fresnel_albedo_lane(albedo, wo).max_element()),
-            1 => survival_from(
-                Diffuse { albedo }
-                    .albedo(Vec3::new(0.0, 0.0, wo_z))
-                    .max_element(),
-            ),
-            2 => survival_from(weight.max_element()),
-            _ if i.depth[j] >= start_depth => survival_from(beta.max_element()),
-            _ => 1.0,
-        };
-        o.stands[j] = sampled & exits & (weight != Vec3::ZERO);
-        let origin = offset_lane(v(&i.p).into(), v(&i.e).into(), ng.into());
-        let beta_q = beta / q;
+        let (exits, wi, ng) = exit_side_parts(&frame, v(&i.g), bs.wi, false);
+        let (q, beta_q) = roulette_step(policy, v(&i.beta), bs.weight, rho, i.depth[j]);
+        o.stands[j] = sampled & exits & (bs.weight != Vec3::ZERO);
+        let origin = offset_ray_origin_with_error(v(&i.p), v(&i.e), ng).to_array();
         for k in 0..3 {
             o.wi[k][j] = wi[k];
             o.beta[k][j] = beta_q[k];
             o.origin[k][j] = origin[k];
         }
-        o.pdf[j] = pdf;
+        o.pdf[j] = bs.pdf;
         o.q[j] = q;
     }
 }
@@ -354,8 +358,22 @@ mod tests {
 
     #[test]
     fn the_avx2_and_baseline_builds_of_the_kernel_agree_bit_for_bit() {
-        // The run-time dispatch picks AVX2 here when the CPU has it; `continue_lanes_loop` is
-        // the baseline build. Random lanes exercise every output.
+        builds_agree(LaneIsa::Avx2);
+    }
+
+    #[test]
+    fn the_avx512_and_baseline_builds_of_the_kernel_agree_bit_for_bit() {
+        builds_agree(LaneIsa::Avx512);
+    }
+
+    /// The kernel compiled for `isa` against its baseline build, lane for lane; skipped, with a
+    /// notice, where the CPU lacks `isa`.
+    fn builds_agree(isa: LaneIsa) {
+        if !isa.available() {
+            println!("skipped: this CPU lacks {isa:?}; its build of the kernel is not tested");
+            return;
+        }
+        // `continue_lanes_loop` is the baseline build. Random lanes exercise every output.
         let mut r = test_numbers(0x9e37_79b9_7f4a_7c15);
         let mut lanes = ContinueLanes::default();
         let i = &mut *lanes.inputs;
@@ -387,8 +405,8 @@ mod tests {
             RoulettePolicy::Throughput { start_depth: 3 },
         ] {
             for ggx in [false, true] {
-                continue_lanes(&lanes.inputs, &mut lanes.outputs, policy, ggx);
-                continue_lanes_loop(&lanes.inputs, &mut other.outputs, policy, ggx);
+                continue_lanes_on(isa, &lanes.inputs, &mut lanes.outputs, policy, ggx);
+                continue_lanes_loop(&lanes.inputs, &mut other.outputs, policy, ggx, 8);
                 let (a, b) = (&*lanes.outputs, &*other.outputs);
                 for j in 0..LANES - 5 {
                     assert_eq!(a.stands[j], b.stands[j], "lane {j}");

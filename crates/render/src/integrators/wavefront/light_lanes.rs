@@ -3,42 +3,44 @@
 //!
 //! Shading picks each such vertex's lights and points on them (scalar: random numbers, alias
 //! tables, mesh reads) and writes one lane per light sample into [`LightLanes`]. The value of a
-//! sample — direction, light pdf, Lambertian f, the MIS weight and f·cosθi·Le·w / p_light
+//! sample — direction, light pdf, the BSDF's f and pdf, the MIS weight and f·cosθi·Le·w / p_light
 //! (Veach 1997, eq. 9.13 with the balance or power heuristic) — is then computed for all lanes at
-//! once by [`value_lanes`], a loop over plain f32 and f64 columns without branches or calls that
-//! the compiler turns into SIMD across samples (8 lanes with AVX2, 4 with SSE2). Its operations
-//! are those of [`crate::shading::light_sampling::sample_light`] for a diffuse BSDF, in the same
-//! order, so each lane's result is bit for bit the scalar one (IEEE operations are exact per lane
-//! whatever the vector width; Rust never contracts them into FMAs). For a rough conductor
-//! ([`LaneBsdf::Ggx`]: GGX without a Fresnel term, as veach-mis's plates) the kernel applies the
-//! [`RoughConductor::eval`] and [`RoughConductor::pdf`] lane by lane (their branch-free form
-//! [`ggx_eval_pdf_lane`], tested bit for bit against them) instead of ρ/π and cosθi/π (Walter
-//! et al. 2007, eqs. 20 and 14). Lanes that carry an estimate then queue their
-//! shadow ray.
+//! once by [`value_lanes`], a loop over plain f32 and f64 columns that gathers each lane, calls
+//! the functions [`crate::shading::light_sampling::sample_light`] calls and scatters their
+//! results. Those functions are always inlined and branch-free (selects), so the compiler turns
+//! the loop into SIMD across samples (16 lanes with AVX-512, 8 with AVX2, 4 with SSE2), and each lane's result is
+//! bit for bit the scalar one (the same functions; IEEE operations are exact per lane whatever
+//! the vector width, and Rust never contracts them into FMAs). For a rough conductor
+//! ([`LaneBsdf::Ggx`]: GGX without a Fresnel term, as veach-mis's plates) the kernel calls
+//! [`RoughConductor::eval`] and [`RoughConductor::pdf`] (Walter et al. 2007, eqs. 20 and 14),
+//! for a diffuse vertex [`Diffuse::eval`] and [`Diffuse::pdf`]. Lanes that carry an estimate
+//! then queue their shadow ray.
 
-use super::lane_columns::padded;
-use super::offset_lanes::{facing_lane, offset_lane};
+use super::lane_columns::{LaneIsa, VECTOR, padded, run_on};
 use super::shadow::ShadowQueue;
 use crate::shading::light_sampling::{
-    LightSampleUniforms, TriangleLightSample, heuristic, pick_lights, sample_triangle_light,
+    LightSampleUniforms, TriangleLightSample, direction_to, heuristic, light_contribution,
+    nee_weight, pick_lights, sample_triangle_light, usable_pdf,
 };
 use crate::shading::surface::SurfaceHit;
 use crate::strategy::{DirectionSampling, LightMeasure, Strategy};
-use core::f32::consts::FRAC_1_PI;
-use glam::{Vec2, Vec3};
-use radiant_geometry::{SHADOW_EPSILON, Sphere, gamma, offset_ray_origin_with_error};
+use glam::{BVec3, Vec2, Vec3};
+use radiant_geometry::{
+    SHADOW_EPSILON, Sphere, assumed_error, offset_ray_origin_with_error, shadow_ray_with_error,
+};
+use radiant_sampling::frame::Frame;
+use radiant_sampling::measure::area_to_solid_angle;
 use radiant_sampling::mis::Heuristic;
 use radiant_sampling::sampler::Sampler;
-use radiant_sampling::warp::sample_triangle_point;
-use radiant_scene::bsdf::{Fresnel, MicrofacetDistribution, RoughConductor, ggx_eval_pdf_lane};
-use radiant_scene::mesh::triangle_normal;
+use radiant_sampling::warp::uniform_hemisphere_pdf;
+use radiant_scene::bsdf::{Diffuse, Fresnel, MicrofacetDistribution, RoughConductor};
 use radiant_scene::sphere_light::sample_sphere_light;
-use radiant_scene::{MaterialKind, Scene};
+use radiant_scene::{MaterialKind, Scene, emitted_towards, point_on_triangle};
 
-/// Lanes per kernel call (a multiple of 8); shading flushes the lanes before a vertex could
+/// Lanes per kernel call (a multiple of [`VECTOR`]); shading flushes the lanes before a vertex could
 /// overflow them.
 pub const LANES: usize = 256;
-const _: () = assert!(LANES.is_multiple_of(8));
+const _: () = assert!(LANES.is_multiple_of(VECTOR));
 
 /// Length of each lane column ([`padded`]: not a power of two apart).
 const COL: usize = padded(LANES);
@@ -48,7 +50,7 @@ const COL: usize = padded(LANES);
 /// Invariant: lane `j < len` holds a sample of a vertex at wave row `row[j]` at which
 /// next-event estimation runs: its shading point `p` (with error bound `e`), viewer-side
 /// geometric normal `g`, shading normal `n`, the viewer's `wo.z` in the shading frame, the
-/// Lambertian `f = ρ/π`, the corners
+/// Lambertian albedo ρ in `f`, the corners
 /// `q` of the light triangle picked and the uniforms `uv` that place the light point on it, the
 /// light's pick probability `pick` and total area `area`, its radiance `le` and whether it is
 /// two-sided. For [`LaneBsdf::Ggx`] lanes, `f` holds the specular reflectance instead, and
@@ -234,7 +236,7 @@ impl LightLanes {
     /// Picks the lights of diffuse vertex `s` (path row `row`) and a point on each, drawing from
     /// `sampler` exactly what [`crate::shading::light_sampling::sample_lights`] draws, and writes
     /// one lane per sample. The caller has checked that NEE runs at `s`, that `s` is diffuse with
-    /// `f = ρ/π`, that these are [`LaneBsdf::Lambert`] lanes and that the vertex fits
+    /// albedo `rho`, that these are [`LaneBsdf::Lambert`] lanes and that the vertex fits
     /// ([`Self::nearly_full`]).
     #[inline]
     pub fn push_vertex(
@@ -243,10 +245,10 @@ impl LightLanes {
         strategy: &Strategy,
         row: u32,
         s: &SurfaceHit,
-        f: Vec3,
+        rho: Vec3,
         sampler: &mut impl Sampler,
     ) {
-        self.push::<false>(scene, strategy, row, s, f, 0.0, sampler);
+        self.push::<false>(scene, strategy, row, s, rho, 0.0, sampler);
     }
 
     /// [`Self::push_vertex`] for a rough conductor `m` that [`Self::takes_rough`], into
@@ -450,8 +452,8 @@ fn push_triangle_point(
 }
 
 /// Values the lanes of `inputs` (vertices of `bsdf`; with given sphere-light points if
-/// `spheres`) into `outputs` under `weighting`, choosing the widest SIMD the CPU has for the one
-/// loop (`value_lanes_in`).
+/// `spheres`) into `outputs` under `weighting`, with the widest SIMD the CPU has
+/// ([`LaneIsa::best`]) for the one loop (`value_lanes_in`).
 pub fn value_lanes(
     inputs: &LaneInputs,
     outputs: &mut LaneOutputs,
@@ -459,27 +461,23 @@ pub fn value_lanes(
     bsdf: LaneBsdf,
     spheres: bool,
 ) {
-    #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") {
-        // SAFETY: the CPU has AVX2 (checked just above), the only requirement of a
-        // `target_feature(enable = "avx2")` function; the function itself is safe code.
-        unsafe { value_lanes_avx2(inputs, outputs, weighting, bsdf, spheres) };
-        return;
-    }
-    value_lanes_in(inputs, outputs, weighting, bsdf, spheres);
+    value_lanes_on(LaneIsa::best(), inputs, outputs, weighting, bsdf, spheres);
 }
 
-/// [`value_lanes_in`] compiled for AVX2 (8 f32 lanes per instruction); the same operations.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-fn value_lanes_avx2(
+/// [`value_lanes`] with the loop compiled for `isa` (the baseline if the CPU lacks it).
+fn value_lanes_on(
+    isa: LaneIsa,
     inputs: &LaneInputs,
     outputs: &mut LaneOutputs,
     weighting: LaneWeighting,
     bsdf: LaneBsdf,
     spheres: bool,
 ) {
-    value_lanes_in(inputs, outputs, weighting, bsdf, spheres);
+    run_on(
+        isa,
+        #[inline(always)]
+        |step| value_lanes_in(inputs, outputs, weighting, bsdf, spheres, step),
+    );
 }
 
 /// The kernel: for each lane, [`sample_light`](crate::shading::light_sampling::sample_light)'s
@@ -494,11 +492,16 @@ fn value_lanes_in(
     weighting: LaneWeighting,
     bsdf: LaneBsdf,
     spheres: bool,
+    step: usize,
 ) {
+    // Whole steps only: lanes past `len` hold stale but harmless values (no operation in the
+    // loop can fault), and their results are never read; a scalar remainder loop would cost
+    // more.
+    let n = inputs.len.next_multiple_of(step).min(LANES);
     if spheres {
-        value_lanes_of::<true>(inputs, outputs, weighting, bsdf);
+        value_lanes_of::<true>(inputs, outputs, weighting, bsdf, n);
     } else {
-        value_lanes_of::<false>(inputs, outputs, weighting, bsdf);
+        value_lanes_of::<false>(inputs, outputs, weighting, bsdf, n);
     }
 }
 
@@ -509,8 +512,8 @@ fn value_lanes_of<const SPHERES: bool>(
     outputs: &mut LaneOutputs,
     weighting: LaneWeighting,
     bsdf: LaneBsdf,
+    n: usize,
 ) {
-    let n = inputs.len;
     let (i, o) = (inputs, outputs);
     match (bsdf, weighting.heuristic, weighting.uniform_directions) {
         (LaneBsdf::Lambert, None, _) => lanes_loop::<0, false, false, SPHERES>(i, o, n),
@@ -540,154 +543,83 @@ fn value_lanes_of<const SPHERES: bool>(
 /// direction technique's density is 1/2π; `GGX` that the lanes' BSDF is [`LaneBsdf::Ggx`]
 /// (else Lambertian); `SPHERES` that a lane may carry a given point (a sphere light's), taken
 /// instead of the triangle's.
+///
+/// Each lane gathers its columns, calls the functions `sample_light` and `value_light_sample`
+/// call (all inlined, selects only; the BSDF's own `eval` and `pdf` with a constant
+/// distribution and Fresnel term) and scatters the results; the scalar code's early returns
+/// are the mask `valid`.
 #[inline(always)]
 fn lanes_loop<const H: u8, const UNIFORM: bool, const GGX: bool, const SPHERES: bool>(
     i: &LaneInputs,
     o: &mut LaneOutputs,
     n: usize,
 ) {
-    // Whole vectors only: lanes past `n` hold stale but harmless values (no operation here can
-    // fault), and their results are never read; a scalar remainder loop would cost more.
-    for j in 0..n.next_multiple_of(8).min(LANES) {
-        let at = |c: &[[f32; COL]; 3]| [c[0][j], c[1][j], c[2][j]];
-        let (sp, se, sg, sn) = (at(&i.p), at(&i.e), at(&i.g), at(&i.n));
-        let wo_z = i.wo[2][j];
+    let heuristic = match H {
+        0 => None,
+        1 => Some(Heuristic::Balance),
+        _ => Some(Heuristic::Power),
+    };
+    for j in 0..n.min(LANES) {
+        let v = |c: &[[f32; COL]; 3]| Vec3::new(c[0][j], c[1][j], c[2][j]);
+        let (sp, se, sg) = (v(&i.p), v(&i.e), v(&i.g));
         // sample_point's second half: the point at `uv` on the light triangle, its front
-        // normal, and pick·(1/A).
-        let corner = |c: &[[f32; COL]; 3]| Vec3::new(c[0][j], c[1][j], c[2][j]);
-        let q = [corner(&i.q[0]), corner(&i.q[1]), corner(&i.q[2])];
+        // normal, and 1/A; or the given point of a sphere light.
+        let q = [v(&i.q[0]), v(&i.q[1]), v(&i.q[2])];
         let uv = Vec2::new(i.uv[0][j], i.uv[1][j]);
-        let mut l: [f32; 3] = sample_triangle_point(uv, q[0], q[1], q[2]).into();
-        let mut m: [f32; 3] = triangle_normal(q).into();
+        let (mut l, mut m, pdf_area) = point_on_triangle(q, uv, i.area[j]);
         let given = SPHERES && i.given[j];
         if SPHERES {
-            let select =
-                |a: [f32; 3], b: [f32; 3]| [0, 1, 2].map(|k| if given { a[k] } else { b[k] });
-            l = select(at(&i.l), l);
-            m = select(at(&i.m), m);
+            let select = |a: Vec3, b: Vec3| Vec3::select(BVec3::splat(given), a, b);
+            l = select(v(&i.l), l);
+            m = select(v(&i.m), m);
         }
-        let pick_area = i.pick[j] * (1.0 / i.area[j]);
-        // d = l − o from the offset origin o (sample_light's), dist² = d·d, ωi = d / |d|
-        // (glam's operation order).
-        let so = offset_lane(sp, se, sg);
-        let d = [l[0] - so[0], l[1] - so[1], l[2] - so[2]];
-        let dist_sq = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-        let r = dist_sq.sqrt();
-        let wi = [d[0] / r, d[1] / r, d[2] / r];
-        let dot3 = |a: [f32; 3], v: [f32; 3]| a[0] * v[0] + a[1] * v[1] + a[2] * v[2];
-        let above = dot3(sg, wi) > 0.0;
-        // Le towards −ωi: two-sided, or the light's front faces the point.
-        let neg = [-wi[0], -wi[1], -wi[2]];
-        let emits = i.two_sided[j] | (dot3(m, neg) > 0.0);
-        let le = [
-            if emits { i.le[0][j] } else { 0.0 },
-            if emits { i.le[1][j] } else { 0.0 },
-            if emits { i.le[2][j] } else { 0.0 },
-        ];
-        let le_zero = le[0] == 0.0 && le[1] == 0.0 && le[2] == 0.0;
-        // area_to_solid_angle(pick·(1/A), dist², m·ωi).
-        let cos_light = dot3(m, wi);
-        let cos_abs = cos_light.abs();
-        let to_solid = pick_area * dist_sq / cos_abs;
-        let converted = if !(pick_area > 0.0) | !(dist_sq > 0.0) | cos_light.is_nan() {
-            0.0
-        } else if cos_abs == 0.0 {
-            f32::INFINITY
-        } else {
-            to_solid
-        };
+        // From the offset origin (sample_light's).
+        let so = offset_ray_origin_with_error(sp, se, sg);
+        let (wi, dist_sq) = direction_to(so, l);
+        let above = sg.dot(wi) > 0.0;
+        let le = emitted_towards(v(&i.le), i.two_sided[j], m, -wi);
         // A given point's density is per sr already (the cone's, pick included).
+        let converted = area_to_solid_angle(i.pick[j] * pdf_area, dist_sq, m.dot(wi));
         let pdf_light = if given { i.pdf[j] } else { converted };
-        let pdf_ok = pdf_light > 0.0 && pdf_light.is_finite();
-        // cosθi = ωi·n in the shading frame; f = ρ/π above both horizons, or the rough
-        // conductor's f and pdf at (ωo, ωi) in the shading frame (Frame::to_local's dots).
-        let cos = dot3(sn, wi);
-        let (f, pdf_bsdf) = if GGX {
-            let wi_local = Vec3::new(dot3(at(&i.s), wi), dot3(at(&i.t), wi), cos);
-            let wo = Vec3::from(at(&i.wo));
-            let spec = Vec3::new(i.f[0][j], i.f[1][j], i.f[2][j]);
-            let (f, pdf) = ggx_eval_pdf_lane(i.alpha[j], spec, wo, wi_local);
-            (f.into(), pdf)
+        // The BSDF at (ωo, ωi) in the shading frame: the rough conductor's f and pdf, or ρ/π
+        // and cosθi/π (whose only coordinates read are the z's).
+        let (f, pdf_bsdf, cos) = if GGX {
+            let frame = Frame {
+                s: v(&i.s),
+                t: v(&i.t),
+                n: v(&i.n),
+            };
+            let wi_local = frame.to_local(wi);
+            let bsdf = RoughConductor {
+                distribution: MicrofacetDistribution::Ggx,
+                alpha: i.alpha[j],
+                fresnel: Fresnel::None,
+                specular_reflectance: v(&i.f),
+            };
+            let wo = v(&i.wo);
+            (bsdf.eval(wo, wi_local), bsdf.pdf(wo, wi_local), wi_local.z)
         } else {
-            let f_on = wo_z > 0.0 && cos > 0.0;
-            let f = [
-                if f_on { i.f[0][j] } else { 0.0 },
-                if f_on { i.f[1][j] } else { 0.0 },
-                if f_on { i.f[2][j] } else { 0.0 },
-            ];
-            (f, cos.max(0.0) * FRAC_1_PI)
+            let cos = v(&i.n).dot(wi);
+            let (wo, wi_local) = (Vec3::new(0.0, 0.0, i.wo[2][j]), Vec3::new(0.0, 0.0, cos));
+            let bsdf = Diffuse { albedo: v(&i.f) };
+            (bsdf.eval(wo, wi_local), bsdf.pdf(wo, wi_local), cos)
         };
-        let f_zero = f[0] == 0.0 && f[1] == 0.0 && f[2] == 0.0;
-        let w = match H {
-            0 => 1.0,
-            _ => {
-                let pdf_dir = if UNIFORM {
-                    if cos >= 0.0 { 0.5 * FRAC_1_PI } else { 0.0 }
-                } else {
-                    pdf_bsdf
-                };
-                weight2_lane::<H>(pdf_light, pdf_dir)
-            }
+        let pdf_dir = if UNIFORM {
+            uniform_hemisphere_pdf(Vec3::new(0.0, 0.0, cos))
+        } else {
+            pdf_bsdf
         };
-        let scale = cos * w / pdf_light;
-        let c = [
-            f[0] * le[0] * scale,
-            f[1] * le[1] * scale,
-            f[2] * le[2] * scale,
-        ];
-        let finite = c[0].is_finite() && c[1].is_finite() && c[2].is_finite();
-        o.contribution[0][j] = c[0];
-        o.contribution[1][j] = c[1];
-        o.contribution[2][j] = c[2];
-        o.valid[j] = above & !le_zero & pdf_ok & (cos > 0.0) & !f_zero & finite;
-        // shadow_ray_with_error(p, e, g, l, γ7·|l|, m): each normal turned towards the other
-        // end, the origin moved off the surface, then the target off the light towards it.
-        let d_sp = [l[0] - sp[0], l[1] - sp[1], l[2] - sp[2]];
-        let origin = offset_lane(sp, se, facing_lane(sg, d_sp));
-        let gamma7 = gamma(7);
-        let le_err = [
-            gamma7 * l[0].abs(),
-            gamma7 * l[1].abs(),
-            gamma7 * l[2].abs(),
-        ];
-        let back = [origin[0] - l[0], origin[1] - l[1], origin[2] - l[2]];
-        let target = offset_lane(l, le_err, facing_lane(m, back));
+        let w = nee_weight(heuristic, pdf_light, pdf_dir);
+        let c = light_contribution(f, le, cos, w, pdf_light);
+        let stands = above & (le != Vec3::ZERO) & usable_pdf(pdf_light);
+        o.valid[j] = stands & (cos > 0.0) & (f != Vec3::ZERO) & c.is_finite();
+        // light_shadow_ray: the light point's error bound assumed from its magnitude.
+        let ray = shadow_ray_with_error(sp, se, sg, l, assumed_error(l), m);
         for k in 0..3 {
-            o.origin[k][j] = origin[k];
-            o.direction[k][j] = target[k] - origin[k];
+            o.contribution[k][j] = c[k];
+            o.origin[k][j] = ray.origin[k];
+            o.direction[k][j] = ray.direction[k];
         }
-    }
-}
-
-/// [`radiant_sampling::mis::weight2`] of `a` against `b` without branches: `H` = 1 balance,
-/// 2 power. The same f64 operations as the general `mis_weight` on two one-sample techniques
-/// (Veach 1997, eqs. 9.4 and 9.8): each density scaled by the larger, infinite densities sharing
-/// the weight, and 0 when neither is positive.
-#[inline(always)]
-fn weight2_lane<const H: u8>(a: f32, b: f32) -> f32 {
-    let raw = |p: f32| {
-        let p = p as f64;
-        if p > 0.0 { p * 1.0 } else { 0.0 }
-    };
-    let (ra, rb) = (raw(a), raw(b));
-    let max = f64::max(f64::max(0.0, ra), rb);
-    let infinite = max == f64::INFINITY;
-    let term = |r: f64| {
-        let x = if infinite {
-            f64::from(u8::from(r == f64::INFINITY))
-        } else if max > 0.0 {
-            r / max
-        } else {
-            0.0
-        };
-        if H == 2 { x * x } else { x }
-    };
-    let (ta, tb) = (term(ra), term(rb));
-    let total = -0.0 + ta + tb;
-    if total > 0.0 {
-        (ta / total) as f32
-    } else {
-        0.0
     }
 }
 
@@ -696,12 +628,26 @@ mod tests {
     use super::*;
     use crate::integrators::wavefront::lane_columns::test_numbers;
     use crate::strategy::DirectLighting;
-    use radiant_sampling::mis::weight2;
 
     #[test]
     fn the_avx2_and_baseline_builds_of_the_kernel_agree_bit_for_bit() {
-        // The run-time dispatch picks AVX2 here when the CPU has it; `value_lanes_in` is the
-        // baseline build. Random lanes (most invalid) exercise every output.
+        builds_agree(LaneIsa::Avx2);
+    }
+
+    #[test]
+    fn the_avx512_and_baseline_builds_of_the_kernel_agree_bit_for_bit() {
+        builds_agree(LaneIsa::Avx512);
+    }
+
+    /// The kernel compiled for `isa` against its baseline build, lane for lane; skipped, with a
+    /// notice, where the CPU lacks `isa`.
+    fn builds_agree(isa: LaneIsa) {
+        if !isa.available() {
+            println!("skipped: this CPU lacks {isa:?}; its build of the kernel is not tested");
+            return;
+        }
+        // `value_lanes_in` is the baseline build. Random lanes (most invalid) exercise every
+        // output.
         let mut lanes = LightLanes::default();
         let mut r = test_numbers(0x2545_f491_4f6c_dd1d);
         let i = &mut *lanes.inputs;
@@ -743,8 +689,8 @@ mod tests {
                     ..Strategy::default()
                 };
                 let w = LaneWeighting::of(&strategy);
-                value_lanes(&lanes.inputs, &mut lanes.outputs, w, bsdf, spheres);
-                value_lanes_in(&lanes.inputs, &mut other.outputs, w, bsdf, spheres);
+                value_lanes_on(isa, &lanes.inputs, &mut lanes.outputs, w, bsdf, spheres);
+                value_lanes_in(&lanes.inputs, &mut other.outputs, w, bsdf, spheres, 8);
                 let (a, b) = (&*lanes.outputs, &*other.outputs);
                 for j in 0..LANES - 3 {
                     assert_eq!(a.valid[j], b.valid[j], "lane {j}");
@@ -761,44 +707,5 @@ mod tests {
                 );
             }
         }
-    }
-
-    #[test]
-    fn the_lane_weight_is_the_general_weight_bit_for_bit() {
-        let values = [
-            0.0,
-            -1.0,
-            f32::NAN,
-            f32::from_bits(1),
-            f32::MIN_POSITIVE,
-            1e-30,
-            0.3,
-            1.0,
-            7.5,
-            1e30,
-            f32::MAX,
-            f32::INFINITY,
-        ];
-        for &a in &values {
-            for &b in &values {
-                let balance = weight2(Heuristic::Balance, a, b);
-                let power = weight2(Heuristic::Power, a, b);
-                assert_eq!(
-                    weight2_lane::<1>(a, b).to_bits(),
-                    balance.to_bits(),
-                    "{a} {b}"
-                );
-                assert_eq!(
-                    weight2_lane::<2>(a, b).to_bits(),
-                    power.to_bits(),
-                    "{a} {b}"
-                );
-            }
-        }
-        // Negative control: the two heuristics differ, so the comparison can fail.
-        assert_ne!(
-            weight2_lane::<1>(0.3, 1.0),
-            weight2(Heuristic::Power, 0.3, 1.0)
-        );
     }
 }

@@ -6,14 +6,13 @@ use glam::{Vec2, Vec3};
 /// GGX D(m) = α² / (π cos⁴θm (α² + tan²θm)²) (Walter et al. 2007, eq. 33), written as
 /// α² / (π (α² cos²θm + sin²θm)²) with sin²θm = m_x² + m_y², so no tangent is formed: at
 /// α = 1e-4 the peak is 1/(πα²) ≈ 3.2e7 and the denominator ≥ α⁴ = 1e-16 stays a normal f32.
-#[inline]
+/// A select, not a branch, so that lane kernels inline it.
+#[inline(always)]
 pub(super) fn d(alpha: f32, m: Vec3) -> f32 {
-    if !(m.z > 0.0) {
-        return 0.0;
-    }
     let a2 = alpha * alpha;
     let t = a2 * m.z * m.z + (m.x * m.x + m.y * m.y);
-    a2 * FRAC_1_PI / (t * t)
+    let d = a2 * FRAC_1_PI / (t * t);
+    if m.z > 0.0 { d } else { 0.0 }
 }
 
 /// Smith Λ for GGX, Λ(v) = (−1 + √(1 + α² tan²θv))/2 (Walter et al. 2007, eq. 34 with
@@ -28,7 +27,7 @@ pub(super) fn lambda(alpha: f32, v: Vec3) -> f32 {
 /// G1(v)/cosθv for GGX, v.z > 0: G1 = 2/(1 + √(1 + α² tan²θv)) (Walter et al. 2007, eq. 34)
 /// multiplied through by cosθv, i.e. 2/(cosθv + √(cos²θv + α² sin²θv)). Bounded by 2/α·…,
 /// finite at grazing, and 1 at normal incidence.
-#[inline]
+#[inline(always)]
 pub(super) fn g1_over_cos(alpha: f32, v: Vec3) -> f32 {
     let sin2 = v.x * v.x + v.y * v.y;
     2.0 / (v.z + (v.z * v.z + alpha * alpha * sin2).sqrt())
@@ -40,16 +39,24 @@ pub(super) fn g1_over_cos(alpha: f32, v: Vec3) -> f32 {
 /// the visible half, reproject, and unstretch.
 #[inline]
 pub(super) fn sample_visible(alpha: f32, wo: Vec3, u: Vec2) -> Vec3 {
-    let (sin_phi, cos_phi) = (TAU * u.y).sin_cos();
-    sample_visible_at(alpha, wo, u.x.sqrt(), sin_phi, cos_phi)
+    let (sin_phi, cos_phi) = visible_disk_angle(u.y);
+    sample_visible_at(alpha, wo, u.x, sin_phi, cos_phi)
 }
 
-/// [`sample_visible`] given the disk point's radius r = √u.x and the sine and cosine of its
-/// angle φ = 2π·u.y: the rest of Heitz's listing 1, without branches (its two tests are
-/// selects), so that a lane kernel can take the angle's sine and cosine from libm outside its
-/// loop and run this inside it, with the same bits.
+/// The sine and cosine of `sample_visible`'s disk angle φ = 2π·u.y (libm: a lane kernel
+/// forms them outside its loop and passes them to [`sample_visible_at`]).
+#[inline]
+pub fn visible_disk_angle(u_y: f32) -> (f32, f32) {
+    (TAU * u_y).sin_cos()
+}
+
+/// `sample_visible` (GGX's [`sample_m`](super::MicrofacetDistribution::sample_m)) given u.x
+/// and the sine and cosine of the disk angle ([`visible_disk_angle`]): the rest of Heitz's listing 1, without branches (its two tests
+/// are selects), so that a lane kernel can run it inside its loop, with the same bits.
 #[inline(always)]
-pub fn sample_visible_at(alpha: f32, wo: Vec3, r: f32, sin_phi: f32, cos_phi: f32) -> Vec3 {
+pub fn sample_visible_at(alpha: f32, wo: Vec3, u_x: f32, sin_phi: f32, cos_phi: f32) -> Vec3 {
+    // The disk point's radius.
+    let r = u_x.sqrt();
     // Section 3.2: the view direction in the hemisphere (α = 1) configuration.
     let vh = Vec3::new(alpha * wo.x, alpha * wo.y, wo.z).normalize_or(Vec3::Z);
     // Section 4.1: an orthonormal basis about vh (any tangent at normal incidence).
