@@ -40,7 +40,7 @@ pub enum PixelFilter {
         /// σ in pixels (Mitsuba's default 0.5), with 4σ in (0, [`MAX_FILTER_RADIUS`]].
         stddev: f32,
     },
-    /// The Mitchell–Netravali cubic of radius 2 ([`mitchell_netravali_1d`]; Mitsuba's
+    /// The Mitchell–Netravali cubic of radius 2 (`mitchell_netravali_1d`; Mitsuba's
     /// `mitchell`, B = C = ⅓ by default).
     Mitchell {
         /// B, finite.
@@ -51,7 +51,7 @@ pub enum PixelFilter {
     /// The Catmull–Rom spline: the Mitchell–Netravali cubic with B = 0, C = ½ (Mitsuba's
     /// `catmullrom`).
     CatmullRom,
-    /// The Lanczos-windowed sinc ([`lanczos_1d`]; Mitsuba's `lanczos`) of support radius
+    /// The Lanczos-windowed sinc (`lanczos_1d`; Mitsuba's `lanczos`) of support radius
     /// `lobes` pixels.
     Lanczos {
         /// Lobes, 1..=[`MAX_FILTER_RADIUS`] (Mitsuba's default 3).
@@ -294,7 +294,7 @@ fn gaussian_1d(t: f32, stddev: f32) -> f32 {
     ((alpha * t * t).exp() - bias).max(0.0)
 }
 
-/// Bins of [`mitsuba_table_1d`] over a filter's radius (Mitsuba 3's `MI_FILTER_RESOLUTION`).
+/// Bins of `mitsuba_table_1d` over a filter's radius (Mitsuba 3's `MI_FILTER_RESOLUTION`).
 pub const MITSUBA_FILTER_BINS: f32 = 31.0;
 
 /// `f` as Mitsuba 3's film evaluates a filter (`ReconstructionFilter::eval_discretized`): a

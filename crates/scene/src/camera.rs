@@ -68,7 +68,7 @@ pub struct Camera {
     /// cropped, [`Camera::with_crop`]).
     pub film_resolution: [u32; 2],
     /// Top-left pixel of the crop window in the film: image pixel (x, y) is film pixel
-    /// (x + offset[0], y + offset[1]). Invariant: offset + resolution ≤ film_resolution.
+    /// (x + offset₀, y + offset₁). Invariant: offset + resolution ≤ film_resolution.
     pub crop_offset: [u32; 2],
 }
 

@@ -9,7 +9,7 @@ use radiant_sampling::sampler::IndependentSampler;
 pub enum CameraOrigins<'a> {
     /// Every ray leaves this point.
     Shared(Vec3),
-    /// Ray k leaves (x[k], y[k], z[k]).
+    /// Ray k leaves (`x[k]`, `y[k]`, `z[k]`).
     PerPath([&'a [f32]; 3]),
 }
 
