@@ -24,6 +24,8 @@
 pub mod compare;
 pub mod control;
 mod fault;
+#[cfg(feature = "fault-injection")]
+mod fault_kind;
 pub mod film;
 pub mod guiding;
 pub mod integrators;

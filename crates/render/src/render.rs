@@ -18,8 +18,7 @@ use rayon::prelude::*;
 /// Everything that, with the scene, determines an image (defined in [`crate::settings`]).
 pub use crate::settings::RenderSettings;
 
-/// Side of the square tiles the image is split into (pixels).
-pub const TILE_SIZE: u32 = 16;
+pub use crate::settings::TILE_SIZE;
 
 /// Most samples one batch holds in memory (12 bytes each) before it is splatted into the film:
 /// a pass of more samples than this is rendered in batches of whole spp. Batching does not

@@ -5,6 +5,10 @@
 use crate::integrators::IntegratorKind;
 use crate::strategy::Strategy;
 
+/// Side of the square tiles the image is split into (pixels): the unit of work of the driver,
+/// the guide's training and the film's splatting bands.
+pub const TILE_SIZE: u32 = 16;
+
 /// Everything that, with the scene, determines an image.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct RenderSettings {

@@ -1,7 +1,7 @@
 //! One value that describes how a render estimates light transport.
 
 #[cfg(feature = "fault-injection")]
-pub use crate::fault::Fault;
+pub use crate::fault_kind::Fault;
 pub use crate::pixel_filter::{PixelFilter, Placement, Reconstruction};
 use radiant_sampling::roulette::RoulettePolicy;
 use radiant_scene::RenderDefaults;
