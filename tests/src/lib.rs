@@ -2,6 +2,7 @@
 //! `cargo test` replays every input of `fuzz/corpus/` on the stable toolchain.
 
 pub mod corpus;
+pub mod films;
 pub mod furnace_mean;
 pub mod fuzz_bodies;
 pub mod sphere_scenes;

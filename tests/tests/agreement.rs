@@ -67,10 +67,10 @@ use radiant_render::film::Film;
 use radiant_render::output::RgbImage;
 use radiant_render::output::exr::read_exr;
 use radiant_render::pixel_filter::PixelFilter;
-use radiant_render::render::{RenderSettings, render};
 use radiant_render::strategy::{DirectLighting, DirectionSampling, Fault, Strategy};
 use radiant_scene::camera::{Camera, FovAxis};
 use radiant_scene::{Scene, load_scene};
+use radiant_tests::films::film_of as film;
 use radiant_tests::strategies::{ALL_DIRECT, LIGHT_SAMPLING_DIRECT, combinations};
 use std::path::Path;
 
@@ -99,18 +99,6 @@ fn veach_rough_plates() -> Scene {
     )
     .unwrap();
     scene
-}
-
-fn film(scene: &Scene, strategy: Strategy, spp: u32, seed: u64) -> Film {
-    let settings = RenderSettings {
-        strategy,
-        spp,
-        seed,
-        ..RenderSettings::default()
-    };
-    let film = render(scene, &settings).unwrap();
-    assert_eq!(film.total_rejected(), 0, "{}", strategy.label());
-    film
 }
 
 /// Whether `test` agrees with `reference`: at most 1% of its pixel-channels beyond the Šidák

@@ -40,9 +40,9 @@ use radiant_render::compare::{REL_MSE_EPSILON, sidak_two_sided_z_threshold};
 use radiant_render::film::Film;
 use radiant_render::output::RgbImage;
 use radiant_render::output::png::write_srgb_png;
-use radiant_render::render::{RenderSettings, render};
 use radiant_render::strategy::{DirectLighting, Fault, Strategy};
 use radiant_scene::{Scene, load_scene};
+use radiant_tests::films::film_of;
 use std::path::Path;
 
 const PLATES: usize = 4;
@@ -288,18 +288,6 @@ fn region_means(film: &Film, region_of: &[Option<usize>]) -> RegionMeans {
             Some((mean / n, var / (n * n)))
         })
         .collect()
-}
-
-fn film_of(scene: &Scene, strategy: Strategy, spp: u32, seed: u64) -> Film {
-    let settings = RenderSettings {
-        strategy,
-        spp,
-        seed,
-        ..RenderSettings::default()
-    };
-    let film = render(scene, &settings).unwrap();
-    assert_eq!(film.total_rejected(), 0);
-    film
 }
 
 /// The largest |z| of `test`'s region means against each region's independent reference:

@@ -157,11 +157,7 @@ impl Camera {
     /// (Mitsuba's `crop_offset_x/y`, `crop_width/height`); the projection still spans the whole
     /// film, so each pixel sees what it sees in the uncropped image.
     pub fn with_crop(mut self, offset: [u32; 2], size: [u32; 2]) -> Result<Self, CameraError> {
-        let inside = (0..2).all(|k| {
-            size[k] > 0
-                && u64::from(offset[k]) + u64::from(size[k]) <= u64::from(self.film_resolution[k])
-        });
-        if !inside {
+        if !crop_fits(self.film_resolution, offset, size) {
             return Err(CameraError::Crop(offset, size));
         }
         self.resolution = size;
@@ -297,6 +293,12 @@ impl Camera {
     pub fn pixel_count(&self) -> usize {
         self.resolution[0] as usize * self.resolution[1] as usize
     }
+}
+
+/// Whether the crop window of `size` at `offset` is non-empty and inside a film of `film`
+/// pixels (the rule of [`Camera::with_crop`] and of Mitsuba's films).
+pub fn crop_fits(film: [u32; 2], offset: [u32; 2], size: [u32; 2]) -> bool {
+    (0..2).all(|k| size[k] > 0 && u64::from(offset[k]) + u64::from(size[k]) <= u64::from(film[k]))
 }
 
 /// `resolution` if both sides lie in 1..=[`MAX_RESOLUTION`].

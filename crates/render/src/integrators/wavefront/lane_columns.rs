@@ -117,3 +117,14 @@ pub fn test_numbers(seed: u64) -> impl FnMut() -> f32 {
     let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(seed);
     move || (rng.next_u64() >> 40) as f32 / (1u64 << 23) as f32 - 1.0
 }
+
+/// Whether a lane kernel's `isa` build can be tested against its baseline here; prints a notice
+/// when the CPU lacks it, so a skipped comparison is never a silent pass.
+#[cfg(test)]
+pub fn isa_testable(isa: LaneIsa) -> bool {
+    let available = isa.available();
+    if !available {
+        println!("skipped: this CPU lacks {isa:?}; its build of the kernel is not tested");
+    }
+    available
+}

@@ -626,7 +626,7 @@ fn lanes_loop<const H: u8, const UNIFORM: bool, const GGX: bool, const SPHERES: 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::integrators::wavefront::lane_columns::test_numbers;
+    use crate::integrators::wavefront::lane_columns::{isa_testable, test_numbers};
     use crate::strategy::DirectLighting;
 
     #[test]
@@ -642,8 +642,7 @@ mod tests {
     /// The kernel compiled for `isa` against its baseline build, lane for lane; skipped, with a
     /// notice, where the CPU lacks `isa`.
     fn builds_agree(isa: LaneIsa) {
-        if !isa.available() {
-            println!("skipped: this CPU lacks {isa:?}; its build of the kernel is not tested");
+        if !isa_testable(isa) {
             return;
         }
         // `value_lanes_in` is the baseline build. Random lanes (most invalid) exercise every

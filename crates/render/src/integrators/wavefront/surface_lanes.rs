@@ -224,7 +224,7 @@ fn geometry_lanes_loop(i: &Inputs, o: &mut Outputs, step: usize) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::integrators::wavefront::lane_columns::test_numbers;
+    use crate::integrators::wavefront::lane_columns::{isa_testable, test_numbers};
 
     #[test]
     fn the_avx2_and_baseline_builds_of_the_kernel_agree_bit_for_bit() {
@@ -239,8 +239,7 @@ mod tests {
     /// The kernel compiled for `isa` against its baseline build, lane for lane; skipped, with a
     /// notice, where the CPU lacks `isa`.
     fn builds_agree(isa: LaneIsa) {
-        if !isa.available() {
-            println!("skipped: this CPU lacks {isa:?}; its build of the kernel is not tested");
+        if !isa_testable(isa) {
             return;
         }
         // Random lanes exercise both sides and both horizons.

@@ -5,7 +5,7 @@
 use super::errors::{Diagnostics, nearest, supported};
 use super::props::{PROPERTY_TAGS, Plugin, parse_f32};
 use super::xml::Element;
-use crate::camera::{Camera, FovAxis, Projection};
+use crate::camera::{Camera, FovAxis, Projection, crop_fits};
 use crate::error::SceneError;
 use crate::render_defaults::{MAX_FILTER_RADIUS, PixelFilter};
 use glam::{Mat4, Vec3};
@@ -298,9 +298,7 @@ fn crop_of(plugin: &Plugin, film: [u32; 2]) -> Result<Option<CropWindow>, SceneE
         };
     }
     let (offset, size) = ([v[0], v[1]], [v[2], v[3]]);
-    let inside = (0..2)
-        .all(|k| size[k] > 0 && u64::from(offset[k]) + u64::from(size[k]) <= u64::from(film[k]));
-    if !inside {
+    if !crop_fits(film, offset, size) {
         return Err(plugin.error(
             plugin.el,
             format!(
