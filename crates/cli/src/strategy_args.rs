@@ -47,9 +47,9 @@ pub struct StrategyArgs {
     /// Light selection for next-event estimation.
     #[arg(long, value_enum)]
     light_select: Option<Select>,
-    /// The measure a triangle light's point is sampled in: `solid-angle` (default: uniform in
-    /// the solid angle of its triangle where that pays, by pbrt-v4's rule, else by area) or
-    /// `area`.
+    /// The measure a triangle light's point is sampled in: `area` (default: uniform over the
+    /// triangle, cheapest per sample) or `solid-angle` (uniform in the solid angle of its
+    /// triangle where that pays, by pbrt-v4's rule, else by area).
     #[arg(long, value_enum)]
     light_measure: Option<Measure>,
     /// Russian roulette.

@@ -148,19 +148,36 @@ impl PixelFilter {
     /// (a splatted pixel divides by its weight sum). 0 outside the support.
     #[inline(always)]
     pub fn eval_1d(self, t: f32) -> f32 {
+        /// f₁ at one offset.
+        struct At(f32);
+        impl WithFilter1d for At {
+            type Output = f32;
+            #[inline(always)]
+            fn run(self, f1: impl Fn(f32) -> f32 + Copy + Send + Sync) -> f32 {
+                f1(self.0)
+            }
+        }
+        self.with_1d(At(t))
+    }
+
+    /// Runs `user` with this filter's f₁ as a closure of its kind alone: the match on the kind
+    /// is taken once here, so a loop inside `user` evaluates f₁ without it (and without the
+    /// other kinds' constants). The one definition of f₁ ([`PixelFilter::eval_1d`] calls it).
+    #[inline(always)]
+    pub fn with_1d<U: WithFilter1d>(self, user: U) -> U::Output {
         match self {
-            PixelFilter::Box => box_density_1d(t),
-            PixelFilter::Tent { radius } => tent_density_1d(t / radius),
-            PixelFilter::Gaussian { stddev } => gaussian_1d(t, stddev),
+            PixelFilter::Box => user.run(box_density_1d),
+            PixelFilter::Tent { radius } => user.run(move |t| tent_density_1d(t / radius)),
+            PixelFilter::Gaussian { stddev } => user.run(move |t| gaussian_1d(t, stddev)),
             PixelFilter::Mitchell { b, c } => {
-                mitsuba_table_1d(t, 2.0, |x| mitchell_netravali_1d(x, b, c))
+                user.run(move |t| mitsuba_table_1d(t, 2.0, |x| mitchell_netravali_1d(x, b, c)))
             }
             PixelFilter::CatmullRom => {
-                mitsuba_table_1d(t, 2.0, |x| mitchell_netravali_1d(x, 0.0, 0.5))
+                user.run(|t| mitsuba_table_1d(t, 2.0, |x| mitchell_netravali_1d(x, 0.0, 0.5)))
             }
             PixelFilter::Lanczos { lobes } => {
                 let r = lobes as f32;
-                mitsuba_table_1d(t, r, |x| lanczos_1d(x, r))
+                user.run(move |t| mitsuba_table_1d(t, r, |x| lanczos_1d(x, r)))
             }
         }
     }
@@ -232,6 +249,15 @@ impl Reconstruction {
             Reconstruction::Importance => "importance",
         }
     }
+}
+
+/// A computation over a filter's f₁, handed f₁ by [`PixelFilter::with_1d`] as a closure of
+/// one filter kind (a generic closure, which Rust's closures cannot be).
+pub trait WithFilter1d {
+    /// What the computation returns.
+    type Output;
+    /// The computation, with `f1` = f₁ of the filter (offset in pixels → unnormalised weight).
+    fn run(self, f1: impl Fn(f32) -> f32 + Copy + Send + Sync) -> Self::Output;
 }
 
 /// Where a camera sample is placed about its pixel: what the camera and the film's splatting

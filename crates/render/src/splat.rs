@@ -14,19 +14,25 @@
 //! with the same [`sample_film_position`] the camera used: no position is stored.
 
 use crate::film::{Film, FilmBand, TileBounds};
-use crate::pixel_filter::{PixelFilter, Placement, sample_film_position};
+use crate::pixel_filter::{PixelFilter, Placement, WithFilter1d, sample_film_position};
 use glam::{Vec2, Vec3};
 use radiant_sampling::sampler::{IndependentSampler, Sampler};
 use rayon::prelude::*;
 
-/// The radiance of every sample of one tile for one batch of sample indices, in slot order:
-/// slot `p · spp + k` is sample `first_sample + k` of the tile's pixel `p` (row-major in the
-/// tile). Filled by an integrator with [`FilmTile::add_sample`], in slot order.
+/// The radiance of every sample of one tile for one batch of sample indices. Filled by an
+/// integrator with [`FilmTile::add_sample`] in slot order: slot `p · spp + k` is sample
+/// `first_sample + k` of the tile's pixel `p` (row-major in the tile).
+///
+/// Stored sample-major (`radiance[k · pixels + p]`), the order the splatter reads it in (one
+/// sample index over every source pixel, then the next), so that a band's sweep for one sample
+/// index reads contiguous runs instead of one cache line per pixel.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FilmTile {
     bounds: TileBounds,
     first_sample: u32,
     spp: u32,
+    /// Slots filled so far (slot order).
+    filled: usize,
     radiance: Vec<Vec3>,
 }
 
@@ -37,7 +43,8 @@ impl FilmTile {
             bounds,
             first_sample,
             spp,
-            radiance: Vec::with_capacity(bounds.pixel_count() * spp as usize),
+            filled: 0,
+            radiance: vec![Vec3::ZERO; bounds.pixel_count() * spp as usize],
         }
     }
 
@@ -55,17 +62,20 @@ impl FilmTile {
             "pixel ({x}, {y}) outside the tile {:?}",
             self.bounds
         );
+        let spp = self.spp.max(1) as usize;
+        let (p, k) = (self.filled / spp, self.filled % spp);
         debug_assert_eq!(
-            self.radiance.len() / self.spp.max(1) as usize,
+            p,
             ((y - self.bounds.y) * self.bounds.width + (x - self.bounds.x)) as usize,
             "samples added out of slot order"
         );
-        self.radiance.push(radiance);
+        self.radiance[k * self.bounds.pixel_count() + p] = radiance;
+        self.filled += 1;
     }
 
     /// Whether every slot holds a sample.
     pub fn is_complete(&self) -> bool {
-        self.radiance.len() == self.bounds.pixel_count() * self.spp as usize
+        self.filled == self.radiance.len()
     }
 
     /// The radiance of sample `first_sample + k` of the film pixel (x, y) of this tile.
@@ -73,7 +83,7 @@ impl FilmTile {
     fn radiance(&self, x: u32, y: u32, k: u32) -> Vec3 {
         let p = (y - self.bounds.y) as usize * self.bounds.width as usize
             + (x - self.bounds.x) as usize;
-        self.radiance[p * self.spp as usize + k as usize]
+        self.radiance[k as usize * self.bounds.pixel_count() + p]
     }
 }
 
@@ -87,35 +97,18 @@ pub struct Splatter {
     pub seed: u64,
 }
 
-/// Most pixels a sample's splat spans along one axis ((2·16 + 1) plus a guard).
+/// Most pixels a sample's splat spans along one axis (2·16 + 1, plus a guard).
 const MAX_SPAN: usize = 2 * crate::pixel_filter::MAX_FILTER_RADIUS as usize + 2;
 
 impl Splatter {
     /// Rows (or columns) of distance within which a sample taken in a pixel can reach another
-    /// pixel: 0 for the box, else ⌈radius + ½⌉.
+    /// pixel: 0 for the box, else the largest d < radius + ½ (a sample in [q, q + 1) is at least
+    /// d − ½ from the centre of pixel q ± d, where f₁ is 0 from the radius on).
     fn reach(&self) -> u32 {
         match self.filter {
             PixelFilter::Box => 0,
-            f => (f.radius() + 0.5).ceil() as u32,
+            f => ((f.radius() + 0.5).ceil() - 1.0) as u32,
         }
-    }
-
-    /// The first pixel index and the weights f₁(i + ½ − p) of the pixels `first ..` (clipped to
-    /// `0 .. size`) under the support about film coordinate `p`, into `weights`; returns
-    /// (first, count).
-    #[inline(always)]
-    fn axis_weights(&self, p: f32, size: u32, weights: &mut [f32; MAX_SPAN]) -> (u32, usize) {
-        let r = self.filter.radius();
-        let lo = ((p - 0.5 - r).ceil().max(0.0)) as u32;
-        let hi = ((p - 0.5 + r).floor() as i64).min(i64::from(size) - 1);
-        let mut count = 0;
-        let mut i = i64::from(lo);
-        while i <= hi && count < MAX_SPAN {
-            weights[count] = self.filter.eval_1d(i as f32 + 0.5 - p);
-            count += 1;
-            i += 1;
-        }
-        (lo, count)
     }
 
     /// Adds every sample of `tiles` (one batch: the tiles of [`crate::film::tile_grid`] of
@@ -126,46 +119,34 @@ impl Splatter {
         let Some(first) = tiles.first() else {
             return;
         };
-        let (first_sample, spp) = (first.first_sample, first.spp);
-        let (width, height) = (film.width(), film.height());
         let size = tile_size.max(1);
-        let tiles_x = width.div_ceil(size);
+        let (width, height) = (film.width(), film.height());
         assert!(
             tiles.iter().all(|t| t.is_complete()
-                && t.first_sample == first_sample
-                && t.spp == spp
+                && t.first_sample == first.first_sample
+                && t.spp == first.spp
                 && t.bounds.x % size == 0
                 && t.bounds.y % size == 0),
             "tiles of one batch, complete, from the film's grid"
         );
-        assert_eq!(tiles.len() as u32, tiles_x * height.div_ceil(size));
-        let tile_of = |x: u32, y: u32| &tiles[((y / size) * tiles_x + x / size) as usize];
-        let reach = self.reach();
-        let mut bands = film.bands_mut(size);
-        let rejected: u64 = bands
-            .par_iter_mut()
-            .map(|band| {
-                let (y0, y1) = (band.y0, band.y0 + band.rows());
-                let (src0, src1) = (y0.saturating_sub(reach), (y1 + reach).min(height));
-                for k in 0..spp {
-                    let s = first_sample + k;
-                    for qy in src0..src1 {
-                        for qx in 0..width {
-                            let radiance = tile_of(qx, qy).radiance(qx, qy, k);
-                            self.splat_one(band, (y0, y1), (qx, qy), s, radiance);
-                        }
-                    }
-                }
-                band.rejected
-            })
-            .sum();
+        assert_eq!(
+            tiles.len() as u32,
+            width.div_ceil(size) * height.div_ceil(size)
+        );
+        let rejected = self.filter.with_1d(Bands {
+            splatter: self,
+            film: &mut *film,
+            tiles,
+            size,
+        });
         film.add_rejected(rejected);
     }
 
     /// Adds sample `s` of source pixel (`qx`, `qy`) with `radiance` to the pixels of `band`
-    /// (rows `y0 .. y1`) under its splat; counts it (accepted or rejected) if the source pixel
-    /// lies in the band.
+    /// (rows `y0 .. y1`) under its splat, weighted by f₁ (`f1`, of support `radius`) along each
+    /// axis; counts it (accepted or rejected) if the source pixel lies in the band.
     #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
     fn splat_one(
         &self,
         band: &mut FilmBand<'_>,
@@ -173,6 +154,8 @@ impl Splatter {
         (qx, qy): (u32, u32),
         s: u32,
         radiance: Vec3,
+        radius: f32,
+        f1: impl Fn(f32) -> f32 + Copy,
     ) {
         let own = (y0..y1).contains(&qy);
         if !radiance.is_finite() {
@@ -193,12 +176,12 @@ impl Splatter {
         let pixel = u64::from(qy) * u64::from(width) + u64::from(qx);
         let u = IndependentSampler::new(pixel, u64::from(s), self.seed).next_2d();
         let p: Vec2 = sample_film_position(Placement::Uniform, qx, qy, u);
-        let (mut wx, mut wy) = ([0.0f32; MAX_SPAN], [0.0f32; MAX_SPAN]);
-        let (x_first, nx) = self.axis_weights(p.x, width, &mut wx);
-        let (y_first, ny) = self.axis_weights(p.y, y1, &mut wy);
-        for (j, &fy) in wy[..ny].iter().enumerate() {
-            let y = y_first + j as u32;
-            if y < y0 || fy == 0.0 {
+        let mut wx = [0.0f32; MAX_SPAN];
+        let (x_first, nx) = axis_weights(p.x, (0, width), radius, f1, &mut wx);
+        let (y_first, ny) = axis_span(p.y, (y0, y1), radius);
+        for y in y_first..y_first + ny as u32 {
+            let fy = f1(y as f32 + 0.5 - p.y);
+            if fy == 0.0 {
                 continue;
             }
             for (i, &fx) in wx[..nx].iter().enumerate() {
@@ -209,6 +192,93 @@ impl Splatter {
             }
         }
     }
+}
+
+/// The splat of one batch into every band of the film, with f₁ of one filter kind
+/// ([`PixelFilter::with_1d`]); returns the number of rejected (non-finite) samples.
+struct Bands<'a> {
+    splatter: &'a Splatter,
+    film: &'a mut Film,
+    tiles: &'a [FilmTile],
+    size: u32,
+}
+
+impl WithFilter1d for Bands<'_> {
+    type Output = u64;
+
+    fn run(self, f1: impl Fn(f32) -> f32 + Copy + Send + Sync) -> u64 {
+        let Bands {
+            splatter,
+            film,
+            tiles,
+            size,
+        } = self;
+        let (first_sample, spp) = (tiles[0].first_sample, tiles[0].spp);
+        let (width, height) = (film.width(), film.height());
+        let tiles_x = width.div_ceil(size);
+        let tile_of = |x: u32, y: u32| &tiles[((y / size) * tiles_x + x / size) as usize];
+        let (reach, radius) = (splatter.reach(), splatter.filter.radius());
+        let mut bands = film.bands_mut(size);
+        bands
+            .par_iter_mut()
+            .map(|band| {
+                let (y0, y1) = (band.y0, band.y0 + band.rows());
+                let (src0, src1) = (y0.saturating_sub(reach), (y1 + reach).min(height));
+                for k in 0..spp {
+                    let s = first_sample + k;
+                    for qy in src0..src1 {
+                        for qx in 0..width {
+                            let radiance = tile_of(qx, qy).radiance(qx, qy, k);
+                            splatter.splat_one(band, (y0, y1), (qx, qy), s, radiance, radius, f1);
+                        }
+                    }
+                }
+                band.rejected
+            })
+            .sum()
+    }
+}
+
+/// The pixels `first .. first + count` along one axis, clipped to `lo .. hi`, whose centres
+/// i + ½ lie within `radius` of film coordinate `p`.
+#[inline(always)]
+fn axis_span(p: f32, (lo, hi): (u32, u32), radius: f32) -> (u32, usize) {
+    let first = ceil_to_i64(p - 0.5 - radius).max(i64::from(lo));
+    let last = floor_to_i64(p - 0.5 + radius).min(i64::from(hi) - 1);
+    (
+        first as u32,
+        (last - first + 1).clamp(0, MAX_SPAN as i64) as usize,
+    )
+}
+
+/// [`axis_span`], with the weights f₁(i + ½ − p) of its pixels in `weights`.
+#[inline(always)]
+fn axis_weights(
+    p: f32,
+    range: (u32, u32),
+    radius: f32,
+    f1: impl Fn(f32) -> f32,
+    weights: &mut [f32; MAX_SPAN],
+) -> (u32, usize) {
+    let (first, count) = axis_span(p, range, radius);
+    for (i, w) in weights[..count].iter_mut().enumerate() {
+        *w = f1((first + i as u32) as f32 + 0.5 - p);
+    }
+    (first, count)
+}
+
+/// ⌈x⌉ for |x| < 2²³ (film coordinates), without a libm call on targets lacking SSE4.1's round.
+#[inline(always)]
+fn ceil_to_i64(x: f32) -> i64 {
+    let t = x as i64;
+    t + i64::from((t as f32) < x)
+}
+
+/// ⌊x⌋ for |x| < 2²³ (film coordinates), as [`ceil_to_i64`].
+#[inline(always)]
+fn floor_to_i64(x: f32) -> i64 {
+    let t = x as i64;
+    t - i64::from((t as f32) > x)
 }
 
 #[cfg(test)]
