@@ -5,6 +5,7 @@ use rayon::prelude::*;
 
 use std::cell::RefCell;
 
+use crate::sphere::columns::SphereRays;
 use crate::traverse::{RayTile, TILE};
 use crate::{Bvh, Hit, Ray};
 
@@ -207,18 +208,24 @@ impl Bvh {
         let (id, u, v) = (&mut id[..n], &mut u[..n], &mut v[..n]);
         let scale = self.scale;
         let mut found: [Option<Hit>; TILE] = [None; TILE];
-        let mut spheres: [Option<Hit>; TILE] = [None; TILE];
+        let mut on_sphere = [false; TILE];
+        let (mut sphere_t, mut sphere_id) = ([0.0f32; TILE], [0u32; TILE]);
         TILE_BUFFER.with_borrow_mut(|tile| {
             for start in (0..n).step_by(TILE) {
                 let k = TILE.min(n - start);
                 self.load_tile(rays, first + start, k, tile);
                 if !self.spheres.is_empty() {
                     // As `Bvh::intersect`: spheres first, then the walk up to the nearest.
-                    for (j, sphere) in spheres[..k].iter_mut().enumerate() {
-                        *sphere = self.closest_sphere(&rays.get(first + start + j));
-                        if let Some(s) = sphere {
-                            tile.rays.tmax[j] = s.t * scale;
-                        }
+                    let columns = SphereRays::new(rays, first + start, k);
+                    self.dispatch.closest_spheres(
+                        &self.spheres,
+                        &columns,
+                        &mut on_sphere,
+                        &mut sphere_t,
+                        &mut sphere_id,
+                    );
+                    for j in (0..k).filter(|&j| on_sphere[j]) {
+                        tile.rays.tmax[j] = sphere_t[j] * scale;
                     }
                 }
                 self.dispatch
@@ -228,7 +235,8 @@ impl Bvh {
                         t: h.t / scale,
                         ..h
                     });
-                    let hit = hit.or(spheres[j]);
+                    let sphere = on_sphere[j].then(|| Hit::on_sphere(sphere_t[j], sphere_id[j]));
+                    let hit = hit.or(sphere);
                     let i = start + j;
                     store(hit, &mut t[i], &mut id[i], &mut u[i], &mut v[i]);
                 }
@@ -304,11 +312,8 @@ impl Bvh {
                     .dispatch
                     .occluded_tile(&self.nodes, &self.triangles, tile);
                 if !self.spheres.is_empty() {
-                    for j in 0..k {
-                        if self.sphere_occludes(&rays.get(start + j)) {
-                            *word |= 1 << j;
-                        }
-                    }
+                    let columns = SphereRays::new(rays, start, k);
+                    *word |= self.dispatch.spheres_occlude(&self.spheres, &columns);
                 }
             }
         });
@@ -321,6 +326,7 @@ mod tests {
 
     use super::*;
     use crate::BuildPreset;
+    use crate::sphere::Sphere;
     use crate::testing::{Rng, random_mesh};
 
     #[test]
@@ -390,16 +396,38 @@ mod tests {
         use crate::traverse::Dispatch;
         let mut rng = Rng::new(21);
         let mesh = random_mesh(&mut rng, 2000, 1.0, Vec3::ZERO);
-        let bvh = Bvh::build(&mesh.positions, &mesh.indices, BuildPreset::Medium).unwrap();
+        // With spheres too, so that the sphere column loops of each build are compared.
+        let spheres: Vec<Sphere> = (0..5)
+            .map(|_| Sphere {
+                center: rng.vec3(-1.0, 1.0),
+                radius: rng.range(0.05, 0.4),
+            })
+            .collect();
+        let bvh = Bvh::build(&mesh.positions, &mesh.indices, BuildPreset::Medium)
+            .unwrap()
+            .with_spheres(&spheres)
+            .unwrap();
         let rays: RayBatch = (0..5000)
             .map(|k| {
-                let o = 2.0 * rng.vec3(-1.0, 1.0);
+                let s = spheres[k % spheres.len()];
+                let o = match k % 5 {
+                    // From inside a sphere, and from its surface.
+                    3 => s.center + 0.5 * s.radius * rng.direction(),
+                    4 => s.center + s.radius * rng.direction(),
+                    _ => 2.0 * rng.vec3(-1.0, 1.0),
+                };
                 let tmin = if k % 3 == 0 {
                     -rng.range(0.0, 1.0)
                 } else {
                     0.0
                 };
-                Ray::with_interval(o, rng.direction(), tmin, rng.range(0.5, 4.0))
+                let d = match k % 97 {
+                    // Invalid rays: a zero or NaN direction, hitting nothing.
+                    0 => Vec3::ZERO,
+                    1 => Vec3::new(f32::NAN, 1.0, 0.0),
+                    _ => rng.direction(),
+                };
+                Ray::with_interval(o, d, tmin, rng.range(0.5, 4.0))
             })
             .collect();
         let mut builds = vec![bvh.clone()];
@@ -433,6 +461,20 @@ mod tests {
         };
         let want = bits(&builds[0]);
         assert!(want.1.iter().filter(|&&id| id != HitBatch::MISS).count() > 500);
+        let on_spheres = want.1.iter().filter(|&&id| crate::sphere_of(id).is_some());
+        assert!(on_spheres.count() > 500, "too few sphere hits to compare");
+        // And the batch answers are the single-ray queries' (per-ray sphere code), bit for bit.
+        for i in 0..rays.len() {
+            let ray = rays.get(i);
+            let single = bvh.intersect(&ray).map(|h| (h.t.to_bits(), h.triangle));
+            let batch = (want.1[i] != HitBatch::MISS).then(|| (want.0[i], want.1[i]));
+            assert_eq!(single, batch, "ray {i}: {ray:?}");
+            assert_eq!(
+                bvh.occluded(&ray),
+                want.4[i / 64] >> (i % 64) & 1 == 1,
+                "ray {i}"
+            );
+        }
         for b in &builds[1..] {
             assert!(bits(b) == want, "{:?}", b.kernel());
         }

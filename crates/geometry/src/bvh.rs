@@ -71,12 +71,7 @@ impl Bvh {
             return None;
         }
         let (t, k) = closest_sphere(&self.spheres, ray, ray.tmax)?;
-        Some(Hit {
-            t,
-            triangle: SPHERE_ID | k,
-            u: 0.0,
-            v: 0.0,
-        })
+        Some(Hit::on_sphere(t, k))
     }
 
     /// Whether `ray` hits a sphere in `[ray.tmin, ray.tmax]` (false without spheres).

@@ -1,6 +1,6 @@
 //! Rays and hits, the single-ray query types.
 
-use glam::{Vec3, Vec3A};
+use glam::Vec3;
 
 /// A ray `origin + t * direction` for `t` in `[tmin, tmax]`.
 ///
@@ -44,11 +44,17 @@ impl Ray {
     /// Whether queries will consider this ray at all (see the type's documentation).
     #[inline]
     pub fn is_valid(&self) -> bool {
-        // Three lanes at a time (glam's `Vec3A`): the same tests, fewer branches.
-        let (o, d) = (Vec3A::from(self.origin), Vec3A::from(self.direction));
-        (o.is_finite_mask() & d.is_finite_mask()).all()
-            && d.cmpne(Vec3A::ZERO).any()
-            && self.tmin <= self.tmax
+        Self::is_valid_parts(self.origin, self.direction, self.tmin, self.tmax)
+    }
+
+    /// [`Ray::is_valid`] of the ray (`origin`, `direction`, `tmin`, `tmax`): scalar tests
+    /// combined with `&` and `|`, no branch, so column loops calling it vectorise.
+    #[inline(always)]
+    pub(crate) fn is_valid_parts(origin: Vec3, direction: Vec3, tmin: f32, tmax: f32) -> bool {
+        let (o, d) = (origin, direction);
+        let finite = o.x.is_finite() & o.y.is_finite() & o.z.is_finite();
+        let finite = finite & d.x.is_finite() & d.y.is_finite() & d.z.is_finite();
+        finite & ((d.x != 0.0) | (d.y != 0.0) | (d.z != 0.0)) & (tmin <= tmax)
     }
 
     /// The point at distance `t`.
@@ -85,6 +91,17 @@ pub struct Hit {
 }
 
 impl Hit {
+    /// A hit at distance `t` on sphere `k` (id `SPHERE_ID | k`; no barycentrics).
+    #[inline(always)]
+    pub(crate) fn on_sphere(t: f32, k: u32) -> Self {
+        Self {
+            t,
+            triangle: SPHERE_ID | k,
+            u: 0.0,
+            v: 0.0,
+        }
+    }
+
     /// The sphere hit (its index in the slice given to
     /// [`Bvh::with_spheres`](crate::Bvh::with_spheres)), or `None` for a triangle.
     #[inline(always)]

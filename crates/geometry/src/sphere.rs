@@ -35,45 +35,46 @@ pub struct Sphere {
 }
 
 impl Sphere {
-    /// The two roots t0 ≤ t1 of |o + t·d − c|² = r², in f64, or `None` when the ray misses the
-    /// sphere (the discriminant is negative or not a number).
-    #[inline]
-    fn roots(&self, ray: &Ray) -> Option<(f64, f64)> {
+    /// The nearest root of |o + t·d − c|² = r² in `[lo, hi]` (inclusive, in units of the
+    /// direction's length): `(true, t)`, or `(false, _)` when the ray misses the sphere (the
+    /// discriminant is negative or not a number) or neither root lies in the interval. Solved
+    /// in f64 from the f32 inputs, as the module docs say.
+    ///
+    /// Branch-free (every case a select on values computed regardless; a negative discriminant
+    /// gives a NaN root that the mask discards) and always inlined: the tile loops of
+    /// [`columns`] call it per lane and vectorise, with the single-ray query's bits.
+    #[inline(always)]
+    pub(crate) fn nearest_root(&self, o: Vec3, d: Vec3, lo: f32, hi: f32) -> (bool, f32) {
         let c = self.center.as_dvec3();
         let r = self.radius as f64;
-        let f = ray.origin.as_dvec3() - c;
-        let d = ray.direction.as_dvec3();
+        let f = o.as_dvec3() - c;
+        let d = d.as_dvec3();
         let a = d.dot(d);
         let b = f.dot(d);
         // Haines et al. 2019, eq. 10: the discriminant without b'² − a·c's cancellation.
         let l = f - (b / a) * d;
         let discriminant = a * (r * r - l.dot(l));
-        if !(discriminant >= 0.0) {
-            return None;
-        }
+        let real = discriminant >= 0.0;
         let q = -(b + discriminant.sqrt().copysign(b));
-        if q == 0.0 {
-            // b' = 0 and Δ = 0: the origin is on the sphere's tangent point.
-            return Some((0.0, 0.0));
-        }
-        let (t0, t1) = (q / a, (f.dot(f) - r * r) / q);
-        Some(if t0 <= t1 { (t0, t1) } else { (t1, t0) })
+        // q = 0: b' = 0 and Δ = 0, the origin is on the sphere's tangent point: both roots 0.
+        let tangent = q == 0.0;
+        let t0 = if tangent { 0.0 } else { q / a };
+        let t1 = if tangent { 0.0 } else { (f.dot(f) - r * r) / q };
+        let (near, far) = if t0 <= t1 { (t0, t1) } else { (t1, t0) };
+        // Rounding to the nearest f32 is monotone and `lo`, `hi` are f32: in range stays in range.
+        let (lo, hi) = (lo as f64, hi as f64);
+        let near_in = near >= lo && near <= hi;
+        let far_in = far >= lo && far <= hi;
+        let t = if near_in { near } else { far };
+        (real & (near_in | far_in), t as f32)
     }
 
     /// The nearest intersection distance in `[ray.tmin, tmax]` (inclusive, in units of the
     /// direction's length), or `None`. The caller has checked that the ray is valid.
     #[inline]
     pub fn intersect(&self, ray: &Ray, tmax: f32) -> Option<f32> {
-        let (t0, t1) = self.roots(ray)?;
-        let (lo, hi) = (ray.tmin as f64, tmax as f64);
-        // Rounding to the nearest f32 is monotone and `lo`, `hi` are f32: in range stays in range.
-        if t0 >= lo && t0 <= hi {
-            Some(t0 as f32)
-        } else if t1 >= lo && t1 <= hi {
-            Some(t1 as f32)
-        } else {
-            None
-        }
+        let (hit, t) = self.nearest_root(ray.origin, ray.direction, ray.tmin, tmax);
+        hit.then_some(t)
     }
 
     /// The point where the ray `origin + t·direction` meets the sphere, re-projected onto it,
@@ -142,6 +143,8 @@ pub(crate) fn closest_sphere(spheres: &[Sphere], ray: &Ray, tmax: f32) -> Option
 pub(crate) fn any_sphere(spheres: &[Sphere], ray: &Ray) -> bool {
     spheres.iter().any(|s| s.intersect(ray, ray.tmax).is_some())
 }
+
+pub(crate) mod columns;
 
 #[cfg(test)]
 mod tests;

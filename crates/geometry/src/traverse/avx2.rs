@@ -9,6 +9,8 @@ use super::{
 };
 use crate::node::Node8;
 use crate::soa::{BLOCK, Block, TriangleSoA};
+use crate::sphere::Sphere;
+use crate::sphere::columns::{SphereRays, closest_spheres, spheres_occlude};
 use crate::triangle::TriangleHit;
 use crate::{Hit, Ray};
 
@@ -51,6 +53,25 @@ impl Avx2 {
     #[cfg(test)]
     pub fn has_avx512(self) -> bool {
         self.avx512
+    }
+
+    /// [`super::Dispatch::closest_spheres`] compiled with AVX2.
+    pub fn closest_spheres(
+        self,
+        spheres: &[Sphere],
+        rays: &SphereRays<'_>,
+        found: &mut [bool; TILE],
+        t: &mut [f32; TILE],
+        id: &mut [u32; TILE],
+    ) {
+        // SAFETY: `self` exists only if the CPU supports AVX2 and FMA (see `detect`).
+        unsafe { closest_spheres_avx2(spheres, rays, found, t, id) }
+    }
+
+    /// [`super::Dispatch::spheres_occlude`] compiled with AVX2.
+    pub fn spheres_occlude(self, spheres: &[Sphere], rays: &SphereRays<'_>) -> u64 {
+        // SAFETY: `self` exists only if the CPU supports AVX2 and FMA (see `detect`).
+        unsafe { spheres_occlude_avx2(spheres, rays) }
     }
 
     /// Closest hit with the AVX2 kernel.
@@ -149,6 +170,28 @@ fn closest_tile_avx512(
 #[target_feature(enable = "avx2,fma,popcnt,lzcnt,bmi1,bmi2,avx512f,avx512vl")]
 fn any_tile_avx512(k: Avx2, nodes: &[Node8], tris: &TriangleSoA, tile: &mut RayTile) -> u64 {
     any_tile(k, nodes, tris, tile)
+}
+
+/// The sphere column loops (`crate::sphere::columns`) compiled with AVX2 (four f64 lanes),
+/// also for the AVX-512 build, for the reason `fill_columns_avx2` gives. The same IEEE
+/// operations as the baseline build (Rust does not contract them into FMAs): the same bits.
+#[inline(never)]
+#[target_feature(enable = "avx2,fma")]
+fn closest_spheres_avx2(
+    spheres: &[Sphere],
+    rays: &SphereRays<'_>,
+    found: &mut [bool; TILE],
+    t: &mut [f32; TILE],
+    id: &mut [u32; TILE],
+) {
+    closest_spheres(spheres, rays, found, t, id)
+}
+
+/// [`closest_spheres_avx2`] for occlusion.
+#[inline(never)]
+#[target_feature(enable = "avx2,fma")]
+fn spheres_occlude_avx2(spheres: &[Sphere], rays: &SphereRays<'_>) -> u64 {
+    spheres_occlude(spheres, rays)
 }
 
 /// A tile's column kernels compiled with AVX2 only, also for the AVX-512 build, and kept out

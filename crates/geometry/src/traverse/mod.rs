@@ -35,6 +35,8 @@ pub(crate) use walk::{any_hit, closest_hit};
 
 use crate::node::Node8;
 use crate::soa::{BLOCK, TriangleSoA};
+use crate::sphere::Sphere;
+use crate::sphere::columns::{SphereRays, closest_spheres, spheres_occlude};
 use crate::{Hit, Ray};
 
 /// The deepest tree traversal supports; the build rejects deeper trees. Each level keeps at
@@ -149,6 +151,36 @@ impl Dispatch {
             Self::Scalar => any_tile(Scalar, nodes, tris, tile),
             #[cfg(target_arch = "x86_64")]
             Self::Avx2(k) => k.occluded_tile(nodes, tris, tile),
+        }
+    }
+}
+
+impl Dispatch {
+    /// [`closest_spheres`]: the nearest sphere hit of each ray of a tile (the loops compiled
+    /// for the kernel's ISA, the same bits).
+    #[inline]
+    pub fn closest_spheres(
+        self,
+        spheres: &[Sphere],
+        rays: &SphereRays<'_>,
+        found: &mut [bool; TILE],
+        t: &mut [f32; TILE],
+        id: &mut [u32; TILE],
+    ) {
+        match self {
+            Self::Scalar => closest_spheres(spheres, rays, found, t, id),
+            #[cfg(target_arch = "x86_64")]
+            Self::Avx2(k) => k.closest_spheres(spheres, rays, found, t, id),
+        }
+    }
+
+    /// [`spheres_occlude`]: bit `j` set when ray `j` of a tile hits a sphere.
+    #[inline]
+    pub fn spheres_occlude(self, spheres: &[Sphere], rays: &SphereRays<'_>) -> u64 {
+        match self {
+            Self::Scalar => spheres_occlude(spheres, rays),
+            #[cfg(target_arch = "x86_64")]
+            Self::Avx2(k) => k.spheres_occlude(spheres, rays),
         }
     }
 }
