@@ -41,7 +41,7 @@ impl Diagnostics {
 /// The supported plugins of each class, for messages.
 pub fn supported(class: &str) -> &'static str {
     match class {
-        "shape" => "obj, ply, rectangle, cube, sphere",
+        "shape" => "obj, ply, rectangle, cube, sphere, disk, cylinder",
         "bsdf" => {
             "twosided, diffuse, conductor, roughconductor, dielectric, thindielectric, plastic, \
              roughplastic"
@@ -71,7 +71,6 @@ pub fn nearest(class: &str, kind: &str) -> &'static str {
         }
         ("bsdf", _) => "`diffuse`",
         ("shape", "serialized") => "`obj` or `ply` (export the mesh)",
-        ("shape", "disk" | "cylinder") => "`obj` or `ply` with the shape tessellated",
         ("shape", _) => "`obj` or `ply`",
         ("emitter", "envmap" | "skybox" | "sunsky") => "`constant` with the map's mean radiance",
         ("emitter", "point" | "spot" | "projector") => {

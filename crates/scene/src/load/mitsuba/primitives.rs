@@ -152,6 +152,89 @@ pub fn sphere() -> LocalMesh {
     }
 }
 
+/// Segments around the tessellated `disk` and `cylinder`.
+pub const ROUND_SEGMENTS: u32 = 256;
+
+/// The radius of a regular polygon of `n` sides whose area is that of the unit disk:
+/// (n/2)·R²·sin(2π/n) = π (an emitting disk keeps its power; its rim lies within
+/// ~(π/n)²/2 ≈ 7.5·10⁻⁵ of the circle).
+fn equal_area_radius(n: u32) -> f32 {
+    let n = n as f64;
+    (2.0 * std::f64::consts::PI / (n * (std::f64::consts::TAU / n).sin())).sqrt() as f32
+}
+
+/// The radius of a regular `n`-gon whose perimeter is the unit circle's: 2nR·sin(π/n) = 2π (a
+/// cylinder's side keeps its area, so an emitting tube its power).
+fn equal_perimeter_radius(n: u32) -> f32 {
+    let n = n as f64;
+    (std::f64::consts::PI / (n * (std::f64::consts::PI / n).sin())) as f32
+}
+
+/// The point at angle 2πj/n on the circle of radius `r` in z = `z`.
+fn on_circle(j: u32, n: u32, r: f32, z: f32) -> Vec3 {
+    let phi = std::f32::consts::TAU * (j % n) as f32 / n as f32;
+    Vec3::new(r * phi.cos(), r * phi.sin(), z)
+}
+
+/// Mitsuba's `disk`: the unit disk in z = 0, front +z, as a fan of [`ROUND_SEGMENTS`]
+/// triangles of the unit disk's area ([`equal_area_radius`]), flat, with Mitsuba's
+/// uv = (r, φ/2π) (v = 1 on the far side of the seam; the centre corner takes its triangle's
+/// middle v).
+pub fn disk() -> LocalMesh {
+    let n = ROUND_SEGMENTS;
+    let radius = equal_area_radius(n);
+    let mut positions = vec![Vec3::ZERO];
+    positions.extend((0..n).map(|j| on_circle(j, n, radius, 0.0)));
+    let rim = |j: u32| 1 + j % n;
+    let v = |j: u32| j as f32 / n as f32;
+    let indices = (0..n).map(|j| [0, rim(j), rim(j + 1)]).collect();
+    let uvs = (0..n)
+        .map(|j| {
+            let centre = Vec2::new(0.0, (j as f32 + 0.5) / n as f32);
+            [centre, Vec2::new(1.0, v(j)), Vec2::new(1.0, v(j + 1))]
+        })
+        .collect();
+    LocalMesh {
+        positions,
+        normals: Vec::new(),
+        indices,
+        uvs,
+    }
+}
+
+/// Mitsuba's `cylinder` before its `p0`, `p1` and `radius`: the open unit tube about the z
+/// axis from z = 0 to z = 1, fronts outwards, as [`ROUND_SEGMENTS`] quads of the tube's side
+/// area ([`equal_perimeter_radius`]) with the exact radial normals at the vertices and
+/// Mitsuba's uv = (φ/2π, z) (u = 1 on the far side of the seam).
+pub fn cylinder() -> LocalMesh {
+    let n = ROUND_SEGMENTS;
+    let radius = equal_perimeter_radius(n);
+    let mut positions = Vec::new();
+    let mut normals = Vec::new();
+    for j in 0..n {
+        for z in [0.0, 1.0] {
+            positions.push(on_circle(j, n, radius, z));
+            normals.push(on_circle(j, n, 1.0, 0.0));
+        }
+    }
+    let at = |j: u32, top: u32| 2 * (j % n) + top;
+    let uv = |j: u32, top: u32| Vec2::new(j as f32 / n as f32, top as f32);
+    let mut indices = Vec::new();
+    let mut uvs = Vec::new();
+    for j in 0..n {
+        indices.push([at(j, 0), at(j + 1, 0), at(j + 1, 1)]);
+        uvs.push([uv(j, 0), uv(j + 1, 0), uv(j + 1, 1)]);
+        indices.push([at(j, 0), at(j + 1, 1), at(j, 1)]);
+        uvs.push([uv(j, 0), uv(j + 1, 1), uv(j, 1)]);
+    }
+    LocalMesh {
+        positions,
+        normals,
+        indices,
+        uvs,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -297,5 +380,71 @@ mod tests {
                 .iter()
                 .all(|(&(a, b), &n)| n == 1 && edges.get(&(b, a)) == Some(&1))
         );
+    }
+
+    /// The uv at the centroid of the triangle of `mesh` whose xy-projection contains `q` (for
+    /// the disk, flat in z = 0).
+    fn uv_in_plane(mesh: &LocalMesh, q: Vec2) -> Vec2 {
+        for (t, &[a, b, c]) in mesh.indices.iter().enumerate() {
+            let [p0, p1, p2] = [a, b, c].map(|i| mesh.positions[i as usize].truncate());
+            let cross = |u: Vec2, v: Vec2| u.x * v.y - u.y * v.x;
+            let inside = [(p0, p1), (p1, p2), (p2, p0)]
+                .iter()
+                .all(|&(u, v)| cross(v - u, q - u) >= 0.0);
+            if inside {
+                let [u0, u1, u2] = mesh.uvs[t];
+                return (u0 + u1 + u2) / 3.0;
+            }
+        }
+        panic!("no triangle under {q}")
+    }
+
+    #[test]
+    fn disk_faces_plus_z_with_the_unit_disks_area_and_mitsubas_uv() {
+        let d = disk();
+        for &[a, b, c] in &d.indices {
+            let [p0, p1, p2] = [a, b, c].map(|i| d.positions[i as usize]);
+            assert!((p1 - p0).cross(p2 - p0).z > 0.0, "a triangle faces -z");
+        }
+        let rel = area(&d) / std::f64::consts::PI - 1.0;
+        assert!(rel.abs() < 1e-6, "relative area error {rel:e}");
+        // Mitsuba 3.9.1's uv = (r, φ/2π): (0.5, 0.25) at (0, 0.5), (0.3, 0.75) at (0, −0.3);
+        // at a triangle's centroid r is 2/3 of the rim's and v the triangle's middle.
+        for (q, v) in [(Vec2::new(0.0, 0.5), 0.25), (Vec2::new(0.0, -0.3), 0.75)] {
+            let got = uv_in_plane(&d, q);
+            assert!(near(got, [2.0 / 3.0, v], 2.0 / 256.0), "disk at {q}: {got}");
+        }
+    }
+
+    #[test]
+    fn cylinder_faces_outward_with_the_tubes_area_and_mitsubas_uv() {
+        let c = cylinder();
+        for &[a, b, t] in &c.indices {
+            let [p0, p1, p2] = [a, b, t].map(|i| c.positions[i as usize]);
+            let n = (p1 - p0).cross(p2 - p0);
+            let radial = (p0 + p1 + p2).truncate().extend(0.0);
+            assert!(n.dot(radial) > 0.0, "a triangle faces inwards");
+        }
+        let rel = area(&c) / std::f64::consts::TAU - 1.0;
+        assert!(rel.abs() < 1e-6, "relative area error {rel:e}");
+        // Mitsuba 3.9.1's uv = (φ/2π, z): (0.25, 0.5) at +y, z = 0.5; (0.75, 0.1) at −y.
+        for (d, want) in [
+            (Vec3::new(0.0, 1.0, 0.5), [0.25, 0.5]),
+            (Vec3::new(0.0, -1.0, 0.1), [0.75, 0.1]),
+            (Vec3::new(-1.0, 0.0, 0.75), [0.5, 0.75]),
+        ] {
+            // The quad column straddling direction d: the centroid uv of the triangles there.
+            let phi = d.y.atan2(d.x).rem_euclid(std::f32::consts::TAU);
+            let j = (phi / std::f32::consts::TAU * ROUND_SEGMENTS as f32) as usize;
+            let [u0, u1, u2] = c.uvs[2 * j];
+            let centroid = (u0 + u1 + u2) / 3.0;
+            assert!(
+                (centroid.x - want[0]).abs() < 2.0 / 256.0,
+                "cylinder at {d}: {centroid}"
+            );
+            // The normals are the exact radial ones.
+            let n = c.normals[c.indices[2 * j][0] as usize];
+            assert!((n.length() - 1.0).abs() < 1e-6 && n.z == 0.0);
+        }
     }
 }

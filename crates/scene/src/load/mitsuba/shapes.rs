@@ -4,7 +4,7 @@
 use super::emitters::area_radiance;
 use super::errors::{Diagnostics, nearest, supported};
 use super::ply::read_ply;
-use super::primitives::{LocalMesh, cube, rectangle, sphere};
+use super::primitives::{LocalMesh, cube, cylinder, disk, rectangle, sphere};
 use super::props::{PROPERTY_TAGS, Plugin};
 use super::refs::Objects;
 use super::xml::Element;
@@ -14,6 +14,7 @@ use crate::load::obj::{ObjShape, read_obj};
 use crate::mesh::BARYCENTRIC_UVS;
 use glam::{Mat3, Mat4, Vec2, Vec3};
 use radiant_geometry::Sphere;
+use radiant_sampling::frame::Frame;
 use std::io;
 use std::path::{Path, PathBuf};
 
@@ -68,6 +69,11 @@ pub fn shape_of<'a>(
         ),
         "rectangle" => (rectangle(), &["flip_normals", "to_world"]),
         "cube" => (cube(), &["flip_normals", "to_world"]),
+        "disk" => (disk(), &["flip_normals", "to_world"]),
+        "cylinder" => (
+            cylinder(),
+            &["p0", "p1", "radius", "flip_normals", "to_world"],
+        ),
         // Tessellated below only if `to_world` is not a similarity.
         "sphere" => (
             LocalMesh::default(),
@@ -112,6 +118,9 @@ pub fn shape_of<'a>(
             }
         }
     }
+    if plugin.kind == "cylinder" {
+        to_world *= cylinder_frame(plugin, el)?;
+    }
     let flip = plugin.boolean("flip_normals")?.unwrap_or(false);
     if flip {
         local.indices.iter_mut().for_each(|t| t.swap(1, 2));
@@ -126,6 +135,40 @@ pub fn shape_of<'a>(
     let mut shape = place(el, &name, local, to_world, bsdf, emission)?;
     shape.corners_swapped ^= flip;
     Ok(shape)
+}
+
+/// Mitsuba's `cylinder` placement before `to_world`: translate(p0) · frame(p1 − p0) ·
+/// scale(radius, radius, |p1 − p0|), the frame being Mitsuba's `coordinate_system` of the axis
+/// (Duff et al. 2017, as [`Frame::from_normal`]), so the uv seam lies where Mitsuba's does.
+/// Defaults p0 = 0, p1 = +z, radius 1; a radius ≤ 0, coincident ends or a non-finite value is
+/// an error at its line.
+fn cylinder_frame(plugin: Plugin, el: &Element) -> Result<Mat4, SceneError> {
+    let p0 = plugin.vector3("p0")?.unwrap_or(Vec3::ZERO);
+    let p1 = plugin.vector3("p1")?.unwrap_or(Vec3::Z);
+    let radius = plugin.float("radius")?.unwrap_or(1.0);
+    let at = |key: &str| plugin.property(key).unwrap_or(el);
+    if !(radius > 0.0 && radius.is_finite()) {
+        let message = format!("`radius` must be finite and > 0, got {radius}");
+        return Err(plugin.error(at("radius"), message));
+    }
+    for (key, p) in [("p0", p0), ("p1", p1)] {
+        if !p.is_finite() {
+            return Err(plugin.error(at(key), format!("`{key}` must be finite")));
+        }
+    }
+    let axis = p1 - p0;
+    let length = axis.length();
+    if !(length > 0.0 && length.is_finite()) {
+        return Err(plugin.error(at("p1"), "`p0` and `p1` must differ"));
+    }
+    let frame = Frame::from_normal(axis / length);
+    let rotation = Mat4::from_cols(
+        frame.s.extend(0.0),
+        frame.t.extend(0.0),
+        frame.n.extend(0.0),
+        glam::Vec4::W,
+    );
+    Ok(Mat4::from_translation(p0) * rotation * Mat4::from_scale(Vec3::new(radius, radius, length)))
 }
 
 /// The sphere `to_world` maps the unit sphere to, if its linear part is a rotation (or

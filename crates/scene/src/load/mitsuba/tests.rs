@@ -662,6 +662,34 @@ fn a_sphere_radius_of_zero_nan_or_below_is_an_error_at_its_line() {
     }
 }
 
+#[test]
+fn a_bad_cylinder_is_an_error_at_its_line() {
+    for (line, key) in [
+        (r#"<float name="radius" value="0"/>"#, "radius"),
+        (r#"<float name="radius" value="nan"/>"#, "radius"),
+        (r#"<point name="p1" x="0" y="0" z="0"/>"#, "p1"),
+        (r#"<point name="p0" x="inf" y="0" z="0"/>"#, "p0"),
+    ] {
+        let text = scene(&format!(
+            r#"<shape type="cylinder">
+        {line}
+    </shape>"#
+        ));
+        let e = load_err(&text);
+        assert_eq!(
+            e.location,
+            Location::Line(line_of(&text, line)),
+            "{line}: {e}"
+        );
+        assert!(e.message.contains(key), "{line}: {e}");
+    }
+    // The defaults are a valid unit tube of 512 triangles, and a disk a fan of 256.
+    for (kind, triangles) in [("cylinder", 512), ("disk", 256)] {
+        let loaded = load(&scene(&format!(r#"<shape type="{kind}"/>"#)));
+        assert_eq!(loaded.scene.mesh.triangle_count(), triangles, "{kind}");
+    }
+}
+
 /// A scene with `sensor` (its camera at z = 5 looking at the origin, 16 × 8 pixels) and one
 /// rectangle.
 fn with_sensor(kind: &str, inner: &str, scale: &str) -> String {
