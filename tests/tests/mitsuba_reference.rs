@@ -19,6 +19,7 @@
 use radiant_render::compare::compare_images;
 use radiant_render::output::RgbImage;
 use radiant_render::output::exr::read_exr;
+use radiant_render::strategy::SamplerKind;
 use radiant_render::{RenderSettings, Strategy, render};
 use radiant_scene::load_scene;
 use std::path::Path;
@@ -125,4 +126,69 @@ fn image_mean_matches_mitsuba_within_one_percent() {
         let r = c.test_mean[ch] / c.reference_mean[ch];
         assert!((r - 1.0).abs() < 0.01, "channel {ch}: ratio {r:.4}");
     }
+}
+
+/// The Sobol sampler (Owen-scrambled, padded per request) against the same reference: it is
+/// unbiased (relMSE falls at least as fast as 1/spp from 16 to 256 spp, the image mean within
+/// 1%, and a 3%-biased copy plateaus out of the band) and it leaves less error per sample than
+/// independent numbers at 64 spp (at most 0.8 of theirs; measured 0.65 at 256², 64 spp).
+#[test]
+fn sobol_converges_to_mitsuba_with_less_error_per_sample() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/mitsuba-cornell/scene.toml");
+    let scene = load_scene(path).unwrap_or_else(|e| panic!("{e}"));
+    let reference = reference_full_size();
+    let base = Strategy::from_scene(&scene.render);
+    let rel_mse = |sampler: SamplerKind, spp: u32, seed: u64| {
+        let settings = RenderSettings {
+            strategy: Strategy { sampler, ..base },
+            spp,
+            seed,
+            ..RenderSettings::default()
+        };
+        let film = render(&scene, &settings).unwrap();
+        assert_eq!(film.total_rejected(), 0);
+        let image = film.mean_image();
+        let c = compare_images(&image, &reference).unwrap();
+        let mut biased = image.clone();
+        biased.pixels.iter_mut().for_each(|p| *p *= 1.03);
+        let b = compare_images(&biased, &reference).unwrap();
+        let mean = c.test_mean.element_sum() / c.reference_mean.element_sum();
+        (c.rel_mse, b.rel_mse, mean)
+    };
+    let (mut points, mut biased_points) = (Vec::new(), Vec::new());
+    let mut sobol_64 = 0.0;
+    for (i, spp) in [16u32, 64, 256].into_iter().enumerate() {
+        let (e, b, mean) = rel_mse(SamplerKind::Sobol, spp, 200 + i as u64);
+        println!(
+            "sobol {spp:4} spp: relMSE {e:.3e} (biased control {b:.3e}), mean ratio {mean:.4}"
+        );
+        assert!(
+            (mean - 1.0).abs() < 0.01,
+            "image mean ratio {mean:.4} at {spp} spp"
+        );
+        points.push((spp as f64, e));
+        biased_points.push((spp as f64, b));
+        if spp == 64 {
+            sobol_64 = e;
+        }
+    }
+    let (slope, biased_slope) = (log_log_slope(&points), log_log_slope(&biased_points));
+    println!("sobol slope {slope:.3}, biased control slope {biased_slope:.3}");
+    assert!(
+        (-1.4..=-0.9).contains(&slope),
+        "slope {slope:.3}: {points:?}"
+    );
+    assert!(
+        !(-1.4..=-0.9).contains(&biased_slope),
+        "the 3% biased control kept slope {biased_slope:.3}: {biased_points:?}"
+    );
+    let (independent_64, _, _) = rel_mse(SamplerKind::Independent, 64, 201);
+    let ratio = sobol_64 / independent_64;
+    println!(
+        "relMSE at 64 spp: sobol {sobol_64:.3e}, independent {independent_64:.3e}, ratio {ratio:.3}"
+    );
+    assert!(
+        ratio < 0.8,
+        "Sobol / independent relMSE at 64 spp = {ratio:.3}"
+    );
 }

@@ -20,7 +20,8 @@ use radiant_render::IntegratorKind;
 use radiant_render::film::Film;
 use radiant_render::render::{RenderSettings, render};
 use radiant_render::strategy::{
-    DirectLighting, Fault, LightMeasure, PixelFilter, Reconstruction, RouletteChoice, Strategy,
+    DirectLighting, Fault, LightMeasure, PixelFilter, Reconstruction, RouletteChoice, SamplerKind,
+    Strategy,
 };
 use radiant_scene::{Scene, load_scene};
 use radiant_tests::strategies::{ALL_DIRECT, combinations};
@@ -68,6 +69,15 @@ fn strategies(scene: &Scene) -> Vec<Strategy> {
         rr_start_depth: 1,
         ..base
     });
+    // Owen-scrambled Sobol numbers (the combinations above draw independent ones), with the
+    // splatted tent (its film positions recomputed from the Sobol stream).
+    for pixel_filter in [PixelFilter::Box, PixelFilter::TENT] {
+        out.push(Strategy {
+            sampler: SamplerKind::Sobol,
+            pixel_filter,
+            ..base
+        });
+    }
     // Triangle lights by solid angle where it pays (the combinations above sample them by area,
     // the default): given points in the lanes instead of their own point placement.
     for direct in [DirectLighting::Light, DirectLighting::MisPower] {
@@ -95,8 +105,9 @@ fn mismatches(scene: &Scene, spp: u32) -> Vec<String> {
         let reference = film(scene, IntegratorKind::Loop, &settings);
         if film(scene, IntegratorKind::Wavefront, &settings) != reference {
             out.push(format!(
-                "{} {:?} depth {} {:?} {:?}",
+                "{} {:?} {:?} depth {} {:?} {:?}",
                 strategy.label(),
+                strategy.sampler,
                 strategy.light_measure,
                 strategy.max_depth,
                 strategy.pixel_filter,

@@ -7,7 +7,7 @@ use radiant_render::guiding::GuidingConfig;
 use radiant_render::output::exr::RenderMetadata;
 use radiant_render::strategy::{
     DirectLighting, DirectionSampling, Guiding, LightMeasure, LightSelection, Reconstruction,
-    RouletteChoice,
+    RouletteChoice, SamplerKind,
 };
 use radiant_render::{IntegratorKind, Strategy};
 use std::path::Path;
@@ -68,6 +68,12 @@ pub struct StrategyArgs {
     /// `--time`; the image is the samples after training). Runs in the loop integrator.
     #[arg(long, value_enum)]
     guiding: Option<GuidingArg>,
+    /// Where each path's uniform numbers come from: `independent` (default; the EXR's variance
+    /// channels are the sample variance's estimate of the error) or `sobol` (Owen-scrambled
+    /// Sobol points, stratified over each pixel's samples in every 1D and 2D draw: lower error
+    /// per sample where the image is smooth; the variance channels then overestimate it).
+    #[arg(long, value_enum)]
+    sampler: Option<SamplerArg>,
     /// Cap on the guiding tree's nodes (8 bytes each in the tree, 16 in each of at most 4
     /// record sets per thread; default 4194304). Training stops, with a message, at the iteration that would pass it.
     #[arg(long, value_parser = clap::value_parser!(u64).range(16..))]
@@ -78,6 +84,12 @@ pub struct StrategyArgs {
 enum GuidingArg {
     Off,
     SdTree,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum SamplerArg {
+    Independent,
+    Sobol,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -204,6 +216,12 @@ impl StrategyArgs {
         } else {
             Measure::Area
         };
+        // ... and `sampler=Sobol` only for Sobol points.
+        let sampler = if rest.contains(&"sampler=Sobol") {
+            SamplerArg::Sobol
+        } else {
+            SamplerArg::Independent
+        };
         let [direction, direct, select, rr] = words.as_slice() else {
             return Err(unreadable());
         };
@@ -228,6 +246,7 @@ impl StrategyArgs {
             max_depth: self.max_depth.or(Some(max_depth)),
             reconstruction: self.reconstruction.or(Some(reconstruction)),
             guiding: self.guiding,
+            sampler: self.sampler.or(Some(sampler)),
             guiding_max_nodes: self.guiding_max_nodes,
         })
     }
@@ -312,6 +331,12 @@ impl StrategyArgs {
                 GuidingArg::SdTree => Guiding::SdTree,
             };
         }
+        if let Some(k) = self.sampler {
+            s.sampler = match k {
+                SamplerArg::Independent => SamplerKind::Independent,
+                SamplerArg::Sobol => SamplerKind::Sobol,
+            };
+        }
         Ok(match self.integrator() {
             IntegratorKind::RecursiveV0 => {
                 radiant_render::integrators::recursive_v0::strategy_run(&s)
@@ -330,7 +355,8 @@ fn parse_value<T: ValueEnum>(word: &str) -> Option<T> {
 /// `bsdf+mis_balance+power+reflectance;max_depth=64;rr_start_depth=5;pixel_filter=Box`, with
 /// `;reconstruction=Importance` appended when the film filter is not the pixel filter itself
 /// (filter importance sampling of a tent), `;light_measure=SolidAngle` when triangle lights are
-/// sampled by solid angle where it pays, and `+sd_tree` after the label words when guided: two
+/// sampled by solid angle where it pays, `;sampler=Sobol` for Sobol points, and `+sd_tree` after
+/// the label words when guided: two
 /// renders may be resumed or merged only if these agree.
 pub fn strategy_text(s: &Strategy) -> String {
     let mut text = format!(
@@ -345,6 +371,9 @@ pub fn strategy_text(s: &Strategy) -> String {
     }
     if s.light_measure == LightMeasure::SolidAngle {
         text.push_str(";light_measure=SolidAngle");
+    }
+    if s.sampler == SamplerKind::Sobol {
+        text.push_str(";sampler=Sobol");
     }
     text
 }
@@ -365,5 +394,10 @@ mod tests {
         };
         assert_eq!(a.label(), c.label());
         assert_ne!(strategy_text(&a), strategy_text(&c));
+        let d = Strategy {
+            sampler: SamplerKind::Sobol,
+            ..a
+        };
+        assert_ne!(strategy_text(&a), strategy_text(&d));
     }
 }

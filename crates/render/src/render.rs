@@ -9,9 +9,9 @@ use crate::guiding::{GuidingConfig, GuidingError, SdTree};
 use crate::integrators::{IntegratorKind, camera_ray, path_loop, recursive_v0, wavefront};
 use crate::shading::triangle_table::TriangleTable;
 use crate::splat::{FilmTile, Splatter};
-use crate::strategy::Guiding;
+use crate::strategy::{Guiding, SamplerKind};
 use crate::training::TrainedGuide;
-use radiant_sampling::sampler::{IndependentSampler, Sampler};
+use radiant_sampling::sampler::Sampler;
 use radiant_scene::Scene;
 use rayon::prelude::*;
 
@@ -124,6 +124,7 @@ pub fn add_samples_guided(
     let splatter = Splatter {
         filter: settings.strategy.film_filter(),
         seed: settings.seed,
+        sobol: settings.strategy.sampler == SamplerKind::Sobol,
     };
     let end = settings.first_sample.saturating_add(settings.spp);
     let mut first = settings.first_sample;
@@ -192,7 +193,10 @@ pub fn add_tile_samples_guided(
             for x in bounds.x..bounds.x + bounds.width {
                 let pixel = y as u64 * width as u64 + x as u64;
                 for s in settings.first_sample..settings.first_sample + settings.spp {
-                    let mut sampler = IndependentSampler::new(pixel, s as u64, settings.seed);
+                    let mut sampler =
+                        settings
+                            .strategy
+                            .path_sampler(pixel, s as u64, settings.seed);
                     let radiance = match guided {
                         None => sample_pixel_in(scene, settings, x, y, &mut sampler, triangles),
                         Some(tree) => {

@@ -16,7 +16,7 @@
 use crate::film::{Film, FilmBand, TileBounds};
 use crate::pixel_filter::{PixelFilter, Placement, WithFilter1d, sample_film_position};
 use glam::{Vec2, Vec3};
-use radiant_sampling::sampler::{IndependentSampler, Sampler};
+use radiant_sampling::sampler::{PathSampler, Sampler};
 use rayon::prelude::*;
 
 /// The radiance of every sample of one tile for one batch of sample indices. Filled by an
@@ -95,6 +95,8 @@ pub struct Splatter {
     pub filter: PixelFilter,
     /// The seed of every sample's stream.
     pub seed: u64,
+    /// Whether the streams are Sobol ([`crate::strategy::Strategy::path_sampler`]).
+    pub sobol: bool,
 }
 
 /// Most pixels a sample's splat spans along one axis (2·16 + 1, plus a guard).
@@ -174,7 +176,7 @@ impl Splatter {
         }
         let width = band.width();
         let pixel = u64::from(qy) * u64::from(width) + u64::from(qx);
-        let u = IndependentSampler::new(pixel, u64::from(s), self.seed).next_2d();
+        let u = PathSampler::new(self.sobol, pixel, u64::from(s), self.seed).next_2d();
         let p: Vec2 = sample_film_position(Placement::Uniform, qx, qy, u);
         let mut wx = [0.0f32; MAX_SPAN];
         let (x_first, nx) = axis_weights(p.x, (0, width), radius, f1, &mut wx);
@@ -286,6 +288,7 @@ mod tests {
     use super::*;
     use crate::film::tile_grid;
     use glam::DVec3;
+    use radiant_sampling::sampler::IndependentSampler;
 
     /// A smooth test image (radiance at film position p), positive, with curvature in x and y.
     fn smooth(p: Vec2) -> Vec3 {
@@ -344,7 +347,11 @@ mod tests {
             .build()
             .unwrap();
         let mut film = Film::new(width, height);
-        let splatter = Splatter { filter, seed };
+        let splatter = Splatter {
+            filter,
+            seed,
+            sobol: false,
+        };
         for &(first, spp) in batches {
             let t = tiles(width, height, first, spp, seed, smooth);
             pool.install(|| splatter.splat_tiles(&mut film, &t, 16));
@@ -477,6 +484,7 @@ mod tests {
                     Splatter {
                         filter,
                         seed: 100 + seed,
+                        sobol: false,
                     }
                     .splat_tiles(&mut film, &t, 16);
                     film

@@ -4,10 +4,12 @@
 pub use crate::fault_kind::Fault;
 pub use crate::pixel_filter::{PixelFilter, Placement, Reconstruction};
 use radiant_sampling::roulette::RoulettePolicy;
+use radiant_sampling::sampler::PathSampler;
 use radiant_scene::RenderDefaults;
 use radiant_scene::render_defaults as scene_file;
 pub use radiant_scene::render_defaults::{
     DirectLighting, DirectionSampling, Guiding, LightMeasure, LightSelection, RouletteChoice,
+    SamplerKind,
 };
 
 /// How paths are sampled. Every combination is an unbiased estimator of the same image.
@@ -22,8 +24,8 @@ pub struct Strategy {
     pub direct: DirectLighting,
     /// How a light is chosen for next-event estimation.
     pub light_select: LightSelection,
-    /// The measure a triangle light's point is sampled in: by area, or by the solid angle its
-    /// triangle subtends where that pays (the default).
+    /// The measure a triangle light's point is sampled in: by area (the default), or by the
+    /// solid angle its triangle subtends where that pays.
     pub light_measure: LightMeasure,
     /// Which Russian-roulette policy ends paths.
     pub rr: RouletteChoice,
@@ -39,6 +41,8 @@ pub struct Strategy {
     /// ([`crate::guiding`]) and the loop integrator samples directions from its mixture with
     /// `direction` ([`crate::shading::guided`]).
     pub guiding: Guiding,
+    /// Where each path's uniform numbers come from ([`Strategy::path_sampler`]).
+    pub sampler: SamplerKind,
     /// A deliberate fault, for negative-control tests only; `Fault::None` otherwise. Only with
     /// the feature `fault-injection` (the test package's): shipped builds have no faults.
     #[cfg(feature = "fault-injection")]
@@ -61,6 +65,7 @@ impl Default for Strategy {
             pixel_filter: PixelFilter::Box,
             reconstruction: Reconstruction::Splat,
             guiding: Guiding::Off,
+            sampler: SamplerKind::Independent,
             #[cfg(feature = "fault-injection")]
             fault: Fault::None,
         }
@@ -103,9 +108,23 @@ impl Strategy {
                 Some(scene_file::Reconstruction::Importance) => Reconstruction::Importance,
             },
             guiding: defaults.guiding.unwrap_or(d.guiding),
+            sampler: defaults.sampler.unwrap_or(d.sampler),
             #[cfg(feature = "fault-injection")]
             fault: Fault::None,
         }
+    }
+
+    /// The stream of sample `sample_index` of pixel `pixel` (a linear index) under `seed`: the
+    /// one source of every path's numbers, the camera's film position first (the splatter
+    /// recomputes it from here).
+    #[inline]
+    pub fn path_sampler(&self, pixel: u64, sample_index: u64, seed: u64) -> PathSampler {
+        PathSampler::new(
+            self.sampler == SamplerKind::Sobol,
+            pixel,
+            sample_index,
+            seed,
+        )
     }
 
     /// Where the camera places a sample about its pixel: the tent's density under filter

@@ -26,7 +26,6 @@ use crate::integrators::{camera_ray, path_loop};
 use crate::settings::RenderSettings;
 use crate::settings::TILE_SIZE;
 use glam::Vec3;
-use radiant_sampling::sampler::IndependentSampler;
 use radiant_scene::Scene;
 use rayon::prelude::*;
 
@@ -253,8 +252,7 @@ fn record_iteration(
                             for x in bounds.x..bounds.x + bounds.width {
                                 let pixel = y as u64 * width as u64 + x as u64;
                                 for s in 0..spp {
-                                    let mut sampler =
-                                        IndependentSampler::new(pixel, s as u64, seed);
+                                    let mut sampler = strategy.path_sampler(pixel, s as u64, seed);
                                     let ray = camera_ray(scene, strategy, x, y, &mut sampler);
                                     let mut guided = Guided {
                                         tree,

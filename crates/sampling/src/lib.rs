@@ -7,7 +7,8 @@
 //! - [`mis`]: balance and power heuristics for multiple importance sampling;
 //! - [`discrete`]: a Walker–Vose alias table over non-negative weights;
 //! - [`roulette`]: Russian-roulette survival policies;
-//! - [`sampler`]: the sampler trait and the independent xoshiro256++ sampler;
+//! - [`sampler`]: the sampler trait, the independent xoshiro256++ sampler and the
+//!   Owen-scrambled Sobol sampler;
 //! - `testing` (feature `testing`): the χ² goodness-of-fit harness for other crates' tests.
 //!
 //! Every pdf in this crate documents its measure: per steradian (solid angle), per unit area,

@@ -123,6 +123,20 @@ pub enum Guiding {
     SdTree,
 }
 
+/// Where a path's uniform numbers come from (`radiant_sampling::sampler`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SamplerKind {
+    /// Independent uniform numbers (xoshiro256++): the per-pixel variance channels estimate the
+    /// error of the mean exactly as the sample variance does.
+    #[default]
+    Independent,
+    /// Owen-scrambled Sobol points, padded per request (Burley 2020): each 1D and 2D draw is
+    /// stratified over a pixel's samples, which lowers the error per sample where the
+    /// integrand is smooth; the variance channels then overestimate the error.
+    Sobol,
+}
+
 /// The widest filter support accepted (pixels), the renderer's `MAX_FILTER_RADIUS`.
 pub const MAX_FILTER_RADIUS: f32 = 16.0;
 
@@ -163,6 +177,8 @@ pub struct RenderDefaults {
     pub reconstruction: Option<Reconstruction>,
     /// Path guiding (`"off"` or `"sd-tree"`).
     pub guiding: Option<Guiding>,
+    /// The sampler (`"independent"` or `"sobol"`).
+    pub sampler: Option<SamplerKind>,
 }
 
 impl RenderDefaults {

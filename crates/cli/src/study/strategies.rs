@@ -1,7 +1,9 @@
 //! The strategies `radiant study` compares, by name.
 
 use radiant_render::Strategy;
-use radiant_render::strategy::{DirectLighting, DirectionSampling, Guiding, LightMeasure};
+use radiant_render::strategy::{
+    DirectLighting, DirectionSampling, Guiding, LightMeasure, SamplerKind,
+};
 
 /// A named strategy of `radiant study`: a base strategy with direction sampling, direct
 /// lighting and guiding set, and the light measure if the name says it.
@@ -17,17 +19,20 @@ pub struct NamedStrategy {
     pub light_measure: Option<LightMeasure>,
     /// Path guiding.
     pub guiding: Guiding,
+    /// The sampler (`None`: the base strategy's).
+    pub sampler: Option<SamplerKind>,
 }
 
 /// The strategies `radiant study --strategies` knows; `all` selects every one, the default
 /// the first four.
-pub const NAMED_STRATEGIES: [NamedStrategy; 11] = [
+pub const NAMED_STRATEGIES: [NamedStrategy; 13] = [
     NamedStrategy {
         name: "mis-balance",
         direction: DirectionSampling::Bsdf,
         direct: DirectLighting::MisBalance,
         light_measure: None,
         guiding: Guiding::Off,
+        sampler: None,
     },
     NamedStrategy {
         name: "mis-power",
@@ -35,6 +40,7 @@ pub const NAMED_STRATEGIES: [NamedStrategy; 11] = [
         direct: DirectLighting::MisPower,
         light_measure: None,
         guiding: Guiding::Off,
+        sampler: None,
     },
     NamedStrategy {
         name: "bsdf-only",
@@ -42,6 +48,7 @@ pub const NAMED_STRATEGIES: [NamedStrategy; 11] = [
         direct: DirectLighting::None,
         light_measure: None,
         guiding: Guiding::Off,
+        sampler: None,
     },
     NamedStrategy {
         name: "light-only",
@@ -49,6 +56,7 @@ pub const NAMED_STRATEGIES: [NamedStrategy; 11] = [
         direct: DirectLighting::Light,
         light_measure: None,
         guiding: Guiding::Off,
+        sampler: None,
     },
     NamedStrategy {
         name: "cosine-mis",
@@ -56,6 +64,7 @@ pub const NAMED_STRATEGIES: [NamedStrategy; 11] = [
         direct: DirectLighting::MisBalance,
         light_measure: None,
         guiding: Guiding::Off,
+        sampler: None,
     },
     NamedStrategy {
         name: "uniform-mis",
@@ -63,6 +72,7 @@ pub const NAMED_STRATEGIES: [NamedStrategy; 11] = [
         direct: DirectLighting::MisBalance,
         light_measure: None,
         guiding: Guiding::Off,
+        sampler: None,
     },
     NamedStrategy {
         name: "mis-area",
@@ -70,6 +80,7 @@ pub const NAMED_STRATEGIES: [NamedStrategy; 11] = [
         direct: DirectLighting::MisBalance,
         light_measure: Some(LightMeasure::Area),
         guiding: Guiding::Off,
+        sampler: None,
     },
     NamedStrategy {
         name: "mis-solid-angle",
@@ -77,6 +88,7 @@ pub const NAMED_STRATEGIES: [NamedStrategy; 11] = [
         direct: DirectLighting::MisBalance,
         light_measure: Some(LightMeasure::SolidAngle),
         guiding: Guiding::Off,
+        sampler: None,
     },
     NamedStrategy {
         name: "light-area",
@@ -84,6 +96,7 @@ pub const NAMED_STRATEGIES: [NamedStrategy; 11] = [
         direct: DirectLighting::Light,
         light_measure: Some(LightMeasure::Area),
         guiding: Guiding::Off,
+        sampler: None,
     },
     NamedStrategy {
         name: "light-solid-angle",
@@ -91,6 +104,25 @@ pub const NAMED_STRATEGIES: [NamedStrategy; 11] = [
         direct: DirectLighting::Light,
         light_measure: Some(LightMeasure::SolidAngle),
         guiding: Guiding::Off,
+        sampler: None,
+    },
+    // MIS with independent numbers, and with Owen-scrambled Sobol points (stratified per
+    // pixel in every draw).
+    NamedStrategy {
+        name: "mis-independent",
+        direction: DirectionSampling::Bsdf,
+        direct: DirectLighting::MisBalance,
+        light_measure: None,
+        guiding: Guiding::Off,
+        sampler: Some(SamplerKind::Independent),
+    },
+    NamedStrategy {
+        name: "mis-sobol",
+        direction: DirectionSampling::Bsdf,
+        direct: DirectLighting::MisBalance,
+        light_measure: None,
+        guiding: Guiding::Off,
+        sampler: Some(SamplerKind::Sobol),
     },
     // MIS with the BSDF side guided by an SD-tree (Müller et al. 2017); its training time
     // counts in its equal-time budget.
@@ -100,6 +132,7 @@ pub const NAMED_STRATEGIES: [NamedStrategy; 11] = [
         direct: DirectLighting::MisBalance,
         light_measure: None,
         guiding: Guiding::SdTree,
+        sampler: None,
     },
 ];
 
@@ -111,6 +144,7 @@ impl NamedStrategy {
             direct: self.direct,
             light_measure: self.light_measure.unwrap_or(base.light_measure),
             guiding: self.guiding,
+            sampler: self.sampler.unwrap_or(base.sampler),
             ..base
         }
     }

@@ -6,14 +6,14 @@ use super::paths::{CameraOrigins, PathColumns};
 use crate::pixel_filter::sample_film_position;
 use crate::strategy::Strategy;
 use glam::Vec2;
-use radiant_sampling::sampler::{IndependentSampler, Sampler};
+use radiant_sampling::sampler::Sampler;
 use radiant_scene::Scene;
 use radiant_scene::camera::Projection;
 use std::ops::Range;
 
 /// Appends camera paths for the slots of `pending`, first to last, until `paths` holds
 /// `capacity` paths (at most [`WAVE_SIZE`]) or `pending` is empty, advancing `pending.start`.
-/// Each path's stream is `IndependentSampler::new(pixel, sample, seed)` and its first two
+/// Each path's stream is `strategy.path_sampler(pixel, sample, seed)` and its first two
 /// numbers place the sample in the pixel, as in the loop integrator.
 /// With `max_depth == 0` no segment is traced: the slots are skipped (their radiance is 0).
 ///
@@ -45,7 +45,7 @@ pub fn refill(
         paths.sampler.extend(film[..n].iter_mut().map(|f| {
             let (x, y) = cursor.pixel;
             let mut sampler =
-                IndependentSampler::new(budget.pixel_index(x, y), cursor.sample as u64, seed);
+                strategy.path_sampler(budget.pixel_index(x, y), cursor.sample as u64, seed);
             *f = sample_film_position(strategy.placement(), x, y, sampler.next_2d());
             cursor.advance(budget);
             sampler
@@ -74,7 +74,7 @@ pub fn refill(
         }
         let (x, y) = cursor.pixel;
         let mut sampler =
-            IndependentSampler::new(budget.pixel_index(x, y), cursor.sample as u64, seed);
+            strategy.path_sampler(budget.pixel_index(x, y), cursor.sample as u64, seed);
         let f = sample_film_position(strategy.placement(), x, y, sampler.next_2d());
         let (origin, direction) = camera.sample_ray(f, &mut sampler);
         (o[0][k], o[1][k], o[2][k]) = (origin.x, origin.y, origin.z);

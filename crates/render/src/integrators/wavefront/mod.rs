@@ -30,7 +30,7 @@
 //! more than they saved (`docs/benchmarks-history.md`, "render").
 //!
 //! It is the same estimator as the [loop integrator](super::path_loop), path for path: every
-//! sample keeps its own `IndependentSampler::new(pixel, sample, seed)` stream and draws the same
+//! sample keeps its own `Strategy::path_sampler(pixel, sample, seed)` stream and draws the same
 //! numbers for the same decisions, the stages perform the loop's floating-point operations in
 //! the loop's order, and results are added to the film in the loop's (pixel, sample) order. So
 //! the two integrators give bit-identical images under every strategy, whatever the thread

@@ -2,7 +2,7 @@
 
 use glam::Vec3;
 use radiant_geometry::{Ray, RayBatch};
-use radiant_sampling::sampler::IndependentSampler;
+use radiant_sampling::sampler::PathSampler;
 
 /// Where a batch of camera rays starts: one point for all (a pinhole) or one per ray (a lens
 /// or an orthographic camera), as x, y, z columns.
@@ -47,7 +47,7 @@ pub struct PathColumns {
     /// vertex measured its own.
     pub prev_p: Vec<Vec3>,
     /// The sample's random stream.
-    pub sampler: Vec<IndependentSampler>,
+    pub sampler: Vec<PathSampler>,
 }
 
 impl PathColumns {
@@ -86,13 +86,7 @@ impl PathColumns {
     /// Appends a camera path: β = 1, no radiance yet, depth 1, and a "delta" previous bounce
     /// (emission seen directly takes MIS weight 1).
     #[inline]
-    pub fn push_camera(
-        &mut self,
-        slot: u32,
-        origin: Vec3,
-        direction: Vec3,
-        sampler: IndependentSampler,
-    ) {
+    pub fn push_camera(&mut self, slot: u32, origin: Vec3, direction: Vec3, sampler: PathSampler) {
         self.rays.push(&Ray::new(origin, direction));
         self.beta.push(Vec3::ONE);
         self.radiance.push(Vec3::ZERO);
@@ -200,32 +194,32 @@ mod tests {
     fn camera_rows_appended_in_one_piece_are_pushed_rows() {
         let (o, d) = (Vec3::new(1.0, 2.0, 3.0), [Vec3::X, Vec3::Y, Vec3::NEG_Z]);
         let mut pushed = PathColumns::default();
-        pushed.push_camera(4, o, Vec3::Z, IndependentSampler::new(0, 9, 0));
+        pushed.push_camera(4, o, Vec3::Z, PathSampler::new(false, 0, 9, 0));
         let mut extended = pushed.clone();
         for (k, &dir) in d.iter().enumerate() {
             pushed.push_camera(
                 5 + k as u32,
                 o,
                 dir,
-                IndependentSampler::new(1, k as u64, 2),
+                PathSampler::new(false, 1, k as u64, 2),
             );
         }
         extended
             .sampler
-            .extend((0..3).map(|k| IndependentSampler::new(1, k, 2)));
+            .extend((0..3).map(|k| PathSampler::new(false, 1, k, 2)));
         let axis = |a: usize| d.map(|v| v[a]);
         let (x, y, z) = (axis(0), axis(1), axis(2));
         extended.extend_camera(5, CameraOrigins::Shared(o), [&x, &y, &z]);
         assert_eq!(format!("{extended:?}"), format!("{pushed:?}"));
         // Negative control: another first slot gives other rows.
         let mut other = PathColumns::default();
-        other.sampler.push(IndependentSampler::new(0, 9, 0));
+        other.sampler.push(PathSampler::new(false, 0, 9, 0));
         other.extend_camera(3, CameraOrigins::Shared(o), [&[0.0], &[0.0], &[1.0]]);
         assert_ne!(
             format!("{other:?}"),
             format!("{:?}", {
                 let mut p = PathColumns::default();
-                p.push_camera(4, o, Vec3::Z, IndependentSampler::new(0, 9, 0));
+                p.push_camera(4, o, Vec3::Z, PathSampler::new(false, 0, 9, 0));
                 p
             })
         );
@@ -236,7 +230,7 @@ mod tests {
         let mut from = PathColumns::default();
         for slot in 0..3 {
             let o = Vec3::splat(slot as f32);
-            from.push_camera(slot, o, Vec3::Z, IndependentSampler::new(0, slot as u64, 0));
+            from.push_camera(slot, o, Vec3::Z, PathSampler::new(false, 0, slot as u64, 0));
             from.radiance[slot as usize] = o;
         }
         let mut next = PathColumns::default();
@@ -253,7 +247,7 @@ mod tests {
         assert_eq!(next.prev_pdf, [0.25, 0.25]);
         assert_eq!(next.prev_delta, [false, false]);
         let mut a = next.sampler[0].clone();
-        let mut b = IndependentSampler::new(0, 2, 0);
+        let mut b = PathSampler::new(false, 0, 2, 0);
         assert_eq!(a.next_f64(), b.next_f64());
     }
 }

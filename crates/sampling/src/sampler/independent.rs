@@ -1,24 +1,8 @@
-//! Samplers: where the uniform numbers that drive every warp come from.
+//! The independent sampler: xoshiro256++ streams keyed by (pixel, sample, seed).
 
-use glam::Vec2;
+use super::Sampler;
 use rand_core::{Rng, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
-
-/// A source of uniform samples for one pixel sample's path.
-pub trait Sampler {
-    /// A uniform f32 in [0, 1).
-    fn next_1d(&mut self) -> f32;
-
-    /// Two uniform f32s in [0, 1)².
-    #[inline]
-    fn next_2d(&mut self) -> Vec2 {
-        let x = self.next_1d();
-        Vec2::new(x, self.next_1d())
-    }
-
-    /// A uniform f64 in [0, 1), with 53 random bits (for alias tables over many entries).
-    fn next_f64(&mut self) -> f64;
-}
 
 /// Independent uniform samples from xoshiro256++ (Blackman & Vigna 2018).
 ///
@@ -68,7 +52,7 @@ impl Sampler for IndependentSampler {
 
 /// MurmurHash3's 64-bit finaliser: a bijection with full avalanche (Appleby 2011).
 #[inline]
-fn fmix64(mut k: u64) -> u64 {
+pub(crate) fn fmix64(mut k: u64) -> u64 {
     k ^= k >> 33;
     k = k.wrapping_mul(0xff51_afd7_ed55_8ccd);
     k ^= k >> 33;
