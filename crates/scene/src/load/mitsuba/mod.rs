@@ -100,6 +100,7 @@ pub fn load_mitsuba(
         filter_c: sensor.pixel_filter.c,
         filter_lobes: sensor.pixel_filter.lobes,
         reconstruction: Some(Reconstruction::Splat),
+        sampler: sensor.sampler,
         ..RenderDefaults::default()
     };
     let scene = builder

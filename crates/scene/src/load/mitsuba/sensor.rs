@@ -7,7 +7,7 @@ use super::props::{PROPERTY_TAGS, Plugin, parse_f32};
 use super::xml::Element;
 use crate::camera::{Camera, FovAxis, Projection, crop_fits};
 use crate::error::SceneError;
-use crate::render_defaults::{MAX_FILTER_RADIUS, PixelFilter};
+use crate::render_defaults::{MAX_FILTER_RADIUS, PixelFilter, SamplerKind};
 use glam::{Mat4, Vec3};
 
 /// Mitsuba's `hdrfilm` default size.
@@ -23,6 +23,8 @@ pub struct SensorSetup {
     pub camera: Camera,
     /// The sampler's samples per pixel.
     pub spp: u32,
+    /// The sampler Radiant runs for Mitsuba's (`None`: Radiant's default, for `independent`).
+    pub sampler: Option<SamplerKind>,
     /// The film's reconstruction filter (splatted, as in Mitsuba).
     pub pixel_filter: FilterSetup,
 }
@@ -91,7 +93,7 @@ pub fn sensor_of(el: &Element, notes: &mut Diagnostics) -> Result<SensorSetup, S
         }
     };
     plugin.check_names(names, notes)?;
-    let (mut film, mut spp) = (None, DEFAULT_SAMPLE_COUNT);
+    let (mut film, mut spp, mut sampler) = (None, DEFAULT_SAMPLE_COUNT, None);
     for child in el
         .children
         .iter()
@@ -100,7 +102,7 @@ pub fn sensor_of(el: &Element, notes: &mut Diagnostics) -> Result<SensorSetup, S
         match child.tag.as_str() {
             "film" if film.is_some() => return Err(plugin.error(child, "has more than one <film>")),
             "film" => film = Some(film_of(child, notes)?),
-            "sampler" => spp = sampler_of(child, notes)?,
+            "sampler" => (spp, sampler) = sampler_of(child, notes)?,
             other => notes.unsupported(
                 child,
                 &format!("{}: a nested <{other}> is not supported", plugin.label()),
@@ -141,6 +143,7 @@ pub fn sensor_of(el: &Element, notes: &mut Diagnostics) -> Result<SensorSetup, S
     Ok(SensorSetup {
         camera,
         spp,
+        sampler,
         pixel_filter,
     })
 }
@@ -483,15 +486,24 @@ fn filter_of(el: &Element, notes: &mut Diagnostics) -> Result<FilterSetup, Scene
     Ok(setup)
 }
 
-fn sampler_of(el: &Element, notes: &mut Diagnostics) -> Result<u32, SceneError> {
+/// The sample count and the sampler of a `<sampler>`: `independent` keeps Radiant's default
+/// (independent numbers); the stratified and low-discrepancy ones (`stratified`,
+/// `multijitter`, `orthogonal`, `ldsampler`) become Radiant's Owen-scrambled Sobol sampler,
+/// with a note (the same expected image, different noise).
+fn sampler_of(
+    el: &Element,
+    notes: &mut Diagnostics,
+) -> Result<(u32, Option<SamplerKind>), SceneError> {
     let plugin = Plugin::new(el)?;
     plugin.check_names(&["sample_count", "seed", "jitter", "strata"], notes)?;
-    if plugin.kind != "independent" {
+    let sampler = (plugin.kind != "independent").then_some(SamplerKind::Sobol);
+    if sampler.is_some() {
         notes.approximated(
             el,
             format!(
-                "sampler `{}` is approximated by `independent` with the same sample_count \
-                 (same expected image, different noise)",
+                "sampler `{}` is approximated by Radiant's Owen-scrambled Sobol sampler with the \
+                 same sample_count (stratified in every draw; same expected image, different \
+                 noise)",
                 plugin.kind
             ),
         );
@@ -502,13 +514,14 @@ fn sampler_of(el: &Element, notes: &mut Diagnostics) -> Result<u32, SceneError> 
             "sampler `seed` is ignored: Radiant's seed is a render setting",
         );
     }
-    match plugin.integer("sample_count")? {
-        None => Ok(DEFAULT_SAMPLE_COUNT),
+    let spp = match plugin.integer("sample_count")? {
+        None => DEFAULT_SAMPLE_COUNT,
         Some(n) => u32::try_from(n).ok().filter(|&n| n > 0).ok_or_else(|| {
             plugin.error(
                 plugin.property("sample_count").unwrap_or(el),
                 format!("`sample_count` must be a positive whole number, got {n}"),
             )
-        }),
-    }
+        })?,
+    };
+    Ok((spp, sampler))
 }

@@ -326,6 +326,43 @@ fn approximations_are_reported_as_warnings_whatever_the_mode() {
 }
 
 #[test]
+fn stratified_samplers_become_sobol_and_independent_stays_the_default() {
+    let with_sampler = |kind: &str| {
+        format!(
+            r#"<scene version="3.0.0">
+    <sensor type="perspective">
+        <sampler type="{kind}"><integer name="sample_count" value="16"/></sampler>
+        <film type="hdrfilm"><integer name="width" value="8"/><integer name="height" value="8"/></film>
+    </sensor>
+    <shape type="cube"/>
+</scene>"#
+        )
+    };
+    let independent = load(&with_sampler("independent"));
+    assert!(
+        independent.warnings.is_empty(),
+        "{:?}",
+        independent.warnings
+    );
+    assert_eq!(independent.scene.render.sampler, None);
+    assert_eq!(independent.scene.render.spp, Some(16));
+    for kind in ["stratified", "multijitter", "orthogonal", "ldsampler"] {
+        let loaded = load(&with_sampler(kind));
+        assert_eq!(
+            loaded.scene.render.sampler,
+            Some(crate::render_defaults::SamplerKind::Sobol),
+            "{kind}"
+        );
+        assert_eq!(loaded.scene.render.spp, Some(16), "{kind}");
+        assert!(
+            loaded.warnings.len() == 1 && loaded.warnings[0].message.contains("Sobol"),
+            "{kind}: {:?}",
+            loaded.warnings
+        );
+    }
+}
+
+#[test]
 fn filter_parameters_are_read_and_bad_ones_are_errors_naming_them() {
     let film = |filter: &str| {
         format!(
