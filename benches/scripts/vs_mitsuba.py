@@ -28,7 +28,8 @@ What it does, in this order:
 3. Radiant (`--radiant`, default target/release/radiant) renders the same XML with the same -D
    values at `--threads` threads: once with `--spp spp` (equal spp: its printed seconds and
    paths/s, which exclude scene loading and the BVH build) and once with `--time` = Mitsuba's
-   seconds (equal time). `--integrator` passes an integrator through (default: Radiant's).
+   seconds (equal time). `--integrator` and `--sampler` pass Radiant's flags through (default:
+   Radiant's defaults).
 4. It keeps the three images and `run.json` in `target/vs_mitsuba/runs/SCENE-DATE/`, and
    `--score RUN_DIR...` rescores them later (say, against a longer reference). It prints a
    Markdown table: per renderer seconds, spp and Mpaths/s at equal spp, and at equal
@@ -94,6 +95,8 @@ def parse_args():
                    help="only rescore earlier runs' images against the (current) reference")
     p.add_argument("--radiant", type=Path, default=REPO / "target" / "release" / "radiant")
     p.add_argument("--integrator", help="Radiant's --integrator (default: Radiant's default)")
+    p.add_argument("--sampler", choices=["independent", "sobol"],
+                   help="Radiant's --sampler (default: Radiant's default, independent)")
     a = p.parse_args()
     if a.threads < 2:
         p.error("--threads must be at least 2 (dr.set_thread_count(1) deadlocks)")
@@ -222,6 +225,8 @@ def render_radiant(args, out, budget):
                      "--out", str(out)]
     if args.integrator:
         cmd += ["--integrator", args.integrator]
+    if args.sampler:
+        cmd += ["--sampler", args.sampler]
     print("$ " + " ".join(cmd), file=sys.stderr, flush=True)
     run = subprocess.run(cmd, capture_output=True, text=True)
     if run.returncode != 0:
@@ -258,7 +263,7 @@ def print_table(run, reference, ref_note):
     print("|---|---:|---:|---:|---:|---:|---:|---:|")
     rows = [(f"Mitsuba {r['mitsuba']} {r['variant']}", r["mitsuba_seconds"], r["spp"],
              r["mitsuba_mpaths"], r["mitsuba_seconds"], r["spp"]),
-            (f"Radiant {r['integrator']}", r["radiant_spp_seconds"], r["radiant_spp"],
+            (f"Radiant {r['integrator']}, {r.get('sampler', 'independent')}", r["radiant_spp_seconds"], r["radiant_spp"],
              r["radiant_mpaths"], r["radiant_time_seconds"], r["radiant_time_spp"])]
     for i, (name, s1, n1, mp, s2, n2) in enumerate(rows):
         err = ("%.3e | %.3e" % errors[i]) if errors else "- | -"
@@ -315,6 +320,7 @@ def main():
            "mitsuba_seconds": mitsuba_seconds,
            "mitsuba_mpaths": pixels * spp / mitsuba_seconds / 1e6,
            "integrator": args.integrator or "wavefront (default)",
+           "sampler": args.sampler or "independent (default)",
            "radiant_spp": r_spp, "radiant_spp_seconds": r_spp_seconds,
            "radiant_mpaths": r_mpaths, "radiant_time_spp": r_time_spp,
            "radiant_time_seconds": r_time_seconds}
