@@ -46,6 +46,43 @@ fn reference_half_size() -> RgbImage {
     half
 }
 
+/// A render's errors against the reference: relMSE, the relMSE of the same image scaled by
+/// 1.03 (the negative control: a renderer with a 3% bias plateaus), and the image mean's
+/// ratio to the reference's.
+struct Errors {
+    rel_mse: f64,
+    biased_rel_mse: f64,
+    mean_ratio: f64,
+}
+
+/// [`Errors`] of `scene` rendered with `strategy` at `spp` and `seed`.
+fn errors(
+    scene: &radiant_scene::Scene,
+    strategy: Strategy,
+    spp: u32,
+    seed: u64,
+    reference: &RgbImage,
+) -> Errors {
+    let settings = RenderSettings {
+        strategy,
+        spp,
+        seed,
+        ..RenderSettings::default()
+    };
+    let film = render(scene, &settings).unwrap();
+    assert_eq!(film.total_rejected(), 0);
+    let image = film.mean_image();
+    let c = compare_images(&image, reference).unwrap();
+    let mut biased = image.clone();
+    biased.pixels.iter_mut().for_each(|p| *p *= 1.03);
+    let b = compare_images(&biased, reference).unwrap();
+    Errors {
+        rel_mse: c.rel_mse,
+        biased_rel_mse: b.rel_mse,
+        mean_ratio: c.test_mean.element_sum() / c.reference_mean.element_sum(),
+    }
+}
+
 /// Least-squares slope of log(relMSE) against log(spp).
 fn log_log_slope(points: &[(f64, f64)]) -> f64 {
     let n = points.len() as f64;
@@ -65,27 +102,14 @@ fn converges_to_mitsuba_at_the_rate_of_an_unbiased_estimator() {
     let (mut points, mut biased_points) = (Vec::new(), Vec::new());
     let mut last_mean = 0.0f64;
     for (i, spp) in [16u32, 64, 256, 1024].into_iter().enumerate() {
-        let settings = RenderSettings {
-            strategy,
-            spp,
-            seed: 100 + i as u64,
-            ..RenderSettings::default()
-        };
-        let film = render(&scene, &settings).unwrap();
-        assert_eq!(film.total_rejected(), 0);
-        let image = film.mean_image();
-        let c = compare_images(&image, &reference).unwrap();
-        // Negative control on the same render: a renderer with a 3% bias plateaus.
-        let mut biased = image.clone();
-        biased.pixels.iter_mut().for_each(|p| *p *= 1.03);
-        let b = compare_images(&biased, &reference).unwrap();
+        let e = errors(&scene, strategy, spp, 100 + i as u64, &reference);
         println!(
             "{spp:5} spp: relMSE {:.3e} (biased control {:.3e})",
-            c.rel_mse, b.rel_mse
+            e.rel_mse, e.biased_rel_mse
         );
-        points.push((spp as f64, c.rel_mse));
-        biased_points.push((spp as f64, b.rel_mse));
-        last_mean = c.test_mean.element_sum() / c.reference_mean.element_sum();
+        points.push((spp as f64, e.rel_mse));
+        biased_points.push((spp as f64, e.biased_rel_mse));
+        last_mean = e.mean_ratio;
     }
     let slope = log_log_slope(&points);
     let biased_slope = log_log_slope(&biased_points);
@@ -138,38 +162,30 @@ fn sobol_converges_to_mitsuba_with_less_error_per_sample() {
     let scene = load_scene(path).unwrap_or_else(|e| panic!("{e}"));
     let reference = reference_full_size();
     let base = Strategy::from_scene(&scene.render);
-    let rel_mse = |sampler: SamplerKind, spp: u32, seed: u64| {
-        let settings = RenderSettings {
-            strategy: Strategy { sampler, ..base },
-            spp,
-            seed,
-            ..RenderSettings::default()
-        };
-        let film = render(&scene, &settings).unwrap();
-        assert_eq!(film.total_rejected(), 0);
-        let image = film.mean_image();
-        let c = compare_images(&image, &reference).unwrap();
-        let mut biased = image.clone();
-        biased.pixels.iter_mut().for_each(|p| *p *= 1.03);
-        let b = compare_images(&biased, &reference).unwrap();
-        let mean = c.test_mean.element_sum() / c.reference_mean.element_sum();
-        (c.rel_mse, b.rel_mse, mean)
-    };
+    let with = |sampler: SamplerKind| Strategy { sampler, ..base };
     let (mut points, mut biased_points) = (Vec::new(), Vec::new());
     let mut sobol_64 = 0.0;
     for (i, spp) in [16u32, 64, 256].into_iter().enumerate() {
-        let (e, b, mean) = rel_mse(SamplerKind::Sobol, spp, 200 + i as u64);
+        let e = errors(
+            &scene,
+            with(SamplerKind::Sobol),
+            spp,
+            200 + i as u64,
+            &reference,
+        );
         println!(
-            "sobol {spp:4} spp: relMSE {e:.3e} (biased control {b:.3e}), mean ratio {mean:.4}"
+            "sobol {spp:4} spp: relMSE {:.3e} (biased control {:.3e}), mean ratio {:.4}",
+            e.rel_mse, e.biased_rel_mse, e.mean_ratio
         );
         assert!(
-            (mean - 1.0).abs() < 0.01,
-            "image mean ratio {mean:.4} at {spp} spp"
+            (e.mean_ratio - 1.0).abs() < 0.01,
+            "image mean ratio {:.4} at {spp} spp",
+            e.mean_ratio
         );
-        points.push((spp as f64, e));
-        biased_points.push((spp as f64, b));
+        points.push((spp as f64, e.rel_mse));
+        biased_points.push((spp as f64, e.biased_rel_mse));
         if spp == 64 {
-            sobol_64 = e;
+            sobol_64 = e.rel_mse;
         }
     }
     let (slope, biased_slope) = (log_log_slope(&points), log_log_slope(&biased_points));
@@ -182,7 +198,8 @@ fn sobol_converges_to_mitsuba_with_less_error_per_sample() {
         !(-1.4..=-0.9).contains(&biased_slope),
         "the 3% biased control kept slope {biased_slope:.3}: {biased_points:?}"
     );
-    let (independent_64, _, _) = rel_mse(SamplerKind::Independent, 64, 201);
+    let independent_64 =
+        errors(&scene, with(SamplerKind::Independent), 64, 201, &reference).rel_mse;
     let ratio = sobol_64 / independent_64;
     println!(
         "relMSE at 64 spp: sobol {sobol_64:.3e}, independent {independent_64:.3e}, ratio {ratio:.3}"
