@@ -21,6 +21,7 @@ use radiant_render::output::RgbImage;
 use radiant_render::output::exr::read_exr;
 use radiant_render::strategy::SamplerKind;
 use radiant_render::{RenderSettings, Strategy, render};
+use radiant_tests::films::film_of;
 use radiant_scene::load_scene;
 use std::path::Path;
 
@@ -63,15 +64,7 @@ fn errors(
     seed: u64,
     reference: &RgbImage,
 ) -> Errors {
-    let settings = RenderSettings {
-        strategy,
-        spp,
-        seed,
-        ..RenderSettings::default()
-    };
-    let film = render(scene, &settings).unwrap();
-    assert_eq!(film.total_rejected(), 0);
-    let image = film.mean_image();
+    let image = film_of(scene, strategy, spp, seed).mean_image();
     let c = compare_images(&image, reference).unwrap();
     let mut biased = image.clone();
     biased.pixels.iter_mut().for_each(|p| *p *= 1.03);
