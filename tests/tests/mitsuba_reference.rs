@@ -21,8 +21,8 @@ use radiant_render::output::RgbImage;
 use radiant_render::output::exr::read_exr;
 use radiant_render::strategy::SamplerKind;
 use radiant_render::{RenderSettings, Strategy, render};
-use radiant_tests::films::film_of;
 use radiant_scene::load_scene;
+use radiant_tests::films::film_of;
 use std::path::Path;
 
 /// Mitsuba's 256 × 256 reference.
