@@ -91,7 +91,12 @@ fn converges_to_mitsuba_at_the_rate_of_an_unbiased_estimator() {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/mitsuba-cornell/scene.toml");
     let scene = load_scene(path).unwrap_or_else(|e| panic!("{e}"));
     let reference = reference_full_size();
-    let strategy = Strategy::from_scene(&scene.render);
+    // Independent numbers: the estimator whose error falls exactly as 1/spp (the Sobol
+    // sampler has its own test below).
+    let strategy = Strategy {
+        sampler: SamplerKind::Independent,
+        ..Strategy::from_scene(&scene.render)
+    };
     let (mut points, mut biased_points) = (Vec::new(), Vec::new());
     let mut last_mean = 0.0f64;
     for (i, spp) in [16u32, 64, 256, 1024].into_iter().enumerate() {

@@ -68,10 +68,10 @@ pub struct StrategyArgs {
     /// `--time`; the image is the samples after training). Runs in the loop integrator.
     #[arg(long, value_enum)]
     guiding: Option<GuidingArg>,
-    /// Where each path's uniform numbers come from: `independent` (default; the EXR's variance
-    /// channels are the sample variance's estimate of the error) or `sobol` (Owen-scrambled
-    /// Sobol points, stratified over each pixel's samples in every 1D and 2D draw: lower error
-    /// per sample where the image is smooth; the variance channels then overestimate it).
+    /// Where each path's uniform numbers come from: `sobol` (default: Owen-scrambled Sobol
+    /// points, stratified over each pixel's samples in every 1D and 2D draw, lower error per
+    /// sample where the image is smooth; the EXR's variance channels then overestimate it) or
+    /// `independent` (the variance channels are the sample variance's estimate of the error).
     #[arg(long, value_enum)]
     sampler: Option<SamplerArg>,
     /// Cap on the guiding tree's nodes (8 bytes each in the tree, 16 in each of at most 4

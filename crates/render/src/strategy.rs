@@ -51,7 +51,8 @@ pub struct Strategy {
 
 impl Default for Strategy {
     /// BSDF sampling, MIS with the balance heuristic, lights by power, triangle lights by area,
-    /// reflectance roulette;
+    /// reflectance roulette, Owen-scrambled Sobol numbers (less error at equal time than
+    /// independent ones on the three Bitterli scenes measured, docs/benchmarks.md);
     /// Mitsuba's rr_depth 5 and a max depth of 64 segments.
     fn default() -> Self {
         Self {
@@ -65,7 +66,7 @@ impl Default for Strategy {
             pixel_filter: PixelFilter::Box,
             reconstruction: Reconstruction::Splat,
             guiding: Guiding::Off,
-            sampler: SamplerKind::Independent,
+            sampler: SamplerKind::Sobol,
             #[cfg(feature = "fault-injection")]
             fault: Fault::None,
         }

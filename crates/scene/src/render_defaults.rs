@@ -129,11 +129,11 @@ pub enum Guiding {
 pub enum SamplerKind {
     /// Independent uniform numbers (xoshiro256++): the per-pixel variance channels estimate the
     /// error of the mean exactly as the sample variance does.
-    #[default]
     Independent,
     /// Owen-scrambled Sobol points, padded per request (Burley 2020): each 1D and 2D draw is
     /// stratified over a pixel's samples, which lowers the error per sample where the
-    /// integrand is smooth; the variance channels then overestimate the error.
+    /// integrand is smooth; the variance channels then overestimate the error. The default.
+    #[default]
     Sobol,
 }
 

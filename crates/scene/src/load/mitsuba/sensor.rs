@@ -487,7 +487,7 @@ fn filter_of(el: &Element, notes: &mut Diagnostics) -> Result<FilterSetup, Scene
 }
 
 /// The sample count and the sampler of a `<sampler>`: `independent` keeps Radiant's default
-/// (independent numbers); the stratified and low-discrepancy ones (`stratified`,
+/// sampler (Owen-scrambled Sobol: the same expected image); the stratified and low-discrepancy ones (`stratified`,
 /// `multijitter`, `orthogonal`, `ldsampler`) become Radiant's Owen-scrambled Sobol sampler,
 /// with a note (the same expected image, different noise).
 fn sampler_of(
