@@ -46,12 +46,14 @@ pub struct LightSampleUniforms {
 }
 
 impl LightSampleUniforms {
-    /// Draw them from `sampler`.
+    /// Draw them from `sampler`: the light and triangle picks as one 2D draw, the point as
+    /// another.
     #[inline]
     pub fn draw(sampler: &mut impl Sampler) -> Self {
+        let (select, triangle) = sampler.next_2d_f64();
         Self {
-            select: sampler.next_f64(),
-            triangle: sampler.next_f64(),
+            select,
+            triangle,
             point: sampler.next_2d(),
         }
     }

@@ -32,4 +32,12 @@ pub trait Sampler {
 
     /// A uniform f64 in [0, 1), with 53 random bits (for alias tables over many entries).
     fn next_f64(&mut self) -> f64;
+
+    /// Two uniform f64s in [0, 1)², 53 bits each: one 2D draw (stratified jointly by a
+    /// stratifying sampler), by default two [`Sampler::next_f64`] in order.
+    #[inline]
+    fn next_2d_f64(&mut self) -> (f64, f64) {
+        let x = self.next_f64();
+        (x, self.next_f64())
+    }
 }

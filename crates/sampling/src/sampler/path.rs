@@ -49,4 +49,12 @@ impl Sampler for PathSampler {
             Self::Sobol(s) => s.next_f64(),
         }
     }
+
+    #[inline]
+    fn next_2d_f64(&mut self) -> (f64, f64) {
+        match self {
+            Self::Independent(s) => s.next_2d_f64(),
+            Self::Sobol(s) => s.next_2d_f64(),
+        }
+    }
 }

@@ -59,6 +59,12 @@ impl SobolSampler {
     }
 }
 
+/// 30 random bits `low` (< 2^30) as the fraction below a 23-bit Sobol value: low · 2^−53.
+#[inline(always)]
+fn below_sobol(low: u64) -> f64 {
+    low as f64 * (1.0 / (1u64 << 53) as f64)
+}
+
 /// Point `index` (< 2^16) of the Sobol (0, 2)-sequence (dimensions 0 and 1) shuffled and
 /// Owen-scrambled under `seed` (Burley 2020, listing 4 `shuffled_scrambled_sobol4d`, with the
 /// crate's hash-based nested uniform scramble `parts::owen_scramble_rev`): the index is
@@ -120,7 +126,18 @@ impl Sampler for SobolSampler {
     #[inline]
     fn next_f64(&mut self) -> f64 {
         let (p, hash) = self.next_point();
-        f64::from(p.x) + (hash >> 34) as f64 * (1.0 / (1u64 << 53) as f64)
+        f64::from(p.x) + below_sobol(hash >> 34)
+    }
+
+    /// One request's 2D point, each coordinate widened to 53 bits as [`Self::next_f64`] does
+    /// (30 bits of the request's hash each, disjoint).
+    #[inline]
+    fn next_2d_f64(&mut self) -> (f64, f64) {
+        let (p, hash) = self.next_point();
+        (
+            f64::from(p.x) + below_sobol(hash >> 34),
+            f64::from(p.y) + below_sobol(hash & ((1 << 30) - 1)),
+        )
     }
 }
 
@@ -192,7 +209,8 @@ mod tests {
                 let (x, y) = (a.next_1d() as f64, a.next_1d() as f64);
                 let z = SobolSampler::new(pixel + 100, s, 9).next_1d() as f64;
                 let w = a.next_f64();
-                assert!((0.0..1.0).contains(&x) && (0.0..1.0).contains(&w));
+                let (u, v) = a.next_2d_f64();
+                assert!([w, u, v].iter().all(|t| (0.0..1.0).contains(t)) && x < 1.0);
                 m += x + w;
                 cross_request += (x - 0.5) * (y - 0.5);
                 cross_pixel += (x - 0.5) * (z - 0.5);
