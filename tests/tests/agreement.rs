@@ -67,7 +67,7 @@ use radiant_render::film::Film;
 use radiant_render::output::RgbImage;
 use radiant_render::output::exr::read_exr;
 use radiant_render::pixel_filter::PixelFilter;
-use radiant_render::strategy::{DirectLighting, DirectionSampling, Fault, Strategy};
+use radiant_render::strategy::{DirectLighting, DirectionSampling, Fault, SamplerKind, Strategy};
 use radiant_scene::camera::{Camera, FovAxis};
 use radiant_scene::{Scene, load_scene};
 use radiant_tests::films::film_of as film;
@@ -156,9 +156,13 @@ fn assert_all_agree(failures: &[String], total: usize) {
     );
 }
 
+/// The scene's strategy at `max_depth`, with independent numbers: the z-tests read each
+/// film's per-pixel variance as the variance of its mean, which holds for independent samples
+/// only (Sobol points make it an overestimate, and the test's calibration above is theirs).
 fn base(scene: &Scene, max_depth: u32) -> Strategy {
     Strategy {
         max_depth,
+        sampler: SamplerKind::Independent,
         ..Strategy::from_scene(&scene.render)
     }
 }

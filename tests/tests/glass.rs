@@ -22,7 +22,9 @@
 
 use radiant_render::IntegratorKind;
 use radiant_render::render::{RenderSettings, render};
-use radiant_render::strategy::{DirectLighting, DirectionSampling, RouletteChoice, Strategy};
+use radiant_render::strategy::{
+    DirectLighting, DirectionSampling, RouletteChoice, SamplerKind, Strategy,
+};
 use radiant_scene::{MaterialKind, Scene, load_scene};
 use radiant_tests::furnace_mean::mean_and_error;
 use std::path::Path;
@@ -35,14 +37,79 @@ fn glass_furnace() -> Scene {
         .unwrap_or_else(|e| panic!("{e}"))
 }
 
+/// `strategy` with independent numbers, whose standard error [`check`] reads from the film's
+/// sample variance (exact for independent samples; Sobol points make it an overestimate, and
+/// they have their own test, [`the_sobol_sampler_leaves_the_glass_furnace_at_five`]).
 fn settings(strategy: Strategy, integrator: IntegratorKind) -> RenderSettings {
     RenderSettings {
-        strategy,
+        strategy: Strategy {
+            sampler: SamplerKind::Independent,
+            ..strategy
+        },
         integrator,
         spp: 16,
         seed: 3,
         ..RenderSettings::default()
     }
+}
+
+/// The image means of `scene` under `strategy` with Sobol numbers over seeds `seeds`: their
+/// average and its standard error from their spread (each seed an independent scrambling, so
+/// the seeds' means are independent whatever the points within a render).
+fn sobol_seed_spread(scene: &Scene, strategy: Strategy, seeds: std::ops::Range<u64>) -> (f64, f64) {
+    let means: Vec<f64> = seeds
+        .map(|seed| {
+            let settings = RenderSettings {
+                strategy: Strategy {
+                    sampler: SamplerKind::Sobol,
+                    ..strategy
+                },
+                integrator: IntegratorKind::Loop,
+                spp: 16,
+                seed,
+                ..RenderSettings::default()
+            };
+            mean_and_error(scene, &settings).0
+        })
+        .collect();
+    let n = means.len() as f64;
+    let mean = means.iter().sum::<f64>() / n;
+    let var = means.iter().map(|m| (m - mean).powi(2)).sum::<f64>() / (n - 1.0);
+    (mean, (var / n).sqrt())
+}
+
+/// Owen-scrambled Sobol numbers keep the glass furnace at 5: over 12 seeds of BSDF sampling
+/// without NEE under throughput roulette (the longest paths, the most draws per path), and the
+/// default MIS, the seeds' average is within 3 standard errors of their spread and 1% of 5; the
+/// side-blind glass of [`lossy_or_side_blind_glass_is_rejected`] fails the same check.
+#[test]
+fn the_sobol_sampler_leaves_the_glass_furnace_at_five() {
+    let scene = glass_furnace();
+    let base = Strategy::from_scene(&scene.render);
+    let long = Strategy {
+        direct: DirectLighting::None,
+        rr: RouletteChoice::Throughput,
+        ..base
+    };
+    let passes = |(mean, se): (f64, f64)| {
+        let err = (mean - TRUTH).abs();
+        err <= 3.0 * se && err <= 0.01 * TRUTH
+    };
+    for strategy in [long, base] {
+        let spread = sobol_seed_spread(&scene, strategy, 10..22);
+        println!(
+            "sobol {}: {:.5} ± {:.5}",
+            strategy.label(),
+            spread.0,
+            spread.1
+        );
+        assert!(passes(spread), "{}: {spread:?}", strategy.label());
+    }
+    let mut side_blind = glass_furnace();
+    side_blind.materials.dielectric[1] = side_blind.materials.dielectric[0];
+    let spread = sobol_seed_spread(&side_blind, base, 10..22);
+    println!("sobol, side-blind glass: {:.5} ± {:.5}", spread.0, spread.1);
+    assert!(!passes(spread), "side-blind glass passed: {spread:?}");
 }
 
 fn check(scene: &Scene, settings: &RenderSettings) -> Result<(), String> {

@@ -395,7 +395,7 @@ mod tests {
         assert_eq!(a.label(), c.label());
         assert_ne!(strategy_text(&a), strategy_text(&c));
         let d = Strategy {
-            sampler: SamplerKind::Sobol,
+            sampler: SamplerKind::Independent,
             ..a
         };
         assert_ne!(strategy_text(&a), strategy_text(&d));
