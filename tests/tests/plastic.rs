@@ -358,8 +358,9 @@ fn the_shading_kernels_treat_the_smooth_plastic_as_mixed() {
                 (i as f32 + 0.5) / 64.0,
                 ((i * 37) % 64) as f32 / 64.0 + 0.005,
             );
-            let own = sample(&smooth.materials, plastic, wo, u).unwrap();
-            let chosen = sample_direction(strategy, &smooth.materials, plastic, wo, u).unwrap();
+            let own = sample(&smooth.materials, plastic, wo, u, 0.0).unwrap();
+            let chosen =
+                sample_direction(strategy, &smooth.materials, plastic, wo, u, 0.0).unwrap();
             assert_eq!(chosen, own, "{strategy:?}: not the plastic's own sample");
             if own.is_delta {
                 deltas += 1;
@@ -370,8 +371,8 @@ fn the_shading_kernels_treat_the_smooth_plastic_as_mixed() {
                 assert_eq!(p, pdf(&smooth.materials, plastic, wo, own.wi));
                 assert!((p - own.pdf).abs() <= 1e-6 * p, "{p} vs {}", own.pdf);
             }
-            let a = sample(&rough.materials, rough_plastic, wo, u);
-            let b = sample_direction(strategy, &rough.materials, rough_plastic, wo, u);
+            let a = sample(&rough.materials, rough_plastic, wo, u, 0.0);
+            let b = sample_direction(strategy, &rough.materials, rough_plastic, wo, u, 0.0);
             rough_differs += (a != b) as u32;
         }
     }

@@ -1,7 +1,8 @@
 //! Materials stored per kind, so that only kinds present in a scene get work.
 
 use crate::bsdf::{
-    Conductor, Dielectric, Diffuse, Plastic, RoughConductor, RoughPlastic, ThinDielectric,
+    Conductor, Dielectric, Diffuse, Plastic, RoughConductor, RoughDielectric, RoughPlastic,
+    ThinDielectric,
 };
 use crate::texture::{Bitmap, TexturedDiffuse};
 use glam::Vec3;
@@ -26,11 +27,13 @@ pub enum MaterialKind {
     Plastic = 6,
     /// Rough plastic: a microfacet lobe and a diffuse lobe ([`RoughPlastic`]).
     RoughPlastic = 7,
+    /// Rough glass: microfacet reflection and transmission ([`RoughDielectric`]).
+    RoughDielectric = 8,
 }
 
 impl MaterialKind {
     /// Every kind, in table order.
-    pub const ALL: [MaterialKind; 8] = [
+    pub const ALL: [MaterialKind; 9] = [
         Self::Diffuse,
         Self::RoughConductor,
         Self::Conductor,
@@ -39,13 +42,17 @@ impl MaterialKind {
         Self::ThinDielectric,
         Self::Plastic,
         Self::RoughPlastic,
+        Self::RoughDielectric,
     ];
 
     /// Whether light passes through surfaces of this kind: their BSDF samples may leave below
     /// the surface (wi.z < 0), and they are never one-sided.
     #[inline]
     pub fn transmits(self) -> bool {
-        matches!(self, Self::Dielectric | Self::ThinDielectric)
+        matches!(
+            self,
+            Self::Dielectric | Self::ThinDielectric | Self::RoughDielectric
+        )
     }
 
     /// The kind's name as scene files spell it.
@@ -59,6 +66,7 @@ impl MaterialKind {
             Self::ThinDielectric => "thin_dielectric",
             Self::Plastic => "plastic",
             Self::RoughPlastic => "rough_plastic",
+            Self::RoughDielectric => "rough_dielectric",
         }
     }
 }
@@ -74,11 +82,16 @@ pub struct MaterialRef {
 
 impl MaterialRef {
     /// The reference that shades a surface of this material seen from its front (`front`, the
-    /// outside) or its back: a dielectric's back is the row after its front (its inside,
-    /// [`Dielectric::seen_from_inside`]); every other kind is the same from both sides.
+    /// outside) or its back: a dielectric's (smooth or rough) back is the row after its front
+    /// (its inside, [`Dielectric::seen_from_inside`], [`RoughDielectric::seen_from_inside`]);
+    /// every other kind is the same from both sides.
     #[inline]
     pub fn seen_from(self, front: bool) -> Self {
-        if front || self.kind != MaterialKind::Dielectric {
+        let two_rows = matches!(
+            self.kind,
+            MaterialKind::Dielectric | MaterialKind::RoughDielectric
+        );
+        if front || !two_rows {
             self
         } else {
             Self {
@@ -111,6 +124,8 @@ pub enum MaterialDesc {
     Plastic(Plastic),
     /// A rough plastic.
     RoughPlastic(RoughPlastic),
+    /// Rough glass, as seen from its front (outside).
+    RoughDielectric(RoughDielectric),
 }
 
 impl MaterialDesc {
@@ -148,6 +163,7 @@ impl MaterialDesc {
             Self::ThinDielectric(_) => MaterialKind::ThinDielectric,
             Self::Plastic(_) => MaterialKind::Plastic,
             Self::RoughPlastic(_) => MaterialKind::RoughPlastic,
+            Self::RoughDielectric(_) => MaterialKind::RoughDielectric,
         }
     }
 }
@@ -160,7 +176,7 @@ impl MaterialDesc {
 /// that is `one_sided` is black seen from its back face; otherwise shading flips to the side of
 /// wo (the default). Transmissive kinds are never one-sided. The dielectric table has two rows
 /// per material, its front (outside) at the even row `refs` points to and its back (inside)
-/// after it ([`MaterialRef::seen_from`]).
+/// after it ([`MaterialRef::seen_from`]); so has the rough-dielectric table.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct MaterialTable {
     /// Material names, by global id.
@@ -187,6 +203,8 @@ pub struct MaterialTable {
     pub plastic: Vec<Plastic>,
     /// The rough-plastic table.
     pub rough_plastic: Vec<RoughPlastic>,
+    /// The rough-dielectric table: two rows per material, front then back.
+    pub rough_dielectric: Vec<RoughDielectric>,
 }
 
 impl MaterialTable {
@@ -206,6 +224,11 @@ impl MaterialTable {
             MaterialDesc::ThinDielectric(m) => push_row(&mut self.thin_dielectric, m),
             MaterialDesc::Plastic(m) => push_row(&mut self.plastic, m),
             MaterialDesc::RoughPlastic(m) => push_row(&mut self.rough_plastic, m),
+            MaterialDesc::RoughDielectric(m) => {
+                let front = push_row(&mut self.rough_dielectric, m);
+                push_row(&mut self.rough_dielectric, m.seen_from_inside());
+                front
+            }
         };
         self.names.push(name.to_owned());
         self.refs.push(MaterialRef {
@@ -227,6 +250,7 @@ impl MaterialTable {
             MaterialKind::ThinDielectric => self.thin_dielectric.len(),
             MaterialKind::Plastic => self.plastic.len(),
             MaterialKind::RoughPlastic => self.rough_plastic.len(),
+            MaterialKind::RoughDielectric => self.rough_dielectric.len() / 2,
         }
     }
 

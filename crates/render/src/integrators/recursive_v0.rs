@@ -56,12 +56,14 @@ fn li(
         return le;
     }
     let u = sampler.next_2d();
+    let u_lobe = bsdf_dispatch::lobe_uniform(s.material, sampler);
     let Some(bs) = sample_direction(
         DirectionSampling::Uniform,
         &scene.materials,
         s.material,
         s.wo_local,
         u,
+        u_lobe,
     ) else {
         return le;
     };

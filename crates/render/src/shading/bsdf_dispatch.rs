@@ -3,6 +3,7 @@
 
 use super::hit_material::HitMaterial;
 use glam::{Vec2, Vec3};
+use radiant_sampling::sampler::Sampler;
 use radiant_scene::bsdf::BsdfSample;
 use radiant_scene::bsdf::Diffuse;
 use radiant_scene::{MaterialKind, MaterialTable};
@@ -23,12 +24,20 @@ pub fn eval(table: &MaterialTable, m: HitMaterial, wo: Vec3, wi: Vec3) -> Vec3 {
         MaterialKind::ThinDielectric => table.thin_dielectric[i].eval(wo, wi),
         MaterialKind::Plastic => table.plastic[i].eval(wo, wi),
         MaterialKind::RoughPlastic => table.rough_plastic[i].eval(wo, wi),
+        MaterialKind::RoughDielectric => table.rough_dielectric[i].eval(wo, wi),
     }
 }
 
-/// The BSDF's own importance sample.
+/// The BSDF's own importance sample, from the uniforms `u` and, for the kinds that
+/// [`uses_lobe_uniform`], `u_lobe` (ignored by the others).
 #[inline]
-pub fn sample(table: &MaterialTable, m: HitMaterial, wo: Vec3, u: Vec2) -> Option<BsdfSample> {
+pub fn sample(
+    table: &MaterialTable,
+    m: HitMaterial,
+    wo: Vec3,
+    u: Vec2,
+    u_lobe: f32,
+) -> Option<BsdfSample> {
     let i = m.index as usize;
     match m.kind {
         MaterialKind::Diffuse => table.diffuse[i].sample(wo, u),
@@ -39,6 +48,7 @@ pub fn sample(table: &MaterialTable, m: HitMaterial, wo: Vec3, u: Vec2) -> Optio
         MaterialKind::ThinDielectric => table.thin_dielectric[i].sample(wo, u),
         MaterialKind::Plastic => table.plastic[i].sample(wo, u),
         MaterialKind::RoughPlastic => table.rough_plastic[i].sample(wo, u),
+        MaterialKind::RoughDielectric => table.rough_dielectric[i].sample(wo, u, u_lobe),
     }
 }
 
@@ -56,6 +66,7 @@ pub fn pdf(table: &MaterialTable, m: HitMaterial, wo: Vec3, wi: Vec3) -> f32 {
         MaterialKind::ThinDielectric => table.thin_dielectric[i].pdf(wo, wi),
         MaterialKind::Plastic => table.plastic[i].pdf(wo, wi),
         MaterialKind::RoughPlastic => table.rough_plastic[i].pdf(wo, wi),
+        MaterialKind::RoughDielectric => table.rough_dielectric[i].pdf(wo, wi),
     }
 }
 
@@ -72,6 +83,7 @@ pub fn albedo(table: &MaterialTable, m: HitMaterial, wo: Vec3) -> Vec3 {
         MaterialKind::ThinDielectric => table.thin_dielectric[i].albedo(wo),
         MaterialKind::Plastic => table.plastic[i].albedo(wo),
         MaterialKind::RoughPlastic => table.rough_plastic[i].albedo(wo),
+        MaterialKind::RoughDielectric => table.rough_dielectric[i].albedo(wo),
     }
 }
 
@@ -105,4 +117,32 @@ fn textured(m: HitMaterial) -> Diffuse {
 #[inline]
 pub fn has_delta_lobe(m: HitMaterial) -> bool {
     is_delta(m) || m.kind == MaterialKind::Plastic
+}
+
+/// Whether [`sample`] of material `m` takes the third uniform `u_lobe`: the rough dielectric,
+/// whose choice of lobe has the probability F(wo·m) of the microfacet normal drawn from `u`.
+#[inline(always)]
+pub fn uses_lobe_uniform(m: HitMaterial) -> bool {
+    m.kind == MaterialKind::RoughDielectric
+}
+
+/// The `u_lobe` of [`sample`] at a vertex of material `m`: one more uniform from `sampler`
+/// for the kinds that [`uses_lobe_uniform`], nothing drawn (and 0) for the others, so their
+/// streams are those they always were.
+#[inline(always)]
+pub fn lobe_uniform(m: HitMaterial, sampler: &mut impl Sampler) -> f32 {
+    if uses_lobe_uniform(m) {
+        sampler.next_1d()
+    } else {
+        0.0
+    }
+}
+
+/// Whether the continuation of material `m` is always its BSDF's own sample, whatever the
+/// direction strategy, and never guided: kinds with a delta lobe ([`has_delta_lobe`]: no other
+/// technique finds it) and kinds that transmit ([`transmits`]: the hemispherical strategies and
+/// the guide's mixture cover only the reflected side).
+#[inline(always)]
+pub fn bsdf_sampled_only(m: HitMaterial) -> bool {
+    has_delta_lobe(m) || transmits(m)
 }

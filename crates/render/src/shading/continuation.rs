@@ -25,12 +25,15 @@ pub struct Continuation {
     pub beta: Vec3,
     /// Solid-angle density (sr⁻¹) of wi, for the MIS weight of emission found along it.
     pub pdf: f32,
-    /// Whether wi came from a delta lobe (no density).
+    /// Whether no light technique can produce wi, so that emission found along it has MIS
+    /// weight 1: wi came from a delta lobe (no density), or it is a transmission (wi below the
+    /// surface: next-event estimation samples lights on the reflected side only).
     pub is_delta: bool,
 }
 
 /// Continue the path of throughput `beta` at vertex `s` (segment `depth` just traced): two
-/// uniforms for the direction, one for roulette. `None` when the path ends: no sample, a
+/// uniforms for the direction (and a third for the choice of lobe of the kinds that
+/// [`bsdf_dispatch::uses_lobe_uniform`]), one for roulette. `None` when the path ends: no sample, a
 /// direction on the wrong side of the geometric surface ([`spawn_ray`]), a zero weight, or
 /// roulette.
 #[inline]
@@ -44,12 +47,14 @@ pub fn continue_path(
     sampler: &mut impl Sampler,
 ) -> Option<Continuation> {
     let u = sampler.next_2d();
+    let u_lobe = bsdf_dispatch::lobe_uniform(s.material, sampler);
     let bs = sample_direction(
         strategy.direction,
         &scene.materials,
         s.material,
         s.wo_local,
         u,
+        u_lobe,
     )?;
     let bs = crate::fault::direction_sample(strategy, s, bs);
     continue_with(scene, policy, s, beta, depth, sampler, bs)
@@ -111,7 +116,7 @@ fn continue_with(
         ray: Ray::new(offset_ray_origin_with_error(s.p, s.p_error, n), wi),
         beta,
         pdf: bs.pdf,
-        is_delta: bs.is_delta,
+        is_delta: bs.is_delta || bs.wi.z < 0.0,
     })
 }
 

@@ -11,9 +11,11 @@ use radiant_sampling::warp::{
 use radiant_scene::bsdf::BsdfSample;
 use radiant_scene::{MaterialKind, MaterialTable};
 
-/// A continuation direction under `strategy`, with weight f·cos/pdf. Materials with a delta
-/// lobe are always sampled by their BSDF: no other technique can find the delta's direction (a
-/// mixed material's sample says whether it came from the delta). Cosine sampling of a diffuse
+/// A continuation direction under `strategy`, with weight f·cos/pdf, from the uniforms `u`
+/// (and `u_lobe`, [`bsdf_dispatch::sample`]'s). Materials with a delta lobe are always sampled
+/// by their BSDF: no other technique can find the delta's direction (a mixed material's sample
+/// says whether it came from the delta); so are transmitting ones, whose far side the
+/// hemispherical strategies do not reach ([`bsdf_dispatch::bsdf_sampled_only`]). Cosine sampling of a diffuse
 /// material is the BSDF's own sampling (the same density), so it is delegated to it and the
 /// weight is exactly ρ, with no f·cos/pdf rounding (the lecture's analog case).
 #[inline]
@@ -23,17 +25,20 @@ pub fn sample_direction(
     m: HitMaterial,
     wo: Vec3,
     u: Vec2,
+    u_lobe: f32,
 ) -> Option<BsdfSample> {
     let wi = match strategy {
-        _ if bsdf_dispatch::has_delta_lobe(m) => return bsdf_dispatch::sample(table, m, wo, u),
-        DirectionSampling::Bsdf => return bsdf_dispatch::sample(table, m, wo, u),
+        _ if bsdf_dispatch::bsdf_sampled_only(m) => {
+            return bsdf_dispatch::sample(table, m, wo, u, u_lobe);
+        }
+        DirectionSampling::Bsdf => return bsdf_dispatch::sample(table, m, wo, u, u_lobe),
         DirectionSampling::Cosine
             if matches!(
                 m.kind,
                 MaterialKind::Diffuse | MaterialKind::TexturedDiffuse
             ) =>
         {
-            return bsdf_dispatch::sample(table, m, wo, u);
+            return bsdf_dispatch::sample(table, m, wo, u, u_lobe);
         }
         DirectionSampling::Uniform => sample_uniform_hemisphere(u),
         DirectionSampling::Cosine => sample_cosine_hemisphere(u),
@@ -52,8 +57,9 @@ pub fn sample_direction(
 }
 
 /// The solid-angle density with which `strategy` picks wi: 0 for pure delta materials; for a
-/// material with a delta lobe beside others, the BSDF's own density of its non-delta samples
-/// (that is the technique [`sample_direction`] uses for it, whatever `strategy`).
+/// material with a delta lobe beside others, or one that transmits, the BSDF's own density of
+/// its non-delta samples (that is the technique [`sample_direction`] uses for it, whatever
+/// `strategy`).
 #[inline]
 pub fn direction_pdf(
     strategy: DirectionSampling,
@@ -65,7 +71,7 @@ pub fn direction_pdf(
     if bsdf_dispatch::is_delta(m) {
         return 0.0;
     }
-    if bsdf_dispatch::has_delta_lobe(m) {
+    if bsdf_dispatch::bsdf_sampled_only(m) {
         return bsdf_dispatch::pdf(table, m, wo, wi);
     }
     match strategy {

@@ -28,10 +28,12 @@ use radiant_scene::bsdf::BsdfSample;
 /// fixed 50 % BSDF-sampling fraction, §5).
 pub const GUIDE_FRACTION: f32 = 0.5;
 
-/// Whether a vertex of material `m` samples from the guide mixture: no delta lobe.
+/// Whether a vertex of material `m` samples from the guide mixture: no delta lobe, and no
+/// transmission (the guide mixture here covers the reflected side only), i.e. not
+/// [`bsdf_dispatch::bsdf_sampled_only`].
 #[inline(always)]
 pub fn is_guided(m: HitMaterial) -> bool {
-    !bsdf_dispatch::has_delta_lobe(m)
+    !bsdf_dispatch::bsdf_sampled_only(m)
 }
 
 /// The one-sample mixture density α·p_guide + (1 − α)·p_bsdf (both per sr), α =
@@ -90,7 +92,9 @@ pub fn sample_guided(
         let p_bsdf = direction_pdf(strategy.direction, table, m, wo_local, wi_local);
         (wi_local, f_cos, guide.pdf(gs.wi), p_bsdf)
     } else {
-        let bs = sample_direction(strategy.direction, table, m, wo_local, u)?;
+        // Guided kinds never take the lobe uniform (`is_guided` excludes the rough dielectric).
+        debug_assert!(!bsdf_dispatch::uses_lobe_uniform(m));
+        let bs = sample_direction(strategy.direction, table, m, wo_local, u, 0.0)?;
         // f·cosθ from the strategy's own weight f·cosθ/p (p > 0 for a non-delta sample).
         let f_cos = bs.weight * bs.pdf;
         (bs.wi, f_cos, guide.pdf(frame.to_world(bs.wi)), bs.pdf)

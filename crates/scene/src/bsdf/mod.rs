@@ -15,7 +15,9 @@
 //! [`Dielectric`] (glass: Fresnel reflection or Snell refraction, deltas) and [`ThinDielectric`]
 //! (a pane: reflection or straight through) also transmit: their samples may have wi.z < 0, on
 //! the far side; the dielectric's `eta` is relative to wo's side, so a material has one row per
-//! side (see [`Dielectric`]).
+//! side (see [`Dielectric`]). [`RoughDielectric`] (Mitsuba 3's `roughdielectric`) is its
+//! microfacet counterpart: both lobes have densities, reflection above and transmission below
+//! the surface, and its `sample` takes a third uniform for the choice of lobe.
 //! [`Plastic`] and [`RoughPlastic`] are Mitsuba 3's `plastic` and `roughplastic` (a diffuse
 //! base under a dielectric coating); [`Plastic`] mixes a delta lobe with a diffuse one: its
 //! `eval`/`pdf` are the non-delta lobe only (the pdf including that lobe's selection
@@ -30,6 +32,7 @@ mod local;
 mod microfacet;
 mod plastic;
 mod rough_conductor;
+mod rough_dielectric;
 mod rough_plastic;
 mod sample;
 mod thin_dielectric;
@@ -50,6 +53,7 @@ pub use microfacet::{
 };
 pub use plastic::{Plastic, PlasticParams};
 pub use rough_conductor::{RoughConductor, validate_alpha};
+pub use rough_dielectric::RoughDielectric;
 pub use rough_plastic::RoughPlastic;
 pub use sample::BsdfSample;
 pub use thin_dielectric::{ThinDielectric, thin_sheet_reflectance};

@@ -4,7 +4,7 @@ use super::scene_file::MaterialEntry;
 use super::validate::check_reflectance;
 use crate::bsdf::{
     Conductor, Diffuse, Fresnel, MicrofacetDistribution, Plastic, PlasticParams, RoughConductor,
-    RoughPlastic, validate_plastic_eta,
+    RoughDielectric, RoughPlastic, validate_plastic_eta,
 };
 use crate::material::MaterialDesc;
 use glam::Vec3;
@@ -43,11 +43,13 @@ pub fn desc_from_entry(
         "dielectric" | "thin_dielectric" => dielectric(entry, kind),
         "plastic" => plastic(entry, base),
         "rough_plastic" => rough_plastic(entry, base),
+        "rough_dielectric" => rough_dielectric(entry),
         other => err(
             "type",
             format!(
                 "unknown material type `{other}`; expected one of diffuse, rough_conductor, \
-                 conductor, dielectric, thin_dielectric, plastic, rough_plastic"
+                 conductor, dielectric, thin_dielectric, plastic, rough_plastic, \
+                 rough_dielectric"
             ),
         ),
     }
@@ -157,10 +159,51 @@ fn dielectric(e: &MaterialEntry, kind: &str) -> Result<MaterialDesc, EntryError>
     reject(
         kind,
         &[
-            ("albedo", e.albedo.is_some()),
-            ("reflectance_texture", e.reflectance_texture.is_some()),
             ("distribution", e.distribution.is_some()),
             ("alpha", e.alpha.is_some()),
+        ],
+    )?;
+    let (eta, specular_reflectance, specular_transmittance) = glass_parameters(e, kind)?;
+    Ok(MaterialDesc::glass(
+        kind != "dielectric",
+        eta,
+        specular_reflectance,
+        specular_transmittance,
+    ))
+}
+
+/// A `rough_dielectric`: the parameters of a `dielectric` ([`glass_parameters`]), with
+/// int_ior ≠ ext_ior (at η = 1 the transmission lobe would be a delta; Mitsuba refuses it
+/// too), and the `distribution` (default `ggx`) and required `alpha` of a `rough_conductor`.
+fn rough_dielectric(e: &MaterialEntry) -> Result<MaterialDesc, EntryError> {
+    let kind = "rough_dielectric";
+    let (eta, specular_reflectance, specular_transmittance) = glass_parameters(e, kind)?;
+    if eta == 1.0 {
+        return err(
+            "int_ior",
+            "int_ior and ext_ior must differ for a rough_dielectric (η = 1)",
+        );
+    }
+    let distribution = distribution_of(e, None)?;
+    let alpha = alpha_of(e, None, kind)?;
+    Ok(MaterialDesc::RoughDielectric(RoughDielectric::new(
+        distribution,
+        alpha,
+        eta,
+        specular_reflectance,
+        specular_transmittance,
+    )))
+}
+
+/// The parameters every glass (`kind`) reads: eta = int_ior/ext_ior, each finite and > 0, and
+/// the reflectance and transmittance scales in [0, 1] (default 1); refuses the keys of other
+/// kinds and `one_sided = true`.
+fn glass_parameters(e: &MaterialEntry, kind: &str) -> Result<(f32, Vec3, Vec3), EntryError> {
+    reject(
+        kind,
+        &[
+            ("albedo", e.albedo.is_some()),
+            ("reflectance_texture", e.reflectance_texture.is_some()),
             ("eta", e.eta.is_some()),
             ("k", e.k.is_some()),
             ("fresnel", e.fresnel.is_some()),
@@ -195,12 +238,7 @@ fn dielectric(e: &MaterialEntry, kind: &str) -> Result<MaterialDesc, EntryError>
     };
     let specular_reflectance = scale("specular_reflectance", e.specular_reflectance)?;
     let specular_transmittance = scale("specular_transmittance", e.specular_transmittance)?;
-    Ok(MaterialDesc::glass(
-        kind != "dielectric",
-        eta,
-        specular_reflectance,
-        specular_transmittance,
-    ))
+    Ok((eta, specular_reflectance, specular_transmittance))
 }
 
 fn fresnel_and_reflectance(

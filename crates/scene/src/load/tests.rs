@@ -494,6 +494,88 @@ fn dielectric_parameters_are_checked() {
 }
 
 #[test]
+fn rough_dielectrics_file_both_sides() {
+    let extra = "\n[materials.white]\ntype = \"rough_dielectric\"\nalpha = 0.3\nint_ior = 1.33\n\
+                 specular_transmittance = [0.9, 0.8, 0.7]\n\n\
+                 [materials.light]\ntype = \"rough_dielectric\"\nalpha = 1e-6\n\
+                 distribution = \"beckmann\"\n";
+    let scene = load(&files(&scene_with(extra))).unwrap();
+    let m = &scene.materials;
+    assert_eq!(m.count(MaterialKind::RoughDielectric), 2);
+    let id = m.id_of("white").unwrap() as usize;
+    assert!(!m.one_sided[id], "a rough dielectric is never one-sided");
+    let front = m.refs[id];
+    assert_eq!(front.kind, MaterialKind::RoughDielectric);
+    let glass = m.rough_dielectric[front.index as usize];
+    let eta = 1.33 / material_entry::DEFAULT_EXT_IOR;
+    assert!((glass.eta - eta).abs() < 1e-6);
+    assert_eq!(glass.alpha, 0.3);
+    assert_eq!(glass.distribution, crate::bsdf::MicrofacetDistribution::Ggx);
+    assert_eq!(glass.specular_reflectance, glam::Vec3::ONE);
+    let back = front.seen_from(false);
+    assert_eq!(back.index, front.index + 1);
+    let inside = m.rough_dielectric[back.index as usize];
+    assert!((inside.eta - 1.0 / eta).abs() < 1e-6);
+    assert_eq!(
+        inside.specular_transmittance,
+        glam::Vec3::new(0.9, 0.8, 0.7)
+    );
+    let light = m.rough_dielectric[m.refs[m.id_of("light").unwrap() as usize].index as usize];
+    assert_eq!(
+        light.distribution,
+        crate::bsdf::MicrofacetDistribution::Beckmann
+    );
+    assert_eq!(light.alpha, 1e-4, "α below 1e-4 is raised to it");
+}
+
+#[test]
+fn rough_dielectric_parameters_are_checked() {
+    for (keys, key, reason) in [
+        ("alpha = 0", "alpha", "(0, 1]"),
+        ("alpha = -0.1", "alpha", "(0, 1]"),
+        ("alpha = nan", "alpha", "(0, 1]"),
+        ("alpha = 1.5", "alpha", "(0, 1]"),
+        ("int_ior = 1.5", "alpha", "missing"),
+        ("alpha = 0.1\nint_ior = 0", "int_ior", "finite and > 0"),
+        ("alpha = 0.1\nint_ior = -1.5", "int_ior", "finite and > 0"),
+        (
+            "alpha = 0.1\nint_ior = 1.2\next_ior = 1.2",
+            "int_ior",
+            "must differ",
+        ),
+        (
+            "alpha = 0.1\ndistribution = \"phong\"",
+            "distribution",
+            "expected ggx or beckmann",
+        ),
+        (
+            "alpha = 0.1\none_sided = true",
+            "one_sided",
+            "cannot be one-sided",
+        ),
+        (
+            "alpha = 0.1\nalbedo = [0.5, 0.5, 0.5]",
+            "albedo",
+            "does not apply",
+        ),
+        (
+            "alpha = 0.1\nspecular_reflectance = [1, 2, 1]",
+            "specular_reflectance",
+            "[0, 1]",
+        ),
+    ] {
+        let extra = format!("\n[materials.white]\ntype = \"rough_dielectric\"\n{keys}\n");
+        let e = load_err(&files(&scene_with(&extra)));
+        assert_key(
+            &e,
+            "s/scene.toml",
+            &format!("materials.white.{key}"),
+            reason,
+        );
+    }
+}
+
+#[test]
 fn plastic_kinds_load_with_their_defaults() {
     let extra = "\n[materials.white]\ntype = \"plastic\"\nalbedo = [0.8, 0.3, 0.2]\nint_ior = 1.9\nnonlinear = true\n\n[materials.light]\ntype = \"rough_plastic\"\nalpha = 0.2\ndistribution = \"beckmann\"\n";
     let scene = load(&files(&scene_with(extra))).unwrap();

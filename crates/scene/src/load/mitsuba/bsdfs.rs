@@ -1,6 +1,6 @@
 //! BSDF plugins mapped onto Radiant's materials: `twosided`, `diffuse`, `conductor`,
-//! `roughconductor`, `dielectric`, `thindielectric`, `plastic` and `roughplastic`; every other
-//! BSDF is refused, or replaced by grey diffuse when lenient.
+//! `roughconductor`, `dielectric`, `thindielectric`, `roughdielectric`, `plastic` and
+//! `roughplastic`; every other BSDF is refused, or replaced by grey diffuse when lenient.
 
 use super::bitmap::{TextureSink, bitmap_of, texture_parameter};
 use super::errors::{Diagnostics, nearest, supported};
@@ -10,7 +10,9 @@ use super::props::Plugin;
 use super::refs::Objects;
 use super::xml::Element;
 use crate::bsdf::validate_alpha;
-use crate::bsdf::{Conductor, Diffuse, Fresnel, MicrofacetDistribution, RoughConductor};
+use crate::bsdf::{
+    Conductor, Diffuse, Fresnel, MicrofacetDistribution, RoughConductor, RoughDielectric,
+};
 use crate::bsdf::{Plastic, PlasticParams, RoughPlastic, validate_plastic_eta};
 use crate::error::SceneError;
 use crate::load::validate::check_reflectance;
@@ -63,6 +65,7 @@ pub fn material_of(
         "conductor" => conductor(plugin, notes),
         "roughconductor" => rough_conductor(plugin, notes),
         "dielectric" | "thindielectric" => dielectric(plugin, notes),
+        "roughdielectric" => rough_dielectric(plugin, notes),
         "plastic" => plastic(plugin, notes),
         "roughplastic" => rough_plastic(plugin, notes),
         kind => {
@@ -113,11 +116,22 @@ fn twosided(
     };
     let inner = objects.resolve(inner, "bsdf")?;
     let m = material_of(inner, objects, textures, notes)?;
-    if m.desc.kind() == crate::material::MaterialKind::Dielectric {
+    let kind = m.desc.kind();
+    if matches!(
+        kind,
+        crate::material::MaterialKind::Dielectric | crate::material::MaterialKind::RoughDielectric
+    ) {
+        let name = if kind == crate::material::MaterialKind::Dielectric {
+            "dielectric"
+        } else {
+            "roughdielectric"
+        };
         notes.approximated(
             plugin.el,
-            "bsdf `twosided` around `dielectric`: Mitsuba shades both faces as the outside; \
-             Radiant refracts into the inside from the back face, as a bare `dielectric` does",
+            format!(
+                "bsdf `twosided` around `{name}`: Mitsuba shades both faces as the outside; \
+                 Radiant refracts into the inside from the back face, as a bare `{name}` does"
+            ),
         );
     }
     Ok(Material {
@@ -190,12 +204,65 @@ fn rough_conductor(plugin: Plugin, notes: &mut Diagnostics) -> Result<Material, 
     })
 }
 
+/// The parameters every Mitsuba glass reads besides its own.
+const GLASS_PARAMETERS: [&str; 4] = [
+    "int_ior",
+    "ext_ior",
+    "specular_reflectance",
+    "specular_transmittance",
+];
+
 /// `dielectric` or `thindielectric`: eta = int_ior/ext_ior (each a number or one of Mitsuba's
 /// named media; defaults `bk7` and `air`), `specular_reflectance` and
 /// `specular_transmittance` (default 1). Two-sided: light passes through both faces.
 fn dielectric(plugin: Plugin, notes: &mut Diagnostics) -> Result<Material, SceneError> {
+    plugin.check_names(&GLASS_PARAMETERS, notes)?;
+    let (eta, specular_reflectance, specular_transmittance) = glass_of(plugin, notes)?;
+    let desc = MaterialDesc::glass(
+        plugin.kind != "dielectric",
+        eta,
+        specular_reflectance,
+        specular_transmittance,
+    );
+    Ok(Material {
+        desc,
+        one_sided: false,
+    })
+}
+
+/// `roughdielectric`: the parameters of `dielectric` ([`glass_of`]; int_ior ≠ ext_ior, as
+/// Mitsuba requires) and the microfacet lobe of `roughconductor` (`distribution` default
+/// `beckmann`, `alpha` default 0.1, `sample_visible` without effect). Two-sided.
+fn rough_dielectric(plugin: Plugin, notes: &mut Diagnostics) -> Result<Material, SceneError> {
+    let (distribution, alpha) = microfacet_of(plugin, &GLASS_PARAMETERS, notes)?;
+    let (eta, specular_reflectance, specular_transmittance) = glass_of(plugin, notes)?;
+    if eta == 1.0 {
+        let el = plugin
+            .property("int_ior")
+            .or(plugin.property("ext_ior"))
+            .unwrap_or(plugin.el);
+        return Err(plugin.error(
+            el,
+            "int_ior and ext_ior must differ (η = 1 has no rough transmission; Mitsuba \
+             refuses it too)",
+        ));
+    }
+    Ok(Material {
+        desc: MaterialDesc::RoughDielectric(RoughDielectric::new(
+            distribution,
+            alpha,
+            eta,
+            specular_reflectance,
+            specular_transmittance,
+        )),
+        one_sided: false,
+    })
+}
+
+/// The relative index η = int_ior/ext_ior and the reflectance and transmittance scales of a
+/// glass plugin.
+fn glass_of(plugin: Plugin, notes: &mut Diagnostics) -> Result<(f32, Vec3, Vec3), SceneError> {
     const SCALES: [&str; 2] = ["specular_reflectance", "specular_transmittance"];
-    plugin.check_names(&["int_ior", "ext_ior", SCALES[0], SCALES[1]], notes)?;
     let eta = index_of(plugin, "int_ior", "bk7")? / index_of(plugin, "ext_ior", "air")?;
     if !(eta.is_finite() && eta > 0.0) {
         return Err(plugin.error(
@@ -210,18 +277,7 @@ fn dielectric(plugin: Plugin, notes: &mut Diagnostics) -> Result<Material, Scene
             reflectance(plugin, name, Vec3::ONE)
         }
     });
-    let (specular_reflectance, specular_transmittance) =
-        (specular_reflectance?, specular_transmittance?);
-    let desc = MaterialDesc::glass(
-        plugin.kind != "dielectric",
-        eta,
-        specular_reflectance,
-        specular_transmittance,
-    );
-    Ok(Material {
-        desc,
-        one_sided: false,
-    })
+    Ok((eta, specular_reflectance?, specular_transmittance?))
 }
 
 /// An index of refraction: a `<float>`, or a `<string>` naming one of Mitsuba's media

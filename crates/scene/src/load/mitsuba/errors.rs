@@ -43,8 +43,8 @@ pub fn supported(class: &str) -> &'static str {
     match class {
         "shape" => "obj, ply, rectangle, cube, sphere, disk, cylinder",
         "bsdf" => {
-            "twosided, diffuse, conductor, roughconductor, dielectric, thindielectric, plastic, \
-             roughplastic"
+            "twosided, diffuse, conductor, roughconductor, dielectric, thindielectric, \
+             roughdielectric, plastic, roughplastic"
         }
         "emitter" => "area (inside a shape), constant",
         "sensor" => "perspective, thinlens, orthographic",
@@ -64,7 +64,6 @@ pub fn nearest(class: &str, kind: &str) -> &'static str {
             "`roughplastic` with the base colour as diffuse_reflectance (or `roughconductor` for \
              a metallic one)"
         }
-        ("bsdf", "roughdielectric") => "`dielectric` (smooth glass)",
         ("bsdf", "principledthin") => "`thindielectric`",
         ("bsdf", "blendbsdf" | "mask" | "bumpmap" | "normalmap" | "coating" | "roughcoating") => {
             "the nested BSDF on its own"

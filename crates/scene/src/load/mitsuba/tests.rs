@@ -214,7 +214,7 @@ fn malformed_scenes_give_errors_at_their_lines() {
 
 #[test]
 fn lenient_loads_substitute_grey_diffuse_and_warn() {
-    let text = scene(r#"<shape type="cube"><bsdf type="roughdielectric"/></shape>"#);
+    let text = scene(r#"<shape type="cube"><bsdf type="principled"/></shape>"#);
     let options = LoadOptions {
         defines: Vec::new(),
         lenient: true,
@@ -224,13 +224,10 @@ fn lenient_loads_substitute_grey_diffuse_and_warn() {
     assert_eq!(loaded.warnings.len(), 1, "{:?}", loaded.warnings);
     let w = &loaded.warnings[0];
     assert!(
-        w.message.contains("roughdielectric") && w.message.contains("lenient: grey diffuse"),
+        w.message.contains("principled") && w.message.contains("lenient: grey diffuse"),
         "{w}"
     );
-    assert_eq!(
-        w.location,
-        Location::Line(line_of(&text, "roughdielectric"))
-    );
+    assert_eq!(w.location, Location::Line(line_of(&text, "principled")));
 }
 
 #[test]
@@ -510,6 +507,93 @@ fn bad_dielectric_parameters_are_errors_at_their_lines() {
             assert!(e.message.contains(message), "{kind} {bsdf}: {e}");
             assert_eq!(e.location, Location::Line(line_of(&text, needle)), "{e}");
         }
+    }
+}
+
+#[test]
+fn rough_dielectrics_map_with_mitsubas_defaults_and_are_two_sided() {
+    let text = scene(
+        r#"<shape type="sphere"><bsdf type="roughdielectric"/></shape>
+        <shape type="cube"><bsdf type="roughdielectric">
+            <string name="distribution" value="ggx"/><float name="alpha_u" value="0.3"/>
+            <float name="alpha_v" value="0.3"/><boolean name="sample_visible" value="false"/>
+            <float name="int_ior" value="1.7"/><string name="ext_ior" value="water"/>
+            <rgb name="specular_reflectance" value="0.9, 0.8, 0.7"/>
+            <rgb name="specular_transmittance" value="0.5"/>
+        </bsdf></shape>"#,
+    );
+    let loaded = load(&text);
+    assert!(loaded.warnings.is_empty(), "{:?}", loaded.warnings);
+    let m = &loaded.scene.materials;
+    assert_eq!(m.count(MaterialKind::RoughDielectric), 2);
+    assert!(m.one_sided.iter().all(|&one| !one), "{:?}", m.one_sided);
+    let default = m.rough_dielectric[0];
+    assert_eq!(
+        default.distribution,
+        crate::bsdf::MicrofacetDistribution::Beckmann
+    );
+    assert_eq!(default.alpha, 0.1);
+    assert!((default.eta - 1.5046 / 1.000277).abs() < 1e-6);
+    assert_eq!(default.specular_reflectance, Vec3::ONE);
+    assert_eq!(default.specular_transmittance, Vec3::ONE);
+    // The inside row follows the outside one.
+    assert!((m.rough_dielectric[1].eta - 1.000277 / 1.5046).abs() < 1e-6);
+    let block = m.rough_dielectric[2];
+    assert_eq!(block.distribution, crate::bsdf::MicrofacetDistribution::Ggx);
+    assert_eq!(block.alpha, 0.3);
+    assert!((block.eta - 1.7 / 1.333).abs() < 1e-6);
+    assert_eq!(block.specular_reflectance, Vec3::new(0.9, 0.8, 0.7));
+    assert_eq!(block.specular_transmittance, Vec3::splat(0.5));
+}
+
+#[test]
+fn bad_rough_dielectric_parameters_are_errors_at_their_lines() {
+    for (bsdf, needle, message) in [
+        (r#"<float name="alpha" value="0"/>"#, "alpha", "(0, 1]"),
+        (r#"<float name="alpha" value="-0.2"/>"#, "alpha", "(0, 1]"),
+        (r#"<float name="alpha" value="nan"/>"#, "alpha", ""),
+        (
+            r#"<string name="distribution" value="phong"/>"#,
+            "phong",
+            "expected beckmann or ggx",
+        ),
+        (
+            r#"<float name="int_ior" value="0"/>"#,
+            "int_ior",
+            "finite and > 0",
+        ),
+        (
+            r#"<float name="int_ior" value="-1.5"/>"#,
+            "int_ior",
+            "finite and > 0",
+        ),
+        (
+            r#"<float name="int_ior" value="1.000277"/>"#,
+            "int_ior",
+            "must differ",
+        ),
+        (
+            r#"<string name="int_ior" value="glass"/>"#,
+            "glass",
+            "no medium is called `glass`",
+        ),
+        (
+            r#"<rgb name="specular_transmittance" value="1.5"/>"#,
+            "specular_transmittance",
+            "[0, 1]",
+        ),
+        (
+            r#"<float name="diffuse_reflectance" value="0.5"/>"#,
+            "diffuse_reflectance",
+            "not a parameter",
+        ),
+    ] {
+        let text = scene(&format!(
+            "<shape type=\"cube\"><bsdf type=\"roughdielectric\">\n{bsdf}\n</bsdf></shape>"
+        ));
+        let e = load_err(&text);
+        assert!(e.message.contains(message), "{bsdf}: {e}");
+        assert_eq!(e.location, Location::Line(line_of(&text, needle)), "{e}");
     }
 }
 
