@@ -187,7 +187,7 @@ fn cornell_xml_converges_to_mitsuba_at_the_rate_of_an_unbiased_estimator() {
 }
 
 /// One scene per supported plugin (tests/scenes/mitsuba-xml), each with the options given.
-const PLUGIN_SCENES: [(&str, &[(&str, &str)]); 23] = [
+const PLUGIN_SCENES: [(&str, &[(&str, &str)]); 24] = [
     ("obj.xml", &[]),
     ("ply.xml", &[]),
     ("rectangle.xml", &[]),
@@ -204,6 +204,7 @@ const PLUGIN_SCENES: [(&str, &[(&str, &str)]); 23] = [
     ("bitmap.xml", &[]),
     ("dielectric.xml", &[]),
     ("thindielectric.xml", &[]),
+    ("roughdielectric.xml", &[]),
     ("disk.xml", &[]),
     ("cylinder.xml", &[]),
     ("cube.xml", &[("rfilter", "box")]),
@@ -248,7 +249,7 @@ fn every_plugin_scene_loads_and_renders() {
 /// since the renderer, like Mitsuba, shows black where the viewer is below the shading normal's
 /// horizon (before, it shaded those points with the geometric normal and came out 1.8% and 1.5%
 /// brighter, z ≈ 20–34).
-const MITSUBA_RENDERED: [&str; 20] = [
+const MITSUBA_RENDERED: [&str; 21] = [
     "obj",
     "ply",
     "rectangle",
@@ -269,6 +270,7 @@ const MITSUBA_RENDERED: [&str; 20] = [
     "orthographic",
     "disk",
     "cylinder",
+    "roughdielectric",
 ];
 
 /// Radiant's samples per pixel for a plugin scene of [`MITSUBA_RENDERED`]: 1024, and 4096 for

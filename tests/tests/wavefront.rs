@@ -204,3 +204,21 @@ fn wavefront_equals_loop_with_lens_and_orthographic_cameras_and_a_crop() {
         );
     }
 }
+
+/// Rough glass (Mitsuba's `roughdielectric`: a Beckmann ball and a GGX cube): a non-lane kind
+/// through the scalar dispatch, its continuation drawing the third uniform of its choice of
+/// lobe, transmitted directions with MIS weight 1; the same films, every strategy.
+#[test]
+fn wavefront_equals_loop_with_rough_glass() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("scenes/mitsuba-xml/roughdielectric.xml");
+    let scene = radiant_scene::load_scene(&path).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(
+        scene
+            .materials
+            .count(radiant_scene::MaterialKind::RoughDielectric),
+        2
+    );
+    let failures = mismatches(&scene, 2);
+    assert!(failures.is_empty(), "differ:\n{}", failures.join("\n"));
+}

@@ -1,6 +1,6 @@
 //! χ² goodness of fit of every sampler against its own pdf, and negative controls.
 
-use super::half_vector_domain::HalfVectorDomain;
+use super::half_vector_domain::{GlassDomain, HalfVectorDomain};
 use super::{DISTRIBUTIONS, GOLD, direction, direction_z, log_alpha, rough};
 use crate::bsdf::{Diffuse, Fresnel, MicrofacetDistribution, RoughConductor};
 use glam::Vec3;
@@ -341,6 +341,114 @@ fn rough_plastic_pdf_without_the_selection_probability_is_rejected() {
         assert!(
             !outcome.passes(ALPHA_FW, ROUGH_PLASTIC_CASES),
             "not rejected: {outcome}"
+        );
+    }
+}
+
+/// The rough dielectric's sampler over the whole sphere (reflections and refractions together)
+/// against `pdf`, in [`GlassDomain`] cells (64 × 40: 32 azimuths per lobe). The lobe uniform
+/// comes from its own stream; `choose` maps it (the identity for the real sampler).
+fn chi2_glass(
+    bsdf: &crate::bsdf::RoughDielectric,
+    wo: Vec3,
+    choose: impl Fn(f32) -> f32,
+    pdf: impl Fn(Vec3) -> f64,
+) -> ChiSquareOutcome {
+    let mut lobe = super::LobeUniforms::new(0x5EED);
+    ChiSquareTest::new(GlassDomain::new(wo, bsdf.alpha, bsdf.eta))
+        .with_samples(SAMPLES)
+        .with_resolution([2 * RESOLUTION[0], RESOLUTION[1]])
+        .with_quadrature_splits(2)
+        .with_quadrature_tolerance(1e-5)
+        .run(
+            |u| bsdf.sample(wo, u, choose(lobe.next())).map(|s| s.wi),
+            pdf,
+        )
+}
+
+/// The rough dielectric's χ² family: both distributions, α ∈ {0.05, 0.3, 1}, from outside
+/// (η = 1.5) and inside (η = 1/1.5, i.e. wo below the surface's normal, the frame flipped to
+/// it), wo at the normal, 60° and 85°. ∫pdf over the sphere equals the fraction of samples
+/// accepted (the declined ones are microfacet reflections that leave below the horizon and
+/// refractions that leave above it, which Mitsuba discards too: both the sampler and the pdf
+/// give them nothing).
+#[test]
+fn rough_dielectric_sampling_matches_pdf() {
+    let cases = ROUGH_DIELECTRIC_CASES;
+    let mut ran = 0;
+    for dist in DISTRIBUTIONS {
+        for alpha in [0.05, 0.3, 1.0] {
+            for eta in [1.5, 1.0 / 1.5] {
+                for theta in [0.0, 60.0, 85.0] {
+                    let bsdf =
+                        crate::bsdf::RoughDielectric::new(dist, alpha, eta, Vec3::ONE, Vec3::ONE);
+                    let wo = direction(theta, 33.0);
+                    let start = std::time::Instant::now();
+                    let outcome = chi2_glass(&bsdf, wo, |u| u, |wi| bsdf.pdf(wo, wi) as f64);
+                    let accepted = 1.0 - outcome.declined_samples as f64 / SAMPLES as f64;
+                    eprintln!(
+                        "χ² rough dielectric {dist:?} α={alpha} η={eta:.4} θo={theta}: {outcome} \
+                         ({:.2?})",
+                        start.elapsed()
+                    );
+                    assert!(outcome.passes(ALPHA_FW, cases), "{outcome}");
+                    let sigma = (accepted * (1.0 - accepted) / SAMPLES as f64).sqrt();
+                    assert!(
+                        (outcome.pdf_integral - accepted).abs() < 6.0 * sigma + 1e-3,
+                        "∫pdf = {} but {accepted} accepted",
+                        outcome.pdf_integral
+                    );
+                    ran += 1;
+                }
+            }
+        }
+    }
+    assert_eq!(ran, cases);
+}
+
+/// Cases of the rough dielectric's χ² family.
+const ROUGH_DIELECTRIC_CASES: usize = 36;
+
+/// Negative controls at the family's level: the transmission pdf without the jacobian
+/// η²|wi·m|/(wo·m + η wi·m)² of eq. 17 (pdf_m·(1 − F) alone), and a sampler that reflects with
+/// probability ½ (whatever F) against the pdf that assumes F. Both are rejected, from outside
+/// and inside.
+#[test]
+fn rough_dielectric_negative_controls_are_rejected() {
+    for (dist, eta) in [
+        (MicrofacetDistribution::Ggx, 1.5),
+        (MicrofacetDistribution::Beckmann, 1.0 / 1.5),
+    ] {
+        let bsdf = crate::bsdf::RoughDielectric::new(dist, 0.3, eta, Vec3::ONE, Vec3::ONE);
+        let wo = direction(40.0, 33.0);
+        let no_jacobian = |wi: Vec3| {
+            if wi.z >= 0.0 {
+                return bsdf.pdf(wo, wi) as f64;
+            }
+            let h = wo + eta * wi;
+            let m = h.normalize();
+            let m = if m.z < 0.0 { -m } else { m };
+            let full = bsdf.pdf(wo, wi) as f64;
+            let jacobian = (eta * eta * -wi.dot(m) / h.length_squared()) as f64;
+            if full > 0.0 && jacobian > 0.0 {
+                full / jacobian
+            } else {
+                0.0
+            }
+        };
+        let outcome = chi2_glass(&bsdf, wo, |u| u, no_jacobian);
+        eprintln!("χ² negative control (no jacobian) {dist:?} η={eta}: {outcome}");
+        assert!(
+            !outcome.passes(ALPHA_FW, ROUGH_DIELECTRIC_CASES),
+            "{outcome}"
+        );
+        // Reflect with probability ½: u_lobe 0 always reflects (F > 0), 1⁻ always refracts.
+        let half = |u: f32| if u < 0.5 { 0.0 } else { 0.999_999_9 };
+        let outcome = chi2_glass(&bsdf, wo, half, |wi| bsdf.pdf(wo, wi) as f64);
+        eprintln!("χ² negative control (P(reflect) = ½) {dist:?} η={eta}: {outcome}");
+        assert!(
+            !outcome.passes(ALPHA_FW, ROUGH_DIELECTRIC_CASES),
+            "{outcome}"
         );
     }
 }

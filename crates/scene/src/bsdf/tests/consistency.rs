@@ -202,3 +202,61 @@ proptest! {
         }
     }
 }
+
+static ROUGH_DIELECTRIC: Tally = Tally::new();
+
+#[test]
+fn rough_dielectric_sample_agrees_with_eval_and_pdf() {
+    ROUGH_DIELECTRIC.run("rough dielectric", rough_dielectric_sample_property);
+}
+
+/// Relative tolerance for a transmitted pair, or `None` beyond f32 resolution: the generalised
+/// half vector m ∝ wo + η wi of the f32 wi carries ~2 ulp(1)·(1 + η)/|wo + η wi| of error,
+/// against D's ~10/α relative change per unit of m.
+fn transmission_tolerance(alpha: f32, eta: f32, wo: Vec3, wi: Vec3) -> Option<f32> {
+    let conditioning = 10.0 / alpha * (2.0 * f32::EPSILON) * (1.0 + eta) / (wo + eta * wi).length();
+    (conditioning < 0.01).then_some(2e-4 + conditioning)
+}
+
+proptest! {
+    #![proptest_config(sidak_cases(20_000))]
+
+    /// A rough dielectric's sample (reflected or transmitted) has pdf = pdf(wo, wi) and weight
+    /// f·|cosθi|/pdf. Run (and its skips counted) by
+    /// [`rough_dielectric_sample_agrees_with_eval_and_pdf`].
+    fn rough_dielectric_sample_property(
+        i in 0usize..16, wo in upper_direction(), u in proptest::array::uniform3(0.0f32..1.0)
+    ) {
+        ROUGH_DIELECTRIC.case();
+        let bsdf = super::rough_dielectrics()[i];
+        let Some(s) = bsdf.sample(wo, Vec2::new(u[0], u[1]), u[2]) else {
+            return ROUGH_DIELECTRIC.no_sample();
+        };
+        let tol = if s.wi.z > 0.0 {
+            tolerance(bsdf.alpha, wo, s.wi)
+        } else {
+            transmission_tolerance(bsdf.alpha, bsdf.eta, wo, s.wi)
+        };
+        let Some(tol) = tol else {
+            return ROUGH_DIELECTRIC.unresolved();
+        };
+        let pdf = bsdf.pdf(wo, s.wi);
+        prop_assert!((s.pdf - pdf).abs() <= tol * pdf, "pdf {} vs {pdf}", s.pdf);
+        let expected = bsdf.eval(wo, s.wi) * s.wi.z.abs() / pdf;
+        let err = (s.weight - expected).abs().max_element();
+        let weight = s.weight;
+        prop_assert!(err <= tol * expected.max_element() + 1e-6, "{weight} vs {expected}");
+        prop_assert!(!s.is_delta);
+    }
+
+    /// Wherever a rough dielectric's f > 0 its pdf is > 0, on both sides.
+    #[test]
+    fn rough_dielectric_pdf_covers_eval_support(
+        i in 0usize..16, wo in upper_direction(), wi in upper_direction(), below in any::<bool>()
+    ) {
+        let bsdf = super::rough_dielectrics()[i];
+        let wi = if below { -wi } else { wi };
+        let (f, pdf) = (bsdf.eval(wo, wi), bsdf.pdf(wo, wi));
+        prop_assert!(!(f.max_element() > 0.0) || pdf > 0.0, "f = {f}, pdf = {pdf}");
+    }
+}

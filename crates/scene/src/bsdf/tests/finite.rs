@@ -360,3 +360,73 @@ proptest! {
         }
     }
 }
+
+/// A rough dielectric's sample: unit wi on either side (never on the horizon), finite
+/// non-negative weight, finite pdf > 0, not a delta.
+fn check_rough_glass_sample(s: Option<BsdfSample>, what: &str) {
+    if let Some(s) = s {
+        assert!(
+            s.wi.is_finite() && (s.wi.length() - 1.0).abs() < 1e-4 && s.wi.z != 0.0,
+            "{what}: {s:?}"
+        );
+        assert!(
+            s.weight.is_finite() && s.weight.min_element() >= 0.0,
+            "{what}: {s:?}"
+        );
+        assert!(
+            s.pdf.is_finite() && s.pdf > 0.0 && !s.is_delta,
+            "{what}: {s:?}"
+        );
+    }
+}
+
+fn check_rough_glass(bsdf: &crate::bsdf::RoughDielectric, wo: Vec3, wi: Vec3, u: Vec2, lobe: f32) {
+    let what = format!("{bsdf:?} wo={wo} wi={wi} u={u} lobe={lobe}");
+    for wi in [wi, -wi] {
+        check_value(bsdf.eval(wo, wi), &what);
+        check_pdf(bsdf.pdf(wo, wi), &what);
+    }
+    check_rough_glass_sample(bsdf.sample(wo, u, lobe), &what);
+    let albedo = bsdf.albedo(wo);
+    assert!(albedo.is_finite() && albedo.min_element() >= 0.0 && albedo.max_element() <= 1.0);
+}
+
+/// Rough dielectrics (α from 1e-4 to 1, both distributions, nearly matched to diamond and
+/// beyond, from both sides) at the edge directions (each also mirrored below the surface),
+/// uniforms and lobe choices, and the straight-through and mirror pairs where D peaks.
+#[test]
+fn rough_dielectric_edge_cases_are_finite() {
+    let mut glasses = super::rough_dielectrics();
+    for eta in [1.000277f32, 1.0001, 2.419, 10.0] {
+        for dist in DISTRIBUTIONS {
+            let g = crate::bsdf::RoughDielectric::new(dist, 1e-4, eta, Vec3::ONE, Vec3::ONE);
+            glasses.extend([g, g.seen_from_inside()]);
+        }
+    }
+    for bsdf in &glasses {
+        for wo in edge_directions() {
+            for wi in edge_directions().into_iter().chain([wo, mirror(wo), -wo]) {
+                check_rough_glass(bsdf, wo, wi, Vec2::splat(0.5), 0.5);
+            }
+            for u in edge_us() {
+                for lobe in [0.0, 0.5, ONE_MINUS_EPS] {
+                    check_rough_glass(bsdf, wo, Vec3::Z, u, lobe);
+                }
+            }
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(sidak_cases(20_000))]
+
+    #[test]
+    fn rough_dielectric_is_finite(
+        i in 0usize..16, wo in any_upper_direction(), wi in any_upper_direction(),
+        u in proptest::array::uniform3(0.0f32..1.0)
+    ) {
+        let bsdf = super::rough_dielectrics()[i];
+        check_rough_glass(&bsdf, wo, wi, Vec2::new(u[0], u[1]), u[2]);
+        check_rough_glass(&bsdf, wo, mirror(wo), Vec2::new(u[0], u[1]), u[2]);
+    }
+}

@@ -2,7 +2,7 @@
 //! ../shared/design.md §3, "Testing method", beside the repository), by quadrature,
 //! cross-checked against the mean sample weight.
 
-use super::half_vector_domain::HalfVectorDomain;
+use super::half_vector_domain::{GlassDomain, HalfVectorDomain};
 use super::{DISTRIBUTIONS, direction, direction_z, integrate_sphere, rough};
 use crate::bsdf::{
     BsdfSample, Dielectric, Diffuse, Fresnel, RoughConductor, ThinDielectric, fresnel_dielectric,
@@ -260,5 +260,106 @@ fn a_plastic_base_above_one_fails_the_furnace() {
         });
         eprintln!("furnace negative control {dist:?}: {quad}");
         assert!(quad > 1.0 + 1e-3, "{dist:?}: {quad}");
+    }
+}
+
+/// ∫ f(wo, wi) |cosθi| dωi over the whole sphere (reflection and transmission), by quadrature
+/// in [`GlassDomain`] cells, with the radiance scaling 1/η² of the transmitted part taken out
+/// (it moves no energy: it is undone on the way out), and the same through the sampler's mean
+/// weight (over a stratified n × n grid of u, the lobe uniform from its own stream).
+fn glass_energy(bsdf: &crate::bsdf::RoughDielectric, wo: Vec3, n: usize) -> (f64, f64) {
+    let scaling = |wi: Vec3| if wi.z < 0.0 { bsdf.eta * bsdf.eta } else { 1.0 };
+    let domain = GlassDomain::new(wo, bsdf.alpha.max(0.01), bsdf.eta);
+    let quad = integrate_sphere(&domain, |wi| {
+        (bsdf.eval(wo, wi).x * wi.z.abs() * scaling(wi)) as f64
+    });
+    let mut lobe = super::LobeUniforms::new(7);
+    let mut sum = 0.0;
+    for j in 0..n {
+        for i in 0..n {
+            let u = Vec2::new((i as f32 + 0.5) / n as f32, (j as f32 + 0.5) / n as f32);
+            if let Some(s) = bsdf.sample(wo, u, lobe.next()) {
+                sum += (s.weight.x * scaling(s.wi)) as f64;
+            }
+        }
+    }
+    (quad, sum / (n * n) as f64)
+}
+
+/// A lossless rough dielectric (unit reflectance and transmittance) passes on at most all the
+/// energy, from both sides and at every angle (less by the masking losses: like Mitsuba's, the
+/// model has no multiple scattering between facets), by quadrature and by the mean sample
+/// weight alike.
+#[test]
+fn rough_dielectric_conserves_energy() {
+    for dist in DISTRIBUTIONS {
+        for alpha in [0.01, 0.1, 0.3, 1.0] {
+            let glass = crate::bsdf::RoughDielectric::new(dist, alpha, 1.5, Vec3::ONE, Vec3::ONE);
+            for bsdf in [glass, glass.seen_from_inside()] {
+                for theta in [0.0, 45.0, 75.0, 89.0] {
+                    let wo = direction(theta, 15.0);
+                    let (quad, mc) = glass_energy(&bsdf, wo, 300);
+                    eprintln!(
+                        "furnace rough dielectric {dist:?} α={alpha} η={:.4} θo={theta}: \
+                         ∫f|cos| = {quad:.6}, E[w] = {mc:.6}",
+                        bsdf.eta
+                    );
+                    assert!(quad <= 1.0 + 1e-3, "{dist:?} α={alpha} θo={theta}: {quad}");
+                    assert!(
+                        (quad - mc).abs() < 1e-2,
+                        "{dist:?} α={alpha} η={} θo={theta}: {quad} vs {mc}",
+                        bsdf.eta
+                    );
+                }
+            }
+        }
+    }
+}
+
+/// The smooth limit: at α = 1e-4 a lossless rough dielectric passes on all the energy, as the
+/// smooth dielectric does (F + (1 − F) = 1), and its reflected share is the smooth
+/// interface's F(cosθo); a transmittance of 1.05 (which loaders refuse) exceeds 1 in the same
+/// check (negative control).
+#[test]
+fn smooth_limit_approaches_the_smooth_dielectric() {
+    for dist in DISTRIBUTIONS {
+        for eta in [1.5f32, 1.0 / 1.5] {
+            for theta in [0.0, 30.0, 60.0] {
+                let wo = direction(theta, 0.0);
+                let bsdf = crate::bsdf::RoughDielectric::new(dist, 1e-4, eta, Vec3::ONE, Vec3::ONE);
+                let smooth = Dielectric {
+                    eta,
+                    specular_reflectance: Vec3::ONE,
+                    specular_transmittance: Vec3::ONE,
+                };
+                let (_, mc) = glass_energy(&bsdf, wo, 200);
+                let want = smooth.albedo(wo).x as f64;
+                assert!(
+                    (mc - want).abs() < 2e-3,
+                    "{dist:?} η={eta} θo={theta}: {mc} vs {want}"
+                );
+                // The reflected share: F of the smooth interface.
+                let reflected = Vec3::new(1.0, 0.0, 0.0);
+                let only_r = crate::bsdf::RoughDielectric {
+                    specular_transmittance: Vec3::ZERO,
+                    specular_reflectance: reflected,
+                    ..bsdf
+                };
+                let (_, r) = glass_energy(&only_r, wo, 200);
+                let (f, _) = fresnel_dielectric(wo.z, eta);
+                assert!(
+                    (r - f as f64).abs() < 2e-3,
+                    "{dist:?} η={eta} θo={theta}: R {r} vs F {f}"
+                );
+                let hot = crate::bsdf::RoughDielectric {
+                    specular_transmittance: Vec3::splat(1.05),
+                    ..bsdf
+                };
+                let (_, e) = glass_energy(&hot, wo, 200);
+                if f < 0.99 {
+                    assert!(e > 1.0 + 1e-3, "{dist:?} η={eta} θo={theta}: {e}");
+                }
+            }
+        }
     }
 }

@@ -64,3 +64,103 @@ impl Domain for HalfVectorDomain {
         self.lobe.jacobian(s) * 4.0 * self.wo.dot(m).max(0.0)
     }
 }
+
+/// The whole sphere of wi for a rough dielectric seen from `wo` (wo.z > 0) with relative index
+/// η: cells in microfacet-normal space for both lobes, side by side in the parameter square.
+///
+/// s.x < ½ is a [`HalfVectorDomain`] over the reflections wi.z > 0 (its s.x stretched by 2);
+/// s.x ≥ ½ the refractions wi.z < 0 through m, wi = (wo·m/η − cosθt)·m − wo/η, which maps the
+/// normals m with wo·m > 0 that do not totally reflect one-to-one onto its image, with
+/// dωi/dωm = (wo·m + η wi·m)²/(η² |wi·m|) (the inverse of Walter et al. 2007, eq. 17); the
+/// inverse is m ∝ ±(wo + η wi), oriented to m.z > 0. Parameters whose direction lands on the
+/// other lobe's side, or that totally reflect, get jacobian 0, so the two halves partition the
+/// sphere (up to the horizon, measure 0).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct GlassDomain {
+    reflection: HalfVectorDomain,
+    eta: f64,
+}
+
+impl GlassDomain {
+    /// Cells for `wo` through an interface of relative index `eta` with roughness `alpha`.
+    pub(crate) fn new(wo: Vec3, alpha: f32, eta: f32) -> Self {
+        Self {
+            reflection: HalfVectorDomain::new(wo, alpha),
+            eta: eta as f64,
+        }
+    }
+
+    /// The refraction of wo through m: `(wi, dωi/dωm)`, or `None` for wo·m ≤ 0 and total
+    /// internal reflection.
+    fn refract(&self, m: DVec3) -> Option<(DVec3, f64)> {
+        let (wo, eta) = (self.reflection.wo, self.eta);
+        let c = wo.dot(m);
+        let sin2_t = (1.0 - c * c).max(0.0) / (eta * eta);
+        if !(c > 0.0 && sin2_t < 1.0) {
+            return None;
+        }
+        let cos_t = (1.0 - sin2_t).sqrt();
+        let wi = (c / eta - cos_t) * m - wo / eta;
+        let d = c - eta * cos_t;
+        Some((wi, d * d / (eta * eta * cos_t)))
+    }
+}
+
+impl Domain for GlassDomain {
+    type Point = Vec3;
+
+    fn param_of(&self, wi: Vec3) -> Option<DVec2> {
+        if wi.z > 0.0 {
+            let s = self.reflection.param_of(wi)?;
+            return Some(DVec2::new(0.5 * s.x, s.y));
+        }
+        let w = wi.as_dvec3();
+        let len = w.length();
+        if !(wi.z < 0.0) || (len - 1.0).abs() > 1e-3 {
+            return None;
+        }
+        let h = self.reflection.wo + self.eta * (w / len);
+        let h_len = h.length();
+        if !(h_len > 0.0) {
+            return None;
+        }
+        let m = h / h_len;
+        let m = if m.z < 0.0 { -m } else { m };
+        let s = self.reflection.lobe.param_of_direction(m);
+        Some(DVec2::new(0.5 + 0.5 * s.x, s.y))
+    }
+
+    fn point_at(&self, s: DVec2) -> Vec3 {
+        if s.x < 0.5 {
+            return self.reflection.point_at(DVec2::new(2.0 * s.x, s.y));
+        }
+        let m = self
+            .reflection
+            .lobe
+            .direction_at(DVec2::new(2.0 * s.x - 1.0, s.y));
+        match self.refract(m) {
+            Some((wi, _)) => wi.as_vec3(),
+            None => -Vec3::Z,
+        }
+    }
+
+    fn jacobian(&self, s: DVec2) -> f64 {
+        if s.x < 0.5 {
+            let r = DVec2::new(2.0 * s.x, s.y);
+            let above = self.reflection.point_at(r).z > 0.0;
+            return if above {
+                2.0 * self.reflection.jacobian(r)
+            } else {
+                0.0
+            };
+        }
+        let r = DVec2::new(2.0 * s.x - 1.0, s.y);
+        let m = self.reflection.lobe.direction_at(r);
+        match self.refract(m) {
+            Some((wi, d_wi_d_m)) if (wi.z as f32) < 0.0 => {
+                2.0 * self.reflection.lobe.jacobian(r) * d_wi_d_m
+            }
+            _ => 0.0,
+        }
+    }
+}

@@ -133,3 +133,42 @@ pub(crate) fn smooth_plastics() -> [crate::bsdf::Plastic; 3] {
         crate::bsdf::Plastic::new(plastic_params(Vec3::ZERO, 1.49, false)),
     ]
 }
+
+/// Rough dielectrics for the property tests: both distributions at α = 1e-4, 0.05, 0.3 and 1,
+/// each seen from outside (η = 1.5) and from inside (η = 1/1.5).
+pub(crate) fn rough_dielectrics() -> Vec<crate::bsdf::RoughDielectric> {
+    let mut out = Vec::new();
+    for dist in DISTRIBUTIONS {
+        for alpha in [1e-4, 0.05, 0.3, 1.0] {
+            let glass = crate::bsdf::RoughDielectric::new(
+                dist,
+                alpha,
+                1.5,
+                Vec3::new(0.9, 0.8, 0.7),
+                Vec3::new(0.6, 0.8, 1.0),
+            );
+            out.push(glass);
+            out.push(glass.seen_from_inside());
+        }
+    }
+    out
+}
+
+/// A stream of uniforms in [0, 1) for the rough dielectric's choice of lobe (its third
+/// uniform, beside the u a test feeds it): SplitMix64 (Steele et al. 2014) from `seed`.
+pub(crate) struct LobeUniforms(u64);
+
+impl LobeUniforms {
+    pub(crate) fn new(seed: u64) -> Self {
+        Self(seed)
+    }
+
+    pub(crate) fn next(&mut self) -> f32 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^= z >> 31;
+        (z >> 40) as f32 / (1u64 << 24) as f32
+    }
+}

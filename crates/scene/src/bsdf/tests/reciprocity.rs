@@ -118,3 +118,69 @@ fn a_one_sided_fresnel_product_is_not_reciprocal() {
     let (wo, wi) = (super::direction(80.0, 0.0), super::direction(10.0, 90.0));
     assert!(assert_reciprocal(one_sided(wo), one_sided(wi)).is_err());
 }
+
+proptest! {
+    #![proptest_config(sidak_cases(20_000))]
+
+    /// A rough dielectric's reflection is reciprocal, f_r(wo, wi) = f_r(wi, wo), on each side;
+    /// its transmission in Veach's generalised sense (1997, §5.2, with the radiance scaling):
+    /// f_t(wo, wi)/η_o² = f_t(wi, wo)/η_i², the reverse pair being evaluated by the other
+    /// side's BSDF (η → 1/η, the frame flipped to wi's side), i.e.
+    /// f_t(wo, wi; η)·η² = f_t(−wi, −wo; 1/η) with η = η_i/η_o.
+    #[test]
+    fn rough_dielectric_is_reciprocal(
+        i in 0usize..16, wo in upper_direction(), wi in upper_direction()
+    ) {
+        let bsdf = super::rough_dielectrics()[i];
+        assert_reciprocal(bsdf.eval(wo, wi), bsdf.eval(wi, wo))?;
+        // wi below the surface; seen from its side, −wi is up and −wo down.
+        let below = -wi;
+        let other = bsdf.seen_from_inside();
+        let forward = bsdf.eval(wo, below) * (bsdf.eta * bsdf.eta);
+        let backward = other.eval(wi, -wo);
+        // The two sides form the generalised half vector from different f32 sums (wo + η wi
+        // and wi + wo/η): its rounding δm ~ 2 ulp(1)(1 + η)/|wo + η wi| moves D by ~10/α
+        // relative per unit near the peak (in the tails, see below), and the cosines wo·m, wi·m (in f_t, and in 1 − F, which near
+        // grazing is ∝ cos) by (δm + ε)/cos relative (in two factors, on two sides). Where one
+        // side's cosine is small the other side is near its critical angle, where its
+        // cosθt = √(1 − sin²θ/η²) cancels to a relative error ~ε/cos²θt. Pairs beyond 1% of
+        // these bounds are beyond f32 resolution.
+        let h = wo + bsdf.eta * below;
+        let m = h.normalize();
+        let (cos_o, cos_t) = (wo.dot(m).abs(), below.dot(m).abs());
+        let dm = 2.0 * f32::EPSILON * (1.0 + bsdf.eta) / h.length();
+        // Beckmann's exp(−tan²θm/α²) takes δm times d(tan²θm/α²)/dθm = 2 sinθm/(α² cos³θm).
+        let (sin_m, cos_m) = (m.truncate().length(), m.z.abs());
+        let conditioning = 10.0 / bsdf.alpha * dm
+            + 4.0 * sin_m * dm / (bsdf.alpha * bsdf.alpha * cos_m * cos_m * cos_m)
+            + 4.0 * (dm + f32::EPSILON) / cos_o.min(cos_t)
+            + 4.0 * f32::EPSILON / (cos_o.min(cos_t) * cos_o.min(cos_t));
+        if conditioning < 0.01 {
+            assert_transmission_reciprocal(forward, backward, 1e-5 + conditioning)?;
+        }
+    }
+}
+
+fn assert_transmission_reciprocal(a: Vec3, b: Vec3, tol: f32) -> Result<(), TestCaseError> {
+    for (x, y) in a.to_array().into_iter().zip(b.to_array()) {
+        prop_assert!(
+            (x - y).abs() <= tol * x.abs().max(y.abs()),
+            "f_t(wo, wi)·η² = {a} but f_t(−wi, −wo) from the other side = {b}"
+        );
+    }
+    Ok(())
+}
+
+/// Negative control: the transmission without the radiance scaling's η² (comparing
+/// f_t(wo, wi) with f_t(−wi, −wo) of the other side directly) is not reciprocal, and the same
+/// check rejects it.
+#[test]
+fn rough_dielectric_transmission_needs_the_radiance_scaling() {
+    let bsdf = super::rough_dielectrics()[4];
+    let (wo, wi) = (super::direction(30.0, 0.0), -super::direction(20.0, 0.0));
+    let other = bsdf.seen_from_inside();
+    let (a, b) = (bsdf.eval(wo, wi), other.eval(-wi, -wo));
+    assert!(a.max_element() > 0.0 && b.max_element() > 0.0, "{a} {b}");
+    assert!(assert_transmission_reciprocal(a, b, 1e-4).is_err());
+    assert!(assert_transmission_reciprocal(a * (bsdf.eta * bsdf.eta), b, 1e-4).is_ok());
+}
