@@ -28,8 +28,8 @@ use glam::{Vec2, Vec3};
 /// (int_ior/ext_ior seen from outside, its reciprocal from inside, [`Self::seen_from_inside`]),
 /// and `MaterialTable` files both rows. Below the surface wo gives 0 and no sample.
 ///
-/// Invariants: `alpha` ∈ [1e-4, 1] (the methods clamp it, as [`RoughConductor`](
-/// super::RoughConductor) does; NaN as 1e-4); `eta` > 0, finite and ≠ 1 (loaders validate:
+/// Invariants: `alpha` ∈ [1e-4, 1] (the methods clamp it, as
+/// [`RoughConductor`](super::RoughConductor) does; NaN as 1e-4); `eta` > 0, finite and ≠ 1 (loaders validate:
 /// at η = 1 the transmission lobe is a delta); the reflectance and transmittance are
 /// dimensionless RGB factors in [0, 1].
 #[derive(Clone, Copy, Debug, PartialEq)]
