@@ -39,6 +39,10 @@ pub struct Strategy {
     /// ([`crate::guiding`]) and the loop integrator samples directions from its mixture with
     /// `direction` ([`crate::shading::guided`]).
     pub guiding: Guiding,
+    /// Whether camera rays see no emission where they first hit or miss (Mitsuba's
+    /// `hide_emitters`): emitters and the background seen directly are black; light they cast
+    /// on the scene, and emission seen after a bounce, are unchanged.
+    pub hide_emitters: bool,
     /// A deliberate fault, for negative-control tests only; `Fault::None` otherwise. Only with
     /// the feature `fault-injection` (the test package's): shipped builds have no faults.
     #[cfg(feature = "fault-injection")]
@@ -61,6 +65,7 @@ impl Default for Strategy {
             pixel_filter: PixelFilter::Box,
             reconstruction: Reconstruction::Splat,
             guiding: Guiding::Off,
+            hide_emitters: false,
             #[cfg(feature = "fault-injection")]
             fault: Fault::None,
         }
@@ -103,6 +108,7 @@ impl Strategy {
                 Some(scene_file::Reconstruction::Importance) => Reconstruction::Importance,
             },
             guiding: defaults.guiding.unwrap_or(d.guiding),
+            hide_emitters: defaults.hide_emitters.unwrap_or(d.hide_emitters),
             #[cfg(feature = "fault-injection")]
             fault: Fault::None,
         }
@@ -126,6 +132,13 @@ impl Strategy {
             Placement::Tent(_) => PixelFilter::Box,
             Placement::Uniform => self.pixel_filter,
         }
+    }
+
+    /// Whether a path at `depth` (segments traced, 1 for the camera ray) adds the emission it
+    /// hits or the background it misses into: not the camera ray's under `hide_emitters`.
+    #[inline(always)]
+    pub fn sees_emission(&self, depth: u32) -> bool {
+        !(self.hide_emitters && depth == 1)
     }
 
     /// The roulette policy of `rr`.

@@ -1,5 +1,5 @@
 //! radiant-scene: an ECS-style scene of shapes with component columns, per-kind material
-//! tables, BSDFs, area lights, a pinhole camera, and the TOML + OBJ/MTL loader.
+//! tables, BSDFs, area and delta lights, a pinhole camera, and the TOML + OBJ/MTL loader.
 //!
 //! - [`Scene`]: camera, [`TriangleMesh`], [`Shapes`], [`MaterialTable`], [`LightTable`],
 //!   background and the [`Bvh`](radiant_geometry::Bvh);
@@ -9,6 +9,7 @@
 
 pub mod bsdf;
 pub mod camera;
+pub mod delta_light;
 pub mod error;
 pub mod light;
 pub mod load;
@@ -22,6 +23,7 @@ pub mod spheres;
 pub mod texture;
 
 pub use camera::{Camera, FovAxis};
+pub use delta_light::{DeltaLight, spot_falloff};
 pub use error::{Location, SceneError};
 pub use light::{LightPoint, LightTable, emitted_towards, point_on_triangle};
 pub use load::{load_scene, load_scene_from};

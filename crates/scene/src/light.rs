@@ -1,6 +1,7 @@
-//! The light table: one entry per emissive shape, with power for selection and area for
-//! choosing triangles inside it.
+//! The light table: one entry per emissive shape or delta light, with power for selection and
+//! area for choosing triangles inside a shape.
 
+use crate::delta_light::DeltaLight;
 use crate::mesh::{TriangleMesh, triangle_normal};
 use crate::render_defaults::LightSelection;
 use core::f32::consts::PI;
@@ -9,9 +10,13 @@ use radiant_geometry::Sphere;
 use radiant_sampling::discrete::DiscreteDistribution;
 use radiant_sampling::warp::sample_triangle_point;
 
-/// Diffuse area lights, one row per emissive shape: a triangle shape, or an analytic sphere.
+/// The lights, one row each: diffuse area lights (an emissive triangle shape, or an analytic
+/// sphere) and delta lights ([`DeltaLight`]: point, spot, directional).
 ///
-/// Invariants: every column has one entry per light; `radiance` Le is RGB radiance
+/// Invariants: every column has one entry per light; `delta[l]` is `Some` for a delta light,
+/// whose row has no shape (`shape` = [`NO_SHAPE`]), zero `radiance`, `area` 0, no `sphere`
+/// and power Φ by [`DeltaLight::power`] (a directional light's from the scene's bounding
+/// sphere, set by [`LightTable::finish`]). For an area light `radiance` Le is RGB radiance
 /// (W·sr⁻¹·m⁻²), finite, non-negative and not all zero; `area` (world units²) is positive;
 /// `power` Φ = π·A·mean(Le), doubled when two-sided (W; A = 4πr² for a sphere);
 /// `triangles[l]` is a distribution over the shape's triangles (offsets from its first
@@ -35,9 +40,20 @@ pub struct LightTable {
     pub sphere: Vec<Option<Sphere>>,
     /// The sphere light's row in the scene's [`crate::SphereShapes`] (0 for triangle lights).
     pub sphere_row: Vec<u32>,
+    /// The delta light of the row, `None` for an area light.
+    pub delta: Vec<Option<DeltaLight>>,
+    /// Centre of the scene's bounding sphere (world), set by [`LightTable::finish`].
+    pub scene_center: Vec3,
+    /// Radius of the scene's bounding sphere (world units), set by [`LightTable::finish`].
+    pub scene_radius: f32,
+    /// Whether any row is a delta light.
+    has_delta: bool,
     triangles: Vec<DiscreteDistribution>,
     by_power: Option<DiscreteDistribution>,
 }
+
+/// The `shape` of a light that has none (a delta light).
+pub const NO_SHAPE: u32 = u32::MAX;
 
 /// A point sampled on a light.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -60,6 +76,8 @@ pub enum LightError {
     ZeroArea,
     /// The area or power is not finite.
     NonFinite,
+    /// A delta light's intensity or irradiance is not finite and ≥ 0, or all zero.
+    BadEmission,
 }
 
 impl LightError {
@@ -68,6 +86,9 @@ impl LightError {
         match self {
             Self::ZeroArea => "has zero area",
             Self::NonFinite => "has an area or power that is not finite",
+            Self::BadEmission => {
+                "has an intensity or irradiance that is not finite and ≥ 0, or is all zero"
+            }
         }
     }
 }
@@ -103,6 +124,7 @@ impl LightTable {
         self.power.push(power);
         self.sphere.push(None);
         self.sphere_row.push(0);
+        self.delta.push(None);
         self.triangles.push(triangles);
         self.by_power = None;
         Ok((self.shape.len() - 1) as u32)
@@ -136,16 +158,58 @@ impl LightTable {
         self.power.push(power);
         self.sphere.push(Some(sphere));
         self.sphere_row.push(row);
+        self.delta.push(None);
         self.triangles.push(one);
         self.by_power = None;
         Ok((self.shape.len() - 1) as u32)
     }
 
-    /// Build the selection-by-power table once every light is in; until then power selection
-    /// finds nothing.
-    pub fn finish(&mut self) {
+    /// Add the delta light `light` (its emission checked: finite, ≥ 0 and not all zero). Its
+    /// power is set by [`Self::finish`], which knows the scene's bounds.
+    pub fn push_delta(&mut self, light: DeltaLight) -> Result<u32, LightError> {
+        let emission = match light {
+            DeltaLight::Point { intensity, .. } | DeltaLight::Spot { intensity, .. } => intensity,
+            DeltaLight::Directional { irradiance, .. } => irradiance,
+        };
+        if !(emission.is_finite() && emission.min_element() >= 0.0 && emission.max_element() > 0.0)
+        {
+            return Err(LightError::BadEmission);
+        }
+        let one = DiscreteDistribution::new(&[1.0]).map_err(|_| LightError::ZeroArea)?;
+        self.shape.push(NO_SHAPE);
+        self.first_triangle.push(0);
+        self.radiance.push(Vec3::ZERO);
+        self.two_sided.push(false);
+        self.area.push(0.0);
+        self.power.push(light.power(self.scene_radius));
+        self.sphere.push(None);
+        self.sphere_row.push(0);
+        self.delta.push(Some(light));
+        self.triangles.push(one);
+        self.has_delta = true;
+        self.by_power = None;
+        Ok((self.shape.len() - 1) as u32)
+    }
+
+    /// Build the selection-by-power table once every light is in, for a scene whose bounding
+    /// sphere has centre `center` and radius `radius` (the delta lights' powers are set from
+    /// it); until then power selection finds nothing.
+    pub fn finish(&mut self, center: Vec3, radius: f32) {
+        self.scene_center = center;
+        self.scene_radius = radius;
+        for (power, delta) in self.power.iter_mut().zip(&self.delta) {
+            if let Some(light) = delta {
+                *power = light.power(radius);
+            }
+        }
         let weights: Vec<f64> = self.power.iter().map(|&p| p as f64).collect();
         self.by_power = DiscreteDistribution::new(&weights).ok();
+    }
+
+    /// Whether any light is a delta light (point, spot or directional).
+    #[inline]
+    pub fn has_delta(&self) -> bool {
+        self.has_delta
     }
 
     /// Number of lights.
@@ -327,7 +391,7 @@ mod tests {
                 Ok(shape as u32)
             );
         }
-        lights.finish();
+        lights.finish(Vec3::ZERO, 1.0);
         let pi = core::f64::consts::PI;
         // Areas 1 + 2 + 3 = 6, 2 and 0.5; mean(Le) 2, 0.5 and 2.
         let power = vec![pi * 6.0 * 2.0, 2.0 * pi * 2.0 * 0.5, pi * 0.5 * 2.0];

@@ -163,6 +163,10 @@ pub struct RenderDefaults {
     pub reconstruction: Option<Reconstruction>,
     /// Path guiding (`"off"` or `"sd-tree"`).
     pub guiding: Option<Guiding>,
+    /// Camera rays see no emission where they first hit or miss: emitters and the background
+    /// seen directly are black, their light on the scene is unchanged (Mitsuba's
+    /// `hide_emitters`; default false).
+    pub hide_emitters: Option<bool>,
 }
 
 impl RenderDefaults {

@@ -29,7 +29,7 @@ pub struct Scene {
     pub shapes: Shapes,
     /// Materials by kind.
     pub materials: MaterialTable,
-    /// Emissive shapes.
+    /// The lights: emissive shapes and delta lights.
     pub lights: LightTable,
     /// Constant radiance for rays that leave the scene (W·sr⁻¹·m⁻², RGB), if any.
     pub background: Option<Vec3>,
@@ -167,6 +167,26 @@ impl SceneBuilder {
         }
     }
 
+    /// The sphere around the axis-aligned bounds of every triangle and sphere so far: centre
+    /// and radius (half the diagonal), the scene's bounding sphere of pbrt-v4's
+    /// `Bounds3::BoundingSphere`.
+    fn bounding_sphere(&self) -> (Vec3, f32) {
+        let (mut lo, mut hi) = (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY));
+        for t in &self.mesh.indices {
+            for &v in t {
+                let p = self.mesh.positions[v as usize];
+                (lo, hi) = (lo.min(p), hi.max(p));
+            }
+        }
+        for s in &self.spheres.geometry {
+            (lo, hi) = (lo.min(s.center - s.radius), hi.max(s.center + s.radius));
+        }
+        if !(lo.cmple(hi).all()) {
+            return (Vec3::ZERO, 0.0);
+        }
+        (0.5 * (lo + hi), 0.5 * (hi - lo).length())
+    }
+
     /// Validate and build the BVH with `preset`.
     pub fn build(
         mut self,
@@ -179,7 +199,8 @@ impl SceneBuilder {
         if self.mesh.indices.is_empty() && self.spheres.is_empty() {
             return Err(BuildSceneError::Empty);
         }
-        self.lights.finish();
+        let (center, radius) = self.bounding_sphere();
+        self.lights.finish(center, radius);
         if !self.mesh.uvs.is_empty() {
             self.mesh
                 .uvs

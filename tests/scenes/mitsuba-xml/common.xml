@@ -1,12 +1,14 @@
 <!-- Shared by every plugin scene here: a perspective camera, a floor, a ceiling light and the
-     path integrator. Parameters: fov_axis, rfilter, spp. -->
+     path integrator. Parameters: fov_axis, rfilter, spp, hide_emitters. -->
 <scene version="3.0.0">
     <default name="fov_axis" value="x"/>
     <default name="rfilter" value="tent"/>
     <default name="spp" value="4"/>
+    <default name="hide_emitters" value="false"/>
     <integrator type="path">
         <integer name="max_depth" value="8"/>
         <integer name="rr_depth" value="3"/>
+        <boolean name="hide_emitters" value="$hide_emitters"/>
     </integrator>
     <sensor type="perspective">
         <float name="fov" value="40"/>

@@ -134,8 +134,9 @@ fn trace_path<'t>(
     let mut prev_p = ray.origin;
     for depth in 1..=strategy.max_depth {
         crate::control::count_rays(1);
+        let seen = strategy.sees_emission(depth);
         let Some(hit) = scene.bvh.intersect(&ray) else {
-            if let Some(background) = scene.background {
+            if let Some(background) = scene.background.filter(|_| seen) {
                 l += beta * background;
                 guidance.add(beta * background);
             }
@@ -145,7 +146,7 @@ fn trace_path<'t>(
             None => triangles.surface_hit(scene, ray.direction, &hit),
             Some(k) => sphere_surface_hit(scene, ray.origin, ray.direction, k, &hit),
         };
-        if let Some(light) = s.light {
+        if let Some(light) = s.light.filter(|_| seen) {
             let le = emitted(scene, &s);
             if le != Vec3::ZERO {
                 let w = emission_weight(scene, strategy, light, prev_pdf, prev_delta, prev_p, &s);

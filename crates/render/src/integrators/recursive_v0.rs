@@ -45,13 +45,20 @@ fn li(
 ) -> Vec3 {
     crate::control::count_rays(1);
     let Some(hit) = scene.bvh.intersect(&ray) else {
-        return scene.background.unwrap_or(Vec3::ZERO);
+        return match scene.background {
+            Some(background) if strategy.sees_emission(depth) => background,
+            _ => Vec3::ZERO,
+        };
     };
     let s = match hit.sphere() {
         None => surface_hit(scene, ray.direction, &hit),
         Some(k) => sphere_surface_hit(scene, ray.origin, ray.direction, k, &hit),
     };
-    let le = emitted(scene, &s);
+    let le = if strategy.sees_emission(depth) {
+        emitted(scene, &s)
+    } else {
+        Vec3::ZERO
+    };
     if depth >= strategy.max_depth || !s.reflects {
         return le;
     }

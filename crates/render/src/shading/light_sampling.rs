@@ -13,6 +13,13 @@
 //! subtends, `radiant_scene::sphere_light`). The pick probability is part of the light pdf, in
 //! the NEE weight and in the weight of direction-sampled emitter hits alike. With
 //! `LightSelection::All` every light is sampled once, so its pick probability is 1.
+//!
+//! A delta light (point, spot, directional: `radiant_scene::DeltaLight`) illuminates a point
+//! from one position or direction: its sample has a discrete density, the pick probability
+//! alone, and the estimate f·|cosθi|·I/d²/pick (point; a spot times its falloff) or
+//! f·|cosθi|·E/pick (directional) with MIS weight 1 (pbrt-v4 §12.1, §12.4: no direction-sampled
+//! ray can hit a delta light, so that technique's weight is 0; no emitter hit ever asks
+//! [`emission_weight`] about one).
 
 use super::bsdf_dispatch;
 use super::guided;
@@ -30,9 +37,9 @@ use radiant_sampling::warp::{
     prefers_solid_angle, sample_spherical_triangle, sample_triangle_point,
     spherical_triangle_barycentrics, spherical_triangle_solid_angle,
 };
-use radiant_scene::Scene;
 use radiant_scene::mesh::triangle_normal;
 use radiant_scene::sphere_light::{sample_sphere_light, sphere_light_pdf};
+use radiant_scene::{DeltaLight, Scene, spot_falloff};
 
 /// The uniform numbers one light sample uses.
 #[derive(Clone, Copy, Debug)]
@@ -60,14 +67,15 @@ impl LightSampleUniforms {
 /// A light sample towards the shading point, before its visibility is tested.
 #[derive(Clone, Copy, Debug)]
 pub struct LightSample {
-    /// The point on the light.
+    /// The point on the light (a directional light's: past the scene's bounds).
     pub p: Vec3,
-    /// Its geometric normal.
+    /// Its geometric normal (zero for a delta light, which has none).
     pub n: Vec3,
     /// f · cos θi · Le · w / p_light: the contribution if the segment is unoccluded.
     pub contribution: Vec3,
     /// p_light: the density of the sample's direction per steradian at the offset origin,
-    /// pick probabilities included (what [`emission_weight`] takes for the same direction).
+    /// pick probabilities included (what [`emission_weight`] takes for the same direction);
+    /// for a delta light the discrete pick probability.
     pub pdf: f32,
 }
 
@@ -118,6 +126,9 @@ fn sample_light_guided(
     if let Some(sphere) = scene.lights.sphere[light as usize] {
         return sample_sphere_light_at(scene, strategy, s, guide, light, &sphere, pick_pmf, u);
     }
+    if let Some(delta) = &scene.lights.delta[light as usize] {
+        return sample_delta_light_at(scene, strategy, s, delta, pick_pmf);
+    }
     // Measured from the origin o that the vertex's rays leave from (the hit point moved off its
     // surface by its error bound, as the continuation ray's): the light technique then
     // estimates the same integral as the direction technique, whose rays start at o, and their
@@ -153,7 +164,7 @@ fn sample_light_guided(
     if le == Vec3::ZERO || !usable_pdf(pdf_light) {
         return None;
     }
-    value_light_sample(scene, strategy, s, guide, wi, le, pdf_light, p, n)
+    value_light_sample(scene, strategy, s, guide, wi, le, pdf_light, p, n, true)
 }
 
 /// How a triangle light's point is sampled on its picked triangle ([`sample_triangle_light`]).
@@ -274,13 +285,75 @@ fn sample_sphere_light_at(
     if le == Vec3::ZERO || !usable_pdf(pdf_light) {
         return None;
     }
-    value_light_sample(scene, strategy, s, guide, wi, le, pdf_light, sp.p, n)
+    value_light_sample(scene, strategy, s, guide, wi, le, pdf_light, sp.p, n, true)
+}
+
+/// How far past the scene's bounding sphere a directional light's shadow ray ends, in radii:
+/// its target is then outside the scene (and so beyond every occluder) from any origin inside.
+const DIRECTIONAL_REACH: f32 = 2.0;
+
+/// [`sample_light`] for a delta light: the one point (point, spot) or direction (directional)
+/// it illuminates the vertex from, density `pick` (discrete), value f·cosθi·Li/pick with MIS
+/// weight 1, Li = I/d² (× [`spot_falloff`] for a spot) or E. The shadow ray of a directional
+/// light ends past the scene's bounding sphere ([`DIRECTIONAL_REACH`]).
+#[inline(never)]
+fn sample_delta_light_at(
+    scene: &Scene,
+    strategy: &Strategy,
+    s: &SurfaceHit,
+    light: &DeltaLight,
+    pick_pmf: f64,
+) -> Option<LightSample> {
+    // From the offset origin, as for the area lights (see `sample_light`).
+    let o = offset_ray_origin_with_error(s.p, s.p_error, s.ng);
+    let (p, wi, li) = match *light {
+        DeltaLight::Point {
+            position,
+            intensity,
+        } => {
+            let (wi, dist_sq) = direction_to(o, position);
+            (position, wi, intensity / dist_sq)
+        }
+        DeltaLight::Spot {
+            position,
+            to_local,
+            intensity,
+            cutoff,
+            beam,
+            cos_cutoff,
+            cos_beam,
+        } => {
+            let (wi, dist_sq) = direction_to(o, position);
+            let falloff = spot_falloff(to_local * -wi, cutoff, beam, cos_cutoff, cos_beam);
+            (position, wi, intensity * (falloff / dist_sq))
+        }
+        DeltaLight::Directional {
+            direction,
+            irradiance,
+        } => {
+            let lights = &scene.lights;
+            let reach =
+                (o - lights.scene_center).length() + DIRECTIONAL_REACH * lights.scene_radius;
+            let wi = -direction;
+            (o + wi * reach.max(1.0), wi, irradiance)
+        }
+    };
+    if !(wi.dot(s.ng) > 0.0) {
+        return None;
+    }
+    let pick = crate::fault::nee_pick_pmf(strategy, pick_pmf);
+    if li == Vec3::ZERO || !li.is_finite() || !usable_pdf(pick) {
+        return None;
+    }
+    value_light_sample(scene, strategy, s, None, wi, li, pick, p, Vec3::ZERO, false)
 }
 
 /// The value of a light sample in unit direction `wi` from `s` towards the light point `p`
 /// (normal `n`), emitting `le` towards `s`, with density `pdf_light` per sr (pick included):
 /// f·cosθi·Le·w / p_light, `None` below the shading horizon or for a black BSDF. At a vertex
-/// guided by `guide` the MIS weight's BSDF-side density is the guide mixture's.
+/// guided by `guide` the MIS weight's BSDF-side density is the guide mixture's. Without `mis`
+/// (a delta light: `pdf_light` is then the discrete pick probability and `le` the irradiance
+/// Li arriving) the weight is 1.
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
 fn value_light_sample(
@@ -293,6 +366,7 @@ fn value_light_sample(
     pdf_light: f32,
     p: Vec3,
     n: Vec3,
+    mis: bool,
 ) -> Option<LightSample> {
     let wi_local = s.frame.to_local(wi);
     let cos = wi_local.z;
@@ -300,7 +374,11 @@ fn value_light_sample(
     if !(cos > 0.0) || f == Vec3::ZERO {
         return None;
     }
-    let h = heuristic(strategy.direct);
+    let h = if mis {
+        heuristic(strategy.direct)
+    } else {
+        None
+    };
     let w = match h {
         Some(_) => {
             let pdf_dir = guided::bsdf_side_pdf(

@@ -20,7 +20,8 @@ HERE = pathlib.Path(__file__).resolve().parent
 # Scene names given on the command line render only those (e.g. `generate.py plastic`).
 SCENES = ["obj", "ply", "rectangle", "cube", "sphere", "twosided", "diffuse",
           "conductor", "roughconductor", "area", "constant", "bitmap", "dielectric",
-          "thindielectric", "plastic", "roughplastic", "thinlens", "orthographic"]
+          "thindielectric", "plastic", "roughplastic", "thinlens", "orthographic", "point",
+          "spot", "directional", "hide_emitters"]
 SPP = 16384
 
 for name in [] if sys.argv[1:] == ["filters"] else sys.argv[1:] or SCENES:

@@ -7,17 +7,20 @@ use crate::strategy::Strategy;
 use glam::Vec3;
 use radiant_scene::Scene;
 
-/// A miss of path `i`: adds β·background (the path then ends).
+/// A miss of path `i`: adds β·background (the path then ends), unless the strategy hides it
+/// from the camera ray ([`Strategy::sees_emission`]).
 #[inline]
-pub fn add_background(scene: &Scene, paths: &mut PathColumns, i: usize) {
-    if let Some(background) = scene.background {
+pub fn add_background(scene: &Scene, strategy: &Strategy, paths: &mut PathColumns, i: usize) {
+    let seen = strategy.sees_emission(paths.depth[i]);
+    if let Some(background) = scene.background.filter(|_| seen) {
         paths.radiance[i] += paths.beta[i] * background;
     }
 }
 
 /// A hit of path `i` at `s`: adds β·Le·w of an emitting surface (w the MIS weight of the
 /// direction-sampling technique, with the light pdf including its pick probability:
-/// [`emission_weight`]). Returns whether the path goes on to be shaded: not at the maximum
+/// [`emission_weight`]), unless the strategy hides it from the camera ray
+/// ([`Strategy::sees_emission`]). Returns whether the path goes on to be shaded: not at the maximum
 /// depth, nor on the back of a one-sided material.
 ///
 /// This is the first half of one iteration of the loop integrator's bounce loop, with the same
@@ -30,7 +33,8 @@ pub fn add_emission(
     i: usize,
     s: &SurfaceHit,
 ) -> bool {
-    if let Some(light) = s.light {
+    let seen = strategy.sees_emission(paths.depth[i]);
+    if let Some(light) = s.light.filter(|_| seen) {
         let le = emitted(scene, s);
         if le != Vec3::ZERO {
             let w = emission_weight(

@@ -12,6 +12,7 @@ use crate::shading::surface::SurfaceHit;
 use crate::strategy::Strategy;
 use glam::Vec3;
 use radiant_sampling::roulette::RoulettePolicy;
+use radiant_sampling::sampler::Sampler;
 use radiant_scene::{MaterialKind, Scene};
 
 /// What shading leaves for the direct-light step of one vertex.
@@ -53,6 +54,10 @@ pub struct DiffuseLanes {
     /// Whether continuations go to `next` (not when directions are sampled uniformly, which is
     /// not the Lambertian BSDF's own sampling).
     pub continue_in_lanes: bool,
+    /// Whether light samples go to `light` and `rough_light`: not in a scene with delta lights,
+    /// which the lanes do not value (their vertices' light samples are valued by the scalar
+    /// [`sample_lights`], the loop's code, so the film stays the loop's bit for bit).
+    pub light_in_lanes: bool,
 }
 
 impl Default for DiffuseLanes {
@@ -63,6 +68,7 @@ impl Default for DiffuseLanes {
             next: ContinueLanes::new(false),
             rough_next: ContinueLanes::new(true),
             continue_in_lanes: false,
+            light_in_lanes: true,
         }
     }
 }
@@ -102,7 +108,9 @@ pub fn shade_row(
     match (lanes, rough) {
         (Some(lanes), _) if diffuse => {
             let rho = scene.materials.diffuse[s.material.index as usize].albedo;
-            if uses_light_sampling(scene, strategy, s) {
+            if !lanes.light_in_lanes {
+                queue_light_samples(scene, strategy, i, s, sampler, queue);
+            } else if uses_light_sampling(scene, strategy, s) {
                 make_room(scene, strategy, &mut lanes.light, queue);
                 lanes
                     .light
@@ -114,7 +122,9 @@ pub fn shade_row(
             }
         }
         (Some(lanes), Some(m)) => {
-            if uses_light_sampling(scene, strategy, s) {
+            if !lanes.light_in_lanes {
+                queue_light_samples(scene, strategy, i, s, sampler, queue);
+            } else if uses_light_sampling(scene, strategy, s) {
                 let light = &mut lanes.rough_light;
                 make_room(scene, strategy, light, queue);
                 light.push_rough_vertex(scene, strategy, i as u32, s, m, sampler);
@@ -124,14 +134,28 @@ pub fn shade_row(
                 return None;
             }
         }
-        _ => sample_lights(scene, strategy, s, sampler, |ls| {
-            queue.push(i as u32, light_shadow_ray(s, &ls), ls.contribution);
-        }),
+        _ => queue_light_samples(scene, strategy, i, s, sampler, queue),
     }
     let sampler = &mut paths.sampler[i];
     let depth = paths.depth[i];
     let c = continue_path(scene, strategy, policy, s, paths.beta[i], depth, sampler)?;
     Some(next.push_continued(paths, i, &c.ray, c.beta, c.pdf, c.is_delta, c.ray.origin))
+}
+
+/// The scalar light samples of path `i`'s vertex `s` ([`sample_lights`]), each queued with its
+/// shadow ray.
+#[inline]
+fn queue_light_samples(
+    scene: &Scene,
+    strategy: &Strategy,
+    i: usize,
+    s: &SurfaceHit,
+    sampler: &mut impl Sampler,
+    queue: &mut ShadowQueue,
+) {
+    sample_lights(scene, strategy, s, sampler, |ls| {
+        queue.push(i as u32, light_shadow_ray(s, &ls), ls.contribution);
+    });
 }
 
 /// Flushes `light` into `queue` if one more vertex's samples might not fit.

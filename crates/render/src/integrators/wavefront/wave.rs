@@ -77,6 +77,7 @@ impl Wave {
         self.lanes.light.begin(scene, strategy);
         self.lanes.rough_light.begin(scene, strategy);
         self.lanes.continue_in_lanes = strategy.direction != DirectionSampling::Uniform;
+        self.lanes.light_in_lanes = !scene.lights.has_delta();
         let first = slots.start;
         let mut pending = slots;
         loop {
@@ -122,7 +123,7 @@ impl Wave {
             let triangles = std::mem::take(&mut self.hits.triangle);
             for (i, &t) in triangles[..n].iter().enumerate() {
                 match t {
-                    HitBatch::MISS => add_background(scene, &mut self.paths, i),
+                    HitBatch::MISS => add_background(scene, strategy, &mut self.paths, i),
                     t => self.shade_hit(scene, strategy, policy, i, t),
                 }
             }
@@ -135,7 +136,7 @@ impl Wave {
             &self.hits,
             n,
             |i| surfaces.kind(i),
-            |i| add_background(scene, paths, i),
+            |i| add_background(scene, strategy, paths, i),
         );
         // Taken out for the loop, so that shading (which borrows the wave) cannot change it and
         // its length and rows are not reloaded and checked per row.

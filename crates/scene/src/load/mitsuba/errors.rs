@@ -46,7 +46,7 @@ pub fn supported(class: &str) -> &'static str {
             "twosided, diffuse, conductor, roughconductor, dielectric, thindielectric, plastic, \
              roughplastic"
         }
-        "emitter" => "area (inside a shape), constant",
+        "emitter" => "area (inside a shape), constant, point, spot, directional",
         "sensor" => "perspective, thinlens, orthographic",
         "film" => "hdrfilm",
         "rfilter" => "box, tent, gaussian, mitchell, catmullrom, lanczos",
@@ -74,10 +74,8 @@ pub fn nearest(class: &str, kind: &str) -> &'static str {
         ("shape", "disk" | "cylinder") => "`obj` or `ply` with the shape tessellated",
         ("shape", _) => "`obj` or `ply`",
         ("emitter", "envmap" | "skybox" | "sunsky") => "`constant` with the map's mean radiance",
-        ("emitter", "point" | "spot" | "projector") => {
-            "an `area` emitter on a small `sphere` or `rectangle`"
-        }
-        ("emitter", "directional" | "directionalarea") => "`constant` or a distant `area` emitter",
+        ("emitter", "projector") => "`spot`",
+        ("emitter", "directionalarea") => "`directional` or a distant `area` emitter",
         ("emitter", _) => "`area`",
         ("sensor", _) => "`perspective`",
         ("film", _) => "`hdrfilm`",

@@ -1,5 +1,6 @@
-//! The `path` integrator's `max_depth` and `rr_depth` as render defaults. Radiant's max_depth
-//! counts path segments as Mitsuba does, and `rr_depth` is where its throughput roulette starts.
+//! The `path` integrator's `max_depth`, `rr_depth` and `hide_emitters` as render defaults.
+//! Radiant's max_depth counts path segments as Mitsuba does, and `rr_depth` is where its
+//! throughput roulette starts.
 
 use super::errors::{Diagnostics, nearest, supported};
 use super::props::Plugin;
@@ -20,6 +21,8 @@ pub struct PathSettings {
     pub max_depth: u32,
     /// Depth at which Russian roulette starts.
     pub rr_depth: u32,
+    /// Camera rays see no emission where they first hit or miss (Mitsuba's `hide_emitters`).
+    pub hide_emitters: bool,
 }
 
 impl Default for PathSettings {
@@ -28,6 +31,7 @@ impl Default for PathSettings {
         Self {
             max_depth: UNLIMITED_DEPTH,
             rr_depth: DEFAULT_RR_DEPTH,
+            hide_emitters: false,
         }
     }
 }
@@ -49,13 +53,7 @@ pub fn integrator_of(el: &Element, notes: &mut Diagnostics) -> Result<PathSettin
             "`path` with its max_depth and rr_depth instead",
         )?;
     }
-    if plugin.boolean("hide_emitters")?.unwrap_or(false) {
-        notes.unsupported(
-            plugin.property("hide_emitters").unwrap_or(el),
-            "integrator `path`: `hide_emitters` is not supported (nearest: false)",
-            "hide_emitters = false instead",
-        )?;
-    }
+    let hide_emitters = plugin.boolean("hide_emitters")?.unwrap_or(false);
     let depth = |name: &str| -> Result<Option<i64>, SceneError> { plugin.integer(name) };
     let max_depth = match depth("max_depth")? {
         None | Some(-1) => UNLIMITED_DEPTH,
@@ -82,5 +80,6 @@ pub fn integrator_of(el: &Element, notes: &mut Diagnostics) -> Result<PathSettin
     Ok(PathSettings {
         max_depth,
         rr_depth,
+        hide_emitters,
     })
 }

@@ -29,6 +29,7 @@ mod xml;
 pub use primitives::{SPHERE_RINGS, SPHERE_SEGMENTS};
 
 use super::{LoadOptions, LoadedScene};
+use crate::delta_light::DeltaLight;
 use crate::error::SceneError;
 use crate::light::LightError;
 use crate::load::files::FileSource;
@@ -38,6 +39,7 @@ use crate::scene::{BuildSceneError, SceneBuilder};
 use bitmap::TextureSink;
 use bsdfs::{DEFAULT_EMITTER_MATERIAL, DEFAULT_MATERIAL, Material, material_of};
 use defaults::Parameters;
+use emitters::TopLevelEmitter;
 use errors::Diagnostics;
 use glam::Vec3;
 use integrator::{PathSettings, integrator_of};
@@ -88,11 +90,21 @@ pub fn load_mitsuba(
         )?;
     }
     builder.materials.textures = sink.textures;
+    for &(light, el) in &parts.delta {
+        builder.lights.push_delta(light).map_err(|e| {
+            el.error(format!(
+                "emitter `{}` {}",
+                el.attr("type").unwrap_or("?"),
+                e.reason()
+            ))
+        })?;
+    }
     let render = RenderDefaults {
         spp: Some(sensor.spp),
         max_depth: Some(parts.path.max_depth),
         rr: Some(RouletteChoice::Throughput),
         rr_start_depth: Some(parts.path.rr_depth),
+        hide_emitters: Some(parts.path.hide_emitters),
         pixel_filter: Some(sensor.pixel_filter.kind),
         filter_radius: sensor.pixel_filter.radius,
         filter_stddev: sensor.pixel_filter.stddev,
@@ -143,6 +155,8 @@ struct Parts<'a> {
     shapes: Vec<WorldShape<'a>>,
     sensor: Option<SensorSetup>,
     background: Option<Vec3>,
+    /// The delta lights, with their elements (for messages).
+    delta: Vec<(DeltaLight, &'a Element)>,
     path: PathSettings,
 }
 
@@ -156,6 +170,7 @@ fn top_level<'a>(
         shapes: Vec::new(),
         sensor: None,
         background: None,
+        delta: Vec::new(),
         path: PathSettings::default(),
     };
     let mut integrator_seen = false;
@@ -164,10 +179,12 @@ fn top_level<'a>(
             "shape" => parts.shapes.push(shape_of(el, objects, files, notes)?),
             // Named objects, checked where they are used.
             "bsdf" | "texture" => {}
-            "emitter" => {
-                let le = emitters::background_radiance(el, notes)?;
-                parts.background = Some(parts.background.unwrap_or(Vec3::ZERO) + le);
-            }
+            "emitter" => match emitters::top_level_emitter(el, notes)? {
+                TopLevelEmitter::Background(le) => {
+                    parts.background = Some(parts.background.unwrap_or(Vec3::ZERO) + le);
+                }
+                TopLevelEmitter::Delta(light) => parts.delta.push((light, el)),
+            },
             "sensor" if parts.sensor.is_some() => notes.approximated(
                 el,
                 "only the first <sensor> is used (Mitsuba renders sensor 0 by default)",

@@ -784,3 +784,164 @@ fn a_crop_window_renders_part_of_the_film_and_must_fit() {
         );
     }
 }
+
+#[test]
+fn point_spot_and_directional_emitters_are_delta_lights_with_mitsubas_defaults() {
+    use crate::delta_light::DeltaLight;
+    let text = scene(
+        r#"<shape type="rectangle"><emitter type="area"><rgb name="radiance" value="1"/></emitter></shape>
+    <emitter type="point"><point name="position" x="1" y="2" z="3"/><rgb name="intensity" value="4, 5, 6"/></emitter>
+    <emitter type="point"><transform name="to_world"><translate x="-1"/></transform></emitter>
+    <emitter type="spot"><transform name="to_world"><lookat origin="0, 2, 0" target="0, 0, 0" up="0, 0, 1"/></transform></emitter>
+    <emitter type="spot"><float name="cutoff_angle" value="40"/><float name="beam_width" value="10"/></emitter>
+    <emitter type="directional"><vector name="direction" x="0" y="-3" z="0"/><spectrum name="irradiance" value="2"/></emitter>
+    <emitter type="directional"><transform name="to_world"><rotate x="1" angle="90"/></transform></emitter>
+    <integrator type="path"><boolean name="hide_emitters" value="true"/></integrator>"#,
+    );
+    let loaded = load(&text);
+    assert!(loaded.warnings.is_empty(), "{:?}", loaded.warnings);
+    let s = loaded.scene;
+    assert_eq!(s.render.hide_emitters, Some(true));
+    assert_eq!(s.lights.len(), 7);
+    assert!(s.lights.has_delta());
+    assert_eq!(s.lights.delta[0], None);
+    assert_eq!(
+        s.lights.delta[1],
+        Some(DeltaLight::Point {
+            position: Vec3::new(1.0, 2.0, 3.0),
+            intensity: Vec3::new(4.0, 5.0, 6.0)
+        })
+    );
+    // Mitsuba's default intensity 1 is white.
+    assert_eq!(
+        s.lights.delta[2],
+        Some(DeltaLight::Point {
+            position: Vec3::new(-1.0, 0.0, 0.0),
+            intensity: Vec3::ONE
+        })
+    );
+    let Some(DeltaLight::Spot {
+        position,
+        to_local,
+        intensity,
+        cutoff,
+        beam,
+        ..
+    }) = s.lights.delta[3]
+    else {
+        panic!("{:?}", s.lights.delta[3])
+    };
+    assert!((position - Vec3::new(0.0, 2.0, 0.0)).length() < 1e-6);
+    // The beam axis (local +z) points down to the target.
+    assert!(
+        (to_local * -Vec3::Y - Vec3::Z).length() < 1e-6,
+        "{to_local}"
+    );
+    assert_eq!(intensity, Vec3::ONE);
+    assert!((cutoff - 20f32.to_radians()).abs() < 1e-7);
+    assert!((beam - 15f32.to_radians()).abs() < 1e-7);
+    let Some(DeltaLight::Spot { cutoff, beam, .. }) = s.lights.delta[4] else {
+        panic!()
+    };
+    assert!((cutoff - 40f32.to_radians()).abs() < 1e-7);
+    assert!((beam - 10f32.to_radians()).abs() < 1e-7);
+    let Some(DeltaLight::Directional {
+        direction,
+        irradiance,
+    }) = s.lights.delta[5]
+    else {
+        panic!()
+    };
+    assert_eq!(direction, -Vec3::Y);
+    assert!((irradiance - 2.0 * emitters::UNIFORM_EMISSION_RGB).length() < 1e-6);
+    let Some(DeltaLight::Directional { direction, .. }) = s.lights.delta[6] else {
+        panic!()
+    };
+    // +z rotated 90° about x is −y.
+    assert!((direction + Vec3::Y).length() < 1e-6, "{direction}");
+    // Powers: the rectangle's bounding sphere has radius √2 (its 2 × 2 square), so the white
+    // directional light's Φ = π·2·1.
+    let pi = core::f32::consts::PI;
+    assert!((s.lights.scene_radius - 2f32.sqrt()).abs() < 1e-6);
+    assert!((s.lights.power[1] - 4.0 * pi * 5.0).abs() < 1e-4);
+    assert!((s.lights.power[6] - pi * 2.0).abs() < 1e-5);
+    let spot = 2.0 * pi * (1.0 - 17.5f32.to_radians().cos());
+    assert!((s.lights.power[3] - spot).abs() < 1e-6);
+}
+
+#[test]
+fn bad_delta_lights_are_errors_at_their_lines() {
+    let cases: [(&str, &str, &[&str]); 10] = [
+        (
+            r#"<emitter type="spot"><float name="cutoff_angle" value="0"/></emitter>"#,
+            "cutoff_angle",
+            &[
+                "emitter `spot`",
+                "`cutoff_angle` must be in (0, 90]",
+                "got 0",
+            ],
+        ),
+        (
+            r#"<emitter type="spot"><float name="cutoff_angle" value="95"/></emitter>"#,
+            "cutoff_angle",
+            &["`cutoff_angle` must be in (0, 90]", "got 95"],
+        ),
+        (
+            r#"<emitter type="spot"><float name="cutoff_angle" value="10"/><float name="beam_width" value="12"/></emitter>"#,
+            "cutoff_angle",
+            &["`beam_width` must be in [0, cutoff_angle = 10]", "got 12"],
+        ),
+        (
+            r#"<emitter type="point"><point name="position" value="0 1 0"/><rgb name="intensity" value="nan"/></emitter>"#,
+            "intensity",
+            &[
+                "emitter `point`",
+                "`intensity`",
+                "`nan` is not a finite number",
+            ],
+        ),
+        (
+            r#"<emitter type="point"><point name="position" value="0 1 0"/><rgb name="intensity" value="1, -1, 1"/></emitter>"#,
+            "intensity",
+            &[
+                "emitter `point`",
+                "`intensity`: intensity must be finite and ≥ 0",
+            ],
+        ),
+        (
+            r#"<emitter type="point"><rgb name="intensity" value="1"/></emitter>"#,
+            "type=\"point\"",
+            &["emitter `point`", "needs a `position`", "or a `to_world`"],
+        ),
+        (
+            r#"<emitter type="point"><point name="position" value="0 1 0"/><transform name="to_world"><translate x="1"/></transform></emitter>"#,
+            "type=\"point\"",
+            &["only one of `position` and `to_world`"],
+        ),
+        (
+            r#"<emitter type="directional"><vector name="direction" value="0 0 0"/></emitter>"#,
+            "directional",
+            &["emitter `directional`", "non-zero vector"],
+        ),
+        (
+            r#"<emitter type="spot"><texture type="bitmap" name="texture"><string name="filename" value="a.png"/></texture></emitter>"#,
+            "spot",
+            &["emitter `spot`", "projected `texture`", "--lenient"],
+        ),
+        (
+            r#"<emitter type="point"><point name="position" value="0 1 0"/><rgb name="intensity" value="0"/></emitter>"#,
+            "type=\"point\"",
+            &["emitter `point`", "all zero"],
+        ),
+    ];
+    for (body, needle, words) in cases {
+        let text = scene(&format!("<shape type=\"rectangle\"/>\n    {body}"));
+        let e = load_err(&text);
+        println!("{e}");
+        assert_eq!(e.location, Location::Line(line_of(&text, needle)), "{e}");
+        assert!(e.file.ends_with("scene.xml"), "{e}");
+        for w in words {
+            assert!(e.to_string().contains(w), "`{w}` not in: {e}");
+        }
+    }
+}
