@@ -187,7 +187,7 @@ fn cornell_xml_converges_to_mitsuba_at_the_rate_of_an_unbiased_estimator() {
 }
 
 /// One scene per supported plugin (tests/scenes/mitsuba-xml), each with the options given.
-const PLUGIN_SCENES: [(&str, &[(&str, &str)]); 21] = [
+const PLUGIN_SCENES: [(&str, &[(&str, &str)]); 25] = [
     ("obj.xml", &[]),
     ("ply.xml", &[]),
     ("rectangle.xml", &[]),
@@ -204,6 +204,10 @@ const PLUGIN_SCENES: [(&str, &[(&str, &str)]); 21] = [
     ("bitmap.xml", &[]),
     ("dielectric.xml", &[]),
     ("thindielectric.xml", &[]),
+    ("point.xml", &[]),
+    ("spot.xml", &[]),
+    ("directional.xml", &[]),
+    ("hide_emitters.xml", &[]),
     ("cube.xml", &[("rfilter", "box")]),
     ("cube.xml", &[("fov_axis", "y")]),
     ("cube.xml", &[("fov_axis", "diagonal")]),
@@ -246,7 +250,7 @@ fn every_plugin_scene_loads_and_renders() {
 /// since the renderer, like Mitsuba, shows black where the viewer is below the shading normal's
 /// horizon (before, it shaded those points with the geometric normal and came out 1.8% and 1.5%
 /// brighter, z ≈ 20–34).
-const MITSUBA_RENDERED: [&str; 18] = [
+const MITSUBA_RENDERED: [&str; 22] = [
     "obj",
     "ply",
     "rectangle",
@@ -265,6 +269,10 @@ const MITSUBA_RENDERED: [&str; 18] = [
     "thindielectric",
     "thinlens",
     "orthographic",
+    "point",
+    "spot",
+    "directional",
+    "hide_emitters",
 ];
 
 /// Radiant's samples per pixel for a plugin scene of [`MITSUBA_RENDERED`]: 1024, and 4096 for
@@ -693,4 +701,73 @@ fn a_crop_window_matches_that_window_of_mitsubas_whole_film() {
         z_control > threshold,
         "the control passed, |z| = {z_control}"
     );
+}
+
+/// The delta-light scenes whose light is not a plain brightness, pixel by pixel against
+/// Mitsuba's renders (each pixel-channel z-tested at the Šidák-corrected 1% level): `spot`
+/// (its falloff rings; control: the same spots without the ramp, full intensity to the
+/// cutoff) and `hide_emitters` (the glowing ball and background black where seen directly;
+/// control: the same scene with the emitters shown).
+#[test]
+fn spot_falloff_and_hidden_emitters_match_mitsubas_pixel_by_pixel() {
+    use radiant_scene::DeltaLight;
+    let spp = 1024;
+    for name in ["spot", "hide_emitters"] {
+        let scene = load_scene_with(
+            scenes(&format!("{name}.xml")),
+            &defines(&[("rfilter", "box")]),
+        )
+        .unwrap_or_else(|e| panic!("{name}: {e}"))
+        .scene;
+        let reference = read_exr(&scenes(&format!("references/{name}.exr")))
+            .unwrap_or_else(|e| panic!("{e}"))
+            .0
+            .pixels;
+        let strategy = Strategy::from_scene(&scene.render);
+        assert_eq!(strategy.hide_emitters, name == "hide_emitters");
+        let z_of = |scene: &Scene, strategy: Strategy| {
+            let settings = RenderSettings {
+                strategy,
+                spp,
+                seed: 13,
+                ..RenderSettings::default()
+            };
+            largest_pixel_z(&render(scene, &settings).unwrap(), &reference, spp)
+        };
+        let (z, tests) = z_of(&scene, strategy);
+        let z_control = if name == "spot" {
+            let mut control = load_scene_with(scenes("spot.xml"), &defines(&[("rfilter", "box")]))
+                .unwrap()
+                .scene;
+            let mut spots = 0;
+            for light in control.lights.delta.iter_mut().flatten() {
+                if let DeltaLight::Spot {
+                    position,
+                    to_local,
+                    intensity,
+                    cutoff,
+                    ..
+                } = *light
+                {
+                    *light = DeltaLight::spot(position, to_local, intensity, cutoff, cutoff);
+                    spots += 1;
+                }
+            }
+            assert_eq!(spots, 2);
+            z_of(&control, strategy).0
+        } else {
+            let shown = Strategy {
+                hide_emitters: false,
+                ..strategy
+            };
+            z_of(&scene, shown).0
+        };
+        let threshold = radiant_render::compare::sidak_two_sided_z_threshold(0.01, tests);
+        println!("{name}: largest |z| {z:.2}, control {z_control:.2} (threshold {threshold:.2})");
+        assert!(z <= threshold, "{name}: |z| = {z} > {threshold}");
+        assert!(
+            z_control > threshold,
+            "{name}: the control passed, |z| = {z_control}"
+        );
+    }
 }

@@ -204,3 +204,24 @@ fn wavefront_equals_loop_with_lens_and_orthographic_cameras_and_a_crop() {
         );
     }
 }
+
+/// Delta lights (points, spots, directional lights beside an area light: their vertices' light
+/// samples valued by the scalar code, not the light lanes) and `hide_emitters` (camera rays
+/// through an emitting ball to the floor, the background hidden): the same films, every
+/// strategy.
+#[test]
+fn wavefront_equals_loop_with_delta_lights_and_hidden_emitters() {
+    for name in ["point", "spot", "directional", "hide_emitters"] {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join(format!("scenes/mitsuba-xml/{name}.xml"));
+        let scene = radiant_scene::load_scene(&path).unwrap_or_else(|e| panic!("{e}"));
+        assert!(scene.lights.has_delta(), "{name}");
+        assert_eq!(scene.render.hide_emitters, Some(name == "hide_emitters"));
+        let failures = mismatches(&scene, 2);
+        assert!(
+            failures.is_empty(),
+            "{name} differ:\n{}",
+            failures.join("\n")
+        );
+    }
+}

@@ -15,6 +15,7 @@
 use crate::guiding::path::{Guidance, NoGuidance};
 use crate::shading::continuation::{continue_path, continue_path_guided};
 use crate::shading::guided::is_guided;
+use crate::shading::hidden::{is_hidden, past_hidden_emitters};
 use crate::shading::light_sampling::{emission_weight, estimate_direct_guided};
 use crate::shading::sphere_surface::sphere_surface_hit;
 use crate::shading::surface::emitted;
@@ -134,9 +135,8 @@ fn trace_path<'t>(
     let mut prev_p = ray.origin;
     for depth in 1..=strategy.max_depth {
         crate::control::count_rays(1);
-        let seen = strategy.sees_emission(depth);
         let Some(hit) = scene.bvh.intersect(&ray) else {
-            if let Some(background) = scene.background.filter(|_| seen) {
+            if let Some(background) = scene.background.filter(|_| strategy.sees_emission(depth)) {
                 l += beta * background;
                 guidance.add(beta * background);
             }
@@ -146,7 +146,15 @@ fn trace_path<'t>(
             None => triangles.surface_hit(scene, ray.direction, &hit),
             Some(k) => sphere_surface_hit(scene, ray.origin, ray.direction, k, &hit),
         };
-        if let Some(light) = s.light.filter(|_| seen) {
+        let s = if is_hidden(strategy, depth, &s) {
+            match past_hidden_emitters(scene, triangles, ray.direction, &s) {
+                Some(behind) => behind,
+                None => break,
+            }
+        } else {
+            s
+        };
+        if let Some(light) = s.light {
             let le = emitted(scene, &s);
             if le != Vec3::ZERO {
                 let w = emission_weight(scene, strategy, light, prev_pdf, prev_delta, prev_p, &s);

@@ -8,8 +8,11 @@
 use crate::shading::bsdf_dispatch;
 use crate::shading::continuation::spawn_ray;
 use crate::shading::direction::sample_direction;
+use crate::shading::hidden::{is_hidden, past_hidden_emitters};
 use crate::shading::sphere_surface::sphere_surface_hit;
+use crate::shading::surface::SurfaceHit;
 use crate::shading::surface::{emitted, surface_hit};
+use crate::shading::triangle_table::TriangleTable;
 use crate::strategy::{DirectLighting, DirectionSampling, Strategy};
 use glam::Vec3;
 use radiant_geometry::Ray;
@@ -54,11 +57,26 @@ fn li(
         None => surface_hit(scene, ray.direction, &hit),
         Some(k) => sphere_surface_hit(scene, ray.origin, ray.direction, k, &hit),
     };
-    let le = if strategy.sees_emission(depth) {
-        emitted(scene, &s)
-    } else {
-        Vec3::ZERO
-    };
+    if is_hidden(strategy, depth, &s) {
+        let behind = past_hidden_emitters(scene, &mut TriangleTable::default(), ray.direction, &s);
+        return match behind {
+            Some(s) => shade(scene, strategy, &s, depth, beta, sampler),
+            None => Vec3::ZERO,
+        };
+    }
+    shade(scene, strategy, &s, depth, beta, sampler)
+}
+
+/// The estimate at the surface `s` a ray at `depth` found: Le plus the reflected estimate.
+fn shade(
+    scene: &Scene,
+    strategy: &Strategy,
+    s: &SurfaceHit,
+    depth: u32,
+    beta: Vec3,
+    sampler: &mut impl Sampler,
+) -> Vec3 {
+    let le = emitted(scene, s);
     if depth >= strategy.max_depth || !s.reflects {
         return le;
     }
@@ -72,7 +90,7 @@ fn li(
     ) else {
         return le;
     };
-    let Some(next) = spawn_ray(&s, bs.wi) else {
+    let Some(next) = spawn_ray(s, bs.wi) else {
         return le;
     };
     if bs.weight == Vec3::ZERO {

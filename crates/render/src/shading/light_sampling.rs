@@ -304,8 +304,12 @@ fn sample_delta_light_at(
     light: &DeltaLight,
     pick_pmf: f64,
 ) -> Option<LightSample> {
-    // From the offset origin, as for the area lights (see `sample_light`).
-    let o = offset_ray_origin_with_error(s.p, s.p_error, s.ng);
+    // From the hit point itself, as pbrt-v4 and Mitsuba measure it: unlike the area lights
+    // (see `sample_light`) there is no direction-sampled technique whose weight must sum to 1
+    // with this one, and the offset origin would bend the inverse-square law (on a plane of
+    // half-width 50, whose hit points' error bound is ~1e-3, the pixel under a point light at
+    // height 1 came out 0.45% bright, 24σ at 16384 spp).
+    let o = s.p;
     let (p, wi, li) = match *light {
         DeltaLight::Point {
             position,

@@ -5,6 +5,7 @@ pub mod bsdf_dispatch;
 pub mod continuation;
 pub mod direction;
 pub mod guided;
+pub mod hidden;
 pub mod hit_material;
 pub mod light_sampling;
 pub mod sphere_surface;

@@ -19,8 +19,7 @@ pub fn add_background(scene: &Scene, strategy: &Strategy, paths: &mut PathColumn
 
 /// A hit of path `i` at `s`: adds β·Le·w of an emitting surface (w the MIS weight of the
 /// direction-sampling technique, with the light pdf including its pick probability:
-/// [`emission_weight`]), unless the strategy hides it from the camera ray
-/// ([`Strategy::sees_emission`]). Returns whether the path goes on to be shaded: not at the maximum
+/// [`emission_weight`]). Returns whether the path goes on to be shaded: not at the maximum
 /// depth, nor on the back of a one-sided material.
 ///
 /// This is the first half of one iteration of the loop integrator's bounce loop, with the same
@@ -33,8 +32,7 @@ pub fn add_emission(
     i: usize,
     s: &SurfaceHit,
 ) -> bool {
-    let seen = strategy.sees_emission(paths.depth[i]);
-    if let Some(light) = s.light.filter(|_| seen) {
+    if let Some(light) = s.light {
         let le = emitted(scene, s);
         if le != Vec3::ZERO {
             let w = emission_weight(

@@ -12,6 +12,7 @@ use super::shade::{VertexColumns, shade_row};
 use super::shadow::ShadowQueue;
 use super::surface_lanes::SurfaceLanes;
 use super::trace::trace_closest;
+use crate::shading::hidden::{is_hidden, past_hidden_emitters};
 use crate::shading::sphere_surface::sphere_surface_hit;
 use crate::shading::triangle_table::TriangleTable;
 use crate::strategy::DirectionSampling;
@@ -185,6 +186,17 @@ impl Wave {
                 };
                 sphere_surface_hit(scene, ray.origin, ray.direction, k, &hit)
             }
+        };
+        let s = if is_hidden(strategy, self.paths.depth[i], &s) {
+            // Under `hide_emitters` the camera ray goes on through emitting shapes: the
+            // loop's code, scalar (its surfaces built through the same triangle table).
+            let direction = self.paths.rays.get(i).direction;
+            match past_hidden_emitters(scene, &mut self.triangles, direction, &s) {
+                Some(behind) => behind,
+                None => return,
+            }
+        } else {
+            s
         };
         if add_emission(scene, strategy, &mut self.paths, i, &s) {
             let lanes = self.use_lanes.then_some(&mut self.lanes);
