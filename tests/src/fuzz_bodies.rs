@@ -122,11 +122,14 @@ fn check(result: Result<Scene, radiant_scene::SceneError>) {
                 assert!(t.pixels.iter().all(|p| p.is_finite()));
             }
             for (l, &power) in scene.lights.power.iter().enumerate() {
+                // A delta light has no area; a directional one's Φ is 0 in a scene of no
+                // extent (a point), which it cannot light.
+                let delta = scene.lights.delta[l].is_some();
                 assert!(
-                    power.is_finite() && power > 0.0,
+                    power.is_finite() && (power > 0.0 || delta && power == 0.0),
                     "light {l} has power {power}"
                 );
-                assert!(scene.lights.area[l] > 0.0);
+                assert!(delta || scene.lights.area[l] > 0.0);
             }
         }
     }

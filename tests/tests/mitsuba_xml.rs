@@ -771,3 +771,44 @@ fn spot_falloff_and_hidden_emitters_match_mitsubas_pixel_by_pixel() {
         );
     }
 }
+
+/// Bad delta lights: a spot's cutoff of 0° or above 90°, a NaN intensity, a point light with
+/// neither `position` nor `to_world`: each an error at its line, naming the file, the plugin
+/// and the parameter.
+#[test]
+fn bad_delta_lights_are_errors_at_their_lines() {
+    let bad = |pairs: &[(&str, &str)]| {
+        let path = scenes("malformed/bad_delta_lights.xml");
+        match load_scene_with(&path, &defines(pairs)) {
+            Ok(_) => panic!("{pairs:?} loaded"),
+            Err(e) => {
+                println!("{e}");
+                e
+            }
+        }
+    };
+    let file = "bad_delta_lights.xml";
+    let e = bad(&[]);
+    assert_at(
+        &e,
+        file,
+        6,
+        &["emitter `spot`", "`cutoff_angle`", "(0, 90]", "got 0"],
+    );
+    let e = bad(&[("cutoff", "95")]);
+    assert_at(&e, file, 6, &["emitter `spot`", "`cutoff_angle`", "got 95"]);
+    let e = bad(&[("cutoff", "30"), ("intensity", "nan")]);
+    assert_at(
+        &e,
+        file,
+        7,
+        &["emitter `spot`", "`intensity`", "not a finite number"],
+    );
+    let e = bad(&[("cutoff", "30")]);
+    assert_at(
+        &e,
+        file,
+        9,
+        &["emitter `point`", "needs a `position`", "`to_world`"],
+    );
+}

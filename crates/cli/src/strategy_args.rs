@@ -330,7 +330,9 @@ fn parse_value<T: ValueEnum>(word: &str) -> Option<T> {
 /// `bsdf+mis_balance+power+reflectance;max_depth=64;rr_start_depth=5;pixel_filter=Box`, with
 /// `;reconstruction=Importance` appended when the film filter is not the pixel filter itself
 /// (filter importance sampling of a tent), `;light_measure=SolidAngle` when triangle lights are
-/// sampled by solid angle where it pays, and `+sd_tree` after the label words when guided: two
+/// sampled by solid angle where it pays, `;hide_emitters=true` when camera rays do not see
+/// emitters (a scene setting: a resumed render takes it from its scene), and `+sd_tree` after
+/// the label words when guided: two
 /// renders may be resumed or merged only if these agree.
 pub fn strategy_text(s: &Strategy) -> String {
     let mut text = format!(
@@ -345,6 +347,9 @@ pub fn strategy_text(s: &Strategy) -> String {
     }
     if s.light_measure == LightMeasure::SolidAngle {
         text.push_str(";light_measure=SolidAngle");
+    }
+    if s.hide_emitters {
+        text.push_str(";hide_emitters=true");
     }
     text
 }
@@ -365,5 +370,10 @@ mod tests {
         };
         assert_eq!(a.label(), c.label());
         assert_ne!(strategy_text(&a), strategy_text(&c));
+        let d = Strategy {
+            hide_emitters: true,
+            ..a
+        };
+        assert_ne!(strategy_text(&a), strategy_text(&d));
     }
 }

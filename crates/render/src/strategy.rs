@@ -39,9 +39,9 @@ pub struct Strategy {
     /// ([`crate::guiding`]) and the loop integrator samples directions from its mixture with
     /// `direction` ([`crate::shading::guided`]).
     pub guiding: Guiding,
-    /// Whether camera rays see no emission where they first hit or miss (Mitsuba's
-    /// `hide_emitters`): emitters and the background seen directly are black; light they cast
-    /// on the scene, and emission seen after a bounce, are unchanged.
+    /// Mitsuba's `hide_emitters`: camera rays pass through emitting shapes to what lies behind
+    /// them ([`crate::shading::hidden`]) and see no background where they leave the scene; the
+    /// light the emitters cast, and emission seen after a bounce, are unchanged.
     pub hide_emitters: bool,
     /// A deliberate fault, for negative-control tests only; `Fault::None` otherwise. Only with
     /// the feature `fault-injection` (the test package's): shipped builds have no faults.
@@ -134,8 +134,8 @@ impl Strategy {
         }
     }
 
-    /// Whether a path at `depth` (segments traced, 1 for the camera ray) adds the emission it
-    /// hits or the background it misses into: not the camera ray's under `hide_emitters`.
+    /// Whether a path at `depth` (segments traced, 1 for the camera ray) adds the background
+    /// it misses into: not the camera ray's under `hide_emitters`.
     #[inline(always)]
     pub fn sees_emission(&self, depth: u32) -> bool {
         !(self.hide_emitters && depth == 1)

@@ -83,7 +83,11 @@ impl DeltaLight {
                 cutoff,
                 beam,
                 ..
-            } => 2.0 * PI * mean(intensity) * (1.0 - (0.5 * (cutoff + beam)).cos()),
+            } => {
+                // 1 − cos x as 2·sin²(x/2): no cancellation for narrow cones.
+                let half = 0.25 * (cutoff + beam);
+                2.0 * PI * mean(intensity) * (2.0 * half.sin() * half.sin())
+            }
             Self::Directional { irradiance, .. } => {
                 PI * scene_radius * scene_radius * mean(irradiance)
             }

@@ -85,7 +85,7 @@ impl LightError {
     pub fn reason(&self) -> &'static str {
         match self {
             Self::ZeroArea => "has zero area",
-            Self::NonFinite => "has an area or power that is not finite",
+            Self::NonFinite => "has an area or power that is not finite (or a power of 0)",
             Self::BadEmission => {
                 "has an intensity or irradiance that is not finite and ≥ 0, or is all zero"
             }
@@ -174,6 +174,13 @@ impl LightTable {
         if !(emission.is_finite() && emission.min_element() >= 0.0 && emission.max_element() > 0.0)
         {
             return Err(LightError::BadEmission);
+        }
+        // A point or spot light's Φ does not depend on the scene; one that rounds to 0 (a spot
+        // of a vanishing cone) could never be picked by power, and its light would be lost.
+        let directional = matches!(light, DeltaLight::Directional { .. });
+        let power = light.power(1.0);
+        if !(power.is_finite() && (power > 0.0 || directional)) {
+            return Err(LightError::NonFinite);
         }
         let one = DiscreteDistribution::new(&[1.0]).map_err(|_| LightError::ZeroArea)?;
         self.shape.push(NO_SHAPE);

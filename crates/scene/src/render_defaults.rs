@@ -163,9 +163,8 @@ pub struct RenderDefaults {
     pub reconstruction: Option<Reconstruction>,
     /// Path guiding (`"off"` or `"sd-tree"`).
     pub guiding: Option<Guiding>,
-    /// Camera rays see no emission where they first hit or miss: emitters and the background
-    /// seen directly are black, their light on the scene is unchanged (Mitsuba's
-    /// `hide_emitters`; default false).
+    /// Mitsuba's `hide_emitters` (default false): camera rays pass through emitting shapes to
+    /// what lies behind them and see no background; the light the emitters cast is unchanged.
     pub hide_emitters: Option<bool>,
 }
 
@@ -263,5 +262,13 @@ mod guiding_tests {
         assert_eq!(off.guiding, Some(Guiding::Off));
         assert_eq!(RenderDefaults::default().guiding, None);
         assert!(toml::from_str::<RenderDefaults>("guiding = \"sd_tree\"").is_err());
+    }
+
+    #[test]
+    fn the_hide_emitters_key_takes_a_boolean() {
+        let on: RenderDefaults = toml::from_str("hide_emitters = true").unwrap();
+        assert_eq!(on.hide_emitters, Some(true));
+        assert_eq!(RenderDefaults::default().hide_emitters, None);
+        assert!(toml::from_str::<RenderDefaults>("hide_emitters = 1").is_err());
     }
 }

@@ -21,7 +21,7 @@ pub struct PathSettings {
     pub max_depth: u32,
     /// Depth at which Russian roulette starts.
     pub rr_depth: u32,
-    /// Camera rays see no emission where they first hit or miss (Mitsuba's `hide_emitters`).
+    /// Mitsuba's `hide_emitters`: camera rays pass through emitters and see no background.
     pub hide_emitters: bool,
 }
 
