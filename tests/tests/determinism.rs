@@ -1,5 +1,5 @@
 //! The same scene, strategy, seed and spp give a bit-identical EXR with 1 and with 2 threads, for
-//! each integrator, and with splatted filters for any threads and passes; a different seed gives
+//! each integrator (also with delta lights and hidden emitters), and with splatted filters for any threads and passes; a different seed gives
 //! a different file (so the comparison can fail).
 
 use radiant_render::output::exr::{FilmChannels, RenderMetadata, write_film_exr};
@@ -55,6 +55,31 @@ fn one_and_two_threads_write_the_same_exr() {
         let two = exr_bytes(&scene, integrator, 2, 9);
         assert!(
             one == two,
+            "{} differs between 1 and 2 threads",
+            integrator.name()
+        );
+        assert!(
+            one != exr_bytes(&scene, integrator, 2, 10),
+            "the seed must change the image"
+        );
+    }
+}
+
+/// Delta lights and `hide_emitters` (camera rays through an emitting ball): the same EXR with 1
+/// and 2 threads for each integrator; another seed differs.
+#[test]
+fn delta_lights_and_hidden_emitters_are_the_same_for_any_threads() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/mitsuba-xml/hide_emitters.xml");
+    let scene = load_scene(path).unwrap_or_else(|e| panic!("{e}"));
+    assert!(scene.lights.has_delta() && scene.render.hide_emitters == Some(true));
+    for integrator in [
+        IntegratorKind::Loop,
+        IntegratorKind::RecursiveV0,
+        IntegratorKind::Wavefront,
+    ] {
+        let one = exr_bytes(&scene, integrator, 1, 9);
+        assert!(
+            one == exr_bytes(&scene, integrator, 2, 9),
             "{} differs between 1 and 2 threads",
             integrator.name()
         );
