@@ -8,6 +8,8 @@
 //!   uniform picks agree pixel by pixel with sampling every light (`all`, no pick pmf read);
 //!   the control, power picks whose density leaves out the pick probability
 //!   (`Fault::OmitPickProbability`), is rejected.
+//! - One sample: a delta light's NEE sample has the pick probability as its density and weight
+//!   1 under every direct-lighting strategy (control: the MIS-weighted value differs).
 
 use glam::{Vec2, Vec3};
 use radiant_render::IntegratorKind;
@@ -182,4 +184,57 @@ fn power_and_uniform_picks_of_delta_and_area_lights_agree_with_sampling_every_li
     let outcome = z_test_films(&point_film(control, 1024, 20), &reference, level).unwrap();
     println!("control {}: {outcome:?}", control.label());
     assert!(outcome.pass_fraction() < 0.99, "{outcome:?}");
+}
+
+/// One NEE sample of the point light over the plane, from a known hit: its density is the
+/// pick probability (discrete) and its value f·cosθi·I/d²/pick with weight 1 under every
+/// direct-lighting strategy (no MIS: no direction-sampled ray can hit a delta light). The
+/// control, the same value with the balance weight against the BSDF's density, differs.
+#[test]
+fn a_delta_light_sample_has_the_pick_probability_as_density_and_weight_one() {
+    use radiant_geometry::Ray;
+    use radiant_render::shading::light_sampling::{LightSampleUniforms, sample_light};
+    use radiant_render::shading::surface::surface_hit;
+    let scene = load_scene(scenes("point_over_plane.xml")).unwrap();
+    let Some(DeltaLight::Point {
+        position,
+        intensity,
+    }) = scene.lights.delta[0]
+    else {
+        panic!()
+    };
+    let ray = Ray::new(Vec3::new(0.9, 0.4, 5.0), -Vec3::Z);
+    let hit = scene.bvh.intersect(&ray).expect("the plane");
+    let s = surface_hit(&scene, ray.direction, &hit);
+    let d = position - s.p;
+    let (dist, cos) = (d.length(), d.z / d.length());
+    let f = 0.5 / core::f32::consts::PI;
+    let u = LightSampleUniforms {
+        select: 0.3,
+        triangle: 0.6,
+        point: Vec2::new(0.2, 0.7),
+    };
+    let pick = 0.25;
+    let want = f * intensity * cos / (dist * dist) / pick as f32;
+    for direct in [
+        DirectLighting::Light,
+        DirectLighting::MisBalance,
+        DirectLighting::MisPower,
+    ] {
+        let strategy = Strategy {
+            direct,
+            ..Strategy::default()
+        };
+        let ls = sample_light(&scene, &strategy, &s, 0, pick, &u).expect("a sample");
+        assert_eq!(ls.pdf, pick as f32, "{direct:?}");
+        assert_eq!(ls.p, position);
+        let rel = ((ls.contribution - want) / want).abs().max_element();
+        assert!(rel < 1e-5, "{direct:?}: {} vs {want}", ls.contribution);
+        // Control: the balance weight against the Lambertian density cosθ/π.
+        let weighted = want * (pick as f32 / (pick as f32 + cos / core::f32::consts::PI));
+        let rel = ((ls.contribution - weighted) / weighted)
+            .abs()
+            .max_element();
+        assert!(rel > 0.1, "{direct:?}: the MIS-weighted control matched");
+    }
 }
