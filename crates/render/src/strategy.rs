@@ -10,7 +10,9 @@ pub use radiant_scene::render_defaults::{
     DirectLighting, DirectionSampling, Guiding, LightMeasure, LightSelection, RouletteChoice,
 };
 
-/// How paths are sampled. Every combination is an unbiased estimator of the same image.
+/// How paths are sampled. Every combination is an unbiased estimator of the same image, except
+/// that delta lights (point, spot, directional) are reached only by next-event estimation:
+/// with `direct` = `None` they cast no light.
 ///
 /// `max_depth` counts path segments as Mitsuba 3 does: 1 shows only emitters seen directly,
 /// 2 adds direct light, and so on.

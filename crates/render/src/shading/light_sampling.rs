@@ -126,7 +126,10 @@ fn sample_light_guided(
     if let Some(sphere) = scene.lights.sphere[light as usize] {
         return sample_sphere_light_at(scene, strategy, s, guide, light, &sphere, pick_pmf, u);
     }
-    if let Some(delta) = &scene.lights.delta[light as usize] {
+    // The table's flag first: scenes without delta lights read no row of the column.
+    if scene.lights.has_delta()
+        && let Some(delta) = &scene.lights.delta[light as usize]
+    {
         return sample_delta_light_at(scene, strategy, s, delta, pick_pmf);
     }
     // Measured from the origin o that the vertex's rays leave from (the hit point moved off its
