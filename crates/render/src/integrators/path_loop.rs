@@ -142,18 +142,17 @@ fn trace_path<'t>(
             }
             break;
         };
-        let s = match hit.sphere() {
+        let mut s = match hit.sphere() {
             None => triangles.surface_hit(scene, ray.direction, &hit),
             Some(k) => sphere_surface_hit(scene, ray.origin, ray.direction, k, &hit),
         };
-        let s = if is_hidden(strategy, depth, &s) {
+        // Reassigned only when hidden: the common path does not move the surface.
+        if is_hidden(strategy, depth, &s) {
             match past_hidden_emitters(scene, triangles, ray.direction, &s) {
-                Some(behind) => behind,
+                Some(behind) => s = behind,
                 None => break,
             }
-        } else {
-            s
-        };
+        }
         if let Some(light) = s.light {
             let le = emitted(scene, &s);
             if le != Vec3::ZERO {

@@ -173,7 +173,7 @@ impl Wave {
         i: usize,
         triangle: u32,
     ) {
-        let s = match sphere_of(triangle) {
+        let mut s = match sphere_of(triangle) {
             None => self.surfaces.surface(scene, i, triangle),
             Some(k) => {
                 // Sphere hits take the scalar path (the surface kernel is the triangles').
@@ -187,17 +187,15 @@ impl Wave {
                 sphere_surface_hit(scene, ray.origin, ray.direction, k, &hit)
             }
         };
-        let s = if is_hidden(strategy, self.paths.depth[i], &s) {
+        if is_hidden(strategy, self.paths.depth[i], &s) {
             // Under `hide_emitters` the camera ray goes on through emitting shapes: the
             // loop's code, scalar (its surfaces built through the same triangle table).
             let direction = self.paths.rays.get(i).direction;
             match past_hidden_emitters(scene, &mut self.triangles, direction, &s) {
-                Some(behind) => behind,
+                Some(behind) => s = behind,
                 None => return,
             }
-        } else {
-            s
-        };
+        }
         if add_emission(scene, strategy, &mut self.paths, i, &s) {
             let lanes = self.use_lanes.then_some(&mut self.lanes);
             let row = shade_row(
