@@ -14,8 +14,8 @@ use glam::{Mat3, Vec3};
 /// Invariants: `intensity` / `irradiance` finite, ≥ 0 per channel and not all zero; `direction`
 /// of a directional light is a unit vector (the way its light travels); a spot's `to_local`
 /// is invertible and maps world vectors into the spot's frame, whose +z is the beam axis;
-/// 0 < `beam` ≤ `cutoff` ≤ π/2 (radians), `cos_cutoff` = cos(`cutoff`), `cos_beam` =
-/// cos(`beam`).
+/// 0 ≤ `beam` ≤ `cutoff`, 0 < `cutoff` ≤ π/2 (radians), `cos_cutoff` = cos(`cutoff`),
+/// `cos_beam` = cos(`beam`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum DeltaLight {
     /// Emits `intensity` (W/sr) uniformly in all directions from `position` (world).
@@ -54,8 +54,8 @@ pub enum DeltaLight {
 
 impl DeltaLight {
     /// A spot light at `position` with world-to-light map `to_local`, axis intensity
-    /// `intensity`, cutoff and beam angles in radians (0 < beam ≤ cutoff ≤ π/2, checked by the
-    /// loader).
+    /// `intensity`, cutoff and beam angles in radians (0 ≤ beam ≤ cutoff, 0 < cutoff ≤ π/2,
+    /// checked by the loader).
     pub fn spot(position: Vec3, to_local: Mat3, intensity: Vec3, cutoff: f32, beam: f32) -> Self {
         Self::Spot {
             position,
