@@ -355,7 +355,9 @@ fn parse_value<T: ValueEnum>(word: &str) -> Option<T> {
 /// `bsdf+mis_balance+power+reflectance;max_depth=64;rr_start_depth=5;pixel_filter=Box`, with
 /// `;reconstruction=Importance` appended when the film filter is not the pixel filter itself
 /// (filter importance sampling of a tent), `;light_measure=SolidAngle` when triangle lights are
-/// sampled by solid angle where it pays, `;sampler=Sobol` for Sobol points, and `+sd_tree` after
+/// sampled by solid angle where it pays, `;sampler=Sobol` for Sobol points, `;hide_emitters=true`
+/// when camera rays do not see emitters (a scene setting: a resumed render takes it from its
+/// scene), and `+sd_tree` after
 /// the label words when guided: two
 /// renders may be resumed or merged only if these agree.
 pub fn strategy_text(s: &Strategy) -> String {
@@ -374,6 +376,9 @@ pub fn strategy_text(s: &Strategy) -> String {
     }
     if s.sampler == SamplerKind::Sobol {
         text.push_str(";sampler=Sobol");
+    }
+    if s.hide_emitters {
+        text.push_str(";hide_emitters=true");
     }
     text
 }
@@ -399,5 +404,10 @@ mod tests {
             ..a
         };
         assert_ne!(strategy_text(&a), strategy_text(&d));
+        let e = Strategy {
+            hide_emitters: true,
+            ..a
+        };
+        assert_ne!(strategy_text(&a), strategy_text(&e));
     }
 }

@@ -12,7 +12,9 @@ pub use radiant_scene::render_defaults::{
     SamplerKind,
 };
 
-/// How paths are sampled. Every combination is an unbiased estimator of the same image.
+/// How paths are sampled. Every combination is an unbiased estimator of the same image, except
+/// that delta lights (point, spot, directional) are reached only by next-event estimation:
+/// with `direct` = `None` they cast no light.
 ///
 /// `max_depth` counts path segments as Mitsuba 3 does: 1 shows only emitters seen directly,
 /// 2 adds direct light, and so on.
@@ -43,6 +45,10 @@ pub struct Strategy {
     pub guiding: Guiding,
     /// Where each path's uniform numbers come from ([`Strategy::path_sampler`]).
     pub sampler: SamplerKind,
+    /// Mitsuba's `hide_emitters`: camera rays pass through emitting shapes to what lies behind
+    /// them ([`crate::shading::hidden`]) and see no background where they leave the scene; the
+    /// light the emitters cast, and emission seen after a bounce, are unchanged.
+    pub hide_emitters: bool,
     /// A deliberate fault, for negative-control tests only; `Fault::None` otherwise. Only with
     /// the feature `fault-injection` (the test package's): shipped builds have no faults.
     #[cfg(feature = "fault-injection")]
@@ -67,6 +73,7 @@ impl Default for Strategy {
             reconstruction: Reconstruction::Splat,
             guiding: Guiding::Off,
             sampler: SamplerKind::Sobol,
+            hide_emitters: false,
             #[cfg(feature = "fault-injection")]
             fault: Fault::None,
         }
@@ -110,6 +117,7 @@ impl Strategy {
             },
             guiding: defaults.guiding.unwrap_or(d.guiding),
             sampler: defaults.sampler.unwrap_or(d.sampler),
+            hide_emitters: defaults.hide_emitters.unwrap_or(d.hide_emitters),
             #[cfg(feature = "fault-injection")]
             fault: Fault::None,
         }
@@ -146,6 +154,13 @@ impl Strategy {
             Placement::Tent(_) => PixelFilter::Box,
             Placement::Uniform => self.pixel_filter,
         }
+    }
+
+    /// Whether a path at `depth` (segments traced, 1 for the camera ray) adds the background
+    /// it misses into: not the camera ray's under `hide_emitters`.
+    #[inline(always)]
+    pub fn sees_emission(&self, depth: u32) -> bool {
+        !(self.hide_emitters && depth == 1)
     }
 
     /// The roulette policy of `rr`.

@@ -179,6 +179,9 @@ pub struct RenderDefaults {
     pub guiding: Option<Guiding>,
     /// The sampler (`"independent"` or `"sobol"`).
     pub sampler: Option<SamplerKind>,
+    /// Mitsuba's `hide_emitters` (default false): camera rays pass through emitting shapes to
+    /// what lies behind them and see no background; the light the emitters cast is unchanged.
+    pub hide_emitters: Option<bool>,
 }
 
 impl RenderDefaults {
@@ -275,5 +278,13 @@ mod guiding_tests {
         assert_eq!(off.guiding, Some(Guiding::Off));
         assert_eq!(RenderDefaults::default().guiding, None);
         assert!(toml::from_str::<RenderDefaults>("guiding = \"sd_tree\"").is_err());
+    }
+
+    #[test]
+    fn the_hide_emitters_key_takes_a_boolean() {
+        let on: RenderDefaults = toml::from_str("hide_emitters = true").unwrap();
+        assert_eq!(on.hide_emitters, Some(true));
+        assert_eq!(RenderDefaults::default().hide_emitters, None);
+        assert!(toml::from_str::<RenderDefaults>("hide_emitters = 1").is_err());
     }
 }

@@ -7,10 +7,12 @@ use crate::strategy::Strategy;
 use glam::Vec3;
 use radiant_scene::Scene;
 
-/// A miss of path `i`: adds β·background (the path then ends).
+/// A miss of path `i`: adds β·background (the path then ends), unless the strategy hides it
+/// from the camera ray ([`Strategy::sees_emission`]).
 #[inline]
-pub fn add_background(scene: &Scene, paths: &mut PathColumns, i: usize) {
-    if let Some(background) = scene.background {
+pub fn add_background(scene: &Scene, strategy: &Strategy, paths: &mut PathColumns, i: usize) {
+    let seen = strategy.sees_emission(paths.depth[i]);
+    if let Some(background) = scene.background.filter(|_| seen) {
         paths.radiance[i] += paths.beta[i] * background;
     }
 }

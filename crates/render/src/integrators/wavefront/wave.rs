@@ -12,6 +12,7 @@ use super::shade::{VertexColumns, shade_row};
 use super::shadow::ShadowQueue;
 use super::surface_lanes::SurfaceLanes;
 use super::trace::trace_closest;
+use crate::shading::hidden::{is_hidden, past_hidden_emitters};
 use crate::shading::sphere_surface::sphere_surface_hit;
 use crate::shading::triangle_table::TriangleTable;
 use crate::strategy::DirectionSampling;
@@ -77,6 +78,7 @@ impl Wave {
         self.lanes.light.begin(scene, strategy);
         self.lanes.rough_light.begin(scene, strategy);
         self.lanes.continue_in_lanes = strategy.direction != DirectionSampling::Uniform;
+        self.lanes.light_in_lanes = !scene.lights.has_delta();
         let first = slots.start;
         let mut pending = slots;
         loop {
@@ -122,7 +124,7 @@ impl Wave {
             let triangles = std::mem::take(&mut self.hits.triangle);
             for (i, &t) in triangles[..n].iter().enumerate() {
                 match t {
-                    HitBatch::MISS => add_background(scene, &mut self.paths, i),
+                    HitBatch::MISS => add_background(scene, strategy, &mut self.paths, i),
                     t => self.shade_hit(scene, strategy, policy, i, t),
                 }
             }
@@ -135,7 +137,7 @@ impl Wave {
             &self.hits,
             n,
             |i| surfaces.kind(i),
-            |i| add_background(scene, paths, i),
+            |i| add_background(scene, strategy, paths, i),
         );
         // Taken out for the loop, so that shading (which borrows the wave) cannot change it and
         // its length and rows are not reloaded and checked per row.
@@ -171,7 +173,7 @@ impl Wave {
         i: usize,
         triangle: u32,
     ) {
-        let s = match sphere_of(triangle) {
+        let mut s = match sphere_of(triangle) {
             None => self.surfaces.surface(scene, i, triangle),
             Some(k) => {
                 // Sphere hits take the scalar path (the surface kernel is the triangles').
@@ -185,6 +187,15 @@ impl Wave {
                 sphere_surface_hit(scene, ray.origin, ray.direction, k, &hit)
             }
         };
+        if is_hidden(strategy, self.paths.depth[i], &s) {
+            // Under `hide_emitters` the camera ray goes on through emitting shapes: the
+            // loop's code, scalar (its surfaces built through the same triangle table).
+            let direction = self.paths.rays.get(i).direction;
+            match past_hidden_emitters(scene, &mut self.triangles, direction, &s) {
+                Some(behind) => s = behind,
+                None => return,
+            }
+        }
         if add_emission(scene, strategy, &mut self.paths, i, &s) {
             let lanes = self.use_lanes.then_some(&mut self.lanes);
             let row = shade_row(
