@@ -187,7 +187,7 @@ fn cornell_xml_converges_to_mitsuba_at_the_rate_of_an_unbiased_estimator() {
 }
 
 /// One scene per supported plugin (tests/scenes/mitsuba-xml), each with the options given.
-const PLUGIN_SCENES: [(&str, &[(&str, &str)]); 28] = [
+const PLUGIN_SCENES: [(&str, &[(&str, &str)]); 29] = [
     ("obj.xml", &[]),
     ("ply.xml", &[]),
     ("rectangle.xml", &[]),
@@ -211,6 +211,7 @@ const PLUGIN_SCENES: [(&str, &[(&str, &str)]); 28] = [
     ("spot.xml", &[]),
     ("directional.xml", &[]),
     ("hide_emitters.xml", &[]),
+    ("direct.xml", &[]),
     ("cube.xml", &[("rfilter", "box")]),
     ("cube.xml", &[("fov_axis", "y")]),
     ("cube.xml", &[("fov_axis", "diagonal")]),
@@ -253,7 +254,7 @@ fn every_plugin_scene_loads_and_renders() {
 /// since the renderer, like Mitsuba, shows black where the viewer is below the shading normal's
 /// horizon (before, it shaded those points with the geometric normal and came out 1.8% and 1.5%
 /// brighter, z ≈ 20–34).
-const MITSUBA_RENDERED: [&str; 25] = [
+const MITSUBA_RENDERED: [&str; 26] = [
     "obj",
     "ply",
     "rectangle",
@@ -279,6 +280,7 @@ const MITSUBA_RENDERED: [&str; 25] = [
     "spot",
     "directional",
     "hide_emitters",
+    "direct",
 ];
 
 /// Radiant's samples per pixel for a plugin scene of [`MITSUBA_RENDERED`]: 1024, and 4096 for

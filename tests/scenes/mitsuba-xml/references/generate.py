@@ -21,7 +21,8 @@ HERE = pathlib.Path(__file__).resolve().parent
 SCENES = ["obj", "ply", "rectangle", "cube", "sphere", "twosided", "diffuse",
           "conductor", "roughconductor", "area", "constant", "bitmap", "dielectric",
           "thindielectric", "plastic", "roughplastic", "thinlens", "orthographic", "disk",
-          "cylinder", "roughdielectric", "point", "spot", "directional", "hide_emitters"]
+          "cylinder", "roughdielectric", "point", "spot", "directional", "hide_emitters",
+          "direct"]
 SPP = 16384
 
 for name in [] if sys.argv[1:] == ["filters"] else sys.argv[1:] or SCENES:

@@ -51,7 +51,7 @@ pub fn supported(class: &str) -> &'static str {
         "film" => "hdrfilm",
         "rfilter" => "box, tent, gaussian, mitchell, catmullrom, lanczos",
         "sampler" => "independent",
-        "integrator" => "path",
+        "integrator" => "path, direct",
         _ => "none",
     }
 }

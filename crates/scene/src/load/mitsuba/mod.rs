@@ -105,6 +105,7 @@ pub fn load_mitsuba(
         rr: Some(RouletteChoice::Throughput),
         rr_start_depth: Some(parts.path.rr_depth),
         hide_emitters: Some(parts.path.hide_emitters),
+        direct: parts.path.direct,
         pixel_filter: Some(sensor.pixel_filter.kind),
         filter_radius: sensor.pixel_filter.radius,
         filter_stddev: sensor.pixel_filter.stddev,

@@ -360,6 +360,59 @@ fn stratified_samplers_become_sobol_and_independent_stays_the_default() {
 }
 
 #[test]
+fn the_direct_integrator_is_depth_two_with_the_techniques_its_counts_leave() {
+    use crate::render_defaults::DirectLighting;
+    let with = |params: &str| {
+        load(&scene(&format!(
+            r#"<integrator type="direct">{params}</integrator><shape type="cube"/>"#
+        )))
+    };
+    for (params, depth, direct, warnings) in [
+        ("", 2, DirectLighting::MisBalance, 0),
+        (
+            r#"<integer name="shading_samples" value="4"/>"#,
+            2,
+            DirectLighting::MisBalance,
+            1,
+        ),
+        (
+            r#"<integer name="bsdf_samples" value="0"/>"#,
+            2,
+            DirectLighting::Light,
+            1,
+        ),
+        (
+            r#"<integer name="emitter_samples" value="0"/>"#,
+            2,
+            DirectLighting::None,
+            0,
+        ),
+        (
+            r#"<integer name="shading_samples" value="0"/>"#,
+            1,
+            DirectLighting::None,
+            0,
+        ),
+    ] {
+        let loaded = with(params);
+        let render = loaded.scene.render;
+        assert_eq!(render.max_depth, Some(depth), "{params}");
+        assert_eq!(render.direct, Some(direct), "{params}");
+        assert_eq!(
+            loaded.warnings.len(),
+            warnings,
+            "{params}: {:?}",
+            loaded.warnings
+        );
+    }
+    let text = scene(
+        r#"<integrator type="direct"><integer name="bsdf_samples" value="-1"/></integrator>"#,
+    );
+    let e = load_err(&text);
+    assert!(e.message.contains("bsdf_samples"), "{e}");
+}
+
+#[test]
 fn filter_parameters_are_read_and_bad_ones_are_errors_naming_them() {
     let film = |filter: &str| {
         format!(
