@@ -22,7 +22,7 @@ def median(root, *parts):
 
 def render(root):
     out = []
-    for scene in ["cornell-box", "veach-mis"]:
+    for scene in ["cornell-box", "veach-mis", "cornell-box-independent", "veach-mis-independent"]:
         loop = median(root, f"render_{scene}_1-thread", "loop")
         wave = median(root, f"render_{scene}_1-thread", "wavefront")
         if loop is None or wave is None:
