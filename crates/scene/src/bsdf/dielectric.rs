@@ -88,13 +88,26 @@ impl Dielectric {
     /// it is undone on the way out of the medium.
     #[inline]
     pub fn albedo(&self, wo: Vec3) -> Vec3 {
-        if !(wo.z > 0.0) {
-            return Vec3::ZERO;
-        }
-        let (f, _) = fresnel_dielectric(wo.z, self.eta);
-        (f * self.specular_reflectance + (1.0 - f) * self.specular_transmittance)
-            .clamp(Vec3::ZERO, Vec3::ONE)
+        interface_albedo(
+            wo,
+            self.eta,
+            self.specular_reflectance,
+            self.specular_transmittance,
+        )
     }
+}
+
+/// F(cosθo)·`reflectance` + (1 − F)·`transmittance` clamped to [0, 1], 0 for wo below the
+/// surface: the energy a dielectric interface of relative index `eta` passes on (the radiance
+/// scaling of the refracted weight is no loss). [`Dielectric::albedo`] and the rough
+/// dielectric's estimate for roulette.
+#[inline]
+pub(crate) fn interface_albedo(wo: Vec3, eta: f32, reflectance: Vec3, transmittance: Vec3) -> Vec3 {
+    if !(wo.z > 0.0) {
+        return Vec3::ZERO;
+    }
+    let (f, _) = fresnel_dielectric(wo.z, eta);
+    (f * reflectance + (1.0 - f) * transmittance).clamp(Vec3::ZERO, Vec3::ONE)
 }
 
 #[cfg(test)]

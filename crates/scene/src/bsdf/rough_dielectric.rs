@@ -249,12 +249,12 @@ impl RoughDielectric {
     /// [`Dielectric::albedo`](super::Dielectric::albedo): the radiance scaling is no loss).
     #[inline]
     pub fn albedo(&self, wo: Vec3) -> Vec3 {
-        if !(wo.z > 0.0) {
-            return Vec3::ZERO;
-        }
-        let (f, _) = fresnel_dielectric(wo.z, self.eta);
-        (f * self.specular_reflectance + (1.0 - f) * self.specular_transmittance)
-            .clamp(Vec3::ZERO, Vec3::ONE)
+        super::dielectric::interface_albedo(
+            wo,
+            self.eta,
+            self.specular_reflectance,
+            self.specular_transmittance,
+        )
     }
 }
 
