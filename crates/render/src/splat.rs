@@ -62,13 +62,11 @@ impl FilmTile {
             "pixel ({x}, {y}) outside the tile {:?}",
             self.bounds
         );
-        let spp = self.spp.max(1) as usize;
-        let (p, k) = (self.filled / spp, self.filled % spp);
-        debug_assert_eq!(
-            p,
-            ((y - self.bounds.y) * self.bounds.width + (x - self.bounds.x)) as usize,
-            "samples added out of slot order"
-        );
+        // Slot order: sample k of tile pixel p is slot p·spp + k, so k follows from the count
+        // (no division per sample).
+        let p = ((y - self.bounds.y) * self.bounds.width + (x - self.bounds.x)) as usize;
+        let k = self.filled.wrapping_sub(p * self.spp as usize);
+        debug_assert!(k < self.spp as usize, "samples added out of slot order");
         self.radiance[k * self.bounds.pixel_count() + p] = radiance;
         self.filled += 1;
     }
