@@ -24,8 +24,9 @@ use glam::Vec2;
 /// error of their mean (which falls faster than 1/n where the integrand is smooth).
 #[derive(Clone, Copy, Debug)]
 pub struct SobolSampler {
-    /// The sample's index within its block of 2^16.
-    index: u32,
+    /// The sample's index within its block of 2^16, bit-reversed (the form the index
+    /// scramble takes).
+    index_rev: u32,
     /// Hash of (pixel, seed, block).
     key: u64,
     /// Requests drawn so far.
@@ -42,102 +43,146 @@ impl SobolSampler {
                 ^ block.wrapping_mul(0x9E37_79B9_7F4A_7C15),
         );
         Self {
-            index: (sample_index & 0xffff) as u32,
+            index_rev: ((sample_index & 0xffff) as u32).reverse_bits(),
             key,
             request: 0,
         }
     }
 
-    /// The next request's point: the first two dimensions of its shuffled, Owen-scrambled
-    /// Sobol sequence at this sample (the request's seed hashed from the key), and the request's
-    /// 64-bit hash (distinct requests give distinct hashes: `fmix64` is a bijection).
-    #[inline]
-    fn next_point(&mut self) -> (Vec2, u64) {
+    /// The next request's 64-bit hash (distinct requests give distinct hashes: `fmix64` is a
+    /// bijection), from which its scrambles are cut ([`RequestSeeds`]).
+    #[inline(always)]
+    fn next_request(&mut self) -> u64 {
         let hash = fmix64(self.key ^ u64::from(self.request));
         self.request = self.request.wrapping_add(1);
-        (scrambled_sobol_2d(self.index, hash as u32), hash)
+        hash
     }
 }
 
-/// 30 random bits `low` (< 2^30) as the fraction below a 23-bit Sobol value: low · 2^−53.
-#[inline(always)]
-fn below_sobol(low: u64) -> f64 {
-    low as f64 * (1.0 / (1u64 << 53) as f64)
+/// The three 32-bit scramble seeds of one request, cut from its 64-bit hash: the index
+/// shuffle's (low half), dimension 0's (high half), dimension 1's (high half of the hash times
+/// an odd constant, which every bit of the hash enters).
+#[derive(Clone, Copy)]
+struct RequestSeeds {
+    shuffle: u32,
+    x: u32,
+    y: u32,
 }
 
-/// Point `index` (< 2^16) of the Sobol (0, 2)-sequence (dimensions 0 and 1) shuffled and
-/// Owen-scrambled under `seed` (Burley 2020, listing 4 `shuffled_scrambled_sobol4d`, with the
-/// crate's hash-based nested uniform scramble `parts::owen_scramble_rev`): the index is
-/// nested-uniform scrambled (a random permutation that maps aligned blocks of 2^k indices onto
-/// aligned blocks, so the first 2^k samples stay a net), then each coordinate is.
-///
-/// The two Sobol coordinates are formed directly instead of from the crate's direction
-/// vectors: in reversed-bit form (bit r is the digit of weight 2^−(r+1)) dimension 0 is the
-/// index itself (van der Corput) and dimension 1's digit r is the parity of the index bits c
-/// with binom(c, r) odd, that is with c ⊇ r (Lucas), a superset transform over GF(2)
-/// ([`sobol_dimension_1_rev`]); `parts::sobol_rev` gives the same bits (tested).
+impl RequestSeeds {
+    #[inline(always)]
+    fn of(hash: u64) -> Self {
+        Self {
+            shuffle: hash as u32,
+            x: (hash >> 32) as u32,
+            y: (hash.wrapping_mul(0x9E37_79B9_7F4A_7C15) >> 32) as u32,
+        }
+    }
+}
+
+/// 30 random bits below a 23-bit Sobol value, from a request's hash, mixed again so they are
+/// independent of the scramble seeds cut from the same hash: the high and low 30 bits of
+/// `fmix64(hash ^ c)`, each as a fraction · 2^−53.
 #[inline(always)]
-fn scrambled_sobol_2d(index: u32, seed: u32) -> Vec2 {
-    use sobol_burley::parts::{hash, owen_scramble_rev, u32_to_f32_norm};
-    let shuffled_rev = owen_scramble_rev(index.reverse_bits(), hash(seed ^ 0x79c6_8e4a));
-    let shuffled = (shuffled_rev & 0xffff_0000).reverse_bits();
-    let x = owen_scramble_rev(shuffled, hash(seed ^ 0x912f_69ba));
-    let y = owen_scramble_rev(sobol_dimension_1_rev(shuffled), hash(seed ^ 0x174f_18ab));
-    Vec2::new(
-        u32_to_f32_norm(x.reverse_bits()),
-        u32_to_f32_norm(y.reverse_bits()),
+fn below_sobol(hash: u64) -> (f64, f64) {
+    let bits = fmix64(hash ^ 0xB492_B66F_BE98_F273);
+    let scale = 1.0 / (1u64 << 53) as f64;
+    (
+        (bits >> 34) as f64 * scale,
+        (bits & ((1 << 30) - 1)) as f64 * scale,
     )
 }
 
-/// Sobol's dimension 1 (the upper-triangular Pascal matrix mod 2) of `index` in reversed-bit
-/// form: digit r is the XOR of the index bits c ⊇ r (bitwise), computed as the superset
-/// transform f[r] ^= f[r + 2^b] for every r with bit b clear, one bit b at a time.
+/// The index of a request's point: sample `index_rev` (bit-reversed) nested-uniform scrambled
+/// under `seed` (Burley 2020, listing 4: a random permutation that maps aligned blocks of 2^k
+/// indices onto aligned blocks, so the first 2^k samples stay a net), still bit-reversed (its
+/// 16 index bits in the top half).
 #[inline(always)]
-fn sobol_dimension_1_rev(index: u32) -> u32 {
-    let mut f = index;
-    for (b, mask) in [
-        0x5555_5555u32,
-        0x3333_3333,
-        0x0f0f_0f0f,
-        0x00ff_00ff,
-        0x0000_ffff,
-    ]
-    .into_iter()
-    .enumerate()
-    {
-        f ^= (f >> (1u32 << b)) & mask;
+fn shuffled_index_rev(index_rev: u32, seed: u32) -> u32 {
+    sobol_burley::parts::owen_scramble_rev(index_rev, seed) & 0xffff_0000
+}
+
+/// Point `index` (< 2^16) of the Sobol (0, 2)-sequence (dimensions 0 and 1) shuffled and
+/// Owen-scrambled (Burley 2020, listing 4 `shuffled_scrambled_sobol4d`, with the crate's
+/// hash-based nested uniform scramble `parts::owen_scramble_rev`): the index is shuffled
+/// ([`shuffled_index_rev`]), then each coordinate is scrambled.
+///
+/// The two Sobol coordinates are formed directly instead of from the crate's direction
+/// vectors, in reversed-bit form (bit r is the digit of weight 2^−(r+1)): dimension 0 is the
+/// index itself (van der Corput), dimension 1 comes from [`sobol_2d_rev`]; one bit
+/// reversal of their packed halves gives both, and one 64-bit reversal turns both scrambled
+/// coordinates back into fractions.
+#[inline(always)]
+fn scrambled_sobol_2d(index_rev: u32, seeds: RequestSeeds) -> Vec2 {
+    use sobol_burley::parts::{owen_scramble_rev, u32_to_f32_norm};
+    let shuffled_rev = shuffled_index_rev(index_rev, seeds.shuffle) >> 16;
+    let (x_rev, y_rev) = sobol_2d_rev(shuffled_rev);
+    let x = owen_scramble_rev(x_rev, seeds.x);
+    let y = owen_scramble_rev(y_rev, seeds.y);
+    let both = (u64::from(y) << 32 | u64::from(x)).reverse_bits();
+    Vec2::new(
+        u32_to_f32_norm((both >> 32) as u32),
+        u32_to_f32_norm(both as u32),
+    )
+}
+
+/// Dimension 0 alone of [`scrambled_sobol_2d`].
+#[inline(always)]
+fn scrambled_sobol_1d(index_rev: u32, seeds: RequestSeeds) -> f32 {
+    use sobol_burley::parts::{owen_scramble_rev, u32_to_f32_norm};
+    let shuffled = shuffled_index_rev(index_rev, seeds.shuffle).reverse_bits();
+    u32_to_f32_norm(owen_scramble_rev(shuffled, seeds.x).reverse_bits())
+}
+
+/// Sobol's dimensions 0 and 1 of the index whose 16 bits, reversed, are `w` (bit 15 − c of
+/// `w` is index bit c), in reversed-bit form: (index, dimension 1).
+///
+/// Dimension 1 (the upper-triangular Pascal matrix mod 2, by Lucas' theorem) has digit r = the
+/// XOR of the index bits c ⊇ r (bitwise). With c′ = 15 − c that is the XOR of the bits c′ ⊆
+/// 15 − r of `w`: the subset transform g[s] ^= g[s − 2^b] (for s with bit b set, one bit b
+/// at a time) of `w` read at 15 − r. Packing g in the top half and `w` in the bottom, one
+/// 32-bit reversal puts digit r of dimension 1 at bit r of the bottom half and index bit c at
+/// bit 16 + c.
+#[inline(always)]
+fn sobol_2d_rev(w: u32) -> (u32, u32) {
+    let mut g = w;
+    for (b, mask) in [0xaaaau32, 0xcccc, 0xf0f0, 0xff00].into_iter().enumerate() {
+        g ^= (g << (1u32 << b)) & mask;
     }
-    f
+    let both = (g << 16 | w).reverse_bits();
+    (both >> 16, both & 0xffff)
 }
 
 impl Sampler for SobolSampler {
     #[inline]
     fn next_1d(&mut self) -> f32 {
-        self.next_point().0.x
+        let seeds = RequestSeeds::of(self.next_request());
+        scrambled_sobol_1d(self.index_rev, seeds)
     }
 
     #[inline]
     fn next_2d(&mut self) -> Vec2 {
-        self.next_point().0
+        let seeds = RequestSeeds::of(self.next_request());
+        scrambled_sobol_2d(self.index_rev, seeds)
     }
 
-    /// The request's scrambled Sobol value (23 bits, a multiple of 2^−23) with 30 more bits
-    /// below it from the request's hash: uniform on the 2^53 multiples of 2^−53 in [0, 1).
+    /// The request's scrambled Sobol value (23 bits, a multiple of 2^−23) with 30 more random
+    /// bits below it ([`below_sobol`]): uniform on the 2^53 multiples of 2^−53 in [0, 1).
     #[inline]
     fn next_f64(&mut self) -> f64 {
-        let (p, hash) = self.next_point();
-        f64::from(p.x) + below_sobol(hash >> 34)
+        let hash = self.next_request();
+        let x = scrambled_sobol_1d(self.index_rev, RequestSeeds::of(hash));
+        f64::from(x) + below_sobol(hash).0
     }
 
     /// One request's 2D point, each coordinate widened to 53 bits as [`Self::next_f64`] does
-    /// (30 bits of the request's hash each, disjoint).
+    /// (30 bits each, disjoint).
     #[inline]
     fn next_2d_f64(&mut self) -> (f64, f64) {
-        let (p, hash) = self.next_point();
-        (
-            f64::from(p.x) + below_sobol(hash >> 34),
-            f64::from(p.y) + below_sobol(hash & ((1 << 30) - 1)),
-        )
+        let hash = self.next_request();
+        let p = scrambled_sobol_2d(self.index_rev, RequestSeeds::of(hash));
+        let (bx, by) = below_sobol(hash);
+        (f64::from(p.x) + bx, f64::from(p.y) + by)
     }
 }
 
@@ -232,19 +277,29 @@ mod tests {
     #[test]
     fn the_direct_sobol_coordinates_are_the_crates() {
         use sobol_burley::parts::sobol_rev;
+        let of = |index: u32| sobol_2d_rev(index.reverse_bits() >> 16);
         for index in 0..1u32 << 16 {
             let rev = index.reverse_bits();
-            assert_eq!(index, sobol_rev(rev, 0), "dimension 0 at {index}");
-            assert_eq!(
-                sobol_dimension_1_rev(index),
-                sobol_rev(rev, 1),
-                "dimension 1 at {index}"
-            );
+            let (x, y) = of(index);
+            assert_eq!(x, sobol_rev(rev, 0), "dimension 0 at {index}");
+            assert_eq!(y, sobol_rev(rev, 1), "dimension 1 at {index}");
         }
         // Control: dimension 2 is another matrix.
-        let differs =
-            (0..1u32 << 8).any(|i| sobol_dimension_1_rev(i) != sobol_rev(i.reverse_bits(), 2));
+        let differs = (0..1u32 << 8).any(|i| of(i).1 != sobol_rev(i.reverse_bits(), 2));
         assert!(differs);
+    }
+
+    #[test]
+    fn a_1d_request_is_the_first_coordinate_of_the_2d_one() {
+        for (pixel, sample) in [(0, 0), (7, 3), (123, 65_537)] {
+            let (mut a, mut b) = (
+                SobolSampler::new(pixel, sample, 5),
+                SobolSampler::new(pixel, sample, 5),
+            );
+            for _ in 0..8 {
+                assert_eq!(a.next_1d(), b.next_2d().x);
+            }
+        }
     }
 
     #[test]
