@@ -9,6 +9,7 @@
 
 pub mod bsdf;
 pub mod camera;
+pub mod contact;
 pub mod delta_light;
 pub mod error;
 pub mod light;
@@ -23,6 +24,7 @@ pub mod spheres;
 pub mod texture;
 
 pub use camera::{Camera, FovAxis};
+pub use contact::Contacts;
 pub use delta_light::{DeltaLight, spot_falloff};
 pub use error::{Location, SceneError};
 pub use light::{LightPoint, LightTable, emitted_towards, point_on_triangle};

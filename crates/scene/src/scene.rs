@@ -1,6 +1,7 @@
 //! The assembled scene, and the builder that validates it and builds its BVH.
 
 use crate::camera::Camera;
+use crate::contact::Contacts;
 use crate::light::{LightError, LightTable};
 use crate::material::MaterialTable;
 use crate::mesh::{BARYCENTRIC_UVS, TriangleMesh};
@@ -37,6 +38,8 @@ pub struct Scene {
     pub render: RenderDefaults,
     /// The acceleration structure.
     pub bvh: Bvh,
+    /// Coplanar dielectric contacts ([`Contacts::find`] of the mesh; empty when there are none).
+    pub contacts: Contacts,
 }
 
 /// Collects a scene's parts; [`SceneBuilder::build`] validates them and builds the BVH.
@@ -209,6 +212,7 @@ impl SceneBuilder {
         let bvh = Bvh::build(&self.mesh.positions, &self.mesh.indices, preset)
             .and_then(|bvh| bvh.with_spheres(&self.spheres.geometry))
             .map_err(BuildSceneError::Geometry)?;
+        let contacts = Contacts::find(&self.mesh, &self.shapes);
         Ok(Scene {
             source,
             camera,
@@ -220,6 +224,7 @@ impl SceneBuilder {
             background,
             render,
             bvh,
+            contacts,
         })
     }
 }

@@ -1,8 +1,12 @@
 <!-- bsdf dielectric: a BK7 ball in air (the defaults), a cube of int_ior 1.7 (a float) in
      "water" with tinted specular_reflectance and specular_transmittance (total internal
-     reflection at its faces), and an air bubble in water (int_ior < ext_ior: total internal
-     reflection from outside), in front of a diffuse cube. -->
+     reflection at its faces) resting on the floor (its bottom face coplanar with it), and an
+     air bubble in water (int_ior < ext_ior: total internal reflection from outside), in front
+     of a diffuse cube. Parameter block_y: the cube's centre height, 0.35 on the floor; its
+     Mitsuba reference lifts it to 0.351 (references/generate.py: Mitsuba renders the contact
+     itself wrongly, docs/mitsuba-import.md "Coplanar contacts"). -->
 <scene version="3.0.0">
+    <default name="block_y" value="0.35"/>
     <include filename="common.xml"/>
     <shape type="cube" id="Back">
         <transform name="to_world"><scale value="0.4"/><translate x="0.1" y="0.4" z="-1.2"/></transform>
@@ -17,7 +21,7 @@
         <transform name="to_world">
             <scale value="0.35"/>
             <rotate y="1" angle="30"/>
-            <translate x="0.6" y="0.35" z="0"/>
+            <translate x="0.6" y="$block_y" z="0"/>
         </transform>
         <bsdf type="dielectric">
             <float name="int_ior" value="1.7"/>

@@ -13,6 +13,7 @@
 //! per-triangle facts the wavefront integrator uses too.
 
 use crate::guiding::path::{Guidance, NoGuidance};
+use crate::shading::contact::resolve_hit;
 use crate::shading::continuation::{continue_path, continue_path_guided};
 use crate::shading::guided::is_guided;
 use crate::shading::hidden::{is_hidden, past_hidden_emitters};
@@ -133,7 +134,10 @@ fn trace_path<'t>(
     // light sampling at that vertex measured its own (see `sample_light`), so that the two MIS
     // weights of one light point sum to 1.
     let mut prev_p = ray.origin;
-    for depth in 1..=strategy.max_depth {
+    // The segment being traced; a continuation through a coplanar contact's gap skips the
+    // vertices it took in place (`Continuation::extra_depth`).
+    let mut depth = 1;
+    while depth <= strategy.max_depth {
         crate::control::count_rays(1);
         let Some(hit) = scene.bvh.intersect(&ray) else {
             if let Some(background) = scene.background.filter(|_| strategy.sees_emission(depth)) {
@@ -142,6 +146,7 @@ fn trace_path<'t>(
             }
             break;
         };
+        let hit = resolve_hit(scene, &ray, hit);
         let mut s = match hit.sphere() {
             None => triangles.surface_hit(scene, ray.direction, &hit),
             Some(k) => sphere_surface_hit(scene, ray.origin, ray.direction, k, &hit),
@@ -184,6 +189,7 @@ fn trace_path<'t>(
         observe(depth, beta);
         (prev_pdf, prev_delta, prev_p) = (next.pdf, next.is_delta, next.ray.origin);
         ray = next.ray;
+        depth += 1 + next.extra_depth;
     }
     guidance.end_path();
     l

@@ -3,6 +3,7 @@
 //! wavefront integrators share it, so they draw the same numbers in the same order.
 
 use super::bsdf_dispatch;
+use super::contact;
 use super::direction::sample_direction;
 use super::guided;
 use super::surface::SurfaceHit;
@@ -29,6 +30,10 @@ pub struct Continuation {
     /// weight 1: wi came from a delta lobe (no density), or it is a transmission (wi below the
     /// surface: next-event estimation samples lights on the reflected side only).
     pub is_delta: bool,
+    /// Vertices taken in place before the ray: the bounces in a coplanar contact's gap
+    /// ([`super::contact::through_contact`]), 0 elsewhere. The ray is segment
+    /// `depth + 1 + extra_depth`.
+    pub extra_depth: u32,
 }
 
 /// Continue the path of throughput `beta` at vertex `s` (segment `depth` just traced): two
@@ -57,7 +62,7 @@ pub fn continue_path(
         u_lobe,
     )?;
     let bs = crate::fault::direction_sample(strategy, s, bs);
-    continue_with(scene, policy, s, beta, depth, sampler, bs)
+    continue_with(scene, strategy, policy, s, beta, depth, sampler, bs)
 }
 
 /// [`continue_path`] at a guided vertex ([`guided::is_guided`]): the direction from the
@@ -88,14 +93,18 @@ pub fn continue_path_guided(
         u_choice,
         u,
     )?;
-    continue_with(scene, policy, s, beta, depth, sampler, bs)
+    continue_with(scene, strategy, policy, s, beta, depth, sampler, bs)
 }
 
 /// The rest of a continuation once its direction sample `bs` is drawn: the exit side, β, and
 /// roulette (one uniform). The one tail of [`continue_path`] and [`continue_path_guided`].
+/// A direction into a coplanar contact's gap first takes the gap's bounces in place
+/// ([`contact::through_contact`]); the ray then leaves from where the walk leaves the gap.
+#[allow(clippy::too_many_arguments)]
 #[inline(always)]
 fn continue_with(
     scene: &Scene,
+    strategy: &Strategy,
     policy: RoulettePolicy,
     s: &SurfaceHit,
     beta: Vec3,
@@ -108,6 +117,25 @@ fn continue_with(
         return None;
     }
     let albedo = bsdf_dispatch::albedo(&scene.materials, s.material, s.wo_local);
+    if let Some(partner) = contact::gap_entered(scene, s, wi) {
+        let exit =
+            contact::through_contact(scene, strategy, s, depth, partner, wi, bs.weight, sampler)?;
+        let (q, beta) = roulette_step(policy, beta, exit.weight, albedo, depth);
+        if !survives(q, sampler.next_1d()) {
+            return None;
+        }
+        let x = &exit.surface;
+        return Some(Continuation {
+            ray: Ray::new(
+                offset_ray_origin_with_error(x.p, x.p_error, exit.n),
+                exit.wi,
+            ),
+            beta,
+            pdf: bs.pdf,
+            is_delta: true,
+            extra_depth: exit.vertices,
+        });
+    }
     let (q, beta) = roulette_step(policy, beta, bs.weight, albedo, depth);
     if !survives(q, sampler.next_1d()) {
         return None;
@@ -117,6 +145,7 @@ fn continue_with(
         beta,
         pdf: bs.pdf,
         is_delta: bs.is_delta || bs.wi.z < 0.0,
+        extra_depth: 0,
     })
 }
 

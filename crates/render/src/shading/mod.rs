@@ -2,6 +2,7 @@
 //! strategies, guided direction sampling, and light sampling (next-event estimation) with MIS.
 
 pub mod bsdf_dispatch;
+pub mod contact;
 pub mod continuation;
 pub mod direction;
 pub mod guided;

@@ -139,7 +139,9 @@ pub fn shade_row(
     let sampler = &mut paths.sampler[i];
     let depth = paths.depth[i];
     let c = continue_path(scene, strategy, policy, s, paths.beta[i], depth, sampler)?;
-    Some(next.push_continued(paths, i, &c.ray, c.beta, c.pdf, c.is_delta, c.ray.origin))
+    let row = next.push_continued(paths, i, &c.ray, c.beta, c.pdf, c.is_delta, c.ray.origin);
+    next.depth[row as usize] += c.extra_depth;
+    Some(row)
 }
 
 /// The scalar light samples of path `i`'s vertex `s` ([`sample_lights`]), each queued with its

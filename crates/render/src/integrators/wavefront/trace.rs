@@ -8,6 +8,7 @@
 //! bench scenes: `docs/benchmarks-history.md`, "render").
 
 use super::paths::PathColumns;
+use crate::shading::contact::resolve_hit;
 use radiant_geometry::HitBatch;
 use radiant_scene::Scene;
 
@@ -15,4 +16,14 @@ use radiant_scene::Scene;
 pub fn trace_closest(scene: &Scene, paths: &PathColumns, hits: &mut HitBatch) {
     crate::control::count_rays(paths.len() as u64);
     scene.bvh.intersect_batch(&paths.rays, hits);
+    if scene.contacts().is_empty() {
+        return;
+    }
+    // Coplanar contacts: the loop's `resolve_hit` on each hit, row by row.
+    for i in 0..hits.len() {
+        if let Some(hit) = hits.get(i) {
+            let h = resolve_hit(scene, &paths.rays.get(i), hit);
+            (hits.t[i], hits.triangle[i], hits.u[i], hits.v[i]) = (h.t, h.triangle, h.u, h.v);
+        }
+    }
 }
