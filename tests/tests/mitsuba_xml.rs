@@ -187,7 +187,7 @@ fn cornell_xml_converges_to_mitsuba_at_the_rate_of_an_unbiased_estimator() {
 }
 
 /// One scene per supported plugin (tests/scenes/mitsuba-xml), each with the options given.
-const PLUGIN_SCENES: [(&str, &[(&str, &str)]); 29] = [
+const PLUGIN_SCENES: [(&str, &[(&str, &str)]); 30] = [
     ("obj.xml", &[]),
     ("ply.xml", &[]),
     ("rectangle.xml", &[]),
@@ -212,6 +212,7 @@ const PLUGIN_SCENES: [(&str, &[(&str, &str)]); 29] = [
     ("directional.xml", &[]),
     ("hide_emitters.xml", &[]),
     ("direct.xml", &[]),
+    ("coplanar.xml", &[]),
     ("cube.xml", &[("rfilter", "box")]),
     ("cube.xml", &[("fov_axis", "y")]),
     ("cube.xml", &[("fov_axis", "diagonal")]),
@@ -254,7 +255,11 @@ fn every_plugin_scene_loads_and_renders() {
 /// since the renderer, like Mitsuba, shows black where the viewer is below the shading normal's
 /// horizon (before, it shaded those points with the geometric normal and came out 1.8% and 1.5%
 /// brighter, z ≈ 20–34).
-const MITSUBA_RENDERED: [&str; 26] = [
+///
+/// `coplanar`, `dielectric` and `roughdielectric` have a glass cube resting on the floor; their
+/// references lift it by 10⁻³ (references/generate.py), the gap-to-zero limit Radiant renders
+/// the contact as (see [`a_coplanar_contact_is_a_vanishing_gap`]).
+const MITSUBA_RENDERED: [&str; 27] = [
     "obj",
     "ply",
     "rectangle",
@@ -281,6 +286,7 @@ const MITSUBA_RENDERED: [&str; 26] = [
     "directional",
     "hide_emitters",
     "direct",
+    "coplanar",
 ];
 
 /// Radiant's samples per pixel for a plugin scene of [`MITSUBA_RENDERED`]: 1024, and 4096 for
@@ -288,7 +294,7 @@ const MITSUBA_RENDERED: [&str; 26] = [
 /// BSDF sampling from the floor) make a heavy-tailed estimator: at 1024 spp the 3% bias control
 /// sits at only 4σ there.
 fn spp_for(name: &str) -> u32 {
-    if name.contains("dielectric") {
+    if name.contains("dielectric") || name == "coplanar" {
         4096
     } else {
         1024
@@ -303,36 +309,20 @@ fn spp_for(name: &str) -> u32 {
 fn every_plugin_scene_matches_mitsubas_image_mean() {
     let mut failures = Vec::new();
     for name in MITSUBA_RENDERED {
-        let spp = spp_for(name);
         let scene = load_scene_with(
             scenes(&format!("{name}.xml")),
             &defines(&[("rfilter", "box")]),
         )
         .unwrap_or_else(|e| panic!("{name}: {e}"))
         .scene;
-        let reference = read_exr(&scenes(&format!("references/{name}.exr")))
-            .unwrap_or_else(|e| panic!("{e}"))
-            .0;
-        let settings = RenderSettings {
-            strategy: Strategy::from_scene(&scene.render),
-            spp,
-            seed: 5,
-            ..RenderSettings::default()
-        };
-        let film = render(&scene, &settings).unwrap();
-        assert_eq!(film.total_rejected(), 0, "{name}");
-        let c = compare_images(&film.mean_image(), &reference).unwrap();
-        let se = film
-            .image_mean_standard_error()
-            .expect("more than one sample");
-        // The reference's error, from its 16× more samples of the same estimator's variance.
-        let sigma = se * (1.0 + spp as f64 / 16384.0).sqrt();
-        let z = (c.test_mean - c.reference_mean) / sigma;
-        let z_biased = (1.03 * c.test_mean - c.reference_mean) / sigma;
+        let MeanZ {
+            z,
+            z_biased,
+            radiant,
+            mitsuba,
+        } = image_mean_z(&scene, name, spp_for(name));
         println!(
-            "{name:15} radiant {:.5} mitsuba {:.5} z {:+.2} {:+.2} {:+.2} (3% bias: {:+.1})",
-            c.test_mean.element_sum() / 3.0,
-            c.reference_mean.element_sum() / 3.0,
+            "{name:15} radiant {radiant:.5} mitsuba {mitsuba:.5} z {:+.2} {:+.2} {:+.2} (3% bias: {:+.1})",
             z.x,
             z.y,
             z.z,
@@ -346,6 +336,47 @@ fn every_plugin_scene_matches_mitsubas_image_mean() {
         }
     }
     assert!(failures.is_empty(), "{failures:#?}");
+}
+
+/// A render's image mean against its Mitsuba reference's.
+struct MeanZ {
+    /// Per channel, (Radiant's mean − Mitsuba's) / σ.
+    z: glam::DVec3,
+    /// The same with Radiant's image scaled by 1.03 (the negative control).
+    z_biased: glam::DVec3,
+    /// Radiant's mean over the channels.
+    radiant: f64,
+    /// Mitsuba's mean over the channels.
+    mitsuba: f64,
+}
+
+/// [`MeanZ`] of `scene` rendered at `spp` (seed 5; the box filter must be the scene's)
+/// against references/NAME.exr: σ is the standard error of Radiant's mean combined with the
+/// reference's, from its 16384 spp of the same estimator.
+fn image_mean_z(scene: &Scene, name: &str, spp: u32) -> MeanZ {
+    let reference = read_exr(&scenes(&format!("references/{name}.exr")))
+        .unwrap_or_else(|e| panic!("{e}"))
+        .0;
+    let settings = RenderSettings {
+        strategy: Strategy::from_scene(&scene.render),
+        spp,
+        seed: 5,
+        ..RenderSettings::default()
+    };
+    let film = render(scene, &settings).unwrap();
+    assert_eq!(film.total_rejected(), 0, "{name}");
+    let c = compare_images(&film.mean_image(), &reference).unwrap();
+    let se = film
+        .image_mean_standard_error()
+        .expect("more than one sample");
+    // The reference's error, from its 16× more samples of the same estimator's variance.
+    let sigma = se * (1.0 + spp as f64 / 16384.0).sqrt();
+    MeanZ {
+        z: (c.test_mean - c.reference_mean) / sigma,
+        z_biased: (1.03 * c.test_mean - c.reference_mean) / sigma,
+        radiant: c.test_mean.element_sum() / 3.0,
+        mitsuba: c.reference_mean.element_sum() / 3.0,
+    }
 }
 
 #[test]
@@ -819,4 +850,127 @@ fn bad_delta_lights_are_errors_at_their_lines() {
         9,
         &["emitter `point`", "needs a `position`", "`to_world`"],
     );
+}
+
+/// `coplanar.xml` (its glass cube on the floor), with `block_y` the cube's centre height.
+fn coplanar_scene(block_y: &str) -> Scene {
+    load_scene_with(scenes("coplanar.xml"), &defines(&[("block_y", block_y)]))
+        .unwrap_or_else(|e| panic!("{e}"))
+        .scene
+}
+
+/// Whether triangle `t` is the glass cube's (the scene's only dielectric).
+fn on_glass(scene: &Scene, t: u32) -> bool {
+    let shape = scene.mesh.shape[t as usize] as usize;
+    scene.shapes.material_ref[shape].kind == radiant_scene::MaterialKind::Dielectric
+}
+
+/// Point `i` of `n` in the disc of radius 0.3 about the cube's axis (x 0.6, z 0; inside its
+/// footprint, an inscribed disc of radius 0.35, however it is turned), at height `y`.
+fn in_footprint(i: usize, n: usize, y: f32) -> glam::Vec3 {
+    let r = 0.3 * ((i as f32 + 0.5) / n as f32).sqrt();
+    let phi = i as f32 * 2.399_963; // the golden angle: a Vogel spiral
+    glam::Vec3::new(0.6 + r * phi.cos(), y, r * phi.sin())
+}
+
+/// The contact of `coplanar.xml`'s glass cube and the floor is found where the two are closer
+/// than the rays' offsets resolve, on the outside of the glass or in its plane, and nowhere
+/// else: not for a gap of 10⁻³ (traced as it is), nor for a cube sunk 10⁻⁴ into the floor (the
+/// floor then lies inside the glass, which tracing also gets right).
+#[test]
+fn contacts_are_found_between_coplanar_glass_and_floor_only() {
+    for (block_y, contact) in [
+        ("0.35", true),
+        ("0.35001", true),
+        ("0.3501", true),
+        ("0.351", false),
+        ("0.3499", false),
+        ("0.45", false),
+    ] {
+        let scene = coplanar_scene(block_y);
+        assert_eq!(!scene.contacts.is_empty(), contact, "block_y {block_y}");
+        if contact {
+            // Both bottom triangles of the cube, with both floor triangles, listed both ways.
+            let glass: Vec<u32> = (0..scene.mesh.triangle_count() as u32)
+                .filter(|&t| on_glass(&scene, t) && !scene.contacts.partners(t).is_empty())
+                .collect();
+            assert_eq!(glass.len(), 2, "block_y {block_y}");
+            for t in glass {
+                assert!(scene.contacts.is_dielectric(t));
+                for &f in scene.contacts.partners(t) {
+                    assert!(!on_glass(&scene, f) && scene.contacts.partners(f).contains(&t));
+                }
+            }
+        }
+    }
+}
+
+/// The mechanism of the glass-on-floor bias, and its fix, ray by ray. A ray from inside the
+/// glass cube reaching its bottom face meets the floor at the same distance: the BVH reports
+/// whichever triangle's test rounded nearer, the floor for many of them, as if the floor lay
+/// inside the glass (the negative control: the raw hits); the contact order reports the glass's
+/// boundary for every one, and the floor for every ray from below. A direction leaving the
+/// glass's bottom into the gap enters the floor in place (`gap_entered`), where the ray an
+/// offset origin gives it (the old continuation) misses the floor (it starts below it) for
+/// every one; and the floor's own ray up from the contact skips the glass's bottom face (it
+/// starts above it), meeting the glass only at its far side.
+#[test]
+fn a_coplanar_contact_is_a_vanishing_gap() {
+    use radiant_geometry::{Ray, offset_ray_origin_with_error};
+    use radiant_render::shading::contact::{gap_entered, resolve_hit};
+    use radiant_render::shading::surface::surface_hit;
+    let scene = coplanar_scene("0.35");
+    let n = 4000;
+    let (mut raw_floor, mut floor_skipped_glass) = (0, 0);
+    for i in 0..n {
+        let target = in_footprint(i, n, 0.0);
+        let origin = in_footprint((i * 7 + 3) % n, n, 0.5);
+        let ray = Ray::new(origin, (target - origin).normalize());
+        let hit = scene.bvh.intersect(&ray).expect("the cube's bottom");
+        raw_floor += usize::from(!on_glass(&scene, hit.triangle));
+        let resolved = resolve_hit(&scene, &ray, hit);
+        assert!(on_glass(&scene, resolved.triangle), "ray {i}: {resolved:?}");
+        // Out of the glass's bottom into the gap, straight on.
+        let s = surface_hit(&scene, ray.direction, &resolved);
+        let partner = gap_entered(&scene, &s, ray.direction);
+        assert!(
+            partner.is_some_and(|(f, _)| !on_glass(&scene, f)),
+            "ray {i}"
+        );
+        let old = Ray::new(
+            offset_ray_origin_with_error(s.p, s.p_error, -s.ng),
+            ray.direction,
+        );
+        assert!(scene.bvh.intersect(&old).is_none(), "ray {i}: {old:?}");
+        // From below the floor, up to the same point: the floor first.
+        let below = Ray::new(target + ray.direction, -ray.direction);
+        let up = scene.bvh.intersect(&below).expect("the floor");
+        let resolved = resolve_hit(&scene, &below, up);
+        assert!(!on_glass(&scene, resolved.triangle), "ray {i} from below");
+        // The floor's ray up (the old continuation's, had the floor been hit from above).
+        let f = surface_hit(&scene, ray.direction, &resolved);
+        let floor_ray = Ray::new(
+            offset_ray_origin_with_error(f.p, f.p_error, f.ng),
+            -ray.direction,
+        );
+        let next = scene.bvh.intersect(&floor_ray).expect("the glass");
+        floor_skipped_glass += usize::from(on_glass(&scene, next.triangle) && next.t > 0.1);
+    }
+    println!("raw hits on the floor: {raw_floor} of {n}");
+    assert!(raw_floor > n / 10, "raw floor hits {raw_floor} of {n}");
+    assert_eq!(floor_skipped_glass, n);
+}
+
+/// The render-level negative control of `coplanar` in [`MITSUBA_RENDERED`]: with its contacts
+/// forgotten (the old tracing) the same render misses the reference by more than 4σ.
+#[test]
+fn the_old_tracing_of_the_contact_fails_the_mitsuba_comparison() {
+    let mut scene = load_scene_with(scenes("coplanar.xml"), &defines(&[("rfilter", "box")]))
+        .unwrap_or_else(|e| panic!("{e}"))
+        .scene;
+    assert!(!scene.contacts.is_empty());
+    scene.contacts = radiant_scene::Contacts::default();
+    let z = image_mean_z(&scene, "coplanar", spp_for("coplanar")).z;
+    println!("coplanar without contacts: z = {z}");
+    assert!(z.min_element() >= 4.0, "z = {z}");
 }

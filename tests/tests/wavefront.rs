@@ -254,3 +254,22 @@ fn wavefront_equals_loop_with_delta_lights_and_hidden_emitters() {
         );
     }
 }
+
+/// Coplanar contacts (a glass cube resting on the floor, smooth and rough): hits resolved in
+/// the contact order and the bounces in the gap taken in place, counted as vertices: the same
+/// films, every strategy (depths 0–3 end paths inside the gap).
+#[test]
+fn wavefront_equals_loop_at_coplanar_contacts() {
+    for name in ["coplanar", "dielectric"] {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join(format!("scenes/mitsuba-xml/{name}.xml"));
+        let scene = radiant_scene::load_scene(&path).unwrap_or_else(|e| panic!("{e}"));
+        assert!(!scene.contacts.is_empty(), "{name}");
+        let failures = mismatches(&scene, 2);
+        assert!(
+            failures.is_empty(),
+            "{name} differ:\n{}",
+            failures.join("\n")
+        );
+    }
+}

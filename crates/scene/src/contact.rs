@@ -61,45 +61,47 @@ impl Contacts {
                 MaterialKind::Dielectric | MaterialKind::RoughDielectric
             )
         };
-        let planes: Vec<Option<Plane>> = (0..n).map(|t| Plane::of(mesh.corners(t))).collect();
-        let glass: Vec<usize> = (0..n)
-            .filter(|&t| eligible(t) && is_dielectric(t) && planes[t].is_some())
+        let glass: Vec<(usize, Plane)> = (0..n)
+            .filter(|&t| eligible(t) && is_dielectric(t))
+            .filter_map(|t| Plane::of(mesh.corners(t)).map(|p| (t, p)))
             .collect();
         if glass.is_empty() {
             return Self::default();
         }
-        // The bucket width: far above any contact tolerance, so that a partner is in the
-        // plane's bucket or a neighbour.
-        let width = planes
-            .iter()
-            .flatten()
-            .map(|p| p.bound)
+        // The bucket width: above any contact tolerance (the larger offset bound of a pair),
+        // so that a partner's plane is in the bucket of the glass's or a neighbour.
+        let width = (0..n)
+            .filter(|&t| eligible(t))
+            .map(|t| offset_bound(mesh.corners(t)))
             .fold(0.0f32, f32::max)
             * 8.0
             + f32::MIN_POSITIVE;
         let key = |d: f32| (d / width).floor() as i64;
-        let mut buckets: HashMap<i64, Vec<u32>> = HashMap::new();
-        for t in 0..n {
-            if let Some(p) = &planes[t]
-                && eligible(t)
-                && !is_dielectric(t)
-            {
-                buckets.entry(key(p.d)).or_default().push(t as u32);
+        // Glass triangles by the buckets a partner's plane may fall in: the glass plane's and
+        // its neighbours, at ±d (a partner of the other canonical orientation, where the
+        // normal's largest component is a tie, has the opposite distance).
+        let mut buckets: HashMap<i64, Vec<usize>> = HashMap::new();
+        for (i, (_, p)) in glass.iter().enumerate() {
+            for k in [key(p.d), key(-p.d)] {
+                for k in k - 1..=k + 1 {
+                    let list = buckets.entry(k).or_default();
+                    if list.last() != Some(&i) {
+                        list.push(i);
+                    }
+                }
             }
         }
         let mut pairs: Vec<(u32, u32)> = Vec::new();
-        for &g in &glass {
-            let pg = planes[g].as_ref().expect("filtered");
-            // A partner of either orientation: its canonical distance is ±d.
-            for k in [key(pg.d), key(-pg.d)] {
-                for k in k - 1..=k + 1 {
-                    for &o in buckets.get(&k).map_or(&[][..], Vec::as_slice) {
-                        let po = planes[o as usize].as_ref().expect("bucketed");
-                        if shape_of(o as usize) != shape_of(g) && pg.in_contact_with(po) {
-                            pairs.push((g as u32, o));
-                            pairs.push((o, g as u32));
-                        }
-                    }
+        for o in (0..n).filter(|&t| eligible(t) && !is_dielectric(t)) {
+            let corners = mesh.corners(o);
+            let Some(po) = Plane::of(corners) else {
+                continue;
+            };
+            for &i in buckets.get(&key(po.d)).map_or(&[][..], Vec::as_slice) {
+                let (g, pg) = &glass[i];
+                if shape_of(o) != shape_of(*g) && pg.in_contact_with(&po) {
+                    pairs.push((*g as u32, o as u32));
+                    pairs.push((o as u32, *g as u32));
                 }
             }
         }

@@ -132,6 +132,7 @@ pub fn gap_entered(scene: &Scene, s: &SurfaceHit, wi: Vec3) -> Option<(u32, (f32
 /// (and a lobe uniform where its kind uses one). `None` when the path ends in the gap: a
 /// bounce at the maximum depth, no sample, a zero weight, or a direction on the wrong side of
 /// the geometric surface.
+#[allow(clippy::too_many_arguments)]
 #[inline]
 pub fn through_contact(
     scene: &Scene,
