@@ -14,7 +14,7 @@ mod sobol;
 
 pub use independent::IndependentSampler;
 pub use path::PathSampler;
-pub use sobol::SobolSampler;
+pub use sobol::{SobolDraw, SobolSampler, sobol_draw};
 
 use glam::Vec2;
 

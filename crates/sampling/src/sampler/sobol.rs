@@ -49,13 +49,85 @@ impl SobolSampler {
         }
     }
 
-    /// The next request's 64-bit hash (distinct requests give distinct hashes: `fmix64` is a
-    /// bijection), from which its scrambles are cut ([`RequestSeeds`]).
+    /// The next request's 64-bit hash, from which its scrambles are cut ([`request_hash`]).
     #[inline(always)]
     fn next_request(&mut self) -> u64 {
-        let hash = fmix64(self.key ^ u64::from(self.request));
+        let hash = request_hash(self.key, self.request);
         self.request = self.request.wrapping_add(1);
         hash
+    }
+
+    /// The stream's position: (the sample index bit-reversed, the key, the next request), all
+    /// a request's draw depends on ([`sobol_draw`]).
+    #[inline]
+    pub fn position(&self) -> (u32, u64, u32) {
+        (self.index_rev, self.key, self.request)
+    }
+
+    /// Takes the next request's draw as `draw`, which the caller computed ahead with
+    /// [`sobol_draw`] at [`Self::position`] (the stream advances by one request).
+    #[inline(always)]
+    pub fn take(&mut self, draw: SobolDraw) -> SobolDraw {
+        self.request = self.request.wrapping_add(1);
+        draw
+    }
+}
+
+/// One request's draw: its 2D point and its 64-bit hash (the source of the f64 widenings), the
+/// whole of what every kind of draw of that request reads ([`SobolDraw::d1`] and the rest).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct SobolDraw {
+    /// The point (dimension 0, dimension 1), each in [0, 1).
+    pub point: Vec2,
+    /// The request's hash ([`request_hash`]).
+    pub hash: u64,
+}
+
+impl SobolDraw {
+    /// As [`Sampler::next_1d`]: dimension 0.
+    #[inline(always)]
+    pub fn d1(self) -> f32 {
+        self.point.x
+    }
+
+    /// As [`Sampler::next_2d`].
+    #[inline(always)]
+    pub fn d2(self) -> Vec2 {
+        self.point
+    }
+
+    /// As [`Sampler::next_f64`]: the 23-bit Sobol value with 30 more random bits below it
+    /// ([`below_sobol`]): uniform on the 2^53 multiples of 2^−53 in [0, 1).
+    #[inline(always)]
+    pub fn f64(self) -> f64 {
+        f64::from(self.point.x) + below_sobol(self.hash).0
+    }
+
+    /// As [`Sampler::next_2d_f64`]: both coordinates widened as [`Self::f64`] (30 bits each,
+    /// disjoint).
+    #[inline(always)]
+    pub fn d2_f64(self) -> (f64, f64) {
+        let (bx, by) = below_sobol(self.hash);
+        (f64::from(self.point.x) + bx, f64::from(self.point.y) + by)
+    }
+}
+
+/// The hash of request `request` of the stream keyed `key` (distinct requests give distinct
+/// hashes: `fmix64` is a bijection).
+#[inline(always)]
+fn request_hash(key: u64, request: u32) -> u64 {
+    fmix64(key ^ u64::from(request))
+}
+
+/// Request `request`'s draw of the stream at sample `index_rev` (bit-reversed) keyed `key`:
+/// what [`SobolSampler`] draws there, as a pure function of its position, so a column kernel can
+/// draw the requests of many paths ahead (integer and float lane operations only).
+#[inline(always)]
+pub fn sobol_draw(index_rev: u32, key: u64, request: u32) -> SobolDraw {
+    let hash = request_hash(key, request);
+    SobolDraw {
+        point: scrambled_sobol_2d(index_rev, RequestSeeds::of(hash)),
+        hash,
     }
 }
 
@@ -166,23 +238,23 @@ impl Sampler for SobolSampler {
         scrambled_sobol_2d(self.index_rev, seeds)
     }
 
-    /// The request's scrambled Sobol value (23 bits, a multiple of 2^−23) with 30 more random
-    /// bits below it ([`below_sobol`]): uniform on the 2^53 multiples of 2^−53 in [0, 1).
+    /// [`SobolDraw::f64`] of the next request.
     #[inline]
     fn next_f64(&mut self) -> f64 {
         let hash = self.next_request();
         let x = scrambled_sobol_1d(self.index_rev, RequestSeeds::of(hash));
-        f64::from(x) + below_sobol(hash).0
+        SobolDraw {
+            point: Vec2::new(x, 0.0),
+            hash,
+        }
+        .f64()
     }
 
-    /// One request's 2D point, each coordinate widened to 53 bits as [`Self::next_f64`] does
-    /// (30 bits each, disjoint).
+    /// [`SobolDraw::d2_f64`] of the next request.
     #[inline]
     fn next_2d_f64(&mut self) -> (f64, f64) {
-        let hash = self.next_request();
-        let p = scrambled_sobol_2d(self.index_rev, RequestSeeds::of(hash));
-        let (bx, by) = below_sobol(hash);
-        (f64::from(p.x) + bx, f64::from(p.y) + by)
+        let (index_rev, key, request) = self.position();
+        self.take(sobol_draw(index_rev, key, request)).d2_f64()
     }
 }
 

@@ -138,7 +138,7 @@ impl ContinueLanes {
         s: &SurfaceHit,
         albedo: Vec3,
     ) {
-        let u = paths.sampler[row].next_2d();
+        let u = paths.stream(row).next_2d();
         let (beta, depth) = (paths.beta[row], paths.depth[row]);
         let l = &mut *self.inputs;
         let k = l.len;
@@ -198,7 +198,7 @@ impl ContinueLanes {
         let mut kept = [0u8; LANES];
         let mut m = 0;
         for j in 0..n.min(LANES) {
-            if o.stands[j] && survives(o.q[j], paths.sampler[i.row[j] as usize].next_1d()) {
+            if o.stands[j] && survives(o.q[j], paths.stream(i.row[j] as usize).next_1d()) {
                 kept[m] = j as u8;
                 m += 1;
             }

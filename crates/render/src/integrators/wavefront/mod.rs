@@ -38,6 +38,7 @@
 //!
 //! Speed against the loop is measured by the `render` bench (`docs/benchmarks.md`).
 
+pub mod ahead;
 pub mod buckets;
 pub mod budget;
 pub mod camera;

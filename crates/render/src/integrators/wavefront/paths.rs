@@ -1,5 +1,6 @@
 //! The wave's paths as SoA columns: one row per path in flight.
 
+use super::ahead::{AheadStream, DrawsAhead};
 use glam::Vec3;
 use radiant_geometry::{Ray, RayBatch};
 use radiant_sampling::sampler::PathSampler;
@@ -48,6 +49,9 @@ pub struct PathColumns {
     pub prev_p: Vec<Vec3>,
     /// The sample's random stream.
     pub sampler: Vec<PathSampler>,
+    /// Scratch, not row state: the streams' next requests drawn ahead this bounce
+    /// ([`DrawsAhead::fill`] before shading; rows read them through [`Self::stream`]).
+    pub ahead: DrawsAhead,
 }
 
 impl PathColumns {
@@ -67,6 +71,16 @@ impl PathColumns {
     #[inline]
     pub fn direction(&self, i: usize) -> Vec3 {
         Vec3::new(self.rays.dx[i], self.rays.dy[i], self.rays.dz[i])
+    }
+
+    /// Path `i`'s stream, taking its draws ahead ([`AheadStream`]).
+    #[inline]
+    pub fn stream(&mut self, i: usize) -> AheadStream<'_> {
+        AheadStream {
+            inner: &mut self.sampler[i],
+            ahead: &self.ahead,
+            row: i,
+        }
     }
 
     /// Sets path `i`'s next ray.

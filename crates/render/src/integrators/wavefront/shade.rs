@@ -99,7 +99,7 @@ pub fn shade_row(
     lanes: Option<&mut DiffuseLanes>,
 ) -> Option<u32> {
     vertex.shaded.push(i as u32);
-    let sampler = &mut paths.sampler[i];
+    let sampler = &mut paths.stream(i);
     let diffuse = s.material.kind == MaterialKind::Diffuse;
     let rough = match lanes {
         Some(_) if !diffuse => LightLanes::takes_rough(scene, strategy, s),
@@ -136,9 +136,16 @@ pub fn shade_row(
         }
         _ => queue_light_samples(scene, strategy, i, s, sampler, queue),
     }
-    let sampler = &mut paths.sampler[i];
-    let depth = paths.depth[i];
-    let c = continue_path(scene, strategy, policy, s, paths.beta[i], depth, sampler)?;
+    let (beta, depth) = (paths.beta[i], paths.depth[i]);
+    let c = continue_path(
+        scene,
+        strategy,
+        policy,
+        s,
+        beta,
+        depth,
+        &mut paths.stream(i),
+    )?;
     Some(next.push_continued(paths, i, &c.ray, c.beta, c.pdf, c.is_delta, c.ray.origin))
 }
 

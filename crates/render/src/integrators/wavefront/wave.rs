@@ -118,6 +118,7 @@ impl Wave {
         let (rays, hits) = (&self.paths.rays, &self.hits);
         self.surfaces
             .build(scene, &mut self.triangles, hits, rays, n);
+        self.paths.ahead.fill(&self.paths.sampler);
         if !self.bucketed {
             // The hits' triangles taken out for the loop, as `order` below (no reload and bounds
             // check per row).
