@@ -10,6 +10,7 @@
 use super::lane_columns::{COL, LaneIsa, run_on};
 use glam::Vec2;
 use radiant_sampling::sampler::{PathSampler, Sampler, SobolDraw, sobol_draw};
+use std::ops::Range;
 
 /// Requests drawn ahead per path: a diffuse vertex's light pick, light point, direction and
 /// roulette number.
@@ -17,15 +18,16 @@ pub const AHEAD: usize = 4;
 
 /// The draws ahead of the wave's rows, as columns (row `j` in entry `j` of each).
 ///
-/// Invariant: after [`Self::fill`] for a wave of `n` rows, for each row `j < n` whose stream
-/// is Sobol, `x[k][j]`, `y[k][j]` and `hash[k][j]` are request `first[j] + k`'s draw of its
-/// stream, `first[j]` being the stream's next request at the fill. Rows past `n` (and rows with
-/// independent streams) hold stale values that [`AheadStream`] never reads.
+/// Invariant: entries `x[k][j]`, `y[k][j]` and `hash[k][j]` hold the draw of request
+/// `first[j] + k` of the Sobol stream at sample `index_rev[j]` keyed `key[j]`, for every k
+/// below `count[j]` ([`sobol_draw`]). [`AheadStream`] takes one only when its stream is at
+/// that very position, so stale rows (other paths, or streams moved on) are never misread.
 #[derive(Clone)]
 pub struct DrawsAhead {
     index_rev: [u32; COL],
     key: [u64; COL],
     first: [u32; COL],
+    count: [u32; COL],
     x: [[f32; COL]; AHEAD],
     y: [[f32; COL]; AHEAD],
     hash: [[u64; COL]; AHEAD],
@@ -37,6 +39,7 @@ impl Default for DrawsAhead {
             index_rev: [0; COL],
             key: [0; COL],
             first: [0; COL],
+            count: [0; COL],
             x: [[0.0; COL]; AHEAD],
             y: [[0.0; COL]; AHEAD],
             hash: [[0; COL]; AHEAD],
@@ -51,38 +54,44 @@ impl std::fmt::Debug for DrawsAhead {
 }
 
 impl DrawsAhead {
-    /// Draws the next [`AHEAD`] requests of each of `samplers` (the wave's rows, at most
-    /// [`COL`]), if the streams are Sobol (the wave's are all of one kind); independent streams
-    /// have no draws ahead.
-    pub fn fill(&mut self, samplers: &[PathSampler]) {
-        let n = samplers.len().min(COL);
-        if !matches!(samplers.first(), Some(PathSampler::Sobol(_))) {
+    /// Draws the next `count` (at most [`AHEAD`]) requests of each stream of `samplers[rows]`
+    /// (rows below [`COL`]) into its row, if the streams are Sobol (a wave's are all of one
+    /// kind); independent streams have no draws ahead.
+    pub fn fill(&mut self, samplers: &[PathSampler], rows: Range<usize>, count: usize) {
+        let rows = rows.start..rows.end.min(samplers.len()).min(COL);
+        let count = count.min(AHEAD);
+        if rows.is_empty() || !matches!(samplers[rows.start], PathSampler::Sobol(_)) {
             return;
         }
-        for (j, s) in samplers[..n].iter().enumerate() {
-            if let PathSampler::Sobol(s) = s {
+        for j in rows.clone() {
+            if let PathSampler::Sobol(s) = &samplers[j] {
                 (self.index_rev[j], self.key[j], self.first[j]) = s.position();
+                self.count[j] = count as u32;
             }
         }
-        self.draw_on(LaneIsa::best(), n);
+        self.draw_on(LaneIsa::best(), rows, count);
     }
 
-    /// The kernel compiled for `isa`, over rows `0..n`.
-    fn draw_on(&mut self, isa: LaneIsa, n: usize) {
+    /// The kernel compiled for `isa`, over `rows` (and the stale rows up to the vector step
+    /// past them) and requests `0..count`.
+    fn draw_on(&mut self, isa: LaneIsa, rows: Range<usize>, count: usize) {
         run_on(
             isa,
             #[inline(always)]
-            |step| self.draw_rows(n.next_multiple_of(step).min(COL)),
+            |step| {
+                let end = (rows.start + rows.len().next_multiple_of(step)).min(COL);
+                self.draw_rows(rows.start..end, count)
+            },
         );
     }
 
-    /// For each row below `n` and each k < [`AHEAD`]: [`sobol_draw`] of request `first + k`
-    /// into the columns (integer and float lane operations only, no branch: the loop
-    /// vectorises; rows past the wave's are computed from stale positions and never read).
+    /// For each row of `rows` and each k < `count`: [`sobol_draw`] of request `first + k` into
+    /// the columns (integer and float lane operations only, no branch: the loop vectorises;
+    /// stale rows are computed too and never read).
     #[inline(always)]
-    fn draw_rows(&mut self, n: usize) {
-        for k in 0..AHEAD {
-            for j in 0..n {
+    fn draw_rows(&mut self, rows: Range<usize>, count: usize) {
+        for k in 0..count.min(AHEAD) {
+            for j in rows.clone() {
                 let request = self.first[j].wrapping_add(k as u32);
                 let d = sobol_draw(self.index_rev[j], self.key[j], request);
                 self.x[k][j] = d.point.x;
@@ -120,8 +129,11 @@ impl AheadStream<'_> {
         let PathSampler::Sobol(s) = &mut *self.inner else {
             return None;
         };
-        let k = s.position().2.wrapping_sub(self.ahead.first[self.row]) as usize;
-        (k < AHEAD).then(|| s.take(self.ahead.get(k, self.row)))
+        let (a, row) = (self.ahead, self.row);
+        let (index_rev, key, request) = s.position();
+        let k = request.wrapping_sub(a.first[row]);
+        let drawn = (k < a.count[row]) & (key == a.key[row]) & (index_rev == a.index_rev[row]);
+        drawn.then(|| s.take(a.get(k as usize, row)))
     }
 }
 
@@ -184,7 +196,7 @@ mod tests {
     fn a_stream_with_draws_ahead_draws_what_the_stream_draws() {
         let mut samplers = rows(100);
         let mut ahead = DrawsAhead::default();
-        ahead.fill(&samplers);
+        ahead.fill(&samplers, 0..100, AHEAD);
         let mut plain = samplers.clone();
         for (row, (s, p)) in samplers.iter_mut().zip(&mut plain).enumerate() {
             let mut a = AheadStream {
@@ -199,26 +211,28 @@ mod tests {
             // Past the draws ahead.
             assert_eq!(a.next_2d(), p.next_2d());
         }
-        // Negative control: draws ahead of other streams at the same positions (another
-        // seed) are what a stream takes, so the numbers differ: the stream reads its draws
-        // ahead rather than drawing everything itself.
-        let others: Vec<PathSampler> = (0..100)
-            .map(|j| {
-                let mut s = PathSampler::new(true, 3 * j as u64, j as u64 % 7, 12);
-                for _ in 0..j % 5 {
-                    s.next_1d();
-                }
-                s
-            })
-            .collect();
-        ahead.fill(&others);
-        let mut s = rows(100)[3].clone();
-        let mut a = AheadStream {
-            inner: &mut s,
-            ahead: &ahead,
-            row: 3,
+        // Controls: a stream takes its row's draws ahead (a marked entry comes out), and
+        // only at its own position (a stream of another seed, or one moved on, does not).
+        let mut fresh = rows(100);
+        ahead.fill(&fresh, 0..100, AHEAD);
+        ahead.x[0][3] = 0.125;
+        let mut other = PathSampler::new(true, 9, 3, 12);
+        for _ in 0..3 {
+            other.next_1d();
+        }
+        let mut moved = fresh[3].clone();
+        moved.next_1d();
+        let draw = |s: &mut PathSampler| {
+            AheadStream {
+                inner: s,
+                ahead: &ahead,
+                row: 3,
+            }
+            .next_1d()
         };
-        assert_ne!(a.next_2d(), rows(100)[3].next_2d());
+        assert_eq!(draw(&mut fresh[3]), 0.125);
+        assert_ne!(draw(&mut other), 0.125);
+        assert_ne!(draw(&mut moved), 0.125);
     }
 
     #[test]
@@ -229,10 +243,10 @@ mod tests {
                 continue;
             }
             let (mut a, mut b) = (DrawsAhead::default(), DrawsAhead::default());
-            a.fill(&samplers);
-            b.fill(&samplers);
-            a.draw_on(isa, COL);
-            b.draw_rows(COL);
+            a.fill(&samplers, 0..COL, AHEAD);
+            b.fill(&samplers, 0..COL, AHEAD);
+            a.draw_on(isa, 0..COL, AHEAD);
+            b.draw_rows(0..COL, AHEAD);
             for k in 0..AHEAD {
                 assert_eq!(a.hash[k], b.hash[k]);
                 for j in 0..COL {

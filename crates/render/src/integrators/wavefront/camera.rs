@@ -17,7 +17,8 @@ use std::ops::Range;
 /// numbers place the sample in the pixel, as in the loop integrator.
 /// With `max_depth == 0` no segment is traced: the slots are skipped (their radiance is 0).
 ///
-/// Column by column: the streams and film positions first (scalar), then the camera directions
+/// Column by column: the streams, their first draws (the column kernel of [`super::ahead`]) and
+/// the film positions first, then the camera directions
 /// as one loop over the new rows (the same `Camera::direction` per row, so the same bits), then
 /// the constant columns, each appended in one piece.
 pub fn refill(
@@ -40,16 +41,25 @@ pub fn refill(
     }
     let camera = &scene.camera;
     if camera.projection == Projection::Pinhole {
-        let mut film = [Vec2::ZERO; WAVE_SIZE];
+        // The streams, then their first requests drawn ahead by the column kernel, then the
+        // film positions from them.
+        let mut pixels = [(0u32, 0u32); WAVE_SIZE];
         let mut cursor = SlotCursor::at(budget, pending.start);
-        paths.sampler.extend(film[..n].iter_mut().map(|f| {
+        paths.sampler.extend(pixels[..n].iter_mut().map(|p| {
+            *p = cursor.pixel;
             let (x, y) = cursor.pixel;
-            let mut sampler =
+            let sampler =
                 strategy.path_sampler(budget.pixel_index(x, y), cursor.sample as u64, seed);
-            *f = sample_film_position(strategy.placement(), x, y, sampler.next_2d());
             cursor.advance(budget);
             sampler
         }));
+        let first = paths.len();
+        paths.ahead.fill(&paths.sampler, first..first + n, 1);
+        let mut film = [Vec2::ZERO; WAVE_SIZE];
+        for (k, (f, &(x, y))) in film[..n].iter_mut().zip(&pixels[..n]).enumerate() {
+            let u = paths.stream(first + k).next_2d();
+            *f = sample_film_position(strategy.placement(), x, y, u);
+        }
         let mut d = [[0.0f32; WAVE_SIZE]; 3];
         for (k, &f) in film[..n].iter().enumerate() {
             let v = camera.direction(f);

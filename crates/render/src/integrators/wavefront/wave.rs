@@ -1,6 +1,7 @@
 //! One worker's wave: the path columns, the per-bounce scratch columns and queues, and the
 //! bounce loop that runs the stages until the tile's budget is spent.
 
+use super::ahead::AHEAD;
 use super::buckets::KindBuckets;
 use super::budget::Budget;
 use super::camera::refill;
@@ -118,7 +119,7 @@ impl Wave {
         let (rays, hits) = (&self.paths.rays, &self.hits);
         self.surfaces
             .build(scene, &mut self.triangles, hits, rays, n);
-        self.paths.ahead.fill(&self.paths.sampler);
+        self.paths.ahead.fill(&self.paths.sampler, 0..n, AHEAD);
         if !self.bucketed {
             // The hits' triangles taken out for the loop, as `order` below (no reload and bounds
             // check per row).
