@@ -242,7 +242,10 @@ fn grazing_cameras() {
         let toml = camera(position, look_at, 16)
             + "\n[[mesh]]\nfile = \"m.obj\"\n\n[materials.light]\nemission = [5, 5, 5]\ntwo_sided = true\n";
         let scene = load(&toml, FLOOR_AND_LIGHT.as_bytes(), MTL.as_bytes(), "m.mtl");
-        let film = render_clean(&scene, 64);
+        // 1024 spp: the light covers 8.5e-5 of the third camera's film, about 22 of its
+        // 262 144 camera samples (at 64 spp, 1.4: no hit at all, a zero mean with a zero
+        // error, for one seed in four).
+        let film = render_clean(&scene, 1024);
         let exact = analytic_mean(&scene, DVec3::ZERO, H, true, 256);
         assert_analytic(
             &film,

@@ -265,10 +265,16 @@ fn split_combinations() -> Vec<Strategy> {
 }
 
 fn split_settings(strategy: Strategy) -> RenderSettings {
+    // Light sampling alone with a uniform pick among the unequal lights is the noisiest
+    // estimator here (a standard error of 1.5% of the mean at 16 spp): it gets 32× the
+    // samples, so that its error is well inside the 1% bound `check_against` also holds every
+    // estimator to (at 16 spp a one-sigma draw already broke it).
+    let noisy = strategy.direct == DirectLighting::Light
+        && strategy.light_select == LightSelection::Uniform;
     RenderSettings {
         strategy,
         integrator: IntegratorKind::Loop,
-        spp: SPLIT_SPP,
+        spp: if noisy { 32 * SPLIT_SPP } else { SPLIT_SPP },
         seed: 5,
         ..RenderSettings::default()
     }
