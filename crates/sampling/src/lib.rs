@@ -6,6 +6,7 @@
 //! - [`measure`]: area ↔ solid-angle pdf conversion;
 //! - [`mis`]: balance and power heuristics for multiple importance sampling;
 //! - [`discrete`]: a Walker–Vose alias table over non-negative weights;
+//! - [`piecewise`]: piecewise-constant 1D and 2D densities sampled by CDF inversion;
 //! - [`roulette`]: Russian-roulette survival policies;
 //! - [`sampler`]: the sampler trait, the independent xoshiro256++ sampler and the
 //!   Owen-scrambled Sobol sampler;
@@ -19,6 +20,7 @@ pub mod frame;
 pub mod guiding;
 pub mod measure;
 pub mod mis;
+pub mod piecewise;
 pub mod roulette;
 pub mod sampler;
 pub mod warp;

@@ -10,6 +10,7 @@
 pub mod bsdf;
 pub mod camera;
 pub mod delta_light;
+pub mod environment;
 pub mod error;
 pub mod light;
 pub mod load;
@@ -24,6 +25,7 @@ pub mod texture;
 
 pub use camera::{Camera, FovAxis};
 pub use delta_light::{DeltaLight, spot_falloff};
+pub use environment::{EnvironmentMap, EnvironmentSample};
 pub use error::{Location, SceneError};
 pub use light::{LightPoint, LightTable, emitted_towards, point_on_triangle};
 pub use load::{load_scene, load_scene_from};

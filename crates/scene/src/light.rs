@@ -2,6 +2,7 @@
 //! area for choosing triangles inside a shape.
 
 use crate::delta_light::DeltaLight;
+use crate::environment::EnvironmentMap;
 use crate::mesh::{TriangleMesh, triangle_normal};
 use crate::render_defaults::LightSelection;
 use core::f32::consts::PI;
@@ -11,7 +12,8 @@ use radiant_sampling::discrete::DiscreteDistribution;
 use radiant_sampling::warp::sample_triangle_point;
 
 /// The lights, one row each: diffuse area lights (an emissive triangle shape, or an analytic
-/// sphere) and delta lights ([`DeltaLight`]: point, spot, directional).
+/// sphere), delta lights ([`DeltaLight`]: point, spot, directional) and at most one
+/// environment map ([`EnvironmentMap`]).
 ///
 /// Invariants: every column has one entry per light; `delta[l]` is `Some` for a delta light,
 /// whose row has no shape (`shape` = [`NO_SHAPE`]), zero `radiance`, `area` 0, no `sphere`
@@ -22,6 +24,11 @@ use radiant_sampling::warp::sample_triangle_point;
 /// `triangles[l]` is a distribution over the shape's triangles (offsets from its first
 /// triangle) proportional to area (a single entry for a sphere); `sphere[l]` is the sphere of a
 /// sphere light (its row in [`crate::SphereShapes`] in `sphere_row[l]`), `None` for triangles.
+/// The environment map's row (`environment_row`, read only when `environment` is `Some`) is like a delta
+/// light's (no shape, zero `radiance` and `area`, `delta` `None`) with power
+/// π·r²·∫mean(L)dω (pbrt-v4 `ImageInfiniteLight::Phi`, r the scene's bounding-sphere radius,
+/// set by [`LightTable::finish`]). `special` is whether any row is a delta light or the
+/// environment map.
 #[derive(Clone, Debug, Default)]
 pub struct LightTable {
     /// The emissive shape.
@@ -46,8 +53,14 @@ pub struct LightTable {
     pub scene_center: Vec3,
     /// Radius of the scene's bounding sphere (world units), set by [`LightTable::finish`].
     pub scene_radius: f32,
+    /// The environment map, whose light is row `environment_row`.
+    pub environment: Option<EnvironmentMap>,
+    /// The environment map's row (0 without one: read only when `environment` is `Some`).
+    pub environment_row: u32,
     /// Whether any row is a delta light.
     has_delta: bool,
+    /// Whether any row is a delta light or the environment map.
+    special: bool,
     triangles: Vec<DiscreteDistribution>,
     by_power: Option<DiscreteDistribution>,
 }
@@ -76,6 +89,8 @@ pub enum LightError {
     ZeroArea,
     /// The area or power is not finite.
     NonFinite,
+    /// A second environment map (a scene has at most one, as in Mitsuba).
+    SecondEnvironment,
     /// A delta light's intensity or irradiance is not finite and ≥ 0, or all zero.
     BadEmission,
 }
@@ -88,6 +103,9 @@ impl LightError {
             Self::NonFinite => "has an area or power that is not finite (or a power of 0)",
             Self::BadEmission => {
                 "has an intensity or irradiance that is not finite and ≥ 0, or is all zero"
+            }
+            Self::SecondEnvironment => {
+                "is a second environment map (a scene has at most one, as in Mitsuba)"
             }
         }
     }
@@ -194,13 +212,42 @@ impl LightTable {
         self.delta.push(Some(light));
         self.triangles.push(one);
         self.has_delta = true;
+        self.special = true;
         self.by_power = None;
         Ok((self.shape.len() - 1) as u32)
     }
 
+    /// Add the environment map `map` (at most one); its power is set by [`Self::finish`].
+    pub fn push_environment(&mut self, map: EnvironmentMap) -> Result<u32, LightError> {
+        if self.environment.is_some() {
+            return Err(LightError::SecondEnvironment);
+        }
+        let integral = map.mean_radiance_integral();
+        if !(integral.is_finite() && integral > 0.0) {
+            return Err(LightError::NonFinite);
+        }
+        let one = DiscreteDistribution::new(&[1.0]).map_err(|_| LightError::ZeroArea)?;
+        let row = self.shape.len() as u32;
+        self.shape.push(NO_SHAPE);
+        self.first_triangle.push(0);
+        self.radiance.push(Vec3::ZERO);
+        self.two_sided.push(false);
+        self.area.push(0.0);
+        self.power.push(0.0);
+        self.sphere.push(None);
+        self.sphere_row.push(0);
+        self.delta.push(None);
+        self.triangles.push(one);
+        self.environment = Some(map);
+        self.environment_row = row;
+        self.special = true;
+        self.by_power = None;
+        Ok(row)
+    }
+
     /// Build the selection-by-power table once every light is in, for a scene whose bounding
     /// sphere has centre `center` and radius `radius` (the delta lights' powers are set from
-    /// it); until then power selection finds nothing.
+    /// it, as is the environment map's); until then power selection finds nothing.
     pub fn finish(&mut self, center: Vec3, radius: f32) {
         self.scene_center = center;
         self.scene_radius = radius;
@@ -208,6 +255,10 @@ impl LightTable {
             if let Some(light) = delta {
                 *power = light.power(radius);
             }
+        }
+        if let Some(map) = &self.environment {
+            self.power[self.environment_row as usize] =
+                environment_power(map.mean_radiance_integral(), radius);
         }
         let weights: Vec<f64> = self.power.iter().map(|&p| p as f64).collect();
         self.by_power = DiscreteDistribution::new(&weights).ok();
@@ -217,6 +268,19 @@ impl LightTable {
     #[inline]
     pub fn has_delta(&self) -> bool {
         self.has_delta
+    }
+
+    /// Whether the scene has an environment map.
+    #[inline]
+    pub fn has_environment(&self) -> bool {
+        self.environment.is_some()
+    }
+
+    /// Whether any light is a delta light or the environment map: the rows that
+    /// [`Self::environment`] and [`Self::delta`] describe are sampled by their own code.
+    #[inline(always)]
+    pub fn has_special(&self) -> bool {
+        self.special
     }
 
     /// Number of lights.
@@ -322,6 +386,15 @@ impl LightTable {
         let l = light as usize;
         emitted_towards(self.radiance[l], self.two_sided[l], n, w)
     }
+}
+
+/// The power Φ = π·r²·∫mean(L)dω (W) of an environment map whose mean radiance integrates to
+/// `integral` over the sphere, for a scene of bounding radius `radius` (pbrt-v4
+/// `ImageInfiniteLight::Phi`: the light crossing the scene's disc); r at least 10⁻³, so that a
+/// scene of one point still picks the map.
+fn environment_power(integral: f64, radius: f32) -> f32 {
+    let r = (radius as f64).max(1e-3);
+    (PI as f64 * r * r * integral) as f32
 }
 
 /// The second half of [`LightTable::sample_point`] once the triangle is picked: the point at `u`

@@ -1,12 +1,15 @@
 //! Emitter plugins: `area` inside a shape (its radiance Le), and at the top level `constant`
-//! (the background radiance) and the delta lights `point`, `spot` and `directional`; every
-//! other emitter is refused with the nearest alternative.
+//! (the background radiance), `envmap` (an environment map, [`super::envmap`]) and the delta
+//! lights `point`, `spot` and `directional`; every other emitter is refused with the nearest
+//! alternative.
 
 use super::errors::{Diagnostics, nearest, supported};
 use super::props::Plugin;
 use super::xml::Element;
 use crate::delta_light::DeltaLight;
+use crate::environment::EnvironmentMap;
 use crate::error::SceneError;
+use crate::load::files::FileSource;
 use crate::load::validate::check_radiance;
 use glam::{Mat3, Mat4, Vec3};
 
@@ -21,7 +24,7 @@ pub fn area_radiance(el: &Element, notes: &mut Diagnostics) -> Result<Vec3, Scen
     if plugin.kind != "area" {
         return Err(el.error(format!(
             "emitter `{}` cannot be attached to a shape; a shape takes an `area` emitter \
-             (top-level emitters supported: constant)",
+             (top-level emitters supported: constant, envmap, point, spot, directional)",
             plugin.kind
         )));
     }
@@ -30,18 +33,21 @@ pub fn area_radiance(el: &Element, notes: &mut Diagnostics) -> Result<Vec3, Scen
 }
 
 /// What a top-level emitter makes.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug)]
 pub enum TopLevelEmitter {
     /// Background radiance (W·sr⁻¹·m⁻², RGB), from `constant`.
     Background(Vec3),
     /// A delta light, from `point`, `spot` or `directional`.
     Delta(DeltaLight),
+    /// An environment map, from `envmap`.
+    Environment(Box<EnvironmentMap>),
 }
 
-/// The top-level emitter `el`: `constant` (background radiance), `point`, `spot` or
-/// `directional` (delta lights).
+/// The top-level emitter `el`: `constant` (background radiance), `envmap` (its image read
+/// through `files`), `point`, `spot` or `directional` (delta lights).
 pub fn top_level_emitter(
     el: &Element,
+    files: &dyn FileSource,
     notes: &mut Diagnostics,
 ) -> Result<TopLevelEmitter, SceneError> {
     let plugin = Plugin::new(el)?;
@@ -50,12 +56,14 @@ pub fn top_level_emitter(
             plugin.check_names(&["radiance"], notes)?;
             Ok(TopLevelEmitter::Background(radiance(plugin, notes)?))
         }
+        "envmap" => super::envmap::envmap(plugin, files, notes)
+            .map(|map| TopLevelEmitter::Environment(Box::new(map))),
         "point" => point(plugin, notes).map(TopLevelEmitter::Delta),
         "spot" => spot(plugin, notes).map(TopLevelEmitter::Delta),
         "directional" => directional(plugin, notes).map(TopLevelEmitter::Delta),
         "area" => Err(el.error(
             "emitter `area` belongs inside the <shape> that emits (a top-level emitter must be \
-             `constant`)",
+             `constant`, `envmap` or a delta light)",
         )),
         kind => Err(el.error(format!(
             "emitter `{kind}` is not supported yet (supported: {}; nearest: {})",

@@ -46,7 +46,7 @@ pub fn supported(class: &str) -> &'static str {
             "twosided, diffuse, conductor, roughconductor, dielectric, thindielectric, \
              roughdielectric, plastic, roughplastic"
         }
-        "emitter" => "area (inside a shape), constant, point, spot, directional",
+        "emitter" => "area (inside a shape), constant, envmap, point, spot, directional",
         "sensor" => "perspective, thinlens, orthographic",
         "film" => "hdrfilm",
         "rfilter" => "box, tent, gaussian, mitchell, catmullrom, lanczos",
@@ -71,7 +71,7 @@ pub fn nearest(class: &str, kind: &str) -> &'static str {
         ("bsdf", _) => "`diffuse`",
         ("shape", "serialized") => "`obj` or `ply` (export the mesh)",
         ("shape", _) => "`obj` or `ply`",
-        ("emitter", "envmap" | "skybox" | "sunsky") => "`constant` with the map's mean radiance",
+        ("emitter", "skybox" | "sunsky") => "`envmap` with a rendered sky image",
         ("emitter", "projector") => "`spot`",
         ("emitter", "directionalarea") => "`directional` or a distant `area` emitter",
         ("emitter", _) => "`area`",

@@ -5,13 +5,14 @@
 //! - `xml`: the element tree, with `<include>` expanded; `defaults`: `$name` parameters;
 //! - `refs`: ids and `<ref>`; `props`: typed parameters; `transform`: `<transform>`;
 //! - `shapes` (with `primitives` and `ply`), `bsdfs` (with `metals`, `iors` and `bitmap`),
-//!   `emitters`, `sensor`, `integrator`: the plugins; `errors`: refusals, substitutions and
+//!   `emitters` (with `envmap`), `sensor`, `integrator`: the plugins; `errors`: refusals, substitutions and
 //!   warnings.
 
 mod bitmap;
 mod bsdfs;
 mod defaults;
 mod emitters;
+mod envmap;
 mod errors;
 mod integrator;
 mod iors;
@@ -30,6 +31,7 @@ pub use primitives::{SPHERE_RINGS, SPHERE_SEGMENTS};
 
 use super::{LoadOptions, LoadedScene};
 use crate::delta_light::DeltaLight;
+use crate::environment::EnvironmentMap;
 use crate::error::SceneError;
 use crate::light::LightError;
 use crate::load::files::FileSource;
@@ -90,6 +92,12 @@ pub fn load_mitsuba(
         )?;
     }
     builder.materials.textures = sink.textures;
+    if let Some((map, el)) = parts.environment {
+        builder
+            .lights
+            .push_environment(*map)
+            .map_err(|e| el.error(format!("emitter `envmap` {}", e.reason())))?;
+    }
     for &(light, el) in &parts.delta {
         builder.lights.push_delta(light).map_err(|e| {
             el.error(format!(
@@ -159,6 +167,8 @@ struct Parts<'a> {
     background: Option<Vec3>,
     /// The delta lights, with their elements (for messages).
     delta: Vec<(DeltaLight, &'a Element)>,
+    /// The environment map, with its element.
+    environment: Option<(Box<EnvironmentMap>, &'a Element)>,
     path: PathSettings,
 }
 
@@ -173,6 +183,7 @@ fn top_level<'a>(
         sensor: None,
         background: None,
         delta: Vec::new(),
+        environment: None,
         path: PathSettings::default(),
     };
     let mut integrator_seen = false;
@@ -181,11 +192,18 @@ fn top_level<'a>(
             "shape" => parts.shapes.push(shape_of(el, objects, files, notes)?),
             // Named objects, checked where they are used.
             "bsdf" | "texture" => {}
-            "emitter" => match emitters::top_level_emitter(el, notes)? {
+            "emitter" => match emitters::top_level_emitter(el, files, notes)? {
                 TopLevelEmitter::Background(le) => {
                     parts.background = Some(parts.background.unwrap_or(Vec3::ZERO) + le);
                 }
                 TopLevelEmitter::Delta(light) => parts.delta.push((light, el)),
+                TopLevelEmitter::Environment(_) if parts.environment.is_some() => {
+                    return Err(el.error(
+                        "a second `envmap`: a scene has at most one environment map (as in \
+                         Mitsuba)",
+                    ));
+                }
+                TopLevelEmitter::Environment(map) => parts.environment = Some((map, el)),
             },
             "sensor" if parts.sensor.is_some() => notes.approximated(
                 el,
