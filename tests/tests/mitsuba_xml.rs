@@ -187,7 +187,7 @@ fn cornell_xml_converges_to_mitsuba_at_the_rate_of_an_unbiased_estimator() {
 }
 
 /// One scene per supported plugin (tests/scenes/mitsuba-xml), each with the options given.
-const PLUGIN_SCENES: [(&str, &[(&str, &str)]); 29] = [
+const PLUGIN_SCENES: [(&str, &[(&str, &str)]); 30] = [
     ("obj.xml", &[]),
     ("ply.xml", &[]),
     ("rectangle.xml", &[]),
@@ -212,6 +212,7 @@ const PLUGIN_SCENES: [(&str, &[(&str, &str)]); 29] = [
     ("directional.xml", &[]),
     ("hide_emitters.xml", &[]),
     ("direct.xml", &[]),
+    ("envmap.xml", &[]),
     ("cube.xml", &[("rfilter", "box")]),
     ("cube.xml", &[("fov_axis", "y")]),
     ("cube.xml", &[("fov_axis", "diagonal")]),
@@ -254,7 +255,7 @@ fn every_plugin_scene_loads_and_renders() {
 /// since the renderer, like Mitsuba, shows black where the viewer is below the shading normal's
 /// horizon (before, it shaded those points with the geometric normal and came out 1.8% and 1.5%
 /// brighter, z ≈ 20–34).
-const MITSUBA_RENDERED: [&str; 26] = [
+const MITSUBA_RENDERED: [&str; 27] = [
     "obj",
     "ply",
     "rectangle",
@@ -281,6 +282,7 @@ const MITSUBA_RENDERED: [&str; 26] = [
     "directional",
     "hide_emitters",
     "direct",
+    "envmap",
 ];
 
 /// Radiant's samples per pixel for a plugin scene of [`MITSUBA_RENDERED`]: 1024, and 4096 for
@@ -627,6 +629,107 @@ fn lens_and_orthographic_images_match_mitsubas_pixel_by_pixel() {
             z_control > threshold,
             "{name}: the control passed, |z| = {z_control}"
         );
+    }
+}
+
+/// `envmap` pixel by pixel: the sky seen directly (the map's orientation: which way u runs,
+/// where +y is, the half-texel shift, `to_world`) and the light it casts (its bright sun
+/// importance-sampled), each pixel-channel z-tested against Mitsuba's render at the
+/// Šidák-corrected 1% level. Negative control: the map turned 20° further about +y, rejected.
+#[test]
+fn envmap_image_matches_mitsubas_pixel_by_pixel() {
+    let spp = 1024;
+    let reference = read_exr(&scenes("references/envmap.exr"))
+        .unwrap_or_else(|e| panic!("{e}"))
+        .0
+        .pixels;
+    let z_of = |angle: &str| {
+        let scene = load_scene_with(
+            scenes("envmap.xml"),
+            &defines(&[("rfilter", "box"), ("env_angle", angle)]),
+        )
+        .unwrap_or_else(|e| panic!("envmap: {e}"))
+        .scene;
+        let settings = RenderSettings {
+            strategy: Strategy::from_scene(&scene.render),
+            spp,
+            seed: 11,
+            ..RenderSettings::default()
+        };
+        largest_pixel_z(&render(&scene, &settings).unwrap(), &reference, spp)
+    };
+    let (z, tests) = z_of("60");
+    let (z_control, _) = z_of("80");
+    let threshold = radiant_render::compare::sidak_two_sided_z_threshold(0.01, tests);
+    println!("envmap: largest |z| {z:.2}, control {z_control:.2} (threshold {threshold:.2})");
+    assert!(z <= threshold, "envmap: |z| = {z} > {threshold}");
+    assert!(
+        z_control > threshold,
+        "envmap: the control passed, |z| = {z_control}"
+    );
+}
+
+/// Bad environment maps: a missing file, an empty one, one that is not OpenEXR (text, RGBE),
+/// one too small, with a NaN, an infinite or a negative pixel, and a zero scale: each an error
+/// at the line of the parameter, naming the file and what is wrong.
+#[test]
+fn bad_envmaps_are_errors_at_their_lines() {
+    let bad = |pairs: &[(&str, &str)]| {
+        let path = scenes("malformed/bad_envmap.xml");
+        match load_scene_with(&path, &defines(pairs)) {
+            Ok(_) => panic!("{pairs:?} loaded"),
+            Err(e) => {
+                println!("{e}");
+                e
+            }
+        }
+    };
+    let file = "bad_envmap.xml";
+    let cases: [(&[(&str, &str)], usize, &[&str]); 9] = [
+        (&[], 6, &["emitter `envmap`", "cannot read", "missing.exr"]),
+        (
+            &[("file", "envmap_empty.exr")],
+            6,
+            &["envmap_empty.exr", "empty"],
+        ),
+        (
+            &[("file", "envmap_text.exr")],
+            6,
+            &["envmap_text.exr", "not an OpenEXR"],
+        ),
+        (
+            &[("file", "envmap.hdr")],
+            6,
+            &["envmap.hdr", "RGBE", "convert it"],
+        ),
+        (
+            &[("file", "envmap_tiny.exr")],
+            6,
+            &["envmap_tiny.exr", "1 × 1", "at least 2 × 3"],
+        ),
+        (
+            &[("file", "envmap_nan.exr")],
+            6,
+            &["envmap_nan.exr", "pixel (3, 2)", "finite"],
+        ),
+        (
+            &[("file", "envmap_inf.exr")],
+            6,
+            &["envmap_inf.exr", "pixel (0, 3)", "finite"],
+        ),
+        (
+            &[("file", "envmap_negative.exr")],
+            6,
+            &["envmap_negative.exr", "pixel (5, 1)", "≥ 0"],
+        ),
+        (
+            &[("file", "../textures/sky.exr"), ("scale", "0")],
+            7,
+            &["`scale`", "> 0", "got 0"],
+        ),
+    ];
+    for (pairs, line, words) in cases {
+        assert_at(&bad(pairs), file, line, words);
     }
 }
 

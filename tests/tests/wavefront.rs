@@ -254,3 +254,28 @@ fn wavefront_equals_loop_with_delta_lights_and_hidden_emitters() {
         );
     }
 }
+
+/// The environment map (its vertices' light samples valued by the scalar code, its escaped
+/// rays by the loop's `escaped_radiance`), seen by camera rays and hidden from them: the same
+/// films, every strategy.
+#[test]
+fn wavefront_equals_loop_with_an_environment_map() {
+    for hide in ["false", "true"] {
+        let path =
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/mitsuba-xml/envmap.xml");
+        let options = radiant_scene::load::LoadOptions {
+            defines: vec![("hide_emitters".to_owned(), hide.to_owned())],
+            lenient: false,
+        };
+        let scene = radiant_scene::load::load_scene_with(&path, &options)
+            .unwrap_or_else(|e| panic!("{e}"))
+            .scene;
+        assert!(scene.lights.has_environment());
+        let failures = mismatches(&scene, 2);
+        assert!(
+            failures.is_empty(),
+            "envmap (hide_emitters {hide}) differ:\n{}",
+            failures.join("\n")
+        );
+    }
+}

@@ -16,7 +16,7 @@ use crate::guiding::path::{Guidance, NoGuidance};
 use crate::shading::continuation::{continue_path, continue_path_guided};
 use crate::shading::guided::is_guided;
 use crate::shading::hidden::{is_hidden, past_hidden_emitters};
-use crate::shading::light_sampling::{emission_weight, estimate_direct_guided};
+use crate::shading::light_sampling::{emission_weight, escaped_radiance, estimate_direct_guided};
 use crate::shading::sphere_surface::sphere_surface_hit;
 use crate::shading::surface::emitted;
 use crate::shading::triangle_table::TriangleTable;
@@ -136,9 +136,10 @@ fn trace_path<'t>(
     for depth in 1..=strategy.max_depth {
         crate::control::count_rays(1);
         let Some(hit) = scene.bvh.intersect(&ray) else {
-            if let Some(background) = scene.background.filter(|_| strategy.sees_emission(depth)) {
-                l += beta * background;
-                guidance.add(beta * background);
+            let w = ray.direction;
+            if let Some(le) = escaped_radiance(scene, strategy, depth, w, prev_pdf, prev_delta) {
+                l += beta * le;
+                guidance.add(beta * le);
             }
             break;
         };

@@ -9,6 +9,7 @@ use crate::shading::bsdf_dispatch;
 use crate::shading::continuation::spawn_ray;
 use crate::shading::direction::sample_direction;
 use crate::shading::hidden::{is_hidden, past_hidden_emitters};
+use crate::shading::light_sampling::escaped_radiance;
 use crate::shading::sphere_surface::sphere_surface_hit;
 use crate::shading::surface::SurfaceHit;
 use crate::shading::surface::{emitted, surface_hit};
@@ -48,10 +49,9 @@ fn li(
 ) -> Vec3 {
     crate::control::count_rays(1);
     let Some(hit) = scene.bvh.intersect(&ray) else {
-        return match scene.background {
-            Some(background) if strategy.sees_emission(depth) => background,
-            _ => Vec3::ZERO,
-        };
+        // Without light sampling every escaped ray counts in full (as after a delta choice).
+        let le = escaped_radiance(scene, strategy, depth, ray.direction, 1.0, true);
+        return le.unwrap_or(Vec3::ZERO);
     };
     let s = match hit.sphere() {
         None => surface_hit(scene, ray.direction, &hit),

@@ -20,6 +20,13 @@
 //! f·|cosθi|·E/pick (directional) with MIS weight 1 (pbrt-v4 §12.1, §12.4: no direction-sampled
 //! ray can hit a delta light, so that technique's weight is 0; no emitter hit ever asks
 //! [`emission_weight`] about one).
+//!
+//! The environment map (`radiant_scene::EnvironmentMap`) is sampled by its own distribution,
+//! density `P(pick) · p_env(ωi)` per steradian (p_env = p_uv / (2π² sin θ)), its shadow ray
+//! ending past the scene's bounds as a directional light's; a direction-sampled ray that
+//! leaves the scene finds its radiance with the MIS weight against that density
+//! ([`escaped_radiance`], [`environment_weight`]), as an emitter hit does with
+//! [`emission_weight`].
 
 use super::bsdf_dispatch;
 use super::guided;
@@ -39,7 +46,7 @@ use radiant_sampling::warp::{
 };
 use radiant_scene::mesh::triangle_normal;
 use radiant_scene::sphere_light::{sample_sphere_light, sphere_light_pdf};
-use radiant_scene::{DeltaLight, Scene, spot_falloff};
+use radiant_scene::{DeltaLight, EnvironmentMap, Scene, spot_falloff};
 
 /// The uniform numbers one light sample uses.
 #[derive(Clone, Copy, Debug)]
@@ -128,11 +135,17 @@ fn sample_light_guided(
     if let Some(sphere) = scene.lights.sphere[light as usize] {
         return sample_sphere_light_at(scene, strategy, s, guide, light, &sphere, pick_pmf, u);
     }
-    // The table's flag first: scenes without delta lights read no row of the column.
-    if scene.lights.has_delta()
-        && let Some(delta) = &scene.lights.delta[light as usize]
-    {
-        return sample_delta_light_at(scene, strategy, s, delta, pick_pmf);
+    // The table's flag first: scenes without delta lights or an environment map read no row of
+    // the column.
+    if scene.lights.has_special() {
+        if let Some(delta) = &scene.lights.delta[light as usize] {
+            return sample_delta_light_at(scene, strategy, s, delta, pick_pmf);
+        }
+        if let Some(map) = &scene.lights.environment
+            && light == scene.lights.environment_row
+        {
+            return sample_environment_at(scene, strategy, s, guide, map, pick_pmf, u);
+        }
     }
     // Measured from the origin o that the vertex's rays leave from (the hit point moved off its
     // surface by its error bound, as the continuation ray's): the light technique then
@@ -297,6 +310,55 @@ fn sample_sphere_light_at(
 /// its target is then outside the scene (and so beyond every occluder) from any origin inside.
 const DIRECTIONAL_REACH: f32 = 2.0;
 
+/// The length of a shadow ray from `o` towards a light at infinity (directional, environment):
+/// past the scene's bounding sphere by [`DIRECTIONAL_REACH`] radii, at least 1.
+#[inline]
+fn reach_beyond_scene(scene: &Scene, o: Vec3) -> f32 {
+    let lights = &scene.lights;
+    ((o - lights.scene_center).length() + DIRECTIONAL_REACH * lights.scene_radius).max(1.0)
+}
+
+/// [`sample_light`] for the environment map `map` (picked with probability `pick_pmf`): a
+/// direction from its distribution with `u.point`, density pick·p_env per steradian, valued
+/// with the MIS weight against the BSDF side as an area light's sample is (from the offset
+/// origin, as there); the shadow ray ends past the scene ([`reach_beyond_scene`]).
+#[allow(clippy::too_many_arguments)]
+#[inline(never)]
+fn sample_environment_at(
+    scene: &Scene,
+    strategy: &Strategy,
+    s: &SurfaceHit,
+    guide: Option<&Quadtree>,
+    map: &EnvironmentMap,
+    pick_pmf: f64,
+    u: &LightSampleUniforms,
+) -> Option<LightSample> {
+    let o = offset_ray_origin_with_error(s.p, s.p_error, s.ng);
+    let es = map.sample(u.point)?;
+    let wi = es.wi;
+    if !(wi.dot(s.ng) > 0.0) {
+        return None;
+    }
+    let pick = crate::fault::nee_pick_pmf(strategy, pick_pmf);
+    let pdf_light = pick * es.pdf;
+    if es.radiance == Vec3::ZERO || !usable_pdf(pdf_light) {
+        return None;
+    }
+    let p = o + wi * reach_beyond_scene(scene, o);
+    value_light_sample(
+        scene,
+        strategy,
+        s,
+        guide,
+        wi,
+        es.radiance,
+        pdf_light,
+        p,
+        Vec3::ZERO,
+        true,
+    )
+}
+
 /// [`sample_light`] for a delta light: the one point (point, spot) or direction (directional)
 /// it illuminates the vertex from, density `pick` (discrete), value f·cosθi·Li/pick with MIS
 /// weight 1, Li = I/d² (× [`spot_falloff`] for a spot) or E. The shadow ray of a directional
@@ -340,11 +402,8 @@ fn sample_delta_light_at(
             direction,
             irradiance,
         } => {
-            let lights = &scene.lights;
-            let reach =
-                (o - lights.scene_center).length() + DIRECTIONAL_REACH * lights.scene_radius;
             let wi = -direction;
-            (o + wi * reach.max(1.0), wi, irradiance)
+            (o + wi * reach_beyond_scene(scene, o), wi, irradiance)
         }
     };
     if !(wi.dot(s.ng) > 0.0) {
@@ -625,6 +684,61 @@ pub fn emission_weight(
                 }
                 None => triangle_light_pdf(scene, strategy, light, pick as f32, prev_p, s),
             };
+            let h = heuristic(direct).unwrap_or(Heuristic::Balance);
+            weight2(h, prev_pdf, pdf_light)
+        }
+    }
+}
+
+/// The radiance a path at `depth` (segments traced) finds when its ray, unit direction `w`,
+/// leaves the scene: the constant background plus the environment map's L(w) times its MIS
+/// weight ([`environment_weight`]; `prev_pdf`, `prev_delta` as for [`emission_weight`]);
+/// `None` when there is neither or the strategy hides them from this ray
+/// ([`Strategy::sees_emission`]). The one place of a miss, for the loop, the wavefront and the
+/// recursive estimator.
+#[inline]
+pub fn escaped_radiance(
+    scene: &Scene,
+    strategy: &Strategy,
+    depth: u32,
+    w: Vec3,
+    prev_pdf: f32,
+    prev_delta: bool,
+) -> Option<Vec3> {
+    if !strategy.sees_emission(depth) {
+        return None;
+    }
+    let Some(map) = &scene.lights.environment else {
+        return scene.background;
+    };
+    let le = map.radiance(w) * environment_weight(scene, strategy, map, w, prev_pdf, prev_delta);
+    Some(scene.background.map_or(le, |b| b + le))
+}
+
+/// The MIS weight of the environment map's radiance found by a direction-sampled ray leaving
+/// the scene along `w` (the previous vertex chose it with density `prev_pdf` per sr, or by a
+/// delta BSDF or the camera if `prev_delta`): 1 after a delta choice or without light
+/// sampling, 0 with light sampling alone, else the heuristic's weight against the light
+/// technique's density pick·p_env(w) (the density [`sample_light`] gives the same direction).
+#[inline]
+pub fn environment_weight(
+    scene: &Scene,
+    strategy: &Strategy,
+    map: &EnvironmentMap,
+    w: Vec3,
+    prev_pdf: f32,
+    prev_delta: bool,
+) -> f32 {
+    if prev_delta {
+        return 1.0;
+    }
+    match strategy.direct {
+        DirectLighting::None => 1.0,
+        DirectLighting::Light => 0.0,
+        direct => {
+            let row = scene.lights.environment_row;
+            let pick = crate::fault::emission_pick_pmf(&scene.lights, strategy, row);
+            let pdf_light = pick as f32 * map.pdf(w);
             let h = heuristic(direct).unwrap_or(Heuristic::Balance);
             weight2(h, prev_pdf, pdf_light)
         }

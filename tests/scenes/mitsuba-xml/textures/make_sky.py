@@ -18,7 +18,10 @@ for y in range(H):
         if x < W // 2:
             sky *= np.array([1.4, 1.0, 0.7], dtype=np.float32)
         if t > 0.55:
-            sky = np.array([0.15, 0.12, 0.08], dtype=np.float32)
+            # A ground that varies from texel to texel: no region of the image is constant
+            # (where Radiant's pixel variance is 0 and Mitsuba's half-float reference rounds).
+            sky = np.array([0.15 + 0.01 * x, 0.12 + 0.02 * y, 0.08 + 0.005 * ((x * 7) % 5)],
+                           dtype=np.float32)
         img[y, x] = sky
 img[4:6, 5:7] = np.array([300.0, 260.0, 200.0], dtype=np.float32)
 mi.Bitmap(img).write(str(pathlib.Path(__file__).resolve().parent / "sky.exr"))

@@ -1,19 +1,21 @@
 //! Stage 2: misses and emitter hits add their MIS-weighted emission.
 
 use super::paths::PathColumns;
-use crate::shading::light_sampling::emission_weight;
+use crate::shading::light_sampling::{emission_weight, escaped_radiance};
 use crate::shading::surface::{SurfaceHit, emitted};
 use crate::strategy::Strategy;
 use glam::Vec3;
 use radiant_scene::Scene;
 
-/// A miss of path `i`: adds β·background (the path then ends), unless the strategy hides it
-/// from the camera ray ([`Strategy::sees_emission`]).
+/// A miss of path `i`: adds β times what it finds leaving the scene (the background and the
+/// MIS-weighted environment map, [`escaped_radiance`], the loop's function); the path then
+/// ends.
 #[inline]
 pub fn add_background(scene: &Scene, strategy: &Strategy, paths: &mut PathColumns, i: usize) {
-    let seen = strategy.sees_emission(paths.depth[i]);
-    if let Some(background) = scene.background.filter(|_| seen) {
-        paths.radiance[i] += paths.beta[i] * background;
+    let (depth, prev_pdf, prev_delta) = (paths.depth[i], paths.prev_pdf[i], paths.prev_delta[i]);
+    let w = paths.rays.get(i).direction;
+    if let Some(le) = escaped_radiance(scene, strategy, depth, w, prev_pdf, prev_delta) {
+        paths.radiance[i] += paths.beta[i] * le;
     }
 }
 

@@ -54,8 +54,8 @@ pub struct DiffuseLanes {
     /// Whether continuations go to `next` (not when directions are sampled uniformly, which is
     /// not the Lambertian BSDF's own sampling).
     pub continue_in_lanes: bool,
-    /// Whether light samples go to `light` and `rough_light`: not in a scene with delta lights,
-    /// which the lanes do not value (their vertices' light samples are valued by the scalar
+    /// Whether light samples go to `light` and `rough_light`: not in a scene with delta lights
+    /// or an environment map, which the lanes do not value (their vertices' light samples are valued by the scalar
     /// [`sample_lights`], the loop's code, so the film stays the loop's bit for bit).
     pub light_in_lanes: bool,
 }

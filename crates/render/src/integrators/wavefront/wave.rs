@@ -78,7 +78,7 @@ impl Wave {
         self.lanes.light.begin(scene, strategy);
         self.lanes.rough_light.begin(scene, strategy);
         self.lanes.continue_in_lanes = strategy.direction != DirectionSampling::Uniform;
-        self.lanes.light_in_lanes = !scene.lights.has_delta();
+        self.lanes.light_in_lanes = !scene.lights.has_special();
         let first = slots.start;
         let mut pending = slots;
         loop {
