@@ -41,7 +41,11 @@ pub(crate) fn emission_pick_pmf(lights: &LightTable, strategy: &Strategy, light:
         Fault::UniformPickPmfInMis => {
             return lights.selection_pmf(crate::strategy::LightSelection::Uniform, light);
         }
-        Fault::None | Fault::OmitLobeSelection | Fault::OmitTrianglePick | Fault::GuidePdfOnly => {}
+        Fault::None
+        | Fault::OmitLobeSelection
+        | Fault::OmitTrianglePick
+        | Fault::GuidePdfOnly
+        | Fault::EnvironmentWithoutJacobian => {}
     }
     lights.selection_pmf(strategy.light_select, light)
 }
@@ -56,6 +60,25 @@ pub(crate) fn triangle_pick_pmf(strategy: &Strategy, pmf: f64) -> f32 {
         return 1.0;
     }
     pmf as f32
+}
+
+/// The density per steradian `pdf` of the environment map `map` at unit world direction `w`
+/// as the light technique takes it: `pdf` (times sin θ, leaving out the Jacobian, under
+/// `Fault::EnvironmentWithoutJacobian`).
+#[inline(always)]
+#[cfg_attr(not(feature = "fault-injection"), allow(unused_variables))]
+pub(crate) fn environment_pdf(
+    strategy: &Strategy,
+    map: &radiant_scene::EnvironmentMap,
+    w: glam::Vec3,
+    pdf: f32,
+) -> f32 {
+    #[cfg(feature = "fault-injection")]
+    if strategy.fault == Fault::EnvironmentWithoutJacobian {
+        let local = map.to_local * w;
+        return pdf * (local.x * local.x + local.z * local.z).sqrt();
+    }
+    pdf
 }
 
 /// The continuation's direction sample `bs` at `s` as the estimator uses it: `bs` itself

@@ -28,4 +28,8 @@ pub enum Fault {
     /// BSDF but divides by the guide's density alone (in the weight and in the MIS pdf it
     /// carries), as if the guide had always been chosen.
     GuidePdfOnly,
+    /// The environment map's density per steradian leaves out the 1/sin θ Jacobian of its
+    /// latitude-longitude parameterisation (in NEE and in MIS weights): p_uv/2π² for
+    /// p_uv/(2π² sin θ).
+    EnvironmentWithoutJacobian,
 }

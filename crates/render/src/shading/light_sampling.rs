@@ -340,7 +340,7 @@ fn sample_environment_at(
         return None;
     }
     let pick = crate::fault::nee_pick_pmf(strategy, pick_pmf);
-    let pdf_light = pick * es.pdf;
+    let pdf_light = pick * crate::fault::environment_pdf(strategy, map, wi, es.pdf);
     if es.radiance == Vec3::ZERO || !usable_pdf(pdf_light) {
         return None;
     }
@@ -738,7 +738,8 @@ pub fn environment_weight(
         direct => {
             let row = scene.lights.environment_row;
             let pick = crate::fault::emission_pick_pmf(&scene.lights, strategy, row);
-            let pdf_light = pick as f32 * map.pdf(w);
+            let pdf_light =
+                pick as f32 * crate::fault::environment_pdf(strategy, map, w, map.pdf(w));
             let h = heuristic(direct).unwrap_or(Heuristic::Balance);
             weight2(h, prev_pdf, pdf_light)
         }
