@@ -685,7 +685,13 @@ fn bad_envmaps_are_errors_at_their_lines() {
         }
     };
     let file = "bad_envmap.xml";
-    let cases: [(&[(&str, &str)], usize, &[&str]); 9] = [
+    /// (defines, line, words the message holds).
+    type Case = (
+        &'static [(&'static str, &'static str)],
+        usize,
+        &'static [&'static str],
+    );
+    let cases: [Case; 9] = [
         (&[], 6, &["emitter `envmap`", "cannot read", "missing.exr"]),
         (
             &[("file", "envmap_empty.exr")],

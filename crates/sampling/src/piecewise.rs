@@ -103,7 +103,7 @@ impl PiecewiseConstant1D {
         (x as f32, i, self.pdf_of_bin(i))
     }
 
-    /// The density (per unit length) in bin `i`: func[i] / integral (1 for an all-zero
+    /// The density (per unit length) in bin `i`: `func[i] / integral` (1 for an all-zero
     /// function, whose sampler is uniform).
     #[inline]
     pub fn pdf_of_bin(&self, i: usize) -> f32 {
