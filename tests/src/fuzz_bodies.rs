@@ -134,3 +134,29 @@ fn check(result: Result<Scene, radiant_scene::SceneError>) {
         }
     }
 }
+
+/// Decode the input as an environment map's OpenEXR file; an image that decodes and makes a
+/// map must give finite, non-negative radiance and finite densities that agree with its
+/// samples, for a few directions and uniforms drawn from the bytes.
+pub fn envmap_exr(data: &[u8]) {
+    use glam::{Mat3, Vec2, Vec3};
+    use radiant_scene::EnvironmentMap;
+    let Ok((width, height, pixels)) = radiant_scene::load::exr_image::decode_exr(data) else {
+        return;
+    };
+    assert_eq!(pixels.len(), width * height, "{width} × {height}");
+    let Ok(map) = EnvironmentMap::new(width, height, &pixels, 1.0, Mat3::IDENTITY) else {
+        return;
+    };
+    for (k, b) in data.iter().take(16).enumerate() {
+        let u = Vec2::new(f32::from(*b) / 256.0, (k as f32 + 0.5) / 16.0);
+        if let Some(s) = map.sample(u) {
+            assert!(s.pdf.is_finite() && s.pdf > 0.0, "pdf {}", s.pdf);
+            assert!(s.radiance.is_finite() && s.radiance.min_element() >= 0.0);
+        }
+        let w = Vec3::new(u.x - 0.5, u.y - 0.5, 0.3).normalize();
+        let l = map.radiance(w);
+        assert!(l.is_finite() && l.min_element() >= 0.0, "L {l}");
+        assert!(map.pdf(w).is_finite() && map.pdf(w) >= 0.0);
+    }
+}

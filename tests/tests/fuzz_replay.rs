@@ -29,3 +29,8 @@ fn obj_mtl_corpus() {
 fn mitsuba_xml_corpus() {
     replay("mitsuba_xml", fuzz_bodies::mitsuba_xml);
 }
+
+#[test]
+fn envmap_exr_corpus() {
+    replay("envmap_exr", fuzz_bodies::envmap_exr);
+}

@@ -3,6 +3,7 @@
 //! documented key by key in `docs/scene-format.md`. Every error names the file, the line or
 //! key, and the problem.
 
+pub mod exr_image;
 mod files;
 mod line_counter;
 mod material_entry;
