@@ -1,7 +1,7 @@
 //! Piecewise-constant distributions on [0, 1) and [0, 1)², sampled by inverting their CDFs
-//! (pbrt-v4 §A.4.1–A.4.2, `PiecewiseConstant1D` and `PiecewiseConstant2D`; pbrt-v3 §13.6.7,
-//! `Distribution1D` / `Distribution2D`): the 2D one is a marginal distribution over rows times
-//! a conditional distribution within each row.
+//! (pbrt-v4 §A.4.1–A.4.2, `PiecewiseConstant1D` and `PiecewiseConstant2D`; pbrt-v3 §13.3.1 and
+//! §13.6.7, `Distribution1D` / `Distribution2D`): the 2D one is a marginal distribution over
+//! rows times a conditional distribution within each row.
 
 use glam::Vec2;
 
