@@ -95,6 +95,37 @@ pub fn load_scene_with_from(
     })
 }
 
+/// The environment map of `[environment]` in scene file `path`: `file` (OpenEXR, relative to
+/// the scene file) times `scale`, turned by `rotate`; every error names its key.
+fn environment_of(
+    path: &Path,
+    entry: &scene_file::EnvironmentEntry,
+    files: &dyn FileSource,
+) -> Result<crate::environment::EnvironmentMap, SceneError> {
+    let file = path.parent().unwrap_or(Path::new("")).join(&entry.file);
+    let at_file = |m: String| SceneError::key(path, "environment.file", m);
+    let bytes = files
+        .read(&file)
+        .map_err(|e| at_file(format!("cannot read `{}`: {e}", file.display())))?;
+    let (width, height, pixels) =
+        exr_image::decode_exr(&bytes).map_err(|m| at_file(format!("`{}`: {m}", file.display())))?;
+    let rotation = match &entry.rotate {
+        None => glam::Mat3::IDENTITY,
+        Some(r) => glam::Mat3::from_quat(
+            transform::rotation_of(r)
+                .map_err(|(_, m)| SceneError::key(path, "environment.rotate", m))?,
+        ),
+    };
+    let scale = entry.scale.unwrap_or(1.0);
+    crate::environment::EnvironmentMap::new(width, height, &pixels, scale, rotation).map_err(|e| {
+        let key = match e {
+            crate::environment::EnvironmentError::BadScale(_) => "environment.scale",
+            _ => "environment.file",
+        };
+        SceneError::key(path, key, format!("`{}`: {e}", file.display()))
+    })
+}
+
 /// The TOML loader.
 fn load_toml(path: &Path, files: &dyn FileSource) -> Result<Scene, SceneError> {
     let bytes = files
@@ -145,6 +176,16 @@ fn load_toml(path: &Path, files: &dyn FileSource) -> Result<Scene, SceneError> {
     }
     for (i, entry) in parsed.sphere.iter().enumerate() {
         add_sphere(path, i, entry, &catalogue, &mut builder, &mut ids, files)?;
+    }
+    if let Some(entry) = &parsed.environment {
+        let map = environment_of(path, entry, files)?;
+        builder.lights.push_environment(map).map_err(|e| {
+            SceneError::key(
+                path,
+                "environment",
+                format!("the environment map {}", e.reason()),
+            )
+        })?;
     }
     builder
         .build(

@@ -24,6 +24,20 @@ pub struct SceneFile {
     pub materials: BTreeMap<String, MaterialEntry>,
     /// `background = [r, g, b]`.
     pub background: Option<[f32; 3]>,
+    /// `[environment]`: an environment map.
+    pub environment: Option<EnvironmentEntry>,
+}
+
+/// `[environment]`: a latitude-longitude OpenEXR environment map, as Mitsuba's `envmap`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EnvironmentEntry {
+    /// OpenEXR path, relative to the scene file.
+    pub file: String,
+    /// Radiance scale (default 1; > 0).
+    pub scale: Option<f32>,
+    /// Rotation of the map's frame into the world (default none).
+    pub rotate: Option<RotateEntry>,
 }
 
 /// `[camera]`.

@@ -705,3 +705,57 @@ fn bad_sphere_keys_are_errors_naming_the_key() {
     let e = load_err(&f);
     assert!(e.to_string().contains("center"), "{e}");
 }
+
+/// `[environment]` reads the same map as Mitsuba's `envmap` with the same file, scale and
+/// rotation (radiance and density equal in every direction tried); a missing file and a bad
+/// scale are errors at their keys.
+#[test]
+fn the_toml_environment_is_mitsubas_envmap() {
+    let sky = std::fs::read(
+        Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../../tests/scenes/mitsuba-xml/textures/sky.exr"),
+    )
+    .unwrap();
+    let toml = scene_with(
+        "[environment]\nfile = \"sky.exr\"\nscale = 0.8\nrotate = { axis = [0, 1, 0], angle = 60 }\n",
+    );
+    let mut f = files(&toml);
+    f.insert("s/sky.exr", sky.clone());
+    let from_toml = load(&f).unwrap();
+    let xml = "<scene version=\"3.0.0\">\n<sensor type=\"perspective\"><float name=\"fov\" value=\"40\"/></sensor>\n\
+        <emitter type=\"envmap\"><string name=\"filename\" value=\"sky.exr\"/>\
+        <float name=\"scale\" value=\"0.8\"/><transform name=\"to_world\">\
+        <rotate y=\"1\" angle=\"60\"/></transform></emitter>\n\
+        <shape type=\"sphere\"/>\n</scene>\n";
+    let mut g = MemoryFiles::default();
+    g.insert("x/scene.xml", xml).insert("x/sky.exr", sky);
+    let from_xml = load_scene_from(Path::new("x/scene.xml"), &g).unwrap();
+    let (a, b) = (
+        from_toml.lights.environment.as_ref().unwrap(),
+        from_xml.lights.environment.as_ref().unwrap(),
+    );
+    for k in 0..50 {
+        let t = k as f32 * 0.37;
+        let w = Vec3::new(t.sin() * (0.3 * t).cos(), (0.7 * t).cos(), t.cos()).normalize();
+        assert!((a.radiance(w) - b.radiance(w)).length() < 1e-5, "{w}");
+        assert!(
+            (a.pdf(w) - b.pdf(w)).abs() <= 1e-5 * a.pdf(w).max(1.0),
+            "{w}"
+        );
+    }
+    assert!(a.radiance(Vec3::Y).max_element() > 0.0);
+    let missing = load_err(&files(&scene_with("[environment]\nfile = \"none.exr\"\n")));
+    assert_key(&missing, "s/scene.toml", "environment.file", "cannot read");
+    let mut f = files(&scene_with(
+        "[environment]\nfile = \"sky.exr\"\nscale = -1\n",
+    ));
+    f.insert(
+        "s/sky.exr",
+        std::fs::read(
+            Path::new(env!("CARGO_MANIFEST_DIR"))
+                .join("../../tests/scenes/mitsuba-xml/textures/sky.exr"),
+        )
+        .unwrap(),
+    );
+    assert_key(&load_err(&f), "s/scene.toml", "environment.scale", "> 0");
+}

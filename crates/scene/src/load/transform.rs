@@ -1,6 +1,6 @@
 //! `transform = { ... }` to a matrix.
 
-use super::scene_file::{ScaleEntry, TransformEntry};
+use super::scene_file::{RotateEntry, ScaleEntry, TransformEntry};
 use glam::{Mat4, Quat, Vec3};
 
 /// The matrix of `entry`: `matrix` as given (row-major, acting on column vectors), or
@@ -25,16 +25,7 @@ pub fn matrix_of(entry: &TransformEntry) -> Result<Mat4, (String, String)> {
             };
             let rotation = match &entry.rotate {
                 None => Quat::IDENTITY,
-                Some(r) => {
-                    let axis = Vec3::from(r.axis).normalize_or_zero();
-                    if axis == Vec3::ZERO || !r.angle.is_finite() {
-                        return Err((
-                            "rotate".into(),
-                            "needs a non-zero finite axis and a finite angle".into(),
-                        ));
-                    }
-                    Quat::from_axis_angle(axis, r.angle.to_radians())
-                }
+                Some(r) => rotation_of(r)?,
             };
             let translation = Vec3::from(entry.translate.unwrap_or([0.0; 3]));
             Mat4::from_scale_rotation_translation(scale, rotation, translation)
@@ -48,6 +39,19 @@ pub fn matrix_of(entry: &TransformEntry) -> Result<Mat4, (String, String)> {
         ));
     }
     Ok(m)
+}
+
+/// The rotation of `rotate = { axis, angle }` (degrees, counter-clockwise looking down the
+/// axis), or the reason it is not one.
+pub fn rotation_of(r: &RotateEntry) -> Result<Quat, (String, String)> {
+    let axis = Vec3::from(r.axis).normalize_or_zero();
+    if axis == Vec3::ZERO || !axis.is_finite() || !r.angle.is_finite() {
+        return Err((
+            "rotate".into(),
+            "needs a non-zero finite axis and a finite angle".into(),
+        ));
+    }
+    Ok(Quat::from_axis_angle(axis, r.angle.to_radians()))
 }
 
 #[cfg(test)]
