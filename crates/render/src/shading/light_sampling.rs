@@ -690,6 +690,13 @@ pub fn emission_weight(
     }
 }
 
+/// Whether a ray that leaves the scene can find anything: a background or an environment map
+/// (else [`escaped_radiance`] is always `None`).
+#[inline(always)]
+pub fn something_escapes(scene: &Scene) -> bool {
+    scene.background.is_some() || scene.lights.has_environment()
+}
+
 /// The radiance a path at `depth` (segments traced) finds when its ray, unit direction `w`,
 /// leaves the scene: the constant background plus the environment map's L(w) times its MIS
 /// weight ([`environment_weight`]; `prev_pdf`, `prev_delta` as for [`emission_weight`]);

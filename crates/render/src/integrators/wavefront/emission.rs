@@ -1,7 +1,7 @@
 //! Stage 2: misses and emitter hits add their MIS-weighted emission.
 
 use super::paths::PathColumns;
-use crate::shading::light_sampling::{emission_weight, escaped_radiance};
+use crate::shading::light_sampling::{emission_weight, escaped_radiance, something_escapes};
 use crate::shading::surface::{SurfaceHit, emitted};
 use crate::strategy::Strategy;
 use glam::Vec3;
@@ -12,6 +12,10 @@ use radiant_scene::Scene;
 /// ends.
 #[inline]
 pub fn add_background(scene: &Scene, strategy: &Strategy, paths: &mut PathColumns, i: usize) {
+    // Most scenes have neither: they read none of the path's columns.
+    if !something_escapes(scene) {
+        return;
+    }
     let (depth, prev_pdf, prev_delta) = (paths.depth[i], paths.prev_pdf[i], paths.prev_delta[i]);
     let w = paths.rays.get(i).direction;
     if let Some(le) = escaped_radiance(scene, strategy, depth, w, prev_pdf, prev_delta) {
