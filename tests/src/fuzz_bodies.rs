@@ -1,6 +1,7 @@
 //! The checks each fuzz target runs on one input. They panic only when Radiant misbehaves.
 
 use radiant_sampling::discrete::DiscreteDistribution;
+use radiant_scene::load::mitsuba::read_serialized;
 use radiant_scene::load::{LoadOptions, MemoryFiles, load_scene_with_from};
 use radiant_scene::{Scene, load_scene_from};
 use std::path::Path;
@@ -102,6 +103,37 @@ pub fn mitsuba_xml(data: &[u8]) {
         });
         check(result);
     }
+}
+
+/// A Mitsuba scene whose one mesh is mesh 1 of `m.serialized` (a sensor and a light from
+/// [`INCLUDE_XML`]).
+pub const SERIALIZED_XML: &str = r#"<scene version="3.0.0"><include filename="inc.xml"/><shape type="serialized"><string name="filename" value="m.serialized"/><integer name="shape_index" value="1"/></shape></scene>"#;
+
+/// Read the input as a Mitsuba `serialized` file: meshes 0 to 3 directly, each a mesh that
+/// keeps the reader's invariants (indices in range, finite positions and uvs, one normal and
+/// uv per vertex or none) or an error that says something; then mesh 1 through a scene
+/// ([`SERIALIZED_XML`]), which must load or give an error naming the file.
+pub fn serialized(data: &[u8]) {
+    for index in 0..4 {
+        match read_serialized(data, index) {
+            Ok(m) => {
+                let n = m.positions.len();
+                assert!(m.indices.iter().flatten().all(|&i| (i as usize) < n));
+                assert!(m.positions.iter().all(|p| p.is_finite()));
+                assert!(m.texcoords.iter().all(|t| t.is_finite()));
+                assert!(m.normals.is_empty() || m.normals.len() == n);
+                assert!(m.texcoords.is_empty() || m.texcoords.len() == n);
+            }
+            Err(e) => assert!(!e.is_empty(), "empty error for mesh {index}"),
+        }
+    }
+    let mut files = MemoryFiles::default();
+    files
+        .insert("f/scene.xml", SERIALIZED_XML)
+        .insert("f/inc.xml", INCLUDE_XML)
+        .insert("f/m.serialized", data);
+    let loaded = load_scene_with_from(Path::new("f/scene.xml"), &LoadOptions::default(), &files);
+    check(loaded.map(|l| l.scene));
 }
 
 fn check(result: Result<Scene, radiant_scene::SceneError>) {

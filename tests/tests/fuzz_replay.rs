@@ -29,3 +29,8 @@ fn obj_mtl_corpus() {
 fn mitsuba_xml_corpus() {
     replay("mitsuba_xml", fuzz_bodies::mitsuba_xml);
 }
+
+#[test]
+fn serialized_corpus() {
+    replay("serialized", fuzz_bodies::serialized);
+}

@@ -187,9 +187,10 @@ fn cornell_xml_converges_to_mitsuba_at_the_rate_of_an_unbiased_estimator() {
 }
 
 /// One scene per supported plugin (tests/scenes/mitsuba-xml), each with the options given.
-const PLUGIN_SCENES: [(&str, &[(&str, &str)]); 29] = [
+const PLUGIN_SCENES: [(&str, &[(&str, &str)]); 30] = [
     ("obj.xml", &[]),
     ("ply.xml", &[]),
+    ("serialized.xml", &[]),
     ("rectangle.xml", &[]),
     ("cube.xml", &[]),
     ("sphere.xml", &[]),
@@ -254,9 +255,10 @@ fn every_plugin_scene_loads_and_renders() {
 /// since the renderer, like Mitsuba, shows black where the viewer is below the shading normal's
 /// horizon (before, it shaded those points with the geometric normal and came out 1.8% and 1.5%
 /// brighter, z ≈ 20–34).
-const MITSUBA_RENDERED: [&str; 26] = [
+const MITSUBA_RENDERED: [&str; 27] = [
     "obj",
     "ply",
+    "serialized",
     "rectangle",
     "cube",
     "sphere",
@@ -428,6 +430,56 @@ fn a_missing_obj_is_an_error_at_its_line() {
         4,
         &["shape `obj`", "no_such_mesh.obj"],
     );
+}
+
+/// A hostile `serialized` mesh (truncated, a bad identifier or version, counts that lie, zlib
+/// garbage, a `shape_index` past the file's meshes or below 0) is an error at the line of the
+/// parameter at fault, naming the mesh file and the problem.
+#[test]
+fn a_bad_serialized_mesh_is_an_error_at_its_line() {
+    let bad = |pairs: &[(&str, &str)]| {
+        let path = scenes("malformed/bad_serialized.xml");
+        match load_scene_with(&path, &defines(pairs)) {
+            Ok(_) => panic!("{pairs:?} loaded"),
+            Err(e) => {
+                println!("{e}");
+                e
+            }
+        }
+    };
+    let cases: [(&str, &str, &[&str]); 5] = [
+        ("truncated", "0", &["truncated zlib stream"]),
+        (
+            "bad_header",
+            "0",
+            &["not a Mitsuba serialized mesh", "0x041d"],
+        ),
+        ("bad_version", "0", &["version 5", "not supported"]),
+        ("lying_count", "0", &["1000000 vertices", "can hold"]),
+        ("garbage_zlib", "0", &["corrupt or truncated zlib stream"]),
+    ];
+    for (file, index, words) in cases {
+        let name = format!("{file}.serialized");
+        let e = bad(&[("file", &name), ("index", index)]);
+        assert_at(&e, "bad_serialized.xml", 6, words);
+        assert!(e.message.contains(&name), "{e}");
+    }
+    let e = bad(&[("file", "../meshes/meshes_v4.serialized"), ("index", "2")]);
+    assert_at(
+        &e,
+        "bad_serialized.xml",
+        6,
+        &[
+            "meshes_v4.serialized",
+            "shape_index 2 is out of range",
+            "2 meshes",
+        ],
+    );
+    let e = bad(&[("file", "../meshes/meshes_v4.serialized"), ("index", "-1")]);
+    assert_at(&e, "bad_serialized.xml", 7, &["shape_index", "≥ 0", "-1"]);
+    // The same file with a shape_index in range loads: the errors are the file's.
+    let ok = defines(&[("file", "../meshes/meshes_v3.serialized"), ("index", "1")]);
+    load_scene_with(scenes("malformed/bad_serialized.xml"), &ok).unwrap();
 }
 
 /// A bad bitmap (missing, corrupt, not an image, a bad `wrap_mode`) is an error at the line of

@@ -41,7 +41,7 @@ impl Diagnostics {
 /// The supported plugins of each class, for messages.
 pub fn supported(class: &str) -> &'static str {
     match class {
-        "shape" => "obj, ply, rectangle, cube, sphere, disk, cylinder",
+        "shape" => "obj, ply, serialized, rectangle, cube, sphere, disk, cylinder",
         "bsdf" => {
             "twosided, diffuse, conductor, roughconductor, dielectric, thindielectric, \
              roughdielectric, plastic, roughplastic"
@@ -69,7 +69,6 @@ pub fn nearest(class: &str, kind: &str) -> &'static str {
             "the nested BSDF on its own"
         }
         ("bsdf", _) => "`diffuse`",
-        ("shape", "serialized") => "`obj` or `ply` (export the mesh)",
         ("shape", _) => "`obj` or `ply`",
         ("emitter", "envmap" | "skybox" | "sunsky") => "`constant` with the map's mean radiance",
         ("emitter", "projector") => "`spot`",

@@ -4,7 +4,7 @@
 //!
 //! - `xml`: the element tree, with `<include>` expanded; `defaults`: `$name` parameters;
 //! - `refs`: ids and `<ref>`; `props`: typed parameters; `transform`: `<transform>`;
-//! - `shapes` (with `primitives` and `ply`), `bsdfs` (with `metals`, `iors` and `bitmap`),
+//! - `shapes` (with `primitives`, `ply` and `serialized`), `bsdfs` (with `metals`, `iors` and `bitmap`),
 //!   `emitters`, `sensor`, `integrator`: the plugins; `errors`: refusals, substitutions and
 //!   warnings.
 
@@ -21,12 +21,14 @@ mod primitives;
 mod props;
 mod refs;
 mod sensor;
+mod serialized;
 mod shapes;
 mod transform;
 mod values;
 mod xml;
 
 pub use primitives::{SPHERE_RINGS, SPHERE_SEGMENTS};
+pub use serialized::{SERIALIZED_HEADER, SerializedMesh, read_serialized};
 
 use super::{LoadOptions, LoadedScene};
 use crate::delta_light::DeltaLight;

@@ -1,4 +1,5 @@
-//! Shape plugins: `obj`, `ply`, `rectangle`, `cube` and `sphere`, placed by `to_world`, with
+//! Shape plugins: `obj`, `ply`, `serialized`, `rectangle`, `cube`, `disk`, `cylinder` and
+//! `sphere`, placed by `to_world`, with
 //! `flip_normals`, a nested or referenced `bsdf`, and a nested `area` emitter.
 
 use super::emitters::area_radiance;
@@ -7,6 +8,7 @@ use super::ply::read_ply;
 use super::primitives::{LocalMesh, cube, cylinder, disk, rectangle, sphere};
 use super::props::{PROPERTY_TAGS, Plugin};
 use super::refs::Objects;
+use super::serialized::read_serialized;
 use super::xml::Element;
 use crate::error::SceneError;
 use crate::load::files::FileSource;
@@ -66,6 +68,16 @@ pub fn shape_of<'a>(
         "ply" => (
             mesh_file(plugin, files)?,
             &["filename", "face_normals", "flip_normals", "to_world"],
+        ),
+        "serialized" => (
+            mesh_file(plugin, files)?,
+            &[
+                "filename",
+                "shape_index",
+                "face_normals",
+                "flip_normals",
+                "to_world",
+            ],
         ),
         "rectangle" => (rectangle(), &["flip_normals", "to_world"]),
         "cube" => (cube(), &["flip_normals", "to_world"]),
@@ -330,7 +342,8 @@ fn nested_objects<'a>(
     Ok((bsdf, emission))
 }
 
-/// The mesh of an `obj` or `ply` plugin: its `filename`, relative to the scene file, with
+/// The mesh of an `obj`, `ply` or `serialized` plugin (mesh `shape_index` of the file, default
+/// 0; a bad file is an error at the `filename` line naming it): its `filename`, relative to the scene file, with
 /// vertex normals as Mitsuba makes them (the file's, else angle-weighted averages; none with
 /// `face_normals`).
 fn mesh_file(plugin: Plugin, files: &dyn FileSource) -> Result<LocalMesh, SceneError> {
@@ -373,6 +386,28 @@ fn mesh_file(plugin: Plugin, files: &dyn FileSource) -> Result<LocalMesh, SceneE
         }
         if mesh.normals.contains(&Vec3::ZERO) {
             mesh.normals.clear();
+        }
+        mesh
+    } else if plugin.kind == "serialized" {
+        let index = plugin.integer("shape_index")?.unwrap_or(0);
+        let at = |key: &str| plugin.property(key).unwrap_or(el);
+        let index = u32::try_from(index).map_err(|_| {
+            plugin.error(
+                at("shape_index"),
+                format!("`shape_index` must be ≥ 0, got {index}"),
+            )
+        })?;
+        let bytes = files.read(&path).map_err(missing)?;
+        let m = read_serialized(&bytes, index)
+            .map_err(|e| plugin.error(at("filename"), format!("`{}`: {e}", path.display())))?;
+        let mut mesh = LocalMesh {
+            positions: m.positions,
+            normals: m.normals,
+            indices: m.indices,
+            uvs: Vec::new(),
+        };
+        if !m.texcoords.is_empty() {
+            mesh.uvs = mesh.corner_uvs(&m.texcoords);
         }
         mesh
     } else {
