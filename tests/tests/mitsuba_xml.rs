@@ -187,10 +187,11 @@ fn cornell_xml_converges_to_mitsuba_at_the_rate_of_an_unbiased_estimator() {
 }
 
 /// One scene per supported plugin (tests/scenes/mitsuba-xml), each with the options given.
-const PLUGIN_SCENES: [(&str, &[(&str, &str)]); 30] = [
+const PLUGIN_SCENES: [(&str, &[(&str, &str)]); 31] = [
     ("obj.xml", &[]),
     ("ply.xml", &[]),
     ("serialized.xml", &[]),
+    ("normalmap.xml", &[]),
     ("rectangle.xml", &[]),
     ("cube.xml", &[]),
     ("sphere.xml", &[]),
@@ -255,10 +256,11 @@ fn every_plugin_scene_loads_and_renders() {
 /// since the renderer, like Mitsuba, shows black where the viewer is below the shading normal's
 /// horizon (before, it shaded those points with the geometric normal and came out 1.8% and 1.5%
 /// brighter, z ≈ 20–34).
-const MITSUBA_RENDERED: [&str; 27] = [
+const MITSUBA_RENDERED: [&str; 28] = [
     "obj",
     "ply",
     "serialized",
+    "normalmap",
     "rectangle",
     "cube",
     "sphere",
@@ -480,6 +482,50 @@ fn a_bad_serialized_mesh_is_an_error_at_its_line() {
     // The same file with a shape_index in range loads: the errors are the file's.
     let ok = defines(&[("file", "../meshes/meshes_v3.serialized"), ("index", "1")]);
     load_scene_with(scenes("malformed/bad_serialized.xml"), &ok).unwrap();
+}
+
+/// A `normalmap` Radiant cannot render as Mitsuba does is an error at the line at fault: around
+/// a transmitting BSDF (at the nested BSDF), on an analytic sphere (at the shape), with a
+/// missing texture (at its `filename`); around a reflecting BSDF on a mesh it loads.
+#[test]
+fn a_bad_normal_map_is_an_error_at_its_line() {
+    let load = |pairs: &[(&str, &str)]| {
+        load_scene_with(scenes("malformed/bad_normalmap.xml"), &defines(pairs))
+    };
+    let err = |pairs: &[(&str, &str)]| match load(pairs) {
+        Ok(_) => panic!("{pairs:?} loaded"),
+        Err(e) => {
+            println!("{e}");
+            e
+        }
+    };
+    let e = err(&[]);
+    assert_at(
+        &e,
+        "bad_normalmap.xml",
+        11,
+        &["normalmap", "transmitting", "dielectric"],
+    );
+    let e = err(&[("nested", "diffuse"), ("shape", "sphere")]);
+    assert_at(
+        &e,
+        "bad_normalmap.xml",
+        6,
+        &["normalmap", "analytic sphere"],
+    );
+    let e = err(&[("nested", "diffuse"), ("file", "none.png")]);
+    assert_at(&e, "bad_normalmap.xml", 9, &["none.png", "cannot read"]);
+    let loaded = load(&[("nested", "diffuse")]).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(
+        loaded
+            .scene
+            .materials
+            .normal_map
+            .iter()
+            .filter(|&&m| m == 0)
+            .count(),
+        1
+    );
 }
 
 /// A bad bitmap (missing, corrupt, not an image, a bad `wrap_mode`) is an error at the line of

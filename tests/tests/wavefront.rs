@@ -254,3 +254,36 @@ fn wavefront_equals_loop_with_delta_lights_and_hidden_emitters() {
         );
     }
 }
+
+/// Normal-mapped diffuse, rough-conductor and rough-plastic surfaces (their hits perturbed
+/// where both integrators build them, `surface_from`; their vertices valued by the scalar code,
+/// not the lanes): the same films, every strategy. Without the normal maps the films differ
+/// (the control: the perturbation reaches the image).
+#[test]
+fn wavefront_equals_loop_with_normal_maps() {
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/mitsuba-xml/normalmap.xml");
+    let scene = radiant_scene::load_scene(&path).unwrap_or_else(|e| panic!("{e}"));
+    let mapped = scene
+        .materials
+        .normal_map
+        .iter()
+        .filter(|&&m| m != radiant_scene::material::NO_NORMAL_MAP)
+        .count();
+    assert_eq!(mapped, 3);
+    let failures = mismatches(&scene, 2);
+    assert!(failures.is_empty(), "differ:\n{}", failures.join("\n"));
+    let mut flat = radiant_scene::load_scene(&path).unwrap_or_else(|e| panic!("{e}"));
+    flat.materials
+        .normal_map
+        .fill(radiant_scene::material::NO_NORMAL_MAP);
+    let settings = RenderSettings {
+        spp: 2,
+        ..RenderSettings::default()
+    };
+    assert!(
+        film(&flat, IntegratorKind::Loop, &settings)
+            != film(&scene, IntegratorKind::Loop, &settings),
+        "the normal maps changed nothing"
+    );
+}

@@ -168,10 +168,14 @@ impl MaterialDesc {
     }
 }
 
+/// [`MaterialTable::normal_map`] of a material without a normal map.
+pub const NO_NORMAL_MAP: u32 = u32::MAX;
+
 /// Every material of a scene: a name and reference per global material id, and one table per
 /// kind.
 ///
-/// Invariants: `names`, `refs` and `one_sided` have one entry per global id; `refs[i]` indexes
+/// Invariants: `names`, `refs`, `one_sided` and `normal_map` have one entry per global id;
+/// every `normal_map` entry is [`NO_NORMAL_MAP`] or indexes `textures`; `refs[i]` indexes
 /// the table of its kind; every `textured_diffuse[i].texture` indexes `textures`. A material
 /// that is `one_sided` is black seen from its back face; otherwise shading flips to the side of
 /// wo (the default). Transmissive kinds are never one-sided. The dielectric table has two rows
@@ -185,6 +189,9 @@ pub struct MaterialTable {
     pub refs: Vec<MaterialRef>,
     /// Whether the BSDF is one-sided, by global id.
     pub one_sided: Vec<bool>,
+    /// The tangent-space normal map perturbing the shading frame (Mitsuba's `normalmap`), an
+    /// index into `textures`, or [`NO_NORMAL_MAP`], by global id.
+    pub normal_map: Vec<u32>,
     /// The diffuse table.
     pub diffuse: Vec<Diffuse>,
     /// The rough-conductor table.
@@ -236,7 +243,13 @@ impl MaterialTable {
             index,
         });
         self.one_sided.push(one_sided && !desc.kind().transmits());
+        self.normal_map.push(NO_NORMAL_MAP);
         (self.names.len() - 1) as u32
+    }
+
+    /// Give material `id` the normal map `texture` (an index into `textures`).
+    pub fn set_normal_map(&mut self, id: u32, texture: u32) {
+        self.normal_map[id as usize] = texture;
     }
 
     /// Number of materials of `kind`.

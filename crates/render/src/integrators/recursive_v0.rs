@@ -95,27 +95,20 @@ fn shade(
     let Some(next) = spawn_ray(s, bs.wi) else {
         return le;
     };
-    if bs.weight == Vec3::ZERO {
+    let weight = bs.weight * s.perturbation_factor(bs.wi);
+    if weight == Vec3::ZERO {
         return le;
     }
     let input = RouletteInput {
         albedo: bsdf_dispatch::albedo(&scene.materials, s.material, s.wo_local).max_element(),
-        sampled_weight: bs.weight.max_element(),
-        throughput: (beta * bs.weight).max_element(),
+        sampled_weight: weight.max_element(),
+        throughput: (beta * weight).max_element(),
         depth,
     };
     let q = strategy.roulette().survival(&input);
     if !survives(q, sampler.next_1d()) {
         return le;
     }
-    // bs.weight = f · cos / (1/(2π)) = 2π · f · cos: the lecture's estimator, divided by q.
-    le + bs.weight / q
-        * li(
-            scene,
-            strategy,
-            next,
-            depth + 1,
-            beta * bs.weight / q,
-            sampler,
-        )
+    // weight = f · cos / (1/(2π)) = 2π · f · cos: the lecture's estimator, divided by q.
+    le + weight / q * li(scene, strategy, next, depth + 1, beta * weight / q, sampler)
 }

@@ -104,11 +104,12 @@ fn continue_with(
     bs: BsdfSample,
 ) -> Option<Continuation> {
     let (wi, n) = exit_side(s, bs.wi)?;
-    if bs.weight == Vec3::ZERO {
+    let weight = bs.weight * s.perturbation_factor(bs.wi);
+    if weight == Vec3::ZERO {
         return None;
     }
     let albedo = bsdf_dispatch::albedo(&scene.materials, s.material, s.wo_local);
-    let (q, beta) = roulette_step(policy, beta, bs.weight, albedo, depth);
+    let (q, beta) = roulette_step(policy, beta, weight, albedo, depth);
     if !survives(q, sampler.next_1d()) {
         return None;
     }

@@ -1,11 +1,13 @@
 //! What a path knows at a surface hit.
 
 use super::hit_material::HitMaterial;
+use super::normal_map;
 use super::triangle_facts::{TriangleFacts, barycentric_point_with};
 use glam::Vec3;
 use radiant_geometry::Hit;
 use radiant_sampling::frame::Frame;
 use radiant_scene::Scene;
+use radiant_scene::material::NO_NORMAL_MAP;
 
 /// A surface point seen from a ray.
 ///
@@ -41,6 +43,26 @@ pub struct SurfaceHit {
     pub front: bool,
     /// The triangle hit, or the sphere's tagged id (`radiant_geometry::SPHERE_ID | k`).
     pub triangle: u32,
+    /// Whether `frame` is a normal map's perturbation of the base shading frame
+    /// ([`super::normal_map`]); then BSDF values towards wi carry
+    /// [`SurfaceHit::perturbation_factor`].
+    pub perturbed: bool,
+    /// The base (unperturbed) shading normal in `frame`'s coordinates (+z unless `perturbed`).
+    pub base_n: Vec3,
+}
+
+impl SurfaceHit {
+    /// What multiplies the BSDF's value (or sample weight) towards `wi_local` (in `frame`): 1
+    /// unless `perturbed`, else the normal map's side test and shadowing
+    /// ([`super::normal_map::perturbed_factor`]).
+    #[inline(always)]
+    pub fn perturbation_factor(&self, wi_local: Vec3) -> f32 {
+        if self.perturbed {
+            super::normal_map::perturbed_factor(self.base_n, wi_local)
+        } else {
+            1.0
+        }
+    }
 }
 
 /// The surface hit of a ray along unit direction `d` that hit `hit`.
@@ -141,7 +163,9 @@ pub fn hit_geometry_at(p: Vec3, p_error: Vec3, d: Vec3, ng_front: Vec3, ns: Vec3
 }
 
 /// The surface hit with geometry `g` of `hit`, on the triangle with `facts`: the material for
-/// the side seen (with its texel), whether it reflects there, and its light.
+/// the side seen (with its texel), whether it reflects there, and its light; its frame
+/// perturbed by the material's normal map if it has one ([`normal_map::normal_mapped`], one
+/// compare for every other material). The loop and the wavefront both build their hits here.
 #[inline]
 pub fn surface_from(
     scene: &Scene,
@@ -151,7 +175,12 @@ pub fn surface_from(
 ) -> SurfaceHit {
     let t = hit.triangle as usize;
     let material = HitMaterial::at(scene, facts.material.seen_from(g.front), t, hit.u, hit.v);
-    surface_with(g, hit, facts, material)
+    let s = surface_with(g, hit, facts, material);
+    if facts.normal_map == NO_NORMAL_MAP {
+        s
+    } else {
+        normal_map::normal_mapped(scene, s, hit, facts.normal_map)
+    }
 }
 
 /// The surface hit with geometry `g` of `hit` on a primitive (triangle or sphere) with `facts`,
@@ -176,6 +205,8 @@ pub fn surface_with(
         light: facts.light,
         front: g.front,
         triangle: hit.triangle,
+        perturbed: false,
+        base_n: Vec3::Z,
     }
 }
 

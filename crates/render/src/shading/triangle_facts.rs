@@ -9,6 +9,7 @@
 
 use glam::Vec3;
 use radiant_geometry::{gamma, triangle_test_error};
+use radiant_scene::material::NO_NORMAL_MAP;
 use radiant_scene::{MaterialKind, MaterialRef, Scene};
 
 /// The hit-independent facts of one triangle.
@@ -33,6 +34,9 @@ pub struct TriangleFacts {
     pub one_sided: bool,
     /// The shape's light, if it emits.
     pub light: Option<u32>,
+    /// The material's normal map (an index into the scene's textures), or
+    /// [`NO_NORMAL_MAP`].
+    pub normal_map: u32,
 }
 
 impl TriangleFacts {
@@ -47,6 +51,7 @@ impl TriangleFacts {
         },
         one_sided: false,
         light: None,
+        normal_map: NO_NORMAL_MAP,
     };
 
     /// The facts of triangle `t`, derived from the scene, with `flat` unset (the shading normal
@@ -63,6 +68,7 @@ impl TriangleFacts {
             material: scene.shapes.material_ref[shape],
             one_sided: scene.materials.one_sided[material_id],
             light: scene.shapes.light[shape],
+            normal_map: scene.materials.normal_map[material_id],
         }
     }
 

@@ -22,7 +22,7 @@ SCENES = ["obj", "ply", "rectangle", "cube", "sphere", "twosided", "diffuse",
           "conductor", "roughconductor", "area", "constant", "bitmap", "dielectric",
           "thindielectric", "plastic", "roughplastic", "thinlens", "orthographic", "disk",
           "cylinder", "roughdielectric", "point", "spot", "directional", "hide_emitters",
-          "direct", "serialized"]
+          "direct", "serialized", "normalmap"]
 SPP = 16384
 
 for name in [] if sys.argv[1:] == ["filters"] else sys.argv[1:] or SCENES:

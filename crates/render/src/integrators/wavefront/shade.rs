@@ -83,7 +83,7 @@ impl Default for DiffuseLanes {
 /// its continuation to the continuation lanes, to be valued by their kernels; the function then
 /// returns `None` and the continuation lanes set the path's row later. A GGX rough conductor
 /// that [`LightLanes::takes_rough`] does the same with the rough light and continuation lanes.
-/// Other vertices are valued here.
+/// Other vertices, and every normal-mapped one ([`SurfaceHit::perturbed`]), are valued here.
 #[allow(clippy::too_many_arguments)]
 #[inline]
 pub fn shade_row(
@@ -100,6 +100,9 @@ pub fn shade_row(
 ) -> Option<u32> {
     vertex.shaded.push(i as u32);
     let sampler = &mut paths.sampler[i];
+    // A normal-mapped vertex is valued here, by the scalar functions that carry its
+    // perturbation factor; the lanes' kernels value unperturbed BSDFs only.
+    let lanes = lanes.filter(|_| !s.perturbed);
     let diffuse = s.material.kind == MaterialKind::Diffuse;
     let rough = match lanes {
         Some(_) if !diffuse => LightLanes::takes_rough(scene, strategy, s),

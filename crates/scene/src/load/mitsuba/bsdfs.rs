@@ -1,6 +1,7 @@
 //! BSDF plugins mapped onto Radiant's materials: `twosided`, `diffuse`, `conductor`,
-//! `roughconductor`, `dielectric`, `thindielectric`, `roughdielectric`, `plastic` and
-//! `roughplastic`; every other BSDF is refused, or replaced by grey diffuse when lenient.
+//! `roughconductor`, `dielectric`, `thindielectric`, `roughdielectric`, `plastic`,
+//! `roughplastic` and `normalmap` (around a reflecting BSDF); every other BSDF is refused, or
+//! replaced by grey diffuse when lenient.
 
 use super::bitmap::{TextureSink, bitmap_of, texture_parameter};
 use super::errors::{Diagnostics, nearest, supported};
@@ -27,6 +28,9 @@ pub struct Material {
     pub desc: MaterialDesc,
     /// Black from the back face: true for every Mitsuba BSDF not wrapped in `twosided`.
     pub one_sided: bool,
+    /// The tangent-space normal map (an index into the material table's textures) of a
+    /// `normalmap` around this material, if any.
+    pub normal_map: Option<u32>,
 }
 
 /// What a shape without a BSDF gets, as in Mitsuba: one-sided diffuse of reflectance 0.5.
@@ -35,12 +39,14 @@ pub const DEFAULT_MATERIAL: Material = Material {
         albedo: Vec3::splat(0.5),
     }),
     one_sided: true,
+    normal_map: None,
 };
 
 /// What an emitting shape without a BSDF gets, as in Mitsuba: black diffuse (it only emits).
 pub const DEFAULT_EMITTER_MATERIAL: Material = Material {
     desc: MaterialDesc::Diffuse(Diffuse { albedo: Vec3::ZERO }),
     one_sided: true,
+    normal_map: None,
 };
 
 /// What a lenient load substitutes for an unsupported BSDF: two-sided grey diffuse (0.5).
@@ -49,6 +55,7 @@ const GREY: Material = Material {
         albedo: Vec3::splat(0.5),
     }),
     one_sided: false,
+    normal_map: None,
 };
 
 /// The material of the `<bsdf>` element `el` (already resolved from any `<ref>`).
@@ -61,6 +68,7 @@ pub fn material_of(
     let plugin = Plugin::new(el)?;
     match plugin.kind {
         "twosided" => twosided(plugin, objects, textures, notes),
+        "normalmap" => normalmap(plugin, objects, textures, notes),
         "diffuse" => diffuse(plugin, objects, textures, notes),
         "conductor" => conductor(plugin, notes),
         "roughconductor" => rough_conductor(plugin, notes),
@@ -81,6 +89,63 @@ pub fn material_of(
             Ok(GREY)
         }
     }
+}
+
+/// The nested `<bsdf>` children (or references to BSDFs) of the wrapper `plugin`.
+fn nested_bsdfs<'a>(plugin: Plugin<'a>, objects: &Objects<'a>) -> Vec<&'a Element> {
+    plugin
+        .el
+        .children
+        .iter()
+        .filter(|c| objects.class_of(c) == Some("bsdf") || c.tag == "bsdf")
+        .collect()
+}
+
+/// Mitsuba's `normalmap`: the nested BSDF with its shading frame perturbed by a tangent-space
+/// normal map (a `bitmap` in [0, 1]³, mapped to 2c − 1), with Mitsuba 3.9.1's defaults
+/// `flip_invalid_normals` and `use_shadowing_function` (both true; false is refused). The
+/// nested BSDF must reflect only: a transmitting one, or a second `normalmap`, is refused.
+fn normalmap(
+    plugin: Plugin,
+    objects: &Objects,
+    textures: &mut TextureSink,
+    notes: &mut Diagnostics,
+) -> Result<Material, SceneError> {
+    plugin.check_names(&["flip_invalid_normals", "use_shadowing_function"], notes)?;
+    for name in ["flip_invalid_normals", "use_shadowing_function"] {
+        if plugin.boolean(name)? == Some(false) {
+            let at = plugin.property(name).unwrap_or(plugin.el);
+            return Err(plugin.error(
+                at,
+                format!("`{name}` false is not supported (Mitsuba's default, true, is)"),
+            ));
+        }
+    }
+    let nested = nested_bsdfs(plugin, objects);
+    let [inner] = nested.as_slice() else {
+        return Err(plugin.error(
+            plugin.el,
+            format!("needs exactly one nested <bsdf>, found {}", nested.len()),
+        ));
+    };
+    let inner = objects.resolve(inner, "bsdf")?;
+    let m = material_of(inner, objects, textures, notes)?;
+    if m.normal_map.is_some() {
+        return Err(plugin.error(inner, "a `normalmap` inside a `normalmap` is not supported"));
+    }
+    if m.desc.kind().transmits() {
+        return Err(plugin.error(
+            inner,
+            format!(
+                "a normal map on the transmitting `{}` is not supported (reflecting BSDFs are)",
+                m.desc.kind().name()
+            ),
+        ));
+    }
+    let texture = texture_parameter(plugin, "normalmap")
+        .ok_or_else(|| plugin.error(plugin.el, "needs a <texture name=\"normalmap\">"))?;
+    let normal_map = bitmap_of(texture, objects, textures, notes)?;
+    Ok(Material { normal_map, ..m })
 }
 
 fn twosided(
@@ -137,6 +202,7 @@ fn twosided(
     Ok(Material {
         desc: m.desc,
         one_sided: false,
+        normal_map: m.normal_map,
     })
 }
 
@@ -153,6 +219,7 @@ fn diffuse(
                 return Ok(Material {
                     desc: MaterialDesc::TexturedDiffuse(TexturedDiffuse { texture }),
                     one_sided: true,
+                    normal_map: None,
                 });
             }
             None => Vec3::splat(0.5),
@@ -162,6 +229,7 @@ fn diffuse(
     Ok(Material {
         desc: MaterialDesc::Diffuse(Diffuse { albedo }),
         one_sided: true,
+        normal_map: None,
     })
 }
 
@@ -187,6 +255,7 @@ fn conductor(plugin: Plugin, notes: &mut Diagnostics) -> Result<Material, SceneE
             specular_reflectance,
         }),
         one_sided: true,
+        normal_map: None,
     })
 }
 
@@ -201,6 +270,7 @@ fn rough_conductor(plugin: Plugin, notes: &mut Diagnostics) -> Result<Material, 
             specular_reflectance,
         }),
         one_sided: true,
+        normal_map: None,
     })
 }
 
@@ -227,6 +297,7 @@ fn dielectric(plugin: Plugin, notes: &mut Diagnostics) -> Result<Material, Scene
     Ok(Material {
         desc,
         one_sided: false,
+        normal_map: None,
     })
 }
 
@@ -256,6 +327,7 @@ fn rough_dielectric(plugin: Plugin, notes: &mut Diagnostics) -> Result<Material,
             specular_transmittance,
         )),
         one_sided: false,
+        normal_map: None,
     })
 }
 
@@ -440,6 +512,7 @@ fn plastic(plugin: Plugin, notes: &mut Diagnostics) -> Result<Material, SceneErr
     Ok(Material {
         desc: MaterialDesc::Plastic(Plastic::new(params)),
         one_sided: true,
+        normal_map: None,
     })
 }
 
@@ -449,6 +522,7 @@ fn rough_plastic(plugin: Plugin, notes: &mut Diagnostics) -> Result<Material, Sc
     Ok(Material {
         desc: MaterialDesc::RoughPlastic(RoughPlastic::new(params, distribution, alpha)),
         one_sided: true,
+        normal_map: None,
     })
 }
 

@@ -35,7 +35,7 @@ use crate::delta_light::DeltaLight;
 use crate::error::SceneError;
 use crate::light::LightError;
 use crate::load::files::FileSource;
-use crate::material::MaterialKind;
+use crate::material::{MaterialKind, NO_NORMAL_MAP};
 use crate::render_defaults::{Reconstruction, RenderDefaults, RouletteChoice};
 use crate::scene::{BuildSceneError, SceneBuilder};
 use bitmap::TextureSink;
@@ -230,11 +230,18 @@ fn add_shape(
         Some(el) => match filed.get(&el.uid) {
             Some(&id) => id,
             None => {
-                let Material { desc, one_sided } = material_of(el, objects, sink, notes)?;
+                let Material {
+                    desc,
+                    one_sided,
+                    normal_map,
+                } = material_of(el, objects, sink, notes)?;
                 let name = el
                     .attr("id")
                     .map_or_else(|| format!("{} bsdf", shape.name), str::to_owned);
                 let id = builder.materials.push(&name, desc, one_sided);
+                if let Some(texture) = normal_map {
+                    builder.materials.set_normal_map(id, texture);
+                }
                 filed.insert(el.uid, id);
                 id
             }
@@ -261,7 +268,15 @@ fn add_shape(
             .el
             .error(format!("shape `{}` is an emitter but {reason}", shape.name))
     };
+    let normal_mapped = builder.materials.normal_map[material as usize] != NO_NORMAL_MAP;
     if let Some((sphere, inward)) = shape.sphere {
+        if normal_mapped {
+            return Err(shape.el.error(format!(
+                "shape `{}`: a `normalmap` on an analytic sphere is not supported (it needs \
+                 the sphere's dp/du; a mesh sphere, as `obj` or `ply`, is supported)",
+                shape.name
+            )));
+        }
         builder
             .add_sphere(&shape.name, sphere, inward, material, emission)
             .map_err(emitter_error)?;
@@ -277,8 +292,11 @@ fn add_shape(
             emission,
         )
         .map_err(emitter_error)?;
-    // Only textured shapes store uvs: other scenes keep the mesh's uv column empty.
-    if builder.materials.refs[material as usize].kind == MaterialKind::TexturedDiffuse {
+    // Only textured and normal-mapped shapes store uvs: other scenes keep the mesh's uv
+    // column empty.
+    if builder.materials.refs[material as usize].kind == MaterialKind::TexturedDiffuse
+        || normal_mapped
+    {
         builder.set_uvs(id, &shape.corner_uvs());
     }
     Ok(())
