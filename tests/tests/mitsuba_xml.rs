@@ -669,6 +669,54 @@ fn largest_pixel_z(
     (largest, 3 * mean.pixels.len())
 }
 
+/// `normalmap.xml` and `serialized.xml` pixel by pixel (the perturbation moves light between
+/// the pixels of a surface; the mesh's uvs and normals place the texture and the shading): each
+/// pixel-channel z-tested against Mitsuba's render at the Šidák-corrected 1% level. The
+/// negative control, the normal-map scene with its maps removed, is rejected.
+#[test]
+fn normal_maps_and_serialized_meshes_match_mitsubas_pixel_by_pixel() {
+    let spp = 1024;
+    let z_of = |scene: &Scene, reference: &[glam::Vec3]| {
+        let settings = RenderSettings {
+            strategy: Strategy::from_scene(&scene.render),
+            spp,
+            seed: 9,
+            ..RenderSettings::default()
+        };
+        largest_pixel_z(&render(scene, &settings).unwrap(), reference, spp)
+    };
+    for name in ["normalmap", "serialized"] {
+        let load = || {
+            load_scene_with(
+                scenes(&format!("{name}.xml")),
+                &defines(&[("rfilter", "box")]),
+            )
+            .unwrap_or_else(|e| panic!("{name}: {e}"))
+            .scene
+        };
+        let reference = read_exr(&scenes(&format!("references/{name}.exr")))
+            .unwrap_or_else(|e| panic!("{e}"))
+            .0
+            .pixels;
+        let (z, tests) = z_of(&load(), &reference);
+        let threshold = radiant_render::compare::sidak_two_sided_z_threshold(0.01, tests);
+        println!("{name}: largest |z| {z:.2} (threshold {threshold:.2})");
+        assert!(z <= threshold, "{name}: |z| = {z} > {threshold}");
+        if name == "normalmap" {
+            let mut flat = load();
+            flat.materials
+                .normal_map
+                .fill(radiant_scene::material::NO_NORMAL_MAP);
+            let (z_control, _) = z_of(&flat, &reference);
+            println!("{name} without its maps: largest |z| {z_control:.2}");
+            assert!(
+                z_control > threshold,
+                "the flat control passed: {z_control}"
+            );
+        }
+    }
+}
+
 /// `thinlens` and `orthographic` pixel by pixel: an image mean cannot tell a plane of focus or
 /// an extent (blur and framing move light between pixels, not in or out of the image), so each
 /// pixel-channel is z-tested against Mitsuba's render at the Šidák-corrected 1% level. Negative
