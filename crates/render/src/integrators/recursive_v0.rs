@@ -95,7 +95,7 @@ fn shade(
     let Some(next) = spawn_ray(s, bs.wi) else {
         return le;
     };
-    let weight = bs.weight * s.perturbation_factor(bs.wi);
+    let weight = s.perturbed_value(bs.weight, bs.wi);
     if weight == Vec3::ZERO {
         return le;
     }

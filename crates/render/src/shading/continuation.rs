@@ -104,7 +104,7 @@ fn continue_with(
     bs: BsdfSample,
 ) -> Option<Continuation> {
     let (wi, n) = exit_side(s, bs.wi)?;
-    let weight = bs.weight * s.perturbation_factor(bs.wi);
+    let weight = s.perturbed_value(bs.weight, bs.wi);
     if weight == Vec3::ZERO {
         return None;
     }

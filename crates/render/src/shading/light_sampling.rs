@@ -379,8 +379,10 @@ fn value_light_sample(
 ) -> Option<LightSample> {
     let wi_local = s.frame.to_local(wi);
     let cos = wi_local.z;
-    let f = bsdf_dispatch::eval(&scene.materials, s.material, s.wo_local, wi_local)
-        * s.perturbation_factor(wi_local);
+    let f = s.perturbed_value(
+        bsdf_dispatch::eval(&scene.materials, s.material, s.wo_local, wi_local),
+        wi_local,
+    );
     if !(cos > 0.0) || f == Vec3::ZERO {
         return None;
     }

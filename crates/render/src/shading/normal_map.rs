@@ -116,16 +116,16 @@ pub fn perturbed_factor(base_n: Vec3, wi: Vec3) -> f32 {
     shadow_terminator(base_n.z, cos_base)
 }
 
-/// The surface hit `s` (of `hit` on a triangle) with its frame perturbed by the normal map
-/// `texture` (an index into the scene's textures) at the hit's uv: the base frame from the
-/// triangle's dp/du ([`dp_du`], [`base_frame`]) and the viewer-side shading normal, the texel's
-/// normal in it ([`perturbed_normal`], [`perturbed_frame`]). Hits that do not reflect are
-/// returned as they are (they are black); a viewer below the perturbed normal sees a black
-/// surface, as Mitsuba's reflecting BSDFs give 0 there.
+/// Perturb the surface hit `s` (of `hit` on a triangle) by the normal map `texture` (an index
+/// into the scene's textures) at the hit's uv: the base frame from the triangle's dp/du
+/// ([`dp_du`], [`base_frame`]) and the viewer-side shading normal, the texel's normal in it
+/// ([`perturbed_normal`], [`perturbed_frame`]). Hits that do not reflect are left as they are
+/// (they are black); a viewer below the perturbed normal sees a black surface, as Mitsuba's
+/// reflecting BSDFs give 0 there.
 #[inline(never)]
-pub fn normal_mapped(scene: &Scene, mut s: SurfaceHit, hit: &Hit, texture: u32) -> SurfaceHit {
+pub fn perturb(scene: &Scene, s: &mut SurfaceHit, hit: &Hit, texture: u32) {
     if !s.reflects {
-        return s;
+        return;
     }
     let t = hit.triangle as usize;
     let mesh = &scene.mesh;
@@ -141,13 +141,12 @@ pub fn normal_mapped(scene: &Scene, mut s: SurfaceHit, hit: &Hit, texture: u32) 
     let wo_local = frame.to_local(s.wo);
     if !(wo_local.z > 0.0) {
         s.reflects = false;
-        return s;
+        return;
     }
     s.frame = frame;
     s.wo_local = wo_local;
     s.perturbed = true;
     s.base_n = frame.to_local(base.n);
-    s
 }
 
 #[cfg(test)]

@@ -45,22 +45,22 @@ pub struct SurfaceHit {
     pub triangle: u32,
     /// Whether `frame` is a normal map's perturbation of the base shading frame
     /// ([`super::normal_map`]); then BSDF values towards wi carry
-    /// [`SurfaceHit::perturbation_factor`].
+    /// [`SurfaceHit::perturbed_value`].
     pub perturbed: bool,
     /// The base (unperturbed) shading normal in `frame`'s coordinates (+z unless `perturbed`).
     pub base_n: Vec3,
 }
 
 impl SurfaceHit {
-    /// What multiplies the BSDF's value (or sample weight) towards `wi_local` (in `frame`): 1
-    /// unless `perturbed`, else the normal map's side test and shadowing
+    /// The BSDF's value (or sample weight) `f` towards `wi_local` (in `frame`) as this hit
+    /// sees it: `f` unless `perturbed`, else times the normal map's side test and shadowing
     /// ([`super::normal_map::perturbed_factor`]).
     #[inline(always)]
-    pub fn perturbation_factor(&self, wi_local: Vec3) -> f32 {
+    pub fn perturbed_value(&self, f: Vec3, wi_local: Vec3) -> Vec3 {
         if self.perturbed {
-            super::normal_map::perturbed_factor(self.base_n, wi_local)
+            f * super::normal_map::perturbed_factor(self.base_n, wi_local)
         } else {
-            1.0
+            f
         }
     }
 }
@@ -175,12 +175,13 @@ pub fn surface_from(
 ) -> SurfaceHit {
     let t = hit.triangle as usize;
     let material = HitMaterial::at(scene, facts.material.seen_from(g.front), t, hit.u, hit.v);
-    let s = surface_with(g, hit, facts, material);
-    if facts.normal_map == NO_NORMAL_MAP {
-        s
-    } else {
-        normal_map::normal_mapped(scene, s, hit, facts.normal_map)
+    let mut s = surface_with(g, hit, facts, material);
+    // In place (not by value through the call): moving the hit through a function made every
+    // hit, perturbed or not, copy it with a memcpy.
+    if facts.normal_map != NO_NORMAL_MAP {
+        normal_map::perturb(scene, &mut s, hit, facts.normal_map);
     }
+    s
 }
 
 /// The surface hit with geometry `g` of `hit` on a primitive (triangle or sphere) with `facts`,
