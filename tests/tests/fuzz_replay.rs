@@ -34,3 +34,8 @@ fn mitsuba_xml_corpus() {
 fn envmap_exr_corpus() {
     replay("envmap_exr", fuzz_bodies::envmap_exr);
 }
+
+#[test]
+fn serialized_corpus() {
+    replay("serialized", fuzz_bodies::serialized);
+}

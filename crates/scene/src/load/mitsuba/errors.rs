@@ -41,10 +41,10 @@ impl Diagnostics {
 /// The supported plugins of each class, for messages.
 pub fn supported(class: &str) -> &'static str {
     match class {
-        "shape" => "obj, ply, rectangle, cube, sphere, disk, cylinder",
+        "shape" => "obj, ply, serialized, rectangle, cube, sphere, disk, cylinder",
         "bsdf" => {
             "twosided, diffuse, conductor, roughconductor, dielectric, thindielectric, \
-             roughdielectric, plastic, roughplastic"
+             roughdielectric, plastic, roughplastic, normalmap (around a reflecting BSDF)"
         }
         "emitter" => "area (inside a shape), constant, envmap, point, spot, directional",
         "sensor" => "perspective, thinlens, orthographic",
@@ -65,11 +65,10 @@ pub fn nearest(class: &str, kind: &str) -> &'static str {
              a metallic one)"
         }
         ("bsdf", "principledthin") => "`thindielectric`",
-        ("bsdf", "blendbsdf" | "mask" | "bumpmap" | "normalmap" | "coating" | "roughcoating") => {
+        ("bsdf", "blendbsdf" | "mask" | "bumpmap" | "coating" | "roughcoating") => {
             "the nested BSDF on its own"
         }
         ("bsdf", _) => "`diffuse`",
-        ("shape", "serialized") => "`obj` or `ply` (export the mesh)",
         ("shape", _) => "`obj` or `ply`",
         ("emitter", "skybox" | "sunsky") => "`envmap` with a rendered sky image",
         ("emitter", "projector") => "`spot`",

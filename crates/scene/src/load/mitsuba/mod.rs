@@ -4,7 +4,7 @@
 //!
 //! - `xml`: the element tree, with `<include>` expanded; `defaults`: `$name` parameters;
 //! - `refs`: ids and `<ref>`; `props`: typed parameters; `transform`: `<transform>`;
-//! - `shapes` (with `primitives` and `ply`), `bsdfs` (with `metals`, `iors` and `bitmap`),
+//! - `shapes` (with `primitives`, `ply` and `serialized`), `bsdfs` (with `metals`, `iors` and `bitmap`),
 //!   `emitters` (with `envmap`), `sensor`, `integrator`: the plugins; `errors`: refusals, substitutions and
 //!   warnings.
 
@@ -22,12 +22,14 @@ mod primitives;
 mod props;
 mod refs;
 mod sensor;
+mod serialized;
 mod shapes;
 mod transform;
 mod values;
 mod xml;
 
 pub use primitives::{SPHERE_RINGS, SPHERE_SEGMENTS};
+pub use serialized::{SERIALIZED_HEADER, SerializedMesh, read_serialized};
 
 use super::{LoadOptions, LoadedScene};
 use crate::delta_light::DeltaLight;
@@ -35,7 +37,7 @@ use crate::environment::EnvironmentMap;
 use crate::error::SceneError;
 use crate::light::LightError;
 use crate::load::files::FileSource;
-use crate::material::MaterialKind;
+use crate::material::{MaterialKind, NO_NORMAL_MAP};
 use crate::render_defaults::{Reconstruction, RenderDefaults, RouletteChoice};
 use crate::scene::{BuildSceneError, SceneBuilder};
 use bitmap::TextureSink;
@@ -246,11 +248,18 @@ fn add_shape(
         Some(el) => match filed.get(&el.uid) {
             Some(&id) => id,
             None => {
-                let Material { desc, one_sided } = material_of(el, objects, sink, notes)?;
+                let Material {
+                    desc,
+                    one_sided,
+                    normal_map,
+                } = material_of(el, objects, sink, notes)?;
                 let name = el
                     .attr("id")
                     .map_or_else(|| format!("{} bsdf", shape.name), str::to_owned);
                 let id = builder.materials.push(&name, desc, one_sided);
+                if let Some(texture) = normal_map {
+                    builder.materials.set_normal_map(id, texture);
+                }
                 filed.insert(el.uid, id);
                 id
             }
@@ -277,7 +286,15 @@ fn add_shape(
             .el
             .error(format!("shape `{}` is an emitter but {reason}", shape.name))
     };
+    let normal_mapped = builder.materials.normal_map[material as usize] != NO_NORMAL_MAP;
     if let Some((sphere, inward)) = shape.sphere {
+        if normal_mapped {
+            return Err(shape.el.error(format!(
+                "shape `{}`: a `normalmap` on an analytic sphere is not supported (it needs \
+                 the sphere's dp/du; a mesh sphere, as `obj` or `ply`, is supported)",
+                shape.name
+            )));
+        }
         builder
             .add_sphere(&shape.name, sphere, inward, material, emission)
             .map_err(emitter_error)?;
@@ -293,8 +310,11 @@ fn add_shape(
             emission,
         )
         .map_err(emitter_error)?;
-    // Only textured shapes store uvs: other scenes keep the mesh's uv column empty.
-    if builder.materials.refs[material as usize].kind == MaterialKind::TexturedDiffuse {
+    // Only textured and normal-mapped shapes store uvs: other scenes keep the mesh's uv
+    // column empty.
+    if builder.materials.refs[material as usize].kind == MaterialKind::TexturedDiffuse
+        || normal_mapped
+    {
         builder.set_uvs(id, &shape.corner_uvs());
     }
     Ok(())
