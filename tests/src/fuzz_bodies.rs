@@ -1,6 +1,7 @@
 //! The checks each fuzz target runs on one input. They panic only when Radiant misbehaves.
 
 use radiant_sampling::discrete::DiscreteDistribution;
+use radiant_scene::load::mitsuba::read_serialized;
 use radiant_scene::load::{LoadOptions, MemoryFiles, load_scene_with_from};
 use radiant_scene::{Scene, load_scene_from};
 use std::path::Path;
@@ -104,6 +105,37 @@ pub fn mitsuba_xml(data: &[u8]) {
     }
 }
 
+/// A Mitsuba scene whose one mesh is mesh 1 of `m.serialized` (a sensor and a light from
+/// [`INCLUDE_XML`]).
+pub const SERIALIZED_XML: &str = r#"<scene version="3.0.0"><include filename="inc.xml"/><shape type="serialized"><string name="filename" value="m.serialized"/><integer name="shape_index" value="1"/></shape></scene>"#;
+
+/// Read the input as a Mitsuba `serialized` file: meshes 0 to 3 directly, each a mesh that
+/// keeps the reader's invariants (indices in range, finite positions and uvs, one normal and
+/// uv per vertex or none) or an error that says something; then mesh 1 through a scene
+/// ([`SERIALIZED_XML`]), which must load or give an error naming the file.
+pub fn serialized(data: &[u8]) {
+    for index in 0..4 {
+        match read_serialized(data, index) {
+            Ok(m) => {
+                let n = m.positions.len();
+                assert!(m.indices.iter().flatten().all(|&i| (i as usize) < n));
+                assert!(m.positions.iter().all(|p| p.is_finite()));
+                assert!(m.texcoords.iter().all(|t| t.is_finite()));
+                assert!(m.normals.is_empty() || m.normals.len() == n);
+                assert!(m.texcoords.is_empty() || m.texcoords.len() == n);
+            }
+            Err(e) => assert!(!e.is_empty(), "empty error for mesh {index}"),
+        }
+    }
+    let mut files = MemoryFiles::default();
+    files
+        .insert("f/scene.xml", SERIALIZED_XML)
+        .insert("f/inc.xml", INCLUDE_XML)
+        .insert("f/m.serialized", data);
+    let loaded = load_scene_with_from(Path::new("f/scene.xml"), &LoadOptions::default(), &files);
+    check(loaded.map(|l| l.scene));
+}
+
 fn check(result: Result<Scene, radiant_scene::SceneError>) {
     match result {
         // The file named may be one the input itself names (an `mtllib` path), so it need not
@@ -132,5 +164,31 @@ fn check(result: Result<Scene, radiant_scene::SceneError>) {
                 assert!(delta || scene.lights.area[l] > 0.0);
             }
         }
+    }
+}
+
+/// Decode the input as an environment map's OpenEXR file; an image that decodes and makes a
+/// map must give finite, non-negative radiance and finite densities that agree with its
+/// samples, for a few directions and uniforms drawn from the bytes.
+pub fn envmap_exr(data: &[u8]) {
+    use glam::{Mat3, Vec2, Vec3};
+    use radiant_scene::EnvironmentMap;
+    let Ok((width, height, pixels)) = radiant_scene::load::exr_image::decode_exr(data) else {
+        return;
+    };
+    assert_eq!(pixels.len(), width * height, "{width} × {height}");
+    let Ok(map) = EnvironmentMap::new(width, height, &pixels, 1.0, Mat3::IDENTITY) else {
+        return;
+    };
+    for (k, b) in data.iter().take(16).enumerate() {
+        let u = Vec2::new(f32::from(*b) / 256.0, (k as f32 + 0.5) / 16.0);
+        if let Some(s) = map.sample(u) {
+            assert!(s.pdf.is_finite() && s.pdf > 0.0, "pdf {}", s.pdf);
+            assert!(s.radiance.is_finite() && s.radiance.min_element() >= 0.0);
+        }
+        let w = Vec3::new(u.x - 0.5, u.y - 0.5, 0.3).normalize();
+        let l = map.radiance(w);
+        assert!(l.is_finite() && l.min_element() >= 0.0, "L {l}");
+        assert!(map.pdf(w).is_finite() && map.pdf(w) >= 0.0);
     }
 }

@@ -187,9 +187,11 @@ fn cornell_xml_converges_to_mitsuba_at_the_rate_of_an_unbiased_estimator() {
 }
 
 /// One scene per supported plugin (tests/scenes/mitsuba-xml), each with the options given.
-const PLUGIN_SCENES: [(&str, &[(&str, &str)]); 30] = [
+const PLUGIN_SCENES: [(&str, &[(&str, &str)]); 33] = [
     ("obj.xml", &[]),
     ("ply.xml", &[]),
+    ("serialized.xml", &[]),
+    ("normalmap.xml", &[]),
     ("rectangle.xml", &[]),
     ("cube.xml", &[]),
     ("sphere.xml", &[]),
@@ -213,6 +215,7 @@ const PLUGIN_SCENES: [(&str, &[(&str, &str)]); 30] = [
     ("hide_emitters.xml", &[]),
     ("direct.xml", &[]),
     ("coplanar.xml", &[]),
+    ("envmap.xml", &[]),
     ("cube.xml", &[("rfilter", "box")]),
     ("cube.xml", &[("fov_axis", "y")]),
     ("cube.xml", &[("fov_axis", "diagonal")]),
@@ -259,9 +262,11 @@ fn every_plugin_scene_loads_and_renders() {
 /// `coplanar`, `dielectric` and `roughdielectric` have a glass cube resting on the floor; their
 /// references lift it by 10⁻³ (references/generate.py), the gap-to-zero limit Radiant renders
 /// the contact as (see [`a_coplanar_contact_is_a_vanishing_gap`]).
-const MITSUBA_RENDERED: [&str; 27] = [
+const MITSUBA_RENDERED: [&str; 30] = [
     "obj",
     "ply",
+    "serialized",
+    "normalmap",
     "rectangle",
     "cube",
     "sphere",
@@ -287,6 +292,7 @@ const MITSUBA_RENDERED: [&str; 27] = [
     "hide_emitters",
     "direct",
     "coplanar",
+    "envmap",
 ];
 
 /// Radiant's samples per pixel for a plugin scene of [`MITSUBA_RENDERED`]: 1024, and 4096 for
@@ -461,6 +467,100 @@ fn a_missing_obj_is_an_error_at_its_line() {
     );
 }
 
+/// A hostile `serialized` mesh (truncated, a bad identifier or version, counts that lie, zlib
+/// garbage, a `shape_index` past the file's meshes or below 0) is an error at the line of the
+/// parameter at fault, naming the mesh file and the problem.
+#[test]
+fn a_bad_serialized_mesh_is_an_error_at_its_line() {
+    let bad = |pairs: &[(&str, &str)]| {
+        let path = scenes("malformed/bad_serialized.xml");
+        match load_scene_with(&path, &defines(pairs)) {
+            Ok(_) => panic!("{pairs:?} loaded"),
+            Err(e) => {
+                println!("{e}");
+                e
+            }
+        }
+    };
+    let cases: [(&str, &str, &[&str]); 5] = [
+        ("truncated", "0", &["truncated zlib stream"]),
+        (
+            "bad_header",
+            "0",
+            &["not a Mitsuba serialized mesh", "0x041d"],
+        ),
+        ("bad_version", "0", &["version 5", "not supported"]),
+        ("lying_count", "0", &["1000000 vertices", "can hold"]),
+        ("garbage_zlib", "0", &["corrupt or truncated zlib stream"]),
+    ];
+    for (file, index, words) in cases {
+        let name = format!("{file}.serialized");
+        let e = bad(&[("file", &name), ("index", index)]);
+        assert_at(&e, "bad_serialized.xml", 6, words);
+        assert!(e.message.contains(&name), "{e}");
+    }
+    let e = bad(&[("file", "../meshes/meshes_v4.serialized"), ("index", "2")]);
+    assert_at(
+        &e,
+        "bad_serialized.xml",
+        6,
+        &[
+            "meshes_v4.serialized",
+            "shape_index 2 is out of range",
+            "2 meshes",
+        ],
+    );
+    let e = bad(&[("file", "../meshes/meshes_v4.serialized"), ("index", "-1")]);
+    assert_at(&e, "bad_serialized.xml", 7, &["shape_index", "≥ 0", "-1"]);
+    // The same file with a shape_index in range loads: the errors are the file's.
+    let ok = defines(&[("file", "../meshes/meshes_v3.serialized"), ("index", "1")]);
+    load_scene_with(scenes("malformed/bad_serialized.xml"), &ok).unwrap();
+}
+
+/// A `normalmap` Radiant cannot render as Mitsuba does is an error at the line at fault: around
+/// a transmitting BSDF (at the nested BSDF), on an analytic sphere (at the shape), with a
+/// missing texture (at its `filename`); around a reflecting BSDF on a mesh it loads.
+#[test]
+fn a_bad_normal_map_is_an_error_at_its_line() {
+    let load = |pairs: &[(&str, &str)]| {
+        load_scene_with(scenes("malformed/bad_normalmap.xml"), &defines(pairs))
+    };
+    let err = |pairs: &[(&str, &str)]| match load(pairs) {
+        Ok(_) => panic!("{pairs:?} loaded"),
+        Err(e) => {
+            println!("{e}");
+            e
+        }
+    };
+    let e = err(&[]);
+    assert_at(
+        &e,
+        "bad_normalmap.xml",
+        11,
+        &["normalmap", "transmitting", "dielectric"],
+    );
+    let e = err(&[("nested", "diffuse"), ("shape", "sphere")]);
+    assert_at(
+        &e,
+        "bad_normalmap.xml",
+        6,
+        &["normalmap", "analytic sphere"],
+    );
+    let e = err(&[("nested", "diffuse"), ("file", "none.png")]);
+    assert_at(&e, "bad_normalmap.xml", 9, &["none.png", "cannot read"]);
+    let loaded = load(&[("nested", "diffuse")]).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(
+        loaded
+            .scene
+            .materials
+            .normal_map
+            .iter()
+            .filter(|&&m| m == 0)
+            .count(),
+        1
+    );
+}
+
 /// A bad bitmap (missing, corrupt, not an image, a bad `wrap_mode`) is an error at the line of
 /// the parameter at fault, naming the texture file.
 #[test]
@@ -602,6 +702,54 @@ fn largest_pixel_z(
     (largest, 3 * mean.pixels.len())
 }
 
+/// `normalmap.xml` and `serialized.xml` pixel by pixel (the perturbation moves light between
+/// the pixels of a surface; the mesh's uvs and normals place the texture and the shading): each
+/// pixel-channel z-tested against Mitsuba's render at the Šidák-corrected 1% level. The
+/// negative control, the normal-map scene with its maps removed, is rejected.
+#[test]
+fn normal_maps_and_serialized_meshes_match_mitsubas_pixel_by_pixel() {
+    let spp = 1024;
+    let z_of = |scene: &Scene, reference: &[glam::Vec3]| {
+        let settings = RenderSettings {
+            strategy: Strategy::from_scene(&scene.render),
+            spp,
+            seed: 9,
+            ..RenderSettings::default()
+        };
+        largest_pixel_z(&render(scene, &settings).unwrap(), reference, spp)
+    };
+    for name in ["normalmap", "serialized"] {
+        let load = || {
+            load_scene_with(
+                scenes(&format!("{name}.xml")),
+                &defines(&[("rfilter", "box")]),
+            )
+            .unwrap_or_else(|e| panic!("{name}: {e}"))
+            .scene
+        };
+        let reference = read_exr(&scenes(&format!("references/{name}.exr")))
+            .unwrap_or_else(|e| panic!("{e}"))
+            .0
+            .pixels;
+        let (z, tests) = z_of(&load(), &reference);
+        let threshold = radiant_render::compare::sidak_two_sided_z_threshold(0.01, tests);
+        println!("{name}: largest |z| {z:.2} (threshold {threshold:.2})");
+        assert!(z <= threshold, "{name}: |z| = {z} > {threshold}");
+        if name == "normalmap" {
+            let mut flat = load();
+            flat.materials
+                .normal_map
+                .fill(radiant_scene::material::NO_NORMAL_MAP);
+            let (z_control, _) = z_of(&flat, &reference);
+            println!("{name} without its maps: largest |z| {z_control:.2}");
+            assert!(
+                z_control > threshold,
+                "the flat control passed: {z_control}"
+            );
+        }
+    }
+}
+
 /// `thinlens` and `orthographic` pixel by pixel: an image mean cannot tell a plane of focus or
 /// an extent (blur and framing move light between pixels, not in or out of the image), so each
 /// pixel-channel is z-tested against Mitsuba's render at the Šidák-corrected 1% level. Negative
@@ -658,6 +806,113 @@ fn lens_and_orthographic_images_match_mitsubas_pixel_by_pixel() {
             z_control > threshold,
             "{name}: the control passed, |z| = {z_control}"
         );
+    }
+}
+
+/// `envmap` pixel by pixel: the sky seen directly (the map's orientation: which way u runs,
+/// where +y is, the half-texel shift, `to_world`) and the light it casts (its bright sun
+/// importance-sampled), each pixel-channel z-tested against Mitsuba's render at the
+/// Šidák-corrected 1% level. Negative control: the map turned 20° further about +y, rejected.
+#[test]
+fn envmap_image_matches_mitsubas_pixel_by_pixel() {
+    let spp = 1024;
+    let reference = read_exr(&scenes("references/envmap.exr"))
+        .unwrap_or_else(|e| panic!("{e}"))
+        .0
+        .pixels;
+    let z_of = |angle: &str| {
+        let scene = load_scene_with(
+            scenes("envmap.xml"),
+            &defines(&[("rfilter", "box"), ("env_angle", angle)]),
+        )
+        .unwrap_or_else(|e| panic!("envmap: {e}"))
+        .scene;
+        let settings = RenderSettings {
+            strategy: Strategy::from_scene(&scene.render),
+            spp,
+            seed: 11,
+            ..RenderSettings::default()
+        };
+        largest_pixel_z(&render(&scene, &settings).unwrap(), &reference, spp)
+    };
+    let (z, tests) = z_of("60");
+    let (z_control, _) = z_of("80");
+    let threshold = radiant_render::compare::sidak_two_sided_z_threshold(0.01, tests);
+    println!("envmap: largest |z| {z:.2}, control {z_control:.2} (threshold {threshold:.2})");
+    assert!(z <= threshold, "envmap: |z| = {z} > {threshold}");
+    assert!(
+        z_control > threshold,
+        "envmap: the control passed, |z| = {z_control}"
+    );
+}
+
+/// Bad environment maps: a missing file, an empty one, one that is not OpenEXR (text, RGBE),
+/// one too small, with a NaN, an infinite or a negative pixel, and a zero scale: each an error
+/// at the line of the parameter, naming the file and what is wrong.
+#[test]
+fn bad_envmaps_are_errors_at_their_lines() {
+    let bad = |pairs: &[(&str, &str)]| {
+        let path = scenes("malformed/bad_envmap.xml");
+        match load_scene_with(&path, &defines(pairs)) {
+            Ok(_) => panic!("{pairs:?} loaded"),
+            Err(e) => {
+                println!("{e}");
+                e
+            }
+        }
+    };
+    let file = "bad_envmap.xml";
+    /// (defines, line, words the message holds).
+    type Case = (
+        &'static [(&'static str, &'static str)],
+        usize,
+        &'static [&'static str],
+    );
+    let cases: [Case; 9] = [
+        (&[], 6, &["emitter `envmap`", "cannot read", "missing.exr"]),
+        (
+            &[("file", "envmap_empty.exr")],
+            6,
+            &["envmap_empty.exr", "empty"],
+        ),
+        (
+            &[("file", "envmap_text.exr")],
+            6,
+            &["envmap_text.exr", "not an OpenEXR"],
+        ),
+        (
+            &[("file", "envmap.hdr")],
+            6,
+            &["envmap.hdr", "RGBE", "convert it"],
+        ),
+        (
+            &[("file", "envmap_tiny.exr")],
+            6,
+            &["envmap_tiny.exr", "1 × 1", "at least 2 × 3"],
+        ),
+        (
+            &[("file", "envmap_nan.exr")],
+            6,
+            &["envmap_nan.exr", "pixel (3, 2)", "finite"],
+        ),
+        (
+            &[("file", "envmap_inf.exr")],
+            6,
+            &["envmap_inf.exr", "pixel (0, 3)", "finite"],
+        ),
+        (
+            &[("file", "envmap_negative.exr")],
+            6,
+            &["envmap_negative.exr", "pixel (5, 1)", "≥ 0"],
+        ),
+        (
+            &[("file", "../textures/sky.exr"), ("scale", "0")],
+            7,
+            &["`scale`", "> 0", "got 0"],
+        ),
+    ];
+    for (pairs, line, words) in cases {
+        assert_at(&bad(pairs), file, line, words);
     }
 }
 

@@ -273,3 +273,61 @@ fn wavefront_equals_loop_at_coplanar_contacts() {
         );
     }
 }
+
+/// The environment map (its vertices' light samples valued by the scalar code, its escaped
+/// rays by the loop's `escaped_radiance`), seen by camera rays and hidden from them: the same
+/// films, every strategy.
+#[test]
+fn wavefront_equals_loop_with_an_environment_map() {
+    for hide in ["false", "true"] {
+        let path =
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/mitsuba-xml/envmap.xml");
+        let options = radiant_scene::load::LoadOptions {
+            defines: vec![("hide_emitters".to_owned(), hide.to_owned())],
+            lenient: false,
+        };
+        let scene = radiant_scene::load::load_scene_with(&path, &options)
+            .unwrap_or_else(|e| panic!("{e}"))
+            .scene;
+        assert!(scene.lights.has_environment());
+        let failures = mismatches(&scene, 2);
+        assert!(
+            failures.is_empty(),
+            "envmap (hide_emitters {hide}) differ:\n{}",
+            failures.join("\n")
+        );
+    }
+}
+
+/// Normal-mapped diffuse, rough-conductor and rough-plastic surfaces (their hits perturbed
+/// where both integrators build them, `surface_from`; their vertices valued by the scalar code,
+/// not the lanes): the same films, every strategy. Without the normal maps the films differ
+/// (the control: the perturbation reaches the image).
+#[test]
+fn wavefront_equals_loop_with_normal_maps() {
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/mitsuba-xml/normalmap.xml");
+    let scene = radiant_scene::load_scene(&path).unwrap_or_else(|e| panic!("{e}"));
+    let mapped = scene
+        .materials
+        .normal_map
+        .iter()
+        .filter(|&&m| m != radiant_scene::material::NO_NORMAL_MAP)
+        .count();
+    assert_eq!(mapped, 3);
+    let failures = mismatches(&scene, 2);
+    assert!(failures.is_empty(), "differ:\n{}", failures.join("\n"));
+    let mut flat = radiant_scene::load_scene(&path).unwrap_or_else(|e| panic!("{e}"));
+    flat.materials
+        .normal_map
+        .fill(radiant_scene::material::NO_NORMAL_MAP);
+    let settings = RenderSettings {
+        spp: 2,
+        ..RenderSettings::default()
+    };
+    assert!(
+        film(&flat, IntegratorKind::Loop, &settings)
+            != film(&scene, IntegratorKind::Loop, &settings),
+        "the normal maps changed nothing"
+    );
+}

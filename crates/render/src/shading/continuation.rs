@@ -113,13 +113,14 @@ fn continue_with(
     bs: BsdfSample,
 ) -> Option<Continuation> {
     let (wi, n) = exit_side(s, bs.wi)?;
-    if bs.weight == Vec3::ZERO {
+    let weight = s.perturbed_value(bs.weight, bs.wi);
+    if weight == Vec3::ZERO {
         return None;
     }
     let albedo = bsdf_dispatch::albedo(&scene.materials, s.material, s.wo_local);
     if let Some(partner) = contact::gap_entered(scene, s, wi) {
         let exit =
-            contact::through_contact(scene, strategy, s, depth, partner, wi, bs.weight, sampler)?;
+            contact::through_contact(scene, strategy, s, depth, partner, wi, weight, sampler)?;
         let (q, beta) = roulette_step(policy, beta, exit.weight, albedo, depth);
         if !survives(q, sampler.next_1d()) {
             return None;
@@ -136,7 +137,7 @@ fn continue_with(
             extra_depth: exit.vertices,
         });
     }
-    let (q, beta) = roulette_step(policy, beta, bs.weight, albedo, depth);
+        let (q, beta) = roulette_step(policy, beta, weight, albedo, depth);
     if !survives(q, sampler.next_1d()) {
         return None;
     }

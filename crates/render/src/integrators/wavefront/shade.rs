@@ -54,8 +54,8 @@ pub struct DiffuseLanes {
     /// Whether continuations go to `next` (not when directions are sampled uniformly, which is
     /// not the Lambertian BSDF's own sampling).
     pub continue_in_lanes: bool,
-    /// Whether light samples go to `light` and `rough_light`: not in a scene with delta lights,
-    /// which the lanes do not value (their vertices' light samples are valued by the scalar
+    /// Whether light samples go to `light` and `rough_light`: not in a scene with delta lights
+    /// or an environment map, which the lanes do not value (their vertices' light samples are valued by the scalar
     /// [`sample_lights`], the loop's code, so the film stays the loop's bit for bit).
     pub light_in_lanes: bool,
 }
@@ -83,7 +83,7 @@ impl Default for DiffuseLanes {
 /// its continuation to the continuation lanes, to be valued by their kernels; the function then
 /// returns `None` and the continuation lanes set the path's row later. A GGX rough conductor
 /// that [`LightLanes::takes_rough`] does the same with the rough light and continuation lanes.
-/// Other vertices are valued here.
+/// Other vertices, and every normal-mapped one ([`SurfaceHit::perturbed`]), are valued here.
 #[allow(clippy::too_many_arguments)]
 #[inline]
 pub fn shade_row(
@@ -99,7 +99,10 @@ pub fn shade_row(
     lanes: Option<&mut DiffuseLanes>,
 ) -> Option<u32> {
     vertex.shaded.push(i as u32);
-    let sampler = &mut paths.sampler[i];
+    let sampler = &mut paths.stream(i);
+    // A normal-mapped vertex is valued here, by the scalar functions that carry its
+    // perturbation factor; the lanes' kernels value unperturbed BSDFs only.
+    let lanes = lanes.filter(|_| !s.perturbed);
     let diffuse = s.material.kind == MaterialKind::Diffuse;
     let rough = match lanes {
         Some(_) if !diffuse => LightLanes::takes_rough(scene, strategy, s),
@@ -136,9 +139,16 @@ pub fn shade_row(
         }
         _ => queue_light_samples(scene, strategy, i, s, sampler, queue),
     }
-    let sampler = &mut paths.sampler[i];
-    let depth = paths.depth[i];
-    let c = continue_path(scene, strategy, policy, s, paths.beta[i], depth, sampler)?;
+    let (beta, depth) = (paths.beta[i], paths.depth[i]);
+    let c = continue_path(
+        scene,
+        strategy,
+        policy,
+        s,
+        beta,
+        depth,
+        &mut paths.stream(i),
+    )?;
     let row = next.push_continued(paths, i, &c.ray, c.beta, c.pdf, c.is_delta, c.ray.origin);
     next.depth[row as usize] += c.extra_depth;
     Some(row)

@@ -1,6 +1,7 @@
 //! One worker's wave: the path columns, the per-bounce scratch columns and queues, and the
 //! bounce loop that runs the stages until the tile's budget is spent.
 
+use super::ahead::AHEAD;
 use super::buckets::KindBuckets;
 use super::budget::Budget;
 use super::camera::refill;
@@ -78,7 +79,7 @@ impl Wave {
         self.lanes.light.begin(scene, strategy);
         self.lanes.rough_light.begin(scene, strategy);
         self.lanes.continue_in_lanes = strategy.direction != DirectionSampling::Uniform;
-        self.lanes.light_in_lanes = !scene.lights.has_delta();
+        self.lanes.light_in_lanes = !scene.lights.has_special();
         let first = slots.start;
         let mut pending = slots;
         loop {
@@ -118,6 +119,7 @@ impl Wave {
         let (rays, hits) = (&self.paths.rays, &self.hits);
         self.surfaces
             .build(scene, &mut self.triangles, hits, rays, n);
+        self.paths.ahead.fill(&self.paths.sampler, 0..n, AHEAD);
         if !self.bucketed {
             // The hits' triangles taken out for the loop, as `order` below (no reload and bounds
             // check per row).
