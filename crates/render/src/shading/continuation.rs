@@ -137,7 +137,7 @@ fn continue_with(
             extra_depth: exit.vertices,
         });
     }
-        let (q, beta) = roulette_step(policy, beta, weight, albedo, depth);
+    let (q, beta) = roulette_step(policy, beta, weight, albedo, depth);
     if !survives(q, sampler.next_1d()) {
         return None;
     }
