@@ -69,6 +69,25 @@ impl Sphere {
         (real & (near_in | far_in), t as f32)
     }
 
+    /// Whether the line through `o` along `d` may pass within `radius` of the centre, in f32:
+    /// `false` only where [`Self::nearest_root`]'s discriminant is negative (a miss), so the
+    /// f64 solve may be skipped without changing any answer. The line's distance from the
+    /// centre, |l| with l = f − (f·d / d·d)·d and f = o − c (Haines et al. 2019, eq. 10's l),
+    /// is computed in f32 with an error below about 60·u·|f|∞ (u = 2⁻²⁴: f's rounding, γ₃ of
+    /// each dot product and the division, the product and difference); the test allows
+    /// 256·u·(|f|∞ + r) on top of r. Outside the range where that bound holds (|f|∞ ≥ 10¹⁵,
+    /// d·d outside [10⁻³⁰, 10³⁰], NaN anywhere) the answer is `true`.
+    #[inline(always)]
+    pub(crate) fn may_hit(&self, o: Vec3, d: Vec3) -> bool {
+        let f = o - self.center;
+        let a = d.dot(d);
+        let l = f - (f.dot(d) / a) * d;
+        let f_max = f.abs().max_element();
+        let reach = self.radius + 256.0 * (0.5 * f32::EPSILON) * (f_max + self.radius);
+        let in_range = (f_max < 1e15) & (a >= 1e-30) & (a <= 1e30);
+        !(in_range & (l.dot(l) > reach * reach))
+    }
+
     /// The nearest intersection distance in `[ray.tmin, tmax]` (inclusive, in units of the
     /// direction's length), or `None`. The caller has checked that the ray is valid.
     #[inline]
@@ -128,6 +147,9 @@ pub(crate) fn closest_sphere(spheres: &[Sphere], ray: &Ray, tmax: f32) -> Option
     let mut best: Option<(f32, u32)> = None;
     let mut limit = tmax;
     for (k, s) in spheres.iter().enumerate() {
+        if !s.may_hit(ray.origin, ray.direction) {
+            continue;
+        }
         if let Some(t) = s.intersect(ray, limit)
             && best.is_none_or(|(b, _)| t < b)
         {
@@ -141,7 +163,9 @@ pub(crate) fn closest_sphere(spheres: &[Sphere], ray: &Ray, tmax: f32) -> Option
 /// Whether `ray` (valid) hits any of `spheres` in `[ray.tmin, ray.tmax]`.
 #[inline]
 pub(crate) fn any_sphere(spheres: &[Sphere], ray: &Ray) -> bool {
-    spheres.iter().any(|s| s.intersect(ray, ray.tmax).is_some())
+    spheres
+        .iter()
+        .any(|s| s.may_hit(ray.origin, ray.direction) && s.intersect(ray, ray.tmax).is_some())
 }
 
 pub(crate) mod columns;

@@ -49,6 +49,16 @@ impl<'a> SphereRays<'a> {
         Ray::is_valid_parts(o, d, self.tmin[j], self.tmax[j])
     }
 
+    /// Whether any of the rays may hit `sphere` ([`Sphere::may_hit`], f32 lanes): when none
+    /// may, the f64 loop over the tile is skipped, with the same answers.
+    #[inline(always)]
+    fn may_hit(&self, sphere: &Sphere) -> bool {
+        (0..self.len).fold(false, |any, j| {
+            let (o, d) = self.ray(j);
+            any | sphere.may_hit(o, d)
+        })
+    }
+
     /// Ray `j`'s origin and direction.
     #[inline(always)]
     fn ray(&self, j: usize) -> (Vec3, Vec3) {
@@ -76,6 +86,9 @@ pub(crate) fn closest_spheres(
     found[..n].fill(false);
     t[..n].copy_from_slice(&rays.tmax[..n]);
     for (k, sphere) in spheres.iter().enumerate() {
+        if !rays.may_hit(sphere) {
+            continue;
+        }
         for j in 0..n {
             let (o, d) = rays.ray(j);
             let (hit, tk) = sphere.nearest_root(o, d, rays.tmin[j], t[j]);
@@ -93,7 +106,7 @@ pub(crate) fn closest_spheres(
 pub(crate) fn spheres_occlude(spheres: &[Sphere], rays: &SphereRays<'_>) -> u64 {
     let n = rays.len;
     let mut hit = [false; TILE];
-    for sphere in spheres {
+    for sphere in spheres.iter().filter(|&s| rays.may_hit(s)) {
         for (j, h) in hit[..n].iter_mut().enumerate() {
             let (o, d) = rays.ray(j);
             *h |= rays.valid(j) & sphere.nearest_root(o, d, rays.tmin[j], rays.tmax[j]).0;

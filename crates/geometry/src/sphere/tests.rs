@@ -176,3 +176,56 @@ fn validity_rejects_non_finite_and_non_positive_input() {
         assert!(!bad.is_valid(), "{bad:?}");
     }
 }
+
+/// Over `cases` rays per sphere of [`scattered_spheres`], aimed at points `gap` radii from the
+/// centre across the line of sight (grazing for `gap` near 1), from 1.5 to 10⁴ radii away,
+/// with direction lengths from 10⁻³ to 10³: the rays `filter` rejects that the f64 solve
+/// ([`Sphere::nearest_root`] over all t ≥ 0) hits, and the rays it rejects in all.
+fn filter_outcome(
+    filter: impl Fn(&Sphere, Vec3, Vec3) -> bool,
+    gap: f32,
+    cases: usize,
+) -> (usize, usize) {
+    let mut rng = Rng::new(0x5eed_f117);
+    let spheres = scattered_spheres(&mut rng, 64);
+    let (mut wrong, mut rejected) = (0, 0);
+    for s in &spheres {
+        for _ in 0..cases {
+            let axis = rng.direction();
+            let distance = s.radius * 10f32.powf(rng.range(0.18, 4.0));
+            let from = s.center + distance * axis;
+            let side = axis.cross(rng.direction()).normalize();
+            let jitter = 1.0 + rng.range(-1e-5, 1e-5);
+            let aim = s.center + gap * jitter * s.radius * side;
+            let d = (aim - from) * 10f32.powf(rng.range(-3.0, 3.0));
+            let hit = s.nearest_root(from, d, 0.0, f32::INFINITY).0;
+            let kept = filter(s, from, d);
+            wrong += usize::from(hit & !kept);
+            rejected += usize::from(!kept);
+        }
+    }
+    (wrong, rejected)
+}
+
+/// The f32 prefilter never rejects a ray the f64 solve hits: grazing rays within 10⁻⁵ of the
+/// silhouette, spheres up to 10⁵ from the origin, rays from 1.5 to 10⁴ radii away. And it
+/// does filter: it rejects nearly every ray aimed 1.5 radii off the centre. The control: the
+/// same test finds the rays a filter with a reach 10⁻⁴ short of the radius wrongly rejects.
+#[test]
+fn the_f32_prefilter_never_rejects_a_hit() {
+    let filter = |s: &Sphere, o: Vec3, d: Vec3| s.may_hit(o, d);
+    for gap in [0.999, 1.0, 1.00001] {
+        let (wrong, _) = filter_outcome(filter, gap, 4000);
+        assert_eq!(wrong, 0, "gap {gap}: {wrong} hits rejected");
+    }
+    let (_, rejected) = filter_outcome(filter, 1.5, 1000);
+    assert!(rejected > 63_000, "only {rejected} of 64000 misses rejected");
+    let short = |s: &Sphere, o: Vec3, d: Vec3| {
+        let f = o - s.center;
+        let l = f - (f.dot(d) / d.dot(d)) * d;
+        let reach = s.radius * (1.0 - 1e-4);
+        !(l.dot(l) > reach * reach)
+    };
+    let (wrong, _) = filter_outcome(short, 0.99995, 4000);
+    assert!(wrong > 0, "the short filter's wrong rejections went unseen");
+}
