@@ -219,7 +219,10 @@ fn the_f32_prefilter_never_rejects_a_hit() {
         assert_eq!(wrong, 0, "gap {gap}: {wrong} hits rejected");
     }
     let (_, rejected) = filter_outcome(filter, 1.5, 1000);
-    assert!(rejected > 63_000, "only {rejected} of 64000 misses rejected");
+    assert!(
+        rejected > 63_000,
+        "only {rejected} of 64000 misses rejected"
+    );
     let short = |s: &Sphere, o: Vec3, d: Vec3| {
         let f = o - s.center;
         let l = f - (f.dot(d) / d.dot(d)) * d;
