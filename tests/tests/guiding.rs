@@ -339,9 +339,15 @@ fn guided_cornell_box_matches_the_unguided_image() {
         (ratio - 1.0).abs() < 0.01,
         "mean ratio to Mitsuba {ratio:.4}"
     );
+    // The control fails the test if it fails either half of it: the region z-test, or the
+    // mean against Mitsuba's. Dividing by p_guide alone, a BSDF-sampled direction the guide
+    // gives a density near 0 weighs up to ~1e32: such a firefly inflates the region variances
+    // enough to pass the z-test (|z| 2.5 with this seed) while the mean is off by 30 orders.
+    let ratio_bad = bad.image_mean().element_sum() / reference_mean.element_sum();
+    println!("GuidePdfOnly image mean / Mitsuba's: {ratio_bad:.4e}");
     assert!(
-        z_bad > z_max,
-        "the GuidePdfOnly control passed: |z| {z_bad:.2}"
+        z_bad > z_max || !((ratio_bad - 1.0).abs() < 0.01),
+        "the GuidePdfOnly control passed: |z| {z_bad:.2}, mean ratio {ratio_bad:.4}"
     );
 }
 

@@ -66,9 +66,15 @@ fn scene(resolution: [u32; 2]) -> Scene {
     scene
 }
 
+/// The scene's strategy with direct lighting `direct`, drawing independent numbers: Veach's
+/// claims (MIS at most about the better technique's variance) are about independent samples.
+/// With the stratified Sobol sampler a single technique gains more than MIS does from the
+/// stratification of its 2D draws (light sampling on plate 0 × light 1: relMSE 5.3e-2 →
+/// 6.9e-3, MIS 4.8e-2 → 1.1e-2, median of three seeds), so there MIS can lose to it.
 fn strategy(scene: &Scene, direct: DirectLighting) -> Strategy {
     Strategy {
         direct,
+        sampler: radiant_render::strategy::SamplerKind::Independent,
         ..Strategy::from_scene(&scene.render)
     }
 }
