@@ -813,9 +813,14 @@ fn lens_and_orthographic_images_match_mitsubas_pixel_by_pixel() {
 /// where +y is, the half-texel shift, `to_world`) and the light it casts (its bright sun
 /// importance-sampled), each pixel-channel z-tested against Mitsuba's render at the
 /// Šidák-corrected 1% level. Negative control: the map turned 20° further about +y, rejected.
+///
+/// At 16384 spp, as the reference: the pixels where the floor's far edge meets the sky see the
+/// lit floor through a sliver of well under 0.1% of their area, 0 or 1 of 1024 samples, so at
+/// 1024 spp their mean and variance jump with the seed (|z| from 3 to 400 over seeds 11–16,
+/// either sampler) while at 16384 the sliver takes about 11 samples.
 #[test]
 fn envmap_image_matches_mitsubas_pixel_by_pixel() {
-    let spp = 1024;
+    let spp = 16384;
     let reference = read_exr(&scenes("references/envmap.exr"))
         .unwrap_or_else(|e| panic!("{e}"))
         .0
