@@ -702,6 +702,19 @@ fn largest_pixel_z(
     (largest, 3 * mean.pixels.len())
 }
 
+/// Asserts that `name`'s largest pixel |z| (`z` over `tests` pixel-channels, from
+/// [`largest_pixel_z`]) is within the Šidák-corrected two-sided 1% threshold and its negative
+/// control's (`z_control`, what `control` names) above it, after printing both.
+fn assert_pixels_match(name: &str, (z, tests): (f64, usize), control: &str, z_control: f64) {
+    let threshold = radiant_render::compare::sidak_two_sided_z_threshold(0.01, tests);
+    println!("{name}: largest |z| {z:.2}, {control} {z_control:.2} (threshold {threshold:.2})");
+    assert!(z <= threshold, "{name}: |z| = {z} > {threshold}");
+    assert!(
+        z_control > threshold,
+        "{name}: the control ({control}) passed, |z| = {z_control}"
+    );
+}
+
 /// `normalmap.xml` and `serialized.xml` pixel by pixel (the perturbation moves light between
 /// the pixels of a surface; the mesh's uvs and normals place the texture and the shading): each
 /// pixel-channel z-tested against Mitsuba's render at the Šidák-corrected 1% level. The
@@ -797,15 +810,8 @@ fn lens_and_orthographic_images_match_mitsubas_pixel_by_pixel() {
             };
             largest_pixel_z(&render(scene, &settings).unwrap(), &reference, spp)
         };
-        let (z, tests) = z_of(&scene);
         let (z_control, _) = z_of(&control);
-        let threshold = radiant_render::compare::sidak_two_sided_z_threshold(0.01, tests);
-        println!("{name}: largest |z| {z:.2}, control {z_control:.2} (threshold {threshold:.2})");
-        assert!(z <= threshold, "{name}: |z| = {z} > {threshold}");
-        assert!(
-            z_control > threshold,
-            "{name}: the control passed, |z| = {z_control}"
-        );
+        assert_pixels_match(name, z_of(&scene), "control", z_control);
     }
 }
 
@@ -840,15 +846,8 @@ fn envmap_image_matches_mitsubas_pixel_by_pixel() {
         };
         largest_pixel_z(&render(&scene, &settings).unwrap(), &reference, spp)
     };
-    let (z, tests) = z_of("60");
     let (z_control, _) = z_of("80");
-    let threshold = radiant_render::compare::sidak_two_sided_z_threshold(0.01, tests);
-    println!("envmap: largest |z| {z:.2}, control {z_control:.2} (threshold {threshold:.2})");
-    assert!(z <= threshold, "envmap: |z| = {z} > {threshold}");
-    assert!(
-        z_control > threshold,
-        "envmap: the control passed, |z| = {z_control}"
-    );
+    assert_pixels_match("envmap", z_of("60"), "control (80°)", z_control);
 }
 
 /// Bad environment maps: a missing file, an empty one, one that is not OpenEXR (text, RGBE),
@@ -951,15 +950,7 @@ fn negative_lobed_filters_match_mitsubas_pixel_by_pixel() {
         let (z, tests) = largest_pixel_z(&film_with(name), &reference, spp);
         let other = filters[(k + 1) % filters.len()];
         let (z_control, _) = largest_pixel_z(&film_with(other), &reference, spp);
-        let threshold = radiant_render::compare::sidak_two_sided_z_threshold(0.01, tests);
-        println!(
-            "{name}: largest |z| {z:.2}, control ({other}) {z_control:.2} (threshold {threshold:.2})"
-        );
-        assert!(z <= threshold, "{name}: |z| = {z} > {threshold}");
-        assert!(
-            z_control > threshold,
-            "{name}: the control passed, |z| = {z_control}"
-        );
+        assert_pixels_match(name, (z, tests), &format!("control ({other})"), z_control);
     }
 }
 
@@ -991,15 +982,9 @@ fn a_crop_window_matches_that_window_of_mitsubas_whole_film() {
         ..RenderSettings::default()
     };
     let film = render(&scene, &settings).unwrap();
-    let (z, tests) = largest_pixel_z(&film, &window(0), spp);
     let (z_control, _) = largest_pixel_z(&film, &window(1), spp);
-    let threshold = radiant_render::compare::sidak_two_sided_z_threshold(0.01, tests);
-    println!("crop: largest |z| {z:.2}, shifted control {z_control:.2} (threshold {threshold:.2})");
-    assert!(z <= threshold, "|z| = {z} > {threshold}");
-    assert!(
-        z_control > threshold,
-        "the control passed, |z| = {z_control}"
-    );
+    let z = largest_pixel_z(&film, &window(0), spp);
+    assert_pixels_match("crop", z, "shifted control", z_control);
 }
 
 /// The delta-light scenes whose light is not a plain brightness, pixel by pixel against
@@ -1061,13 +1046,7 @@ fn spot_falloff_and_hidden_emitters_match_mitsubas_pixel_by_pixel() {
             };
             z_of(&scene, shown).0
         };
-        let threshold = radiant_render::compare::sidak_two_sided_z_threshold(0.01, tests);
-        println!("{name}: largest |z| {z:.2}, control {z_control:.2} (threshold {threshold:.2})");
-        assert!(z <= threshold, "{name}: |z| = {z} > {threshold}");
-        assert!(
-            z_control > threshold,
-            "{name}: the control passed, |z| = {z_control}"
-        );
+        assert_pixels_match(name, (z, tests), "control", z_control);
     }
 }
 
