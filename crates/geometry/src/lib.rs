@@ -14,6 +14,8 @@
 //! - Analytic [`Sphere`]s ([`Bvh::with_spheres`]): an f64 quadratic without cancellation and
 //!   an error-bounded, re-projected hit point ([`Sphere::hit_point`], pbrt-v4 §6.2, §6.8);
 //!   the same queries find the closest of both kinds, sphere hits tagged with [`SPHERE_ID`].
+//! - [`Instances`]: a two-level BVH, a top tree over instance bounds whose leaves carry the
+//!   ray into the object space of one shared bottom-level [`Bvh`] (a prototype).
 //! - Queries: [`Bvh::intersect`], [`Bvh::occluded`], and SoA streams ([`RayBatch`],
 //!   [`HitBatch`]) with sequential and rayon variants.
 //! - [`offset_ray_origin_with_error`] and [`shadow_ray_with_error`] start secondary rays
@@ -42,6 +44,7 @@ mod collapse;
 mod error;
 mod flatten;
 mod hugepage;
+mod instances;
 mod node;
 mod offset;
 mod preset;
@@ -58,6 +61,7 @@ pub use batch::{HitBatch, RayBatch};
 pub use bvh::Bvh;
 pub use collapse::WideCollapse;
 pub use error::BuildError;
+pub use instances::{InstanceError, InstanceHit, Instances, transform_point_with_error};
 pub use offset::{
     SHADOW_EPSILON, assumed_error, barycentric_point, facing, gamma, next_float_down,
     next_float_up, offset_ray_origin, offset_ray_origin_with_error, shadow_ray,
