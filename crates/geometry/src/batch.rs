@@ -5,6 +5,7 @@ use rayon::prelude::*;
 
 use std::cell::RefCell;
 
+use crate::ray::NO_INSTANCE;
 use crate::sphere::columns::SphereRays;
 use crate::traverse::{RayTile, TILE};
 use crate::{Bvh, Hit, Ray};
@@ -131,6 +132,10 @@ pub struct HitBatch {
     pub u: Vec<f32>,
     /// Barycentric weight of the third vertex.
     pub v: Vec<f32>,
+    /// The instance of each hit ([`Hit::instance`]), filled only by callers that trace
+    /// [`Instances`](crate::Instances) (then one per entry); empty means [`NO_INSTANCE`] for
+    /// every entry, so single-level batches never write it.
+    pub instance: Vec<u32>,
 }
 
 impl HitBatch {
@@ -154,6 +159,7 @@ impl HitBatch {
             triangle: self.triangle[i],
             u: self.u[i],
             v: self.v[i],
+            instance: self.instance.get(i).copied().unwrap_or(NO_INSTANCE),
         })
     }
 
@@ -162,6 +168,8 @@ impl HitBatch {
         self.triangle.resize(n, Self::MISS);
         self.u.resize(n, 0.0);
         self.v.resize(n, 0.0);
+        // Entries are single-level until an instanced caller fills the column.
+        self.instance.clear();
     }
 }
 
@@ -172,6 +180,7 @@ fn store(hit: Option<Hit>, t: &mut f32, id: &mut u32, u: &mut f32, v: &mut f32) 
         triangle: HitBatch::MISS,
         u: 0.0,
         v: 0.0,
+        instance: NO_INSTANCE,
     });
     (*t, *id, *u, *v) = (h.t, h.triangle, h.u, h.v);
 }

@@ -28,7 +28,8 @@ struct TopNode {
 }
 
 /// The closest hit of a ray on an instance: `hit` as the prototype reports it (its triangle
-/// id is the prototype's own, its `t` on the world ray's parameter) and the instance's index.
+/// id is the prototype's own, its `t` on the world ray's parameter; its `instance` set) and
+/// the instance's index.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct InstanceHit {
     /// The prototype's hit (object-space triangle id and barycentrics; world `t`).
@@ -265,7 +266,10 @@ impl Instances {
                 return None;
             }
             best = Some(InstanceHit {
-                hit: h,
+                hit: Hit {
+                    instance: i as u32,
+                    ..h
+                },
                 instance: i as u32,
             });
             Some(h.t)

@@ -68,7 +68,7 @@ pub use offset::{
     shadow_ray_with_error, triangle_test_error,
 };
 pub use preset::BuildPreset;
-pub use ray::{Hit, Ray, sphere_of};
+pub use ray::{Hit, NO_INSTANCE, Ray, sphere_of};
 pub use soa::TriangleSoA;
 pub use sphere::{SPHERE_ID, Sphere, SpherePoint};
 pub use traverse::{Kernel, MAX_DEPTH};

@@ -88,7 +88,13 @@ pub struct Hit {
     pub u: f32,
     /// Barycentric weight of the triangle's third vertex.
     pub v: f32,
+    /// The instance hit ([`Instances`](crate::Instances)), or [`NO_INSTANCE`] for the
+    /// single-level tree's own triangles and spheres.
+    pub instance: u32,
 }
+
+/// [`Hit::instance`] of a hit on no instance.
+pub const NO_INSTANCE: u32 = u32::MAX;
 
 impl Hit {
     /// A hit at distance `t` on sphere `k` (id `SPHERE_ID | k`; no barycentrics).
@@ -99,6 +105,7 @@ impl Hit {
             triangle: SPHERE_ID | k,
             u: 0.0,
             v: 0.0,
+            instance: NO_INSTANCE,
         }
     }
 

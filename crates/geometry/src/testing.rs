@@ -222,6 +222,7 @@ pub fn brute_force(mesh: &Mesh, ray: &Ray) -> Option<Hit> {
                 triangle: i as u32,
                 u: h.u,
                 v: h.v,
+                instance: crate::NO_INSTANCE,
             });
         }
     }

@@ -13,6 +13,7 @@ pub mod contact;
 pub mod delta_light;
 pub mod environment;
 pub mod error;
+pub mod instancing;
 pub mod light;
 pub mod load;
 pub mod material;

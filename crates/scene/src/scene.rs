@@ -2,14 +2,16 @@
 
 use crate::camera::Camera;
 use crate::contact::Contacts;
+use crate::instancing::{GroupRange, InstancingError, SceneInstances};
 use crate::light::{LightError, LightTable};
 use crate::material::MaterialTable;
 use crate::mesh::{BARYCENTRIC_UVS, TriangleMesh};
 use crate::render_defaults::RenderDefaults;
 use crate::shape::Shapes;
 use crate::spheres::SphereShapes;
+use glam::Affine3A;
 use glam::{Vec2, Vec3};
-use radiant_geometry::{BuildError, BuildPreset, Bvh, Sphere};
+use radiant_geometry::{BuildError, BuildPreset, Bvh, Hit, HitBatch, Ray, RayBatch, Sphere};
 use std::path::PathBuf;
 
 /// A scene ready to render: component columns plus the BVH over its triangles.
@@ -36,8 +38,12 @@ pub struct Scene {
     pub background: Option<Vec3>,
     /// Render settings the file suggests.
     pub render: RenderDefaults,
-    /// The acceleration structure.
+    /// The acceleration structure over the triangles outside shape groups and the spheres.
     pub bvh: Bvh,
+    /// The instances of shape groups, if the scene has any (then the groups' triangles are
+    /// mesh rows left out of `bvh`: [`crate::instancing`]). Query through
+    /// [`Scene::intersect`] and [`Scene::occluded`], which combine both.
+    pub instances: Option<SceneInstances>,
     /// Coplanar dielectric contacts ([`Contacts::find`] of the mesh; empty when there are none).
     pub contacts: Contacts,
 }
@@ -55,6 +61,12 @@ pub struct SceneBuilder {
     pub materials: MaterialTable,
     /// The lights so far.
     pub lights: LightTable,
+    /// The shape groups so far (their triangles are mesh rows).
+    pub groups: Vec<GroupRange>,
+    /// The instances so far: (group, world from object).
+    pub instances: Vec<(u32, Affine3A)>,
+    /// The group being filled ([`SceneBuilder::begin_group`]), if any.
+    open_group: Option<GroupRange>,
 }
 
 /// Why a set of parts is not a scene.
@@ -64,6 +76,48 @@ pub enum BuildSceneError {
     Empty,
     /// The BVH could not be built.
     Geometry(BuildError),
+    /// The instances could not be built.
+    Instancing(InstancingError),
+}
+
+impl Scene {
+    /// The closest hit of `ray` on the scene's triangles, spheres and instances (see
+    /// [`Bvh::intersect`]; an instance hit has [`Hit::instance`] set and its group triangle's
+    /// scene id). Without instances, the single-level tree's answer as it is.
+    #[inline]
+    pub fn intersect(&self, ray: &Ray) -> Option<Hit> {
+        let hit = self.bvh.intersect(ray);
+        match &self.instances {
+            None => hit,
+            Some(instances) => instances.closer(ray, hit),
+        }
+    }
+
+    /// Whether anything is hit in `[ray.tmin, ray.tmax]`.
+    #[inline]
+    pub fn occluded(&self, ray: &Ray) -> bool {
+        self.bvh.occluded(ray)
+            || self
+                .instances
+                .as_ref()
+                .is_some_and(|instances| instances.tree.occluded(ray))
+    }
+
+    /// [`Scene::intersect`] of every ray, row for row the same.
+    pub fn intersect_batch(&self, rays: &RayBatch, hits: &mut HitBatch) {
+        self.bvh.intersect_batch(rays, hits);
+        if let Some(instances) = &self.instances {
+            instances.closer_batch(rays, hits);
+        }
+    }
+
+    /// [`Scene::occluded`] of every ray into the bits of `mask` ([`Bvh::occluded_batch`]).
+    pub fn occluded_batch(&self, rays: &RayBatch, mask: &mut [u64]) {
+        self.bvh.occluded_batch(rays, mask);
+        if let Some(instances) = &self.instances {
+            instances.occluded_batch(rays, mask);
+        }
+    }
 }
 
 impl SceneBuilder {
@@ -108,6 +162,34 @@ impl SceneBuilder {
         };
         self.push_shape_row(name, (first, count), material, light);
         Ok(shape)
+    }
+
+    /// Starts shape group number `groups.len()`: the shapes added until
+    /// [`SceneBuilder::end_group`] are its triangles, stored once in object space and seen only
+    /// through instances ([`SceneBuilder::add_instance`]). Only triangle shapes without
+    /// emission belong in a group (loaders check it).
+    pub fn begin_group(&mut self) -> u32 {
+        self.open_group = Some(GroupRange {
+            first_triangle: self.mesh.indices.len() as u32,
+            triangle_count: 0,
+            first_vertex: self.mesh.positions.len() as u32,
+            vertex_count: 0,
+        });
+        self.groups.len() as u32
+    }
+
+    /// Ends the group [`SceneBuilder::begin_group`] started.
+    pub fn end_group(&mut self) {
+        if let Some(mut g) = self.open_group.take() {
+            g.triangle_count = self.mesh.indices.len() as u32 - g.first_triangle;
+            g.vertex_count = self.mesh.positions.len() as u32 - g.first_vertex;
+            self.groups.push(g);
+        }
+    }
+
+    /// Places group `group` (ended) in the world by `to_world` (world from object).
+    pub fn add_instance(&mut self, group: u32, to_world: Affine3A) {
+        self.instances.push((group, to_world));
     }
 
     /// The shape columns' row of a new shape: its name, triangle range (first, count), material
@@ -170,12 +252,23 @@ impl SceneBuilder {
         }
     }
 
+    /// Whether triangle `k` belongs to a shape group (object space, not in the world tree).
+    fn in_group(&self, k: usize) -> bool {
+        let k = k as u32;
+        self.groups
+            .iter()
+            .any(|g| (g.first_triangle..g.first_triangle + g.triangle_count).contains(&k))
+    }
+
     /// The sphere around the axis-aligned bounds of every triangle and sphere so far: centre
     /// and radius (half the diagonal), the scene's bounding sphere of pbrt-v4's
     /// `Bounds3::BoundingSphere`.
-    fn bounding_sphere(&self) -> (Vec3, f32) {
+    fn bounding_sphere(&self, instances: Option<&SceneInstances>) -> (Vec3, f32) {
         let (mut lo, mut hi) = (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY));
-        for t in &self.mesh.indices {
+        for (k, t) in self.mesh.indices.iter().enumerate() {
+            if self.in_group(k) {
+                continue;
+            }
             for &v in t {
                 let p = self.mesh.positions[v as usize];
                 (lo, hi) = (lo.min(p), hi.max(p));
@@ -183,6 +276,9 @@ impl SceneBuilder {
         }
         for s in &self.spheres.geometry {
             (lo, hi) = (lo.min(s.center - s.radius), hi.max(s.center + s.radius));
+        }
+        if let Some(instances) = instances {
+            (lo, hi) = instances.grow_bounds(&self.mesh.positions, &self.groups, (lo, hi));
         }
         if !(lo.cmple(hi).all()) {
             return (Vec3::ZERO, 0.0);
@@ -202,17 +298,44 @@ impl SceneBuilder {
         if self.mesh.indices.is_empty() && self.spheres.is_empty() {
             return Err(BuildSceneError::Empty);
         }
-        let (center, radius) = self.bounding_sphere();
+        let instances = if self.groups.is_empty() {
+            None
+        } else {
+            let built = SceneInstances::build(
+                &self.mesh.positions,
+                &self.mesh.indices,
+                &self.groups,
+                &self.instances,
+                preset,
+            )
+            .map_err(BuildSceneError::Instancing)?;
+            Some(built)
+        };
+        let (center, radius) = self.bounding_sphere(instances.as_ref());
         self.lights.finish(center, radius);
         if !self.mesh.uvs.is_empty() {
             self.mesh
                 .uvs
                 .resize(self.mesh.indices.len(), BARYCENTRIC_UVS);
         }
+        // Group triangles are left out of the world tree (and out of the contacts, which are
+        // between world surfaces) as degenerate stand-ins, which keep every other id.
+        let world = (!self.groups.is_empty()).then(|| {
+            let mut masked = self.mesh.indices.clone();
+            for g in &self.groups {
+                let first = g.first_triangle as usize;
+                masked[first..first + g.triangle_count as usize].fill([g.first_vertex; 3]);
+            }
+            std::mem::replace(&mut self.mesh.indices, masked)
+        });
         let bvh = Bvh::build(&self.mesh.positions, &self.mesh.indices, preset)
             .and_then(|bvh| bvh.with_spheres(&self.spheres.geometry))
-            .map_err(BuildSceneError::Geometry)?;
+            .map_err(BuildSceneError::Geometry);
         let contacts = Contacts::find(&self.mesh, &self.shapes);
+        if let Some(indices) = world {
+            self.mesh.indices = indices;
+        }
+        let bvh = bvh?;
         Ok(Scene {
             source,
             camera,
@@ -224,6 +347,7 @@ impl SceneBuilder {
             background,
             render,
             bvh,
+            instances,
             contacts,
         })
     }

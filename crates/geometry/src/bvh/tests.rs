@@ -429,6 +429,7 @@ fn brute_force_with_spheres(mesh: &Mesh, spheres: &[Sphere], ray: &Ray) -> Optio
                 triangle: SPHERE_ID | k as u32,
                 u: 0.0,
                 v: 0.0,
+                instance: crate::NO_INSTANCE,
             });
         }
     }

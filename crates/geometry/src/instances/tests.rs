@@ -268,7 +268,13 @@ fn an_identity_instance_gives_the_prototypes_hits_bit_for_bit() {
         let ray = Ray::new(o, rng.vec3(-1.0, 1.0) - o);
         let want = bvh.intersect(&ray);
         hits += want.is_some() as usize;
-        assert_eq!(inst.intersect(&ray).map(|h| h.hit), want);
+        assert_eq!(
+            inst.intersect(&ray).map(|h| crate::Hit {
+                instance: crate::NO_INSTANCE,
+                ..h.hit
+            }),
+            want
+        );
         assert_eq!(inst.occluded(&ray), bvh.occluded(&ray));
     }
     assert!(hits > 500, "{hits}");

@@ -2,7 +2,7 @@
 //! portable path, also the AVX2 kernel's fallback for single lanes).
 
 use super::ray_columns::{RayColumns, TILE, filled_slots};
-use crate::ray::MISS;
+use crate::ray::{MISS, NO_INSTANCE};
 use crate::soa::{BLOCK, Block, TriangleSoA, permuted_rows};
 use crate::triangle::{TriangleHit, WatertightRay, intersect_permuted};
 use crate::{Hit, Ray};
@@ -93,6 +93,7 @@ impl Best {
             triangle: self.id,
             u: self.u,
             v: self.v,
+            instance: NO_INSTANCE,
         })
     }
 }

@@ -139,7 +139,7 @@ fn trace_path<'t>(
     let mut depth = 1;
     while depth <= strategy.max_depth {
         crate::control::count_rays(1);
-        let Some(hit) = scene.bvh.intersect(&ray) else {
+        let Some(hit) = scene.intersect(&ray) else {
             let w = ray.direction;
             if let Some(le) = escaped_radiance(scene, strategy, depth, w, prev_pdf, prev_delta) {
                 l += beta * le;

@@ -48,7 +48,7 @@ fn li(
     sampler: &mut impl Sampler,
 ) -> Vec3 {
     crate::control::count_rays(1);
-    let Some(hit) = scene.bvh.intersect(&ray) else {
+    let Some(hit) = scene.intersect(&ray) else {
         // Without light sampling every escaped ray counts in full (as after a delta choice).
         let le = escaped_radiance(scene, strategy, depth, ray.direction, 1.0, true);
         return le.unwrap_or(Vec3::ZERO);

@@ -56,7 +56,10 @@ pub fn inside(corners: [Vec3; 3], p: Vec3) -> Option<(f32, f32)> {
 #[inline]
 pub fn resolve_hit(scene: &Scene, ray: &Ray, hit: Hit) -> Hit {
     let contacts = scene.contacts();
-    if contacts.is_empty() || hit.sphere().is_some() {
+    if contacts.is_empty()
+        || hit.sphere().is_some()
+        || hit.instance != radiant_geometry::NO_INSTANCE
+    {
         return hit;
     }
     let partners = contacts.partners(hit.triangle);
@@ -81,6 +84,7 @@ pub fn resolve_hit(scene: &Scene, ray: &Ray, hit: Hit) -> Hit {
             triangle: o,
             u,
             v,
+            instance: hit.instance,
         };
     }
     hit
@@ -153,6 +157,7 @@ pub fn through_contact(
         triangle,
         u,
         v,
+        instance: radiant_geometry::NO_INSTANCE,
     };
     loop {
         // The other surface, then the dielectric from the gap; a vertex at the maximum depth

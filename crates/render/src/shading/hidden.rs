@@ -46,7 +46,7 @@ pub fn past_hidden_emitters(
             direction,
         );
         crate::control::count_rays(1);
-        let hit = scene.bvh.intersect(&ray)?;
+        let hit = scene.intersect(&ray)?;
         s = match hit.sphere() {
             None => triangles.surface_hit(scene, ray.direction, &hit),
             Some(k) => sphere_surface_hit(scene, ray.origin, ray.direction, k, &hit),

@@ -644,7 +644,7 @@ pub fn estimate_direct_guided(
     let mut total = Vec3::ZERO;
     sample_lights_guided(scene, strategy, s, guide, sampler, |ls| {
         crate::control::count_rays(1);
-        if !scene.bvh.occluded(&light_shadow_ray(s, &ls)) {
+        if !scene.occluded(&light_shadow_ray(s, &ls)) {
             total += ls.contribution;
         }
     });

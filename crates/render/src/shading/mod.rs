@@ -8,6 +8,7 @@ pub mod direction;
 pub mod guided;
 pub mod hidden;
 pub mod hit_material;
+pub mod instance_surface;
 pub mod light_sampling;
 pub mod normal_map;
 pub mod sphere_surface;

@@ -69,6 +69,9 @@ impl SurfaceHit {
 #[inline]
 pub fn surface_hit(scene: &Scene, d: Vec3, hit: &Hit) -> SurfaceHit {
     let facts = TriangleFacts::of(scene, hit.triangle as usize);
+    if hit.instance != radiant_geometry::NO_INSTANCE {
+        return super::instance_surface::instance_surface_hit(scene, d, hit, &facts);
+    }
     surface_hit_on(scene, d, hit, &facts)
 }
 

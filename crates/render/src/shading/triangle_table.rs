@@ -2,10 +2,11 @@
 //! instead of facts derived from the scene, bit for bit the same. Above both the facts and the
 //! surface reconstruction that reads them.
 
+use super::instance_surface::instance_surface_hit;
 use super::surface::{SurfaceHit, surface_hit, surface_hit_on};
 use super::triangle_facts::TriangleFacts;
 use glam::Vec3;
-use radiant_geometry::Hit;
+use radiant_geometry::{Hit, NO_INSTANCE};
 use radiant_scene::Scene;
 
 /// Meshes up to this many triangles have their triangle facts memoised (under 3 MB a worker);
@@ -54,6 +55,10 @@ impl TriangleTable {
     /// bit for bit, from the memoised facts when the table is enabled.
     #[inline]
     pub fn surface_hit(&mut self, scene: &Scene, d: Vec3, hit: &Hit) -> SurfaceHit {
+        if hit.instance != NO_INSTANCE {
+            let facts = self.facts(scene, hit.triangle as usize);
+            return instance_surface_hit(scene, d, hit, &facts);
+        }
         if self.enabled {
             let facts = self.get(scene, hit.triangle as usize);
             surface_hit_on(scene, d, hit, facts)

@@ -202,6 +202,9 @@ fn load_toml(path: &Path, files: &dyn FileSource) -> Result<Scene, SceneError> {
             BuildSceneError::Geometry(g) => {
                 SceneError::file(path, format!("cannot build the BVH: {g}"))
             }
+            BuildSceneError::Instancing(g) => {
+                SceneError::file(path, format!("cannot build the instances: {g}"))
+            }
         })
 }
 

@@ -82,6 +82,7 @@ mod tests {
             triangle: vec![0, 1, HitBatch::MISS, 2, 3, 4],
             u: vec![0.0; 6],
             v: vec![0.0; 6],
+            instance: Vec::new(),
         };
         let mut buckets = KindBuckets::default();
         let mut misses = Vec::new();

@@ -61,7 +61,7 @@ impl ShadowQueue {
         crate::control::count_rays(n as u64);
         self.occluded.clear();
         self.occluded.resize(n.div_ceil(64), 0);
-        scene.bvh.occluded_batch(&self.rays, &mut self.occluded);
+        scene.occluded_batch(&self.rays, &mut self.occluded);
         for (j, (&row, &c)) in self.row.iter().zip(&self.contribution).enumerate() {
             if self.occluded[j / 64] >> (j % 64) & 1 == 0 {
                 direct[row as usize] += c;

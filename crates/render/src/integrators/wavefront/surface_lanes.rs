@@ -157,6 +157,7 @@ impl SurfaceLanes {
             triangle,
             u: l.u[i],
             v: l.v[i],
+            instance: radiant_geometry::NO_INSTANCE,
         };
         let v = |c: &Col3| Vec3::new(c[0][i], c[1][i], c[2][i]);
         let g = HitGeometry {

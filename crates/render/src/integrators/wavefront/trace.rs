@@ -15,7 +15,7 @@ use radiant_scene::Scene;
 /// Fills `hits` with the closest hit of each path's ray, row for row.
 pub fn trace_closest(scene: &Scene, paths: &PathColumns, hits: &mut HitBatch) {
     crate::control::count_rays(paths.len() as u64);
-    scene.bvh.intersect_batch(&paths.rays, hits);
+    scene.intersect_batch(&paths.rays, hits);
     if scene.contacts().is_empty() {
         return;
     }

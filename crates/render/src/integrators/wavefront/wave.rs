@@ -175,7 +175,26 @@ impl Wave {
         i: usize,
         triangle: u32,
     ) {
+        let instanced = self
+            .hits
+            .instance
+            .get(i)
+            .is_some_and(|&k| k != radiant_geometry::NO_INSTANCE);
         let mut s = match sphere_of(triangle) {
+            // Instance hits take the loop's scalar path (the surface kernel's columns are
+            // world triangles').
+            None if instanced => {
+                // From the columns (`triangle` may be taken out of them for the row loop).
+                let hit = Hit {
+                    t: self.hits.t[i],
+                    triangle,
+                    u: self.hits.u[i],
+                    v: self.hits.v[i],
+                    instance: self.hits.instance[i],
+                };
+                let d = self.paths.rays.get(i).direction;
+                self.triangles.surface_hit(scene, d, &hit)
+            }
             None => self.surfaces.surface(scene, i, triangle),
             Some(k) => {
                 // Sphere hits take the scalar path (the surface kernel is the triangles').
@@ -185,6 +204,7 @@ impl Wave {
                     triangle,
                     u: 0.0,
                     v: 0.0,
+                    instance: radiant_geometry::NO_INSTANCE,
                 };
                 sphere_surface_hit(scene, ray.origin, ray.direction, k, &hit)
             }

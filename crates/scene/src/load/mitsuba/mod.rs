@@ -14,6 +14,7 @@ mod defaults;
 mod emitters;
 mod envmap;
 mod errors;
+mod groups;
 mod integrator;
 mod iors;
 mod metals;
@@ -93,6 +94,38 @@ pub fn load_mitsuba(
             &mut notes,
         )?;
     }
+    // Each group's shapes as one contiguous run of mesh rows, then its instances.
+    let mut group_index: HashMap<usize, u32> = HashMap::new();
+    for group in &parts.groups {
+        let index = builder.begin_group();
+        for shape in &group.shapes {
+            add_shape(
+                &mut builder,
+                shape,
+                &objects,
+                &mut sink,
+                &mut filed,
+                &mut notes,
+            )?;
+            let last = *builder.shapes.material.last().expect("a shape was added");
+            if builder.materials.normal_map[last as usize] != NO_NORMAL_MAP {
+                return Err(shape.el.error(format!(
+                    "shape `{}`: a `normalmap` in a shape group is not supported",
+                    shape.name
+                )));
+            }
+        }
+        builder.end_group();
+        group_index.insert(group.el.uid, index);
+    }
+    for instance in &parts.instances {
+        let group = group_index.get(&instance.group).ok_or_else(|| {
+            instance
+                .el
+                .error("shape `instance`: its shape group is not at the top level of the scene")
+        })?;
+        builder.add_instance(*group, instance.to_world);
+    }
     builder.materials.textures = sink.textures;
     if let Some((map, el)) = parts.environment {
         builder
@@ -139,6 +172,9 @@ pub fn load_mitsuba(
             BuildSceneError::Geometry(g) => {
                 SceneError::file(path, format!("cannot build the BVH: {g}"))
             }
+            BuildSceneError::Instancing(g) => {
+                SceneError::file(path, format!("cannot build the instances: {g}"))
+            }
         })?;
     Ok(LoadedScene {
         scene,
@@ -165,6 +201,10 @@ fn check_version(root: &Element) -> Result<(), SceneError> {
 /// What the top-level elements define.
 struct Parts<'a> {
     shapes: Vec<WorldShape<'a>>,
+    /// The shape groups, in document order.
+    groups: Vec<groups::Group<'a>>,
+    /// The instances, in document order.
+    instances: Vec<groups::Instance<'a>>,
     sensor: Option<SensorSetup>,
     background: Option<Vec3>,
     /// The delta lights, with their elements (for messages).
@@ -182,6 +222,8 @@ fn top_level<'a>(
 ) -> Result<Parts<'a>, SceneError> {
     let mut parts = Parts {
         shapes: Vec::new(),
+        groups: Vec::new(),
+        instances: Vec::new(),
         sensor: None,
         background: None,
         delta: Vec::new(),
@@ -191,6 +233,16 @@ fn top_level<'a>(
     let mut integrator_seen = false;
     for el in &root.children {
         match el.tag.as_str() {
+            "shape" if el.attr("type") == Some("shapegroup") => {
+                parts
+                    .groups
+                    .push(groups::group_of(el, objects, files, notes)?);
+            }
+            "shape" if el.attr("type") == Some("instance") => {
+                parts
+                    .instances
+                    .push(groups::instance_of(el, objects, notes)?);
+            }
             "shape" => parts.shapes.push(shape_of(el, objects, files, notes)?),
             // Named objects, checked where they are used.
             "bsdf" | "texture" => {}

@@ -1147,3 +1147,110 @@ fn bad_delta_lights_are_errors_at_their_lines() {
         }
     }
 }
+
+/// A shape group of a rectangle and a cube, placed twice: the group's triangles are stored
+/// once (object space) and left out of the world tree, each instance seeing them through its
+/// transform.
+#[test]
+fn shapegroups_are_stored_once_and_placed_by_instances() {
+    let text = scene(
+        r#"<shape type="shapegroup" id="G">
+        <shape type="rectangle"><bsdf type="diffuse"/></shape>
+        <shape type="cube"><transform name="to_world"><scale value="0.1"/></transform></shape>
+    </shape>
+    <shape type="instance"><ref id="G"/><transform name="to_world"><translate x="-2"/></transform></shape>
+    <shape type="instance"><ref id="G"/><transform name="to_world"><translate x="2"/></transform></shape>
+    <shape type="rectangle"><transform name="to_world"><translate z="-1"/></transform></shape>"#,
+    );
+    let s = load(&text).scene;
+    assert_eq!(
+        s.mesh.triangle_count(),
+        2 + 12 + 2,
+        "the group's triangles once"
+    );
+    let instances = s.instances.as_ref().expect("instances");
+    assert_eq!(instances.tree.len(), 2);
+    // World shapes first (the rectangle behind), then the group.
+    assert_eq!(instances.first_triangle, vec![2]);
+    // A ray down the middle meets only the world rectangle behind: no group triangle at the
+    // origin.
+    let centre = radiant_geometry::Ray::new(Vec3::new(0.0, 0.0, 5.0), -Vec3::Z);
+    let hit = s.intersect(&centre).expect("the world rectangle");
+    assert_eq!(
+        (hit.instance, hit.triangle < 2),
+        (radiant_geometry::NO_INSTANCE, true)
+    );
+    for (x, instance) in [(-2.0, 0), (2.0, 1)] {
+        let ray = radiant_geometry::Ray::new(Vec3::new(x + 0.5, 0.5, 5.0), -Vec3::Z);
+        let hit = s.intersect(&ray).expect("the instanced rectangle");
+        assert_eq!(hit.instance, instance);
+        assert!(
+            (2..4).contains(&hit.triangle),
+            "the group's rectangle: {hit:?}"
+        );
+        assert!((hit.t - 5.0).abs() < 1e-5);
+        assert!(s.occluded(&ray));
+    }
+}
+
+#[test]
+fn bad_shapegroups_and_instances_are_errors_at_their_line() {
+    let group = r#"<shape type="shapegroup" id="G"><shape type="rectangle"/></shape>"#;
+    for (body, needle, words) in [
+        (
+            format!(r#"{group}
+    <shape type="instance"><ref id="Missing"/></shape>"#),
+            "Missing",
+            "no object has the id `Missing`",
+        ),
+        (
+            r#"<shape type="shapegroup" id="Outer">
+        <shape type="shapegroup" id="Inner"><shape type="rectangle"/></shape>
+    </shape>"#
+                .to_owned(),
+            "Inner",
+            "groups do not nest",
+        ),
+        (
+            r#"<shape type="shapegroup" id="Empty">
+    </shape>"#
+                .to_owned(),
+            "Empty",
+            "the shape group is empty",
+        ),
+        (
+            r#"<shape type="shapegroup" id="Lit">
+        <shape type="rectangle"><emitter type="area"><rgb name="radiance" value="1"/></emitter></shape>
+    </shape>"#
+                .to_owned(),
+            "emitter type",
+            "instancing of emitters is not supported",
+        ),
+        (
+            format!(r#"{group}
+    <shape type="instance"><transform name="to_world"><scale x="0"/></transform></shape>"#),
+            "scale x",
+            "names no shape group",
+        ),
+        (
+            format!(r#"{group}
+    <shape type="rectangle" id="R"/>
+    <shape type="instance"><ref id="R"/></shape>"#),
+            "ref id=\"R\"",
+            "needs a `shapegroup`",
+        ),
+        (
+            format!(r#"{group}
+    <shape type="instance"><ref id="G"/><transform name="to_world"><scale x="0"/></transform></shape>"#),
+            "scale x",
+            "invertible",
+        ),
+    ] {
+        let text = scene(&body);
+        let e = load_err(&text);
+        assert!(e.message.contains(words), "{words}: {e}");
+        let line = line_of(&text, needle);
+        assert_eq!(e.location, Location::Line(line), "{words}: {e}");
+        assert!(e.to_string().contains("scene.xml"), "{e}");
+    }
+}
