@@ -187,8 +187,9 @@ fn cornell_xml_converges_to_mitsuba_at_the_rate_of_an_unbiased_estimator() {
 }
 
 /// One scene per supported plugin (tests/scenes/mitsuba-xml), each with the options given.
-const PLUGIN_SCENES: [(&str, &[(&str, &str)]); 33] = [
+const PLUGIN_SCENES: [(&str, &[(&str, &str)]); 34] = [
     ("obj.xml", &[]),
+    ("instance.xml", &[]),
     ("ply.xml", &[]),
     ("serialized.xml", &[]),
     ("normalmap.xml", &[]),
@@ -262,8 +263,9 @@ fn every_plugin_scene_loads_and_renders() {
 /// `coplanar`, `dielectric` and `roughdielectric` have a glass cube resting on the floor; their
 /// references lift it by 10⁻³ (references/generate.py), the gap-to-zero limit Radiant renders
 /// the contact as (see [`a_coplanar_contact_is_a_vanishing_gap`]).
-const MITSUBA_RENDERED: [&str; 30] = [
+const MITSUBA_RENDERED: [&str; 31] = [
     "obj",
+    "instance",
     "ply",
     "serialized",
     "normalmap",
@@ -748,6 +750,63 @@ fn normal_maps_and_serialized_meshes_match_mitsubas_pixel_by_pixel() {
             );
         }
     }
+}
+
+/// `instance.xml` pixel by pixel (shape groups placed by translated, rotated, non-uniformly
+/// scaled and mirrored instances): each pixel-channel z-tested against Mitsuba 3.9.1's render
+/// at the Šidák-corrected 1% level. The negative control, the mirrored instance unmirrored, is
+/// rejected.
+#[test]
+fn instances_match_mitsubas_pixel_by_pixel() {
+    let spp = 1024;
+    let reference = read_exr(&scenes("references/instance.exr"))
+        .unwrap_or_else(|e| panic!("{e}"))
+        .0
+        .pixels;
+    let z_of = |mirror_x: &str| {
+        let scene = load_scene_with(
+            scenes("instance.xml"),
+            &defines(&[("rfilter", "box"), ("mirror_x", mirror_x)]),
+        )
+        .unwrap_or_else(|e| panic!("instance: {e}"))
+        .scene;
+        assert!(scene.instances.is_some());
+        let settings = RenderSettings {
+            strategy: Strategy::from_scene(&scene.render),
+            spp,
+            seed: 9,
+            ..RenderSettings::default()
+        };
+        let film = render(&scene, &settings).unwrap();
+        // A silhouette that grazes a pixel (under 0.1% of it covered: Mitsuba's value below
+        // 1e-3 of the image's brightest) may get none of Radiant's 1024 samples, a zero with
+        // zero variance whose z is infinite; such channels are left out of the test.
+        let variance = film.variance_of_mean_image();
+        let brightest = reference
+            .iter()
+            .map(|r| r.max_element())
+            .fold(0.0, f32::max);
+        let mut kept = reference.clone();
+        let mean = film.mean_image();
+        for ((m, v), r) in mean.pixels.iter().zip(&variance).zip(&mut kept) {
+            for c in 0..3 {
+                if v[c] == 0.0 && m[c] == 0.0 && r[c] < 1e-3 * brightest {
+                    r[c] = 0.0;
+                }
+            }
+        }
+        largest_pixel_z(&film, &kept, spp)
+    };
+    let (z, tests) = z_of("-0.7");
+    let threshold = radiant_render::compare::sidak_two_sided_z_threshold(0.01, tests);
+    println!("instance: largest |z| {z:.2} (threshold {threshold:.2})");
+    assert!(z <= threshold, "instance: |z| = {z} > {threshold}");
+    let (z_control, _) = z_of("0.7");
+    println!("instance unmirrored: largest |z| {z_control:.2}");
+    assert!(
+        z_control > threshold,
+        "the unmirrored control passed: {z_control}"
+    );
 }
 
 /// `thinlens` and `orthographic` pixel by pixel: an image mean cannot tell a plane of focus or

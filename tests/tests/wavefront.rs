@@ -331,3 +331,15 @@ fn wavefront_equals_loop_with_normal_maps() {
         "the normal maps changed nothing"
     );
 }
+
+/// Instances of a shape group (translated, rotated, non-uniformly scaled and mirrored), whose
+/// hits the wavefront shades by the loop's scalar path: the same films, every strategy.
+#[test]
+fn wavefront_equals_loop_with_instances() {
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/mitsuba-xml/instance.xml");
+    let scene = radiant_scene::load_scene(&path).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(scene.instances.as_ref().map(|i| i.tree.len()), Some(3));
+    let failures = mismatches(&scene, 2);
+    assert!(failures.is_empty(), "differ:\n{}", failures.join("\n"));
+}
