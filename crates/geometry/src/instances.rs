@@ -89,7 +89,7 @@ const TOP_STACK: usize = 64;
 /// Invariants (established by [`Instances::build`]): `to_world`, `to_object` and `prototype`
 /// have one row per instance, `to_object[i]` is the inverse of `to_world[i]` and both are
 /// finite; every `prototype[i]` indexes `prototypes`; `top` is a binary tree of depth below
-/// [`TOP_STACK`] whose leaves cover `order`, a permutation of the instances, and whose boxes
+/// `TOP_STACK` (64) whose leaves cover `order`, a permutation of the instances, and whose boxes
 /// contain the world bounds of their instances (conservatively rounded).
 #[derive(Clone, Debug)]
 pub struct Instances {

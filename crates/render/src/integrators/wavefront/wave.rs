@@ -175,11 +175,9 @@ impl Wave {
         i: usize,
         triangle: u32,
     ) {
-        let instanced = self
-            .hits
-            .instance
-            .get(i)
-            .is_some_and(|&k| k != radiant_geometry::NO_INSTANCE);
+        // An empty column (every scene without instances) costs one test.
+        let instanced = !self.hits.instance.is_empty()
+            && self.hits.instance[i] != radiant_geometry::NO_INSTANCE;
         let mut s = match sphere_of(triangle) {
             // Instance hits take the loop's scalar path (the surface kernel's columns are
             // world triangles').
