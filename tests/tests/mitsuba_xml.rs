@@ -187,8 +187,9 @@ fn cornell_xml_converges_to_mitsuba_at_the_rate_of_an_unbiased_estimator() {
 }
 
 /// One scene per supported plugin (tests/scenes/mitsuba-xml), each with the options given.
-const PLUGIN_SCENES: [(&str, &[(&str, &str)]); 33] = [
+const PLUGIN_SCENES: [(&str, &[(&str, &str)]); 34] = [
     ("obj.xml", &[]),
+    ("mask.xml", &[]),
     ("ply.xml", &[]),
     ("serialized.xml", &[]),
     ("normalmap.xml", &[]),
@@ -262,8 +263,9 @@ fn every_plugin_scene_loads_and_renders() {
 /// `coplanar`, `dielectric` and `roughdielectric` have a glass cube resting on the floor; their
 /// references lift it by 10⁻³ (references/generate.py), the gap-to-zero limit Radiant renders
 /// the contact as (see [`a_coplanar_contact_is_a_vanishing_gap`]).
-const MITSUBA_RENDERED: [&str; 30] = [
+const MITSUBA_RENDERED: [&str; 31] = [
     "obj",
+    "mask",
     "ply",
     "serialized",
     "normalmap",
@@ -748,6 +750,121 @@ fn normal_maps_and_serialized_meshes_match_mitsubas_pixel_by_pixel() {
             );
         }
     }
+}
+
+/// `mask.xml` pixel by pixel (a bitmap opacity on a quad, constant ones on a cube and an
+/// analytic sphere; the pass-through, the shadow rays blocked at masks and Mitsuba's `valid_ray`
+/// rule all move light between pixels): each pixel-channel z-tested against Mitsuba's render at
+/// the Šidák-corrected 1% level. The negative control, the same scene with its masks ignored
+/// (opaque), is rejected.
+#[test]
+fn masks_match_mitsubas_pixel_by_pixel() {
+    // 4096: the floor in the masks' shadows is lit only by directions sampled through them
+    // (shadow rays stop at masks), a heavy-tailed estimator whose variance 1024 samples
+    // underestimate in a few pixels (|z| up to 7 at 1024 spp; those pixels agree within 1-3%
+    // at 16384).
+    let spp = 4096;
+    let load = || {
+        load_scene_with(scenes("mask.xml"), &defines(&[("rfilter", "box")]))
+            .unwrap_or_else(|e| panic!("mask: {e}"))
+            .scene
+    };
+    let reference = read_exr(&scenes("references/mask.exr"))
+        .unwrap_or_else(|e| panic!("{e}"))
+        .0
+        .pixels;
+    // The quad's edges graze a few pixels that Mitsuba's 16384 samples found lit by 10⁻⁵ and
+    // Radiant's 1024 may miss entirely (zero mean and zero variance: an infinite z); a channel
+    // Radiant saw no light in is compared only where the reference is above 10⁻⁴.
+    let z_of = |scene: &Scene| {
+        let settings = RenderSettings {
+            strategy: Strategy::from_scene(&scene.render),
+            spp,
+            seed: 13,
+            ..RenderSettings::default()
+        };
+        let film = render(scene, &settings).unwrap();
+        let mean = film.mean_image();
+        let reference: Vec<glam::Vec3> = reference
+            .iter()
+            .zip(&mean.pixels)
+            .map(|(r, m)| {
+                glam::Vec3::from_array([0, 1, 2].map(|c| {
+                    if m[c] == 0.0 && r[c] < 1e-4 {
+                        0.0
+                    } else {
+                        r[c]
+                    }
+                }))
+            })
+            .collect();
+        largest_pixel_z(&film, &reference, spp)
+    };
+    let (z, tests) = z_of(&load());
+    let threshold = radiant_render::compare::sidak_two_sided_z_threshold(0.01, tests);
+    println!("mask: largest |z| {z:.2} (threshold {threshold:.2})");
+    assert!(z <= threshold, "mask: |z| = {z} > {threshold}");
+    let mut opaque = load();
+    opaque
+        .materials
+        .opacity
+        .fill(radiant_scene::material::Opacity::Opaque);
+    let (z_control, _) = z_of(&opaque);
+    println!("mask with its masks ignored: largest |z| {z_control:.2}");
+    assert!(
+        z_control > threshold,
+        "the opaque control passed: {z_control}"
+    );
+}
+
+/// A `mask` Radiant cannot read is an error at the line at fault: an opacity outside [0, 1] or
+/// NaN (at the `opacity`), a missing opacity texture (at its `filename`), no nested BSDF (at
+/// the mask); a good one loads with its opacity.
+#[test]
+fn a_bad_mask_is_an_error_at_its_line() {
+    use radiant_scene::material::Opacity;
+    let load =
+        |pairs: &[(&str, &str)]| load_scene_with(scenes("malformed/bad_mask.xml"), &defines(pairs));
+    let err = |pairs: &[(&str, &str)]| match load(pairs) {
+        Ok(_) => panic!("{pairs:?} loaded"),
+        Err(e) => {
+            println!("{e}");
+            e
+        }
+    };
+    let e = err(&[("opacity", "1.5")]);
+    assert_at(&e, "bad_mask.xml", 9, &["mask", "opacity", "1.5", "[0, 1]"]);
+    let e = err(&[("opacity", "-0.1")]);
+    assert_at(&e, "bad_mask.xml", 9, &["opacity", "-0.1", "[0, 1]"]);
+    let e = err(&[("opacity", "NaN")]);
+    assert_at(&e, "bad_mask.xml", 9, &["opacity"]);
+    let e = err(&[("which", "textured"), ("file", "none.png")]);
+    assert_at(&e, "bad_mask.xml", 14, &["none.png", "cannot read"]);
+    let e = err(&[("which", "bare")]);
+    assert_at(
+        &e,
+        "bad_mask.xml",
+        18,
+        &["mask", "nested <bsdf>", "found 0"],
+    );
+    let loaded = load(&[]).unwrap_or_else(|e| panic!("{e}"));
+    assert!(
+        loaded
+            .scene
+            .materials
+            .opacity
+            .contains(&Opacity::Constant(0.25)),
+        "{:?}",
+        loaded.scene.materials.opacity
+    );
+    let loaded = load(&[("which", "textured")]).unwrap_or_else(|e| panic!("{e}"));
+    assert!(
+        loaded
+            .scene
+            .materials
+            .opacity
+            .contains(&Opacity::Texture(0))
+    );
 }
 
 /// `thinlens` and `orthographic` pixel by pixel: an image mean cannot tell a plane of focus or

@@ -331,3 +331,34 @@ fn wavefront_equals_loop_with_normal_maps() {
         "the normal maps changed nothing"
     );
 }
+
+/// Masks (a bitmap opacity on a quad, constant ones on a cube and an analytic sphere): the
+/// pass-through is drawn where both integrators draw it (`shading::mask`), so the films are the
+/// same, every strategy. With the masks made opaque the films differ (the control: the
+/// pass-through reaches the image).
+#[test]
+fn wavefront_equals_loop_with_masks() {
+    use radiant_scene::material::Opacity;
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/mitsuba-xml/mask.xml");
+    let scene = radiant_scene::load_scene(&path).unwrap_or_else(|e| panic!("{e}"));
+    let masked = scene
+        .materials
+        .opacity
+        .iter()
+        .filter(|&&o| o != Opacity::Opaque)
+        .count();
+    assert_eq!(masked, 3);
+    let failures = mismatches(&scene, 2);
+    assert!(failures.is_empty(), "differ:\n{}", failures.join("\n"));
+    let mut opaque = radiant_scene::load_scene(&path).unwrap_or_else(|e| panic!("{e}"));
+    opaque.materials.opacity.fill(Opacity::Opaque);
+    let settings = RenderSettings {
+        spp: 2,
+        ..RenderSettings::default()
+    };
+    assert!(
+        film(&opaque, IntegratorKind::Loop, &settings)
+            != film(&scene, IntegratorKind::Loop, &settings),
+        "the masks changed nothing"
+    );
+}

@@ -171,11 +171,27 @@ impl MaterialDesc {
 /// [`MaterialTable::normal_map`] of a material without a normal map.
 pub const NO_NORMAL_MAP: u32 = u32::MAX;
 
+/// The opacity of Mitsuba's `mask` around a material: where a ray meets the surface it is
+/// scattered by the material with probability equal to the opacity, and passes straight through
+/// otherwise (Mitsuba 3.9.1 `src/bsdfs/mask.cpp`: the nested BSDF times the opacity plus a
+/// null component of weight 1 − opacity).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Opacity {
+    /// No mask: every hit scatters.
+    Opaque,
+    /// A constant in [0, 1].
+    Constant(f32),
+    /// A bitmap's value at the hit's uv (an index into [`MaterialTable::textures`]): its grey
+    /// value, or the luminance of an RGB one (Mitsuba's `eval_1`), clamped to [0, 1].
+    Texture(u32),
+}
+
 /// Every material of a scene: a name and reference per global material id, and one table per
 /// kind.
 ///
-/// Invariants: `names`, `refs`, `one_sided` and `normal_map` have one entry per global id;
-/// every `normal_map` entry is [`NO_NORMAL_MAP`] or indexes `textures`; `refs[i]` indexes
+/// Invariants: `names`, `refs`, `one_sided`, `normal_map` and `opacity` have one entry per
+/// global id; every `normal_map` entry is [`NO_NORMAL_MAP`] or indexes `textures`, and so does
+/// every [`Opacity::Texture`]; `refs[i]` indexes
 /// the table of its kind; every `textured_diffuse[i].texture` indexes `textures`. A material
 /// that is `one_sided` is black seen from its back face; otherwise shading flips to the side of
 /// wo (the default). Transmissive kinds are never one-sided. The dielectric table has two rows
@@ -192,6 +208,11 @@ pub struct MaterialTable {
     /// The tangent-space normal map perturbing the shading frame (Mitsuba's `normalmap`), an
     /// index into `textures`, or [`NO_NORMAL_MAP`], by global id.
     pub normal_map: Vec<u32>,
+    /// The opacity of a `mask` around the material ([`Opacity::Opaque`] without one), by
+    /// global id.
+    pub opacity: Vec<Opacity>,
+    /// Whether some material was given a mask ([`MaterialTable::set_opacity`]).
+    pub masked: bool,
     /// The diffuse table.
     pub diffuse: Vec<Diffuse>,
     /// The rough-conductor table.
@@ -244,12 +265,26 @@ impl MaterialTable {
         });
         self.one_sided.push(one_sided && !desc.kind().transmits());
         self.normal_map.push(NO_NORMAL_MAP);
+        self.opacity.push(Opacity::Opaque);
         (self.names.len() - 1) as u32
     }
 
     /// Give material `id` the normal map `texture` (an index into `textures`).
     pub fn set_normal_map(&mut self, id: u32, texture: u32) {
         self.normal_map[id as usize] = texture;
+    }
+
+    /// Give material `id` the opacity `opacity` (Mitsuba's `mask`).
+    pub fn set_opacity(&mut self, id: u32, opacity: Opacity) {
+        self.opacity[id as usize] = opacity;
+        self.masked |= opacity != Opacity::Opaque;
+    }
+
+    /// Whether hits on material `id` need more than the material itself: a normal map or a
+    /// mask (the one test a hit pays for both, `radiant_render`'s `surface_from`).
+    pub fn is_adapted(&self, id: u32) -> bool {
+        self.normal_map[id as usize] != NO_NORMAL_MAP
+            || self.opacity[id as usize] != Opacity::Opaque
     }
 
     /// Number of materials of `kind`.

@@ -18,6 +18,7 @@ use crate::shading::continuation::{continue_path, continue_path_guided};
 use crate::shading::guided::is_guided;
 use crate::shading::hidden::{is_hidden, past_hidden_emitters};
 use crate::shading::light_sampling::{emission_weight, escaped_radiance, estimate_direct_guided};
+use crate::shading::mask::{Passage, passage, tracks_validity};
 use crate::shading::sphere_surface::sphere_surface_hit;
 use crate::shading::surface::emitted;
 use crate::shading::triangle_table::TriangleTable;
@@ -137,6 +138,10 @@ fn trace_path<'t>(
     // The segment being traced; a continuation through a coplanar contact's gap skips the
     // vertices it took in place (`Continuation::extra_depth`).
     let mut depth = 1;
+    // Whether the path's radiance counts (Mitsuba's `valid_ray`, `shading::mask`): from the
+    // start unless the scene's masks make it `track` which paths are valid.
+    let track = tracks_validity(scene, strategy);
+    let mut valid = !track;
     while depth <= strategy.max_depth {
         crate::control::count_rays(1);
         let Some(hit) = scene.bvh.intersect(&ray) else {
@@ -167,7 +172,27 @@ fn trace_path<'t>(
                 guidance.add(beta * le * w);
             }
         }
+        if track && s.light.is_some() {
+            valid = true;
+        }
         if depth == strategy.max_depth || !s.reflects {
+            // At the maximum depth, or on a surface that does not reflect towards the viewer:
+            // the path ends, unless a mask lets it through (`shading::mask`: no light sample,
+            // the BSDF being black there).
+            if depth == strategy.max_depth || s.opacity == 1.0 {
+                valid |= depth < strategy.max_depth;
+                break;
+            }
+            match passage(policy, &s, ray.direction, beta, depth, sampler) {
+                Passage::Through(c) => {
+                    (prev_pdf, prev_delta, prev_p) = (c.pdf, true, c.ray.origin);
+                    (ray, beta) = (c.ray, c.beta);
+                    depth += 1;
+                    continue;
+                }
+                Passage::Nested => valid = true,
+                Passage::Ends => {}
+            }
             break;
         }
         let guide = if is_guided(s.material) {
@@ -178,6 +203,21 @@ fn trace_path<'t>(
         let direct = beta * estimate_direct_guided(scene, strategy, &s, guide, sampler);
         l += direct;
         guidance.add(direct);
+        // A mask's choice, after its light samples as in Mitsuba (`shading::mask`); unmasked
+        // hits pay the one compare.
+        if s.opacity < 1.0 {
+            match passage(policy, &s, ray.direction, beta, depth, sampler) {
+                Passage::Through(c) => {
+                    (prev_pdf, prev_delta, prev_p) = (c.pdf, true, c.ray.origin);
+                    (ray, beta) = (c.ray, c.beta);
+                    depth += 1;
+                    continue;
+                }
+                Passage::Ends => break,
+                Passage::Nested => {}
+            }
+        }
+        valid = true;
         let next = match guide {
             None => continue_path(scene, strategy, policy, &s, beta, depth, sampler),
             Some(q) => continue_path_guided(scene, strategy, policy, &s, q, beta, depth, sampler),
@@ -193,5 +233,6 @@ fn trace_path<'t>(
         depth += 1 + next.extra_depth;
     }
     guidance.end_path();
-    l
+    // Mitsuba's `valid_ray` (`shading::mask`): only paths through masks can end invalid.
+    if valid { l } else { Vec3::ZERO }
 }

@@ -24,7 +24,9 @@ pub struct Continuation {
     pub ray: Ray,
     /// β after the sample's weight f·cos/pdf and roulette's division by q.
     pub beta: Vec3,
-    /// Solid-angle density (sr⁻¹) of wi, for the MIS weight of emission found along it.
+    /// Solid-angle density (sr⁻¹) of wi, for the MIS weight of emission found along it; at a
+    /// mask, times its opacity α (Mitsuba's `MaskBSDF::sample` scales the nested sample's pdf
+    /// by α, `super::mask`).
     pub pdf: f32,
     /// Whether no light technique can produce wi, so that emission found along it has MIS
     /// weight 1: wi came from a delta lobe (no density), or it is a transmission (wi below the
@@ -132,7 +134,7 @@ fn continue_with(
                 exit.wi,
             ),
             beta,
-            pdf: bs.pdf,
+            pdf: s.opacity * bs.pdf,
             is_delta: true,
             extra_depth: exit.vertices,
         });
@@ -144,7 +146,7 @@ fn continue_with(
     Some(Continuation {
         ray: Ray::new(offset_ray_origin_with_error(s.p, s.p_error, n), wi),
         beta,
-        pdf: bs.pdf,
+        pdf: s.opacity * bs.pdf,
         is_delta: bs.is_delta || bs.wi.z < 0.0,
         extra_depth: 0,
     })

@@ -438,10 +438,13 @@ fn value_light_sample(
 ) -> Option<LightSample> {
     let wi_local = s.frame.to_local(wi);
     let cos = wi_local.z;
-    let f = s.perturbed_value(
-        bsdf_dispatch::eval(&scene.materials, s.material, s.wo_local, wi_local),
-        wi_local,
-    );
+    // A mask's α scales the value and the BSDF-side density (Mitsuba's `MaskBSDF::eval_pdf`,
+    // `shading::mask`); 1 elsewhere, which leaves both bit for bit.
+    let f = s.opacity
+        * s.perturbed_value(
+            bsdf_dispatch::eval(&scene.materials, s.material, s.wo_local, wi_local),
+            wi_local,
+        );
     if !(cos > 0.0) || f == Vec3::ZERO {
         return None;
     }
@@ -461,7 +464,7 @@ fn value_light_sample(
                 wi,
                 guide,
             );
-            nee_weight(h, pdf_light, pdf_dir)
+            nee_weight(h, pdf_light, s.opacity * pdf_dir)
         }
         None => 1.0,
     };

@@ -9,6 +9,7 @@ pub mod guided;
 pub mod hidden;
 pub mod hit_material;
 pub mod light_sampling;
+pub mod mask;
 pub mod normal_map;
 pub mod sphere_surface;
 pub mod surface;

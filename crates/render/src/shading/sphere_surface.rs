@@ -3,8 +3,9 @@
 //! it), the shading frame about it, and the texture coordinates of Mitsuba's `sphere`.
 
 use super::hit_material::HitMaterial;
+use super::mask;
 use super::surface::{SurfaceHit, hit_geometry_at, surface_with};
-use super::triangle_facts::TriangleFacts;
+use super::triangle_facts::{NOT_ADAPTED, TriangleFacts, adapted_id};
 use glam::Vec3;
 use radiant_geometry::Hit;
 use radiant_scene::Scene;
@@ -20,6 +21,7 @@ pub fn sphere_facts(scene: &Scene, k: usize) -> TriangleFacts {
         material: scene.shapes.material_ref[shape],
         one_sided: scene.materials.one_sided[material_id],
         light: scene.shapes.light[shape],
+        adapted: adapted_id(scene, material_id),
         ..TriangleFacts::PLACEHOLDER
     }
 }
@@ -34,6 +36,13 @@ pub fn sphere_surface_hit(scene: &Scene, origin: Vec3, d: Vec3, k: u32, hit: &Hi
     let ng_front = scene.spheres.front_normal(k, sp.n);
     let g = hit_geometry_at(sp.p, sp.p_error, d, ng_front, ng_front);
     let facts = sphere_facts(scene, k);
-    let material = HitMaterial::at_uv(scene, facts.material.seen_from(g.front), sphere_uv(sp.n));
-    surface_with(&g, hit, &facts, material)
+    let uv = sphere_uv(sp.n);
+    let material = HitMaterial::at_uv(scene, facts.material.seen_from(g.front), uv);
+    let mut s = surface_with(&g, hit, &facts, material);
+    // Spheres take masks only (the loader refuses a normal map on an analytic sphere).
+    if facts.adapted != NOT_ADAPTED {
+        let opacity = scene.materials.opacity[facts.adapted as usize];
+        s.opacity = mask::opacity(scene, opacity, || uv);
+    }
+    s
 }

@@ -1,13 +1,14 @@
 //! What a path knows at a surface hit.
 
 use super::hit_material::HitMaterial;
+use super::mask;
 use super::normal_map;
-use super::triangle_facts::{TriangleFacts, barycentric_point_with};
+use super::triangle_facts::{NOT_ADAPTED, TriangleFacts, barycentric_point_with};
 use glam::Vec3;
 use radiant_geometry::Hit;
 use radiant_sampling::frame::Frame;
 use radiant_scene::Scene;
-use radiant_scene::material::NO_NORMAL_MAP;
+use radiant_scene::material::{NO_NORMAL_MAP, Opacity};
 
 /// A surface point seen from a ray.
 ///
@@ -49,6 +50,9 @@ pub struct SurfaceHit {
     pub perturbed: bool,
     /// The base (unperturbed) shading normal in `frame`'s coordinates (+z unless `perturbed`).
     pub base_n: Vec3,
+    /// The opacity of the material's `mask` at the hit, in [0, 1]: 1 without a mask. Below 1,
+    /// a path passes through the surface with probability 1 − opacity ([`super::mask`]).
+    pub opacity: f32,
 }
 
 impl SurfaceHit {
@@ -165,7 +169,8 @@ pub fn hit_geometry_at(p: Vec3, p_error: Vec3, d: Vec3, ng_front: Vec3, ns: Vec3
 /// The surface hit with geometry `g` of `hit`, on the triangle with `facts`: the material for
 /// the side seen (with its texel), whether it reflects there, and its light; its frame
 /// perturbed by the material's normal map if it has one ([`normal_map::normal_mapped`], one
-/// compare for every other material). The loop and the wavefront both build their hits here.
+/// compare for every other material), and its mask's opacity. The loop and the wavefront both
+/// build their hits here.
 #[inline]
 pub fn surface_from(
     scene: &Scene,
@@ -178,10 +183,28 @@ pub fn surface_from(
     let mut s = surface_with(g, hit, facts, material);
     // In place (not by value through the call): moving the hit through a function made every
     // hit, perturbed or not, copy it with a memcpy.
-    if facts.normal_map != NO_NORMAL_MAP {
-        normal_map::perturb(scene, &mut s, hit, facts.normal_map);
+    if facts.adapted != NOT_ADAPTED {
+        adapt(scene, &mut s, hit, facts.adapted);
     }
     s
+}
+
+/// What the adapters of material `id` (a normal map, a mask) make of the surface hit `s` of
+/// `hit` on a triangle: the perturbed frame ([`normal_map::perturb`]) and the mask's opacity at
+/// the hit's uv ([`mask::opacity`]). Out of line: the one compare before it is all that other
+/// materials pay.
+#[inline(never)]
+fn adapt(scene: &Scene, s: &mut SurfaceHit, hit: &Hit, id: u32) {
+    let table = &scene.materials;
+    let texture = table.normal_map[id as usize];
+    if texture != NO_NORMAL_MAP {
+        normal_map::perturb(scene, s, hit, texture);
+    }
+    let opacity = table.opacity[id as usize];
+    if opacity != Opacity::Opaque {
+        let t = hit.triangle as usize;
+        s.opacity = mask::opacity(scene, opacity, || scene.mesh.uv(t, hit.u, hit.v));
+    }
 }
 
 /// The surface hit with geometry `g` of `hit` on a primitive (triangle or sphere) with `facts`,
@@ -208,6 +231,7 @@ pub fn surface_with(
         triangle: hit.triangle,
         perturbed: false,
         base_n: Vec3::Z,
+        opacity: 1.0,
     }
 }
 

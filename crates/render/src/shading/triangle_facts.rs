@@ -9,7 +9,6 @@
 
 use glam::Vec3;
 use radiant_geometry::{gamma, triangle_test_error};
-use radiant_scene::material::NO_NORMAL_MAP;
 use radiant_scene::{MaterialKind, MaterialRef, Scene};
 
 /// The hit-independent facts of one triangle.
@@ -34,9 +33,22 @@ pub struct TriangleFacts {
     pub one_sided: bool,
     /// The shape's light, if it emits.
     pub light: Option<u32>,
-    /// The material's normal map (an index into the scene's textures), or
-    /// [`NO_NORMAL_MAP`].
-    pub normal_map: u32,
+    /// The material's global id if hits on it need more than the material (a normal map or a
+    /// mask: [`radiant_scene::MaterialTable::is_adapted`]), else [`NOT_ADAPTED`].
+    pub adapted: u32,
+}
+
+/// [`TriangleFacts::adapted`] of a material with neither a normal map nor a mask.
+pub const NOT_ADAPTED: u32 = u32::MAX;
+
+/// [`TriangleFacts::adapted`] of the material with global id `material_id`.
+#[inline]
+pub fn adapted_id(scene: &Scene, material_id: usize) -> u32 {
+    if scene.materials.is_adapted(material_id as u32) {
+        material_id as u32
+    } else {
+        NOT_ADAPTED
+    }
 }
 
 impl TriangleFacts {
@@ -51,7 +63,7 @@ impl TriangleFacts {
         },
         one_sided: false,
         light: None,
-        normal_map: NO_NORMAL_MAP,
+        adapted: NOT_ADAPTED,
     };
 
     /// The facts of triangle `t`, derived from the scene, with `flat` unset (the shading normal
@@ -68,7 +80,7 @@ impl TriangleFacts {
             material: scene.shapes.material_ref[shape],
             one_sided: scene.materials.one_sided[material_id],
             light: scene.shapes.light[shape],
-            normal_map: scene.materials.normal_map[material_id],
+            adapted: adapted_id(scene, material_id),
         }
     }
 

@@ -33,7 +33,7 @@ SCENES = ["obj", "ply", "rectangle", "cube", "sphere", "twosided", "diffuse",
           "conductor", "roughconductor", "area", "constant", "bitmap", "dielectric",
           "thindielectric", "plastic", "roughplastic", "thinlens", "orthographic", "disk",
           "cylinder", "roughdielectric", "point", "spot", "directional", "hide_emitters",
-          "direct", "coplanar", "envmap", "serialized", "normalmap"]
+          "direct", "coplanar", "envmap", "serialized", "normalmap", "mask"]
 SPP = 16384
 LIFTED = {"dielectric", "roughdielectric", "coplanar"}
 

@@ -26,7 +26,8 @@ pub fn add_background(scene: &Scene, strategy: &Strategy, paths: &mut PathColumn
 /// A hit of path `i` at `s`: adds β·Le·w of an emitting surface (w the MIS weight of the
 /// direction-sampling technique, with the light pdf including its pick probability:
 /// [`emission_weight`]). Returns whether the path goes on to be shaded: not at the maximum
-/// depth, nor on the back of a one-sided material.
+/// depth, nor on the back of a one-sided material (unless it is masked: the path may pass
+/// through, [`crate::shading::mask`]).
 ///
 /// This is the first half of one iteration of the loop integrator's bounce loop, with the same
 /// operations in the same order.
@@ -53,5 +54,5 @@ pub fn add_emission(
             paths.radiance[i] += paths.beta[i] * le * w;
         }
     }
-    paths.depth[i] < strategy.max_depth && s.reflects
+    paths.depth[i] < strategy.max_depth && (s.reflects || s.opacity < 1.0)
 }

@@ -8,6 +8,7 @@ use super::paths::PathColumns;
 use super::shadow::ShadowQueue;
 use crate::shading::continuation::continue_path;
 use crate::shading::light_sampling::{light_shadow_ray, sample_lights, uses_light_sampling};
+use crate::shading::mask::{Passage, passage};
 use crate::shading::surface::SurfaceHit;
 use crate::strategy::Strategy;
 use glam::Vec3;
@@ -83,7 +84,9 @@ impl Default for DiffuseLanes {
 /// its continuation to the continuation lanes, to be valued by their kernels; the function then
 /// returns `None` and the continuation lanes set the path's row later. A GGX rough conductor
 /// that [`LightLanes::takes_rough`] does the same with the rough light and continuation lanes.
-/// Other vertices, and every normal-mapped one ([`SurfaceHit::perturbed`]), are valued here.
+/// Other vertices, and every normal-mapped or masked one ([`SurfaceHit::perturbed`],
+/// [`SurfaceHit::opacity`]), are valued here. At a masked vertex the mask's choice
+/// ([`passage`]) follows the light samples; `passed` is set when the path went through.
 #[allow(clippy::too_many_arguments)]
 #[inline]
 pub fn shade_row(
@@ -97,12 +100,13 @@ pub fn shade_row(
     vertex: &mut VertexColumns,
     queue: &mut ShadowQueue,
     lanes: Option<&mut DiffuseLanes>,
+    passed: &mut bool,
 ) -> Option<u32> {
     vertex.shaded.push(i as u32);
     let sampler = &mut paths.stream(i);
-    // A normal-mapped vertex is valued here, by the scalar functions that carry its
-    // perturbation factor; the lanes' kernels value unperturbed BSDFs only.
-    let lanes = lanes.filter(|_| !s.perturbed);
+    // A normal-mapped or masked vertex is valued here, by the scalar functions that carry its
+    // perturbation factor and opacity; the lanes' kernels value plain BSDFs only.
+    let lanes = lanes.filter(|_| !s.perturbed && s.opacity == 1.0);
     let diffuse = s.material.kind == MaterialKind::Diffuse;
     let rough = match lanes {
         Some(_) if !diffuse => LightLanes::takes_rough(scene, strategy, s),
@@ -140,6 +144,29 @@ pub fn shade_row(
         _ => queue_light_samples(scene, strategy, i, s, sampler, queue),
     }
     let (beta, depth) = (paths.beta[i], paths.depth[i]);
+    if s.opacity < 1.0 {
+        // The mask's choice after its light samples, as the loop makes it.
+        let direction = paths.rays.get(i).direction;
+        match passage(policy, s, direction, beta, depth, &mut paths.stream(i)) {
+            Passage::Through(c) => {
+                *passed = true;
+                return Some(next.push_continued(
+                    paths,
+                    i,
+                    &c.ray,
+                    c.beta,
+                    c.pdf,
+                    true,
+                    c.ray.origin,
+                ));
+            }
+            Passage::Ends => {
+                *passed = true;
+                return None;
+            }
+            Passage::Nested => {}
+        }
+    }
     let c = continue_path(
         scene,
         strategy,

@@ -14,6 +14,7 @@ use super::shadow::ShadowQueue;
 use super::surface_lanes::SurfaceLanes;
 use super::trace::trace_closest;
 use crate::shading::hidden::{is_hidden, past_hidden_emitters};
+use crate::shading::mask::{Passage, passage, tracks_validity};
 use crate::shading::sphere_surface::sphere_surface_hit;
 use crate::shading::triangle_table::TriangleTable;
 use crate::strategy::DirectionSampling;
@@ -56,6 +57,14 @@ pub struct Wave {
     triangles: TriangleTable,
     /// Per-slot radiance of the tile's budget.
     results: Vec<Vec3>,
+    /// Whether this render tracks which paths are valid ([`tracks_validity`]: a scene with
+    /// masks and nothing that escaping rays see).
+    track: bool,
+    /// Per row, whether its path is valid (Mitsuba's `valid_ray`, `shading::mask`); all false
+    /// and unread unless `track`.
+    valid: Vec<bool>,
+    /// The next bounce's `valid`.
+    next_valid: Vec<bool>,
 }
 
 impl Wave {
@@ -75,6 +84,8 @@ impl Wave {
         self.next.clear();
         self.triangles.begin(scene);
         self.bucketed = scene.materials.kinds_present().len() > 1;
+        self.track = tracks_validity(scene, strategy);
+        self.valid.clear();
         self.use_lanes = LightLanes::fit(scene);
         self.lanes.light.begin(scene, strategy);
         self.lanes.rough_light.begin(scene, strategy);
@@ -116,6 +127,8 @@ impl Wave {
         self.dest.resize(n, GONE);
         self.vertex.reset(n);
         self.shadow.clear();
+        // Rows refilled with camera rays start invalid (only read when tracking).
+        self.valid.resize(n, false);
         let (rays, hits) = (&self.paths.rays, &self.hits);
         self.surfaces
             .build(scene, &mut self.triangles, hits, rays, n);
@@ -198,25 +211,60 @@ impl Wave {
                 None => return,
             }
         }
-        if add_emission(scene, strategy, &mut self.paths, i, &s) {
-            let lanes = self.use_lanes.then_some(&mut self.lanes);
-            let row = shade_row(
-                scene,
-                strategy,
-                policy,
-                i,
-                &s,
-                &mut self.paths,
-                &mut self.next,
-                &mut self.vertex,
-                &mut self.shadow,
-                lanes,
-            );
-            // `dest` starts at GONE for every row (`shade`), and the continuation lanes set
-            // their rows' at their flush.
-            if let Some(row) = row {
-                self.dest[i] = row;
+        let go = add_emission(scene, strategy, &mut self.paths, i, &s);
+        if self.track && s.light.is_some() {
+            self.valid[i] = true;
+        }
+        let depth_ok = self.paths.depth[i] < strategy.max_depth;
+        if !go {
+            // Mitsuba validates a path at a vertex that is not its last (`shading::mask`).
+            self.valid[i] |= self.track && depth_ok;
+            return;
+        }
+        if !s.reflects {
+            // A masked surface that does not reflect towards the viewer: only the mask's null
+            // component can go on (the loop's code).
+            let (beta, depth) = (self.paths.beta[i], self.paths.depth[i]);
+            let direction = self.paths.rays.get(i).direction;
+            let stream = &mut self.paths.stream(i);
+            match passage(policy, &s, direction, beta, depth, stream) {
+                Passage::Through(c) => {
+                    let row = self.next.push_continued(
+                        &self.paths,
+                        i,
+                        &c.ray,
+                        c.beta,
+                        c.pdf,
+                        true,
+                        c.ray.origin,
+                    );
+                    self.dest[i] = row;
+                }
+                Passage::Nested => self.valid[i] |= self.track,
+                Passage::Ends => {}
             }
+            return;
+        }
+        let lanes = self.use_lanes.then_some(&mut self.lanes);
+        let mut passed = false;
+        let row = shade_row(
+            scene,
+            strategy,
+            policy,
+            i,
+            &s,
+            &mut self.paths,
+            &mut self.next,
+            &mut self.vertex,
+            &mut self.shadow,
+            lanes,
+            &mut passed,
+        );
+        self.valid[i] |= self.track && !passed;
+        // `dest` starts at GONE for every row (`shade`), and the continuation lanes set
+        // their rows' at their flush.
+        if let Some(row) = row {
+            self.dest[i] = row;
         }
     }
 
@@ -232,6 +280,20 @@ impl Wave {
                 GONE => paths.radiance[i] += direct,
                 d => next.radiance[d as usize] += direct,
             }
+        }
+        if self.track {
+            // Mitsuba's `valid_ray` (`shading::mask`): an invalid path that ends gives 0, and
+            // a path that goes on takes its validity to its next row.
+            self.next_valid.clear();
+            self.next_valid.resize(next.len(), false);
+            for (i, &d) in self.dest.iter().enumerate() {
+                match d {
+                    GONE if !self.valid[i] => paths.radiance[i] = Vec3::ZERO,
+                    GONE => {}
+                    d => self.next_valid[d as usize] = self.valid[i],
+                }
+            }
+            std::mem::swap(&mut self.valid, &mut self.next_valid);
         }
         // Zipped (all three columns have the wave's `n` rows): no bounds check per row.
         let rows = self.dest.iter().zip(&paths.slot).zip(&paths.radiance);

@@ -17,7 +17,7 @@ use crate::bsdf::{
 use crate::bsdf::{Plastic, PlasticParams, RoughPlastic, validate_plastic_eta};
 use crate::error::SceneError;
 use crate::load::validate::check_reflectance;
-use crate::material::MaterialDesc;
+use crate::material::{MaterialDesc, Opacity};
 use crate::texture::TexturedDiffuse;
 use glam::Vec3;
 
@@ -31,6 +31,8 @@ pub struct Material {
     /// The tangent-space normal map (an index into the material table's textures) of a
     /// `normalmap` around this material, if any.
     pub normal_map: Option<u32>,
+    /// The opacity of a `mask` around this material ([`Opacity::Opaque`] without one).
+    pub opacity: Opacity,
 }
 
 /// What a shape without a BSDF gets, as in Mitsuba: one-sided diffuse of reflectance 0.5.
@@ -40,6 +42,7 @@ pub const DEFAULT_MATERIAL: Material = Material {
     }),
     one_sided: true,
     normal_map: None,
+    opacity: Opacity::Opaque,
 };
 
 /// What an emitting shape without a BSDF gets, as in Mitsuba: black diffuse (it only emits).
@@ -47,6 +50,7 @@ pub const DEFAULT_EMITTER_MATERIAL: Material = Material {
     desc: MaterialDesc::Diffuse(Diffuse { albedo: Vec3::ZERO }),
     one_sided: true,
     normal_map: None,
+    opacity: Opacity::Opaque,
 };
 
 /// What a lenient load substitutes for an unsupported BSDF: two-sided grey diffuse (0.5).
@@ -56,6 +60,7 @@ const GREY: Material = Material {
     }),
     one_sided: false,
     normal_map: None,
+    opacity: Opacity::Opaque,
 };
 
 /// The material of the `<bsdf>` element `el` (already resolved from any `<ref>`).
@@ -69,6 +74,7 @@ pub fn material_of(
     match plugin.kind {
         "twosided" => twosided(plugin, objects, textures, notes),
         "normalmap" => normalmap(plugin, objects, textures, notes),
+        "mask" => mask(plugin, objects, textures, notes),
         "diffuse" => diffuse(plugin, objects, textures, notes),
         "conductor" => conductor(plugin, notes),
         "roughconductor" => rough_conductor(plugin, notes),
@@ -148,6 +154,49 @@ fn normalmap(
     Ok(Material { normal_map, ..m })
 }
 
+/// Mitsuba's `mask`: the nested BSDF (exactly one, nested or referenced) with an `opacity`, a
+/// `<float>` in [0, 1] or a `bitmap` texture (default 0.5, as Mitsuba 3.9.1's). A `mask` inside
+/// a `mask` is refused (Mitsuba multiplies the two; one mask with the product is the same).
+fn mask(
+    plugin: Plugin,
+    objects: &Objects,
+    textures: &mut TextureSink,
+    notes: &mut Diagnostics,
+) -> Result<Material, SceneError> {
+    plugin.check_names(&["opacity"], notes)?;
+    let nested = nested_bsdfs(plugin, objects);
+    let [inner] = nested.as_slice() else {
+        return Err(plugin.error(
+            plugin.el,
+            format!("needs exactly one nested <bsdf>, found {}", nested.len()),
+        ));
+    };
+    let inner = objects.resolve(inner, "bsdf")?;
+    let m = material_of(inner, objects, textures, notes)?;
+    if m.opacity != Opacity::Opaque {
+        return Err(plugin.error(
+            inner,
+            "a `mask` inside a `mask` is not supported (nearest: one mask with the product of \
+             the opacities)",
+        ));
+    }
+    let opacity = match texture_parameter(plugin, "opacity") {
+        Some(el) => match bitmap_of(el, objects, textures, notes)? {
+            Some(texture) => Opacity::Texture(texture),
+            None => Opacity::Constant(0.5),
+        },
+        None => {
+            let v = plugin.float("opacity")?.unwrap_or(0.5);
+            if !(0.0..=1.0).contains(&v) {
+                let at = plugin.property("opacity").unwrap_or(plugin.el);
+                return Err(plugin.error(at, format!("`opacity` is {v}; it must lie in [0, 1]")));
+            }
+            Opacity::Constant(v)
+        }
+    };
+    Ok(Material { opacity, ..m })
+}
+
 fn twosided(
     plugin: Plugin,
     objects: &Objects,
@@ -203,6 +252,7 @@ fn twosided(
         desc: m.desc,
         one_sided: false,
         normal_map: m.normal_map,
+        opacity: m.opacity,
     })
 }
 
@@ -220,6 +270,7 @@ fn diffuse(
                     desc: MaterialDesc::TexturedDiffuse(TexturedDiffuse { texture }),
                     one_sided: true,
                     normal_map: None,
+                    opacity: Opacity::Opaque,
                 });
             }
             None => Vec3::splat(0.5),
@@ -230,6 +281,7 @@ fn diffuse(
         desc: MaterialDesc::Diffuse(Diffuse { albedo }),
         one_sided: true,
         normal_map: None,
+        opacity: Opacity::Opaque,
     })
 }
 
@@ -256,6 +308,7 @@ fn conductor(plugin: Plugin, notes: &mut Diagnostics) -> Result<Material, SceneE
         }),
         one_sided: true,
         normal_map: None,
+        opacity: Opacity::Opaque,
     })
 }
 
@@ -271,6 +324,7 @@ fn rough_conductor(plugin: Plugin, notes: &mut Diagnostics) -> Result<Material, 
         }),
         one_sided: true,
         normal_map: None,
+        opacity: Opacity::Opaque,
     })
 }
 
@@ -298,6 +352,7 @@ fn dielectric(plugin: Plugin, notes: &mut Diagnostics) -> Result<Material, Scene
         desc,
         one_sided: false,
         normal_map: None,
+        opacity: Opacity::Opaque,
     })
 }
 
@@ -328,6 +383,7 @@ fn rough_dielectric(plugin: Plugin, notes: &mut Diagnostics) -> Result<Material,
         )),
         one_sided: false,
         normal_map: None,
+        opacity: Opacity::Opaque,
     })
 }
 
@@ -513,6 +569,7 @@ fn plastic(plugin: Plugin, notes: &mut Diagnostics) -> Result<Material, SceneErr
         desc: MaterialDesc::Plastic(Plastic::new(params)),
         one_sided: true,
         normal_map: None,
+        opacity: Opacity::Opaque,
     })
 }
 
@@ -523,6 +580,7 @@ fn rough_plastic(plugin: Plugin, notes: &mut Diagnostics) -> Result<Material, Sc
         desc: MaterialDesc::RoughPlastic(RoughPlastic::new(params, distribution, alpha)),
         one_sided: true,
         normal_map: None,
+        opacity: Opacity::Opaque,
     })
 }
 

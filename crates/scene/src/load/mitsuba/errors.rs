@@ -44,7 +44,7 @@ pub fn supported(class: &str) -> &'static str {
         "shape" => "obj, ply, serialized, rectangle, cube, sphere, disk, cylinder",
         "bsdf" => {
             "twosided, diffuse, conductor, roughconductor, dielectric, thindielectric, \
-             roughdielectric, plastic, roughplastic, normalmap (around a reflecting BSDF)"
+             roughdielectric, plastic, roughplastic, normalmap (around a reflecting BSDF), mask"
         }
         "emitter" => "area (inside a shape), constant, envmap, point, spot, directional",
         "sensor" => "perspective, thinlens, orthographic",
@@ -65,7 +65,7 @@ pub fn nearest(class: &str, kind: &str) -> &'static str {
              a metallic one)"
         }
         ("bsdf", "principledthin") => "`thindielectric`",
-        ("bsdf", "blendbsdf" | "mask" | "bumpmap" | "coating" | "roughcoating") => {
+        ("bsdf", "blendbsdf" | "bumpmap" | "coating" | "roughcoating") => {
             "the nested BSDF on its own"
         }
         ("bsdf", _) => "`diffuse`",

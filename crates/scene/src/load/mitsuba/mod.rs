@@ -37,7 +37,7 @@ use crate::environment::EnvironmentMap;
 use crate::error::SceneError;
 use crate::light::LightError;
 use crate::load::files::FileSource;
-use crate::material::{MaterialKind, NO_NORMAL_MAP};
+use crate::material::{MaterialKind, NO_NORMAL_MAP, Opacity};
 use crate::render_defaults::{Reconstruction, RenderDefaults, RouletteChoice};
 use crate::scene::{BuildSceneError, SceneBuilder};
 use bitmap::TextureSink;
@@ -252,6 +252,7 @@ fn add_shape(
                     desc,
                     one_sided,
                     normal_map,
+                    opacity,
                 } = material_of(el, objects, sink, notes)?;
                 let name = el
                     .attr("id")
@@ -260,6 +261,7 @@ fn add_shape(
                 if let Some(texture) = normal_map {
                     builder.materials.set_normal_map(id, texture);
                 }
+                builder.materials.set_opacity(id, opacity);
                 filed.insert(el.uid, id);
                 id
             }
@@ -310,10 +312,15 @@ fn add_shape(
             emission,
         )
         .map_err(emitter_error)?;
-    // Only textured and normal-mapped shapes store uvs: other scenes keep the mesh's uv
-    // column empty.
+    // Only textured, normal-mapped and texture-masked shapes store uvs: other scenes keep the
+    // mesh's uv column empty.
+    let texture_masked = matches!(
+        builder.materials.opacity[material as usize],
+        Opacity::Texture(_)
+    );
     if builder.materials.refs[material as usize].kind == MaterialKind::TexturedDiffuse
         || normal_mapped
+        || texture_masked
     {
         builder.set_uvs(id, &shape.corner_uvs());
     }
