@@ -146,25 +146,8 @@ pub fn shade_row(
     let (beta, depth) = (paths.beta[i], paths.depth[i]);
     if s.opacity < 1.0 {
         // The mask's choice after its light samples, as the loop makes it.
-        let direction = paths.rays.get(i).direction;
-        match passage(policy, s, direction, beta, depth, &mut paths.stream(i)) {
-            Passage::Through(c) => {
-                *passed = true;
-                return Some(next.push_continued(
-                    paths,
-                    i,
-                    &c.ray,
-                    c.beta,
-                    c.pdf,
-                    true,
-                    c.ray.origin,
-                ));
-            }
-            Passage::Ends => {
-                *passed = true;
-                return None;
-            }
-            Passage::Nested => {}
+        if let Some(row) = mask_choice(policy, i, s, paths, next, passed) {
+            return row;
         }
     }
     let c = continue_path(
@@ -179,6 +162,32 @@ pub fn shade_row(
     let row = next.push_continued(paths, i, &c.ray, c.beta, c.pdf, c.is_delta, c.ray.origin);
     next.depth[row as usize] += c.extra_depth;
     Some(row)
+}
+
+/// The choice at path `i`'s masked vertex `s` ([`passage`]): `None` for the nested BSDF,
+/// else what [`shade_row`] returns (the pass-through's row in `next`, or `None` when roulette
+/// ended it), `passed` set. Out of line, so that unmasked scenes' code is as before.
+#[cold]
+#[inline(never)]
+fn mask_choice(
+    policy: RoulettePolicy,
+    i: usize,
+    s: &SurfaceHit,
+    paths: &mut PathColumns,
+    next: &mut PathColumns,
+    passed: &mut bool,
+) -> Option<Option<u32>> {
+    let (beta, depth) = (paths.beta[i], paths.depth[i]);
+    let direction = paths.rays.get(i).direction;
+    let through = match passage(policy, s, direction, beta, depth, &mut paths.stream(i)) {
+        Passage::Nested => return None,
+        Passage::Through(c) => {
+            Some(next.push_continued(paths, i, &c.ray, c.beta, c.pdf, true, c.ray.origin))
+        }
+        Passage::Ends => None,
+    };
+    *passed = true;
+    Some(through)
 }
 
 /// The scalar light samples of path `i`'s vertex `s` ([`sample_lights`]), each queued with its

@@ -16,6 +16,7 @@ use super::trace::trace_closest;
 use crate::shading::hidden::{is_hidden, past_hidden_emitters};
 use crate::shading::mask::{Passage, passage, tracks_validity};
 use crate::shading::sphere_surface::sphere_surface_hit;
+use crate::shading::surface::SurfaceHit;
 use crate::shading::triangle_table::TriangleTable;
 use crate::strategy::DirectionSampling;
 use crate::strategy::Strategy;
@@ -65,6 +66,9 @@ pub struct Wave {
     valid: Vec<bool>,
     /// The next bounce's `valid`.
     next_valid: Vec<bool>,
+    /// The shaded row's `valid` before its vertex validated it (restored if it passes through
+    /// a mask).
+    was_valid: bool,
 }
 
 impl Wave {
@@ -127,8 +131,10 @@ impl Wave {
         self.dest.resize(n, GONE);
         self.vertex.reset(n);
         self.shadow.clear();
-        // Rows refilled with camera rays start invalid (only read when tracking).
-        self.valid.resize(n, false);
+        if self.track {
+            // Rows refilled with camera rays start invalid.
+            self.valid.resize(n, false);
+        }
         let (rays, hits) = (&self.paths.rays, &self.hits);
         self.surfaces
             .build(scene, &mut self.triangles, hits, rays, n);
@@ -212,37 +218,17 @@ impl Wave {
             }
         }
         let go = add_emission(scene, strategy, &mut self.paths, i, &s);
-        if self.track && s.light.is_some() {
-            self.valid[i] = true;
+        if self.track {
+            // Mitsuba validates a path at an emitter and at a vertex that is not its last
+            // (`shading::mask`); a pass-through undoes the second below.
+            self.was_valid = self.valid[i] || s.light.is_some();
+            self.valid[i] |= s.light.is_some() || self.paths.depth[i] < strategy.max_depth;
         }
-        let depth_ok = self.paths.depth[i] < strategy.max_depth;
         if !go {
-            // Mitsuba validates a path at a vertex that is not its last (`shading::mask`).
-            self.valid[i] |= self.track && depth_ok;
             return;
         }
         if !s.reflects {
-            // A masked surface that does not reflect towards the viewer: only the mask's null
-            // component can go on (the loop's code).
-            let (beta, depth) = (self.paths.beta[i], self.paths.depth[i]);
-            let direction = self.paths.rays.get(i).direction;
-            let stream = &mut self.paths.stream(i);
-            match passage(policy, &s, direction, beta, depth, stream) {
-                Passage::Through(c) => {
-                    let row = self.next.push_continued(
-                        &self.paths,
-                        i,
-                        &c.ray,
-                        c.beta,
-                        c.pdf,
-                        true,
-                        c.ray.origin,
-                    );
-                    self.dest[i] = row;
-                }
-                Passage::Nested => self.valid[i] |= self.track,
-                Passage::Ends => {}
-            }
+            self.masked_back(policy, i, &s);
             return;
         }
         let lanes = self.use_lanes.then_some(&mut self.lanes);
@@ -260,11 +246,44 @@ impl Wave {
             lanes,
             &mut passed,
         );
-        self.valid[i] |= self.track && !passed;
+        if passed && self.track {
+            self.valid[i] = self.was_valid;
+        }
         // `dest` starts at GONE for every row (`shade`), and the continuation lanes set
         // their rows' at their flush.
         if let Some(row) = row {
             self.dest[i] = row;
+        }
+    }
+
+    /// Row `i` at `s`, a masked surface that does not reflect towards its viewer (the back of a
+    /// one-sided BSDF): only the mask's null component can go on (the loop's code; no light
+    /// samples, the BSDF being black there).
+    #[cold]
+    #[inline(never)]
+    fn masked_back(&mut self, policy: RoulettePolicy, i: usize, s: &SurfaceHit) {
+        let (beta, depth) = (self.paths.beta[i], self.paths.depth[i]);
+        let direction = self.paths.rays.get(i).direction;
+        let stream = &mut self.paths.stream(i);
+        match passage(policy, s, direction, beta, depth, stream) {
+            Passage::Through(c) => {
+                let row = self.next.push_continued(
+                    &self.paths,
+                    i,
+                    &c.ray,
+                    c.beta,
+                    c.pdf,
+                    true,
+                    c.ray.origin,
+                );
+                self.dest[i] = row;
+            }
+            // The nested BSDF's (failed) sample validates, as Mitsuba's does.
+            Passage::Nested => return,
+            Passage::Ends => {}
+        }
+        if self.track {
+            self.valid[i] = self.was_valid;
         }
     }
 
