@@ -1346,3 +1346,41 @@ fn the_old_tracing_of_the_contact_fails_the_mitsuba_comparison() {
     println!("coplanar without contacts: z = {z}");
     assert!(z.min_element() >= 4.0, "z = {z}");
 }
+
+/// Mitsuba's `valid_ray` rule at masks (`shading::mask`): a lit masked floor with nothing
+/// behind it (`mask_floor.xml`, no background) renders at α² of its unmasked brightness in
+/// Mitsuba 3.9.1's `path` (measured there: 0.1214 at α = 0.35, 0.2505 at α = 0.5, over the
+/// floor's rows), in both of Radiant's integrators. The control: the same ratio is far from α,
+/// what the opacity alone (Mitsuba's `direct` and `volpath`) gives.
+#[test]
+fn a_masked_floor_over_nothing_renders_at_the_opacity_squared() {
+    use radiant_render::integrators::IntegratorKind;
+    let floor_mean = |opacity: &str, integrator: IntegratorKind| {
+        let scene = load_scene_with(scenes("mask_floor.xml"), &defines(&[("opacity", opacity)]))
+            .unwrap_or_else(|e| panic!("{e}"))
+            .scene;
+        let settings = RenderSettings {
+            strategy: Strategy::from_scene(&scene.render),
+            spp: 4096,
+            seed: 17,
+            integrator,
+            ..RenderSettings::default()
+        };
+        let image = render(&scene, &settings).unwrap().mean_image();
+        // The lower half of the 8 × 8 image: the floor.
+        let rows = &image.pixels[32..];
+        rows.iter().map(|p| f64::from(p.element_sum())).sum::<f64>()
+    };
+    for integrator in [IntegratorKind::Loop, IntegratorKind::Wavefront] {
+        let opaque = floor_mean("1", integrator);
+        for (alpha, mitsuba) in [(0.35, 0.1214), (0.5, 0.2505)] {
+            let ratio = floor_mean(&alpha.to_string(), integrator) / opaque;
+            println!("{integrator:?} α = {alpha}: ratio {ratio:.4} (Mitsuba {mitsuba})");
+            assert!(
+                (ratio - mitsuba).abs() < 0.01,
+                "{integrator:?} α = {alpha}: {ratio}"
+            );
+            assert!((ratio - alpha).abs() > 0.1, "the control passed: {ratio}");
+        }
+    }
+}

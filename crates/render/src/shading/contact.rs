@@ -33,7 +33,7 @@ use radiant_scene::bsdf::BsdfSample;
 const SLACK: f32 = 1e-5;
 
 /// The barycentrics (u, v) (weights 1 − u − v, u, v on the corners) of the projection of `p`
-/// onto the plane of the triangle `corners`, if it lies inside the triangle (to [`SLACK`]).
+/// onto the plane of the triangle `corners`, if it lies inside the triangle (to `SLACK`).
 #[inline]
 pub fn inside(corners: [Vec3; 3], p: Vec3) -> Option<(f32, f32)> {
     let [a, b, c] = corners;

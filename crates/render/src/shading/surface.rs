@@ -168,7 +168,7 @@ pub fn hit_geometry_at(p: Vec3, p_error: Vec3, d: Vec3, ng_front: Vec3, ns: Vec3
 
 /// The surface hit with geometry `g` of `hit`, on the triangle with `facts`: the material for
 /// the side seen (with its texel), whether it reflects there, and its light; its frame
-/// perturbed by the material's normal map if it has one ([`normal_map::normal_mapped`], one
+/// perturbed by the material's normal map if it has one ([`normal_map::perturb`], one
 /// compare for every other material), and its mask's opacity. The loop and the wavefront both
 /// build their hits here.
 #[inline]

@@ -79,7 +79,7 @@ impl SobolSampler {
 pub struct SobolDraw {
     /// The point (dimension 0, dimension 1), each in [0, 1).
     pub point: Vec2,
-    /// The request's hash ([`request_hash`]).
+    /// The request's hash (`request_hash`).
     pub hash: u64,
 }
 
@@ -97,7 +97,7 @@ impl SobolDraw {
     }
 
     /// As [`Sampler::next_f64`]: the 23-bit Sobol value with 30 more random bits below it
-    /// ([`below_sobol`]): uniform on the 2^53 multiples of 2^−53 in [0, 1).
+    /// (`below_sobol`): uniform on the 2^53 multiples of 2^−53 in [0, 1).
     #[inline(always)]
     pub fn f64(self) -> f64 {
         f64::from(self.point.x) + below_sobol(self.hash).0
