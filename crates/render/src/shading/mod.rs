@@ -10,6 +10,7 @@ pub mod hidden;
 pub mod hit_material;
 pub mod instance_surface;
 pub mod light_sampling;
+pub mod mask;
 pub mod normal_map;
 pub mod sphere_surface;
 pub mod surface;

@@ -14,7 +14,9 @@ use super::shadow::ShadowQueue;
 use super::surface_lanes::SurfaceLanes;
 use super::trace::trace_closest;
 use crate::shading::hidden::{is_hidden, past_hidden_emitters};
+use crate::shading::mask::{Passage, passage, tracks_validity};
 use crate::shading::sphere_surface::sphere_surface_hit;
+use crate::shading::surface::SurfaceHit;
 use crate::shading::triangle_table::TriangleTable;
 use crate::strategy::DirectionSampling;
 use crate::strategy::Strategy;
@@ -56,6 +58,17 @@ pub struct Wave {
     triangles: TriangleTable,
     /// Per-slot radiance of the tile's budget.
     results: Vec<Vec3>,
+    /// Whether this render tracks which paths are valid ([`tracks_validity`]: a scene with
+    /// masks and nothing that escaping rays see).
+    track: bool,
+    /// Per row, whether its path is valid (Mitsuba's `valid_ray`, `shading::mask`); all false
+    /// and unread unless `track`.
+    valid: Vec<bool>,
+    /// The next bounce's `valid`.
+    next_valid: Vec<bool>,
+    /// The shaded row's `valid` before its vertex validated it (restored if it passes through
+    /// a mask).
+    was_valid: bool,
 }
 
 impl Wave {
@@ -75,6 +88,8 @@ impl Wave {
         self.next.clear();
         self.triangles.begin(scene);
         self.bucketed = scene.materials.kinds_present().len() > 1;
+        self.track = tracks_validity(scene, strategy);
+        self.valid.clear();
         self.use_lanes = LightLanes::fit(scene);
         self.lanes.light.begin(scene, strategy);
         self.lanes.rough_light.begin(scene, strategy);
@@ -116,6 +131,10 @@ impl Wave {
         self.dest.resize(n, GONE);
         self.vertex.reset(n);
         self.shadow.clear();
+        if self.track {
+            // Rows refilled with camera rays start invalid.
+            self.valid.resize(n, false);
+        }
         let (rays, hits) = (&self.paths.rays, &self.hits);
         self.surfaces
             .build(scene, &mut self.triangles, hits, rays, n);
@@ -216,25 +235,73 @@ impl Wave {
                 None => return,
             }
         }
-        if add_emission(scene, strategy, &mut self.paths, i, &s) {
-            let lanes = self.use_lanes.then_some(&mut self.lanes);
-            let row = shade_row(
-                scene,
-                strategy,
-                policy,
-                i,
-                &s,
-                &mut self.paths,
-                &mut self.next,
-                &mut self.vertex,
-                &mut self.shadow,
-                lanes,
-            );
-            // `dest` starts at GONE for every row (`shade`), and the continuation lanes set
-            // their rows' at their flush.
-            if let Some(row) = row {
+        let go = add_emission(scene, strategy, &mut self.paths, i, &s);
+        if self.track {
+            // Mitsuba validates a path at an emitter and at a vertex that is not its last
+            // (`shading::mask`); a pass-through undoes the second below.
+            self.was_valid = self.valid[i] || s.light.is_some();
+            self.valid[i] |= s.light.is_some() || self.paths.depth[i] < strategy.max_depth;
+        }
+        if !go {
+            return;
+        }
+        if !s.reflects {
+            self.masked_back(policy, i, &s);
+            return;
+        }
+        let lanes = self.use_lanes.then_some(&mut self.lanes);
+        let mut passed = false;
+        let row = shade_row(
+            scene,
+            strategy,
+            policy,
+            i,
+            &s,
+            &mut self.paths,
+            &mut self.next,
+            &mut self.vertex,
+            &mut self.shadow,
+            lanes,
+            &mut passed,
+        );
+        if passed && self.track {
+            self.valid[i] = self.was_valid;
+        }
+        // `dest` starts at GONE for every row (`shade`), and the continuation lanes set
+        // their rows' at their flush.
+        if let Some(row) = row {
+            self.dest[i] = row;
+        }
+    }
+
+    /// Row `i` at `s`, a masked surface that does not reflect towards its viewer (the back of a
+    /// one-sided BSDF): only the mask's null component can go on (the loop's code; no light
+    /// samples, the BSDF being black there).
+    #[cold]
+    #[inline(never)]
+    fn masked_back(&mut self, policy: RoulettePolicy, i: usize, s: &SurfaceHit) {
+        let (beta, depth) = (self.paths.beta[i], self.paths.depth[i]);
+        let direction = self.paths.rays.get(i).direction;
+        let stream = &mut self.paths.stream(i);
+        match passage(policy, s, direction, beta, depth, stream) {
+            Passage::Through(c) => {
+                let row = self.next.push_continued(
+                    &self.paths,
+                    i,
+                    &c.ray,
+                    c.beta,
+                    c.pdf,
+                    true,
+                    c.ray.origin,
+                );
                 self.dest[i] = row;
             }
+            // The nested BSDF's (failed) sample validates, as Mitsuba's does.
+            Passage::Nested => return,
+            Passage::Ends => {}
+        }
+        if self.track {
+            self.valid[i] = self.was_valid;
         }
     }
 
@@ -250,6 +317,20 @@ impl Wave {
                 GONE => paths.radiance[i] += direct,
                 d => next.radiance[d as usize] += direct,
             }
+        }
+        if self.track {
+            // Mitsuba's `valid_ray` (`shading::mask`): an invalid path that ends gives 0, and
+            // a path that goes on takes its validity to its next row.
+            self.next_valid.clear();
+            self.next_valid.resize(next.len(), false);
+            for (i, &d) in self.dest.iter().enumerate() {
+                match d {
+                    GONE if !self.valid[i] => paths.radiance[i] = Vec3::ZERO,
+                    GONE => {}
+                    d => self.next_valid[d as usize] = self.valid[i],
+                }
+            }
+            std::mem::swap(&mut self.valid, &mut self.next_valid);
         }
         // Zipped (all three columns have the wave's `n` rows): no bounds check per row.
         let rows = self.dest.iter().zip(&paths.slot).zip(&paths.radiance);
