@@ -15,27 +15,30 @@ use glam::{Affine3A, Quat, Vec3, vec3};
 use radiant_geometry::{BuildPreset, Bvh, Instances, Ray};
 use std::time::Instant;
 
-/// Positions and triangles of an OBJ file's `v` and `f` lines (1-based, triangles or fans).
+/// Positions and triangles of an OBJ file (every object's, tobj's triangulated single-index
+/// form).
 fn read_obj(path: &str) -> (Vec<Vec3>, Vec<[u32; 3]>) {
-    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{path}: {e}"));
+    let options = tobj::LoadOptions {
+        triangulate: true,
+        single_index: true,
+        ..Default::default()
+    };
+    let (models, _) = tobj::load_obj(path, &options).unwrap_or_else(|e| panic!("{path}: {e}"));
     let (mut positions, mut indices) = (Vec::new(), Vec::new());
-    for line in text.lines() {
-        let mut words = line.split_whitespace();
-        match words.next() {
-            Some("v") => {
-                let c: Vec<f32> = words.take(3).map(|w| w.parse().unwrap()).collect();
-                positions.push(vec3(c[0], c[1], c[2]));
-            }
-            Some("f") => {
-                let v: Vec<u32> = words
-                    .map(|w| w.split('/').next().unwrap().parse::<u32>().unwrap() - 1)
-                    .collect();
-                for k in 1..v.len() - 1 {
-                    indices.push([v[0], v[k], v[k + 1]]);
-                }
-            }
-            _ => {}
-        }
+    for m in &models {
+        let base = positions.len() as u32;
+        positions.extend(
+            m.mesh
+                .positions
+                .chunks_exact(3)
+                .map(|p| vec3(p[0], p[1], p[2])),
+        );
+        indices.extend(
+            m.mesh
+                .indices
+                .chunks_exact(3)
+                .map(|t| [base + t[0], base + t[1], base + t[2]]),
+        );
     }
     (positions, indices)
 }

@@ -320,7 +320,7 @@ def main():
            "mitsuba_seconds": mitsuba_seconds,
            "mitsuba_mpaths": pixels * spp / mitsuba_seconds / 1e6,
            "integrator": args.integrator or "wavefront (default)",
-           "sampler": args.sampler or "independent (default)",
+           "sampler": args.sampler or "sobol (default)",
            "radiant_spp": r_spp, "radiant_spp_seconds": r_spp_seconds,
            "radiant_mpaths": r_mpaths, "radiant_time_spp": r_time_spp,
            "radiant_time_seconds": r_time_seconds}
