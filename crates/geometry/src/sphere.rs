@@ -84,7 +84,7 @@ impl Sphere {
         let l = f - (f.dot(d) / a) * d;
         let f_max = f.abs().max_element();
         let reach = self.radius + 256.0 * (0.5 * f32::EPSILON) * (f_max + self.radius);
-        let in_range = (f_max < 1e15) & (a >= 1e-30) & (a <= 1e30);
+        let in_range = (f_max < 1e15) & (1e-30..=1e30).contains(&a);
         !(in_range & (l.dot(l) > reach * reach))
     }
 
