@@ -670,6 +670,35 @@ pub fn emission_weight(
     prev_p: Vec3,
     s: &SurfaceHit,
 ) -> f32 {
+    direction_technique_weight(strategy, prev_pdf, prev_delta, || {
+        let l = light as usize;
+        let pick = crate::fault::emission_pick_pmf(&scene.lights, strategy, light);
+        match scene.lights.sphere[l] {
+            Some(sphere) => {
+                // The outward normal: `s.ng` is on the viewer's side, which is the front
+                // (outwards unless the shape flips it) when `s.front`.
+                let n_front = if s.front { s.ng } else { -s.ng };
+                let row = scene.lights.sphere_row[l] as usize;
+                let n = scene.spheres.front_normal(row, n_front);
+                pick as f32 * sphere_light_pdf(&sphere, prev_p, n)
+            }
+            None => triangle_light_pdf(scene, strategy, light, pick as f32, prev_p, s),
+        }
+    })
+}
+
+/// The MIS weight of emission that a direction-sampled ray found, the one rule of
+/// [`emission_weight`] and [`environment_weight`]: 1 after a delta choice (`prev_delta`) or
+/// without light sampling, 0 with light sampling alone, else the strategy's heuristic of the
+/// direction's density `prev_pdf` against the light technique's, `pdf_light()` (per sr,
+/// evaluated only then).
+#[inline(always)]
+fn direction_technique_weight(
+    strategy: &Strategy,
+    prev_pdf: f32,
+    prev_delta: bool,
+    pdf_light: impl FnOnce() -> f32,
+) -> f32 {
     if prev_delta {
         return 1.0;
     }
@@ -677,21 +706,8 @@ pub fn emission_weight(
         DirectLighting::None => 1.0,
         DirectLighting::Light => 0.0,
         direct => {
-            let l = light as usize;
-            let pick = crate::fault::emission_pick_pmf(&scene.lights, strategy, light);
-            let pdf_light = match scene.lights.sphere[l] {
-                Some(sphere) => {
-                    // The outward normal: `s.ng` is on the viewer's side, which is the front
-                    // (outwards unless the shape flips it) when `s.front`.
-                    let n_front = if s.front { s.ng } else { -s.ng };
-                    let row = scene.lights.sphere_row[l] as usize;
-                    let n = scene.spheres.front_normal(row, n_front);
-                    pick as f32 * sphere_light_pdf(&sphere, prev_p, n)
-                }
-                None => triangle_light_pdf(scene, strategy, light, pick as f32, prev_p, s),
-            };
             let h = heuristic(direct).unwrap_or(Heuristic::Balance);
-            weight2(h, prev_pdf, pdf_light)
+            weight2(h, prev_pdf, pdf_light())
         }
     }
 }
@@ -742,21 +758,11 @@ pub fn environment_weight(
     prev_pdf: f32,
     prev_delta: bool,
 ) -> f32 {
-    if prev_delta {
-        return 1.0;
-    }
-    match strategy.direct {
-        DirectLighting::None => 1.0,
-        DirectLighting::Light => 0.0,
-        direct => {
-            let row = scene.lights.environment_row;
-            let pick = crate::fault::emission_pick_pmf(&scene.lights, strategy, row);
-            let pdf_light =
-                pick as f32 * crate::fault::environment_pdf(strategy, map, w, map.pdf(w));
-            let h = heuristic(direct).unwrap_or(Heuristic::Balance);
-            weight2(h, prev_pdf, pdf_light)
-        }
-    }
+    direction_technique_weight(strategy, prev_pdf, prev_delta, || {
+        let row = scene.lights.environment_row;
+        let pick = crate::fault::emission_pick_pmf(&scene.lights, strategy, row);
+        pick as f32 * crate::fault::environment_pdf(strategy, map, w, map.pdf(w))
+    })
 }
 
 /// The density per steradian at `prev_p` with which [`sample_light`] from there samples the
